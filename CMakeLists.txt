@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.16)
+project(lrfcal VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(LRFCAL_WERROR "Treat warnings as errors" OFF)
+option(LRFCAL_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(LRFCAL_BUILD_EXPERIMENTS "Build benchmarks and experiments" ON)
+
+add_compile_options(-Wall -Wextra)
+if(LRFCAL_WERROR)
+  add_compile_options(-Werror)
+endif()
+
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(Ceres REQUIRED)
+find_package(gflags REQUIRED)
+find_package(glog REQUIRED)
+# Only the kd-tree is used. PCL's registration or io components pull in
+# Debian's VTK config, which fails without MPI.
+find_package(PCL REQUIRED COMPONENTS common kdtree)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
+
+add_subdirectory(core)
+add_subdirectory(solvers)
+add_subdirectory(apps)
+
+if(LRFCAL_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+
+if(LRFCAL_BUILD_EXPERIMENTS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(experiments)
+endif()

@@ -1,0 +1,51 @@
+# lrfcal: thin wrapper over CMake. `make demo` and `make test` are the two
+# commands a new user runs; both install missing Debian packages first.
+BUILD_DIR ?= build
+BUILD_TYPE ?= Release
+JOBS ?= $(shell nproc)
+# Warnings are errors in CI (CI=true is set there).
+WERROR := $(if $(CI),ON,OFF)
+LRFCAL := $(BUILD_DIR)/apps/lrfcal
+
+.PHONY: all deps configure build demo test bench format format-check clean
+
+all: build
+
+deps:
+	@bash scripts/install_deps.sh
+
+$(BUILD_DIR)/CMakeCache.txt:
+	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) -DLRFCAL_WERROR=$(WERROR)
+
+configure: $(BUILD_DIR)/CMakeCache.txt
+
+build: configure
+	cmake --build $(BUILD_DIR) -j $(JOBS)
+
+# Simulates 100 sweeps of the paper's 180-degree LRF at its true pose on the
+# asymmetric map, then calibrates from the paper's scenario A guess.
+demo: deps
+	$(MAKE) build
+	@mkdir -p demo
+	$(LRFCAL) simulate --map=experiments/maps/asymmetric.csv --pose=75,0,90 \
+	  --sensor=sim180 --scans=100 --seed=1 --out=demo/scans.csv
+	$(LRFCAL) calibrate --map=experiments/maps/asymmetric.csv --scans=demo/scans.csv \
+	  --sensor=sim180 --x=73.55 --y=-5.28 --theta_deg=73 --truth=75,0,90 --out=demo/result.json
+	@echo "report: demo/result.json"
+
+test: deps
+	$(MAKE) build
+	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
+
+bench: deps
+	$(MAKE) build
+	$(BUILD_DIR)/experiments/lrfcal_bench
+
+format:
+	clang-format -i $$(git ls-files '*.h' '*.cc')
+
+format-check:
+	clang-format --dry-run --Werror $$(git ls-files '*.h' '*.cc')
+
+clean:
+	rm -rf $(BUILD_DIR) demo

@@ -1,0 +1,16 @@
+add_library(lrfcal_core
+  error.cc
+  internal/text_fields.cc
+  map.cc
+  map_index.cc
+  pose2.cc
+  preprocess.cc
+  scan.cc
+  sensor_model.cc
+  simulator.cc
+)
+target_include_directories(lrfcal_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(lrfcal_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_link_libraries(lrfcal_core
+  PUBLIC Eigen3::Eigen glog::glog
+  PRIVATE ${PCL_LIBRARIES})

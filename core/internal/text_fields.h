@@ -1,0 +1,49 @@
+#ifndef LRFCAL_CORE_INTERNAL_TEXT_FIELDS_H_
+#define LRFCAL_CORE_INTERNAL_TEXT_FIELDS_H_
+
+#include <istream>
+#include <string>
+#include <vector>
+
+namespace lrfcal {
+namespace internal {
+
+// Reads delimited text line by line for the file readers: strips '#'
+// comments and surrounding blanks, splits on commas and/or whitespace, and
+// keeps the 1-based line number for error messages.
+class FieldReader {
+ public:
+  FieldReader(std::istream* in, std::string file_name);
+
+  // Advances to the next line that is not blank after stripping comments.
+  // Returns false at the end of the input. Throws InputError on a line with
+  // bytes that cannot be text (a binary file).
+  bool Next();
+
+  int line_number() const { return line_number_; }
+  const std::vector<std::string>& fields() const { return fields_; }
+  const std::string& file_name() const { return file_name_; }
+
+  // Field 'i' as a finite double; throws InputError naming the line, the
+  // column 'what' and the offending text otherwise.
+  double Finite(size_t i, const std::string& what) const;
+
+  // Throws InputError for this line with 'problem'.
+  [[noreturn]] void Fail(const std::string& problem) const;
+
+ private:
+  std::istream* in_;
+  std::string file_name_;
+  int line_number_ = 0;
+  std::string line_;
+  std::vector<std::string> fields_;
+};
+
+// Parses 'text' as a double (accepting "nan", "inf"). Returns false when the
+// whole text is not a number.
+bool ParseDouble(const std::string& text, double* value);
+
+}  // namespace internal
+}  // namespace lrfcal
+
+#endif  // LRFCAL_CORE_INTERNAL_TEXT_FIELDS_H_

@@ -1,0 +1,82 @@
+#ifndef LRFCAL_CORE_MAP_H_
+#define LRFCAL_CORE_MAP_H_
+
+#include <Eigen/Core>
+#include <istream>
+#include <string>
+#include <vector>
+
+namespace lrfcal {
+
+// A wall: the line segment from 'a' to 'b', in map coordinates (metres).
+struct Segment {
+  Eigen::Vector2d a;
+  Eigen::Vector2d b;
+  double Length() const { return (b - a).norm(); }
+};
+
+// The point of 'segment' closest to 'query' and its parameter t in [0, 1]
+// along a -> b (0 or 1 when the closest point is an end point).
+struct SegmentPoint {
+  Eigen::Vector2d point;
+  double t = 0.0;
+};
+SegmentPoint ClosestPointOnSegment(const Segment& segment,
+                                   const Eigen::Vector2d& query);
+
+// The closest point of a whole map to a query point.
+struct ClosestPoint {
+  Eigen::Vector2d point = Eigen::Vector2d::Zero();
+  int segment = -1;       // index into Map::segments(); -1 if the map is empty
+  double distance = 0.0;  // metres
+  bool interior = false;  // false when 'point' is an end point of the segment
+};
+
+struct Bounds {
+  Eigen::Vector2d min = Eigen::Vector2d::Zero();
+  Eigen::Vector2d max = Eigen::Vector2d::Zero();
+};
+
+// Map points sampled along the walls (the paper's map representation, §3.2).
+struct SampledMap {
+  std::vector<Eigen::Vector2d> points;
+  std::vector<int> segment;  // the wall each point lies on
+};
+
+// The walls of an environment, as line segments in metres.
+class Map {
+ public:
+  Map() = default;
+  // CHECKs that every segment has finite end points and positive length.
+  explicit Map(std::vector<Segment> segments);
+
+  const std::vector<Segment>& segments() const { return segments_; }
+  bool empty() const { return segments_.empty(); }
+  Bounds bounds() const { return bounds_; }
+  double TotalLength() const;
+
+  // Points along every wall, end points included, at most 1/'points_per_metre'
+  // apart (the paper converts its maps at 50 points per metre).
+  SampledMap Sample(double points_per_metre) const;
+
+  // Exact closest point over all segments, by brute force: the reference the
+  // fast MapIndex is tested against.
+  ClosestPoint FindClosest(const Eigen::Vector2d& query) const;
+
+ private:
+  std::vector<Segment> segments_;
+  Bounds bounds_;
+};
+
+// Reads a map in the CSV format of DESIGN.md: one wall a line, "x1,y1,x2,y2"
+// (commas or blanks), an optional header line, '#' comments. Zero-length and
+// duplicate segments are skipped with a note in 'warnings' (if given).
+// Throws InputError naming the file, the line and the problem.
+Map LoadMap(const std::string& path,
+            std::vector<std::string>* warnings = nullptr);
+Map ParseMap(std::istream& in, const std::string& file_name,
+             std::vector<std::string>* warnings = nullptr);
+
+}  // namespace lrfcal
+
+#endif  // LRFCAL_CORE_MAP_H_

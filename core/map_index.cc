@@ -1,0 +1,209 @@
+#include "core/map_index.h"
+
+#include <glog/logging.h>
+#include <pcl/kdtree/kdtree_flann.h>
+#include <pcl/point_types.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace lrfcal {
+
+struct MapIndex::KdTree {
+  pcl::KdTreeFLANN<pcl::PointXY> tree;
+};
+
+bool MapIndexOptions::IsValid(std::string* error) const {
+  if (!(points_per_metre > 0.0)) {
+    if (error != nullptr) *error = "points_per_metre must be positive";
+    return false;
+  }
+  if (!(cell_size_m >= 0.0)) {
+    if (error != nullptr) *error = "cell_size_m must be >= 0";
+    return false;
+  }
+  return true;
+}
+
+const char* CorrespondenceName(Correspondence correspondence) {
+  switch (correspondence) {
+    case Correspondence::kSampledPoint:
+      return "sampled_point";
+    case Correspondence::kSegment:
+      return "segment";
+  }
+  return "?";
+}
+
+MapIndex::MapIndex(const Map& map, const MapIndexOptions& options)
+    : map_(map), sampled_(map.Sample(options.points_per_metre)) {
+  std::string error;
+  CHECK(options.IsValid(&error)) << error;
+  CHECK(!map.empty()) << "MapIndex of an empty map";
+
+  pcl::PointCloud<pcl::PointXY>::Ptr cloud(new pcl::PointCloud<pcl::PointXY>);
+  cloud->points.reserve(sampled_.points.size());
+  for (const Eigen::Vector2d& p : sampled_.points) {
+    pcl::PointXY q;
+    q.x = static_cast<float>(p.x());
+    q.y = static_cast<float>(p.y());
+    cloud->points.push_back(q);
+  }
+  cloud->width = static_cast<uint32_t>(cloud->points.size());
+  cloud->height = 1;
+  kdtree_ = std::make_unique<KdTree>();
+  kdtree_->tree.setInputCloud(cloud);
+
+  cell_size_m_ = options.cell_size_m;
+  if (cell_size_m_ == 0.0) {
+    // Cells about as large as the typical wall spacing make a near-wall
+    // query touch one or two walls; the cap keeps the grid near a million
+    // cells on a large site.
+    const Bounds b = map.bounds();
+    const double area = std::max(
+        1e-6, (b.max.x() - b.min.x() + 1.0) * (b.max.y() - b.min.y() + 1.0));
+    cell_size_m_ = std::max(0.5, std::sqrt(area / 1e6));
+  }
+  BuildGrid();
+}
+
+MapIndex::~MapIndex() = default;
+
+void MapIndex::BuildGrid() {
+  const Bounds b = map_.bounds();
+  // One cell of margin so that walls on the border are inside the grid.
+  grid_origin_ = b.min - Eigen::Vector2d::Constant(cell_size_m_);
+  grid_width_ =
+      static_cast<int>(std::ceil((b.max.x() - b.min.x()) / cell_size_m_)) + 3;
+  grid_height_ =
+      static_cast<int>(std::ceil((b.max.y() - b.min.y()) / cell_size_m_)) + 3;
+  const size_t num_cells = static_cast<size_t>(grid_width_) * grid_height_;
+
+  // Walk each wall in steps shorter than a cell, listing every cell it
+  // crosses (and, for a conservative list, the cells its steps straddle).
+  std::vector<std::vector<int>> walls_of(num_cells);
+  const auto& segments = map_.segments();
+  for (size_t s = 0; s < segments.size(); ++s) {
+    const int steps =
+        static_cast<int>(std::ceil(4.0 * segments[s].Length() / cell_size_m_)) +
+        1;
+    for (int k = 0; k <= steps; ++k) {
+      const Eigen::Vector2d p =
+          segments[s].a +
+          (segments[s].b - segments[s].a) * (static_cast<double>(k) / steps);
+      int ix, iy;
+      CHECK(CellOf(p, &ix, &iy));
+      std::vector<int>& list =
+          walls_of[static_cast<size_t>(iy) * grid_width_ + ix];
+      if (list.empty() || list.back() != static_cast<int>(s))
+        list.push_back(static_cast<int>(s));
+    }
+  }
+  cell_start_.assign(num_cells + 1, 0);
+  for (size_t c = 0; c < num_cells; ++c) {
+    std::vector<int>& list = walls_of[c];
+    std::sort(list.begin(), list.end());
+    list.erase(std::unique(list.begin(), list.end()), list.end());
+    cell_start_[c + 1] = cell_start_[c] + static_cast<int>(list.size());
+  }
+  cell_walls_.reserve(cell_start_.back());
+  for (const auto& list : walls_of)
+    cell_walls_.insert(cell_walls_.end(), list.begin(), list.end());
+}
+
+bool MapIndex::CellOf(const Eigen::Vector2d& p, int* ix, int* iy) const {
+  const Eigen::Vector2d g = (p - grid_origin_) / cell_size_m_;
+  if (!(g.x() >= 0.0 && g.y() >= 0.0 && g.x() < grid_width_ &&
+        g.y() < grid_height_)) {
+    return false;
+  }
+  *ix = static_cast<int>(g.x());
+  *iy = static_cast<int>(g.y());
+  return true;
+}
+
+bool MapIndex::NearestNeighbor(const Eigen::Vector2d& query, int* index,
+                               double* squared_distance) const {
+  pcl::PointXY q;
+  q.x = static_cast<float>(query.x());
+  q.y = static_cast<float>(query.y());
+  std::vector<int> indices(1);
+  std::vector<float> distances(1);
+  if (kdtree_->tree.nearestKSearch(q, 1, indices, distances) < 1) return false;
+  *index = indices[0];
+  // Recomputed in double: the tree works in float.
+  *squared_distance = (sampled_.points[indices[0]] - query).squaredNorm();
+  return true;
+}
+
+ClosestPoint MapIndex::NearestOnSegments(const Eigen::Vector2d& query) const {
+  int cx, cy;
+  // Outside the grid no wall is near; brute force is simple and rare.
+  if (!CellOf(query, &cx, &cy)) return map_.FindClosest(query);
+
+  const auto& segments = map_.segments();
+  ClosestPoint best;
+  double best_squared = std::numeric_limits<double>::infinity();
+  auto consider_cell = [&](int ix, int iy) {
+    const size_t c = static_cast<size_t>(iy) * grid_width_ + ix;
+    for (int k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
+      const int s = cell_walls_[k];
+      const SegmentPoint p = ClosestPointOnSegment(segments[s], query);
+      const double d2 = (p.point - query).squaredNorm();
+      if (d2 < best_squared) {
+        best_squared = d2;
+        best.point = p.point;
+        best.segment = s;
+        best.interior = p.t > 0.0 && p.t < 1.0;
+      }
+    }
+  };
+  const int max_ring = std::max(grid_width_, grid_height_);
+  for (int ring = 0; ring <= max_ring; ++ring) {
+    // Every point of a cell in ring r is at least (r - 1) cells from the
+    // query (it lies somewhere inside its own cell): once the best wall is
+    // closer than that, no later ring can hold a closer one.
+    if (ring >= 1 && best_squared <= std::pow((ring - 1) * cell_size_m_, 2))
+      break;
+    const int x0 = cx - ring, x1 = cx + ring, y0 = cy - ring, y1 = cy + ring;
+    for (int ix = std::max(0, x0); ix <= std::min(grid_width_ - 1, x1); ++ix) {
+      if (y0 >= 0) consider_cell(ix, y0);
+      if (ring > 0 && y1 < grid_height_) consider_cell(ix, y1);
+    }
+    for (int iy = std::max(0, y0 + 1); iy <= std::min(grid_height_ - 1, y1 - 1);
+         ++iy) {
+      if (x0 >= 0) consider_cell(x0, iy);
+      if (ring > 0 && x1 < grid_width_) consider_cell(x1, iy);
+    }
+  }
+  best.distance = std::sqrt(best_squared);
+  return best;
+}
+
+Eigen::Vector2d MapIndex::Match(const Eigen::Vector2d& query,
+                                Correspondence correspondence) const {
+  if (correspondence == Correspondence::kSegment) {
+    return NearestOnSegments(query).point;
+  }
+  int index = 0;
+  double squared_distance = 0.0;
+  CHECK(NearestNeighbor(query, &index, &squared_distance));
+  return sampled_.points[index];
+}
+
+double MeanSquaredError(const std::vector<Eigen::Vector2d>& points_sensor,
+                        const Pose2& T_map_sensor, const MapIndex& index,
+                        Correspondence correspondence) {
+  if (points_sensor.empty()) return 0.0;
+  const Eigen::Matrix2d rotation = T_map_sensor.rotation();
+  const Eigen::Vector2d& translation = T_map_sensor.translation();
+  double sum = 0.0;
+  for (const Eigen::Vector2d& p : points_sensor) {
+    const Eigen::Vector2d q = rotation * p + translation;
+    sum += (index.Match(q, correspondence) - q).squaredNorm();
+  }
+  return sum / points_sensor.size();
+}
+
+}  // namespace lrfcal

@@ -1,0 +1,87 @@
+#ifndef LRFCAL_CORE_MAP_INDEX_H_
+#define LRFCAL_CORE_MAP_INDEX_H_
+
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/map.h"
+#include "core/pose2.h"
+
+namespace lrfcal {
+
+struct MapIndexOptions {
+  // Density of the sampled map points (the paper's default: 50 per metre).
+  double points_per_metre = 50.0;
+  // Side of the cells of the segment grid; 0 picks it from the map.
+  double cell_size_m = 0.0;
+
+  bool IsValid(std::string* error) const;
+};
+
+// How a scan point is matched to the map.
+enum class Correspondence {
+  kSampledPoint,  // nearest sampled map point, PCL kd-tree (the paper)
+  kSegment,       // exact closest point on a wall, segment grid
+};
+const char* CorrespondenceName(Correspondence correspondence);
+
+// The map's two nearest-wall structures, built once per map and read-only
+// after (safe to query from several threads):
+// - the paper's: the walls sampled to points, in a PCL kd-tree;
+// - ours: a uniform grid whose cells list the walls crossing them; a query
+//   scans rings of cells outward until no closer wall can exist, and returns
+//   the exact closest point on a wall.
+class MapIndex {
+ public:
+  MapIndex(const Map& map, const MapIndexOptions& options);
+  ~MapIndex();
+  MapIndex(const MapIndex&) = delete;
+  MapIndex& operator=(const MapIndex&) = delete;
+
+  const Map& map() const { return map_; }
+  const SampledMap& sampled() const { return sampled_; }
+  double cell_size_m() const { return cell_size_m_; }
+
+  // Nearest sampled map point to 'query': its index into sampled().points
+  // and the squared distance. False only for an empty map.
+  bool NearestNeighbor(const Eigen::Vector2d& query, int* index,
+                       double* squared_distance) const;
+
+  // Exact closest point on any wall. Same answer as Map::FindClosest.
+  ClosestPoint NearestOnSegments(const Eigen::Vector2d& query) const;
+
+  // The map point matched to 'query' under 'correspondence'.
+  Eigen::Vector2d Match(const Eigen::Vector2d& query,
+                        Correspondence correspondence) const;
+
+ private:
+  struct KdTree;  // hides PCL from every other header
+
+  void BuildGrid();
+  bool CellOf(const Eigen::Vector2d& p, int* ix, int* iy) const;
+
+  Map map_;
+  SampledMap sampled_;
+  std::unique_ptr<KdTree> kdtree_;
+
+  double cell_size_m_ = 0.0;
+  Eigen::Vector2d grid_origin_ = Eigen::Vector2d::Zero();
+  int grid_width_ = 0;
+  int grid_height_ = 0;
+  // Compressed rows: walls of cell c are cell_walls_[cell_start_[c] ..
+  // cell_start_[c + 1]).
+  std::vector<int> cell_start_;
+  std::vector<int> cell_walls_;
+};
+
+// Eq. 1: the mean over 'points_sensor' of the squared distance between each
+// point, moved by 'T_map_sensor', and its map match. Square metres.
+double MeanSquaredError(const std::vector<Eigen::Vector2d>& points_sensor,
+                        const Pose2& T_map_sensor, const MapIndex& index,
+                        Correspondence correspondence);
+
+}  // namespace lrfcal
+
+#endif  // LRFCAL_CORE_MAP_INDEX_H_

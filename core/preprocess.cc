@@ -1,0 +1,170 @@
+#include "core/preprocess.h"
+
+#include <glog/logging.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace lrfcal {
+namespace {
+
+double Mean(const std::vector<double>& v) {
+  return std::accumulate(v.begin(), v.end(), 0.0) / v.size();
+}
+
+double SampleStd(const std::vector<double>& v, double mean) {
+  if (v.size() < 2) return 0.0;
+  double sum = 0.0;
+  for (double x : v) sum += (x - mean) * (x - mean);
+  return std::sqrt(sum / (v.size() - 1));
+}
+
+double StandardNormalCdf(double z) {
+  return 0.5 * std::erfc(-z / std::sqrt(2.0));
+}
+
+}  // namespace
+
+bool PreprocessOptions::IsValid(std::string* error) const {
+  auto fail = [error](const char* text) {
+    if (error != nullptr) *error = text;
+    return false;
+  };
+  if (!(min_return_fraction > 0.0 && min_return_fraction <= 1.0)) {
+    return fail("min_return_fraction must be in (0, 1]");
+  }
+  if (!(normality_alpha >= 0.0 && normality_alpha < 1.0)) {
+    return fail("normality_alpha must be in [0, 1)");
+  }
+  if (min_returns_for_normality_test < 3) {
+    return fail("min_returns_for_normality_test must be >= 3");
+  }
+  return true;
+}
+
+NormalityTest AndersonDarlingTest(std::vector<double> samples) {
+  NormalityTest result;
+  const size_t n = samples.size();
+  if (n < 3) return result;
+  const double mean = Mean(samples);
+  const double std = SampleStd(samples, mean);
+  if (!(std > 0.0)) return result;
+  std::sort(samples.begin(), samples.end());
+  double sum = 0.0;
+  for (size_t i = 0; i < n; ++i) {
+    // Clamp so that log() stays finite for far outliers.
+    const double lo = std::clamp(StandardNormalCdf((samples[i] - mean) / std),
+                                 1e-300, 1.0 - 1e-16);
+    const double hi =
+        std::clamp(StandardNormalCdf((samples[n - 1 - i] - mean) / std), 1e-300,
+                   1.0 - 1e-16);
+    sum += (2.0 * i + 1.0) * (std::log(lo) + std::log(1.0 - hi));
+  }
+  const double a2 = -static_cast<double>(n) - sum / n;
+  const double a = a2 * (1.0 + 0.75 / n + 2.25 / (static_cast<double>(n) * n));
+  // p-value approximations of D'Agostino and Stephens (1986), Table 4.9.
+  double p;
+  if (a >= 0.6) {
+    p = std::exp(1.2937 - 5.709 * a + 0.0186 * a * a);
+  } else if (a >= 0.34) {
+    p = std::exp(0.9177 - 4.279 * a - 1.38 * a * a);
+  } else if (a >= 0.2) {
+    p = 1.0 - std::exp(-8.318 + 42.796 * a - 59.938 * a * a);
+  } else {
+    p = 1.0 - std::exp(-13.436 + 101.14 * a - 223.73 * a * a);
+  }
+  result.statistic = a;
+  result.p_value = std::clamp(p, 0.0, 1.0);
+  result.tested = true;
+  return result;
+}
+
+double SigmaWindowMean(const std::vector<double>& samples) {
+  CHECK(!samples.empty());
+  const double mean = Mean(samples);
+  const double std = SampleStd(samples, mean);
+  double sum = 0.0;
+  int count = 0;
+  for (double x : samples) {
+    if (std::abs(x - mean) <= std) {
+      sum += x;
+      ++count;
+    }
+  }
+  // Only when every sample is more than one std from the mean, which needs
+  // two clusters of equal weight: the mean is then the honest summary.
+  return count > 0 ? sum / count : mean;
+}
+
+std::vector<Eigen::Vector2d> PreprocessedScan::Points() const {
+  std::vector<Eigen::Vector2d> points(size());
+  for (size_t i = 0; i < size(); ++i) {
+    points[i] = ranges_m[i] * Eigen::Vector2d(std::cos(angles_rad[i]),
+                                              std::sin(angles_rad[i]));
+  }
+  return points;
+}
+
+PreprocessedScan Preprocess(const Scans& scans, const SensorModel& model,
+                            const PreprocessOptions& options) {
+  std::string error;
+  CHECK(options.IsValid(&error)) << error;
+  CHECK(!scans.empty());
+  const size_t num_beams = scans.front().size();
+  for (const Scan& s : scans) CHECK_EQ(s.size(), num_beams);
+
+  PreprocessedScan out;
+  out.num_sweeps = static_cast<int>(scans.size());
+  out.beams_total = static_cast<int>(num_beams);
+  const int min_returns = std::max(
+      1, static_cast<int>(
+             std::ceil(options.min_return_fraction * scans.size() - 1e-9)));
+  // The test is meaningless when rounding to the linear resolution makes the
+  // sample nearly discrete; only test when the spread dwarfs the resolution.
+  const double min_testable_std = 4.0 * model.linear_resolution_m;
+
+  std::vector<double> returns;
+  double pooled_variance = 0.0;
+  int pooled_dof = 0;
+  for (size_t i = 0; i < num_beams; ++i) {
+    returns.clear();
+    for (const Scan& s : scans) {
+      if (Scan::IsValidRange(s.ranges_m[i])) returns.push_back(s.ranges_m[i]);
+    }
+    if (returns.empty()) continue;  // no echo: not a beam to use or count
+    if (static_cast<int>(returns.size()) < min_returns) {
+      ++out.beams_dropped_few_returns;
+      continue;
+    }
+    const double mean = Mean(returns);
+    const double std = SampleStd(returns, mean);
+    if (static_cast<int>(returns.size()) >=
+            options.min_returns_for_normality_test &&
+        std > min_testable_std) {
+      const NormalityTest test = AndersonDarlingTest(returns);
+      if (test.tested && test.p_value < options.normality_alpha) {
+        ++out.beams_dropped_non_normal;
+        continue;
+      }
+    }
+    if (returns.size() >= 2) {
+      pooled_variance += std * std * (returns.size() - 1);
+      pooled_dof += static_cast<int>(returns.size()) - 1;
+    }
+    out.angles_rad.push_back(scans.front().angles_rad[i]);
+    out.ranges_m.push_back(returns.size() == 1 ? returns[0]
+                                               : SigmaWindowMean(returns));
+    out.num_returns.push_back(static_cast<int>(returns.size()));
+  }
+  if (pooled_dof > 0)
+    out.sigma_one_return_m = std::sqrt(pooled_variance / pooled_dof);
+  // The model's std, averaged down by the returns: the sample std of a
+  // single beam would be noisy itself, and with one sweep there is none.
+  for (int n : out.num_returns) {
+    out.range_std_m.push_back(model.std_m / std::sqrt(static_cast<double>(n)));
+  }
+  return out;
+}
+
+}  // namespace lrfcal

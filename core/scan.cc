@@ -1,0 +1,156 @@
+#include "core/scan.h"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+
+#include "core/error.h"
+#include "core/internal/text_fields.h"
+#include "core/pose2.h"
+
+namespace lrfcal {
+
+int Scan::NumValid() const {
+  int n = 0;
+  for (double r : ranges_m) n += IsValidRange(r) ? 1 : 0;
+  return n;
+}
+
+Scans ParseScans(std::istream& in, const std::string& file_name) {
+  internal::FieldReader reader(&in, file_name);
+  Scans scans;
+  bool first = true;
+  size_t columns = 0;
+  while (reader.Next()) {
+    const std::vector<std::string>& fields = reader.fields();
+    if (first) {
+      first = false;
+      double unused;
+      if (!internal::ParseDouble(fields[0], &unused)) {
+        // Header: check that the columns are the ones we read.
+        if (fields.size() < 3 || fields[0] != "scan" ||
+            fields[1] != "angle_deg" || fields[2] != "range_m") {
+          reader.Fail("header must be scan,angle_deg,range_m[,intensity]");
+        }
+        columns = fields.size();
+        if (columns > 4) reader.Fail("header has more than 4 columns");
+        continue;
+      }
+    }
+    if (fields.size() < 3 || fields.size() > 4 ||
+        (columns != 0 && fields.size() != columns)) {
+      reader.Fail("expected " +
+                  std::string(columns == 4
+                                  ? "4 fields scan,angle_deg,range_m,intensity"
+                                  : "3 fields scan,angle_deg,range_m") +
+                  ", found " + std::to_string(fields.size()));
+    }
+    const double scan_value = reader.Finite(0, "scan");
+    if (scan_value != std::floor(scan_value) || scan_value < 0) {
+      reader.Fail("scan '" + fields[0] + "' is not a sweep number 0, 1, ...");
+    }
+    const size_t scan_index = static_cast<size_t>(scan_value);
+    if (scan_index == scans.size()) {
+      scans.emplace_back();
+    } else if (scan_index + 1 != scans.size()) {
+      reader.Fail("scan " + fields[0] + " out of order: expected " +
+                  (scans.empty() ? std::string("0")
+                                 : std::to_string(scans.size() - 1) + " or " +
+                                       std::to_string(scans.size())));
+    }
+    const double angle_deg = reader.Finite(1, "angle_deg");
+    if (std::abs(angle_deg) > 360.0) {
+      reader.Fail("angle_deg " + fields[1] + " is beyond +-360");
+    }
+    double range = 0.0;
+    const std::string& range_text = fields[2];
+    if (range_text.empty()) {
+      range = NAN;
+    } else if (!internal::ParseDouble(range_text, &range)) {
+      reader.Fail("range_m '" + range_text + "' is not a number");
+    }
+    if (std::isinf(range) || range == 0.0) range = NAN;  // no return
+    if (range < 0.0) reader.Fail("range_m " + range_text + " is negative");
+    if (range > 1e5) reader.Fail("range_m " + range_text + " is beyond 100 km");
+
+    Scan& scan = scans.back();
+    const double angle = DegToRad(angle_deg);
+    if (!scan.angles_rad.empty() && !(angle > scan.angles_rad.back())) {
+      reader.Fail("angle_deg " + fields[1] +
+                  " does not increase within the sweep (repeated or unsorted)");
+    }
+    if (scans.size() > 1) {
+      const Scan& reference = scans.front();
+      const size_t i = scan.angles_rad.size();
+      if (i >= reference.size() ||
+          std::abs(reference.angles_rad[i] - angle) > 1e-9) {
+        reader.Fail("sweep " + std::to_string(scan_index) + " beam " +
+                    std::to_string(i) +
+                    " has an angle sweep 0 does not have: every sweep must "
+                    "have the same beams");
+      }
+    }
+    scan.angles_rad.push_back(angle);
+    scan.ranges_m.push_back(range);
+  }
+  if (scans.empty()) throw InputError(file_name, 0, "no beams in scans file");
+  for (size_t k = 1; k < scans.size(); ++k) {
+    if (scans[k].size() != scans[0].size()) {
+      throw InputError(file_name, 0,
+                       "sweep " + std::to_string(k) + " has " +
+                           std::to_string(scans[k].size()) +
+                           " beams, sweep 0 has " +
+                           std::to_string(scans[0].size()));
+    }
+  }
+  return scans;
+}
+
+Scans LoadScans(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, 0, "cannot open scans file");
+  return ParseScans(in, path);
+}
+
+void WriteScans(const Scans& scans, std::ostream& out) {
+  out << "scan,angle_deg,range_m\n";
+  char line[96];
+  for (size_t k = 0; k < scans.size(); ++k) {
+    const Scan& scan = scans[k];
+    for (size_t i = 0; i < scan.size(); ++i) {
+      const double r = scan.ranges_m[i];
+      if (Scan::IsValidRange(r)) {
+        std::snprintf(line, sizeof(line), "%zu,%.6f,%.4f\n", k,
+                      RadToDeg(scan.angles_rad[i]), r);
+      } else {
+        std::snprintf(line, sizeof(line), "%zu,%.6f,nan\n", k,
+                      RadToDeg(scan.angles_rad[i]));
+      }
+      out << line;
+    }
+  }
+}
+
+void CheckScansAgainstModel(const Scans& scans, const SensorModel& model,
+                            const std::string& file_name) {
+  if (scans.empty()) throw InputError(file_name, 0, "no sweeps");
+  // Half a beam of slack: files round angles.
+  const double half_fov =
+      0.5 * model.fov_rad + 0.5 * model.angular_resolution_rad;
+  for (double a : scans.front().angles_rad) {
+    if (std::abs(a) > half_fov) {
+      throw InputError(file_name, 0,
+                       "beam angle " + std::to_string(RadToDeg(a)) +
+                           " deg is outside the field of view of sensor '" +
+                           model.name + "' (+-" +
+                           std::to_string(RadToDeg(0.5 * model.fov_rad)) +
+                           " deg)");
+    }
+  }
+  int valid = 0;
+  for (const Scan& s : scans) valid += s.NumValid();
+  if (valid == 0)
+    throw InputError(file_name, 0, "no valid returns in any sweep");
+}
+
+}  // namespace lrfcal

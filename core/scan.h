@@ -1,0 +1,46 @@
+#ifndef LRFCAL_CORE_SCAN_H_
+#define LRFCAL_CORE_SCAN_H_
+
+#include <istream>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "core/sensor_model.h"
+
+namespace lrfcal {
+
+// One sweep of a 2D LRF: beam angles (sensor frame, x forward,
+// counter-clockwise, radians, strictly increasing) and ranges in metres. An
+// invalid return (no echo, out of range) is kept, as NaN, so every sweep of a
+// sensor has the same beams.
+struct Scan {
+  std::vector<double> angles_rad;
+  std::vector<double> ranges_m;
+
+  size_t size() const { return angles_rad.size(); }
+  static bool IsValidRange(double range_m) { return range_m > 0.0; }
+  int NumValid() const;
+};
+
+// Many sweeps of one fixed sensor, all with the same beam angles.
+using Scans = std::vector<Scan>;
+
+// Reads the scans CSV of DESIGN.md: header "scan,angle_deg,range_m" with an
+// optional 4th column "intensity"; one row a beam; sweeps numbered 0..K-1 in
+// order; an invalid return is "nan", empty, "inf" or 0. Throws InputError
+// naming the file, the line and the problem.
+Scans LoadScans(const std::string& path);
+Scans ParseScans(std::istream& in, const std::string& file_name);
+
+// Writes 'scans' in the format LoadScans reads; invalid returns as "nan".
+void WriteScans(const Scans& scans, std::ostream& out);
+
+// Throws InputError (naming 'file_name') when a beam angle lies outside the
+// model's field of view or no sweep has a valid return.
+void CheckScansAgainstModel(const Scans& scans, const SensorModel& model,
+                            const std::string& file_name);
+
+}  // namespace lrfcal
+
+#endif  // LRFCAL_CORE_SCAN_H_

@@ -1,0 +1,49 @@
+#ifndef LRFCAL_CORE_SENSOR_MODEL_H_
+#define LRFCAL_CORE_SENSOR_MODEL_H_
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace lrfcal {
+
+// What a 2D LRF measures and how well (paper §4.1 and §5.1). Angles in
+// radians. Beams are evenly spaced by 'angular_resolution_rad', symmetric
+// about the sensor's x axis, covering 'fov_rad'.
+struct SensorModel {
+  std::string name;
+  double fov_rad = 0.0;
+  double std_m = 0.0;  // range noise, one sweep (the paper's STD)
+  double max_range_m = 0.0;
+  double min_range_m = 0.0;
+  double linear_resolution_m = 0.0;  // ranges are rounded to this
+  double angular_resolution_rad = 0.0;
+  // Jitter of the beam direction (Eq. 4's angular deviation). Manuals do not
+  // state it; the paper calls it "almost insignificant".
+  double angular_std_rad = 0.0;
+  // (range_m, minimum reflectivity detected at that range), ascending in
+  // range, interpolated linearly; empty means every return is detected.
+  std::vector<std::pair<double, double>> reflectivity_curve;
+
+  // The paper's simulated LRF: 180 deg, sigma 50 mm, 100 m, 1 mm, 0.5 deg.
+  static SensorModel Sim180();
+  // Hokuyo URG-04LX-UG01 as the paper states it: 240 deg, 50 mm, 4 m, 1 mm,
+  // 0.36 deg.
+  static SensorModel Urg04lx();
+
+  int NumBeams() const;
+  // Angle of beam 'i' in [0, NumBeams()), sensor frame.
+  double BeamAngle(int i) const;
+  // The reflectivity a target at 'range_m' needs to be detected.
+  double MinReflectivity(double range_m) const;
+
+  bool IsValid(std::string* error) const;
+};
+
+// A built-in model by name ("sim180", "urg04lx"); throws InputError for an
+// unknown name, listing the known ones.
+SensorModel SensorModelByName(const std::string& name);
+
+}  // namespace lrfcal
+
+#endif  // LRFCAL_CORE_SENSOR_MODEL_H_

@@ -1,0 +1,46 @@
+#ifndef LRFCAL_CORE_SIMULATOR_H_
+#define LRFCAL_CORE_SIMULATOR_H_
+
+#include <Eigen/Core>
+#include <cstdint>
+
+#include "core/map.h"
+#include "core/pose2.h"
+#include "core/scan.h"
+#include "core/sensor_model.h"
+
+namespace lrfcal {
+
+struct SimulatorOptions {
+  int num_scans = 1;
+  uint64_t seed = 1;
+  // Diffuse reflectivity of every wall (0..1); the return is detected when
+  // reflectivity * cos(incidence) reaches the model's curve (paper §4.1).
+  double wall_reflectivity = 0.8;
+  // false: exact ranges (still rounded to the linear resolution).
+  bool add_noise = true;
+
+  bool IsValid(std::string* error) const;
+};
+
+// The nearest wall hit by the ray from 'origin' along unit 'direction':
+// range (infinity when nothing is hit) and the wall's index.
+struct RayHit {
+  double range_m;
+  int segment;
+};
+RayHit CastRay(const Map& world, const Eigen::Vector2d& origin,
+               const Eigen::Vector2d& direction);
+
+// The LRF simulator of paper §4.1: for every beam of 'model', Eq. 4's angular
+// deviation of the ray, ray casting against every wall (nearest hit), a
+// Gaussian range deviation along the deviated ray, rounding to the linear
+// resolution, the min/max range and the reflectivity check. Reported angles
+// are the nominal ones. Deterministic given 'options.seed'. 'T_map_sensor'
+// is the true pose.
+Scans Simulate(const Map& world, const Pose2& T_map_sensor,
+               const SensorModel& model, const SimulatorOptions& options);
+
+}  // namespace lrfcal
+
+#endif  // LRFCAL_CORE_SIMULATOR_H_

@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Installs the Debian packages lrfcal needs, skipping those already present.
+# Runs apt-get update once, and only when something is missing.
+set -euo pipefail
+
+packages=(
+  cmake g++ make
+  libceres-dev libeigen3-dev libgoogle-glog-dev libgflags-dev
+  libpcl-dev libgtest-dev libbenchmark-dev
+  nlohmann-json3-dev  # JSON reports
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+sudo=""
+if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
+echo "deps: installing ${missing[*]}"
+$sudo apt-get update
+DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y --no-install-recommends "${missing[@]}"
