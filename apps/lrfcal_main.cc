@@ -1,0 +1,312 @@
+// lrfcal: the command line. Subcommand first, gflags after:
+//   lrfcal <command> --flag=value ...
+// main parses and validates flags, then calls the library with plain values.
+// A user's bad input ends with one stderr line and exit code 2.
+
+#include <gflags/gflags.h>
+#include <glog/logging.h>
+
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "apps/report.h"
+#include "core/error.h"
+#include "core/internal/text_fields.h"
+#include "core/map.h"
+#include "core/map_index.h"
+#include "core/scan.h"
+#include "core/sensor_model.h"
+#include "core/simulator.h"
+#include "solvers/calibrate.h"
+
+DEFINE_string(map, "", "Map file: one wall a line, x1,y1,x2,y2 in metres.");
+DEFINE_string(scans, "",
+              "calibrate: scans CSV (scan,angle_deg,range_m). simulate: the "
+              "number of sweeps to simulate.");
+DEFINE_string(sensor, "sim180", "Sensor model: sim180 or urg04lx.");
+DEFINE_string(out, "",
+              "calibrate: JSON report to write. simulate: scans CSV to write.");
+DEFINE_string(pose, "", "simulate: true pose X,Y,THETA_DEG (m, m, degrees).");
+DEFINE_uint64(seed, 1, "simulate: random seed; same seed, same scans.");
+DEFINE_double(wall_reflectivity, 0.8,
+              "simulate: diffuse reflectivity of the walls, 0..1.");
+DEFINE_double(x, 0.0, "calibrate: guessed x (m); leave out if unknown.");
+DEFINE_double(y, 0.0, "calibrate: guessed y (m); leave out if unknown.");
+DEFINE_double(theta_deg, 0.0,
+              "calibrate: guessed heading (deg); leave out if unknown.");
+DEFINE_string(loss, "huber", "calibrate: robust loss: huber, cauchy or none.");
+DEFINE_string(correspondence, "segment",
+              "calibrate: match beams to the exact wall ('segment') or to the "
+              "nearest sampled map point ('sampled_point', the paper).");
+DEFINE_double(points_per_metre, 50.0,
+              "calibrate: density of the sampled map points (the paper: 50).");
+DEFINE_string(truth, "",
+              "calibrate: true pose X,Y,THETA_DEG when known (simulated "
+              "scans): the errors are printed and reported.");
+
+namespace lrfcal {
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitUntrusted = 1;  // ran, but the pose is not to be trusted
+constexpr int kExitBadInput = 2;
+
+// A bad flag value: reported like a bad file line.
+[[noreturn]] void FlagError(const std::string& flag,
+                            const std::string& problem) {
+  throw InputError("--" + flag, 0, problem);
+}
+
+bool FlagGiven(const char* name) {
+  return !gflags::GetCommandLineFlagInfoOrDie(name).is_default;
+}
+
+std::string RequiredFlag(const std::string& name, const std::string& value) {
+  if (value.empty()) FlagError(name, "is required");
+  return value;
+}
+
+// "X,Y,THETA_DEG" -> Pose2.
+Pose2 ParsePoseFlag(const std::string& name, const std::string& text) {
+  std::stringstream in(text);
+  std::vector<double> v;
+  std::string part;
+  while (std::getline(in, part, ',')) {
+    double value;
+    if (!internal::ParseDouble(part, &value) || !std::isfinite(value)) {
+      FlagError(name,
+                "'" + part + "' is not a finite number (want X,Y,THETA_DEG)");
+    }
+    v.push_back(value);
+  }
+  if (v.size() != 3) FlagError(name, "want X,Y,THETA_DEG, got '" + text + "'");
+  return Pose2(v[0], v[1], DegToRad(v[2]));
+}
+
+int RunSimulate() {
+  const std::string map_path = RequiredFlag("map", FLAGS_map);
+  const std::string out_path = RequiredFlag("out", FLAGS_out);
+  const Pose2 pose = ParsePoseFlag("pose", RequiredFlag("pose", FLAGS_pose));
+  SimulatorOptions options;
+  double num_scans = 1;
+  if (!FLAGS_scans.empty() &&
+      (!internal::ParseDouble(FLAGS_scans, &num_scans) || num_scans < 1 ||
+       num_scans != std::floor(num_scans) || num_scans > 1e6)) {
+    FlagError("scans", "simulate wants a number of sweeps >= 1, got '" +
+                           FLAGS_scans + "'");
+  }
+  options.num_scans = static_cast<int>(num_scans);
+  options.seed = FLAGS_seed;
+  options.wall_reflectivity = FLAGS_wall_reflectivity;
+  std::string error;
+  if (!options.IsValid(&error)) FlagError("wall_reflectivity", error);
+
+  const Map map = LoadMap(map_path);
+  const SensorModel model = SensorModelByName(FLAGS_sensor);
+  const Scans scans = Simulate(map, pose, model, options);
+  std::ostringstream text;
+  WriteScans(scans, text);
+  WriteFileAtomically(out_path, text.str());
+  int valid = 0;
+  for (const Scan& s : scans) valid += s.NumValid();
+  std::printf(
+      "simulated %d sweeps x %d beams of %s at %s: %d valid returns -> %s\n",
+      options.num_scans, model.NumBeams(), model.name.c_str(),
+      pose.ToString().c_str(), valid, out_path.c_str());
+  return kExitOk;
+}
+
+void PrintComparison(const char* label, const Pose2& pose, const Pose2& truth) {
+  const PoseError e = ComparePoses(truth, pose);
+  std::printf("  %-9s %-32s error %9.1f mm %8.3f deg\n", label,
+              pose.ToString().c_str(), e.position_m * 1e3,
+              RadToDeg(e.heading_rad));
+}
+
+int RunCalibrate() {
+  ReportContext context;
+  context.map_path = RequiredFlag("map", FLAGS_map);
+  context.scans_path = RequiredFlag("scans", FLAGS_scans);
+  context.sensor = FLAGS_sensor;
+  if (FlagGiven("x")) context.guess.x = FLAGS_x;
+  if (FlagGiven("y")) context.guess.y = FLAGS_y;
+  if (FlagGiven("theta_deg"))
+    context.guess.theta_rad = DegToRad(FLAGS_theta_deg);
+  if (ScenarioOf(context.guess) != Scenario::kA) {
+    FlagError("x/--y/--theta_deg",
+              "this version runs scenario A only: give all three. Scenarios "
+              "B (x, y), C (theta) and D (none) come in the next release");
+  }
+  if (FLAGS_truth.size()) context.truth = ParsePoseFlag("truth", FLAGS_truth);
+
+  CalibrationOptions& options = context.options;
+  if (!ParseLoss(FLAGS_loss, &options.refiner.loss)) {
+    FlagError("loss", "'" + FLAGS_loss + "' is not one of huber, cauchy, none");
+  }
+  if (FLAGS_correspondence == "segment") {
+    options.icp.correspondence = options.refiner.residual =
+        Correspondence::kSegment;
+  } else if (FLAGS_correspondence == "sampled_point") {
+    options.icp.correspondence = options.refiner.residual =
+        Correspondence::kSampledPoint;
+  } else {
+    FlagError("correspondence", "'" + FLAGS_correspondence +
+                                    "' is not one of segment, sampled_point");
+  }
+  options.map_index.points_per_metre = FLAGS_points_per_metre;
+  std::string error;
+  if (!options.IsValid(&error)) FlagError("points_per_metre", error);
+
+  const Map map = LoadMap(context.map_path);
+  const SensorModel model = SensorModelByName(FLAGS_sensor);
+  const Scans scans = LoadScans(context.scans_path);
+  CheckScansAgainstModel(scans, model, context.scans_path);
+  const MapIndex index(map, options.map_index);
+  const CalibrationResult result =
+      Calibrate(index, scans, model, context.guess, options);
+
+  if (!FLAGS_out.empty()) {
+    WriteFileAtomically(FLAGS_out,
+                        CalibrationReport(result, context).dump(2) + "\n");
+  }
+  std::printf("lrfcal: %s\n", SummaryLine(result).c_str());
+  if (context.truth) {
+    const Pose2 guess(*context.guess.x, *context.guess.y,
+                      *context.guess.theta_rad);
+    PrintComparison("guess", guess, *context.truth);
+    PrintComparison("estimate", result.pose, *context.truth);
+    std::printf("  %-9s %s\n", "truth", context.truth->ToString().c_str());
+  }
+  if (!FLAGS_out.empty()) std::printf("  report    %s\n", FLAGS_out.c_str());
+  if (result.beams_used < 3 || result.inliers < 3) {
+    // No walls in view is unusable input, not a pose.
+    throw InputError(context.scans_path, 0, result.reason);
+  }
+  if (!result.converged || result.bad_fit) {
+    std::fprintf(stderr, "lrfcal: warning: do not trust this pose: %s%s\n",
+                 result.converged ? "" : (result.reason + "; ").c_str(),
+                 result.bad_fit
+                     ? "the fit's error is over 10x the sensor's std "
+                       "(a bad guess, or the map does not match)"
+                     : "");
+    return kExitUntrusted;
+  }
+  return kExitOk;
+}
+
+struct Command {
+  const char* name;
+  const char* summary;
+  std::vector<const char*> flags;
+  std::function<int()> run;
+};
+
+const std::vector<Command>& Commands() {
+  static const std::vector<Command> commands = {
+      {"calibrate",
+       "find a sensor's pose from its scans and the map",
+       {"map", "scans", "sensor", "x", "y", "theta_deg", "loss",
+        "correspondence", "points_per_metre", "truth", "out"},
+       RunCalibrate},
+      {"simulate",
+       "simulate sweeps of a sensor at a pose (paper section 4.1)",
+       {"map", "pose", "sensor", "scans", "seed", "wall_reflectivity", "out"},
+       RunSimulate},
+  };
+  return commands;
+}
+
+void PrintUsage() {
+  std::printf(
+      "lrfcal: calibrate fixed 2D laser range finders against a wall map.\n\n"
+      "usage: lrfcal <command> [--flag=value ...]\n\ncommands:\n");
+  for (const Command& c : Commands())
+    std::printf("  %-10s %s\n", c.name, c.summary);
+  std::printf(
+      "\n'lrfcal <command> --help' lists a command's flags.\n"
+      "exit codes: 0 ok; 1 ran, but the pose is not to be trusted; "
+      "2 bad input.\n");
+}
+
+void PrintCommandHelp(const Command& command) {
+  std::printf("usage: lrfcal %s [flags]\n%s\n\nflags:\n", command.name,
+              command.summary);
+  for (const char* name : command.flags) {
+    const gflags::CommandLineFlagInfo info =
+        gflags::GetCommandLineFlagInfoOrDie(name);
+    std::printf("  --%s (%s, default '%s')\n      %s\n", name,
+                info.type.c_str(), info.default_value.c_str(),
+                info.description.c_str());
+  }
+}
+
+int Main(int argc, char** argv) {
+  if (argc < 2 || std::string(argv[1]) == "--help" ||
+      std::string(argv[1]) == "-h" || std::string(argv[1]) == "help") {
+    PrintUsage();
+    return argc < 2 ? kExitBadInput : kExitOk;
+  }
+  const std::string name = argv[1];
+  const Command* command = nullptr;
+  for (const Command& c : Commands()) {
+    if (name == c.name) command = &c;
+  }
+  if (command == nullptr) {
+    std::fprintf(stderr,
+                 "lrfcal: error: unknown command '%s' (try lrfcal --help)\n",
+                 name.c_str());
+    return kExitBadInput;
+  }
+  for (int i = 2; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--help" || arg == "-h" || arg == "-help") {
+      PrintCommandHelp(*command);
+      return kExitOk;
+    }
+  }
+  // gflags sees "lrfcal" and the flags; an unknown flag ends here with its
+  // own message.
+  int flag_argc = argc - 1;
+  std::vector<char*> flag_argv(argv + 1, argv + argc);
+  flag_argv[0] = argv[0];
+  char** flag_argv_data = flag_argv.data();
+  gflags::ParseCommandLineFlags(&flag_argc, &flag_argv_data, true);
+  if (flag_argc > 1) {
+    std::fprintf(stderr, "lrfcal: error: unexpected argument '%s'\n",
+                 flag_argv_data[1]);
+    return kExitBadInput;
+  }
+  // A flag that another command owns is a mistake worth saying.
+  for (const char* flag : {"map", "scans", "sensor", "out", "pose", "seed",
+                           "wall_reflectivity", "x", "y", "theta_deg", "loss",
+                           "correspondence", "points_per_metre", "truth"}) {
+    bool known = false;
+    for (const char* f : command->flags)
+      known = known || std::string(f) == flag;
+    if (!known && FlagGiven(flag)) {
+      std::fprintf(stderr, "lrfcal: error: --%s is not a flag of '%s'\n", flag,
+                   command->name);
+      return kExitBadInput;
+    }
+  }
+  try {
+    return command->run();
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "lrfcal: error: %s\n", e.what());
+    return kExitBadInput;
+  }
+}
+
+}  // namespace
+}  // namespace lrfcal
+
+int main(int argc, char** argv) {
+  google::InitGoogleLogging(argv[0]);
+  FLAGS_logtostderr = true;
+  return lrfcal::Main(argc, argv);
+}

@@ -1,0 +1,105 @@
+#include "apps/report.h"
+
+#include <cstdio>
+#include <fstream>
+
+#include "core/error.h"
+
+namespace lrfcal {
+namespace {
+
+nlohmann::json PoseJson(const Pose2& pose) {
+  return {
+      {"x", pose.x()}, {"y", pose.y()}, {"theta_deg", RadToDeg(pose.theta())}};
+}
+
+nlohmann::json OptionalJson(const std::optional<double>& value, double scale) {
+  return value ? nlohmann::json(*value * scale) : nlohmann::json(nullptr);
+}
+
+}  // namespace
+
+nlohmann::json CalibrationReport(const CalibrationResult& result,
+                                 const ReportContext& context) {
+  const PreprocessedScan& pre = result.preprocessed;
+  nlohmann::json report;
+  report["pose"] = PoseJson(result.pose);
+  report["scenario"] = ScenarioName(result.scenario);
+  report["method"] = result.method;
+  // Eq. 1 reported as its root, the RMS distance to the walls, in mm.
+  report["e_pp_mm"] = result.rms_error_m * 1e3;
+  report["converged"] = result.converged;
+  report["reason"] = result.reason;
+  report["bad_fit"] = result.bad_fit;
+  report["runtime_s"] = result.runtime_s;
+  report["iterations"] = {{"icp", result.icp_iterations},
+                          {"refiner_rounds", result.refiner_rounds},
+                          {"ceres", result.solver_iterations}};
+  report["beams"] = {{"total", pre.beams_total},
+                     {"used", result.beams_used},
+                     {"inliers", result.inliers},
+                     {"dropped_few_returns", pre.beams_dropped_few_returns},
+                     {"dropped_non_normal", pre.beams_dropped_non_normal}};
+  report["preprocessing"] = {
+      {"sweeps", pre.num_sweeps},
+      {"normality_test", PreprocessedScan::kNormalityTest},
+      {"normality_alpha", context.options.preprocess.normality_alpha},
+      {"sigma_one_return_mm", pre.sigma_one_return_m * 1e3}};
+  nlohmann::json timings = nlohmann::json::object();
+  for (const StageTime& t : result.timings) timings[t.stage] = t.seconds;
+  report["timings_s"] = timings;
+  report["guess"] = {
+      {"x", OptionalJson(context.guess.x, 1.0)},
+      {"y", OptionalJson(context.guess.y, 1.0)},
+      {"theta_deg", OptionalJson(context.guess.theta_rad, 180.0 / M_PI)}};
+  report["inputs"] = {{"map", context.map_path},
+                      {"scans", context.scans_path},
+                      {"sensor", context.sensor}};
+  report["settings"] = {
+      {"loss", LossName(context.options.refiner.loss)},
+      {"loss_scale_sigmas", context.options.refiner.LossScale()},
+      {"residual", CorrespondenceName(context.options.refiner.residual)},
+      {"icp_correspondence",
+       CorrespondenceName(context.options.icp.correspondence)},
+      {"points_per_metre", context.options.map_index.points_per_metre}};
+  nlohmann::json path = nlohmann::json::array();
+  for (const Pose2& p : result.icp_path) path.push_back(PoseJson(p));
+  report["icp_path"] = path;
+  if (context.truth) {
+    const PoseError error = ComparePoses(*context.truth, result.pose);
+    report["truth"] = PoseJson(*context.truth);
+    report["error"] = {{"position_mm", error.position_m * 1e3},
+                       {"heading_deg", RadToDeg(error.heading_rad)}};
+  }
+  return report;
+}
+
+std::string SummaryLine(const CalibrationResult& result) {
+  char line[256];
+  std::snprintf(line, sizeof(line),
+                "scenario %s, %s: pose %s, e_pp %.1f mm, %d/%d beams near "
+                "walls, %s, %.1f ms",
+                ScenarioName(result.scenario), result.method.c_str(),
+                result.pose.ToString().c_str(), result.rms_error_m * 1e3,
+                result.inliers, result.beams_used,
+                result.converged ? "converged" : "NOT CONVERGED",
+                result.runtime_s * 1e3);
+  return line;
+}
+
+void WriteFileAtomically(const std::string& path, const std::string& text) {
+  const std::string temporary = path + ".tmp";
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    if (!out) throw InputError(path, 0, "cannot write (is the folder there?)");
+    out << text;
+    out.close();
+    if (!out) throw InputError(path, 0, "write failed");
+  }
+  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
+    std::remove(temporary.c_str());
+    throw InputError(path, 0, "cannot rename the temporary file into place");
+  }
+}
+
+}  // namespace lrfcal

@@ -1,0 +1,37 @@
+#ifndef LRFCAL_APPS_REPORT_H_
+#define LRFCAL_APPS_REPORT_H_
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+#include "solvers/calibrate.h"
+
+namespace lrfcal {
+
+// What the report says about how the calibration was asked for.
+struct ReportContext {
+  std::string map_path;
+  std::string scans_path;
+  std::string sensor;
+  InitialGuess guess;
+  std::optional<Pose2> truth;  // simulated data: the pose the scans came from
+  CalibrationOptions options;
+};
+
+// The JSON report of DESIGN.md: pose{x, y, theta_deg}, scenario, method,
+// e_pp_mm, converged, runtime_s, iterations, plus beams, timings and the
+// ICP path. Keys are stable once released.
+nlohmann::json CalibrationReport(const CalibrationResult& result,
+                                 const ReportContext& context);
+
+// One line for humans: scenario, method, pose, fit and time.
+std::string SummaryLine(const CalibrationResult& result);
+
+// Writes 'text' to 'path' through a temporary file renamed into place, so a
+// reader never sees half a report. Throws InputError when it cannot.
+void WriteFileAtomically(const std::string& path, const std::string& text);
+
+}  // namespace lrfcal
+
+#endif  // LRFCAL_APPS_REPORT_H_

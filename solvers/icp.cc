@@ -1,0 +1,101 @@
+#include "solvers/icp.h"
+
+#include <glog/logging.h>
+
+#include <Eigen/LU>
+#include <Eigen/SVD>
+#include <cmath>
+
+namespace lrfcal {
+
+bool IcpOptions::IsValid(std::string* error) const {
+  if (max_iterations < 1) {
+    if (error != nullptr) *error = "max_iterations must be >= 1";
+    return false;
+  }
+  if (!(min_step_m >= 0.0 && min_step_rad >= 0.0)) {
+    if (error != nullptr) *error = "minimum steps must be >= 0";
+    return false;
+  }
+  return true;
+}
+
+Pose2 SolveRigidTransform(const std::vector<Eigen::Vector2d>& source,
+                          const std::vector<Eigen::Vector2d>& target) {
+  CHECK_EQ(source.size(), target.size());
+  CHECK(!source.empty());
+  const double n = static_cast<double>(source.size());
+  Eigen::Vector2d source_mean = Eigen::Vector2d::Zero();
+  Eigen::Vector2d target_mean = Eigen::Vector2d::Zero();
+  for (size_t i = 0; i < source.size(); ++i) {
+    source_mean += source[i];
+    target_mean += target[i];
+  }
+  source_mean /= n;
+  target_mean /= n;
+  Eigen::Matrix2d h = Eigen::Matrix2d::Zero();
+  for (size_t i = 0; i < source.size(); ++i) {
+    h += (source[i] - source_mean) * (target[i] - target_mean).transpose();
+  }
+  const Eigen::JacobiSVD<Eigen::Matrix2d> svd(
+      h, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix2d v = svd.matrixV();
+  // Arun's correction: a reflection (det = -1) is not a rotation.
+  if ((v * svd.matrixU().transpose()).determinant() < 0.0) v.col(1) *= -1.0;
+  const Eigen::Matrix2d r = v * svd.matrixU().transpose();
+  const double theta = std::atan2(r(1, 0), r(0, 0));
+  return Pose2(target_mean - r * source_mean, theta);
+}
+
+IcpResult AlignIcp(const std::vector<Eigen::Vector2d>& points_sensor,
+                   const MapIndex& index, const Pose2& initial,
+                   const IcpOptions& options) {
+  std::string error;
+  CHECK(options.IsValid(&error)) << error;
+  CHECK(!points_sensor.empty());
+  IcpResult result;
+  result.pose = initial;
+  std::vector<Eigen::Vector2d> moved(points_sensor.size());
+  std::vector<Eigen::Vector2d> matched(points_sensor.size());
+  std::vector<int> associations(points_sensor.size(), -1);
+  std::vector<int> previous_associations;
+  result.stop_reason = "iteration cap";
+  for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
+    const Eigen::Matrix2d rotation = result.pose.rotation();
+    for (size_t i = 0; i < points_sensor.size(); ++i) {
+      moved[i] = rotation * points_sensor[i] + result.pose.translation();
+      if (options.correspondence == Correspondence::kSampledPoint) {
+        double squared_distance;
+        CHECK(index.NearestNeighbor(moved[i], &associations[i],
+                                    &squared_distance));
+        matched[i] = index.sampled().points[associations[i]];
+      } else {
+        matched[i] = index.NearestOnSegments(moved[i]).point;
+      }
+    }
+    // The paper's criterion: the same associations as the last iteration
+    // give the same transform again.
+    if (options.correspondence == Correspondence::kSampledPoint &&
+        associations == previous_associations) {
+      result.converged = true;
+      result.stop_reason = "associations repeat";
+      break;
+    }
+    previous_associations = associations;
+    const Pose2 step = SolveRigidTransform(moved, matched);
+    result.pose = step * result.pose;
+    result.path.push_back(result.pose);
+    result.iterations = iteration + 1;
+    if (step.translation().norm() < options.min_step_m &&
+        std::abs(step.theta()) < options.min_step_rad) {
+      result.converged = true;
+      result.stop_reason = "step below tolerance";
+      break;
+    }
+  }
+  result.mean_squared_error = MeanSquaredError(points_sensor, result.pose,
+                                               index, options.correspondence);
+  return result;
+}
+
+}  // namespace lrfcal

@@ -1,0 +1,198 @@
+#include "solvers/refiner.h"
+
+#include <ceres/ceres.h>
+#include <glog/logging.h>
+
+#include <cmath>
+#include <memory>
+
+namespace lrfcal {
+namespace {
+
+// Residual of one beam end point 'p' (sensor frame) against its map match
+// 'm', whitened by the beam's standard deviation. With a wall's 'normal'
+// the residual is the distance to the wall's line, so the point may slide
+// along the wall (a point-to-line metric for a fixed correspondence);
+// without one, the distance to 'm' itself.
+class BeamResidual {
+ public:
+  BeamResidual(const Eigen::Vector2d& p, const Eigen::Vector2d& m,
+               const Eigen::Vector2d& normal, bool use_normal, double weight)
+      : p_(p),
+        m_(m),
+        normal_(normal),
+        use_normal_(use_normal),
+        weight_(weight) {}
+
+  template <typename T>
+  bool operator()(const T* const pose, T* residual) const {
+    using std::cos;
+    using std::sin;
+    const T c = cos(pose[2]), s = sin(pose[2]);
+    const T dx = c * p_.x() - s * p_.y() + pose[0] - m_.x();
+    const T dy = s * p_.x() + c * p_.y() + pose[1] - m_.y();
+    if (use_normal_) {
+      residual[0] = weight_ * (normal_.x() * dx + normal_.y() * dy);
+      residual[1] = T(0.0);
+    } else {
+      residual[0] = weight_ * dx;
+      residual[1] = weight_ * dy;
+    }
+    return true;
+  }
+
+  static ceres::CostFunction* Create(const Eigen::Vector2d& p,
+                                     const Eigen::Vector2d& m,
+                                     const Eigen::Vector2d& normal,
+                                     bool use_normal, double weight) {
+    return new ceres::AutoDiffCostFunction<BeamResidual, 2, 3>(
+        new BeamResidual(p, m, normal, use_normal, weight));
+  }
+
+ private:
+  Eigen::Vector2d p_, m_, normal_;
+  bool use_normal_;
+  double weight_;
+};
+
+std::unique_ptr<ceres::LossFunction> MakeLoss(const RefinerOptions& options) {
+  switch (options.loss) {
+    case LossType::kNone:
+      return nullptr;
+    case LossType::kHuber:
+      return std::make_unique<ceres::HuberLoss>(options.LossScale());
+    case LossType::kCauchy:
+      return std::make_unique<ceres::CauchyLoss>(options.LossScale());
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+const char* LossName(LossType loss) {
+  switch (loss) {
+    case LossType::kNone:
+      return "none";
+    case LossType::kHuber:
+      return "huber";
+    case LossType::kCauchy:
+      return "cauchy";
+  }
+  return "?";
+}
+
+bool ParseLoss(const std::string& text, LossType* loss) {
+  for (LossType l : {LossType::kNone, LossType::kHuber, LossType::kCauchy}) {
+    if (text == LossName(l)) {
+      *loss = l;
+      return true;
+    }
+  }
+  return false;
+}
+
+bool RefinerOptions::IsValid(std::string* error) const {
+  auto fail = [error](const char* text) {
+    if (error != nullptr) *error = text;
+    return false;
+  };
+  if (!(loss_scale_sigmas >= 0.0)) return fail("loss scale must be >= 0");
+  if (max_rounds < 1) return fail("max_rounds must be >= 1");
+  if (max_solver_iterations < 1)
+    return fail("max_solver_iterations must be >= 1");
+  if (!(min_step_m >= 0.0 && min_step_rad >= 0.0)) {
+    return fail("minimum steps must be >= 0");
+  }
+  return true;
+}
+
+double RefinerOptions::LossScale() const {
+  if (loss_scale_sigmas > 0.0) return loss_scale_sigmas;
+  return loss == LossType::kCauchy ? 2.385 : 1.345;
+}
+
+RefinerResult Refine(const std::vector<Eigen::Vector2d>& points_sensor,
+                     const std::vector<double>& sigmas_m, const MapIndex& index,
+                     const Pose2& initial, const RefinerOptions& options) {
+  std::string error;
+  CHECK(options.IsValid(&error)) << error;
+  CHECK_EQ(points_sensor.size(), sigmas_m.size());
+  CHECK(!points_sensor.empty());
+
+  RefinerResult result;
+  result.pose = initial;
+  result.reason = "round cap reached";
+  const std::unique_ptr<ceres::LossFunction> loss = MakeLoss(options);
+
+  ceres::Problem::Options problem_options;
+  problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Solver::Options solver_options;
+  solver_options.linear_solver_type = ceres::DENSE_QR;
+  solver_options.max_num_iterations = options.max_solver_iterations;
+  solver_options.logging_type = ceres::SILENT;
+  solver_options.num_threads = 1;
+
+  const auto& segments = index.map().segments();
+  for (int round = 0; round < options.max_rounds; ++round) {
+    double pose[3] = {result.pose.x(), result.pose.y(), result.pose.theta()};
+    ceres::Problem problem(problem_options);
+    const Eigen::Matrix2d rotation = result.pose.rotation();
+    for (size_t i = 0; i < points_sensor.size(); ++i) {
+      const Eigen::Vector2d q =
+          rotation * points_sensor[i] + result.pose.translation();
+      Eigen::Vector2d m, normal = Eigen::Vector2d::Zero();
+      bool use_normal = false;
+      if (options.residual == Correspondence::kSegment) {
+        const ClosestPoint closest = index.NearestOnSegments(q);
+        m = closest.point;
+        if (closest.interior) {
+          const Segment& wall = segments[closest.segment];
+          const Eigen::Vector2d along = (wall.b - wall.a).normalized();
+          normal = Eigen::Vector2d(-along.y(), along.x());
+          use_normal = true;
+        }
+      } else {
+        m = index.Match(q, Correspondence::kSampledPoint);
+      }
+      problem.AddResidualBlock(
+          BeamResidual::Create(points_sensor[i], m, normal, use_normal,
+                               1.0 / sigmas_m[i]),
+          loss.get(), pose);
+    }
+    ceres::Solver::Summary summary;
+    ceres::Solve(solver_options, &problem, &summary);
+    result.solver_iterations += static_cast<int>(summary.iterations.size());
+    result.final_cost = summary.final_cost;
+    result.rounds = round + 1;
+    const Pose2 updated(pose[0], pose[1], pose[2]);
+    const double step_m =
+        (updated.translation() - result.pose.translation()).norm();
+    const double step_rad =
+        std::abs(NormalizeAngle(updated.theta() - result.pose.theta()));
+    result.pose = updated;
+    if (!summary.IsSolutionUsable()) {
+      result.reason = "Ceres: " + summary.message;
+      break;
+    }
+    if (step_m < options.min_step_m && step_rad < options.min_step_rad) {
+      result.converged = true;
+      result.reason = "pose stopped moving";
+      break;
+    }
+  }
+
+  // Final statistics at the returned pose, against the same metric.
+  const Eigen::Matrix2d rotation = result.pose.rotation();
+  double sum = 0.0;
+  for (size_t i = 0; i < points_sensor.size(); ++i) {
+    const Eigen::Vector2d q =
+        rotation * points_sensor[i] + result.pose.translation();
+    const double d2 = (index.Match(q, options.residual) - q).squaredNorm();
+    sum += d2;
+    if (d2 <= 9.0 * sigmas_m[i] * sigmas_m[i]) ++result.inliers;
+  }
+  result.mean_squared_error = sum / points_sensor.size();
+  return result;
+}
+
+}  // namespace lrfcal

@@ -1,0 +1,60 @@
+#ifndef LRFCAL_SOLVERS_REFINER_H_
+#define LRFCAL_SOLVERS_REFINER_H_
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "core/map_index.h"
+#include "core/pose2.h"
+
+namespace lrfcal {
+
+enum class LossType { kNone, kHuber, kCauchy };
+const char* LossName(LossType loss);
+// "none", "huber", "cauchy"; false for anything else.
+bool ParseLoss(const std::string& text, LossType* loss);
+
+struct RefinerOptions {
+  LossType loss = LossType::kHuber;
+  // Scale of the robust loss, in standard deviations of each residual. The
+  // defaults give 95% efficiency on Gaussian noise: Huber 1.345, Cauchy
+  // 2.385 (Holland and Welsch 1977). 0 picks the default for 'loss'.
+  double loss_scale_sigmas = 0.0;
+  // Residual of a beam: the distance to the exact closest wall point (its
+  // line when the point is inside the wall), or to the nearest sampled map
+  // point (the paper's Eq. 1 over its point map).
+  Correspondence residual = Correspondence::kSegment;
+  // Correspondences are found again after each solve, until the pose moves
+  // less than these, or 'max_rounds'.
+  int max_rounds = 30;
+  double min_step_m = 1e-6;
+  double min_step_rad = 1e-7;
+  int max_solver_iterations = 20;
+
+  bool IsValid(std::string* error) const;
+  double LossScale() const;
+};
+
+struct RefinerResult {
+  Pose2 pose;  // T_map_sensor
+  bool converged = false;
+  std::string reason;               // why it stopped
+  int rounds = 0;                   // correspondence searches
+  int solver_iterations = 0;        // Ceres iterations over all rounds
+  double mean_squared_error = 0.0;  // Eq. 1 at 'pose' (unweighted), m^2
+  double final_cost = 0.0;          // Ceres cost of the last round
+  int inliers = 0;  // beams within 3 standard deviations of their wall
+};
+
+// Finishes a pose: minimises Eq. 1 over (x, y, theta) with Ceres, each beam
+// weighted by 1/'sigmas_m'[i] and passed through the robust loss, and
+// alternates correspondence search and solve from 'initial' until the pose
+// stops moving.
+RefinerResult Refine(const std::vector<Eigen::Vector2d>& points_sensor,
+                     const std::vector<double>& sigmas_m, const MapIndex& index,
+                     const Pose2& initial, const RefinerOptions& options);
+
+}  // namespace lrfcal
+
+#endif  // LRFCAL_SOLVERS_REFINER_H_
