@@ -51,15 +51,18 @@ NormalityTest AndersonDarlingTest(std::vector<double> samples) {
   const double std = SampleStd(samples, mean);
   if (!(std > 0.0)) return result;
   std::sort(samples.begin(), samples.end());
+  // log F(z_i) and log(1 - F(z_i)) of the sorted sample, one erfc each;
+  // clamped so that far outliers keep the logs finite.
+  std::vector<double> log_cdf(n), log_sf(n);
+  for (size_t i = 0; i < n; ++i) {
+    const double f = std::clamp(StandardNormalCdf((samples[i] - mean) / std),
+                                1e-300, 1.0 - 1e-16);
+    log_cdf[i] = std::log(f);
+    log_sf[i] = std::log1p(-f);
+  }
   double sum = 0.0;
   for (size_t i = 0; i < n; ++i) {
-    // Clamp so that log() stays finite for far outliers.
-    const double lo = std::clamp(StandardNormalCdf((samples[i] - mean) / std),
-                                 1e-300, 1.0 - 1e-16);
-    const double hi =
-        std::clamp(StandardNormalCdf((samples[n - 1 - i] - mean) / std), 1e-300,
-                   1.0 - 1e-16);
-    sum += (2.0 * i + 1.0) * (std::log(lo) + std::log(1.0 - hi));
+    sum += (2.0 * i + 1.0) * (log_cdf[i] + log_sf[n - 1 - i]);
   }
   const double a2 = -static_cast<double>(n) - sum / n;
   const double a = a2 * (1.0 + 0.75 / n + 2.25 / (static_cast<double>(n) * n));

@@ -1,1 +1,3 @@
-
+add_executable(lrfcal_bench bench/calibrate_benchmark.cc)
+target_link_libraries(lrfcal_bench PRIVATE lrfcal_solvers benchmark::benchmark)
+target_compile_definitions(lrfcal_bench PRIVATE LRFCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

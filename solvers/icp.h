@@ -16,9 +16,11 @@ struct IcpOptions {
   // (kd-tree), or the exact closest point on a wall (Besl and McKay's
   // closest point on the model, here on segments; faster with the grid).
   Correspondence correspondence = Correspondence::kSegment;
-  // Stop when an iteration moves the pose less than this.
-  double min_step_m = 1e-6;
-  double min_step_rad = 1e-7;
+  // Stop when an iteration moves the pose less than this. ICP only hands
+  // the refiner a start: crawling on to 1e-6 m along a wall costs tens of
+  // iterations and changes nothing after the refinement.
+  double min_step_m = 1e-3;
+  double min_step_rad = 1e-4;
 
   bool IsValid(std::string* error) const;
 };

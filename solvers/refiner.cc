@@ -9,30 +9,34 @@
 namespace lrfcal {
 namespace {
 
-// Residual of one beam end point 'p' (sensor frame) against its map match
-// 'm', whitened by the beam's standard deviation. With a wall's 'normal'
-// the residual is the distance to the wall's line, so the point may slide
-// along the wall (a point-to-line metric for a fixed correspondence);
-// without one, the distance to 'm' itself.
+// The map point a beam is matched to in the current round. With a wall's
+// 'normal' the residual is the distance to the wall's line, so the point may
+// slide along the wall (point-to-line for a fixed correspondence); without
+// one, the distance to 'point' itself.
+struct Match {
+  Eigen::Vector2d point = Eigen::Vector2d::Zero();
+  Eigen::Vector2d normal = Eigen::Vector2d::Zero();
+  bool use_normal = false;
+};
+
+// Residual of one beam end point 'p' (sensor frame) against its current
+// match, whitened by the beam's standard deviation. The match is read
+// through a pointer so that one Problem serves every round.
 class BeamResidual {
  public:
-  BeamResidual(const Eigen::Vector2d& p, const Eigen::Vector2d& m,
-               const Eigen::Vector2d& normal, bool use_normal, double weight)
-      : p_(p),
-        m_(m),
-        normal_(normal),
-        use_normal_(use_normal),
-        weight_(weight) {}
+  BeamResidual(const Eigen::Vector2d& p, const Match* match, double weight)
+      : p_(p), match_(match), weight_(weight) {}
 
   template <typename T>
   bool operator()(const T* const pose, T* residual) const {
     using std::cos;
     using std::sin;
     const T c = cos(pose[2]), s = sin(pose[2]);
-    const T dx = c * p_.x() - s * p_.y() + pose[0] - m_.x();
-    const T dy = s * p_.x() + c * p_.y() + pose[1] - m_.y();
-    if (use_normal_) {
-      residual[0] = weight_ * (normal_.x() * dx + normal_.y() * dy);
+    const T dx = c * p_.x() - s * p_.y() + pose[0] - match_->point.x();
+    const T dy = s * p_.x() + c * p_.y() + pose[1] - match_->point.y();
+    if (match_->use_normal) {
+      residual[0] =
+          weight_ * (match_->normal.x() * dx + match_->normal.y() * dy);
       residual[1] = T(0.0);
     } else {
       residual[0] = weight_ * dx;
@@ -42,16 +46,14 @@ class BeamResidual {
   }
 
   static ceres::CostFunction* Create(const Eigen::Vector2d& p,
-                                     const Eigen::Vector2d& m,
-                                     const Eigen::Vector2d& normal,
-                                     bool use_normal, double weight) {
+                                     const Match* match, double weight) {
     return new ceres::AutoDiffCostFunction<BeamResidual, 2, 3>(
-        new BeamResidual(p, m, normal, use_normal, weight));
+        new BeamResidual(p, match, weight));
   }
 
  private:
-  Eigen::Vector2d p_, m_, normal_;
-  bool use_normal_;
+  Eigen::Vector2d p_;
+  const Match* match_;
   double weight_;
 };
 
@@ -133,31 +135,33 @@ RefinerResult Refine(const std::vector<Eigen::Vector2d>& points_sensor,
   solver_options.num_threads = 1;
 
   const auto& segments = index.map().segments();
+  double pose[3] = {initial.x(), initial.y(), initial.theta()};
+  std::vector<Match> matches(points_sensor.size());
+  ceres::Problem problem(problem_options);
+  for (size_t i = 0; i < points_sensor.size(); ++i) {
+    problem.AddResidualBlock(
+        BeamResidual::Create(points_sensor[i], &matches[i], 1.0 / sigmas_m[i]),
+        loss.get(), pose);
+  }
   for (int round = 0; round < options.max_rounds; ++round) {
-    double pose[3] = {result.pose.x(), result.pose.y(), result.pose.theta()};
-    ceres::Problem problem(problem_options);
     const Eigen::Matrix2d rotation = result.pose.rotation();
     for (size_t i = 0; i < points_sensor.size(); ++i) {
       const Eigen::Vector2d q =
           rotation * points_sensor[i] + result.pose.translation();
-      Eigen::Vector2d m, normal = Eigen::Vector2d::Zero();
-      bool use_normal = false;
+      Match& match = matches[i];
       if (options.residual == Correspondence::kSegment) {
         const ClosestPoint closest = index.NearestOnSegments(q);
-        m = closest.point;
+        match.point = closest.point;
+        match.use_normal = closest.interior;
         if (closest.interior) {
           const Segment& wall = segments[closest.segment];
           const Eigen::Vector2d along = (wall.b - wall.a).normalized();
-          normal = Eigen::Vector2d(-along.y(), along.x());
-          use_normal = true;
+          match.normal = Eigen::Vector2d(-along.y(), along.x());
         }
       } else {
-        m = index.Match(q, Correspondence::kSampledPoint);
+        match.point = index.Match(q, Correspondence::kSampledPoint);
+        match.use_normal = false;
       }
-      problem.AddResidualBlock(
-          BeamResidual::Create(points_sensor[i], m, normal, use_normal,
-                               1.0 / sigmas_m[i]),
-          loss.get(), pose);
     }
     ceres::Solver::Summary summary;
     ceres::Solve(solver_options, &problem, &summary);
@@ -165,6 +169,7 @@ RefinerResult Refine(const std::vector<Eigen::Vector2d>& points_sensor,
     result.final_cost = summary.final_cost;
     result.rounds = round + 1;
     const Pose2 updated(pose[0], pose[1], pose[2]);
+    pose[2] = updated.theta();  // normalised for the next round
     const double step_m =
         (updated.translation() - result.pose.translation()).norm();
     const double step_rad =

@@ -1,0 +1,153 @@
+// Scenario A speed and accuracy (foundation issue): one sim180 sweep and 100
+// averaged sweeps at the paper's true poses on both shipped maps, from the
+// paper's guesses, with the exact segment grid (default) and the paper's
+// kd-tree over sampled points. Each iteration calibrates the next of
+// kDatasets simulated data sets (different seeds); the counters give the
+// errors over those data sets. Also the cost of one nearest-wall query.
+//
+//   make bench   (or build/experiments/lrfcal_bench --benchmark_filter=...)
+
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "core/map.h"
+#include "core/map_index.h"
+#include "core/simulator.h"
+#include "solvers/calibrate.h"
+
+namespace lrfcal {
+namespace {
+
+constexpr int kDatasets = 20;
+
+struct Case {
+  std::string map_name;
+  Pose2 truth;
+  Pose2 guess;
+};
+
+const std::vector<Case>& Cases() {
+  // Table 1's simulated poses and scenario A guesses.
+  static const std::vector<Case> cases = {
+      {"asymmetric", Pose2(75.0, 0.0, DegToRad(90.0)),
+       Pose2(73.55, -5.28, DegToRad(73.0))},
+      {"iter_basement", Pose2(33.75, 1.0, DegToRad(90.0)),
+       Pose2(32.75, 2.0, DegToRad(80.0))},
+  };
+  return cases;
+}
+
+std::string MapPath(const std::string& name) {
+  return std::string(LRFCAL_SOURCE_DIR) + "/experiments/maps/" + name + ".csv";
+}
+
+void BM_ScenarioA(benchmark::State& state, const Case& c, int sweeps,
+                  Correspondence correspondence) {
+  const Map map = LoadMap(MapPath(c.map_name));
+  const SensorModel model = SensorModel::Sim180();
+  CalibrationOptions options;
+  options.icp.correspondence = correspondence;
+  options.refiner.residual = correspondence;
+  const MapIndex index(map, options.map_index);
+  std::vector<Scans> datasets;
+  for (int k = 0; k < kDatasets; ++k) {
+    SimulatorOptions sim;
+    sim.num_scans = sweeps;
+    sim.seed = 1000 + k;
+    datasets.push_back(Simulate(map, c.truth, model, sim));
+  }
+  InitialGuess guess;
+  guess.x = c.guess.x();
+  guess.y = c.guess.y();
+  guess.theta_rad = c.guess.theta();
+
+  std::vector<double> position_errors(kDatasets), heading_errors(kDatasets);
+  int converged = 0, runs = 0;
+  size_t next = 0;
+  for (auto _ : state) {
+    const CalibrationResult result =
+        Calibrate(index, datasets[next], model, guess, options);
+    benchmark::DoNotOptimize(result.pose);
+    state.PauseTiming();
+    const PoseError e = ComparePoses(c.truth, result.pose);
+    position_errors[next] = e.position_m;
+    heading_errors[next] = e.heading_rad;
+    converged += result.converged ? 1 : 0;
+    ++runs;
+    next = (next + 1) % kDatasets;
+    state.ResumeTiming();
+  }
+  const int n = std::min<int>(runs, kDatasets);
+  auto rms = [n](const std::vector<double>& v) {
+    double s = 0.0;
+    for (int i = 0; i < n; ++i) s += v[i] * v[i];
+    return std::sqrt(s / n);
+  };
+  state.counters["rms_err_mm"] = rms(position_errors) * 1e3;
+  state.counters["max_err_mm"] =
+      *std::max_element(position_errors.begin(), position_errors.begin() + n) * 1e3;
+  state.counters["rms_err_deg"] = RadToDeg(rms(heading_errors));
+  state.counters["max_err_deg"] = RadToDeg(
+      *std::max_element(heading_errors.begin(), heading_errors.begin() + n));
+  state.counters["converged_pct"] = 100.0 * converged / runs;
+}
+
+// Cost of one nearest-wall query near the walls, as the refiner makes them.
+void BM_NearestWall(benchmark::State& state, const std::string& map_name,
+                    Correspondence correspondence) {
+  const Map map = LoadMap(MapPath(map_name));
+  const MapIndex index(map, MapIndexOptions());
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> offset(0.0, 0.05);
+  std::uniform_int_distribution<size_t> pick(0, index.sampled().points.size() - 1);
+  std::vector<Eigen::Vector2d> queries(4096);
+  for (auto& q : queries) {
+    q = index.sampled().points[pick(rng)] + Eigen::Vector2d(offset(rng), offset(rng));
+  }
+  size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(index.Match(queries[i], correspondence));
+    i = (i + 1) % queries.size();
+  }
+}
+
+void RegisterAll() {
+  for (const Case& c : Cases()) {
+    for (int sweeps : {1, 100}) {
+      for (Correspondence corr :
+           {Correspondence::kSegment, Correspondence::kSampledPoint}) {
+        const std::string name = "ScenarioA/" + c.map_name + "/sweeps:" +
+                                 std::to_string(sweeps) + "/" +
+                                 CorrespondenceName(corr);
+        benchmark::RegisterBenchmark(name.c_str(), BM_ScenarioA, c, sweeps, corr)
+            ->Unit(benchmark::kMillisecond)
+            ->Iterations(kDatasets)  // each data set once per repetition
+            ->Repetitions(5)
+            ->ReportAggregatesOnly(true);
+      }
+    }
+    for (Correspondence corr :
+         {Correspondence::kSegment, Correspondence::kSampledPoint}) {
+      const std::string name =
+          "NearestWall/" + c.map_name + "/" + CorrespondenceName(corr);
+      benchmark::RegisterBenchmark(name.c_str(), BM_NearestWall, c.map_name, corr);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace lrfcal
+
+int main(int argc, char** argv) {
+  lrfcal::RegisterAll();
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
