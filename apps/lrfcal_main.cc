@@ -269,17 +269,31 @@ int Main(int argc, char** argv) {
       return kExitOk;
     }
   }
-  // gflags sees "lrfcal" and the flags; an unknown flag ends here with its
-  // own message.
-  int flag_argc = argc - 1;
-  std::vector<char*> flag_argv(argv + 1, argv + argc);
-  flag_argv[0] = argv[0];
-  char** flag_argv_data = flag_argv.data();
-  gflags::ParseCommandLineFlags(&flag_argc, &flag_argv_data, true);
-  if (flag_argc > 1) {
-    std::fprintf(stderr, "lrfcal: error: unexpected argument '%s'\n",
-                 flag_argv_data[1]);
-    return kExitBadInput;
+  // Flags are set one by one, rather than by gflags' parser, so that an
+  // unknown flag or a bad value is bad input (exit 2) like any other.
+  for (int i = 2; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg.rfind("--", 0) != 0 || arg.find('=') == std::string::npos) {
+      std::fprintf(stderr,
+                   "lrfcal: error: unexpected argument '%s' (flags are "
+                   "--name=value)\n",
+                   arg.c_str());
+      return kExitBadInput;
+    }
+    const std::string flag = arg.substr(2, arg.find('=') - 2);
+    const std::string value = arg.substr(arg.find('=') + 1);
+    gflags::CommandLineFlagInfo info;
+    if (!gflags::GetCommandLineFlagInfo(flag.c_str(), &info)) {
+      std::fprintf(stderr,
+                   "lrfcal: error: unknown flag --%s (try lrfcal %s --help)\n",
+                   flag.c_str(), command->name);
+      return kExitBadInput;
+    }
+    if (gflags::SetCommandLineOption(flag.c_str(), value.c_str()).empty()) {
+      std::fprintf(stderr, "lrfcal: error: --%s: '%s' is not a valid %s\n",
+                   flag.c_str(), value.c_str(), info.type.c_str());
+      return kExitBadInput;
+    }
   }
   // A flag that another command owns is a mistake worth saying.
   for (const char* flag : {"map", "scans", "sensor", "out", "pose", "seed",
