@@ -1,2 +1,8 @@
-add_library(lrfcal_solvers calibrate.cc icp.cc refiner.cc)
-    target_link_libraries(lrfcal_solvers PUBLIC lrfcal_core Ceres::ceres)
+add_library(lrfcal_solvers
+  calibrate.cc
+  candidates.cc
+  icp.cc
+  parallel.cc
+  refiner.cc
+)
+target_link_libraries(lrfcal_solvers PUBLIC lrfcal_core Ceres::ceres Threads::Threads)
