@@ -97,10 +97,11 @@ Map ParseMap(std::istream& in, const std::string& file_name,
     const std::vector<std::string>& fields = reader.fields();
     if (first) {
       first = false;
-      // A first line whose fields are not all numbers is a header.
+      // A first line without any number is a header. (One with some
+      // numbers is a wall with a typo: reported below, not skipped.)
       double unused;
-      if (std::any_of(fields.begin(), fields.end(), [&](const std::string& f) {
-            return !internal::ParseDouble(f, &unused);
+      if (std::none_of(fields.begin(), fields.end(), [&](const std::string& f) {
+            return internal::ParseDouble(f, &unused);
           })) {
         continue;
       }

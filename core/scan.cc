@@ -49,15 +49,16 @@ Scans ParseScans(std::istream& in, const std::string& file_name) {
     if (scan_value != std::floor(scan_value) || scan_value < 0) {
       reader.Fail("scan '" + fields[0] + "' is not a sweep number 0, 1, ...");
     }
-    const size_t scan_index = static_cast<size_t>(scan_value);
-    if (scan_index == scans.size()) {
+    // Compared as doubles: a huge sweep number does not fit a size_t.
+    if (scan_value == static_cast<double>(scans.size())) {
       scans.emplace_back();
-    } else if (scan_index + 1 != scans.size()) {
+    } else if (scan_value + 1.0 != static_cast<double>(scans.size())) {
       reader.Fail("scan " + fields[0] + " out of order: expected " +
                   (scans.empty() ? std::string("0")
                                  : std::to_string(scans.size() - 1) + " or " +
                                        std::to_string(scans.size())));
     }
+    const size_t scan_index = static_cast<size_t>(scan_value);
     const double angle_deg = reader.Finite(1, "angle_deg");
     if (std::abs(angle_deg) > 360.0) {
       reader.Fail("angle_deg " + fields[1] + " is beyond +-360");
