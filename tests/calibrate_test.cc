@@ -1,0 +1,164 @@
+#include "solvers/calibrate.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+#include <string>
+
+#include "core/error.h"
+#include "core/simulator.h"
+#include "solver_test_helpers.h"
+#include "test_helpers.h"
+
+namespace lrfcal {
+namespace {
+
+InitialGuess Guess(std::optional<double> x, std::optional<double> y,
+                   std::optional<double> theta_deg) {
+  InitialGuess g;
+  g.x = x;
+  g.y = y;
+  if (theta_deg) g.theta_rad = DegToRad(*theta_deg);
+  return g;
+}
+
+TEST(ScenarioOf, WhichPartsAreGivenPickTheScenario) {
+  EXPECT_EQ(ScenarioOf(Guess(1, 2, 3)), Scenario::kA);
+  EXPECT_EQ(ScenarioOf(Guess(1, 2, {})), Scenario::kB);
+  EXPECT_EQ(ScenarioOf(Guess({}, {}, 3)), Scenario::kC);
+  EXPECT_EQ(ScenarioOf(Guess({}, {}, {})), Scenario::kD);
+  // A lone coordinate is no position.
+  EXPECT_EQ(ScenarioOf(Guess(1, {}, 3)), Scenario::kC);
+  EXPECT_EQ(ScenarioOf(Guess({}, 2, {})), Scenario::kD);
+}
+
+TEST(Calibrate, IncompleteGuessIsAClearErrorForNow) {
+  const Map map = test::RoomMap();
+  const MapIndex index(map, MapIndexOptions());
+  const Scans scans =
+      Simulate(map, Pose2(3, 2, 0), SensorModel::Sim180(), SimulatorOptions());
+  EXPECT_TRUE(test::ThrowsInputError(
+      [&] {
+        Calibrate(index, scans, SensorModel::Sim180(), Guess(3, 2, {}),
+                  CalibrationOptions());
+      },
+      {"scenario B", "not supported"}));
+}
+
+TEST(Calibrate, NoWallsInViewIsNotConverged) {
+  // Scans taken in a room, calibrated against a map of a single far wall.
+  const Map room = test::RoomMap();
+  const Scans scans =
+      Simulate(room, Pose2(3, 2, 0), SensorModel::Sim180(), SimulatorOptions());
+  const Map far_wall({Segment{{500, 500}, {501, 500}}});
+  const MapIndex index(far_wall, MapIndexOptions());
+  const CalibrationResult result =
+      Calibrate(index, scans, SensorModel::Sim180(), Guess(3, 2, 0),
+                CalibrationOptions());
+  EXPECT_FALSE(result.converged);
+  EXPECT_NE(result.reason.find("near a wall"), std::string::npos)
+      << result.reason;
+  EXPECT_TRUE(result.bad_fit);
+}
+
+// Scenario A end to end on the shipped maps, at the paper's true poses.
+struct ShippedCase {
+  const char* map;
+  Pose2 truth;
+  Pose2 paper_guess;  // Table 1
+};
+
+void PrintTo(const ShippedCase& c, std::ostream* os) { *os << c.map; }
+
+class ShippedMapTest : public ::testing::TestWithParam<ShippedCase> {
+ protected:
+  ShippedMapTest()
+      : map_(LoadMap(std::string(LRFCAL_SOURCE_DIR) + "/experiments/maps/" +
+                     GetParam().map)),
+        index_(map_, MapIndexOptions()),
+        model_(SensorModel::Sim180()),
+        limit_(test::PredictPoseStd(map_, GetParam().truth, model_)) {}
+
+  CalibrationResult Run(const Pose2& guess, int sweeps, uint64_t seed) const {
+    SimulatorOptions sim;
+    sim.num_scans = sweeps;
+    sim.seed = seed;
+    const Scans scans = Simulate(map_, GetParam().truth, model_, sim);
+    return Calibrate(index_, scans, model_,
+                     Guess(guess.x(), guess.y(), RadToDeg(guess.theta())),
+                     CalibrationOptions());
+  }
+
+  Map map_;
+  MapIndex index_;
+  SensorModel model_;
+  test::PredictedStd limit_;
+};
+
+TEST_P(ShippedMapTest, PaperGuessOneSweepIsAtTheStatisticalLimit) {
+  for (uint64_t seed = 1; seed <= 5; ++seed) {
+    const CalibrationResult r = Run(GetParam().paper_guess, 1, seed);
+    EXPECT_TRUE(r.converged) << r.reason;
+    EXPECT_FALSE(r.bad_fit);
+    EXPECT_EQ(r.scenario, Scenario::kA);
+    // 4 predicted standard deviations: fails by chance about once in 10^4.
+    EXPECT_TRUE(test::PosesNear(GetParam().truth, r.pose, 4 * limit_.position_m,
+                                4 * limit_.heading_rad));
+    // One sweep's residuals are the sensor's noise: RMS near sigma.
+    EXPECT_LT(r.rms_error_m, model_.std_m * 1.2);
+  }
+}
+
+TEST_P(ShippedMapTest, HundredSweepsAveragedShrinkTheError) {
+  const CalibrationResult r = Run(GetParam().paper_guess, 100, 42);
+  EXPECT_TRUE(r.converged) << r.reason;
+  EXPECT_EQ(r.preprocessed.num_sweeps, 100);
+  // Averaging 100 sweeps divides the std by ~10.
+  EXPECT_TRUE(test::PosesNear(GetParam().truth, r.pose, 0.4 * limit_.position_m,
+                              0.4 * limit_.heading_rad));
+  EXPECT_LT(r.rms_error_m, model_.std_m * 0.2);
+}
+
+TEST_P(ShippedMapTest, GuessesOffByPaperMagnitudesConvergeOrSayTheyDidNot) {
+  // Guesses 1-5 m and 10-17 degrees off, as in Table 1. ICP is local: where
+  // it lands in another minimum, the paper's test (e_pp over 10 sigma) must
+  // say so. A wrong pose that looks right would be the failure.
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const Pose2& truth = GetParam().truth;
+  int right = 0;
+  const int trials = 20;
+  for (int k = 0; k < trials; ++k) {
+    const double distance = 1.0 + 4.0 * u(rng), direction = 2 * M_PI * u(rng);
+    const double turn = DegToRad(10.0 + 7.0 * u(rng)) * (u(rng) < 0.5 ? -1 : 1);
+    const Pose2 guess(truth.x() + distance * std::cos(direction),
+                      truth.y() + distance * std::sin(direction),
+                      truth.theta() + turn);
+    const CalibrationResult r = Run(guess, 1, 200 + k);
+    const bool near = test::PosesNear(truth, r.pose, 4 * limit_.position_m,
+                                      4 * limit_.heading_rad);
+    right += near ? 1 : 0;
+    EXPECT_TRUE(near || r.bad_fit)
+        << "silent wrong pose from guess " << guess.ToString() << ": "
+        << r.pose.ToString() << ", e_pp " << r.rms_error_m;
+  }
+  // Measured over 200 such guesses: 100% right on the asymmetric map, 61% on
+  // the pillared basement (its repeating pillars trap ICP), the rest flagged.
+  EXPECT_GE(right, trials / 2);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Maps, ShippedMapTest,
+    ::testing::Values(ShippedCase{"asymmetric.csv",
+                                  Pose2(75.0, 0.0, DegToRad(90.0)),
+                                  Pose2(73.55, -5.28, DegToRad(73.0))},
+                      ShippedCase{"iter_basement.csv",
+                                  Pose2(33.75, 1.0, DegToRad(90.0)),
+                                  Pose2(32.75, 2.0, DegToRad(80.0))}),
+    [](const ::testing::TestParamInfo<ShippedCase>& info) {
+      std::string name = info.param.map;
+      return name.substr(0, name.find('.'));
+    });
+
+}  // namespace
+}  // namespace lrfcal

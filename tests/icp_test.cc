@@ -1,0 +1,99 @@
+#include "solvers/icp.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "core/preprocess.h"
+#include "core/simulator.h"
+#include "test_helpers.h"
+
+namespace lrfcal {
+namespace {
+
+TEST(SolveRigidTransform, RecoversKnownTransformExactly) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> coordinate(-10.0, 10.0);
+  const Pose2 transform(1.5, -2.25, DegToRad(37.0));
+  std::vector<Eigen::Vector2d> source(50), target(50);
+  for (size_t i = 0; i < source.size(); ++i) {
+    source[i] = Eigen::Vector2d(coordinate(rng), coordinate(rng));
+    target[i] = transform * source[i];
+  }
+  EXPECT_TRUE(test::PosesNear(transform, SolveRigidTransform(source, target),
+                              1e-12, 1e-12));
+}
+
+TEST(SolveRigidTransform, HalfTurnIsARotationNotAReflection) {
+  // Arun's determinant check: a rotation by pi has H = -I, where a careless
+  // SVD step returns a reflection.
+  const Pose2 transform(0.0, 0.0, M_PI);
+  std::vector<Eigen::Vector2d> source = {{1, 0}, {0, 1}, {-1, 0.5}, {2, -1}};
+  std::vector<Eigen::Vector2d> target;
+  for (const auto& p : source) target.push_back(transform * p);
+  EXPECT_TRUE(test::PosesNear(transform, SolveRigidTransform(source, target),
+                              1e-12, 1e-12));
+}
+
+class IcpTest : public ::testing::Test {
+ protected:
+  IcpTest()
+      : map_(test::RoomMap()),
+        index_(map_, MapIndexOptions()),
+        truth_(4.0, 3.0, DegToRad(30.0)) {
+    SimulatorOptions sim;
+    sim.add_noise = false;
+    SensorModel model = SensorModel::Sim180();
+    model.fov_rad = DegToRad(360.0) - model.angular_resolution_rad;
+    const Scans scans = Simulate(map_, truth_, model, sim);
+    points_ = Preprocess(scans, model, PreprocessOptions()).Points();
+  }
+
+  Map map_;
+  MapIndex index_;
+  Pose2 truth_;
+  std::vector<Eigen::Vector2d> points_;
+};
+
+TEST_F(IcpTest, RecoversKnownTransformOnNoiseFreeData) {
+  IcpOptions options;
+  options.max_iterations = 2000;
+  options.min_step_m = 1e-12;
+  options.min_step_rad = 1e-12;
+  const Pose2 start = Pose2(0.3, -0.2, DegToRad(4.0)) * truth_;
+  const IcpResult result = AlignIcp(points_, index_, start, options);
+  EXPECT_TRUE(result.converged) << result.stop_reason;
+  // Noise-free ranges are rounded to the 1 mm linear resolution only.
+  EXPECT_TRUE(test::PosesNear(truth_, result.pose, 1e-4, 1e-5));
+  EXPECT_LT(result.mean_squared_error, 1e-6);
+  EXPECT_EQ(result.path.size(), static_cast<size_t>(result.iterations));
+}
+
+TEST_F(IcpTest, SampledPointsStopWhenAssociationsRepeat) {
+  IcpOptions options;
+  options.correspondence = Correspondence::kSampledPoint;
+  // Only the paper's criterion may stop it.
+  options.min_step_m = 0.0;
+  options.min_step_rad = 0.0;
+  const Pose2 start = Pose2(0.2, 0.1, DegToRad(-3.0)) * truth_;
+  const IcpResult result = AlignIcp(points_, index_, start, options);
+  EXPECT_TRUE(result.converged);
+  EXPECT_EQ(result.stop_reason, "associations repeat");
+  // Matched to points 2 cm apart (50 per metre), not to the walls.
+  EXPECT_TRUE(test::PosesNear(truth_, result.pose, 0.01, DegToRad(0.2)));
+}
+
+TEST_F(IcpTest, IterationCapIsReported) {
+  IcpOptions options;
+  options.max_iterations = 1;
+  options.min_step_m = 0.0;
+  options.min_step_rad = 0.0;
+  const IcpResult result =
+      AlignIcp(points_, index_, Pose2(0.5, 0.0, 0.1) * truth_, options);
+  EXPECT_FALSE(result.converged);
+  EXPECT_EQ(result.iterations, 1);
+  EXPECT_EQ(result.stop_reason, "iteration cap");
+}
+
+}  // namespace
+}  // namespace lrfcal

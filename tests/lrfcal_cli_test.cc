@@ -1,0 +1,155 @@
+// The command line as a user meets it: exit codes, the one-line errors, the
+// report. Runs the built binary.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+namespace {
+
+struct CommandRun {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string ReadAll(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::string TempDir() {
+  static const std::string dir = [] {
+    char pattern[] = "/tmp/lrfcal_cli_test_XXXXXX";
+    return std::string(mkdtemp(pattern));
+  }();
+  return dir;
+}
+
+std::string WriteTemp(const std::string& name, const std::string& text) {
+  const std::string path = TempDir() + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+CommandRun Lrfcal(const std::string& args) {
+  const std::string out = TempDir() + "/stdout", err = TempDir() + "/stderr";
+  const std::string command =
+      std::string(LRFCAL_BINARY) + " " + args + " >" + out + " 2>" + err;
+  const int status = std::system(command.c_str());
+  CommandRun run;
+  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  run.out = ReadAll(out);
+  run.err = ReadAll(err);
+  return run;
+}
+
+int Lines(const std::string& text) {
+  int n = 0;
+  for (char c : text) n += c == '\n';
+  return n;
+}
+
+const char* kRoom =
+    "x1,y1,x2,y2\n0,0,12,0\n12,0,12,8\n12,8,9,8\n9,8,9,9\n9,9,7,9\n7,9,7,8\n"
+    "7,8,0,8\n0,8,0,0\n3,5,5,6.5\n";
+
+TEST(LrfcalCli, SimulateThenCalibrateRecoversThePose) {
+  const std::string map = WriteTemp("room.csv", kRoom);
+  const std::string scans = TempDir() + "/scans.csv";
+  const std::string report = TempDir() + "/report.json";
+  CommandRun sim = Lrfcal("simulate --map=" + map +
+                          " --pose=4,3,30 --scans=10 --out=" + scans);
+  ASSERT_EQ(sim.exit_code, 0) << sim.err;
+  CommandRun cal =
+      Lrfcal("calibrate --map=" + map + " --scans=" + scans +
+             " --x=4.5 --y=2.6 --theta_deg=24 --truth=4,3,30 --out=" + report);
+  ASSERT_EQ(cal.exit_code, 0) << cal.err;
+  EXPECT_NE(cal.out.find("scenario A"), std::string::npos) << cal.out;
+  const nlohmann::json j = nlohmann::json::parse(ReadAll(report));
+  // 10 sweeps at sigma 50 mm in a 12 x 8 m room: a few mm.
+  EXPECT_NEAR(j["pose"]["x"].get<double>(), 4.0, 0.01);
+  EXPECT_NEAR(j["pose"]["y"].get<double>(), 3.0, 0.01);
+  EXPECT_NEAR(j["pose"]["theta_deg"].get<double>(), 30.0, 0.1);
+  EXPECT_EQ(j["scenario"], "A");
+  EXPECT_TRUE(j["converged"].get<bool>());
+  for (const char* key :
+       {"method", "e_pp_mm", "runtime_s", "iterations", "beams"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+}
+
+TEST(LrfcalCli, MalformedMapLineIsOneErrorLineAndExit2) {
+  const std::string map =
+      WriteTemp("bad.csv", "x1,y1,x2,y2\n0,0,1,0\n0,0,one,1\n");
+  const std::string scans =
+      WriteTemp("s.csv", "scan,angle_deg,range_m\n0,0,1\n");
+  CommandRun run = Lrfcal("calibrate --map=" + map + " --scans=" + scans +
+                          " --x=0 --y=0 --theta_deg=0");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(Lines(run.err), 1) << run.err;
+  EXPECT_NE(run.err.find("bad.csv:3:"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("'one' is not a number"), std::string::npos)
+      << run.err;
+}
+
+TEST(LrfcalCli, MissingFileAndIncompleteGuessExit2) {
+  const std::string map = WriteTemp("room.csv", kRoom);
+  CommandRun missing = Lrfcal(
+      "calibrate --map=/nonexistent/map.csv --scans=x --x=0 --y=0 "
+      "--theta_deg=0");
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.err.find("/nonexistent/map.csv"), std::string::npos);
+  CommandRun partial =
+      Lrfcal("calibrate --map=" + map + " --scans=x --x=1 --y=2");
+  EXPECT_EQ(partial.exit_code, 2);
+  EXPECT_NE(partial.err.find("scenario A only"), std::string::npos)
+      << partial.err;
+}
+
+TEST(LrfcalCli, BadFlagsExit2) {
+  EXPECT_EQ(Lrfcal("calibrate --no_such_flag=1").exit_code, 2);
+  EXPECT_EQ(Lrfcal("frobnicate").exit_code, 2);
+  CommandRun pose = Lrfcal("simulate --map=m --pose=1,2 --out=o");
+  EXPECT_EQ(pose.exit_code, 2);
+  EXPECT_NE(pose.err.find("--pose"), std::string::npos) << pose.err;
+  // A flag of another command is a mistake, not silently ignored.
+  EXPECT_EQ(
+      Lrfcal("simulate --map=m --pose=1,2,3 --out=o --loss=huber").exit_code,
+      2);
+}
+
+TEST(LrfcalCli, NoWallsInViewExit2) {
+  const std::string room = WriteTemp("room.csv", kRoom);
+  const std::string far = WriteTemp("far.csv", "500,500,501,500\n");
+  const std::string scans = TempDir() + "/room_scans.csv";
+  ASSERT_EQ(Lrfcal("simulate --map=" + room + " --pose=4,3,30 --out=" + scans)
+                .exit_code,
+            0);
+  CommandRun run = Lrfcal("calibrate --map=" + far + " --scans=" + scans +
+                          " --x=4 --y=3 --theta_deg=30");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("near a wall"), std::string::npos) << run.err;
+}
+
+TEST(LrfcalCli, HelpListsTheCommandsFlags) {
+  CommandRun top = Lrfcal("--help");
+  EXPECT_EQ(top.exit_code, 0);
+  EXPECT_NE(top.out.find("calibrate"), std::string::npos);
+  EXPECT_NE(top.out.find("simulate"), std::string::npos);
+  CommandRun calibrate = Lrfcal("calibrate --help");
+  EXPECT_EQ(calibrate.exit_code, 0);
+  for (const char* flag :
+       {"--map", "--scans", "--theta_deg", "--loss", "--out"}) {
+    EXPECT_NE(calibrate.out.find(flag), std::string::npos) << flag;
+  }
+}
+
+}  // namespace

@@ -1,0 +1,129 @@
+#include "solvers/refiner.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "core/preprocess.h"
+#include "core/simulator.h"
+#include "solver_test_helpers.h"
+#include "test_helpers.h"
+
+namespace lrfcal {
+namespace {
+
+class RefinerTest : public ::testing::Test {
+ protected:
+  RefinerTest()
+      : map_(test::RoomMap()),
+        index_(map_, MapIndexOptions()),
+        model_(SensorModel::Sim180()),
+        truth_(3.0, 2.0, DegToRad(50.0)) {}
+
+  // One sweep at the true pose: its points and per-beam sigmas.
+  void Sweep(uint64_t seed, bool noise, std::vector<Eigen::Vector2d>* points,
+             std::vector<double>* sigmas) const {
+    SimulatorOptions sim;
+    sim.seed = seed;
+    sim.add_noise = noise;
+    const PreprocessedScan scan = Preprocess(
+        Simulate(map_, truth_, model_, sim), model_, PreprocessOptions());
+    *points = scan.Points();
+    *sigmas = scan.range_std_m;
+  }
+
+  Map map_;
+  MapIndex index_;
+  SensorModel model_;
+  Pose2 truth_;
+};
+
+TEST_F(RefinerTest, ConvergesToTruthOnNoiseFreeData) {
+  std::vector<Eigen::Vector2d> points;
+  std::vector<double> sigmas;
+  Sweep(1, false, &points, &sigmas);
+  const Pose2 start = Pose2(0.15, -0.1, DegToRad(2.0)) * truth_;
+  const RefinerResult result =
+      Refine(points, sigmas, index_, start, RefinerOptions());
+  EXPECT_TRUE(result.converged) << result.reason;
+  // Only the 1 mm rounding of the ranges is left.
+  EXPECT_TRUE(test::PosesNear(truth_, result.pose, 2e-4, 2e-5));
+  EXPECT_EQ(result.inliers, static_cast<int>(points.size()));
+}
+
+TEST_F(RefinerTest, ErrorMatchesPredictedStatisticalLimit) {
+  const test::PredictedStd limit = test::PredictPoseStd(map_, truth_, model_);
+  double sum_position = 0.0, sum_heading = 0.0;
+  const int trials = 30;
+  for (int k = 0; k < trials; ++k) {
+    std::vector<Eigen::Vector2d> points;
+    std::vector<double> sigmas;
+    Sweep(100 + k, true, &points, &sigmas);
+    const RefinerResult result =
+        Refine(points, sigmas, index_, truth_, RefinerOptions());
+    const PoseError e = ComparePoses(truth_, result.pose);
+    sum_position += e.position_m * e.position_m;
+    sum_heading += e.heading_rad * e.heading_rad;
+  }
+  const double rms_position = std::sqrt(sum_position / trials);
+  const double rms_heading = std::sqrt(sum_heading / trials);
+  // Over 30 trials the RMS is within ~25% of the true std; allow for the
+  // Huber loss's 5% efficiency loss and the angular jitter with 1.5x.
+  EXPECT_LT(rms_position, 1.5 * limit.position_m);
+  EXPECT_LT(rms_heading, 1.5 * limit.heading_rad);
+  // And the fit is not trivially perfect: noise is really there.
+  EXPECT_GT(rms_position, 0.3 * limit.position_m);
+}
+
+TEST_F(RefinerTest, RobustLossIgnoresUnmappedObjects) {
+  // An unmapped box in front of the sensor: a fifth of the beams end 0.3 to
+  // 1.5 m short of the walls.
+  std::vector<Eigen::Vector2d> points;
+  std::vector<double> sigmas;
+  Sweep(7, true, &points, &sigmas);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> shorter(0.3, 1.5);
+  for (size_t i = points.size() / 3; i < points.size() / 3 + points.size() / 5;
+       ++i) {
+    points[i] *= (points[i].norm() - shorter(rng)) / points[i].norm();
+  }
+  RefinerOptions plain;
+  plain.loss = LossType::kNone;
+  RefinerOptions cauchy;
+  cauchy.loss = LossType::kCauchy;
+  const PoseError e_none =
+      ComparePoses(truth_, Refine(points, sigmas, index_, truth_, plain).pose);
+  const PoseError e_huber = ComparePoses(
+      truth_, Refine(points, sigmas, index_, truth_, RefinerOptions()).pose);
+  const PoseError e_cauchy =
+      ComparePoses(truth_, Refine(points, sigmas, index_, truth_, cauchy).pose);
+  const test::PredictedStd limit = test::PredictPoseStd(map_, truth_, model_);
+  EXPECT_GT(e_none.position_m, 5.0 * limit.position_m);
+  EXPECT_LT(e_huber.position_m, 0.5 * e_none.position_m);
+  EXPECT_LT(e_cauchy.position_m, 4.0 * limit.position_m);
+}
+
+TEST_F(RefinerTest, SampledPointResidualIsCoarserThanSegments) {
+  std::vector<Eigen::Vector2d> points;
+  std::vector<double> sigmas;
+  Sweep(1, false, &points, &sigmas);
+  RefinerOptions sampled;
+  sampled.residual = Correspondence::kSampledPoint;
+  const RefinerResult result = Refine(points, sigmas, index_, truth_, sampled);
+  // Within the map's sampling: points 2 cm apart.
+  EXPECT_TRUE(test::PosesNear(truth_, result.pose, 0.01, DegToRad(0.2)));
+  EXPECT_GT(result.mean_squared_error, 1e-6);
+}
+
+TEST(LossName, RoundTrips) {
+  for (LossType loss : {LossType::kNone, LossType::kHuber, LossType::kCauchy}) {
+    LossType parsed = LossType::kNone;
+    ASSERT_TRUE(ParseLoss(LossName(loss), &parsed));
+    EXPECT_EQ(parsed, loss);
+  }
+  LossType unused;
+  EXPECT_FALSE(ParseLoss("l2", &unused));
+}
+
+}  // namespace
+}  // namespace lrfcal
