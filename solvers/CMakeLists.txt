@@ -4,5 +4,6 @@ add_library(lrfcal_solvers
   icp.cc
   parallel.cc
   refiner.cc
+  voting.cc
 )
 target_link_libraries(lrfcal_solvers PUBLIC lrfcal_core Ceres::ceres Threads::Threads)

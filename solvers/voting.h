@@ -11,8 +11,9 @@
 namespace lrfcal {
 
 struct VotingOptions {
-  // Headings tried: the guess +- this window (the paper voted at the guess
-  // alone, and missed by 6-9 m when the guess was 10-17 degrees off).
+  // Headings tried: the guess +- this window, at most pi (the paper voted at
+  // the guess alone, and missed by 6-9 m when the guess was 10-17 degrees
+  // off).
   double heading_window_rad = 20.0 * M_PI / 180.0;
   // Side of an accumulator cell; 0 derives it from the map and the scan.
   double cell_size_m = 0.0;
@@ -32,9 +33,9 @@ struct VotingOptions {
 // window of headings around 'heading_guess_rad', become candidates, verified
 // by their TruncatedMeanSquaredError on the whole scan. Returns up to
 // 'max_candidates' distinct candidates, best first, not yet refined.
-std::vector<Candidate> VoteForPose(const std::vector<Eigen::Vector2d>& points_sensor,
-                                   const MapIndex& index, double heading_guess_rad,
-                                   const VotingOptions& options);
+std::vector<Candidate> VoteForPose(
+    const std::vector<Eigen::Vector2d>& points_sensor, const MapIndex& index,
+    double heading_guess_rad, const VotingOptions& options);
 
 }  // namespace lrfcal
 

@@ -23,3 +23,5 @@ target_compile_definitions(calibrate_test PRIVATE LRFCAL_SOURCE_DIR="${PROJECT_S
 lrfcal_add_test(lrfcal_cli_test nlohmann_json::nlohmann_json)
 target_compile_definitions(lrfcal_cli_test PRIVATE LRFCAL_BINARY="$<TARGET_FILE:lrfcal>")
 add_dependencies(lrfcal_cli_test lrfcal)
+lrfcal_add_test(voting_test lrfcal_solvers)
+target_compile_definitions(voting_test PRIVATE LRFCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
