@@ -5,6 +5,7 @@
 
 #include <gflags/gflags.h>
 #include <glog/logging.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -45,6 +46,13 @@ DEFINE_string(correspondence, "segment",
               "nearest sampled map point ('sampled_point', the paper).");
 DEFINE_double(points_per_metre, 50.0,
               "calibrate: density of the sampled map points (the paper: 50).");
+DEFINE_string(
+    method, "auto",
+    "calibrate: initialiser: auto (by the guess: icp, sweep, voting or "
+    "grid, with fallbacks), or one forced alone: icp, sweep, voting, "
+    "grid.");
+DEFINE_int32(threads, 0,
+             "calibrate: threads for the searches (0: every core).");
 DEFINE_string(truth, "",
               "calibrate: true pose X,Y,THETA_DEG when known (simulated "
               "scans): the errors are printed and reported.");
@@ -137,11 +145,6 @@ int RunCalibrate() {
   if (FlagGiven("y")) context.guess.y = FLAGS_y;
   if (FlagGiven("theta_deg"))
     context.guess.theta_rad = DegToRad(FLAGS_theta_deg);
-  if (ScenarioOf(context.guess) != Scenario::kA) {
-    FlagError("x/--y/--theta_deg",
-              "this version runs scenario A only: give all three. Scenarios "
-              "B (x, y), C (theta) and D (none) come in the next release");
-  }
   if (FLAGS_truth.size()) context.truth = ParsePoseFlag("truth", FLAGS_truth);
 
   CalibrationOptions& options = context.options;
@@ -157,6 +160,24 @@ int RunCalibrate() {
   } else {
     FlagError("correspondence", "'" + FLAGS_correspondence +
                                     "' is not one of segment, sampled_point");
+  }
+  if (!ParseMethod(FLAGS_method, &options.method)) {
+    FlagError("method", "'" + FLAGS_method +
+                            "' is not one of auto, icp, sweep, voting, grid");
+  }
+  const std::string missing = MissingGuessFor(options.method, context.guess);
+  if (!missing.empty()) {
+    FlagError("method", "'" + FLAGS_method + "' needs " + missing +
+                            " in the guess (--x, --y, --theta_deg)");
+  }
+  if (FLAGS_threads < 0) FlagError("threads", "must be >= 0");
+  options.num_threads = FLAGS_threads;
+  if (isatty(fileno(stderr))) {
+    // Long searches tell how far they are, on a terminal only.
+    options.progress = [](const std::string& stage, double fraction) {
+      std::fprintf(stderr, "\r%s %3.0f%%%s", stage.c_str(), 100.0 * fraction,
+                   fraction >= 1.0 ? "\n" : "");
+    };
   }
   options.map_index.points_per_metre = FLAGS_points_per_metre;
   std::string error;
@@ -175,10 +196,15 @@ int RunCalibrate() {
                         CalibrationReport(result, context).dump(2) + "\n");
   }
   std::printf("lrfcal: %s\n", SummaryLine(result).c_str());
+  for (const std::string& note : result.notes) {
+    std::printf("  note      %s\n", note.c_str());
+  }
   if (context.truth) {
-    const Pose2 guess(*context.guess.x, *context.guess.y,
-                      *context.guess.theta_rad);
-    PrintComparison("guess", guess, *context.truth);
+    if (ScenarioOf(context.guess) == Scenario::kA) {
+      const Pose2 guess(*context.guess.x, *context.guess.y,
+                        *context.guess.theta_rad);
+      PrintComparison("guess", guess, *context.truth);
+    }
     PrintComparison("estimate", result.pose, *context.truth);
     std::printf("  %-9s %s\n", "truth", context.truth->ToString().c_str());
   }
@@ -187,13 +213,21 @@ int RunCalibrate() {
     // No walls in view is unusable input, not a pose.
     throw InputError(context.scans_path, 0, result.reason);
   }
-  if (!result.converged || result.bad_fit) {
-    std::fprintf(stderr, "lrfcal: warning: do not trust this pose: %s%s\n",
-                 result.converged ? "" : (result.reason + "; ").c_str(),
-                 result.bad_fit
-                     ? "the fit's error is over 10x the sensor's std "
-                       "(a bad guess, or the map does not match)"
-                     : "");
+  if (!result.converged || result.bad_fit || result.ambiguous) {
+    std::string why;
+    if (!result.converged) why += result.reason + "; ";
+    if (result.bad_fit) {
+      why +=
+          "the fit's error is over 10x the sensor's std (a bad guess, or the "
+          "map does not match); ";
+    }
+    if (result.ambiguous) {
+      why +=
+          "another pose fits as well (a symmetric map: see the candidates); ";
+    }
+    why.resize(why.size() - 2);
+    std::fprintf(stderr, "lrfcal: warning: do not trust this pose: %s\n",
+                 why.c_str());
     return kExitUntrusted;
   }
   return kExitOk;
@@ -211,7 +245,8 @@ const std::vector<Command>& Commands() {
       {"calibrate",
        "find a sensor's pose from its scans and the map",
        {"map", "scans", "sensor", "x", "y", "theta_deg", "loss",
-        "correspondence", "points_per_metre", "truth", "out"},
+        "correspondence", "points_per_metre", "method", "threads", "truth",
+        "out"},
        RunCalibrate},
       {"simulate",
        "simulate sweeps of a sensor at a pose (paper section 4.1)",
@@ -296,16 +331,16 @@ int Main(int argc, char** argv) {
     }
   }
   // A flag that another command owns is a mistake worth saying.
-  for (const char* flag : {"map", "scans", "sensor", "out", "pose", "seed",
-                           "wall_reflectivity", "x", "y", "theta_deg", "loss",
-                           "correspondence", "points_per_metre", "truth"}) {
-    bool known = false;
-    for (const char* f : command->flags)
-      known = known || std::string(f) == flag;
-    if (!known && FlagGiven(flag)) {
-      std::fprintf(stderr, "lrfcal: error: --%s is not a flag of '%s'\n", flag,
-                   command->name);
-      return kExitBadInput;
+  for (const Command& other : Commands()) {
+    for (const char* flag : other.flags) {
+      bool known = false;
+      for (const char* f : command->flags)
+        known = known || std::string(f) == flag;
+      if (!known && FlagGiven(flag)) {
+        std::fprintf(stderr, "lrfcal: error: --%s is not a flag of '%s'\n",
+                     flag, command->name);
+        return kExitBadInput;
+      }
     }
   }
   try {

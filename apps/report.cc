@@ -31,6 +31,15 @@ nlohmann::json CalibrationReport(const CalibrationResult& result,
   report["converged"] = result.converged;
   report["reason"] = result.reason;
   report["bad_fit"] = result.bad_fit;
+  report["ambiguous"] = result.ambiguous;
+  report["notes"] = result.notes;
+  nlohmann::json candidates = nlohmann::json::array();
+  for (const RefinedCandidate& c : result.candidates) {
+    candidates.push_back({{"pose", PoseJson(c.pose)},
+                          {"e_pp_mm", c.rms_error_m * 1e3},
+                          {"method", c.method}});
+  }
+  report["candidates"] = candidates;
   report["runtime_s"] = result.runtime_s;
   report["iterations"] = {{"icp", result.icp_iterations},
                           {"refiner_rounds", result.refiner_rounds},
@@ -46,7 +55,10 @@ nlohmann::json CalibrationReport(const CalibrationResult& result,
       {"normality_alpha", context.options.preprocess.normality_alpha},
       {"sigma_one_return_mm", pre.sigma_one_return_m * 1e3}};
   nlohmann::json timings = nlohmann::json::object();
-  for (const StageTime& t : result.timings) timings[t.stage] = t.seconds;
+  // A stage that ran more than once (refine after each initialiser) adds up.
+  for (const StageTime& t : result.timings) {
+    timings[t.stage] = timings.value(t.stage, 0.0) + t.seconds;
+  }
   report["timings_s"] = timings;
   report["guess"] = {
       {"x", OptionalJson(context.guess.x, 1.0)},
@@ -61,7 +73,9 @@ nlohmann::json CalibrationReport(const CalibrationResult& result,
       {"residual", CorrespondenceName(context.options.refiner.residual)},
       {"icp_correspondence",
        CorrespondenceName(context.options.icp.correspondence)},
-      {"points_per_metre", context.options.map_index.points_per_metre}};
+      {"points_per_metre", context.options.map_index.points_per_metre},
+      {"method", MethodName(context.options.method)},
+      {"threads", context.options.num_threads}};
   nlohmann::json path = nlohmann::json::array();
   for (const Pose2& p : result.icp_path) path.push_back(PoseJson(p));
   report["icp_path"] = path;

@@ -1,4 +1,5 @@
 add_library(lrfcal_core
+  distance_field.cc
   error.cc
   internal/text_fields.cc
   map.cc

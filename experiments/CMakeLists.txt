@@ -1,3 +1,7 @@
 add_executable(lrfcal_bench bench/calibrate_benchmark.cc)
 target_link_libraries(lrfcal_bench PRIVATE lrfcal_solvers benchmark::benchmark)
 target_compile_definitions(lrfcal_bench PRIVATE LRFCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(lrfcal_scenario_study scenario_study.cc)
+target_link_libraries(lrfcal_scenario_study PRIVATE lrfcal_solvers gflags)
+target_compile_definitions(lrfcal_scenario_study PRIVATE LRFCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,6 +1,8 @@
 add_library(lrfcal_solvers
+  angle_sweep.cc
   calibrate.cc
   candidates.cc
+  grid_search.cc
   icp.cc
   parallel.cc
   refiner.cc

@@ -2,8 +2,10 @@
 
 #include <glog/logging.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 
 #include "core/error.h"
 
@@ -18,6 +20,169 @@ double SecondsSince(Clock::time_point start) {
 
 // The fewest beams that can fix three pose parameters.
 constexpr int kMinBeams = 3;
+
+Method DefaultMethod(Scenario scenario) {
+  switch (scenario) {
+    case Scenario::kA:
+      return Method::kIcp;
+    case Scenario::kB:
+      return Method::kSweep;
+    case Scenario::kC:
+      return Method::kVoting;
+    case Scenario::kD:
+      return Method::kGrid;
+  }
+  return Method::kGrid;
+}
+
+// The next initialiser to try when 'method' ended in a bad fit (§3.2: "other
+// case scenarios are applied"), or kAuto when there is none.
+Method FallbackOf(Method method) {
+  switch (method) {
+    case Method::kIcp:
+      return Method::kSweep;  // A -> B: keep the position, drop the heading
+    case Method::kSweep:
+    case Method::kVoting:
+      return Method::kGrid;
+    default:
+      return Method::kAuto;
+  }
+}
+
+// Runs the calibration stages for one sensor; one object per Calibrate call.
+class Dispatcher {
+ public:
+  Dispatcher(const MapIndex& index, const SensorModel& model,
+             const InitialGuess& guess, const CalibrationOptions& options,
+             const std::vector<Eigen::Vector2d>& points,
+             const std::vector<double>& sigmas, CalibrationResult* result)
+      : index_(index),
+        model_(model),
+        guess_(guess),
+        options_(options),
+        points_(points),
+        sigmas_(sigmas),
+        result_(result),
+        truncation_m_(options.truncation_sigmas * model.std_m) {}
+
+  // Initial candidates of 'method', scored, best first.
+  std::vector<Candidate> Propose(Method method) {
+    const Clock::time_point start = Clock::now();
+    std::vector<Candidate> candidates;
+    switch (method) {
+      case Method::kIcp: {
+        const Pose2 guess(*guess_.x, *guess_.y, *guess_.theta_rad);
+        const IcpResult icp = AlignIcp(points_, index_, guess, options_.icp);
+        result_->icp_iterations += icp.iterations;
+        result_->icp_path = icp.path;
+        candidates.push_back({icp.pose,
+                              TruncatedMeanSquaredError(points_, icp.pose,
+                                                        index_, truncation_m_),
+                              "icp"});
+        break;
+      }
+      case Method::kSweep: {
+        // The paper's sweep at the given position, and beside it a grid
+        // search within the position's uncertainty: a position guess metres
+        // off puts ICP from it in another minimum on a cluttered map.
+        const Eigen::Vector2d position(*guess_.x, *guess_.y);
+        AngleSweepOptions sweep = options_.sweep;
+        sweep.num_threads = options_.num_threads;
+        sweep.truncation_m = truncation_m_;
+        candidates = SweepHeadings(points_, index_, position, sweep);
+        GridSearchOptions grid = GridOptions();
+        grid.window.center = position;
+        grid.window.radius_m = options_.position_uncertainty_m;
+        const std::vector<Candidate> nearby =
+            GridIcpSearch(points_, index_, grid);
+        candidates.insert(candidates.end(), nearby.begin(), nearby.end());
+        candidates = SelectDistinct(std::move(candidates),
+                                    options_.refine_candidates, Separation());
+        break;
+      }
+      case Method::kVoting: {
+        VotingOptions voting = options_.voting;
+        voting.num_threads = options_.num_threads;
+        voting.truncation_m = truncation_m_;
+        candidates = VoteForPose(points_, index_, *guess_.theta_rad, voting);
+        break;
+      }
+      case Method::kGrid:
+        candidates = GridIcpSearch(points_, index_, GridOptions());
+        break;
+      case Method::kAuto:
+        LOG(FATAL) << "kAuto is resolved before proposing";
+    }
+    result_->timings.push_back({MethodName(method), SecondsSince(start)});
+    return candidates;
+  }
+
+  // ICP then the refiner from each of the best candidates; the refined ones,
+  // best first, join result->candidates. Returns the best.
+  RefinedCandidate Refine(const std::vector<Candidate>& candidates) {
+    const Clock::time_point start = Clock::now();
+    const int n = std::min<int>(options_.refine_candidates, candidates.size());
+    RefinedCandidate best;
+    best.score = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < n; ++i) {
+      const IcpResult icp =
+          AlignIcp(points_, index_, candidates[i].pose, options_.icp);
+      const RefinerResult refined =
+          lrfcal::Refine(points_, sigmas_, index_, icp.pose, options_.refiner);
+      RefinedCandidate c;
+      c.pose = refined.pose;
+      c.rms_error_m = std::sqrt(refined.mean_squared_error);
+      const TruncatedError stats = TruncatedErrorStats(
+          points_, refined.pose, index_, truncation_m_, /*free_space=*/true);
+      c.score = stats.mean;
+      c.through_wall_fraction =
+          static_cast<double>(stats.through_walls) / points_.size();
+      c.method = candidates[i].method;
+      c.inlier_fraction = static_cast<double>(refined.inliers) / points_.size();
+      result_->candidates.push_back(c);
+      if (c.score < best.score) {
+        best = c;
+        best_refinement_ = refined;
+      }
+    }
+    result_->timings.push_back({"refine", SecondsSince(start)});
+    return best;
+  }
+
+  GridSearchOptions GridOptions() const {
+    GridSearchOptions grid = options_.grid;
+    grid.num_threads = options_.num_threads;
+    grid.truncation_m = truncation_m_;
+    if (options_.progress) {
+      grid.progress = [this](double f) { options_.progress("grid", f); };
+    }
+    return grid;
+  }
+
+  const RefinerResult& best_refinement() const { return best_refinement_; }
+
+  // The paper's test (e_pp over 'bad_fit_factor' stds).
+  bool BadFit(const RefinedCandidate& c) const {
+    return c.rms_error_m > options_.bad_fit_factor * model_.std_m;
+  }
+  // Worth trying the next initialiser for: the paper's test, or too few
+  // beams explained (near a wall, and not seen through another).
+  bool Suspect(const RefinedCandidate& c) const {
+    return BadFit(c) || c.inlier_fraction - c.through_wall_fraction <
+                            options_.min_inlier_fraction;
+  }
+
+ private:
+  const MapIndex& index_;
+  const SensorModel& model_;
+  const InitialGuess& guess_;
+  const CalibrationOptions& options_;
+  const std::vector<Eigen::Vector2d>& points_;
+  const std::vector<double>& sigmas_;
+  CalibrationResult* result_;
+  const double truncation_m_;
+  RefinerResult best_refinement_;
+};
 
 }  // namespace
 
@@ -44,15 +209,67 @@ const char* ScenarioName(Scenario scenario) {
   return "?";
 }
 
+const char* MethodName(Method method) {
+  switch (method) {
+    case Method::kAuto:
+      return "auto";
+    case Method::kIcp:
+      return "icp";
+    case Method::kSweep:
+      return "sweep";
+    case Method::kVoting:
+      return "voting";
+    case Method::kGrid:
+      return "grid";
+  }
+  return "?";
+}
+
+bool ParseMethod(const std::string& text, Method* method) {
+  for (Method m : {Method::kAuto, Method::kIcp, Method::kSweep, Method::kVoting,
+                   Method::kGrid}) {
+    if (text == MethodName(m)) {
+      *method = m;
+      return true;
+    }
+  }
+  return false;
+}
+
+std::string MissingGuessFor(Method method, const InitialGuess& guess) {
+  const bool position = guess.x && guess.y;
+  switch (method) {
+    case Method::kIcp:
+      return position && guess.theta_rad ? "" : "x, y and theta";
+    case Method::kSweep:
+      return position ? "" : "x and y";
+    case Method::kVoting:
+      return guess.theta_rad ? "" : "theta";
+    default:
+      return "";
+  }
+}
+
 bool CalibrationOptions::IsValid(std::string* error) const {
   if (!preprocess.IsValid(error) || !map_index.IsValid(error) ||
-      !icp.IsValid(error) || !refiner.IsValid(error)) {
+      !icp.IsValid(error) || !refiner.IsValid(error) || !sweep.IsValid(error) ||
+      !voting.IsValid(error) || !grid.IsValid(error)) {
     return false;
   }
-  if (!(bad_fit_factor > 0.0)) {
-    if (error != nullptr) *error = "bad_fit_factor must be positive";
+  auto fail = [error](const char* text) {
+    if (error != nullptr) *error = text;
     return false;
+  };
+  if (!(bad_fit_factor > 0.0)) return fail("bad_fit_factor must be positive");
+  if (!(truncation_sigmas > 0.0))
+    return fail("truncation_sigmas must be positive");
+  if (refine_candidates < 1) return fail("refine_candidates must be >= 1");
+  if (!(min_inlier_fraction >= 0.0 && min_inlier_fraction <= 1.0)) {
+    return fail("min_inlier_fraction must be in [0, 1]");
   }
+  if (!(position_uncertainty_m > 0.0))
+    return fail("position_uncertainty_m must be positive");
+  if (num_threads < 0) return fail("num_threads must be >= 0");
   return true;
 }
 
@@ -65,53 +282,131 @@ CalibrationResult Calibrate(const MapIndex& index, const Scans& scans,
   const Clock::time_point start = Clock::now();
   CalibrationResult result;
   result.scenario = ScenarioOf(guess);
-  if (result.scenario != Scenario::kA) {
+  if (guess.x.has_value() != guess.y.has_value()) {
+    result.notes.push_back(
+        std::string("only ") + (guess.x ? "x" : "y") +
+        " was given: a lone coordinate is no position, so the position counts "
+        "as unknown (scenario " +
+        ScenarioName(result.scenario) + ")");
+  }
+  Method method = options.method == Method::kAuto
+                      ? DefaultMethod(result.scenario)
+                      : options.method;
+  const std::string missing = MissingGuessFor(method, guess);
+  if (!missing.empty()) {
     throw InputError("initial guess", 0,
-                     std::string("scenario ") + ScenarioName(result.scenario) +
-                         " (x, y and theta not all given) is not supported "
-                         "yet: this version needs the full guess (scenario A)");
+                     std::string("method '") + MethodName(method) + "' needs " +
+                         missing + " in the guess");
   }
 
   Clock::time_point stage = Clock::now();
   result.preprocessed = Preprocess(scans, model, options.preprocess);
   result.timings.push_back({"preprocess", SecondsSince(stage)});
   result.beams_used = static_cast<int>(result.preprocessed.size());
-  result.pose = Pose2(*guess.x, *guess.y, *guess.theta_rad);
+  if (guess.x && guess.y) {
+    result.pose = Pose2(*guess.x, *guess.y, guess.theta_rad.value_or(0.0));
+  }
   if (result.beams_used < kMinBeams) {
     result.reason = "only " + std::to_string(result.beams_used) +
                     " usable beams after preprocessing; a pose needs " +
                     std::to_string(kMinBeams);
+    result.bad_fit = true;
     result.runtime_s = SecondsSince(start);
     return result;
   }
   const std::vector<Eigen::Vector2d> points = result.preprocessed.Points();
+  Dispatcher dispatcher(index, model, guess, options, points,
+                        result.preprocessed.range_std_m, &result);
 
-  stage = Clock::now();
-  const IcpResult icp = AlignIcp(points, index, result.pose, options.icp);
-  result.timings.push_back({"icp", SecondsSince(stage)});
-  result.icp_iterations = icp.iterations;
-  result.icp_path = icp.path;
+  RefinedCandidate best;
+  RefinerResult best_refinement;
+  bool have_best = false;
+  while (true) {
+    const std::vector<Candidate> proposed = dispatcher.Propose(method);
+    if (!proposed.empty()) {
+      const RefinedCandidate c = dispatcher.Refine(proposed);
+      if (!have_best || c.score < best.score) {
+        best = c;
+        best_refinement = dispatcher.best_refinement();
+        have_best = true;
+      }
+    }
+    const bool bad = !have_best || dispatcher.Suspect(best);
+    const Method next = FallbackOf(method);
+    if (options.method != Method::kAuto || next == Method::kAuto) break;
+    if (!bad) {
+      // A good ICP fit can still be the wrong one of two look-alike places
+      // within the guess's uncertainty (two corners, a row of pillars): the
+      // search of scenario B around the guess finds the other, and the
+      // ambiguity test below then says so.
+      if (method != Method::kIcp || !options.verify_guess) break;
+      method = next;
+      continue;
+    }
+    char note[200];
+    std::snprintf(
+        note, sizeof(note),
+        "%s ended with e_pp %.0f mm and %.0f%% of the beams on walls: "
+        "fell back to %s",
+        MethodName(method), have_best ? best.rms_error_m * 1e3 : 0.0,
+        have_best ? 100.0 * (best.inlier_fraction - best.through_wall_fraction)
+                  : 0.0,
+        MethodName(next));
+    result.notes.push_back(note);
+    method = next;
+  }
 
-  stage = Clock::now();
-  const RefinerResult refined = Refine(points, result.preprocessed.range_std_m,
-                                       index, icp.pose, options.refiner);
-  result.timings.push_back({"refine", SecondsSince(stage)});
-
-  result.method = "icp+ceres";
-  result.pose = refined.pose;
-  result.converged = refined.converged;
-  result.reason = refined.reason;
-  result.refiner_rounds = refined.rounds;
-  result.solver_iterations = refined.solver_iterations;
-  result.inliers = refined.inliers;
-  result.rms_error_m = std::sqrt(refined.mean_squared_error);
-  result.bad_fit = result.rms_error_m > options.bad_fit_factor * model.std_m;
-  if (refined.inliers < kMinBeams) {
+  std::stable_sort(result.candidates.begin(), result.candidates.end(),
+                   [](const RefinedCandidate& a, const RefinedCandidate& b) {
+                     return a.score < b.score;
+                   });
+  if (!have_best) {
+    result.reason =
+        "no initial pose to refine (no grid position inside the walls?)";
+    result.bad_fit = true;
+    result.runtime_s = SecondsSince(start);
+    return result;
+  }
+  // Ambiguity: the first refined candidate distinct from the best, against
+  // the best's statistical margin.
+  const TruncatedError best_stats = TruncatedErrorStats(
+      points, best.pose, index, options.truncation_sigmas * model.std_m,
+      /*free_space=*/true);
+  const double distinct_m = std::max(0.5, 5.0 * model.std_m);
+  for (const RefinedCandidate& c : result.candidates) {
+    const PoseError e = ComparePoses(best.pose, c.pose);
+    if (e.position_m <= distinct_m && e.heading_rad <= DegToRad(5.0)) continue;
+    result.ambiguous =
+        c.score <= best_stats.mean + 3.0 * best_stats.standard_error;
+    break;
+  }
+  result.method = best.method;
+  result.pose = best.pose;
+  result.converged = best_refinement.converged;
+  result.reason = best_refinement.reason;
+  result.refiner_rounds = best_refinement.rounds;
+  result.solver_iterations = best_refinement.solver_iterations;
+  result.inliers = best_refinement.inliers;
+  result.rms_error_m = best.rms_error_m;
+  result.bad_fit = dispatcher.BadFit(best);
+  if (result.inliers < kMinBeams) {
     result.converged = false;
     result.reason = "fewer than " + std::to_string(kMinBeams) +
                     " beams end near a wall: are the walls in view mapped?";
   }
   result.runtime_s = SecondsSince(start);
+  return result;
+}
+
+CalibrationResult Calibrate(const Map& map, const Scans& scans,
+                            const SensorModel& model, const InitialGuess& guess,
+                            const CalibrationOptions& options) {
+  const Clock::time_point start = Clock::now();
+  const MapIndex index(map, options.map_index);
+  const double index_seconds = SecondsSince(start);
+  CalibrationResult result = Calibrate(index, scans, model, guess, options);
+  result.timings.insert(result.timings.begin(), {"map_index", index_seconds});
+  result.runtime_s += index_seconds;
   return result;
 }
 

@@ -1,6 +1,7 @@
 #ifndef LRFCAL_SOLVERS_CALIBRATE_H_
 #define LRFCAL_SOLVERS_CALIBRATE_H_
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -11,8 +12,11 @@
 #include "core/preprocess.h"
 #include "core/scan.h"
 #include "core/sensor_model.h"
+#include "solvers/angle_sweep.h"
+#include "solvers/grid_search.h"
 #include "solvers/icp.h"
 #include "solvers/refiner.h"
+#include "solvers/voting.h"
 
 namespace lrfcal {
 
@@ -30,16 +34,79 @@ enum class Scenario { kA, kB, kC, kD };
 Scenario ScenarioOf(const InitialGuess& guess);
 const char* ScenarioName(Scenario scenario);
 
+// The initialiser that proposes poses for the refiner.
+enum class Method {
+  kAuto,    // by scenario: A icp, B sweep, C voting, D grid
+  kIcp,     // ICP from the full guess (§3.2)
+  kSweep,   // ICP from the guessed position at many headings (§3.3)
+  kVoting,  // back-projection votes around the guessed heading (§3.4)
+  kGrid,    // ICP from a grid of poses over the map (§6, Figure 10)
+};
+const char* MethodName(Method method);
+// "auto", "icp", "sweep", "voting", "grid"; false for anything else.
+bool ParseMethod(const std::string& text, Method* method);
+// The parts of the guess 'method' needs and 'guess' lacks ("x and y"), or ""
+// when it has them (kAuto and kGrid need nothing).
+std::string MissingGuessFor(Method method, const InitialGuess& guess);
+
 struct CalibrationOptions {
   PreprocessOptions preprocess;
   MapIndexOptions map_index;
   IcpOptions icp;
   RefinerOptions refiner;
+  AngleSweepOptions sweep;
+  VotingOptions voting;
+  GridSearchOptions grid;
+  // kAuto picks by scenario and falls back (A -> B -> D, B -> D, C -> D)
+  // while the fit is bad; a forced method runs alone.
+  Method method = Method::kAuto;
   // The paper's sign of a bad guess (§3.2): the fit's RMS error ends this
   // many times above the sensor's one-sweep std.
   double bad_fit_factor = 10.0;
+  // Beyond the paper's test, a fit also counts as bad (and auto falls
+  // back) when fewer than this fraction of the beams end within 3 stds of a
+  // wall without crossing another: ICP trapped a wall or a pillar row away
+  // from the truth can keep e_pp under 10 stds. At the true pose, beams
+  // miss only on unmapped objects.
+  double min_inlier_fraction = 0.9;
+  // Candidates are compared by Eq. 1 with each beam's squared distance
+  // capped at this many sensor stds (TruncatedErrorStats; refined ones also
+  // pay the cap for each beam that would pass through a wall), so that
+  // unmapped objects cost the cap instead of deciding the ranking. Sets the
+  // initialisers' truncation_m.
+  double truncation_sigmas = 5.0;
+  // How far a given position may be from the truth: scenario B (and A's
+  // fallback to it) also searches the grid of poses within this radius. The
+  // paper's scenario B guess is 5.5 m off.
+  double position_uncertainty_m = 6.0;
+  // Scenario A also searches around its guess (as scenario B does) even
+  // when ICP fits well, so that a look-alike place within
+  // 'position_uncertainty_m' is reported as an ambiguity rather than
+  // silently taken or missed. Costs tens of milliseconds; false gives the
+  // paper's ICP-only scenario A in about 2 ms.
+  bool verify_guess = true;
+  // How many distinct candidates of an initialiser are refined. Ranking
+  // on unrefined scores loses the truth now and then on a cluttered map;
+  // refining all 8 that voting proposes recovered every such case (voting
+  // study over 200 poses on the basement map).
+  int refine_candidates = 8;
+  // Threads for the initialisers (0: every core); results do not depend on
+  // it. Sets the initialisers' num_threads.
+  int num_threads = 0;
+  // Told (stage, fraction done) during long stages; may be empty.
+  std::function<void(const std::string&, double)> progress;
 
   bool IsValid(std::string* error) const;
+};
+
+// A refined candidate, as the report lists it.
+struct RefinedCandidate {
+  Pose2 pose;
+  double rms_error_m = 0.0;            // root of Eq. 1
+  double score = 0.0;                  // TruncatedMeanSquaredError, m^2
+  std::string method;                  // the initialiser that proposed it
+  double inlier_fraction = 0.0;        // beams within 3 stds of a wall
+  double through_wall_fraction = 0.0;  // beams that would cross a wall
 };
 
 struct StageTime {
@@ -50,7 +117,7 @@ struct StageTime {
 struct CalibrationResult {
   Pose2 pose;  // T_map_sensor
   Scenario scenario = Scenario::kA;
-  std::string method;  // initialiser + refiner, e.g. "icp+ceres"
+  std::string method;  // the initialiser whose candidate won, e.g. "icp"
   bool converged = false;
   std::string reason;  // why it did or did not converge
 
@@ -58,6 +125,11 @@ struct CalibrationResult {
   double rms_error_m = 0.0;
   // rms_error_m > bad_fit_factor * model std: the guess was bad.
   bool bad_fit = false;
+  // Another distinct pose (over max(0.5 m, 5 sensor stds) or 5 degrees
+  // away) fits within 3 standard errors of the best score: the map looks
+  // the same from both (a symmetric room, repeated rooms). Both are in
+  // 'candidates'; the scan alone cannot tell which is right.
+  bool ambiguous = false;
   int icp_iterations = 0;
   int refiner_rounds = 0;
   int solver_iterations = 0;
@@ -65,17 +137,29 @@ struct CalibrationResult {
   int inliers = 0;
 
   PreprocessedScan preprocessed;  // counts of the beams kept and dropped
+  // Every refined candidate, best first (the winner is the first).
+  std::vector<RefinedCandidate> candidates;
+  // What the dispatcher decided beyond the obvious: fallbacks taken, a lone
+  // coordinate ignored.
+  std::vector<std::string> notes;
   std::vector<Pose2> icp_path;
-  std::vector<StageTime> timings;  // preprocess, icp, refine
+  std::vector<StageTime> timings;  // preprocess, each initialiser, refine
   double runtime_s = 0.0;
 };
 
 // Finds the sensor's pose T_map_sensor from its sweeps 'scans' and the map in
-// 'index' (paper §3): preprocessing (§3.1), an initialiser picked by the
-// scenario, then the Ceres refinement. Throws InputError for a scenario this
-// version cannot run. A fit that fails is data, not an error: see
-// 'converged' and 'reason'.
+// 'index' (paper §3): preprocessing (§3.1), the initialiser the scenario (or
+// options.method) picks, then the Ceres refinement of its best candidates.
+// Throws InputError when a forced method lacks the part of the guess it
+// needs. A fit that fails is data, not an error: see 'converged', 'bad_fit'
+// and 'reason'.
 CalibrationResult Calibrate(const MapIndex& index, const Scans& scans,
+                            const SensorModel& model, const InitialGuess& guess,
+                            const CalibrationOptions& options);
+
+// The same, building the map index first (once per call: reuse a MapIndex
+// for many sensors on one map).
+CalibrationResult Calibrate(const Map& map, const Scans& scans,
                             const SensorModel& model, const InitialGuess& guess,
                             const CalibrationOptions& options);
 

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <tuple>
 
+#include "core/simulator.h"
+
 namespace lrfcal {
 
 std::vector<Candidate> SelectDistinct(std::vector<Candidate> candidates,
@@ -33,19 +35,58 @@ std::vector<Candidate> SelectDistinct(std::vector<Candidate> candidates,
   return kept;
 }
 
+std::vector<Eigen::Vector2d> Subsample(
+    const std::vector<Eigen::Vector2d>& points, int max_count) {
+  if (max_count <= 0 || static_cast<int>(points.size()) <= max_count)
+    return points;
+  // Evenly spaced fractional positions, so that exactly 'max_count' remain.
+  std::vector<Eigen::Vector2d> kept(max_count);
+  for (int k = 0; k < max_count; ++k) {
+    kept[k] = points[static_cast<size_t>(k) * points.size() / max_count];
+  }
+  return kept;
+}
+
+TruncatedError TruncatedErrorStats(
+    const std::vector<Eigen::Vector2d>& points_sensor,
+    const Pose2& T_map_sensor, const MapIndex& index, double truncation_m,
+    bool free_space) {
+  CHECK_GT(truncation_m, 0.0);
+  TruncatedError result;
+  const size_t n = points_sensor.size();
+  if (n == 0) return result;
+  const Eigen::Matrix2d rotation = T_map_sensor.rotation();
+  const double cap = truncation_m * truncation_m;
+  double sum = 0.0, sum_squares = 0.0;
+  for (const Eigen::Vector2d& p : points_sensor) {
+    const Eigen::Vector2d q = rotation * p + T_map_sensor.translation();
+    double e = std::min(cap, std::pow(index.NearestOnSegments(q).distance, 2));
+    if (free_space) {
+      const double range = p.norm();
+      const RayHit hit = CastRay(index.map(), T_map_sensor.translation(),
+                                 (rotation * p) / range);
+      if (hit.segment >= 0 && hit.range_m < range - truncation_m) {
+        e = cap;
+        ++result.through_walls;
+      }
+    }
+    sum += e;
+    sum_squares += e * e;
+  }
+  result.mean = sum / n;
+  if (n > 1) {
+    const double variance =
+        std::max(0.0, (sum_squares - sum * result.mean) / (n - 1));
+    result.standard_error = std::sqrt(variance / n);
+  }
+  return result;
+}
+
 double TruncatedMeanSquaredError(
     const std::vector<Eigen::Vector2d>& points_sensor,
     const Pose2& T_map_sensor, const MapIndex& index, double truncation_m) {
-  CHECK_GT(truncation_m, 0.0);
-  if (points_sensor.empty()) return 0.0;
-  const Eigen::Matrix2d rotation = T_map_sensor.rotation();
-  const double cap = truncation_m * truncation_m;
-  double sum = 0.0;
-  for (const Eigen::Vector2d& p : points_sensor) {
-    const Eigen::Vector2d q = rotation * p + T_map_sensor.translation();
-    sum += std::min(cap, std::pow(index.NearestOnSegments(q).distance, 2));
-  }
-  return sum / points_sensor.size();
+  return TruncatedErrorStats(points_sensor, T_map_sensor, index, truncation_m)
+      .mean;
 }
 
 }  // namespace lrfcal

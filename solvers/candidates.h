@@ -39,6 +39,28 @@ double TruncatedMeanSquaredError(
     const std::vector<Eigen::Vector2d>& points_sensor,
     const Pose2& T_map_sensor, const MapIndex& index, double truncation_m);
 
+// 'max_count' of 'points' at evenly spaced indices (all of them when there
+// are no more, or max_count <= 0): a spread-out subsample of a scan.
+std::vector<Eigen::Vector2d> Subsample(
+    const std::vector<Eigen::Vector2d>& points, int max_count);
+
+// TruncatedMeanSquaredError with its standard error (the spread of the
+// per-beam capped squared distances over sqrt(N)): how far apart two poses'
+// scores must be before the scan tells them apart. With 'free_space', a
+// beam whose ray crosses a mapped wall more than 'truncation_m' before its
+// end point costs the cap too: light does not pass through walls, so a pose
+// from which the sensor would see through walls is not explained by them,
+// however close its end points come to some wall.
+struct TruncatedError {
+  double mean = 0.0;  // m^2
+  double standard_error = 0.0;
+  int through_walls = 0;  // beams crossing a wall (with 'free_space' only)
+};
+TruncatedError TruncatedErrorStats(
+    const std::vector<Eigen::Vector2d>& points_sensor,
+    const Pose2& T_map_sensor, const MapIndex& index, double truncation_m,
+    bool free_space = false);
+
 }  // namespace lrfcal
 
 #endif  // LRFCAL_SOLVERS_CANDIDATES_H_

@@ -6,6 +6,8 @@
 #include <Eigen/SVD>
 #include <cmath>
 
+#include "solvers/parallel.h"
+
 namespace lrfcal {
 
 bool IcpOptions::IsValid(std::string* error) const {
@@ -18,6 +20,12 @@ bool IcpOptions::IsValid(std::string* error) const {
     return false;
   }
   return true;
+}
+
+IcpOptions SearchIcpOptions() {
+  IcpOptions options;
+  options.max_iterations = 50;
+  return options;
 }
 
 Pose2 SolveRigidTransform(const std::vector<Eigen::Vector2d>& source,
@@ -96,6 +104,24 @@ IcpResult AlignIcp(const std::vector<Eigen::Vector2d>& points_sensor,
   result.mean_squared_error = MeanSquaredError(points_sensor, result.pose,
                                                index, options.correspondence);
   return result;
+}
+
+std::vector<Candidate> AlignIcpFromEach(
+    const std::vector<Eigen::Vector2d>& points_sensor, const MapIndex& index,
+    const std::vector<Pose2>& starts, const IcpOptions& options,
+    int max_icp_points, double truncation_m, int num_threads,
+    const std::string& method) {
+  const std::vector<Eigen::Vector2d> icp_points =
+      Subsample(points_sensor, max_icp_points);
+  std::vector<Candidate> candidates(starts.size());
+  ParallelFor(static_cast<int>(starts.size()), num_threads, [&](int i) {
+    const IcpResult icp = AlignIcp(icp_points, index, starts[i], options);
+    candidates[i].pose = icp.pose;
+    candidates[i].score =
+        TruncatedMeanSquaredError(points_sensor, icp.pose, index, truncation_m);
+    candidates[i].method = method;
+  });
+  return candidates;
 }
 
 }  // namespace lrfcal

@@ -7,6 +7,7 @@
 
 #include "core/map_index.h"
 #include "core/pose2.h"
+#include "solvers/candidates.h"
 
 namespace lrfcal {
 
@@ -24,6 +25,9 @@ struct IcpOptions {
 
   bool IsValid(std::string* error) const;
 };
+
+// ICP options for the many starts of a search: at most 50 iterations.
+IcpOptions SearchIcpOptions();
 
 struct IcpResult {
   Pose2 pose;  // T_map_sensor
@@ -47,6 +51,18 @@ Pose2 SolveRigidTransform(const std::vector<Eigen::Vector2d>& source,
 IcpResult AlignIcp(const std::vector<Eigen::Vector2d>& points_sensor,
                    const MapIndex& index, const Pose2& initial,
                    const IcpOptions& options);
+
+// AlignIcp from each of 'starts', in parallel on up to 'num_threads'
+// (0: every core), on a subsample of at most 'max_icp_points' beams (all
+// when <= 0: a search only needs the basin, the refiner finishes); each
+// result scored on every beam by TruncatedMeanSquaredError with
+// 'truncation_m' and labelled 'method'. One candidate per start, in the
+// order of 'starts' whatever the thread count.
+std::vector<Candidate> AlignIcpFromEach(
+    const std::vector<Eigen::Vector2d>& points_sensor, const MapIndex& index,
+    const std::vector<Pose2>& starts, const IcpOptions& options,
+    int max_icp_points, double truncation_m, int num_threads,
+    const std::string& method);
 
 }  // namespace lrfcal
 

@@ -25,3 +25,7 @@ target_compile_definitions(lrfcal_cli_test PRIVATE LRFCAL_BINARY="$<TARGET_FILE:
 add_dependencies(lrfcal_cli_test lrfcal)
 lrfcal_add_test(voting_test lrfcal_solvers)
 target_compile_definitions(voting_test PRIVATE LRFCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+lrfcal_add_test(parallel_test lrfcal_solvers)
+lrfcal_add_test(candidates_test lrfcal_solvers)
+lrfcal_add_test(distance_field_test lrfcal_core)
+lrfcal_add_test(search_test lrfcal_solvers)

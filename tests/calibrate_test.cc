@@ -32,17 +32,26 @@ TEST(ScenarioOf, WhichPartsAreGivenPickTheScenario) {
   EXPECT_EQ(ScenarioOf(Guess({}, 2, {})), Scenario::kD);
 }
 
-TEST(Calibrate, IncompleteGuessIsAClearErrorForNow) {
+TEST(Calibrate, ForcedMethodNeedsItsPartOfTheGuess) {
   const Map map = test::RoomMap();
   const MapIndex index(map, MapIndexOptions());
   const Scans scans =
       Simulate(map, Pose2(3, 2, 0), SensorModel::Sim180(), SimulatorOptions());
+  CalibrationOptions options;
+  options.method = Method::kSweep;
+  EXPECT_TRUE(test::ThrowsInputError(
+      [&] {
+        Calibrate(index, scans, SensorModel::Sim180(), Guess({}, {}, 10),
+                  options);
+      },
+      {"'sweep' needs x and y"}));
+  options.method = Method::kVoting;
   EXPECT_TRUE(test::ThrowsInputError(
       [&] {
         Calibrate(index, scans, SensorModel::Sim180(), Guess(3, 2, {}),
-                  CalibrationOptions());
+                  options);
       },
-      {"scenario B", "not supported"}));
+      {"'voting' needs theta"}));
 }
 
 TEST(Calibrate, NoWallsInViewIsNotConverged) {
@@ -59,6 +68,128 @@ TEST(Calibrate, NoWallsInViewIsNotConverged) {
   EXPECT_NE(result.reason.find("near a wall"), std::string::npos)
       << result.reason;
   EXPECT_TRUE(result.bad_fit);
+}
+
+bool HasStage(const CalibrationResult& r, const std::string& stage) {
+  for (const StageTime& t : r.timings) {
+    if (t.stage == stage) return true;
+  }
+  return false;
+}
+
+class DispatcherTest : public ::testing::Test {
+ protected:
+  DispatcherTest()
+      : map_(test::RoomMap()),
+        index_(map_, MapIndexOptions()),
+        model_(SensorModel::Sim180()),
+        truth_(8.3, 2.7, DegToRad(140.0)),
+        limit_(test::PredictPoseStd(map_, truth_, model_)) {
+    SimulatorOptions sim;
+    sim.seed = 21;
+    scans_ = Simulate(map_, truth_, model_, sim);
+  }
+
+  CalibrationResult Run(
+      const InitialGuess& guess,
+      const CalibrationOptions& options = CalibrationOptions()) {
+    return Calibrate(index_, scans_, model_, guess, options);
+  }
+
+  bool Right(const CalibrationResult& r) const {
+    return test::PosesNear(truth_, r.pose, 4 * limit_.position_m,
+                           4 * limit_.heading_rad);
+  }
+
+  Map map_;
+  MapIndex index_;
+  SensorModel model_;
+  Pose2 truth_;
+  test::PredictedStd limit_;
+  Scans scans_;
+};
+
+TEST_F(DispatcherTest, EachSubsetOfTheGuessRunsItsScenario) {
+  struct Expect {
+    InitialGuess guess;
+    Scenario scenario;
+    const char* stage;  // the initialiser the scenario starts with
+  };
+  const std::vector<Expect> cases = {
+      {Guess(9.5, 2.0, 128), Scenario::kA, "icp"},
+      {Guess(9.5, 2.0, {}), Scenario::kB, "sweep"},
+      {Guess({}, {}, 128), Scenario::kC, "voting"},
+      {Guess({}, {}, {}), Scenario::kD, "grid"},
+  };
+  for (const Expect& e : cases) {
+    const CalibrationResult r = Run(e.guess);
+    EXPECT_EQ(r.scenario, e.scenario);
+    EXPECT_TRUE(HasStage(r, e.stage)) << e.stage;
+    EXPECT_TRUE(Right(r)) << ScenarioName(e.scenario);
+    EXPECT_TRUE(r.converged) << r.reason;
+    EXPECT_FALSE(r.ambiguous);
+    ASSERT_FALSE(r.candidates.empty());
+    // The winner heads the candidate list, and the list is best first.
+    EXPECT_EQ(r.candidates[0].pose.x(), r.pose.x());
+    for (size_t i = 1; i < r.candidates.size(); ++i) {
+      EXPECT_GE(r.candidates[i].score, r.candidates[i - 1].score);
+    }
+  }
+}
+
+TEST_F(DispatcherTest, ALoneCoordinateCountsAsUnknownPositionAndIsNoted) {
+  const CalibrationResult r = Run(Guess(9.5, {}, 128));
+  EXPECT_EQ(r.scenario, Scenario::kC);
+  ASSERT_FALSE(r.notes.empty());
+  EXPECT_NE(r.notes[0].find("lone coordinate"), std::string::npos)
+      << r.notes[0];
+  EXPECT_TRUE(Right(r));
+}
+
+TEST_F(DispatcherTest, ForcedMethodRunsAlone) {
+  CalibrationOptions options;
+  options.method = Method::kGrid;
+  const CalibrationResult r = Run(Guess(9.5, 2.0, 128), options);
+  EXPECT_EQ(r.scenario, Scenario::kA);
+  EXPECT_TRUE(HasStage(r, "grid"));
+  EXPECT_FALSE(HasStage(r, "icp"));
+  EXPECT_TRUE(Right(r));
+}
+
+TEST_F(DispatcherTest, SameResultForAnyThreadCount) {
+  CalibrationOptions one, two;
+  one.num_threads = 1;
+  two.num_threads = 2;
+  const CalibrationResult a = Run(Guess({}, {}, {}), one);
+  const CalibrationResult b = Run(Guess({}, {}, {}), two);
+  EXPECT_EQ(a.pose.x(), b.pose.x());
+  EXPECT_EQ(a.pose.y(), b.pose.y());
+  EXPECT_EQ(a.pose.theta(), b.pose.theta());
+  ASSERT_EQ(a.candidates.size(), b.candidates.size());
+  for (size_t i = 0; i < a.candidates.size(); ++i) {
+    EXPECT_EQ(a.candidates[i].score, b.candidates[i].score);
+  }
+}
+
+TEST(Dispatcher, BadFullGuessFallsBackAndRecovers) {
+  // On the pillared basement, ICP from this guess (3.9 m and 12 degrees
+  // off) ends 5.5 m away with a third of the beams off the walls: the
+  // paper's cue to try scenario B.
+  const Map map = LoadMap(std::string(LRFCAL_SOURCE_DIR) +
+                          "/experiments/maps/iter_basement.csv");
+  const MapIndex index(map, MapIndexOptions());
+  const Pose2 truth(33.75, 1.0, DegToRad(90.0));
+  const Scans scans =
+      Simulate(map, truth, SensorModel::Sim180(), SimulatorOptions());
+  CalibrationOptions options;
+  options.verify_guess = false;  // so that only a bad fit leads on to B
+  const CalibrationResult r = Calibrate(index, scans, SensorModel::Sim180(),
+                                        Guess(29.9, 0.4, 102.1), options);
+  ASSERT_FALSE(r.notes.empty());
+  EXPECT_NE(r.notes[0].find("fell back to sweep"), std::string::npos)
+      << r.notes[0];
+  EXPECT_TRUE(test::PosesNear(truth, r.pose, 0.02, DegToRad(0.2)));
+  EXPECT_FALSE(r.bad_fit);
 }
 
 // Scenario A end to end on the shipped maps, at the paper's true poses.
@@ -142,9 +273,28 @@ TEST_P(ShippedMapTest, GuessesOffByPaperMagnitudesConvergeOrSayTheyDidNot) {
         << "silent wrong pose from guess " << guess.ToString() << ": "
         << r.pose.ToString() << ", e_pp " << r.rms_error_m;
   }
-  // Measured over 200 such guesses: 100% right on the asymmetric map, 61% on
-  // the pillared basement (its repeating pillars trap ICP), the rest flagged.
-  EXPECT_GE(right, trials / 2);
+  // ICP alone is right from 100% of such guesses on the asymmetric map and
+  // 61% on the pillared basement (measured over 200); the fallbacks and the
+  // search around the guess recover the others.
+  EXPECT_GE(right, trials - 1);
+}
+
+TEST_P(ShippedMapTest, ScenariosBCDFromThePapersPartialGuesses) {
+  SimulatorOptions sim;
+  sim.seed = 5;
+  const Scans scans = Simulate(map_, GetParam().truth, model_, sim);
+  const Pose2& g = GetParam().paper_guess;
+  for (const InitialGuess& guess :
+       {Guess(g.x(), g.y(), {}), Guess({}, {}, RadToDeg(g.theta())),
+        Guess({}, {}, {})}) {
+    const CalibrationResult r =
+        Calibrate(index_, scans, model_, guess, CalibrationOptions());
+    EXPECT_TRUE(test::PosesNear(GetParam().truth, r.pose, 4 * limit_.position_m,
+                                4 * limit_.heading_rad))
+        << "scenario " << ScenarioName(r.scenario);
+    EXPECT_TRUE(r.converged) << r.reason;
+    EXPECT_FALSE(r.ambiguous || r.bad_fit);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(

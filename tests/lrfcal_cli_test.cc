@@ -108,9 +108,9 @@ TEST(LrfcalCli, MissingFileAndIncompleteGuessExit2) {
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_NE(missing.err.find("/nonexistent/map.csv"), std::string::npos);
   CommandRun partial =
-      Lrfcal("calibrate --map=" + map + " --scans=x --x=1 --y=2");
+      Lrfcal("calibrate --map=" + map + " --scans=x --x=1 --method=sweep");
   EXPECT_EQ(partial.exit_code, 2);
-  EXPECT_NE(partial.err.find("scenario A only"), std::string::npos)
+  EXPECT_NE(partial.err.find("'sweep' needs x and y"), std::string::npos)
       << partial.err;
 }
 

@@ -1,9 +1,11 @@
 // Scenario A speed and accuracy (foundation issue): one sim180 sweep and 100
 // averaged sweeps at the paper's true poses on both shipped maps, from the
 // paper's guesses, with the exact segment grid (default) and the paper's
-// kd-tree over sampled points. Each iteration calibrates the next of
-// kDatasets simulated data sets (different seeds); the counters give the
-// errors over those data sets. Also the cost of one nearest-wall query.
+// kd-tree over sampled points; ICP and the refiner only (verify_guess off),
+// and once with the default search around the guess. Each iteration calibrates
+// the next of kDatasets simulated data sets (different seeds); the counters
+// give the errors over those data sets. Also the cost of one nearest-wall
+// query.
 //
 //   make bench   (or build/experiments/lrfcal_bench --benchmark_filter=...)
 
@@ -48,12 +50,13 @@ std::string MapPath(const std::string& name) {
 }
 
 void BM_ScenarioA(benchmark::State& state, const Case& c, int sweeps,
-                  Correspondence correspondence) {
+                  Correspondence correspondence, bool verify_guess) {
   const Map map = LoadMap(MapPath(c.map_name));
   const SensorModel model = SensorModel::Sim180();
   CalibrationOptions options;
   options.icp.correspondence = correspondence;
   options.refiner.residual = correspondence;
+  options.verify_guess = verify_guess;
   const MapIndex index(map, options.map_index);
   std::vector<Scans> datasets;
   for (int k = 0; k < kDatasets; ++k) {
@@ -91,7 +94,8 @@ void BM_ScenarioA(benchmark::State& state, const Case& c, int sweeps,
   };
   state.counters["rms_err_mm"] = rms(position_errors) * 1e3;
   state.counters["max_err_mm"] =
-      *std::max_element(position_errors.begin(), position_errors.begin() + n) * 1e3;
+      *std::max_element(position_errors.begin(), position_errors.begin() + n) *
+      1e3;
   state.counters["rms_err_deg"] = RadToDeg(rms(heading_errors));
   state.counters["max_err_deg"] = RadToDeg(
       *std::max_element(heading_errors.begin(), heading_errors.begin() + n));
@@ -105,10 +109,12 @@ void BM_NearestWall(benchmark::State& state, const std::string& map_name,
   const MapIndex index(map, MapIndexOptions());
   std::mt19937_64 rng(7);
   std::normal_distribution<double> offset(0.0, 0.05);
-  std::uniform_int_distribution<size_t> pick(0, index.sampled().points.size() - 1);
+  std::uniform_int_distribution<size_t> pick(0,
+                                             index.sampled().points.size() - 1);
   std::vector<Eigen::Vector2d> queries(4096);
   for (auto& q : queries) {
-    q = index.sampled().points[pick(rng)] + Eigen::Vector2d(offset(rng), offset(rng));
+    q = index.sampled().points[pick(rng)] +
+        Eigen::Vector2d(offset(rng), offset(rng));
   }
   size_t i = 0;
   for (auto _ : state) {
@@ -119,24 +125,38 @@ void BM_NearestWall(benchmark::State& state, const std::string& map_name,
 
 void RegisterAll() {
   for (const Case& c : Cases()) {
+    // The paper's scenario A: ICP from the guess, then the refiner.
     for (int sweeps : {1, 100}) {
       for (Correspondence corr :
            {Correspondence::kSegment, Correspondence::kSampledPoint}) {
-        const std::string name = "ScenarioA/" + c.map_name + "/sweeps:" +
-                                 std::to_string(sweeps) + "/" +
+        const std::string name = "ScenarioA/" + c.map_name +
+                                 "/sweeps:" + std::to_string(sweeps) + "/" +
                                  CorrespondenceName(corr);
-        benchmark::RegisterBenchmark(name.c_str(), BM_ScenarioA, c, sweeps, corr)
+        benchmark::RegisterBenchmark(name.c_str(), BM_ScenarioA, c, sweeps,
+                                     corr,
+                                     /*verify_guess=*/false)
             ->Unit(benchmark::kMillisecond)
             ->Iterations(kDatasets)  // each data set once per repetition
             ->Repetitions(5)
             ->ReportAggregatesOnly(true);
       }
     }
+    // The default: also searched around the guess for a look-alike pose.
+    const std::string verified =
+        "ScenarioA/" + c.map_name + "/sweeps:1/verified";
+    benchmark::RegisterBenchmark(verified.c_str(), BM_ScenarioA, c, 1,
+                                 Correspondence::kSegment,
+                                 /*verify_guess=*/true)
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(kDatasets)
+        ->Repetitions(5)
+        ->ReportAggregatesOnly(true);
     for (Correspondence corr :
          {Correspondence::kSegment, Correspondence::kSampledPoint}) {
       const std::string name =
           "NearestWall/" + c.map_name + "/" + CorrespondenceName(corr);
-      benchmark::RegisterBenchmark(name.c_str(), BM_NearestWall, c.map_name, corr);
+      benchmark::RegisterBenchmark(name.c_str(), BM_NearestWall, c.map_name,
+                                   corr);
     }
   }
 }

@@ -1,0 +1,162 @@
+// Scenarios A-D on the shipped maps over random true poses (the dispatcher
+// issue's figures): for each map and scenario, one sim180 sweep per trial at
+// a random pose inside the walls (at least 0.5 m from any wall, any
+// heading), guesses 1-5 m and up to 15 degrees off where given. Prints a
+// Markdown table: how often the pose is right (error < 20 mm and < 0.2
+// degrees), how often it is wrong but flagged (ambiguous, a bad fit, or not
+// converged), how often silently wrong, and the median and
+// 95th-percentile time of Calibrate.
+//
+//   build/experiments/lrfcal_scenario_study [--trials=50] [--threads=0]
+//   [--csv=F]
+
+#include <gflags/gflags.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "core/map.h"
+#include "core/map_index.h"
+#include "core/simulator.h"
+#include "solvers/calibrate.h"
+#include "solvers/grid_search.h"
+
+DEFINE_int32(trials, 50, "Random true poses per map and scenario.");
+DEFINE_int32(threads, 0, "Threads for the searches (0: every core).");
+DEFINE_uint64(seed, 1, "Seed of the random poses and noise.");
+DEFINE_string(csv, "", "Optional CSV file with one row per trial.");
+DEFINE_string(scenarios, "ABCD", "Which scenarios to run.");
+DEFINE_int32(grid_icp_starts, lrfcal::GridSearchOptions().icp_starts,
+             "Grid search: ICP starts after the distance-field stage.");
+DEFINE_int32(grid_icp_iterations,
+             lrfcal::GridSearchOptions().icp.max_iterations,
+             "Grid search: ICP iteration cap per start.");
+DEFINE_int32(sweep_headings, lrfcal::AngleSweepOptions().num_headings,
+             "Headings of scenario B's angle sweep.");
+
+namespace lrfcal {
+namespace {
+
+struct Outcome {
+  bool right = false;
+  bool flagged =
+      false;  // wrong, but said so: ambiguous, bad fit, not converged
+  // Wrong, and the scan fits the chosen pose at least as well as the truth
+  // (within 3 standard errors): no method could have told them apart.
+  bool indistinguishable = false;
+  double seconds = 0.0;
+};
+
+double Percentile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<size_t>(q * v.size()))];
+}
+
+int Run() {
+  const SensorModel model = SensorModel::Sim180();
+  std::ofstream csv;
+  if (!FLAGS_csv.empty()) {
+    csv.open(FLAGS_csv);
+    csv << "map,scenario,trial,true_x,true_y,true_theta_deg,x,y,theta_deg,"
+           "error_mm,error_deg,right,ambiguous,bad_fit,method,seconds\n";
+  }
+  std::printf(
+      "| map | scen. | right | wrong, flagged | of which the truth fits "
+      "no better | silently wrong | median ms | p95 ms |\n");
+  std::printf("|---|---|---|---|---|---|---|---|\n");
+  for (const std::string name : {"asymmetric", "iter_basement"}) {
+    const Map map = LoadMap(std::string(LRFCAL_SOURCE_DIR) +
+                            "/experiments/maps/" + name + ".csv");
+    CalibrationOptions options;
+    options.num_threads = FLAGS_threads;
+    options.sweep.num_headings = FLAGS_sweep_headings;
+    options.grid.icp_starts = FLAGS_grid_icp_starts;
+    options.grid.icp.max_iterations = FLAGS_grid_icp_iterations;
+    const MapIndex index(map, options.map_index);
+    for (char scenario : FLAGS_scenarios) {
+      std::mt19937_64 rng(FLAGS_seed);
+      std::uniform_real_distribution<double> u(0.0, 1.0);
+      const Bounds b = map.bounds();
+      std::vector<Outcome> outcomes;
+      for (int trial = 0; trial < FLAGS_trials; ++trial) {
+        Pose2 truth;
+        while (true) {
+          const Eigen::Vector2d p(b.min.x() + u(rng) * (b.max.x() - b.min.x()),
+                                  b.min.y() + u(rng) * (b.max.y() - b.min.y()));
+          if (index.NearestOnSegments(p).distance < 0.5 || !InsideWalls(map, p))
+            continue;
+          truth = Pose2(p, 2.0 * M_PI * u(rng));
+          break;
+        }
+        const double distance = 1.0 + 4.0 * u(rng),
+                     direction = 2.0 * M_PI * u(rng);
+        const double turn = DegToRad(15.0) * (2.0 * u(rng) - 1.0);
+        InitialGuess guess;
+        if (scenario == 'A' || scenario == 'B') {
+          guess.x = truth.x() + distance * std::cos(direction);
+          guess.y = truth.y() + distance * std::sin(direction);
+        }
+        if (scenario == 'A' || scenario == 'C')
+          guess.theta_rad = truth.theta() + turn;
+        SimulatorOptions sim;
+        sim.seed = FLAGS_seed * 100000 + trial;
+        const Scans scans = Simulate(map, truth, model, sim);
+        const CalibrationResult r =
+            Calibrate(index, scans, model, guess, options);
+        const PoseError e = ComparePoses(truth, r.pose);
+        Outcome o;
+        o.right = e.position_m < 0.02 && e.heading_rad < DegToRad(0.2);
+        o.flagged = !o.right && (r.ambiguous || r.bad_fit || !r.converged);
+        if (!o.right) {
+          const double truncation = options.truncation_sigmas * model.std_m;
+          const std::vector<Eigen::Vector2d> points = r.preprocessed.Points();
+          const TruncatedError at_truth =
+              TruncatedErrorStats(points, truth, index, truncation, true);
+          const TruncatedError at_estimate =
+              TruncatedErrorStats(points, r.pose, index, truncation, true);
+          o.indistinguishable =
+              at_truth.mean >=
+              at_estimate.mean - 3.0 * at_estimate.standard_error;
+        }
+        o.seconds = r.runtime_s;
+        outcomes.push_back(o);
+        if (csv) {
+          csv << name << ',' << scenario << ',' << trial << ',' << truth.x()
+              << ',' << truth.y() << ',' << RadToDeg(truth.theta()) << ','
+              << r.pose.x() << ',' << r.pose.y() << ','
+              << RadToDeg(r.pose.theta()) << ',' << e.position_m * 1e3 << ','
+              << RadToDeg(e.heading_rad) << ',' << o.right << ',' << r.ambiguous
+              << ',' << r.bad_fit << ',' << r.method << ',' << r.runtime_s
+              << '\n';
+        }
+      }
+      int right = 0, flagged = 0, indistinguishable = 0;
+      std::vector<double> times;
+      for (const Outcome& o : outcomes) {
+        right += o.right;
+        flagged += o.flagged;
+        indistinguishable += o.flagged && o.indistinguishable;
+        times.push_back(o.seconds * 1e3);
+      }
+      const int n = static_cast<int>(outcomes.size());
+      std::printf("| %s | %c | %.0f%% (%d/%d) | %d | %d | %d | %.1f | %.1f |\n",
+                  name.c_str(), scenario, 100.0 * right / n, right, n, flagged,
+                  indistinguishable, n - right - flagged,
+                  Percentile(times, 0.5), Percentile(times, 0.95));
+      std::fflush(stdout);
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace lrfcal
+
+int main(int argc, char** argv) {
+  gflags::ParseCommandLineFlags(&argc, &argv, true);
+  return lrfcal::Run();
+}
