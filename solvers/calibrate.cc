@@ -117,8 +117,9 @@ class Dispatcher {
     return candidates;
   }
 
-  // ICP then the refiner from each of the best candidates; the refined ones,
-  // best first, join result->candidates. Returns the best.
+  // ICP then the refiner from each of the best candidates; the refined ones
+  // not already known join result->candidates. Returns the best of those
+  // (score infinite when there were none).
   RefinedCandidate Refine(const std::vector<Candidate>& candidates) {
     const Clock::time_point start = Clock::now();
     const int n = std::min<int>(options_.refine_candidates, candidates.size());
@@ -139,6 +140,17 @@ class Dispatcher {
           static_cast<double>(stats.through_walls) / points_.size();
       c.method = candidates[i].method;
       c.inlier_fraction = static_cast<double>(refined.inliers) / points_.size();
+      // An initialiser that refines onto a pose an earlier one found adds
+      // nothing: the first keeps the credit (scenario A's ICP, not the
+      // search that verified it).
+      const bool known =
+          std::any_of(result_->candidates.begin(), result_->candidates.end(),
+                      [&](const RefinedCandidate& k) {
+                        const PoseError e = ComparePoses(k.pose, c.pose);
+                        return e.position_m < Separation().position_m &&
+                               e.heading_rad < Separation().heading_rad;
+                      });
+      if (known) continue;
       result_->candidates.push_back(c);
       if (c.score < best.score) {
         best = c;
@@ -325,7 +337,8 @@ CalibrationResult Calibrate(const MapIndex& index, const Scans& scans,
     const std::vector<Candidate> proposed = dispatcher.Propose(method);
     if (!proposed.empty()) {
       const RefinedCandidate c = dispatcher.Refine(proposed);
-      if (!have_best || c.score < best.score) {
+      // Infinite when every proposal refined onto a pose already known.
+      if (std::isfinite(c.score) && (!have_best || c.score < best.score)) {
         best = c;
         best_refinement = dispatcher.best_refinement();
         have_best = true;
