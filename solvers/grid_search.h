@@ -42,7 +42,9 @@ struct GridSearchOptions {
   // finishes every candidate on all beams).
   IcpOptions icp = SearchIcpOptions();
   int icp_points = 90;
-  int max_candidates = 4;
+  // As many as Calibrate refines: on a map of look-alike corners, four
+  // were too few to keep the true one among them.
+  int max_candidates = 8;
   int num_threads = 0;         // 0: every core; results do not depend on it
   double truncation_m = 0.25;  // score cap, see TruncatedMeanSquaredError
   SearchWindow window;

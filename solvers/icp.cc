@@ -117,8 +117,9 @@ std::vector<Candidate> AlignIcpFromEach(
   ParallelFor(static_cast<int>(starts.size()), num_threads, [&](int i) {
     const IcpResult icp = AlignIcp(icp_points, index, starts[i], options);
     candidates[i].pose = icp.pose;
-    candidates[i].score =
-        TruncatedMeanSquaredError(points_sensor, icp.pose, index, truncation_m);
+    candidates[i].score = TruncatedErrorStats(points_sensor, icp.pose, index,
+                                              truncation_m, /*free_space=*/true)
+                              .mean;
     candidates[i].method = method;
   });
   return candidates;

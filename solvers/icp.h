@@ -55,9 +55,10 @@ IcpResult AlignIcp(const std::vector<Eigen::Vector2d>& points_sensor,
 // AlignIcp from each of 'starts', in parallel on up to 'num_threads'
 // (0: every core), on a subsample of at most 'max_icp_points' beams (all
 // when <= 0: a search only needs the basin, the refiner finishes); each
-// result scored on every beam by TruncatedMeanSquaredError with
-// 'truncation_m' and labelled 'method'. One candidate per start, in the
-// order of 'starts' whatever the thread count.
+// result scored on every beam by TruncatedErrorStats with 'truncation_m'
+// and free space checked (a look-alike place seen through a wall ranks
+// below a consistent one), and labelled 'method'. One candidate per start, in
+// the order of 'starts' whatever the thread count.
 std::vector<Candidate> AlignIcpFromEach(
     const std::vector<Eigen::Vector2d>& points_sensor, const MapIndex& index,
     const std::vector<Pose2>& starts, const IcpOptions& options,
