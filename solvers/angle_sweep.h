@@ -19,11 +19,8 @@ struct AngleSweepOptions {
   // often on the shipped maps (lrfcal_scenario_study --scenarios=B
   // --sweep_headings=13|24: 100% and 96% both), 13 in two thirds the time.
   int num_headings = 13;
-  // ICP during the search: on at most 'icp_points' beams, at most 50
-  // iterations (a start in the right basin is there by then; the refiner
-  // finishes every candidate on all beams).
   IcpOptions icp = SearchIcpOptions();
-  int icp_points = 90;
+  int icp_points = kSearchIcpPoints;
   int max_candidates = 4;
   int num_threads = 0;         // 0: every core; results do not depend on it
   double truncation_m = 0.25;  // score cap, see TruncatedMeanSquaredError

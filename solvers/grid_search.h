@@ -37,11 +37,8 @@ struct GridSearchOptions {
   int score_beams = 64;
   // Stage 2: full ICP from this many of the best distinct grid poses.
   int icp_starts = 32;
-  // ICP during the search: on at most 'icp_points' beams, at most 50
-  // iterations (a start in the right basin is there by then; the refiner
-  // finishes every candidate on all beams).
   IcpOptions icp = SearchIcpOptions();
-  int icp_points = 90;
+  int icp_points = kSearchIcpPoints;
   // As many as Calibrate refines: on a map of look-alike corners, four
   // were too few to keep the true one among them.
   int max_candidates = 8;

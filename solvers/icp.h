@@ -26,8 +26,11 @@ struct IcpOptions {
   bool IsValid(std::string* error) const;
 };
 
-// ICP options for the many starts of a search: at most 50 iterations.
+// ICP for the many starts of a search: at most 50 iterations, on at most
+// kSearchIcpPoints beams (see AlignIcpFromEach). A start in the right basin
+// is there by then; the refiner finishes every candidate on all beams.
 IcpOptions SearchIcpOptions();
+constexpr int kSearchIcpPoints = 90;
 
 struct IcpResult {
   Pose2 pose;  // T_map_sensor
