@@ -28,6 +28,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 
 add_subdirectory(core)
+add_subdirectory(features)
 add_subdirectory(solvers)
 add_subdirectory(apps)
 
