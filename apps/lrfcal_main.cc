@@ -7,6 +7,7 @@
 #include <glog/logging.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -20,18 +21,21 @@
 #include "core/internal/text_fields.h"
 #include "core/map.h"
 #include "core/map_index.h"
+#include "core/preprocess.h"
 #include "core/scan.h"
 #include "core/sensor_model.h"
 #include "core/simulator.h"
+#include "features/features.h"
 #include "solvers/calibrate.h"
 
 DEFINE_string(map, "", "Map file: one wall a line, x1,y1,x2,y2 in metres.");
 DEFINE_string(scans, "",
-              "calibrate: scans CSV (scan,angle_deg,range_m). simulate: the "
-              "number of sweeps to simulate.");
+              "calibrate, features: scans CSV (scan,angle_deg,range_m). "
+              "simulate: the number of sweeps to simulate.");
 DEFINE_string(sensor, "sim180", "Sensor model: sim180 or urg04lx.");
 DEFINE_string(out, "",
-              "calibrate: JSON report to write. simulate: scans CSV to write.");
+              "calibrate: JSON report to write. simulate: scans CSV to write. "
+              "features: JSON of the segments and vertices.");
 DEFINE_string(pose, "", "simulate: true pose X,Y,THETA_DEG (m, m, degrees).");
 DEFINE_uint64(seed, 1, "simulate: random seed; same seed, same scans.");
 DEFINE_double(wall_reflectivity, 0.8,
@@ -49,10 +53,21 @@ DEFINE_double(points_per_metre, 50.0,
 DEFINE_string(
     method, "auto",
     "calibrate: initialiser: auto (by the guess: icp, sweep, voting or "
-    "grid, with fallbacks), or one forced alone: icp, sweep, voting, "
-    "grid.");
+    "vertex, with fallbacks), or one forced alone: icp, sweep, voting, "
+    "vertex, grid.");
 DEFINE_int32(threads, 0,
              "calibrate: threads for the searches (0: every core).");
+DEFINE_string(preset, "sensor",
+              "features: thresholds: 'sensor' (derived from --sensor), "
+              "'simulation' or 'field' (the paper's presets).");
+DEFINE_double(cluster_m, 0.0,
+              "features: DCC cluster threshold (m); 0 keeps the preset's.");
+DEFINE_double(split_m, 0.0,
+              "features: split threshold (m); 0 keeps the preset's.");
+DEFINE_double(slope_deg, 0.0,
+              "features: merge slope threshold (deg); 0 keeps the preset's.");
+DEFINE_double(proximity_m, 0.0,
+              "features: merge proximity threshold (m); 0 keeps the preset's.");
 DEFINE_string(truth, "",
               "calibrate: true pose X,Y,THETA_DEG when known (simulated "
               "scans): the errors are printed and reported.");
@@ -162,8 +177,9 @@ int RunCalibrate() {
                                     "' is not one of segment, sampled_point");
   }
   if (!ParseMethod(FLAGS_method, &options.method)) {
-    FlagError("method", "'" + FLAGS_method +
-                            "' is not one of auto, icp, sweep, voting, grid");
+    FlagError("method",
+              "'" + FLAGS_method +
+                  "' is not one of auto, icp, sweep, voting, vertex, grid");
   }
   const std::string missing = MissingGuessFor(options.method, context.guess);
   if (!missing.empty()) {
@@ -233,6 +249,75 @@ int RunCalibrate() {
   return kExitOk;
 }
 
+int RunFeatures() {
+  const std::string scans_path = RequiredFlag("scans", FLAGS_scans);
+  const SensorModel model = SensorModelByName(FLAGS_sensor);
+  FeatureOptions options;
+  if (FLAGS_preset == "sensor") {
+    options = FeatureOptions::FromSensor(model);
+  } else if (FLAGS_preset == "simulation") {
+    options = FeatureOptions::Simulation();
+  } else if (FLAGS_preset == "field") {
+    options = FeatureOptions::Field();
+  } else {
+    FlagError("preset",
+              "'" + FLAGS_preset + "' is not one of sensor, simulation, field");
+  }
+  if (FLAGS_cluster_m > 0.0) options.cluster_threshold_m = FLAGS_cluster_m;
+  if (FLAGS_split_m > 0.0) options.split_threshold_m = FLAGS_split_m;
+  if (FLAGS_slope_deg > 0.0)
+    options.merge_slope_rad = DegToRad(FLAGS_slope_deg);
+  if (FLAGS_proximity_m > 0.0) options.merge_proximity_m = FLAGS_proximity_m;
+  std::string error;
+  if (!options.IsValid(&error)) FlagError("preset", error);
+
+  const Scans scans = LoadScans(scans_path);
+  CheckScansAgainstModel(scans, model, scans_path);
+  const PreprocessedScan scan = Preprocess(scans, model, PreprocessOptions());
+  const ScanFeatures features = ExtractFeatures(scan.Points(), options);
+
+  nlohmann::json j;
+  j["scans"] = scans_path;
+  j["thresholds"] = {{"cluster_m", options.cluster_threshold_m},
+                     {"split_m", options.split_threshold_m},
+                     {"slope_deg", RadToDeg(options.merge_slope_rad)},
+                     {"proximity_m", options.merge_proximity_m}};
+  j["clusters"] = features.cluster_starts.size();
+  std::printf(
+      "%zu beams, %zu clusters, %zu segments, %zu vertices (sensor frame, m)\n",
+      scan.size(), features.cluster_starts.size(), features.segments.size(),
+      features.vertices.size());
+  nlohmann::json segments = nlohmann::json::array();
+  for (const LineSegment& s : features.segments) {
+    segments.push_back({{"a", {s.a.x(), s.a.y()}},
+                        {"b", {s.b.x(), s.b.y()}},
+                        {"points", s.last - s.first + 1},
+                        {"rms_mm", s.rms_m * 1e3}});
+    std::printf(
+        "  segment (%8.3f, %8.3f) - (%8.3f, %8.3f)  %4d points, rms %.1f mm\n",
+        s.a.x(), s.a.y(), s.b.x(), s.b.y(), s.last - s.first + 1,
+        s.rms_m * 1e3);
+  }
+  j["segments"] = segments;
+  nlohmann::json vertices = nlohmann::json::array();
+  for (const Vertex& v : features.vertices) {
+    const double angle = RadToDeg(
+        std::acos(std::clamp(v.direction_a.dot(v.direction_b), -1.0, 1.0)));
+    vertices.push_back({{"point", {v.point.x(), v.point.y()}},
+                        {"direction_a", {v.direction_a.x(), v.direction_a.y()}},
+                        {"direction_b", {v.direction_b.x(), v.direction_b.y()}},
+                        {"angle_deg", angle}});
+    std::printf("  vertex  (%8.3f, %8.3f)  angle %.1f deg\n", v.point.x(),
+                v.point.y(), angle);
+  }
+  j["vertices"] = vertices;
+  if (!FLAGS_out.empty()) {
+    WriteFileAtomically(FLAGS_out, j.dump(2) + "\n");
+    std::printf("  features  %s\n", FLAGS_out.c_str());
+  }
+  return kExitOk;
+}
+
 struct Command {
   const char* name;
   const char* summary;
@@ -248,6 +333,11 @@ const std::vector<Command>& Commands() {
         "correspondence", "points_per_metre", "method", "threads", "truth",
         "out"},
        RunCalibrate},
+      {"features",
+       "extract the line segments and corners of a scan (paper section 3.5.1)",
+       {"scans", "sensor", "preset", "cluster_m", "split_m", "slope_deg",
+        "proximity_m", "out"},
+       RunFeatures},
       {"simulate",
        "simulate sweeps of a sensor at a pose (paper section 4.1)",
        {"map", "pose", "sensor", "scans", "seed", "wall_reflectivity", "out"},

@@ -159,7 +159,12 @@ ClosestPoint MapIndex::NearestOnSegments(const Eigen::Vector2d& query) const {
       }
     }
   };
-  const int max_ring = std::max(grid_width_, grid_height_);
+  // Far from every wall the rings grow (8 r cells in ring r) until brute
+  // force over the walls is cheaper; a wrong pose in a search puts many
+  // points there.
+  const int max_ring =
+      std::max(2, std::min(std::max(grid_width_, grid_height_),
+                           static_cast<int>(segments.size() / 8)));
   for (int ring = 0; ring <= max_ring; ++ring) {
     // Every point of a cell in ring r is at least (r - 1) cells from the
     // query (it lies somewhere inside its own cell): once the best wall is
@@ -176,6 +181,10 @@ ClosestPoint MapIndex::NearestOnSegments(const Eigen::Vector2d& query) const {
       if (x0 >= 0) consider_cell(x0, iy);
       if (ring > 0 && x1 < grid_width_) consider_cell(x1, iy);
     }
+  }
+  // Rings ran out before they proved the best one closest.
+  if (best_squared > std::pow(max_ring * cell_size_m_, 2)) {
+    return map_.FindClosest(query);
   }
   best.distance = std::sqrt(best_squared);
   return best;

@@ -8,7 +8,8 @@
 // 95th-percentile time of Calibrate.
 //
 //   build/experiments/lrfcal_scenario_study [--trials=50] [--threads=0]
-//   [--csv=F]
+//       [--csv=F] [--scenarios=ABCD] [--method=auto|vertex|...]
+//       [--require_corner]
 
 #include <gflags/gflags.h>
 
@@ -22,6 +23,7 @@
 #include "core/map.h"
 #include "core/map_index.h"
 #include "core/simulator.h"
+#include "features/features.h"
 #include "solvers/calibrate.h"
 #include "solvers/grid_search.h"
 
@@ -30,6 +32,18 @@ DEFINE_int32(threads, 0, "Threads for the searches (0: every core).");
 DEFINE_uint64(seed, 1, "Seed of the random poses and noise.");
 DEFINE_string(csv, "", "Optional CSV file with one row per trial.");
 DEFINE_string(scenarios, "ABCD", "Which scenarios to run.");
+DEFINE_string(method, "auto",
+              "Initialiser: auto, or one forced alone (e.g. vertex).");
+DEFINE_int32(vertex_full_score,
+             lrfcal::VertexMatchingOptions().full_score_hypotheses,
+             "Vertex matching: hypotheses scored on every beam.");
+DEFINE_int32(vertex_icp_starts, lrfcal::VertexMatchingOptions().icp_starts,
+             "Vertex matching: ICP starts.");
+DEFINE_int32(vertex_prune_beams, lrfcal::VertexMatchingOptions().prune_beams,
+             "Vertex matching: beams of the first, cheap score.");
+DEFINE_bool(require_corner, false,
+            "Only true poses that see a map corner (a vertex in the field of "
+            "view, unobstructed, within range).");
 DEFINE_int32(grid_icp_starts, lrfcal::GridSearchOptions().icp_starts,
              "Grid search: ICP starts after the distance-field stage.");
 DEFINE_int32(grid_icp_iterations,
@@ -50,6 +64,23 @@ struct Outcome {
   bool indistinguishable = false;
   double seconds = 0.0;
 };
+
+// Whether a corner of 'corners' is in the field of view of 'model' at
+// 'pose', within range and not hidden behind a wall.
+bool SeesCorner(const Map& map, const std::vector<Vertex>& corners,
+                const Pose2& pose, const SensorModel& model) {
+  for (const Vertex& v : corners) {
+    const Eigen::Vector2d d = v.point - pose.translation();
+    const double range = d.norm();
+    if (range < model.min_range_m || range > model.max_range_m) continue;
+    const double bearing =
+        NormalizeAngle(std::atan2(d.y(), d.x()) - pose.theta());
+    if (std::abs(bearing) > 0.5 * model.fov_rad) continue;
+    const RayHit hit = CastRay(map, pose.translation(), d / range);
+    if (hit.range_m >= range - 0.05) return true;
+  }
+  return false;
+}
 
 double Percentile(std::vector<double> v, double q) {
   std::sort(v.begin(), v.end());
@@ -73,10 +104,18 @@ int Run() {
                             "/experiments/maps/" + name + ".csv");
     CalibrationOptions options;
     options.num_threads = FLAGS_threads;
+    options.vertex.full_score_hypotheses = FLAGS_vertex_full_score;
+    options.vertex.icp_starts = FLAGS_vertex_icp_starts;
+    options.vertex.prune_beams = FLAGS_vertex_prune_beams;
+    if (!ParseMethod(FLAGS_method, &options.method)) {
+      std::fprintf(stderr, "unknown --method=%s\n", FLAGS_method.c_str());
+      return 2;
+    }
     options.sweep.num_headings = FLAGS_sweep_headings;
     options.grid.icp_starts = FLAGS_grid_icp_starts;
     options.grid.icp.max_iterations = FLAGS_grid_icp_iterations;
     const MapIndex index(map, options.map_index);
+    const std::vector<Vertex> corners = MapVertices(map, DegToRad(20.0));
     for (char scenario : FLAGS_scenarios) {
       std::mt19937_64 rng(FLAGS_seed);
       std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -90,6 +129,8 @@ int Run() {
           if (index.NearestOnSegments(p).distance < 0.5 || !InsideWalls(map, p))
             continue;
           truth = Pose2(p, 2.0 * M_PI * u(rng));
+          if (FLAGS_require_corner && !SeesCorner(map, corners, truth, model))
+            continue;
           break;
         }
         const double distance = 1.0 + 4.0 * u(rng),

@@ -576,6 +576,38 @@ std::vector<Vertex> MapVertices(const Map& map, double min_angle_rad) {
     if (angle < min_angle_rad || angle > M_PI - min_angle_rad) continue;
     vertices.push_back(vertex);
   }
+  // T-junctions: a wall ending on the inside of another makes a corner on
+  // each side of it (an interior wall meeting an outline wall drawn as one
+  // segment). Without them half the corners of a building are missing.
+  for (size_t i = 0; i < walls.size(); ++i) {
+    for (int end = 0; end < 2; ++end) {
+      const Eigen::Vector2d corner = end == 0 ? walls[i].a : walls[i].b;
+      const Eigen::Vector2d far = end == 0 ? walls[i].b : walls[i].a;
+      for (size_t j = 0; j < walls.size(); ++j) {
+        if (j == i) continue;
+        const SegmentPoint on = ClosestPointOnSegment(walls[j], corner);
+        const double length = walls[j].Length();
+        if ((on.point - corner).norm() > kMapVertexToleranceM ||
+            on.t * length <= kMapVertexToleranceM ||
+            (1.0 - on.t) * length <= kMapVertexToleranceM) {
+          continue;  // not on j, or at j's end (handled above)
+        }
+        const Eigen::Vector2d along = (walls[j].b - walls[j].a) / length;
+        for (const Eigen::Vector2d& host : {along, Eigen::Vector2d(-along)}) {
+          Vertex vertex;
+          vertex.point = corner;
+          vertex.direction_a = (far - corner).normalized();
+          vertex.direction_b = host;
+          vertex.index_a = static_cast<int>(i);
+          vertex.index_b = static_cast<int>(j);
+          const double angle = std::acos(std::clamp(
+              vertex.direction_a.dot(vertex.direction_b), -1.0, 1.0));
+          if (angle < min_angle_rad || angle > M_PI - min_angle_rad) continue;
+          vertices.push_back(vertex);
+        }
+      }
+    }
+  }
   return vertices;
 }
 

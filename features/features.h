@@ -122,6 +122,8 @@ ScanFeatures ExtractFeatures(const std::vector<Eigen::Vector2d>& points,
 // Corners of the map: end points shared by two walls (within 1 mm) that
 // meet at an angle in [min_angle, pi - min_angle]; a point where 3+ walls
 // meet gives one vertex per qualifying pair. Sorted by (index_a, index_b).
+// Then T-junctions, a wall ending inside another (within 1 mm): one vertex
+// for each side of the host wall at a qualifying angle, in wall order.
 std::vector<Vertex> MapVertices(const Map& map, double min_angle_rad);
 
 }  // namespace lrfcal

@@ -6,6 +6,7 @@ add_library(lrfcal_solvers
   icp.cc
   parallel.cc
   refiner.cc
+  vertex_matching.cc
   voting.cc
 )
-target_link_libraries(lrfcal_solvers PUBLIC lrfcal_core Ceres::ceres Threads::Threads)
+target_link_libraries(lrfcal_solvers PUBLIC lrfcal_core lrfcal_features Ceres::ceres Threads::Threads)

@@ -30,9 +30,9 @@ Method DefaultMethod(Scenario scenario) {
     case Scenario::kC:
       return Method::kVoting;
     case Scenario::kD:
-      return Method::kGrid;
+      return Method::kVertex;
   }
-  return Method::kGrid;
+  return Method::kVertex;
 }
 
 // The next initialiser to try when 'method' ended in a bad fit (§3.2: "other
@@ -43,6 +43,8 @@ Method FallbackOf(Method method) {
       return Method::kSweep;  // A -> B: keep the position, drop the heading
     case Method::kSweep:
     case Method::kVoting:
+      return Method::kVertex;
+    case Method::kVertex:
       return Method::kGrid;
     default:
       return Method::kAuto;
@@ -107,6 +109,19 @@ class Dispatcher {
         candidates = VoteForPose(points_, index_, *guess_.theta_rad, voting);
         break;
       }
+      case Method::kVertex: {
+        VertexMatchingOptions vertex = options_.vertex;
+        vertex.num_threads = options_.num_threads;
+        vertex.truncation_m = truncation_m_;
+        vertex.sigma_m = model_.std_m;
+        if (vertex.schedule.empty()) {
+          vertex.schedule = {FeatureOptions::FromSensor(model_),
+                             FeatureOptions::Simulation(),
+                             FeatureOptions::Field()};
+        }
+        candidates = MatchVertices(points_, index_, vertex).candidates;
+        break;
+      }
       case Method::kGrid:
         candidates = GridIcpSearch(points_, index_, GridOptions());
         break;
@@ -125,9 +140,20 @@ class Dispatcher {
     const int n = std::min<int>(options_.refine_candidates, candidates.size());
     RefinedCandidate best;
     best.score = std::numeric_limits<double>::infinity();
+    const double best_proposed = candidates.empty() ? 0.0 : candidates[0].score;
     for (int i = 0; i < n; ++i) {
+      // A proposal that leaves over half the beams at the cap, and scores
+      // over 4x the best, is another place, not a rival: not worth a
+      // refinement (they cost most of the time on a map of many corners).
+      const double cap = truncation_m_ * truncation_m_;
+      if (i > 0 && candidates[i].score > 0.5 * cap &&
+          candidates[i].score > 4.0 * best_proposed) {
+        continue;
+      }
+      // The search ICP settings: a candidate is in its basin already or
+      // not worth 200 iterations.
       const IcpResult icp =
-          AlignIcp(points_, index_, candidates[i].pose, options_.icp);
+          AlignIcp(points_, index_, candidates[i].pose, SearchIcpOptions());
       const RefinerResult refined =
           lrfcal::Refine(points_, sigmas_, index_, icp.pose, options_.refiner);
       RefinedCandidate c;
@@ -231,6 +257,8 @@ const char* MethodName(Method method) {
       return "sweep";
     case Method::kVoting:
       return "voting";
+    case Method::kVertex:
+      return "vertex";
     case Method::kGrid:
       return "grid";
   }
@@ -239,7 +267,7 @@ const char* MethodName(Method method) {
 
 bool ParseMethod(const std::string& text, Method* method) {
   for (Method m : {Method::kAuto, Method::kIcp, Method::kSweep, Method::kVoting,
-                   Method::kGrid}) {
+                   Method::kVertex, Method::kGrid}) {
     if (text == MethodName(m)) {
       *method = m;
       return true;
@@ -265,7 +293,8 @@ std::string MissingGuessFor(Method method, const InitialGuess& guess) {
 bool CalibrationOptions::IsValid(std::string* error) const {
   if (!preprocess.IsValid(error) || !map_index.IsValid(error) ||
       !icp.IsValid(error) || !refiner.IsValid(error) || !sweep.IsValid(error) ||
-      !voting.IsValid(error) || !grid.IsValid(error)) {
+      !voting.IsValid(error) || !vertex.IsValid(error) ||
+      !grid.IsValid(error)) {
     return false;
   }
   auto fail = [error](const char* text) {

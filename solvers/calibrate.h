@@ -16,6 +16,7 @@
 #include "solvers/grid_search.h"
 #include "solvers/icp.h"
 #include "solvers/refiner.h"
+#include "solvers/vertex_matching.h"
 #include "solvers/voting.h"
 
 namespace lrfcal {
@@ -36,14 +37,15 @@ const char* ScenarioName(Scenario scenario);
 
 // The initialiser that proposes poses for the refiner.
 enum class Method {
-  kAuto,    // by scenario: A icp, B sweep, C voting, D grid
+  kAuto,    // by scenario: A icp, B sweep, C voting, D vertex
   kIcp,     // ICP from the full guess (§3.2)
   kSweep,   // ICP from the guessed position at many headings (§3.3)
   kVoting,  // back-projection votes around the guessed heading (§3.4)
+  kVertex,  // matching scan and map corners (§3.5)
   kGrid,    // ICP from a grid of poses over the map (§6, Figure 10)
 };
 const char* MethodName(Method method);
-// "auto", "icp", "sweep", "voting", "grid"; false for anything else.
+// "auto", "icp", "sweep", "voting", "vertex", "grid"; false otherwise.
 bool ParseMethod(const std::string& text, Method* method);
 // The parts of the guess 'method' needs and 'guess' lacks ("x and y"), or ""
 // when it has them (kAuto and kGrid need nothing).
@@ -56,9 +58,11 @@ struct CalibrationOptions {
   RefinerOptions refiner;
   AngleSweepOptions sweep;
   VotingOptions voting;
+  VertexMatchingOptions vertex;
   GridSearchOptions grid;
-  // kAuto picks by scenario and falls back (A -> B -> D, B -> D, C -> D)
-  // while the fit is bad; a forced method runs alone.
+  // kAuto picks by scenario and falls back while the fit is bad: A -> B ->
+  // D, B -> D, C -> D, where D is vertex, then grid. A forced method runs
+  // alone.
   Method method = Method::kAuto;
   // The paper's sign of a bad guess (§3.2): the fit's RMS error ends this
   // many times above the sensor's one-sweep std.

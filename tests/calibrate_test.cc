@@ -119,7 +119,7 @@ TEST_F(DispatcherTest, EachSubsetOfTheGuessRunsItsScenario) {
       {Guess(9.5, 2.0, 128), Scenario::kA, "icp"},
       {Guess(9.5, 2.0, {}), Scenario::kB, "sweep"},
       {Guess({}, {}, 128), Scenario::kC, "voting"},
-      {Guess({}, {}, {}), Scenario::kD, "grid"},
+      {Guess({}, {}, {}), Scenario::kD, "vertex"},
   };
   for (const Expect& e : cases) {
     const CalibrationResult r = Run(e.guess);
@@ -154,6 +154,34 @@ TEST_F(DispatcherTest, ForcedMethodRunsAlone) {
   EXPECT_TRUE(HasStage(r, "grid"));
   EXPECT_FALSE(HasStage(r, "icp"));
   EXPECT_TRUE(Right(r));
+}
+
+TEST(Dispatcher, ScenarioDFallsBackToGridWithoutCorners) {
+  // A 36-sided room, 10 degrees a turn: no corner sharp enough for the
+  // vertex method, so D goes on to the grid search. A notch breaks the
+  // symmetry.
+  std::vector<Segment> walls;
+  const int sides = 36;
+  for (int k = 0; k < sides; ++k) {
+    const double a0 = 2 * M_PI * k / sides, a1 = 2 * M_PI * (k + 1) / sides;
+    const double r0 = k == 5 ? 7.0 : 6.0, r1 = k == 4 ? 7.0 : 6.0;
+    walls.push_back({{r0 * std::cos(a0), r0 * std::sin(a0)},
+                     {r1 * std::cos(a1), r1 * std::sin(a1)}});
+  }
+  const Map map(walls);
+  const MapIndex index(map, MapIndexOptions());
+  const Pose2 truth(1.0, -0.5, DegToRad(60.0));
+  const Scans scans =
+      Simulate(map, truth, SensorModel::Sim180(), SimulatorOptions());
+  const CalibrationResult r =
+      Calibrate(index, scans, SensorModel::Sim180(), Guess({}, {}, {}),
+                CalibrationOptions());
+  EXPECT_TRUE(HasStage(r, "vertex"));
+  EXPECT_TRUE(HasStage(r, "grid"));
+  ASSERT_FALSE(r.notes.empty());
+  EXPECT_NE(r.notes.back().find("fell back to grid"), std::string::npos)
+      << r.notes.back();
+  EXPECT_TRUE(test::PosesNear(truth, r.pose, 0.03, DegToRad(0.3)));
 }
 
 TEST_F(DispatcherTest, SameResultForAnyThreadCount) {

@@ -539,15 +539,36 @@ TEST(MapVertices, AnglesJunctionsAndTolerance) {
   const Map wedge({Wall(0, 0, 2, 0), Wall(0, 0, 2 * c, 2 * s)});
   EXPECT_TRUE(MapVertices(wedge, DegToRad(20.0)).empty());
   EXPECT_EQ(MapVertices(wedge, DegToRad(5.0)).size(), 1u);
-  // End points 0.5 mm apart meet; 2 mm apart do not.
+  // End points 0.5 mm apart meet; 2 mm apart they do not, but that end
+  // then lies on the other wall's inside: a T-junction, one corner a side.
   EXPECT_EQ(MapVertices(Map({Wall(0, 0, 1, 0), Wall(0.0005, 0, 0, 1)}),
                         DegToRad(20.0))
                 .size(),
             1u);
-  EXPECT_TRUE(
+  EXPECT_EQ(
       MapVertices(Map({Wall(0, 0, 1, 0), Wall(0.002, 0, 0, 1)}), DegToRad(20.0))
-          .empty());
+          .size(),
+      2u);
   EXPECT_TRUE(MapVertices(Map(), DegToRad(20.0)).empty());
+}
+
+TEST(MapVertices, TJunctionMakesACornerOnEachSide) {
+  // A partition ending on the middle of a long wall: two corners at (5, 0),
+  // one on each side of the partition.
+  const Map map({Segment{{0, 0}, {10, 0}}, Segment{{5, 0}, {5, 4}}});
+  const std::vector<Vertex> v = MapVertices(map, DegToRad(20.0));
+  ASSERT_EQ(v.size(), 2u);
+  for (const Vertex& c : v) {
+    EXPECT_NEAR((c.point - Eigen::Vector2d(5, 0)).norm(), 0.0, 1e-12);
+    EXPECT_NEAR((c.direction_a - Eigen::Vector2d(0, 1)).norm(), 0.0, 1e-12);
+    EXPECT_NEAR(std::abs(c.direction_b.x()), 1.0, 1e-12);
+  }
+  EXPECT_NE(v[0].direction_b.x(), v[1].direction_b.x());
+  // A wall ending short of another (2 mm) is no junction.
+  EXPECT_TRUE(
+      MapVertices(Map({Segment{{0, 0}, {10, 0}}, Segment{{5, 0.002}, {5, 4}}}),
+                  DegToRad(20.0))
+          .empty());
 }
 
 }  // namespace

@@ -139,6 +139,31 @@ TEST(LrfcalCli, NoWallsInViewExit2) {
   EXPECT_NE(run.err.find("near a wall"), std::string::npos) << run.err;
 }
 
+TEST(LrfcalCli, FeaturesListsSegmentsAndCorners) {
+  const std::string map = WriteTemp("room.csv", kRoom);
+  const std::string scans = TempDir() + "/feature_scans.csv";
+  const std::string out = TempDir() + "/features.json";
+  ASSERT_EQ(
+      Lrfcal("simulate --map=" + map + " --pose=8.3,2.7,140 --out=" + scans)
+          .exit_code,
+      0);
+  CommandRun run = Lrfcal("features --scans=" + scans + " --out=" + out);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.out.find("segment"), std::string::npos) << run.out;
+  const nlohmann::json j = nlohmann::json::parse(ReadAll(out));
+  // From (8.3, 2.7) facing 140 deg the sensor sees the north and west walls,
+  // the notch and the diagonal wall: several segments, and corners.
+  EXPECT_GE(j["segments"].size(), 3u);
+  EXPECT_GE(j["vertices"].size(), 1u);
+  EXPECT_EQ(Lrfcal("features --scans=" + scans + " --preset=bogus").exit_code,
+            2);
+  // And the vertex method finds the pose from no guess at all.
+  CommandRun cal = Lrfcal("calibrate --map=" + map + " --scans=" + scans +
+                          " --method=vertex --truth=8.3,2.7,140");
+  EXPECT_EQ(cal.exit_code, 0) << cal.err;
+  EXPECT_NE(cal.out.find("scenario D, vertex"), std::string::npos) << cal.out;
+}
+
 TEST(LrfcalCli, HelpListsTheCommandsFlags) {
   CommandRun top = Lrfcal("--help");
   EXPECT_EQ(top.exit_code, 0);
