@@ -229,17 +229,15 @@ int RunCalibrate() {
     // No walls in view is unusable input, not a pose.
     throw InputError(context.scans_path, 0, result.reason);
   }
-  if (!result.converged || result.bad_fit || result.ambiguous) {
+  // Ambiguous and degenerate results are answers, said in the summary
+  // line, and exit 0; a fit that failed is not.
+  if (!result.converged || result.bad_fit) {
     std::string why;
     if (!result.converged) why += result.reason + "; ";
     if (result.bad_fit) {
       why +=
           "the fit's error is over 10x the sensor's std (a bad guess, or the "
           "map does not match); ";
-    }
-    if (result.ambiguous) {
-      why +=
-          "another pose fits as well (a symmetric map: see the candidates); ";
     }
     why.resize(why.size() - 2);
     std::fprintf(stderr, "lrfcal: warning: do not trust this pose: %s\n",
@@ -354,8 +352,8 @@ void PrintUsage() {
     std::printf("  %-10s %s\n", c.name, c.summary);
   std::printf(
       "\n'lrfcal <command> --help' lists a command's flags.\n"
-      "exit codes: 0 ok; 1 ran, but the pose is not to be trusted; "
-      "2 bad input.\n");
+      "exit codes: 0 a pose (read its ambiguous/degenerate flags); 1 ran, but "
+      "the fit failed; 2 bad input.\n");
 }
 
 void PrintCommandHelp(const Command& command) {
@@ -447,5 +445,9 @@ int Main(int argc, char** argv) {
 int main(int argc, char** argv) {
   google::InitGoogleLogging(argv[0]);
   FLAGS_logtostderr = true;
+  // Only failed CHECKs (bugs) print: Ceres logs an ERROR when a covariance
+  // is rank deficient, which lrfcal reports itself as 'degenerate', and the
+  // user's errors have their own one-line messages.
+  FLAGS_minloglevel = google::GLOG_FATAL;
   return lrfcal::Main(argc, argv);
 }

@@ -1,5 +1,6 @@
 #include "apps/report.h"
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 
@@ -11,6 +12,19 @@ namespace {
 nlohmann::json PoseJson(const Pose2& pose) {
   return {
       {"x", pose.x()}, {"y", pose.y()}, {"theta_deg", RadToDeg(pose.theta())}};
+}
+
+// A std in the report's units, null when it is infinite (unobservable) or
+// unknown.
+nlohmann::json StdJson(double value, double scale) {
+  return std::isfinite(value) && value >= 0.0 ? nlohmann::json(value * scale)
+                                              : nlohmann::json(nullptr);
+}
+
+nlohmann::json PoseStdJson(const PoseStd& std) {
+  return {{"x_mm", StdJson(std.x_m, 1e3)},
+          {"y_mm", StdJson(std.y_m, 1e3)},
+          {"theta_deg", StdJson(std.theta_rad, 180.0 / M_PI)}};
 }
 
 nlohmann::json OptionalJson(const std::optional<double>& value, double scale) {
@@ -32,6 +46,35 @@ nlohmann::json CalibrationReport(const CalibrationResult& result,
   report["reason"] = result.reason;
   report["bad_fit"] = result.bad_fit;
   report["ambiguous"] = result.ambiguous;
+  // How sure the fit is, and how sure anyone could be (the Cramer-Rao bound
+  // for this map, pose, sensor and number of sweeps).
+  if (result.covariance_valid) {
+    report["std"] = PoseStdJson(result.std);
+    nlohmann::json rows = nlohmann::json::array();
+    for (int r = 0; r < 3; ++r) {
+      rows.push_back({result.covariance(r, 0), result.covariance(r, 1),
+                      result.covariance(r, 2)});
+    }
+    report["covariance"] = {{"units", "x, y in m; theta in rad"},
+                            {"matrix", rows}};
+  } else {
+    report["std"] = nullptr;
+    report["covariance"] = nullptr;
+  }
+  const Observability& obs = result.observability;
+  report["crlb"] = PoseStdJson(obs.bound_std);
+  report["crlb"]["sweeps"] = pre.num_sweeps;
+  report["degenerate"] = result.degenerate;
+  if (result.degenerate) {
+    // The pose's components along the weakest direction are no estimates.
+    report["unobservable"] = {obs.weakest(0), obs.weakest(1), obs.weakest(2)};
+    report["unobservable_theta_scale_m"] = obs.length_m;
+    nlohmann::json unknown = nlohmann::json::array();
+    if (!std::isfinite(obs.bound_std.x_m)) unknown.push_back("x");
+    if (!std::isfinite(obs.bound_std.y_m)) unknown.push_back("y");
+    if (!std::isfinite(obs.bound_std.theta_rad)) unknown.push_back("theta_deg");
+    report["pose"]["unknown"] = unknown;
+  }
   report["notes"] = result.notes;
   nlohmann::json candidates = nlohmann::json::array();
   for (const RefinedCandidate& c : result.candidates) {
@@ -89,7 +132,7 @@ nlohmann::json CalibrationReport(const CalibrationResult& result,
 }
 
 std::string SummaryLine(const CalibrationResult& result) {
-  char line[256];
+  char line[512];
   std::snprintf(line, sizeof(line),
                 "scenario %s, %s: pose %s, e_pp %.1f mm, %d/%d beams near "
                 "walls, %s, %.1f ms",
@@ -98,7 +141,25 @@ std::string SummaryLine(const CalibrationResult& result) {
                 result.inliers, result.beams_used,
                 result.converged ? "converged" : "NOT CONVERGED",
                 result.runtime_s * 1e3);
-  return line;
+  std::string text = line;
+  if (result.covariance_valid) {
+    std::snprintf(line, sizeof(line), "; std %.1f mm, %.1f mm, %.3f deg",
+                  result.std.x_m * 1e3, result.std.y_m * 1e3,
+                  RadToDeg(result.std.theta_rad));
+    text += line;
+  }
+  if (result.degenerate) {
+    const Eigen::Vector3d& w = result.observability.weakest;
+    std::snprintf(line, sizeof(line),
+                  "; DEGENERATE: the pose cannot be known along (%.2f, %.2f, "
+                  "%.2f) [x, y, theta x %.1f m]",
+                  w(0), w(1), w(2), result.observability.length_m);
+    text += line;
+  }
+  if (result.ambiguous) {
+    text += "; AMBIGUOUS: another pose fits as well (see the candidates)";
+  }
+  return text;
 }
 
 void WriteFileAtomically(const std::string& path, const std::string& text) {

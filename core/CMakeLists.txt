@@ -4,6 +4,7 @@ add_library(lrfcal_core
   internal/text_fields.cc
   map.cc
   map_index.cc
+  observability.cc
   pose2.cc
   preprocess.cc
   scan.cc

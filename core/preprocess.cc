@@ -37,6 +37,7 @@ bool PreprocessOptions::IsValid(std::string* error) const {
   if (!(normality_alpha >= 0.0 && normality_alpha < 1.0)) {
     return fail("normality_alpha must be in [0, 1)");
   }
+  if (!(window_sigmas > 0.0)) return fail("window_sigmas must be positive");
   if (min_returns_for_normality_test < 3) {
     return fail("min_returns_for_normality_test must be >= 3");
   }
@@ -83,14 +84,16 @@ NormalityTest AndersonDarlingTest(std::vector<double> samples) {
   return result;
 }
 
-double SigmaWindowMean(const std::vector<double>& samples) {
+double SigmaWindowMean(const std::vector<double>& samples,
+                       double window_sigmas) {
   CHECK(!samples.empty());
+  CHECK_GT(window_sigmas, 0.0);
   const double mean = Mean(samples);
   const double std = SampleStd(samples, mean);
   double sum = 0.0;
   int count = 0;
   for (double x : samples) {
-    if (std::abs(x - mean) <= std) {
+    if (std::abs(x - mean) <= window_sigmas * std) {
       sum += x;
       ++count;
     }
@@ -156,8 +159,9 @@ PreprocessedScan Preprocess(const Scans& scans, const SensorModel& model,
       pooled_dof += static_cast<int>(returns.size()) - 1;
     }
     out.angles_rad.push_back(scans.front().angles_rad[i]);
-    out.ranges_m.push_back(returns.size() == 1 ? returns[0]
-                                               : SigmaWindowMean(returns));
+    out.ranges_m.push_back(
+        returns.size() == 1 ? returns[0]
+                            : SigmaWindowMean(returns, options.window_sigmas));
     out.num_returns.push_back(static_cast<int>(returns.size()));
   }
   if (pooled_dof > 0)

@@ -17,6 +17,12 @@ struct PreprocessOptions {
   // Significance level of the normality test: a beam whose returns are not
   // normal (p < alpha) is dropped, its mean would describe no surface.
   double normality_alpha = 0.01;
+  // Eq. 2's window, in sample stds. The paper averages the returns within
+  // 1 std of their mean; that throws away a third of good Gaussian returns,
+  // and with 100 sweeps it left the pose 1.25-1.45x its Cramer-Rao bound in
+  // position, against 1.10-1.20x with 3 stds, which still drops the gross
+  // outliers Eq. 2 is for (lrfcal_accuracy_study --window_sigmas=1|3).
+  double window_sigmas = 3.0;
   // Below this many returns the test has no power; the beam is kept.
   int min_returns_for_normality_test = 8;
 
@@ -32,9 +38,11 @@ struct NormalityTest {
 };
 NormalityTest AndersonDarlingTest(std::vector<double> samples);
 
-// The paper's Eq. 2 average: the mean of the samples within one standard
-// deviation of the sample mean. 'samples' must not be empty.
-double SigmaWindowMean(const std::vector<double>& samples);
+// The paper's Eq. 2 average: the mean of the samples within
+// 'window_sigmas' standard deviations of the sample mean (the paper: 1).
+// 'samples' must not be empty.
+double SigmaWindowMean(const std::vector<double>& samples,
+                       double window_sigmas = 1.0);
 
 // One averaged sweep: the beams that survived, each with its range and that
 // range's standard deviation.
@@ -59,7 +67,8 @@ struct PreprocessedScan {
 };
 
 // Paper §3.1 over the K sweeps of 'scans': per beam, the valid returns are
-// tested for normality, then averaged by SigmaWindowMean. With K = 1 the
+// tested for normality, then averaged by SigmaWindowMean (window from the
+// options). With K = 1 the
 // valid beams pass through with the model's std. Beams are dropped (and
 // counted) for too few returns or a failed normality test.
 PreprocessedScan Preprocess(const Scans& scans, const SensorModel& model,

@@ -5,3 +5,7 @@ target_compile_definitions(lrfcal_bench PRIVATE LRFCAL_SOURCE_DIR="${PROJECT_SOU
 add_executable(lrfcal_scenario_study scenario_study.cc)
 target_link_libraries(lrfcal_scenario_study PRIVATE lrfcal_solvers gflags)
 target_compile_definitions(lrfcal_scenario_study PRIVATE LRFCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(lrfcal_accuracy_study accuracy_study.cc)
+target_link_libraries(lrfcal_accuracy_study PRIVATE lrfcal_solvers gflags)
+target_compile_definitions(lrfcal_accuracy_study PRIVATE LRFCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

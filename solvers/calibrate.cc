@@ -141,6 +141,8 @@ class Dispatcher {
     RefinedCandidate best;
     best.score = std::numeric_limits<double>::infinity();
     const double best_proposed = candidates.empty() ? 0.0 : candidates[0].score;
+    RefinerOptions refiner = options_.refiner;
+    refiner.angular_std_rad = model_.angular_std_rad;
     for (int i = 0; i < n; ++i) {
       // A proposal that leaves over half the beams at the cap, and scores
       // over 4x the best, is another place, not a rival: not worth a
@@ -155,7 +157,7 @@ class Dispatcher {
       const IcpResult icp =
           AlignIcp(points_, index_, candidates[i].pose, SearchIcpOptions());
       const RefinerResult refined =
-          lrfcal::Refine(points_, sigmas_, index_, icp.pose, options_.refiner);
+          lrfcal::Refine(points_, sigmas_, index_, icp.pose, refiner);
       RefinedCandidate c;
       c.pose = refined.pose;
       c.rms_error_m = std::sqrt(refined.mean_squared_error);
@@ -436,6 +438,23 @@ CalibrationResult Calibrate(const MapIndex& index, const Scans& scans,
     result.reason = "fewer than " + std::to_string(kMinBeams) +
                     " beams end near a wall: are the walls in view mapped?";
   }
+
+  // Uncertainty: what the fit says, and what the geometry allows.
+  result.covariance = best_refinement.covariance;
+  result.covariance_valid = best_refinement.covariance_valid;
+  if (result.covariance_valid) {
+    result.std = {std::sqrt(result.covariance(0, 0)),
+                  std::sqrt(result.covariance(1, 1)),
+                  std::sqrt(result.covariance(2, 2))};
+  }
+  std::vector<double> ranges = result.preprocessed.ranges_m;
+  std::nth_element(ranges.begin(), ranges.begin() + ranges.size() / 2,
+                   ranges.end());
+  result.observability =
+      AnalyseInformation(RangeFisherInformation(index.map(), result.pose, model,
+                                                result.preprocessed.num_sweeps),
+                         std::max(ranges[ranges.size() / 2], 1e-3));
+  result.degenerate = result.observability.degenerate;
   result.runtime_s = SecondsSince(start);
   return result;
 }

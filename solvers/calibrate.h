@@ -8,6 +8,7 @@
 
 #include "core/map.h"
 #include "core/map_index.h"
+#include "core/observability.h"
 #include "core/pose2.h"
 #include "core/preprocess.h"
 #include "core/scan.h"
@@ -134,6 +135,19 @@ struct CalibrationResult {
   // the same from both (a symmetric room, repeated rooms). Both are in
   // 'candidates'; the scan alone cannot tell which is right.
   bool ambiguous = false;
+
+  // How sure: the refined pose's covariance (Ceres, scaled by the residual
+  // variance) and its stds, when the problem was of full rank.
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  bool covariance_valid = false;
+  PoseStd std;
+  // How sure anyone could be from these sweeps: the Cramer-Rao bound at
+  // 'pose' for the sensor model and the number of sweeps averaged, and the
+  // weakest direction. 'degenerate' (a corridor with no end in view) means
+  // 'observability.weakest' cannot be known at all: the pose's components
+  // along it are not estimates.
+  Observability observability;
+  bool degenerate = false;
   int icp_iterations = 0;
   int refiner_rounds = 0;
   int solver_iterations = 0;

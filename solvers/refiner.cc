@@ -17,6 +17,7 @@ struct Match {
   Eigen::Vector2d point = Eigen::Vector2d::Zero();
   Eigen::Vector2d normal = Eigen::Vector2d::Zero();
   bool use_normal = false;
+  double weight = 1.0;  // 1 / the residual's std
 };
 
 // Residual of one beam end point 'p' (sensor frame) against its current
@@ -24,8 +25,8 @@ struct Match {
 // through a pointer so that one Problem serves every round.
 class BeamResidual {
  public:
-  BeamResidual(const Eigen::Vector2d& p, const Match* match, double weight)
-      : p_(p), match_(match), weight_(weight) {}
+  BeamResidual(const Eigen::Vector2d& p, const Match* match)
+      : p_(p), match_(match) {}
 
   template <typename T>
   bool operator()(const T* const pose, T* residual) const {
@@ -36,25 +37,24 @@ class BeamResidual {
     const T dy = s * p_.x() + c * p_.y() + pose[1] - match_->point.y();
     if (match_->use_normal) {
       residual[0] =
-          weight_ * (match_->normal.x() * dx + match_->normal.y() * dy);
+          match_->weight * (match_->normal.x() * dx + match_->normal.y() * dy);
       residual[1] = T(0.0);
     } else {
-      residual[0] = weight_ * dx;
-      residual[1] = weight_ * dy;
+      residual[0] = match_->weight * dx;
+      residual[1] = match_->weight * dy;
     }
     return true;
   }
 
   static ceres::CostFunction* Create(const Eigen::Vector2d& p,
-                                     const Match* match, double weight) {
+                                     const Match* match) {
     return new ceres::AutoDiffCostFunction<BeamResidual, 2, 3>(
-        new BeamResidual(p, match, weight));
+        new BeamResidual(p, match));
   }
 
  private:
   Eigen::Vector2d p_;
   const Match* match_;
-  double weight_;
 };
 
 std::unique_ptr<ceres::LossFunction> MakeLoss(const RefinerOptions& options) {
@@ -140,8 +140,7 @@ RefinerResult Refine(const std::vector<Eigen::Vector2d>& points_sensor,
   ceres::Problem problem(problem_options);
   for (size_t i = 0; i < points_sensor.size(); ++i) {
     problem.AddResidualBlock(
-        BeamResidual::Create(points_sensor[i], &matches[i], 1.0 / sigmas_m[i]),
-        loss.get(), pose);
+        BeamResidual::Create(points_sensor[i], &matches[i]), loss.get(), pose);
   }
   for (int round = 0; round < options.max_rounds; ++round) {
     const Eigen::Matrix2d rotation = result.pose.rotation();
@@ -153,14 +152,31 @@ RefinerResult Refine(const std::vector<Eigen::Vector2d>& points_sensor,
         const ClosestPoint closest = index.NearestOnSegments(q);
         match.point = closest.point;
         match.use_normal = closest.interior;
+        match.weight = 1.0 / sigmas_m[i];
         if (closest.interior) {
           const Segment& wall = segments[closest.segment];
           const Eigen::Vector2d along = (wall.b - wall.a).normalized();
           match.normal = Eigen::Vector2d(-along.y(), along.x());
+          // The distance to the wall's line errs by the range error times
+          // cos(incidence) plus the beam's angular jitter times range times
+          // sin(incidence): weighting by that std makes the fit the maximum
+          // likelihood one (the Cramer-Rao bound's model). The floor keeps
+          // near-grazing beams, whose match is the least sure, from ruling.
+          const double range = points_sensor[i].norm();
+          const Eigen::Vector2d u = rotation * points_sensor[i] / range;
+          const double along_range = sigmas_m[i] * match.normal.dot(u);
+          const double across =
+              range * options.angular_std_rad *
+              match.normal.dot(Eigen::Vector2d(-u.y(), u.x()));
+          const double std =
+              std::max(std::hypot(along_range, across),
+                       options.min_incidence_factor * sigmas_m[i]);
+          match.weight = 1.0 / std;
         }
       } else {
         match.point = index.Match(q, Correspondence::kSampledPoint);
         match.use_normal = false;
+        match.weight = 1.0 / sigmas_m[i];
       }
     }
     ceres::Solver::Summary summary;
@@ -183,6 +199,34 @@ RefinerResult Refine(const std::vector<Eigen::Vector2d>& points_sensor,
       result.converged = true;
       result.reason = "pose stopped moving";
       break;
+    }
+  }
+
+  // Covariance at the solution, with the last round's matches.
+  {
+    ceres::Covariance::Options covariance_options;
+    // Jacobi SVD: a rank-deficient problem (a corridor) is detected
+    // rather than inverted into nonsense.
+    covariance_options.algorithm_type = ceres::DENSE_SVD;
+    covariance_options.null_space_rank = 0;
+    covariance_options.min_reciprocal_condition_number = 1e-12;
+    ceres::Covariance covariance(covariance_options);
+    std::vector<std::pair<const double*, const double*>> blocks = {
+        {pose, pose}};
+    double values[9];
+    if (covariance.Compute(blocks, &problem) &&
+        covariance.GetCovarianceBlock(pose, pose, values)) {
+      double cost = 0.0;
+      problem.Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr,
+                       nullptr, nullptr);
+      const int dof =
+          std::max<int>(1, static_cast<int>(points_sensor.size()) - 3);
+      const double residual_variance = 2.0 * cost / dof;
+      result.covariance =
+          Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(
+              values) *
+          residual_variance;
+      result.covariance_valid = result.covariance.allFinite();
     }
   }
 

@@ -31,6 +31,13 @@ struct RefinerOptions {
   double min_step_m = 1e-6;
   double min_step_rad = 1e-7;
   int max_solver_iterations = 20;
+  // The beams' angular jitter (SensorModel::angular_std_rad): with it each
+  // point-to-line residual is weighted by its full std. Calibrate sets it.
+  double angular_std_rad = 0.0;
+  // A point-to-line residual's std is at least this fraction of its beam's
+  // range std: a near-grazing beam, whose match is the least sure, does not
+  // rule the fit.
+  double min_incidence_factor = 0.1;
 
   bool IsValid(std::string* error) const;
   double LossScale() const;
@@ -45,6 +52,12 @@ struct RefinerResult {
   double mean_squared_error = 0.0;  // Eq. 1 at 'pose' (unweighted), m^2
   double final_cost = 0.0;          // Ceres cost of the last round
   int inliers = 0;  // beams within 3 standard deviations of their wall
+  // Covariance of (x, y, theta) at 'pose' from the Jacobian of the last
+  // round (ceres::Covariance), scaled by the residuals' variance (their
+  // sum of squares over N - 3: 1 when the stds were right). Invalid when
+  // the problem is rank deficient (an unobservable direction).
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  bool covariance_valid = false;
 };
 
 // Finishes a pose: minimises Eq. 1 over (x, y, theta) with Ceres, each beam

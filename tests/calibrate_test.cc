@@ -157,16 +157,17 @@ TEST_F(DispatcherTest, ForcedMethodRunsAlone) {
 }
 
 TEST(Dispatcher, ScenarioDFallsBackToGridWithoutCorners) {
-  // A 36-sided room, 10 degrees a turn: no corner sharp enough for the
-  // vertex method, so D goes on to the grid search. A notch breaks the
-  // symmetry.
+  // An egg-shaped room of 36 walls, r = 6 + cos(a): every turn is about 10
+  // degrees, no corner sharp enough for the vertex method, so D goes on to
+  // the grid search. Only mirror-symmetric, so the pose is unique.
   std::vector<Segment> walls;
   const int sides = 36;
+  auto at = [](double a) {
+    const double r = 6.0 + std::cos(a);
+    return Eigen::Vector2d(r * std::cos(a), r * std::sin(a));
+  };
   for (int k = 0; k < sides; ++k) {
-    const double a0 = 2 * M_PI * k / sides, a1 = 2 * M_PI * (k + 1) / sides;
-    const double r0 = k == 5 ? 7.0 : 6.0, r1 = k == 4 ? 7.0 : 6.0;
-    walls.push_back({{r0 * std::cos(a0), r0 * std::sin(a0)},
-                     {r1 * std::cos(a1), r1 * std::sin(a1)}});
+    walls.push_back({at(2 * M_PI * k / sides), at(2 * M_PI * (k + 1) / sides)});
   }
   const Map map(walls);
   const MapIndex index(map, MapIndexOptions());

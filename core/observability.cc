@@ -1,0 +1,95 @@
+#include "core/observability.h"
+
+#include <glog/logging.h>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <cmath>
+#include <limits>
+
+#include "core/simulator.h"
+
+namespace lrfcal {
+
+Eigen::Matrix3d RangeFisherInformation(const Map& map,
+                                       const Pose2& T_map_sensor,
+                                       const SensorModel& model,
+                                       int num_sweeps) {
+  CHECK_GE(num_sweeps, 1);
+
+  Eigen::Matrix3d information = Eigen::Matrix3d::Zero();
+  for (int i = 0; i < model.NumBeams(); ++i) {
+    const double phi = T_map_sensor.theta() + model.BeamAngle(i);
+    const Eigen::Vector2d u(std::cos(phi), std::sin(phi));
+    const RayHit hit = CastRay(map, T_map_sensor.translation(), u);
+    if (hit.segment < 0 || hit.range_m < model.min_range_m ||
+        hit.range_m > model.max_range_m) {
+      continue;
+    }
+    const Segment& wall = map.segments()[hit.segment];
+    const Eigen::Vector2d along = (wall.b - wall.a).normalized();
+    const Eigen::Vector2d n(-along.y(), along.x());
+    const double nu = n.dot(u);
+    if (std::abs(nu) < 1e-9) continue;  // grazing: no range to speak of
+    const Eigen::Vector2d u_turned(-u.y(), u.x());
+    Eigen::Vector3d g;
+    g.head<2>() = -n / nu;
+    g(2) = -hit.range_m * n.dot(u_turned) / nu;
+    // The beam's angular jitter moves its range by dr/dphi = g(2) times the
+    // jitter: the range's variance is the sum, averaged over the sweeps.
+    const double variance = (model.std_m * model.std_m +
+                             std::pow(g(2) * model.angular_std_rad, 2)) /
+                            num_sweeps;
+    information += g * g.transpose() / variance;
+  }
+  return information;
+}
+
+Observability AnalyseInformation(const Eigen::Matrix3d& information,
+                                 double length_m) {
+  CHECK_GT(length_m, 0.0);
+  Observability result;
+  result.length_m = length_m;
+  // In (x, y, L theta): the information about L theta is I_theta / L^2.
+  Eigen::Matrix3d scale = Eigen::Matrix3d::Identity();
+  scale(2, 2) = 1.0 / length_m;
+  const Eigen::Matrix3d scaled = scale * information * scale;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(scaled);
+  const Eigen::Vector3d values = eigen.eigenvalues();  // ascending
+  result.weakest = eigen.eigenvectors().col(0);
+  // A sign that does not flip between runs: largest component positive.
+  int largest = 0;
+  result.weakest.cwiseAbs().maxCoeff(&largest);
+  if (result.weakest(largest) < 0.0) result.weakest = -result.weakest;
+  result.degenerate =
+      !(values(2) > 0.0) || values(0) < kRelativeInformationFloor * values(2);
+  const double inf = std::numeric_limits<double>::infinity();
+  if (!(values(2) > 0.0)) {
+    result.bound = Eigen::Matrix3d::Constant(inf);
+    result.bound_std = {inf, inf, inf};
+    return result;
+  }
+  // Invert on the observable subspace; unobservable directions get an
+  // infinite std rather than a number made of round-off.
+  Eigen::Matrix3d inverse_scaled = Eigen::Matrix3d::Zero();
+  for (int k = 0; k < 3; ++k) {
+    if (values(k) >= kRelativeInformationFloor * values(2)) {
+      inverse_scaled += eigen.eigenvectors().col(k) *
+                        eigen.eigenvectors().col(k).transpose() / values(k);
+    }
+  }
+  result.bound = scale * inverse_scaled * scale;
+  result.bound_std = {std::sqrt(result.bound(0, 0)),
+                      std::sqrt(result.bound(1, 1)),
+                      std::sqrt(result.bound(2, 2))};
+  if (result.degenerate) {
+    // Infinite along the unobservable direction: every component it has.
+    const Eigen::Vector3d w = result.weakest;
+    if (std::abs(w(0)) > 1e-6) result.bound_std.x_m = inf;
+    if (std::abs(w(1)) > 1e-6) result.bound_std.y_m = inf;
+    if (std::abs(w(2)) > 1e-6) result.bound_std.theta_rad = inf;
+  }
+  return result;
+}
+
+}  // namespace lrfcal

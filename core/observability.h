@@ -1,0 +1,67 @@
+#ifndef LRFCAL_CORE_OBSERVABILITY_H_
+#define LRFCAL_CORE_OBSERVABILITY_H_
+
+// How well a pose can be known from range scans of a map: the Fisher
+// information of the ranges, its Cramer-Rao bound, and the directions it
+// leaves unobservable (Censi 2007, "On achievable accuracy for range-finder
+// localization").
+
+#include <Eigen/Core>
+
+#include "core/map.h"
+#include "core/pose2.h"
+#include "core/sensor_model.h"
+
+namespace lrfcal {
+
+// The Fisher information about (x, y, theta) of the ranges 'model' measures
+// at 'T_map_sensor' on 'map', with 'num_sweeps' sweeps averaged. Each beam
+// that hits a wall at range r, along u, on a wall of normal n, gives the
+// range derivatives dr/dt = -n / (n . u) and dr/dtheta = -r (n . u') /
+// (n . u) (u' = u turned by +90 degrees), weighted by 1 / sigma^2 with
+// sigma^2 = (std_m^2 + (dr/dtheta * angular_std_rad)^2) / num_sweeps: the
+// range noise and the range error the beam's angular jitter causes. Beams
+// with no return (out of range, parallel to the wall) carry none. Units:
+// 1/m^2, 1/(m rad), 1/rad^2.
+Eigen::Matrix3d RangeFisherInformation(const Map& map,
+                                       const Pose2& T_map_sensor,
+                                       const SensorModel& model,
+                                       int num_sweeps);
+
+// Standard deviations of (x, y, theta): metres, metres, radians.
+struct PoseStd {
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double theta_rad = 0.0;
+};
+
+// What the information matrix says of the pose.
+struct Observability {
+  // The Cramer-Rao bound, inverse of the information (infinite stds along
+  // an unobservable direction).
+  Eigen::Matrix3d bound = Eigen::Matrix3d::Zero();
+  PoseStd bound_std;
+  // The weakest direction (unit vector in (x, y, theta * length_m) space,
+  // map frame) and whether it is unobservable: its information, against the
+  // strongest, below 'kRelativeInformationFloor'.
+  Eigen::Vector3d weakest = Eigen::Vector3d::Zero();
+  bool degenerate = false;
+  // The length that makes an angle comparable with a position (the median
+  // beam range): theta's row and column are scaled by it before the
+  // eigen-analysis, so that the weakest direction does not depend on units.
+  double length_m = 1.0;
+};
+
+// A direction whose information is below this fraction of the strongest
+// one carries none that noise will not swamp: 1e-6 is a std a thousand
+// times the best-known direction's.
+constexpr double kRelativeInformationFloor = 1e-6;
+
+// Eigen-analysis of 'information' (as RangeFisherInformation gives it)
+// with 'length_m' scaling theta (see Observability::length_m).
+Observability AnalyseInformation(const Eigen::Matrix3d& information,
+                                 double length_m);
+
+}  // namespace lrfcal
+
+#endif  // LRFCAL_CORE_OBSERVABILITY_H_

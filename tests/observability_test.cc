@@ -1,0 +1,87 @@
+#include "core/observability.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "test_helpers.h"
+
+namespace lrfcal {
+namespace {
+
+// A sensor seeing all around, without angular jitter.
+SensorModel AllAround() {
+  SensorModel model = SensorModel::Sim180();
+  model.fov_rad = DegToRad(359.5);
+  model.angular_std_rad = 0.0;
+  return model;
+}
+
+Map Circle(double radius, int sides) {
+  std::vector<Segment> walls;
+  for (int k = 0; k < sides; ++k) {
+    const double a0 = 2 * M_PI * k / sides, a1 = 2 * M_PI * (k + 1) / sides;
+    walls.push_back({{radius * std::cos(a0), radius * std::sin(a0)},
+                     {radius * std::cos(a1), radius * std::sin(a1)}});
+  }
+  return Map(walls);
+}
+
+TEST(RangeFisherInformation, CentreOfACircularRoomMatchesTheClosedForm) {
+  // Every beam meets the wall head on: dr/dt = -u, so the information is
+  // sum u u^T / sigma^2 = N / (2 sigma^2) I, and the bound sigma sqrt(2/N)
+  // per axis; a turn about the centre changes no range at all.
+  const SensorModel model = AllAround();
+  const Map circle = Circle(5.0, 3600);
+  const Eigen::Matrix3d info =
+      RangeFisherInformation(circle, Pose2(0, 0, 0.3), model, 1);
+  const int n = model.NumBeams();
+  EXPECT_NEAR(info(0, 0), n / (2 * model.std_m * model.std_m),
+              0.01 * info(0, 0));
+  EXPECT_NEAR(info(1, 1), n / (2 * model.std_m * model.std_m),
+              0.01 * info(1, 1));
+  const Observability o = AnalyseInformation(info, 5.0);
+  EXPECT_NEAR(o.bound_std.x_m, model.std_m * std::sqrt(2.0 / n),
+              0.01 * o.bound_std.x_m);
+  EXPECT_NEAR(o.bound_std.y_m, model.std_m * std::sqrt(2.0 / n),
+              0.01 * o.bound_std.y_m);
+  EXPECT_TRUE(o.degenerate);
+  EXPECT_NEAR(std::abs(o.weakest(2)), 1.0, 1e-3);
+  EXPECT_TRUE(std::isinf(o.bound_std.theta_rad));
+  // K averaged sweeps divide the bound by sqrt(K).
+  const Observability o100 = AnalyseInformation(
+      RangeFisherInformation(circle, Pose2(0, 0, 0.3), model, 100), 5.0);
+  EXPECT_NEAR(o100.bound_std.x_m, o.bound_std.x_m / 10, 1e-3 * o.bound_std.x_m);
+}
+
+TEST(AnalyseInformation, CorridorIsDegenerateAlongItsAxisOnly) {
+  // Two parallel walls 2 m apart, their ends 1 km away: along the corridor
+  // nothing can be known; across it and in heading, well.
+  const Map corridor(
+      {Segment{{-1000, -1}, {1000, -1}}, Segment{{-1000, 1}, {1000, 1}}});
+  const SensorModel model = SensorModel::Sim180();
+  const Pose2 pose(0.0, 0.2, DegToRad(10.0));
+  const Observability o =
+      AnalyseInformation(RangeFisherInformation(corridor, pose, model, 1), 5.0);
+  EXPECT_TRUE(o.degenerate);
+  EXPECT_NEAR(std::abs(o.weakest(0)), 1.0, 1e-6);
+  EXPECT_TRUE(std::isinf(o.bound_std.x_m));
+  EXPECT_TRUE(std::isfinite(o.bound_std.y_m));
+  EXPECT_TRUE(std::isfinite(o.bound_std.theta_rad));
+  EXPECT_LT(o.bound_std.y_m, 0.01);
+}
+
+TEST(AnalyseInformation, AnAsymmetricRoomIsFullyObservable) {
+  const Observability o = AnalyseInformation(
+      RangeFisherInformation(test::RoomMap(), Pose2(8.3, 2.7, DegToRad(140)),
+                             SensorModel::Sim180(), 1),
+      4.0);
+  EXPECT_FALSE(o.degenerate);
+  EXPECT_TRUE(std::isfinite(o.bound_std.x_m) &&
+              std::isfinite(o.bound_std.y_m) &&
+              std::isfinite(o.bound_std.theta_rad));
+  EXPECT_LT(o.bound_std.x_m, 0.02);
+}
+
+}  // namespace
+}  // namespace lrfcal
