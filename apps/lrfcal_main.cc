@@ -21,6 +21,7 @@
 #include "core/internal/text_fields.h"
 #include "core/map.h"
 #include "core/map_index.h"
+#include "core/observability.h"
 #include "core/preprocess.h"
 #include "core/scan.h"
 #include "core/sensor_model.h"
@@ -31,12 +32,14 @@
 DEFINE_string(map, "", "Map file: one wall a line, x1,y1,x2,y2 in metres.");
 DEFINE_string(scans, "",
               "calibrate, features: scans CSV (scan,angle_deg,range_m). "
-              "simulate: the number of sweeps to simulate.");
+              "simulate, crlb: the number of sweeps.");
 DEFINE_string(sensor, "sim180", "Sensor model: sim180 or urg04lx.");
 DEFINE_string(out, "",
               "calibrate: JSON report to write. simulate: scans CSV to write. "
               "features: JSON of the segments and vertices.");
-DEFINE_string(pose, "", "simulate: true pose X,Y,THETA_DEG (m, m, degrees).");
+DEFINE_string(pose, "",
+              "simulate: true pose X,Y,THETA_DEG (m, m, degrees). crlb: the "
+              "sensor's planned pose.");
 DEFINE_uint64(seed, 1, "simulate: random seed; same seed, same scans.");
 DEFINE_double(wall_reflectivity, 0.8,
               "simulate: diffuse reflectivity of the walls, 0..1.");
@@ -247,6 +250,62 @@ int RunCalibrate() {
   return kExitOk;
 }
 
+// The Cramer-Rao bound for a sensor placement, before installing it.
+int RunCrlb() {
+  const Map map = LoadMap(RequiredFlag("map", FLAGS_map));
+  const Pose2 pose = ParsePoseFlag("pose", RequiredFlag("pose", FLAGS_pose));
+  const SensorModel model = SensorModelByName(FLAGS_sensor);
+  double sweeps = 1;
+  if (!FLAGS_scans.empty() &&
+      (!internal::ParseDouble(FLAGS_scans, &sweeps) || sweeps < 1 ||
+       sweeps != std::floor(sweeps) || sweeps > 1e6)) {
+    FlagError("scans",
+              "crlb wants a number of sweeps >= 1, got '" + FLAGS_scans + "'");
+  }
+  const Eigen::Matrix3d information =
+      RangeFisherInformation(map, pose, model, static_cast<int>(sweeps));
+  // Theta is compared with position over the median range of the beams.
+  std::vector<double> ranges;
+  for (int i = 0; i < model.NumBeams(); ++i) {
+    const double a = pose.theta() + model.BeamAngle(i);
+    const RayHit hit = CastRay(map, pose.translation(),
+                               Eigen::Vector2d(std::cos(a), std::sin(a)));
+    if (hit.segment >= 0 && hit.range_m <= model.max_range_m)
+      ranges.push_back(hit.range_m);
+  }
+  if (ranges.empty()) {
+    throw InputError(FLAGS_map, 0,
+                     "no wall in view of the sensor at " + pose.ToString());
+  }
+  std::nth_element(ranges.begin(), ranges.begin() + ranges.size() / 2,
+                   ranges.end());
+  const Observability o =
+      AnalyseInformation(information, ranges[ranges.size() / 2]);
+  auto show = [](double v, double scale, const char* unit, int digits = 2) {
+    char text[64];
+    if (std::isfinite(v)) {
+      std::snprintf(text, sizeof(text), "%.*f %s", digits, v * scale, unit);
+    } else {
+      std::snprintf(text, sizeof(text), "unobservable");
+    }
+    return std::string(text);
+  };
+  std::printf(
+      "crlb at %s, %s, %d sweeps, %zu of %d beams on walls: x %s, y %s, theta "
+      "%s\n",
+      pose.ToString().c_str(), model.name.c_str(), static_cast<int>(sweeps),
+      ranges.size(), model.NumBeams(), show(o.bound_std.x_m, 1e3, "mm").c_str(),
+      show(o.bound_std.y_m, 1e3, "mm").c_str(),
+      show(o.bound_std.theta_rad, 180.0 / M_PI, "deg", 4).c_str());
+  if (o.degenerate) {
+    std::printf(
+        "  DEGENERATE: the pose cannot be known along (%.2f, %.2f, %.2f) "
+        "[x, y, theta x %.1f m]\n",
+        o.weakest(0), o.weakest(1), o.weakest(2), o.length_m);
+  }
+  return kExitOk;
+}
+
 int RunFeatures() {
   const std::string scans_path = RequiredFlag("scans", FLAGS_scans);
   const SensorModel model = SensorModelByName(FLAGS_sensor);
@@ -331,6 +390,10 @@ const std::vector<Command>& Commands() {
         "correspondence", "points_per_metre", "method", "threads", "truth",
         "out"},
        RunCalibrate},
+      {"crlb",
+       "the Cramer-Rao bound of a sensor placement (Censi 2007)",
+       {"map", "pose", "sensor", "scans"},
+       RunCrlb},
       {"features",
        "extract the line segments and corners of a scan (paper section 3.5.1)",
        {"scans", "sensor", "preset", "cluster_m", "split_m", "slope_deg",

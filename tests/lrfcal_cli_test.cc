@@ -164,6 +164,25 @@ TEST(LrfcalCli, FeaturesListsSegmentsAndCorners) {
   EXPECT_NE(cal.out.find("scenario D, vertex"), std::string::npos) << cal.out;
 }
 
+TEST(LrfcalCli, CrlbSaysWhatAPlacementAllows) {
+  const std::string room = WriteTemp("room.csv", kRoom);
+  CommandRun run =
+      Lrfcal("crlb --map=" + room + " --pose=8.3,2.7,140 --scans=100");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.out.find("100 sweeps"), std::string::npos) << run.out;
+  EXPECT_EQ(run.out.find("DEGENERATE"), std::string::npos) << run.out;
+  const std::string corridor =
+      WriteTemp("corridor.csv", "-1000,-1,1000,-1\n-1000,1,1000,1\n");
+  CommandRun degenerate = Lrfcal("crlb --map=" + corridor + " --pose=0,0,0");
+  ASSERT_EQ(degenerate.exit_code, 0) << degenerate.err;
+  EXPECT_NE(degenerate.out.find("x unobservable"), std::string::npos)
+      << degenerate.out;
+  EXPECT_NE(degenerate.out.find("DEGENERATE"), std::string::npos)
+      << degenerate.out;
+  EXPECT_EQ(Lrfcal("crlb --map=" + corridor + " --pose=5000,5000,0").exit_code,
+            2);
+}
+
 TEST(LrfcalCli, HelpListsTheCommandsFlags) {
   CommandRun top = Lrfcal("--help");
   EXPECT_EQ(top.exit_code, 0);
