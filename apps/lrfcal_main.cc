@@ -57,7 +57,7 @@ DEFINE_string(
     method, "auto",
     "calibrate: initialiser: auto (by the guess: icp, sweep, voting or "
     "vertex, with fallbacks), or one forced alone: icp, sweep, voting, "
-    "vertex, grid.");
+    "vertex, grid, bnb.");
 DEFINE_int32(threads, 0,
              "calibrate: threads for the searches (0: every core).");
 DEFINE_string(preset, "sensor",
@@ -180,9 +180,10 @@ int RunCalibrate() {
                                     "' is not one of segment, sampled_point");
   }
   if (!ParseMethod(FLAGS_method, &options.method)) {
-    FlagError("method",
-              "'" + FLAGS_method +
-                  "' is not one of auto, icp, sweep, voting, vertex, grid");
+    FlagError(
+        "method",
+        "'" + FLAGS_method +
+            "' is not one of auto, icp, sweep, voting, vertex, grid, bnb");
   }
   const std::string missing = MissingGuessFor(options.method, context.guess);
   if (!missing.empty()) {

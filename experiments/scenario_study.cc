@@ -12,6 +12,7 @@
 //       [--require_corner]
 
 #include <gflags/gflags.h>
+#include <glog/logging.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -41,6 +42,12 @@ DEFINE_int32(vertex_icp_starts, lrfcal::VertexMatchingOptions().icp_starts,
              "Vertex matching: ICP starts.");
 DEFINE_int32(vertex_prune_beams, lrfcal::VertexMatchingOptions().prune_beams,
              "Vertex matching: beams of the first, cheap score.");
+DEFINE_int32(bnb_peaks, lrfcal::BranchAndBoundOptions().peaks,
+             "Branch and bound: distinct peaks kept.");
+DEFINE_double(bnb_blur_cells, lrfcal::BranchAndBoundOptions().blur_cells,
+              "Branch and bound: score blur in cells.");
+DEFINE_int32(bnb_beams, lrfcal::BranchAndBoundOptions().max_beams,
+             "Branch and bound: beams searched.");
 DEFINE_bool(require_corner, false,
             "Only true poses that see a map corner (a vertex in the field of "
             "view, unobstructed, within range).");
@@ -107,6 +114,9 @@ int Run() {
     options.vertex.full_score_hypotheses = FLAGS_vertex_full_score;
     options.vertex.icp_starts = FLAGS_vertex_icp_starts;
     options.vertex.prune_beams = FLAGS_vertex_prune_beams;
+    options.bnb.peaks = FLAGS_bnb_peaks;
+    options.bnb.blur_cells = FLAGS_bnb_blur_cells;
+    options.bnb.max_beams = FLAGS_bnb_beams;
     if (!ParseMethod(FLAGS_method, &options.method)) {
       std::fprintf(stderr, "unknown --method=%s\n", FLAGS_method.c_str());
       return 2;
@@ -199,5 +209,8 @@ int Run() {
 
 int main(int argc, char** argv) {
   gflags::ParseCommandLineFlags(&argc, &argv, true);
+  google::InitGoogleLogging(argv[0]);
+  FLAGS_minloglevel =
+      google::GLOG_FATAL;  // Ceres on rank-deficient covariances
   return lrfcal::Run();
 }

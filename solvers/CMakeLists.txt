@@ -1,5 +1,6 @@
 add_library(lrfcal_solvers
   angle_sweep.cc
+  branch_and_bound.cc
   calibrate.cc
   candidates.cc
   grid_search.cc

@@ -125,6 +125,22 @@ class Dispatcher {
       case Method::kGrid:
         candidates = GridIcpSearch(points_, index_, GridOptions());
         break;
+      case Method::kBnb: {
+        BranchAndBoundOptions bnb = options_.bnb;
+        bnb.num_threads = options_.num_threads;
+        bnb.truncation_m = truncation_m_;
+        // A partial guess narrows the search as it does the others'.
+        if (guess_.x && guess_.y) {
+          bnb.window.center = Eigen::Vector2d(*guess_.x, *guess_.y);
+          bnb.window.radius_m = options_.position_uncertainty_m;
+        }
+        if (guess_.theta_rad) {
+          bnb.window.heading_rad = *guess_.theta_rad;
+          bnb.window.heading_window_rad = options_.voting.heading_window_rad;
+        }
+        candidates = BranchAndBoundSearch(points_, index_, bnb);
+        break;
+      }
       case Method::kAuto:
         LOG(FATAL) << "kAuto is resolved before proposing";
     }
@@ -263,13 +279,15 @@ const char* MethodName(Method method) {
       return "vertex";
     case Method::kGrid:
       return "grid";
+    case Method::kBnb:
+      return "bnb";
   }
   return "?";
 }
 
 bool ParseMethod(const std::string& text, Method* method) {
   for (Method m : {Method::kAuto, Method::kIcp, Method::kSweep, Method::kVoting,
-                   Method::kVertex, Method::kGrid}) {
+                   Method::kVertex, Method::kGrid, Method::kBnb}) {
     if (text == MethodName(m)) {
       *method = m;
       return true;
@@ -296,7 +314,7 @@ bool CalibrationOptions::IsValid(std::string* error) const {
   if (!preprocess.IsValid(error) || !map_index.IsValid(error) ||
       !icp.IsValid(error) || !refiner.IsValid(error) || !sweep.IsValid(error) ||
       !voting.IsValid(error) || !vertex.IsValid(error) ||
-      !grid.IsValid(error)) {
+      !grid.IsValid(error) || !bnb.IsValid(error)) {
     return false;
   }
   auto fail = [error](const char* text) {

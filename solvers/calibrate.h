@@ -14,6 +14,7 @@
 #include "core/scan.h"
 #include "core/sensor_model.h"
 #include "solvers/angle_sweep.h"
+#include "solvers/branch_and_bound.h"
 #include "solvers/grid_search.h"
 #include "solvers/icp.h"
 #include "solvers/refiner.h"
@@ -44,9 +45,11 @@ enum class Method {
   kVoting,  // back-projection votes around the guessed heading (§3.4)
   kVertex,  // matching scan and map corners (§3.5)
   kGrid,    // ICP from a grid of poses over the map (§6, Figure 10)
+  kBnb,     // branch and bound over the grid of poses (Olson 2009)
 };
 const char* MethodName(Method method);
-// "auto", "icp", "sweep", "voting", "vertex", "grid"; false otherwise.
+// "auto", "icp", "sweep", "voting", "vertex", "grid", "bnb"; false
+// otherwise.
 bool ParseMethod(const std::string& text, Method* method);
 // The parts of the guess 'method' needs and 'guess' lacks ("x and y"), or ""
 // when it has them (kAuto and kGrid need nothing).
@@ -61,6 +64,7 @@ struct CalibrationOptions {
   VotingOptions voting;
   VertexMatchingOptions vertex;
   GridSearchOptions grid;
+  BranchAndBoundOptions bnb;
   // kAuto picks by scenario and falls back while the fit is bad: A -> B ->
   // D, B -> D, C -> D, where D is vertex, then grid. A forced method runs
   // alone.

@@ -34,3 +34,4 @@ target_compile_definitions(vertex_matching_test PRIVATE LRFCAL_SOURCE_DIR="${PRO
 lrfcal_add_test(features_test lrfcal_features)
 lrfcal_add_test(observability_test lrfcal_core)
 lrfcal_add_test(uncertainty_test lrfcal_solvers)
+lrfcal_add_test(branch_and_bound_test lrfcal_solvers)

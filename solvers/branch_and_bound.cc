@@ -1,0 +1,345 @@
+#include "solvers/branch_and_bound.h"
+
+#include <glog/logging.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+
+#include "core/distance_field.h"
+
+namespace lrfcal {
+namespace {
+
+// The score grids of one search: the finest one and its max-pooled
+// pyramid, all over the same padded extent so that a square hanging over
+// the edge still bounds every pose in it.
+class ScoreGrids {
+ public:
+  ScoreGrids(const MapIndex& index, const BranchAndBoundOptions& options) {
+    const Bounds b = index.map().bounds();
+    const Eigen::Vector2d size = b.max - b.min;
+    resolution_ =
+        options.resolution_m > 0.0
+            ? options.resolution_m
+            : std::clamp(std::max(size.x(), size.y()) / 400.0, 0.05, 0.25);
+    const double blur = options.blur_cells * resolution_;
+    const DistanceField field(index.map(), resolution_, blur);
+    origin_ = field.origin();
+    width_ = field.width();
+    height_ = field.height();
+    // Depth: the coarsest squares a quarter of the map's extent.
+    depth_ = std::clamp(
+        static_cast<int>(std::ceil(std::log2(std::max(width_, height_) / 4.0))),
+        1, 10);
+    pad_ = (1 << depth_) - 1;
+    padded_width_ = width_ + pad_;
+    padded_height_ = height_ + pad_;
+    levels_.assign(
+        depth_ + 1,
+        std::vector<float>(static_cast<size_t>(padded_width_) * padded_height_,
+                           0.f));
+    for (int y = 0; y < height_; ++y) {
+      for (int x = 0; x < width_; ++x) {
+        const double d = field.Cell(x, y) / blur;
+        levels_[0][Index(x, y)] =
+            static_cast<float>(std::max(0.0, 1.0 - d * d));
+      }
+    }
+    // Level h at (x, y): the max of level 0 over [x, x + 2^h) x [y, y + 2^h),
+    // from the four squares of level h - 1 that tile it.
+    for (int h = 1; h <= depth_; ++h) {
+      const int s = 1 << (h - 1);
+      for (int y = -pad_; y < height_; ++y) {
+        for (int x = -pad_; x < width_; ++x) {
+          levels_[h][Index(x, y)] =
+              std::max(std::max(At(h - 1, x, y), At(h - 1, x + s, y)),
+                       std::max(At(h - 1, x, y + s), At(h - 1, x + s, y + s)));
+        }
+      }
+    }
+  }
+
+  float At(int level, int x, int y) const {
+    if (x < -pad_ || y < -pad_ || x >= width_ || y >= height_) return 0.f;
+    return levels_[level][Index(x, y)];
+  }
+
+  double resolution() const { return resolution_; }
+  int width() const { return width_; }
+  int height() const { return height_; }
+  int depth() const { return depth_; }
+  Eigen::Vector2d CellCentre(int x, int y) const {
+    return origin_ + resolution_ * Eigen::Vector2d(x + 0.5, y + 0.5);
+  }
+  Eigen::Vector2i CellOf(const Eigen::Vector2d& p) const {
+    const Eigen::Vector2d g = (p - origin_) / resolution_;
+    return {static_cast<int>(std::floor(g.x())),
+            static_cast<int>(std::floor(g.y()))};
+  }
+
+ private:
+  size_t Index(int x, int y) const {
+    return static_cast<size_t>(y + pad_) * padded_width_ + (x + pad_);
+  }
+
+  double resolution_;
+  Eigen::Vector2d origin_;
+  int width_, height_, depth_, pad_, padded_width_, padded_height_;
+  std::vector<std::vector<float>> levels_;
+};
+
+// The beams searched and the headings, shared by the exhaustive oracle.
+struct SearchSetup {
+  std::vector<Eigen::Vector2d> beams;
+  std::vector<double> headings;
+  // Position cells searched: [x0, x1) x [y0, y1) of the finest grid.
+  int x0, x1, y0, y1;
+  // 1 m cells inside the walls (InsideWalls), to skip positions outside.
+  std::vector<char> inside;
+  Eigen::Vector2d inside_origin;
+  int inside_width = 0, inside_height = 0;
+
+  bool Inside(const Eigen::Vector2d& p) const {
+    const int x = static_cast<int>(std::floor(p.x() - inside_origin.x()));
+    const int y = static_cast<int>(std::floor(p.y() - inside_origin.y()));
+    if (x < 0 || y < 0 || x >= inside_width || y >= inside_height) return false;
+    return inside[static_cast<size_t>(y) * inside_width + x] != 0;
+  }
+};
+
+SearchSetup Setup(const std::vector<Eigen::Vector2d>& points,
+                  const MapIndex& index, const ScoreGrids& grids,
+                  const BranchAndBoundOptions& options) {
+  SearchSetup setup;
+  std::vector<double> ranges;
+  for (const Eigen::Vector2d& p : points) ranges.push_back(p.norm());
+  std::nth_element(ranges.begin(), ranges.begin() + ranges.size() / 2,
+                   ranges.end());
+  const double cap = 2.0 * ranges[ranges.size() / 2];
+  std::vector<Eigen::Vector2d> near;
+  double farthest = 0.0;
+  for (const Eigen::Vector2d& p : points) {
+    if (p.norm() <= cap) near.push_back(p);
+  }
+  setup.beams = Subsample(near, options.max_beams);
+  for (const Eigen::Vector2d& p : setup.beams)
+    farthest = std::max(farthest, p.norm());
+  // A heading step that moves the farthest searched beam by one cell.
+  const double step =
+      grids.resolution() / std::max(farthest, grids.resolution());
+  if (options.window.heading_rad) {
+    const int half =
+        static_cast<int>(std::ceil(options.window.heading_window_rad / step));
+    for (int k = -half; k <= half; ++k) {
+      setup.headings.push_back(*options.window.heading_rad + k * step);
+    }
+  } else {
+    const int n = static_cast<int>(std::ceil(2.0 * M_PI / step));
+    for (int k = 0; k < n; ++k) setup.headings.push_back(2.0 * M_PI * k / n);
+  }
+  setup.x0 = 0;
+  setup.y0 = 0;
+  setup.x1 = grids.width();
+  setup.y1 = grids.height();
+  if (options.window.center) {
+    const Eigen::Vector2d r =
+        Eigen::Vector2d::Constant(options.window.radius_m);
+    const Eigen::Vector2i lo = grids.CellOf(*options.window.center - r);
+    const Eigen::Vector2i hi = grids.CellOf(*options.window.center + r);
+    setup.x0 = std::max(0, lo.x());
+    setup.y0 = std::max(0, lo.y());
+    setup.x1 = std::min(grids.width(), hi.x() + 1);
+    setup.y1 = std::min(grids.height(), hi.y() + 1);
+  }
+  const Bounds b = index.map().bounds();
+  setup.inside_origin = b.min.array().floor();
+  setup.inside_width =
+      static_cast<int>(std::ceil(b.max.x() - setup.inside_origin.x())) + 1;
+  setup.inside_height =
+      static_cast<int>(std::ceil(b.max.y() - setup.inside_origin.y())) + 1;
+  setup.inside.resize(static_cast<size_t>(setup.inside_width) *
+                      setup.inside_height);
+  for (int y = 0; y < setup.inside_height; ++y) {
+    for (int x = 0; x < setup.inside_width; ++x) {
+      setup.inside[static_cast<size_t>(y) * setup.inside_width + x] =
+          InsideWalls(index.map(),
+                      setup.inside_origin + Eigen::Vector2d(x + 0.5, y + 0.5));
+    }
+  }
+  return setup;
+}
+
+// Beam offsets, in cells, of every heading.
+std::vector<std::vector<Eigen::Vector2i>> Offsets(const SearchSetup& setup,
+                                                  const ScoreGrids& grids) {
+  std::vector<std::vector<Eigen::Vector2i>> offsets(setup.headings.size());
+  for (size_t h = 0; h < setup.headings.size(); ++h) {
+    const Eigen::Matrix2d r = Pose2(0, 0, setup.headings[h]).rotation();
+    for (const Eigen::Vector2d& v : setup.beams) {
+      const Eigen::Vector2d c = r * v / grids.resolution();
+      offsets[h].emplace_back(static_cast<int>(std::floor(c.x() + 0.5)),
+                              static_cast<int>(std::floor(c.y() + 0.5)));
+    }
+  }
+  return offsets;
+}
+
+float Bound(const ScoreGrids& grids, int level, int x, int y,
+            const std::vector<Eigen::Vector2i>& offsets) {
+  float sum = 0.f;
+  for (const Eigen::Vector2i& o : offsets)
+    sum += grids.At(level, x + o.x(), y + o.y());
+  return sum;
+}
+
+}  // namespace
+
+bool BranchAndBoundOptions::IsValid(std::string* error) const {
+  auto fail = [error](const char* text) {
+    if (error != nullptr) *error = text;
+    return false;
+  };
+  if (!(resolution_m >= 0.0)) return fail("resolution_m must be >= 0");
+  if (!(blur_cells > 0.0)) return fail("blur_cells must be positive");
+  if (max_beams < 3) return fail("max_beams must be >= 3");
+  if (peaks < 1) return fail("peaks must be >= 1");
+  if (max_candidates < 1) return fail("max_candidates must be >= 1");
+  if (!(truncation_m > 0.0)) return fail("truncation_m must be positive");
+  if (num_threads < 0) return fail("num_threads must be >= 0");
+  return icp.IsValid(error);
+}
+
+std::vector<GridPeak> BranchAndBoundPeaks(
+    const std::vector<Eigen::Vector2d>& points_sensor, const MapIndex& index,
+    const BranchAndBoundOptions& options) {
+  std::string error;
+  CHECK(options.IsValid(&error)) << error;
+  if (points_sensor.empty()) return {};
+  const ScoreGrids grids(index, options);
+  const SearchSetup setup = Setup(points_sensor, index, grids, options);
+  const auto offsets = Offsets(setup, grids);
+
+  // The best distinct leaves so far; a leaf near a kept one replaces it
+  // only when better, so the list holds separate peaks.
+  std::vector<GridPeak> peaks;
+  const Separation separation;
+  auto threshold = [&] {
+    return static_cast<int>(peaks.size()) < options.peaks ? -1.0
+                                                          : peaks.back().score;
+  };
+  auto insert = [&](const GridPeak& leaf) {
+    for (GridPeak& p : peaks) {
+      const PoseError e = ComparePoses(p.pose, leaf.pose);
+      if (e.position_m < separation.position_m &&
+          e.heading_rad < separation.heading_rad) {
+        if (leaf.score > p.score) p = leaf;
+        std::sort(peaks.begin(), peaks.end(),
+                  [](const GridPeak& a, const GridPeak& b) {
+                    return a.score > b.score;
+                  });
+        return;
+      }
+    }
+    peaks.push_back(leaf);
+    std::sort(
+        peaks.begin(), peaks.end(),
+        [](const GridPeak& a, const GridPeak& b) { return a.score > b.score; });
+    if (static_cast<int>(peaks.size()) > options.peaks) peaks.pop_back();
+  };
+
+  struct Node {
+    int heading, level, x, y;
+    float bound;
+  };
+  std::function<void(const Node&)> search = [&](const Node& node) {
+    if (node.bound <= threshold()) return;
+    if (node.level == 0) {
+      if (node.x < setup.x0 || node.y < setup.y0 || node.x >= setup.x1 ||
+          node.y >= setup.y1) {
+        return;
+      }
+      const Eigen::Vector2d p = grids.CellCentre(node.x, node.y);
+      if (!setup.Inside(p)) return;
+      insert({Pose2(p, setup.headings[node.heading]), node.bound});
+      return;
+    }
+    const int half = 1 << (node.level - 1);
+    std::vector<Node> children;
+    children.reserve(4);
+    for (int dy : {0, half}) {
+      for (int dx : {0, half}) {
+        const int x = node.x + dx, y = node.y + dy;
+        // Squares wholly outside the searched positions hold nothing.
+        if (x >= setup.x1 || y >= setup.y1 || x + half <= setup.x0 ||
+            y + half <= setup.y0) {
+          continue;
+        }
+        children.push_back(
+            {node.heading, node.level - 1, x, y,
+             Bound(grids, node.level - 1, x, y, offsets[node.heading])});
+      }
+    }
+    std::sort(children.begin(), children.end(),
+              [](const Node& a, const Node& b) { return a.bound > b.bound; });
+    for (const Node& child : children) search(child);
+  };
+
+  // The roots: every heading's coarsest squares, best bound first, so that
+  // good peaks are found early and prune the rest.
+  const int top = grids.depth(), size = 1 << top;
+  std::vector<Node> roots;
+  for (size_t h = 0; h < setup.headings.size(); ++h) {
+    for (int y = setup.y0; y < setup.y1; y += size) {
+      for (int x = setup.x0; x < setup.x1; x += size) {
+        roots.push_back({static_cast<int>(h), top, x, y,
+                         Bound(grids, top, x, y, offsets[h])});
+      }
+    }
+  }
+  std::sort(roots.begin(), roots.end(), [](const Node& a, const Node& b) {
+    return a.bound > b.bound || (a.bound == b.bound && a.heading < b.heading);
+  });
+  for (const Node& root : roots) search(root);
+  return peaks;
+}
+
+std::vector<Candidate> BranchAndBoundSearch(
+    const std::vector<Eigen::Vector2d>& points_sensor, const MapIndex& index,
+    const BranchAndBoundOptions& options) {
+  const std::vector<GridPeak> peaks =
+      BranchAndBoundPeaks(points_sensor, index, options);
+  std::vector<Pose2> starts;
+  for (const GridPeak& p : peaks) starts.push_back(p.pose);
+  return SelectDistinct(
+      AlignIcpFromEach(points_sensor, index, starts, options.icp,
+                       options.icp_points, options.truncation_m,
+                       options.num_threads, "bnb"),
+      options.max_candidates, Separation());
+}
+
+double ExhaustiveBestScore(const std::vector<Eigen::Vector2d>& points_sensor,
+                           const MapIndex& index,
+                           const BranchAndBoundOptions& options,
+                           Pose2* best_pose) {
+  const ScoreGrids grids(index, options);
+  const SearchSetup setup = Setup(points_sensor, index, grids, options);
+  const auto offsets = Offsets(setup, grids);
+  double best = -1.0;
+  for (size_t h = 0; h < setup.headings.size(); ++h) {
+    for (int y = setup.y0; y < setup.y1; ++y) {
+      for (int x = setup.x0; x < setup.x1; ++x) {
+        const Eigen::Vector2d p = grids.CellCentre(x, y);
+        if (!setup.Inside(p)) continue;
+        const double score = Bound(grids, 0, x, y, offsets[h]);
+        if (score > best) {
+          best = score;
+          if (best_pose != nullptr) *best_pose = Pose2(p, setup.headings[h]);
+        }
+      }
+    }
+  }
+  return best;
+}
+
+}  // namespace lrfcal

@@ -1,0 +1,72 @@
+#ifndef LRFCAL_SOLVERS_BRANCH_AND_BOUND_H_
+#define LRFCAL_SOLVERS_BRANCH_AND_BOUND_H_
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "core/map_index.h"
+#include "solvers/candidates.h"
+#include "solvers/grid_search.h"
+#include "solvers/icp.h"
+
+namespace lrfcal {
+
+struct BranchAndBoundOptions {
+  // Side of the finest cells; 0 derives it from the map (its extent / 400,
+  // within 5-25 cm).
+  double resolution_m = 0.0;
+  // A beam scores 1 - (d / blur)^2 for its distance d to a wall, blur =
+  // this many cells: the finest grid pose is up to half a cell and half a
+  // heading step from the truth.
+  double blur_cells = 3.0;
+  // Beams searched: at most 'max_beams', evenly subsampled, none farther
+  // than twice the median range (the heading step shrinks with the
+  // farthest beam; Cartographer's full-map search took 9.6 s on a 90 m
+  // hall with 86 m beams).
+  int max_beams = 64;
+  // Distinct peaks kept during the search (the bound prunes against the
+  // worst of them), then refined by ICP.
+  int peaks = 16;
+  IcpOptions icp = SearchIcpOptions();
+  int icp_points = kSearchIcpPoints;
+  int max_candidates = 8;
+  double truncation_m = 0.25;  // score cap of the ICP'd candidates
+  int num_threads = 0;         // for the ICP; the search itself is serial
+  SearchWindow window;         // a partial guess restricts the search
+
+  bool IsValid(std::string* error) const;
+};
+
+// Scenario C and D by branch and bound (Olson 2009, "Real-time correlative
+// scan matching"): a pyramid of max-pooled score grids bounds the score of
+// every pose of a square of cells at once; depth-first from the squares of
+// the coarsest level, over all headings together, best bound first, a
+// square is split only while its bound beats the worst of the best 'peaks'
+// distinct poses found so far. Exact at its resolution: no pose of the
+// grid scores higher than the best one returned. Positions outside the
+// walls are skipped; the peaks are finished by ICP.
+std::vector<Candidate> BranchAndBoundSearch(
+    const std::vector<Eigen::Vector2d>& points_sensor, const MapIndex& index,
+    const BranchAndBoundOptions& options);
+
+// The search's raw peaks, best first: grid poses and their scores (the
+// number of beams' worth of 1 - (d / blur)^2), before ICP.
+struct GridPeak {
+  Pose2 pose;
+  double score = 0.0;
+};
+std::vector<GridPeak> BranchAndBoundPeaks(
+    const std::vector<Eigen::Vector2d>& points_sensor, const MapIndex& index,
+    const BranchAndBoundOptions& options);
+
+// For tests: the best grid pose's score by the same scoring, found by
+// visiting every pose of the grid (slow).
+double ExhaustiveBestScore(const std::vector<Eigen::Vector2d>& points_sensor,
+                           const MapIndex& index,
+                           const BranchAndBoundOptions& options,
+                           Pose2* best_pose);
+
+}  // namespace lrfcal
+
+#endif  // LRFCAL_SOLVERS_BRANCH_AND_BOUND_H_

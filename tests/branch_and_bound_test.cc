@@ -1,0 +1,100 @@
+#include "solvers/branch_and_bound.h"
+
+#include <gtest/gtest.h>
+
+#include "core/preprocess.h"
+#include "core/simulator.h"
+#include "test_helpers.h"
+
+namespace lrfcal {
+namespace {
+
+std::vector<Eigen::Vector2d> Sweep(const Map& map, const Pose2& truth,
+                                   uint64_t seed) {
+  SimulatorOptions sim;
+  sim.seed = seed;
+  const SensorModel model = SensorModel::Sim180();
+  return Preprocess(Simulate(map, truth, model, sim), model,
+                    PreprocessOptions())
+      .Points();
+}
+
+TEST(BranchAndBound, FindsTheExhaustiveSearchsBestGridPose) {
+  // Exact at its resolution: pruning by the max-pooled bounds never loses
+  // the best pose of the grid (an inadmissible bound would).
+  const Map map = test::RoomMap();
+  const MapIndex index(map, MapIndexOptions());
+  BranchAndBoundOptions options;
+  options.resolution_m = 0.1;
+  options.max_beams = 24;  // keeps the exhaustive oracle quick
+  for (const Pose2& truth :
+       {Pose2(8.3, 2.7, DegToRad(140.0)), Pose2(3.0, 6.0, 0.3)}) {
+    const std::vector<Eigen::Vector2d> points = Sweep(map, truth, 3);
+    Pose2 exhaustive_pose;
+    const double exhaustive =
+        ExhaustiveBestScore(points, index, options, &exhaustive_pose);
+    const std::vector<GridPeak> peaks =
+        BranchAndBoundPeaks(points, index, options);
+    ASSERT_FALSE(peaks.empty());
+    EXPECT_FLOAT_EQ(peaks[0].score, exhaustive);
+    for (size_t i = 1; i < peaks.size(); ++i)
+      EXPECT_LE(peaks[i].score, peaks[i - 1].score);
+  }
+}
+
+TEST(BranchAndBound, RanksTheTruePoseFirstInARoom) {
+  const Map map = test::RoomMap();
+  const MapIndex index(map, MapIndexOptions());
+  for (const Pose2& truth :
+       {Pose2(8.3, 2.7, DegToRad(140.0)), Pose2(3.0, 6.0, 0.3)}) {
+    const std::vector<Candidate> c = BranchAndBoundSearch(
+        Sweep(map, truth, 3), index, BranchAndBoundOptions());
+    ASSERT_FALSE(c.empty());
+    // A start for the refiner: ICP on 90 beams, at most 50 iterations.
+    EXPECT_TRUE(test::PosesNear(truth, c[0].pose, 0.05, DegToRad(1.0)));
+  }
+}
+
+TEST(BranchAndBound, WindowsOfAPartialGuessAreHonoured) {
+  const Map map = test::RoomMap();
+  const MapIndex index(map, MapIndexOptions());
+  const Pose2 truth(8.3, 2.7, DegToRad(140.0));
+  BranchAndBoundOptions options;
+  options.window.center = Eigen::Vector2d(7.0, 3.5);
+  options.window.radius_m = 2.0;
+  options.window.heading_rad = DegToRad(130.0);
+  options.window.heading_window_rad = DegToRad(20.0);
+  const std::vector<GridPeak> peaks =
+      BranchAndBoundPeaks(Sweep(map, truth, 4), index, options);
+  ASSERT_FALSE(peaks.empty());
+  for (const GridPeak& p : peaks) {
+    EXPECT_LE(std::abs(p.pose.x() - 7.0), 2.1);
+    EXPECT_LE(std::abs(p.pose.y() - 3.5), 2.1);
+    EXPECT_LE(std::abs(NormalizeAngle(p.pose.theta() - DegToRad(130.0))),
+              DegToRad(20.5));
+  }
+  const std::vector<Candidate> c =
+      BranchAndBoundSearch(Sweep(map, truth, 4), index, options);
+  ASSERT_FALSE(c.empty());
+  EXPECT_TRUE(test::PosesNear(truth, c[0].pose, 0.05, DegToRad(0.5)));
+}
+
+TEST(BranchAndBound, RectangleGivesBothHalfTurnTwins) {
+  const Map rectangle({Segment{{0, 0}, {10, 0}}, Segment{{10, 0}, {10, 6}},
+                       Segment{{10, 6}, {0, 6}}, Segment{{0, 6}, {0, 0}}});
+  const MapIndex index(rectangle, MapIndexOptions());
+  const Pose2 truth(3.0, 2.0, DegToRad(30.0));
+  const Pose2 twin(7.0, 4.0, DegToRad(210.0));
+  const std::vector<Candidate> c = BranchAndBoundSearch(
+      Sweep(rectangle, truth, 5), index, BranchAndBoundOptions());
+  bool truth_found = false, twin_found = false;
+  for (const Candidate& k : c) {
+    truth_found |= test::PosesNear(truth, k.pose, 0.05, DegToRad(0.5));
+    twin_found |= test::PosesNear(twin, k.pose, 0.05, DegToRad(0.5));
+  }
+  EXPECT_TRUE(truth_found);
+  EXPECT_TRUE(twin_found);
+}
+
+}  // namespace
+}  // namespace lrfcal
