@@ -9,16 +9,6 @@
 namespace lrfcal {
 namespace {
 
-std::vector<Eigen::Vector2d> Sweep(const Map& map, const Pose2& truth,
-                                   uint64_t seed) {
-  SimulatorOptions sim;
-  sim.seed = seed;
-  const SensorModel model = SensorModel::Sim180();
-  return Preprocess(Simulate(map, truth, model, sim), model,
-                    PreprocessOptions())
-      .Points();
-}
-
 TEST(BranchAndBound, FindsTheExhaustiveSearchsBestGridPose) {
   // Exact at its resolution: pruning by the max-pooled bounds never loses
   // the best pose of the grid (an inadmissible bound would).
@@ -29,7 +19,8 @@ TEST(BranchAndBound, FindsTheExhaustiveSearchsBestGridPose) {
   options.max_beams = 24;  // keeps the exhaustive oracle quick
   for (const Pose2& truth :
        {Pose2(8.3, 2.7, DegToRad(140.0)), Pose2(3.0, 6.0, 0.3)}) {
-    const std::vector<Eigen::Vector2d> points = Sweep(map, truth, 3);
+    const std::vector<Eigen::Vector2d> points =
+        test::SweepPoints(map, truth, 3);
     Pose2 exhaustive_pose;
     const double exhaustive =
         ExhaustiveBestScore(points, index, options, &exhaustive_pose);
@@ -48,7 +39,7 @@ TEST(BranchAndBound, RanksTheTruePoseFirstInARoom) {
   for (const Pose2& truth :
        {Pose2(8.3, 2.7, DegToRad(140.0)), Pose2(3.0, 6.0, 0.3)}) {
     const std::vector<Candidate> c = BranchAndBoundSearch(
-        Sweep(map, truth, 3), index, BranchAndBoundOptions());
+        test::SweepPoints(map, truth, 3), index, BranchAndBoundOptions());
     ASSERT_FALSE(c.empty());
     // A start for the refiner: ICP on 90 beams, at most 50 iterations.
     EXPECT_TRUE(test::PosesNear(truth, c[0].pose, 0.05, DegToRad(1.0)));
@@ -65,7 +56,7 @@ TEST(BranchAndBound, WindowsOfAPartialGuessAreHonoured) {
   options.window.heading_rad = DegToRad(130.0);
   options.window.heading_window_rad = DegToRad(20.0);
   const std::vector<GridPeak> peaks =
-      BranchAndBoundPeaks(Sweep(map, truth, 4), index, options);
+      BranchAndBoundPeaks(test::SweepPoints(map, truth, 4), index, options);
   ASSERT_FALSE(peaks.empty());
   for (const GridPeak& p : peaks) {
     EXPECT_LE(std::abs(p.pose.x() - 7.0), 2.1);
@@ -74,7 +65,7 @@ TEST(BranchAndBound, WindowsOfAPartialGuessAreHonoured) {
               DegToRad(20.5));
   }
   const std::vector<Candidate> c =
-      BranchAndBoundSearch(Sweep(map, truth, 4), index, options);
+      BranchAndBoundSearch(test::SweepPoints(map, truth, 4), index, options);
   ASSERT_FALSE(c.empty());
   EXPECT_TRUE(test::PosesNear(truth, c[0].pose, 0.05, DegToRad(0.5)));
 }
@@ -86,7 +77,7 @@ TEST(BranchAndBound, RectangleGivesBothHalfTurnTwins) {
   const Pose2 truth(3.0, 2.0, DegToRad(30.0));
   const Pose2 twin(7.0, 4.0, DegToRad(210.0));
   const std::vector<Candidate> c = BranchAndBoundSearch(
-      Sweep(rectangle, truth, 5), index, BranchAndBoundOptions());
+      test::SweepPoints(rectangle, truth, 5), index, BranchAndBoundOptions());
   bool truth_found = false, twin_found = false;
   for (const Candidate& k : c) {
     truth_found |= test::PosesNear(truth, k.pose, 0.05, DegToRad(0.5));

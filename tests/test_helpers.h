@@ -16,6 +16,8 @@
 #include "core/error.h"
 #include "core/map.h"
 #include "core/pose2.h"
+#include "core/preprocess.h"
+#include "core/simulator.h"
 
 namespace lrfcal {
 namespace test {
@@ -71,6 +73,19 @@ inline bool SameRange(double a, double b) {
 // A closed 12 x 8 m room, corners (0, 0) and (12, 8), with a notch that
 // breaks its symmetry: a 1 m deep recess in the top wall between x = 7 and
 // x = 9, and a free-standing diagonal wall inside.
+// The end points (sensor frame) of one simulated sim180 sweep of 'map' from
+// 'truth', preprocessed as Calibrate does.
+inline std::vector<Eigen::Vector2d> SweepPoints(const Map& map,
+                                                const Pose2& truth,
+                                                uint64_t seed) {
+  SimulatorOptions sim;
+  sim.seed = seed;
+  const SensorModel model = SensorModel::Sim180();
+  return Preprocess(Simulate(map, truth, model, sim), model,
+                    PreprocessOptions())
+      .Points();
+}
+
 inline Map RoomMap() {
   auto wall = [](double x1, double y1, double x2, double y2) {
     return Segment{Eigen::Vector2d(x1, y1), Eigen::Vector2d(x2, y2)};

@@ -12,16 +12,6 @@
 namespace lrfcal {
 namespace {
 
-std::vector<Eigen::Vector2d> Sweep(const Map& map, const Pose2& truth,
-                                   uint64_t seed) {
-  SimulatorOptions sim;
-  sim.seed = seed;
-  const SensorModel model = SensorModel::Sim180();
-  return Preprocess(Simulate(map, truth, model, sim), model,
-                    PreprocessOptions())
-      .Points();
-}
-
 VertexMatchingOptions Options() {
   VertexMatchingOptions options;
   options.schedule = {FeatureOptions::FromSensor(SensorModel::Sim180()),
@@ -34,7 +24,7 @@ TEST(MatchVertices, RanksTheTruePoseFirstInARoom) {
   const MapIndex index(map, MapIndexOptions());
   const Pose2 truth(8.3, 2.7, DegToRad(140.0));
   const VertexMatchingResult r =
-      MatchVertices(Sweep(map, truth, 4), index, Options());
+      MatchVertices(test::SweepPoints(map, truth, 4), index, Options());
   EXPECT_GT(r.scan_vertices, 0);
   EXPECT_EQ(r.schedule_step, 0);
   ASSERT_FALSE(r.candidates.empty());
@@ -82,7 +72,8 @@ TEST(MatchVertices, NoCornerInViewFallsThroughToExtremes) {
 TEST(MatchVertices, SameCandidatesForAnyThreadCount) {
   const Map map = test::RoomMap();
   const MapIndex index(map, MapIndexOptions());
-  const std::vector<Eigen::Vector2d> points = Sweep(map, Pose2(3, 6, 0.3), 8);
+  const std::vector<Eigen::Vector2d> points =
+      test::SweepPoints(map, Pose2(3, 6, 0.3), 8);
   VertexMatchingOptions one = Options(), two = Options();
   one.num_threads = 1;
   two.num_threads = 2;
