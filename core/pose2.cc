@@ -42,9 +42,11 @@ Eigen::Vector2d Pose2::operator*(const Eigen::Vector2d& point) const {
 }
 
 std::string Pose2::ToString() const {
+  // Values that round to zero print as 0.000, not -0.000.
+  auto shown = [](double v) { return std::abs(v) < 5e-4 ? 0.0 : v; };
   char buffer[96];
-  std::snprintf(buffer, sizeof(buffer), "(%.3f, %.3f, %.3f deg)", x(), y(),
-                RadToDeg(theta_));
+  std::snprintf(buffer, sizeof(buffer), "(%.3f, %.3f, %.3f deg)", shown(x()),
+                shown(y()), shown(RadToDeg(theta_)));
   return buffer;
 }
 
