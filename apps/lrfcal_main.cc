@@ -263,25 +263,12 @@ int RunCrlb() {
     FlagError("scans",
               "crlb wants a number of sweeps >= 1, got '" + FLAGS_scans + "'");
   }
-  const Eigen::Matrix3d information =
-      RangeFisherInformation(map, pose, model, static_cast<int>(sweeps));
-  // Theta is compared with position over the median range of the beams.
-  std::vector<double> ranges;
-  for (int i = 0; i < model.NumBeams(); ++i) {
-    const double a = pose.theta() + model.BeamAngle(i);
-    const RayHit hit = CastRay(map, pose.translation(),
-                               Eigen::Vector2d(std::cos(a), std::sin(a)));
-    if (hit.segment >= 0 && hit.range_m <= model.max_range_m)
-      ranges.push_back(hit.range_m);
-  }
-  if (ranges.empty()) {
+  const Observability o =
+      ObservabilityAt(map, pose, model, static_cast<int>(sweeps));
+  if (o.beams_on_walls == 0) {
     throw InputError(FLAGS_map, 0,
                      "no wall in view of the sensor at " + pose.ToString());
   }
-  std::nth_element(ranges.begin(), ranges.begin() + ranges.size() / 2,
-                   ranges.end());
-  const Observability o =
-      AnalyseInformation(information, ranges[ranges.size() / 2]);
   auto show = [](double v, double scale, const char* unit, int digits = 2) {
     char text[64];
     if (std::isfinite(v)) {
@@ -292,10 +279,11 @@ int RunCrlb() {
     return std::string(text);
   };
   std::printf(
-      "crlb at %s, %s, %d sweeps, %zu of %d beams on walls: x %s, y %s, theta "
+      "crlb at %s, %s, %d sweeps, %d of %d beams on walls: x %s, y %s, theta "
       "%s\n",
       pose.ToString().c_str(), model.name.c_str(), static_cast<int>(sweeps),
-      ranges.size(), model.NumBeams(), show(o.bound_std.x_m, 1e3, "mm").c_str(),
+      o.beams_on_walls, model.NumBeams(),
+      show(o.bound_std.x_m, 1e3, "mm").c_str(),
       show(o.bound_std.y_m, 1e3, "mm").c_str(),
       show(o.bound_std.theta_rad, 180.0 / M_PI, "deg", 4).c_str());
   if (o.degenerate) {

@@ -4,19 +4,22 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "core/simulator.h"
 
 namespace lrfcal {
 
-Eigen::Matrix3d RangeFisherInformation(const Map& map,
-                                       const Pose2& T_map_sensor,
-                                       const SensorModel& model,
-                                       int num_sweeps) {
-  CHECK_GE(num_sweeps, 1);
+namespace {
 
+// RangeFisherInformation, and the ranges of the beams that carry some.
+Eigen::Matrix3d Information(const Map& map, const Pose2& T_map_sensor,
+                            const SensorModel& model, int num_sweeps,
+                            std::vector<double>* ranges) {
+  CHECK_GE(num_sweeps, 1);
   Eigen::Matrix3d information = Eigen::Matrix3d::Zero();
   for (int i = 0; i < model.NumBeams(); ++i) {
     const double phi = T_map_sensor.theta() + model.BeamAngle(i);
@@ -41,8 +44,34 @@ Eigen::Matrix3d RangeFisherInformation(const Map& map,
                              std::pow(g(2) * model.angular_std_rad, 2)) /
                             num_sweeps;
     information += g * g.transpose() / variance;
+    if (ranges != nullptr) ranges->push_back(hit.range_m);
   }
   return information;
+}
+
+}  // namespace
+
+Eigen::Matrix3d RangeFisherInformation(const Map& map,
+                                       const Pose2& T_map_sensor,
+                                       const SensorModel& model,
+                                       int num_sweeps) {
+  return Information(map, T_map_sensor, model, num_sweeps, nullptr);
+}
+
+Observability ObservabilityAt(const Map& map, const Pose2& T_map_sensor,
+                              const SensorModel& model, int num_sweeps) {
+  std::vector<double> ranges;
+  const Eigen::Matrix3d information =
+      Information(map, T_map_sensor, model, num_sweeps, &ranges);
+  double median = 1.0;  // no beam on a wall: any length, nothing to scale
+  if (!ranges.empty()) {
+    std::nth_element(ranges.begin(), ranges.begin() + ranges.size() / 2,
+                     ranges.end());
+    median = std::max(ranges[ranges.size() / 2], 1e-3);
+  }
+  Observability result = AnalyseInformation(information, median);
+  result.beams_on_walls = static_cast<int>(ranges.size());
+  return result;
 }
 
 Observability AnalyseInformation(const Eigen::Matrix3d& information,

@@ -50,6 +50,8 @@ struct Observability {
   // beam range): theta's row and column are scaled by it before the
   // eigen-analysis, so that the weakest direction does not depend on units.
   double length_m = 1.0;
+  // Beams that hit a wall in range (ObservabilityAt only).
+  int beams_on_walls = 0;
 };
 
 // A direction whose information is below this fraction of the strongest
@@ -61,6 +63,11 @@ constexpr double kRelativeInformationFloor = 1e-6;
 // with 'length_m' scaling theta (see Observability::length_m).
 Observability AnalyseInformation(const Eigen::Matrix3d& information,
                                  double length_m);
+
+// RangeFisherInformation then AnalyseInformation at 'T_map_sensor', with
+// the median range of the beams that hit a wall as 'length_m'.
+Observability ObservabilityAt(const Map& map, const Pose2& T_map_sensor,
+                              const SensorModel& model, int num_sweeps);
 
 }  // namespace lrfcal
 

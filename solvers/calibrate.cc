@@ -180,6 +180,7 @@ class Dispatcher {
       const TruncatedError stats = TruncatedErrorStats(
           points_, refined.pose, index_, truncation_m_, /*free_space=*/true);
       c.score = stats.mean;
+      c.score_standard_error = stats.standard_error;
       c.through_wall_fraction =
           static_cast<double>(stats.through_walls) / points_.size();
       c.method = candidates[i].method;
@@ -431,15 +432,11 @@ CalibrationResult Calibrate(const MapIndex& index, const Scans& scans,
   }
   // Ambiguity: the first refined candidate distinct from the best, against
   // the best's statistical margin.
-  const TruncatedError best_stats = TruncatedErrorStats(
-      points, best.pose, index, options.truncation_sigmas * model.std_m,
-      /*free_space=*/true);
   const double distinct_m = std::max(0.5, 5.0 * model.std_m);
   for (const RefinedCandidate& c : result.candidates) {
     const PoseError e = ComparePoses(best.pose, c.pose);
     if (e.position_m <= distinct_m && e.heading_rad <= DegToRad(5.0)) continue;
-    result.ambiguous =
-        c.score <= best_stats.mean + 3.0 * best_stats.standard_error;
+    result.ambiguous = c.score <= best.score + 3.0 * best.score_standard_error;
     break;
   }
   result.method = best.method;
@@ -465,13 +462,8 @@ CalibrationResult Calibrate(const MapIndex& index, const Scans& scans,
                   std::sqrt(result.covariance(1, 1)),
                   std::sqrt(result.covariance(2, 2))};
   }
-  std::vector<double> ranges = result.preprocessed.ranges_m;
-  std::nth_element(ranges.begin(), ranges.begin() + ranges.size() / 2,
-                   ranges.end());
-  result.observability =
-      AnalyseInformation(RangeFisherInformation(index.map(), result.pose, model,
-                                                result.preprocessed.num_sweeps),
-                         std::max(ranges[ranges.size() / 2], 1e-3));
+  result.observability = ObservabilityAt(index.map(), result.pose, model,
+                                         result.preprocessed.num_sweeps);
   result.degenerate = result.observability.degenerate;
   result.runtime_s = SecondsSince(start);
   return result;

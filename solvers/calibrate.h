@@ -111,8 +111,11 @@ struct CalibrationOptions {
 // A refined candidate, as the report lists it.
 struct RefinedCandidate {
   Pose2 pose;
-  double rms_error_m = 0.0;            // root of Eq. 1
-  double score = 0.0;                  // TruncatedMeanSquaredError, m^2
+  double rms_error_m = 0.0;  // root of Eq. 1
+  // TruncatedErrorStats with free space checked, m^2, and its standard
+  // error (the margin within which a rival counts as fitting as well).
+  double score = 0.0;
+  double score_standard_error = 0.0;
   std::string method;                  // the initialiser that proposed it
   double inlier_fraction = 0.0;        // beams within 3 stds of a wall
   double through_wall_fraction = 0.0;  // beams that would cross a wall
