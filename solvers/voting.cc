@@ -107,19 +107,6 @@ double AutoCellSize(const Map& map, double window_rad, double farthest_m,
   return cell;
 }
 
-// Up to 'max_count' points of 'points', evenly spread over the sweep.
-std::vector<Eigen::Vector2d> SubsampleEvenly(
-    const std::vector<Eigen::Vector2d>& points, int max_count) {
-  const int n = static_cast<int>(points.size());
-  if (n <= max_count) return points;
-  std::vector<Eigen::Vector2d> kept;
-  kept.reserve(max_count);
-  for (int k = 0; k < max_count; ++k) {
-    kept.push_back(points[(static_cast<int64_t>(k) * n + n / 2) / max_count]);
-  }
-  return kept;
-}
-
 // The headings voted at: the guess, then steps of 'step' either side up to
 // 'window' (the whole turn when the window covers it).
 std::vector<double> HeadingsToTry(double guess, double window, double step) {
@@ -356,7 +343,7 @@ std::vector<Candidate> VoteForPose(
   const Map& map = index.map();
 
   const std::vector<Eigen::Vector2d> beams =
-      SubsampleEvenly(points_sensor, kMaxVotingBeams);
+      Subsample(points_sensor, kMaxVotingBeams);
   double farthest = 0.0;
   for (const Eigen::Vector2d& p : beams)
     farthest = std::max(farthest, p.norm());
