@@ -6,12 +6,23 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <mutex>
+#include <utility>
 
 namespace lrfcal {
 
 struct MapIndex::KdTree {
   pcl::KdTreeFLANN<pcl::PointXY> tree;
+};
+
+struct MapIndex::RasterCache {
+  // A handful of rasters at most: each search asks for one or two.
+  static constexpr size_t kCapacity = 16;
+  std::recursive_mutex mutex;  // a make() may ask for another raster
+  std::vector<std::pair<std::string, std::shared_ptr<const void>>>
+      entries;  // oldest first
 };
 
 bool MapIndexOptions::IsValid(std::string* error) const {
@@ -52,6 +63,7 @@ MapIndex::MapIndex(const Map& map, const MapIndexOptions& options)
   }
   cloud->width = static_cast<uint32_t>(cloud->points.size());
   cloud->height = 1;
+  rasters_ = std::make_unique<RasterCache>();
   kdtree_ = std::make_unique<KdTree>();
   kdtree_->tree.setInputCloud(cloud);
 
@@ -69,6 +81,34 @@ MapIndex::MapIndex(const Map& map, const MapIndexOptions& options)
 }
 
 MapIndex::~MapIndex() = default;
+
+std::shared_ptr<const DistanceField> MapIndex::Field(
+    double resolution_m, double truncation_m) const {
+  char key[96];
+  std::snprintf(key, sizeof(key), "DistanceField %.17g %.17g", resolution_m,
+                truncation_m);
+  return Cached<DistanceField>(key, [&] {
+    return std::make_shared<const DistanceField>(map_, resolution_m,
+                                                 truncation_m);
+  });
+}
+
+std::shared_ptr<const void> MapIndex::CachedImpl(
+    const std::string& key,
+    const std::function<std::shared_ptr<const void>()>& make) const {
+  // Held while a new raster is made: a second thread wanting the same one
+  // waits for it rather than building it twice.
+  std::lock_guard<std::recursive_mutex> lock(rasters_->mutex);
+  for (const auto& entry : rasters_->entries) {
+    if (entry.first == key) return entry.second;
+  }
+  std::shared_ptr<const void> value = make();
+  if (rasters_->entries.size() == RasterCache::kCapacity) {
+    rasters_->entries.erase(rasters_->entries.begin());
+  }
+  rasters_->entries.emplace_back(key, value);
+  return value;
+}
 
 void MapIndex::BuildGrid() {
   const Bounds b = map_.bounds();

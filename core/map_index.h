@@ -2,10 +2,12 @@
 #define LRFCAL_CORE_MAP_INDEX_H_
 
 #include <Eigen/Core>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "core/distance_field.h"
 #include "core/map.h"
 #include "core/pose2.h"
 
@@ -28,11 +30,13 @@ enum class Correspondence {
 const char* CorrespondenceName(Correspondence correspondence);
 
 // The map's two nearest-wall structures, built once per map and read-only
-// after (safe to query from several threads):
+// after (safe to query from several threads), and the rasters the global
+// searches derive from the map, built on first use and kept:
 // - the paper's: the walls sampled to points, in a PCL kd-tree;
 // - ours: a uniform grid whose cells list the walls crossing them; a query
 //   scans rings of cells outward until no closer wall can exist, and returns
-//   the exact closest point on a wall.
+//   the exact closest point on a wall;
+// - distance fields, one per resolution and cap asked for.
 class MapIndex {
  public:
   MapIndex(const Map& map, const MapIndexOptions& options);
@@ -52,19 +56,41 @@ class MapIndex {
   // Exact closest point on any wall. Same answer as Map::FindClosest.
   ClosestPoint NearestOnSegments(const Eigen::Vector2d& query) const;
 
+  // The map's distance field at 'resolution_m', capped at 'truncation_m':
+  // rasterised on the first call with these values and shared by every
+  // later one, so the searches of all the sensors on a map (and of all the
+  // scenarios one calibration tries) pay for it once. Thread-safe.
+  std::shared_ptr<const DistanceField> Field(double resolution_m,
+                                             double truncation_m) const;
+
+  // Any other raster a search derives from the map alone, by the same
+  // rule: 'make()' runs on the first call with 'key' (which must name the
+  // type and every parameter), and its result is kept and shared.
+  template <typename T, typename Make>
+  std::shared_ptr<const T> Cached(const std::string& key,
+                                  const Make& make) const {
+    return std::static_pointer_cast<const T>(CachedImpl(
+        key, [&]() -> std::shared_ptr<const void> { return make(); }));
+  }
+
   // The map point matched to 'query' under 'correspondence'.
   Eigen::Vector2d Match(const Eigen::Vector2d& query,
                         Correspondence correspondence) const;
 
  private:
   struct KdTree;  // hides PCL from every other header
+  struct RasterCache;
 
   void BuildGrid();
+  std::shared_ptr<const void> CachedImpl(
+      const std::string& key,
+      const std::function<std::shared_ptr<const void>()>& make) const;
   bool CellOf(const Eigen::Vector2d& p, int* ix, int* iy) const;
 
   Map map_;
   SampledMap sampled_;
   std::unique_ptr<KdTree> kdtree_;
+  std::unique_ptr<RasterCache> rasters_;
 
   double cell_size_m_ = 0.0;
   Eigen::Vector2d grid_origin_ = Eigen::Vector2d::Zero();

@@ -69,6 +69,10 @@ struct Outcome {
   // Wrong, and the scan fits the chosen pose at least as well as the truth
   // (within 3 standard errors): no method could have told them apart.
   bool indistinguishable = false;
+  // Wrong and flagged ambiguous, with the truth (within 0.1 m and 1 degree)
+  // among the candidates the report lists: the answer holds the truth and
+  // says it is one of several.
+  bool truth_listed = false;
   double seconds = 0.0;
 };
 
@@ -104,8 +108,9 @@ int Run() {
   }
   std::printf(
       "| map | scen. | right | wrong, flagged | of which the truth fits "
-      "no better | silently wrong | median ms | p95 ms |\n");
-  std::printf("|---|---|---|---|---|---|---|---|\n");
+      "no better | truth among the candidates | silently wrong | median ms | "
+      "p95 ms |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|\n");
   for (const std::string name : {"asymmetric", "iter_basement"}) {
     const Map map = LoadMap(std::string(LRFCAL_SOURCE_DIR) +
                             "/experiments/maps/" + name + ".csv");
@@ -162,6 +167,16 @@ int Run() {
         Outcome o;
         o.right = e.position_m < 0.02 && e.heading_rad < DegToRad(0.2);
         o.flagged = !o.right && (r.ambiguous || r.bad_fit || !r.converged);
+        if (o.flagged && r.ambiguous) {
+          for (const RefinedCandidate& c : r.candidates) {
+            const PoseError ce = ComparePoses(truth, c.pose);
+            // Looser than 'right': a candidate's refinement is one of
+            // several and noisier (one sweep); 0.1 m is well inside the
+            // 0.5 m that separates distinct places.
+            o.truth_listed |=
+                ce.position_m < 0.1 && ce.heading_rad < DegToRad(1.0);
+          }
+        }
         if (!o.right) {
           const double truncation = options.truncation_sigmas * model.std_m;
           const std::vector<Eigen::Vector2d> points = r.preprocessed.Points();
@@ -185,19 +200,21 @@ int Run() {
               << '\n';
         }
       }
-      int right = 0, flagged = 0, indistinguishable = 0;
+      int right = 0, flagged = 0, indistinguishable = 0, listed = 0;
       std::vector<double> times;
       for (const Outcome& o : outcomes) {
         right += o.right;
         flagged += o.flagged;
         indistinguishable += o.flagged && o.indistinguishable;
+        listed += o.truth_listed;
         times.push_back(o.seconds * 1e3);
       }
       const int n = static_cast<int>(outcomes.size());
-      std::printf("| %s | %c | %.0f%% (%d/%d) | %d | %d | %d | %.1f | %.1f |\n",
-                  name.c_str(), scenario, 100.0 * right / n, right, n, flagged,
-                  indistinguishable, n - right - flagged,
-                  Percentile(times, 0.5), Percentile(times, 0.95));
+      std::printf(
+          "| %s | %c | %.0f%% (%d/%d) | %d | %d | %d | %d | %.1f | %.1f |\n",
+          name.c_str(), scenario, 100.0 * right / n, right, n, flagged,
+          indistinguishable, listed, n - right - flagged,
+          Percentile(times, 0.5), Percentile(times, 0.95));
       std::fflush(stdout);
     }
   }

@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
+#include <memory>
 
 #include "core/distance_field.h"
 
@@ -16,15 +18,12 @@ namespace {
 // the edge still bounds every pose in it.
 class ScoreGrids {
  public:
-  ScoreGrids(const MapIndex& index, const BranchAndBoundOptions& options) {
-    const Bounds b = index.map().bounds();
-    const Eigen::Vector2d size = b.max - b.min;
-    resolution_ =
-        options.resolution_m > 0.0
-            ? options.resolution_m
-            : std::clamp(std::max(size.x(), size.y()) / 400.0, 0.05, 0.25);
-    const double blur = options.blur_cells * resolution_;
-    const DistanceField field(index.map(), resolution_, blur);
+  ScoreGrids(const MapIndex& index, double resolution, double blur_cells) {
+    resolution_ = resolution;
+    const double blur = blur_cells * resolution_;
+    const std::shared_ptr<const DistanceField> field_ptr =
+        index.Field(resolution_, blur);
+    const DistanceField& field = *field_ptr;
     origin_ = field.origin();
     width_ = field.width();
     height_ = field.height();
@@ -89,40 +88,71 @@ class ScoreGrids {
   std::vector<std::vector<float>> levels_;
 };
 
+double Resolution(const MapIndex& index, const BranchAndBoundOptions& options) {
+  if (options.resolution_m > 0.0) return options.resolution_m;
+  const Bounds b = index.map().bounds();
+  const Eigen::Vector2d size = b.max - b.min;
+  return std::clamp(std::max(size.x(), size.y()) / 400.0, 0.05, 0.25);
+}
+
+// The grids depend on the map and two options only: made once per map.
+std::shared_ptr<const ScoreGrids> Grids(const MapIndex& index,
+                                        const BranchAndBoundOptions& options) {
+  const double resolution = Resolution(index, options);
+  char key[96];
+  std::snprintf(key, sizeof(key), "bnb::ScoreGrids %.17g %.17g", resolution,
+                options.blur_cells);
+  return index.Cached<ScoreGrids>(key, [&] {
+    return std::make_shared<const ScoreGrids>(index, resolution,
+                                              options.blur_cells);
+  });
+}
+
+// 1 m cells inside the walls (InsideWalls), to skip positions outside.
+struct InsideMask {
+  explicit InsideMask(const Map& map) {
+    const Bounds b = map.bounds();
+    origin = b.min.array().floor();
+    width = static_cast<int>(std::ceil(b.max.x() - origin.x())) + 1;
+    height = static_cast<int>(std::ceil(b.max.y() - origin.y())) + 1;
+    inside.resize(static_cast<size_t>(width) * height);
+    for (int y = 0; y < height; ++y) {
+      for (int x = 0; x < width; ++x) {
+        inside[static_cast<size_t>(y) * width + x] =
+            InsideWalls(map, origin + Eigen::Vector2d(x + 0.5, y + 0.5));
+      }
+    }
+  }
+
+  bool Inside(const Eigen::Vector2d& p) const {
+    const int x = static_cast<int>(std::floor(p.x() - origin.x()));
+    const int y = static_cast<int>(std::floor(p.y() - origin.y()));
+    if (x < 0 || y < 0 || x >= width || y >= height) return false;
+    return inside[static_cast<size_t>(y) * width + x] != 0;
+  }
+
+  std::vector<char> inside;
+  Eigen::Vector2d origin;
+  int width = 0, height = 0;
+};
+
 // The beams searched and the headings, shared by the exhaustive oracle.
 struct SearchSetup {
   std::vector<Eigen::Vector2d> beams;
   std::vector<double> headings;
   // Position cells searched: [x0, x1) x [y0, y1) of the finest grid.
   int x0, x1, y0, y1;
-  // 1 m cells inside the walls (InsideWalls), to skip positions outside.
-  std::vector<char> inside;
-  Eigen::Vector2d inside_origin;
-  int inside_width = 0, inside_height = 0;
+  std::shared_ptr<const InsideMask> inside;
 
-  bool Inside(const Eigen::Vector2d& p) const {
-    const int x = static_cast<int>(std::floor(p.x() - inside_origin.x()));
-    const int y = static_cast<int>(std::floor(p.y() - inside_origin.y()));
-    if (x < 0 || y < 0 || x >= inside_width || y >= inside_height) return false;
-    return inside[static_cast<size_t>(y) * inside_width + x] != 0;
-  }
+  bool Inside(const Eigen::Vector2d& p) const { return inside->Inside(p); }
 };
 
 SearchSetup Setup(const std::vector<Eigen::Vector2d>& points,
                   const MapIndex& index, const ScoreGrids& grids,
                   const BranchAndBoundOptions& options) {
   SearchSetup setup;
-  std::vector<double> ranges;
-  for (const Eigen::Vector2d& p : points) ranges.push_back(p.norm());
-  std::nth_element(ranges.begin(), ranges.begin() + ranges.size() / 2,
-                   ranges.end());
-  const double cap = 2.0 * ranges[ranges.size() / 2];
-  std::vector<Eigen::Vector2d> near;
+  setup.beams = Subsample(points, options.max_beams);
   double farthest = 0.0;
-  for (const Eigen::Vector2d& p : points) {
-    if (p.norm() <= cap) near.push_back(p);
-  }
-  setup.beams = Subsample(near, options.max_beams);
   for (const Eigen::Vector2d& p : setup.beams)
     farthest = std::max(farthest, p.norm());
   // A heading step that moves the farthest searched beam by one cell.
@@ -152,21 +182,9 @@ SearchSetup Setup(const std::vector<Eigen::Vector2d>& points,
     setup.x1 = std::min(grids.width(), hi.x() + 1);
     setup.y1 = std::min(grids.height(), hi.y() + 1);
   }
-  const Bounds b = index.map().bounds();
-  setup.inside_origin = b.min.array().floor();
-  setup.inside_width =
-      static_cast<int>(std::ceil(b.max.x() - setup.inside_origin.x())) + 1;
-  setup.inside_height =
-      static_cast<int>(std::ceil(b.max.y() - setup.inside_origin.y())) + 1;
-  setup.inside.resize(static_cast<size_t>(setup.inside_width) *
-                      setup.inside_height);
-  for (int y = 0; y < setup.inside_height; ++y) {
-    for (int x = 0; x < setup.inside_width; ++x) {
-      setup.inside[static_cast<size_t>(y) * setup.inside_width + x] =
-          InsideWalls(index.map(),
-                      setup.inside_origin + Eigen::Vector2d(x + 0.5, y + 0.5));
-    }
-  }
+  setup.inside = index.Cached<InsideMask>("bnb::InsideMask 1", [&] {
+    return std::make_shared<const InsideMask>(index.map());
+  });
   return setup;
 }
 
@@ -216,7 +234,8 @@ std::vector<GridPeak> BranchAndBoundPeaks(
   std::string error;
   CHECK(options.IsValid(&error)) << error;
   if (points_sensor.empty()) return {};
-  const ScoreGrids grids(index, options);
+  const std::shared_ptr<const ScoreGrids> shared_grids = Grids(index, options);
+  const ScoreGrids& grids = *shared_grids;
   const SearchSetup setup = Setup(points_sensor, index, grids, options);
   const auto offsets = Offsets(setup, grids);
 
@@ -224,9 +243,18 @@ std::vector<GridPeak> BranchAndBoundPeaks(
   // only when better, so the list holds separate peaks.
   std::vector<GridPeak> peaks;
   const Separation separation;
+  // A peak far below the best is no use: the grid pose nearest the true
+  // pose loses at most (1 / blur_cells)^2 a beam to the grid (each beam
+  // moves at most a cell), so one scoring 'margin' below the best cannot be
+  // it. Twice that bound, for the noise.
+  const double margin =
+      2.0 * setup.beams.size() / (options.blur_cells * options.blur_cells);
   auto threshold = [&] {
-    return static_cast<int>(peaks.size()) < options.peaks ? -1.0
-                                                          : peaks.back().score;
+    if (peaks.empty()) return -1.0;
+    const double kth = static_cast<int>(peaks.size()) < options.peaks
+                           ? -1.0
+                           : peaks.back().score;
+    return std::max(kth, peaks.front().score - margin);
   };
   auto insert = [&](const GridPeak& leaf) {
     for (GridPeak& p : peaks) {
@@ -322,7 +350,8 @@ double ExhaustiveBestScore(const std::vector<Eigen::Vector2d>& points_sensor,
                            const MapIndex& index,
                            const BranchAndBoundOptions& options,
                            Pose2* best_pose) {
-  const ScoreGrids grids(index, options);
+  const std::shared_ptr<const ScoreGrids> shared_grids = Grids(index, options);
+  const ScoreGrids& grids = *shared_grids;
   const SearchSetup setup = Setup(points_sensor, index, grids, options);
   const auto offsets = Offsets(setup, grids);
   double best = -1.0;

@@ -20,13 +20,15 @@ struct BranchAndBoundOptions {
   // this many cells: the finest grid pose is up to half a cell and half a
   // heading step from the truth.
   double blur_cells = 3.0;
-  // Beams searched: at most 'max_beams', evenly subsampled, none farther
-  // than twice the median range (the heading step shrinks with the
-  // farthest beam; Cartographer's full-map search took 9.6 s on a 90 m
-  // hall with 86 m beams).
+  // Beams searched: at most 'max_beams', evenly subsampled over the sweep.
+  // All ranges: an earlier cap at twice the median range, to keep the
+  // heading step coarse, threw away the far walls that tell one place from
+  // another (success 91% -> 97% on the asymmetric map without it), and the
+  // pruning margin below kept the time.
   int max_beams = 64;
   // Distinct peaks kept during the search (the bound prunes against the
-  // worst of them), then refined by ICP.
+  // worst of them, and against the best less a margin no grid pose near
+  // the truth can fall below), then refined by ICP.
   int peaks = 16;
   IcpOptions icp = SearchIcpOptions();
   int icp_points = kSearchIcpPoints;

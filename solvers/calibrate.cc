@@ -21,34 +21,56 @@ double SecondsSince(Clock::time_point start) {
 // The fewest beams that can fix three pose parameters.
 constexpr int kMinBeams = 3;
 
-Method DefaultMethod(Scenario scenario) {
+// One stage of the dispatcher: an initialiser, and whether it may narrow
+// its search by the guess (a fallback that distrusts the guess may not).
+struct Step {
+  Method method;
+  bool use_guess = true;
+};
+
+// What auto runs for 'scenario': the first initialiser, then the ones to
+// fall back on while the fit is bad (§3.2: "other case scenarios are
+// applied"), ending in the global search of scenario D. Branch and bound
+// takes scenario C from voting and D's global stage from the grid ICP
+// search: as reliable, and faster (experiments/results/bnb_study.md).
+std::vector<Step> AutoChain(Scenario scenario) {
+  const Step vertex{Method::kVertex, false}, global{Method::kBnb, false};
   switch (scenario) {
-    case Scenario::kA:
-      return Method::kIcp;
+    case Scenario::kA:  // A -> B: keep the position, drop the heading
+      return {{Method::kIcp}, {Method::kSweep}, vertex, global};
     case Scenario::kB:
-      return Method::kSweep;
+      return {{Method::kSweep}, vertex, global};
     case Scenario::kC:
-      return Method::kVoting;
+      return {{Method::kBnb}, vertex, global};
     case Scenario::kD:
-      return Method::kVertex;
+      return {vertex, global};
   }
-  return Method::kVertex;
+  return {vertex, global};
 }
 
-// The next initialiser to try when 'method' ended in a bad fit (§3.2: "other
-// case scenarios are applied"), or kAuto when there is none.
-Method FallbackOf(Method method) {
-  switch (method) {
-    case Method::kIcp:
-      return Method::kSweep;  // A -> B: keep the position, drop the heading
-    case Method::kSweep:
-    case Method::kVoting:
-      return Method::kVertex;
-    case Method::kVertex:
-      return Method::kGrid;
-    default:
-      return Method::kAuto;
+// Sorted by score, best first; ties keep the order found.
+std::vector<RefinedCandidate> BestFirst(
+    std::vector<RefinedCandidate> candidates) {
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const RefinedCandidate& a, const RefinedCandidate& b) {
+                     return a.score < b.score;
+                   });
+  return candidates;
+}
+
+// Whether the best-scoring candidate distinct from 'best' (over max(0.5 m,
+// 5 stds) or 5 degrees away) fits within 3 of best's standard errors.
+// 'candidates' best first.
+bool HasRival(const RefinedCandidate& best,
+              const std::vector<RefinedCandidate>& candidates,
+              const SensorModel& model) {
+  const double distinct_m = std::max(0.5, 5.0 * model.std_m);
+  for (const RefinedCandidate& c : candidates) {
+    const PoseError e = ComparePoses(best.pose, c.pose);
+    if (e.position_m <= distinct_m && e.heading_rad <= DegToRad(5.0)) continue;
+    return c.score <= best.score + 3.0 * best.score_standard_error;
   }
+  return false;
 }
 
 // Runs the calibration stages for one sensor; one object per Calibrate call.
@@ -67,10 +89,11 @@ class Dispatcher {
         result_(result),
         truncation_m_(options.truncation_sigmas * model.std_m) {}
 
-  // Initial candidates of 'method', scored, best first.
-  std::vector<Candidate> Propose(Method method) {
+  // Initial candidates of 'step', scored, best first.
+  std::vector<Candidate> Propose(const Step& step) {
     const Clock::time_point start = Clock::now();
     std::vector<Candidate> candidates;
+    const Method method = step.method;
     switch (method) {
       case Method::kIcp: {
         const Pose2 guess(*guess_.x, *guess_.y, *guess_.theta_rad);
@@ -130,11 +153,11 @@ class Dispatcher {
         bnb.num_threads = options_.num_threads;
         bnb.truncation_m = truncation_m_;
         // A partial guess narrows the search as it does the others'.
-        if (guess_.x && guess_.y) {
+        if (step.use_guess && guess_.x && guess_.y) {
           bnb.window.center = Eigen::Vector2d(*guess_.x, *guess_.y);
           bnb.window.radius_m = options_.position_uncertainty_m;
         }
-        if (guess_.theta_rad) {
+        if (step.use_guess && guess_.theta_rad) {
           bnb.window.heading_rad = *guess_.theta_rad;
           bnb.window.heading_window_rad = options_.voting.heading_window_rad;
         }
@@ -144,7 +167,9 @@ class Dispatcher {
       case Method::kAuto:
         LOG(FATAL) << "kAuto is resolved before proposing";
     }
-    result_->timings.push_back({MethodName(method), SecondsSince(start)});
+    std::string stage = MethodName(method);
+    if (method == Method::kBnb && !step.use_guess) stage += "_global";
+    result_->timings.push_back({stage, SecondsSince(start)});
     return candidates;
   }
 
@@ -351,14 +376,15 @@ CalibrationResult Calibrate(const MapIndex& index, const Scans& scans,
         "as unknown (scenario " +
         ScenarioName(result.scenario) + ")");
   }
-  Method method = options.method == Method::kAuto
-                      ? DefaultMethod(result.scenario)
-                      : options.method;
-  const std::string missing = MissingGuessFor(method, guess);
+  // A forced method runs alone.
+  const std::vector<Step> chain = options.method == Method::kAuto
+                                      ? AutoChain(result.scenario)
+                                      : std::vector<Step>{{options.method}};
+  const std::string missing = MissingGuessFor(chain[0].method, guess);
   if (!missing.empty()) {
     throw InputError("initial guess", 0,
-                     std::string("method '") + MethodName(method) + "' needs " +
-                         missing + " in the guess");
+                     std::string("method '") + MethodName(chain[0].method) +
+                         "' needs " + missing + " in the guess");
   }
 
   Clock::time_point stage = Clock::now();
@@ -383,8 +409,8 @@ CalibrationResult Calibrate(const MapIndex& index, const Scans& scans,
   RefinedCandidate best;
   RefinerResult best_refinement;
   bool have_best = false;
-  while (true) {
-    const std::vector<Candidate> proposed = dispatcher.Propose(method);
+  for (size_t i = 0; i < chain.size(); ++i) {
+    const std::vector<Candidate> proposed = dispatcher.Propose(chain[i]);
     if (!proposed.empty()) {
       const RefinedCandidate c = dispatcher.Refine(proposed);
       // Infinite when every proposal refined onto a pose already known.
@@ -394,35 +420,39 @@ CalibrationResult Calibrate(const MapIndex& index, const Scans& scans,
         have_best = true;
       }
     }
+    if (i + 1 == chain.size()) break;
     const bool bad = !have_best || dispatcher.Suspect(best);
-    const Method next = FallbackOf(method);
-    if (options.method != Method::kAuto || next == Method::kAuto) break;
     if (!bad) {
       // A good ICP fit can still be the wrong one of two look-alike places
       // within the guess's uncertainty (two corners, a row of pillars): the
       // search of scenario B around the guess finds the other, and the
       // ambiguity test below then says so.
-      if (method != Method::kIcp || !options.verify_guess) break;
-      method = next;
-      continue;
+      if (chain[i].method == Method::kIcp && options.verify_guess) continue;
+      // Vertex matching that found look-alike places may have missed others
+      // (one of them the truth): the global search lists them all.
+      if (chain[i].method == Method::kVertex) {
+        if (HasRival(best, BestFirst(result.candidates), model)) {
+          result.notes.push_back(
+              "vertex found look-alike places: searched the whole map for "
+              "more");
+          continue;
+        }
+      }
+      break;
     }
     char note[200];
     std::snprintf(
         note, sizeof(note),
         "%s ended with e_pp %.0f mm and %.0f%% of the beams on walls: "
         "fell back to %s",
-        MethodName(method), have_best ? best.rms_error_m * 1e3 : 0.0,
+        MethodName(chain[i].method), have_best ? best.rms_error_m * 1e3 : 0.0,
         have_best ? 100.0 * (best.inlier_fraction - best.through_wall_fraction)
                   : 0.0,
-        MethodName(next));
+        MethodName(chain[i + 1].method));
     result.notes.push_back(note);
-    method = next;
   }
 
-  std::stable_sort(result.candidates.begin(), result.candidates.end(),
-                   [](const RefinedCandidate& a, const RefinedCandidate& b) {
-                     return a.score < b.score;
-                   });
+  result.candidates = BestFirst(std::move(result.candidates));
   if (!have_best) {
     result.reason =
         "no initial pose to refine (no grid position inside the walls?)";
@@ -430,15 +460,7 @@ CalibrationResult Calibrate(const MapIndex& index, const Scans& scans,
     result.runtime_s = SecondsSince(start);
     return result;
   }
-  // Ambiguity: the first refined candidate distinct from the best, against
-  // the best's statistical margin.
-  const double distinct_m = std::max(0.5, 5.0 * model.std_m);
-  for (const RefinedCandidate& c : result.candidates) {
-    const PoseError e = ComparePoses(best.pose, c.pose);
-    if (e.position_m <= distinct_m && e.heading_rad <= DegToRad(5.0)) continue;
-    result.ambiguous = c.score <= best.score + 3.0 * best.score_standard_error;
-    break;
-  }
+  result.ambiguous = HasRival(best, result.candidates, model);
   result.method = best.method;
   result.pose = best.pose;
   result.converged = best_refinement.converged;

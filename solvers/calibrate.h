@@ -39,7 +39,7 @@ const char* ScenarioName(Scenario scenario);
 
 // The initialiser that proposes poses for the refiner.
 enum class Method {
-  kAuto,    // by scenario: A icp, B sweep, C voting, D vertex
+  kAuto,    // by scenario: A icp, B sweep, C bnb, D vertex; then fallbacks
   kIcp,     // ICP from the full guess (§3.2)
   kSweep,   // ICP from the guessed position at many headings (§3.3)
   kVoting,  // back-projection votes around the guessed heading (§3.4)
@@ -66,8 +66,8 @@ struct CalibrationOptions {
   GridSearchOptions grid;
   BranchAndBoundOptions bnb;
   // kAuto picks by scenario and falls back while the fit is bad: A -> B ->
-  // D, B -> D, C -> D, where D is vertex, then grid. A forced method runs
-  // alone.
+  // D, B -> D, C -> D, where D is vertex, then a global branch and bound.
+  // A forced method runs alone.
   Method method = Method::kAuto;
   // The paper's sign of a bad guess (§3.2): the fit's RMS error ends this
   // many times above the sensor's one-sweep std.

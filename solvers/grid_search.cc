@@ -111,8 +111,9 @@ std::vector<Candidate> GridIcpSearch(
   }
 
   // Stage 1 in the distance field, scores precomputed per cell.
-  const DistanceField field(index.map(), options.field_resolution_m,
-                            options.blur_m);
+  const std::shared_ptr<const DistanceField> shared_field =
+      index.Field(options.field_resolution_m, options.blur_m);
+  const DistanceField& field = *shared_field;
   std::vector<float> cell_score(static_cast<size_t>(field.width()) *
                                 field.height());
   for (int iy = 0; iy < field.height(); ++iy) {

@@ -146,7 +146,9 @@ VertexMatchingResult MatchVertices(
                       (b.max.y() - b.min.y() + 2 * options.truncation_m);
   const double resolution =
       std::max(options.truncation_m / 2.5, std::sqrt(area / 1e6));
-  const DistanceField field(index.map(), resolution, options.truncation_m);
+  const std::shared_ptr<const DistanceField> shared_field =
+      index.Field(resolution, options.truncation_m);
+  const DistanceField& field = *shared_field;
 
   std::vector<Candidate> hypotheses;
   if (!features.vertices.empty()) {

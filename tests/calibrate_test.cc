@@ -118,7 +118,7 @@ TEST_F(DispatcherTest, EachSubsetOfTheGuessRunsItsScenario) {
   const std::vector<Expect> cases = {
       {Guess(9.5, 2.0, 128), Scenario::kA, "icp"},
       {Guess(9.5, 2.0, {}), Scenario::kB, "sweep"},
-      {Guess({}, {}, 128), Scenario::kC, "voting"},
+      {Guess({}, {}, 128), Scenario::kC, "bnb"},
       {Guess({}, {}, {}), Scenario::kD, "vertex"},
   };
   for (const Expect& e : cases) {
@@ -156,10 +156,11 @@ TEST_F(DispatcherTest, ForcedMethodRunsAlone) {
   EXPECT_TRUE(Right(r));
 }
 
-TEST(Dispatcher, ScenarioDFallsBackToGridWithoutCorners) {
+TEST(Dispatcher, ScenarioDFallsBackToGlobalSearchWithoutCorners) {
   // An egg-shaped room of 36 walls, r = 6 + cos(a): every turn is about 10
   // degrees, no corner sharp enough for the vertex method, so D goes on to
-  // the grid search. Only mirror-symmetric, so the pose is unique.
+  // the global branch and bound. Only mirror-symmetric, so the pose is
+  // unique.
   std::vector<Segment> walls;
   const int sides = 36;
   auto at = [](double a) {
@@ -178,9 +179,9 @@ TEST(Dispatcher, ScenarioDFallsBackToGridWithoutCorners) {
       Calibrate(index, scans, SensorModel::Sim180(), Guess({}, {}, {}),
                 CalibrationOptions());
   EXPECT_TRUE(HasStage(r, "vertex"));
-  EXPECT_TRUE(HasStage(r, "grid"));
+  EXPECT_TRUE(HasStage(r, "bnb_global"));
   ASSERT_FALSE(r.notes.empty());
-  EXPECT_NE(r.notes.back().find("fell back to grid"), std::string::npos)
+  EXPECT_NE(r.notes.back().find("fell back to bnb"), std::string::npos)
       << r.notes.back();
   EXPECT_TRUE(test::PosesNear(truth, r.pose, 0.03, DegToRad(0.3)));
 }

@@ -4,10 +4,13 @@
 
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <random>
 #include <string>
+#include <thread>
 #include <vector>
 
+#include "core/distance_field.h"
 #include "core/map.h"
 #include "core/pose2.h"
 #include "core/preprocess.h"
@@ -237,6 +240,46 @@ TEST_F(MeanSquaredErrorTest, GrowsWhenThePoseIsWrong) {
 
 TEST_F(MeanSquaredErrorTest, EmptyPointSetHasNoError) {
   EXPECT_EQ(MeanSquaredError({}, pose_, index_, Correspondence::kSegment), 0.0);
+}
+
+TEST(MapIndex, FieldIsMadeOnceAndSharedAcrossThreads) {
+  const MapIndex index(RoomMap(), MapIndexOptions());
+  // Two threads asking for the same field at once get one raster.
+  std::shared_ptr<const DistanceField> a, b;
+  std::thread t1([&] { a = index.Field(0.1, 0.3); });
+  std::thread t2([&] { b = index.Field(0.1, 0.3); });
+  t1.join();
+  t2.join();
+  ASSERT_NE(a, nullptr);
+  EXPECT_EQ(a.get(), b.get());
+  EXPECT_EQ(index.Field(0.1, 0.3).get(), a.get());
+  // Another resolution or cap is another raster, with those values.
+  const auto coarse = index.Field(0.2, 0.3);
+  const auto wide = index.Field(0.1, 0.5);
+  EXPECT_NE(coarse.get(), a.get());
+  EXPECT_NE(wide.get(), a.get());
+  EXPECT_DOUBLE_EQ(coarse->resolution_m(), 0.2);
+  EXPECT_DOUBLE_EQ(wide->truncation_m(), 0.5);
+  // What it holds is the map's distance field.
+  const DistanceField direct(index.map(), 0.1, 0.3);
+  const Eigen::Vector2d p(1.03, 0.07);
+  EXPECT_EQ(a->Distance(p), direct.Distance(p));
+}
+
+TEST(MapIndex, CachedKeepsAnyDerivedValueByKey) {
+  const MapIndex index(RoomMap(), MapIndexOptions());
+  int made = 0;
+  auto make = [&] {
+    ++made;
+    return std::make_shared<const int>(42);
+  };
+  const auto first = index.Cached<int>("answer", make);
+  const auto second = index.Cached<int>("answer", make);
+  EXPECT_EQ(made, 1);
+  EXPECT_EQ(first.get(), second.get());
+  EXPECT_EQ(*second, 42);
+  index.Cached<int>("another", make);
+  EXPECT_EQ(made, 2);
 }
 
 }  // namespace
