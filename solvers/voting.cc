@@ -312,6 +312,46 @@ Pose2 RefinePeak(const std::vector<Eigen::Vector2d>& beams,
   return best;
 }
 
+// What VoteForPose and VotesAtHeading share: the voting beams, the
+// accumulator grid and the coarse map samples, in cells.
+struct VotingSetup {
+  std::vector<Eigen::Vector2d> beams;  // sensor frame, metres
+  double farthest = 0.0;               // range of the farthest beam
+  Grid grid;
+  std::vector<float> map_x, map_y;           // coarse samples, grid cells
+  std::vector<Eigen::Vector2d> beams_cells;  // 'beams' in cells
+};
+
+VotingSetup PrepareVoting(const std::vector<Eigen::Vector2d>& points_sensor,
+                          const Map& map, const VotingOptions& options) {
+  VotingSetup setup;
+  setup.beams = Subsample(points_sensor, kMaxVotingBeams);
+  for (const Eigen::Vector2d& p : setup.beams)
+    setup.farthest = std::max(setup.farthest, p.norm());
+
+  const double cell =
+      options.cell_size_m > 0.0
+          ? options.cell_size_m
+          : AutoCellSize(map, options.heading_window_rad, setup.farthest,
+                         static_cast<int>(setup.beams.size()));
+  setup.grid = GridOver(map.bounds(), cell, kMarginCells);
+  // A coarse map for voting: the vote count is beams x samples per heading,
+  // so one sample per cell rather than the index's 50 per metre (the paper
+  // had to drop to 5 per metre to finish in 212-1143 s, §5.2, Table 1).
+  const SampledMap coarse = map.Sample(kVotingSamplesPerCell / cell);
+  setup.map_x.reserve(coarse.points.size());
+  setup.map_y.reserve(coarse.points.size());
+  for (const Eigen::Vector2d& m : coarse.points) {
+    const Eigen::Vector2d g = (m - setup.grid.origin) / cell;
+    setup.map_x.push_back(static_cast<float>(g.x()));
+    setup.map_y.push_back(static_cast<float>(g.y()));
+  }
+  setup.beams_cells.reserve(setup.beams.size());
+  for (const Eigen::Vector2d& p : setup.beams)
+    setup.beams_cells.push_back(p / cell);
+  return setup;
+}
+
 }  // namespace
 
 bool VotingOptions::IsValid(std::string* error) const {
@@ -342,18 +382,14 @@ std::vector<Candidate> VoteForPose(
   if (points_sensor.empty()) return {};
   const Map& map = index.map();
 
-  const std::vector<Eigen::Vector2d> beams =
-      Subsample(points_sensor, kMaxVotingBeams);
-  double farthest = 0.0;
-  for (const Eigen::Vector2d& p : beams)
-    farthest = std::max(farthest, p.norm());
-
-  const double cell =
-      options.cell_size_m > 0.0
-          ? options.cell_size_m
-          : AutoCellSize(map, options.heading_window_rad, farthest,
-                         static_cast<int>(beams.size()));
-  const Grid grid = GridOver(map.bounds(), cell, kMarginCells);
+  const VotingSetup setup = PrepareVoting(points_sensor, map, options);
+  const std::vector<Eigen::Vector2d>& beams = setup.beams;
+  const double farthest = setup.farthest;
+  const Grid& grid = setup.grid;
+  const double cell = grid.cell;
+  const std::vector<float>& map_x = setup.map_x;
+  const std::vector<float>& map_y = setup.map_y;
+  const std::vector<Eigen::Vector2d>& beams_cells = setup.beams_cells;
   // Headings over the whole window: the paper voted at the guess alone
   // (§3.4) and missed by 6-9 m with guesses 10-17 degrees off (Table 1).
   // Half a step of heading error moves the farthest end point by one cell,
@@ -363,22 +399,6 @@ std::vector<Candidate> VoteForPose(
   const std::vector<double> headings =
       HeadingsToTry(heading_guess_rad, options.heading_window_rad, step);
   const int num_headings = static_cast<int>(headings.size());
-
-  // A coarse map for voting: the vote count is beams x samples per heading,
-  // so one sample per cell rather than the index's 50 per metre (the paper
-  // had to drop to 5 per metre to finish in 212-1143 s, §5.2, Table 1).
-  const SampledMap coarse = map.Sample(kVotingSamplesPerCell / cell);
-  std::vector<float> map_x, map_y;
-  map_x.reserve(coarse.points.size());
-  map_y.reserve(coarse.points.size());
-  for (const Eigen::Vector2d& m : coarse.points) {
-    const Eigen::Vector2d g = (m - grid.origin) / cell;
-    map_x.push_back(static_cast<float>(g.x()));
-    map_y.push_back(static_cast<float>(g.y()));
-  }
-  std::vector<Eigen::Vector2d> beams_cells;
-  beams_cells.reserve(beams.size());
-  for (const Eigen::Vector2d& p : beams) beams_cells.push_back(p / cell);
 
   // Headings in contiguous chunks, one accumulator per chunk reused across
   // its headings; each heading writes only its own peaks.
@@ -443,6 +463,29 @@ std::vector<Candidate> VoteForPose(
   });
   return SelectDistinct(std::move(candidates), options.max_candidates,
                         Separation());
+}
+
+VoteGrid VotesAtHeading(const std::vector<Eigen::Vector2d>& points_sensor,
+                        const MapIndex& index, double heading_rad,
+                        const VotingOptions& options) {
+  std::string error;
+  CHECK(options.IsValid(&error)) << error;
+  CHECK(std::isfinite(heading_rad));
+  VoteGrid result;
+  result.heading_rad = heading_rad;
+  if (points_sensor.empty()) return result;
+  const VotingSetup setup = PrepareVoting(points_sensor, index.map(), options);
+  const Grid& grid = setup.grid;
+  result.origin = grid.origin;
+  result.cell_m = grid.cell;
+  result.width = grid.width;
+  result.height = grid.height;
+  result.votes.assign(static_cast<size_t>(grid.width) * grid.height, 0);
+  std::vector<int32_t> blocks(static_cast<size_t>(grid.width - 1) *
+                              (grid.height - 1));
+  VoteAtHeading(setup.beams_cells, setup.map_x, setup.map_y, heading_rad, 0,
+                grid, &result.votes, &blocks);
+  return result;
 }
 
 }  // namespace lrfcal

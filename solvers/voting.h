@@ -2,6 +2,7 @@
 #define LRFCAL_SOLVERS_VOTING_H_
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,26 @@ struct VotingOptions {
 std::vector<Candidate> VoteForPose(
     const std::vector<Eigen::Vector2d>& points_sensor, const MapIndex& index,
     double heading_guess_rad, const VotingOptions& options);
+
+// The coarse accumulator VoteForPose fills at one heading: votes[y * width +
+// x] counts the back-projections that fell in the cell [origin + cell_m *
+// (x, y), origin + cell_m * (x + 1, y + 1)), map frame.
+struct VoteGrid {
+  Eigen::Vector2d origin = Eigen::Vector2d::Zero();
+  double cell_m = 0.0;
+  int width = 0;
+  int height = 0;
+  double heading_rad = 0.0;
+  std::vector<int32_t> votes;
+};
+
+// The votes of 'points_sensor' at 'heading_rad' alone, on the grid, beams and
+// map samples VoteForPose uses with 'options': for plots, to see why a
+// position won (at the true heading the true position is the brightest
+// spot). Empty (width 0) for no points.
+VoteGrid VotesAtHeading(const std::vector<Eigen::Vector2d>& points_sensor,
+                        const MapIndex& index, double heading_rad,
+                        const VotingOptions& options);
 
 }  // namespace lrfcal
 

@@ -96,6 +96,25 @@ TEST_F(VotingRoomTest, RanksTheTruePoseFirstForHeadingGuessesOff) {
   }
 }
 
+TEST_F(VotingRoomTest, VotesAtTheTrueHeadingPeakAtTheTruePosition) {
+  VotingOptions options;
+  options.cell_size_m = 0.15;
+  const Pose2 truth(9.0, 6.0, DegToRad(120.0));
+  const std::vector<Eigen::Vector2d> points = Sweep(map_, truth, 5).Points();
+  const VoteGrid grid = VotesAtHeading(points, index_, truth.theta(), options);
+  ASSERT_GT(grid.width, 0);
+  ASSERT_EQ(grid.votes.size(), static_cast<size_t>(grid.width) * grid.height);
+  EXPECT_DOUBLE_EQ(grid.cell_m, options.cell_size_m);
+  const auto best = std::max_element(grid.votes.begin(), grid.votes.end());
+  const int cell = static_cast<int>(best - grid.votes.begin());
+  const Eigen::Vector2d center =
+      grid.origin + grid.cell_m * Eigen::Vector2d(cell % grid.width + 0.5,
+                                                  cell / grid.width + 0.5);
+  // The densest cell holds the truth, or touches it across a cell border.
+  EXPECT_LT((center - truth.translation()).norm(), 1.5 * options.cell_size_m);
+  EXPECT_EQ(VotesAtHeading({}, index_, 0.0, options).width, 0);
+}
+
 TEST_F(VotingRoomTest, AutomaticCellFindsThePose) {
   const Pose2 truth(8.0, 3.0, DegToRad(60.0));
   const std::vector<Eigen::Vector2d> points = Sweep(map_, truth, 7).Points();
