@@ -26,10 +26,14 @@ find_package(glog REQUIRED)
 find_package(PCL REQUIRED COMPONENTS common kdtree)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
+# Plots (lrfcal calibrate --plot): cairo draws PNG, SVG and PDF alike.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
 add_subdirectory(core)
 add_subdirectory(features)
 add_subdirectory(solvers)
+add_subdirectory(plot)
 add_subdirectory(apps)
 
 if(LRFCAL_BUILD_TESTS)

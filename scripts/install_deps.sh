@@ -8,6 +8,8 @@ packages=(
   libceres-dev libeigen3-dev libgoogle-glog-dev libgflags-dev
   libpcl-dev libgtest-dev libbenchmark-dev
   nlohmann-json3-dev  # JSON reports
+  libcairo2-dev pkg-config  # plots (calibrate --plot): PNG, SVG and PDF from one
+                            # drawing API; CMake finds cairo with pkg-config
 )
 
 missing=()
