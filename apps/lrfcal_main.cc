@@ -27,6 +27,8 @@
 #include "core/sensor_model.h"
 #include "core/simulator.h"
 #include "features/features.h"
+#include "plot/calibration_plot.h"
+#include "plot/plot.h"
 #include "solvers/calibrate.h"
 
 DEFINE_string(map, "", "Map file: one wall a line, x1,y1,x2,y2 in metres.");
@@ -71,6 +73,10 @@ DEFINE_double(slope_deg, 0.0,
               "features: merge slope threshold (deg); 0 keeps the preset's.");
 DEFINE_double(proximity_m, 0.0,
               "features: merge proximity threshold (m); 0 keeps the preset's.");
+DEFINE_string(plot, "",
+              "calibrate: plot to write, .png, .svg or .pdf: the map, the "
+              "guess, the estimate with its uncertainty, the beams, the "
+              "candidates and the ICP path.");
 DEFINE_string(truth, "",
               "calibrate: true pose X,Y,THETA_DEG when known (simulated "
               "scans): the errors are printed and reported.");
@@ -164,6 +170,8 @@ int RunCalibrate() {
   if (FlagGiven("theta_deg"))
     context.guess.theta_rad = DegToRad(FLAGS_theta_deg);
   if (FLAGS_truth.size()) context.truth = ParsePoseFlag("truth", FLAGS_truth);
+  // A plot format is checked before the calibration runs, not after.
+  if (!FLAGS_plot.empty()) PlotFormatOf(FLAGS_plot);
 
   CalibrationOptions& options = context.options;
   if (!ParseLoss(FLAGS_loss, &options.refiner.loss)) {
@@ -215,6 +223,15 @@ int RunCalibrate() {
     WriteFileAtomically(FLAGS_out,
                         CalibrationReport(result, context).dump(2) + "\n");
   }
+  if (!FLAGS_plot.empty()) {
+    CalibrationPlotContext plot_context;
+    plot_context.guess = context.guess;
+    plot_context.truth = context.truth;
+    plot_context.title = "lrfcal calibrate: " + context.scans_path + " (" +
+                         model.name + ") on " + context.map_path;
+    PlotCalibration(index.map(), result, plot_context, PlotOptions())
+        .Write(FLAGS_plot);
+  }
   std::printf("lrfcal: %s\n", SummaryLine(result).c_str());
   for (const std::string& note : result.notes) {
     std::printf("  note      %s\n", note.c_str());
@@ -229,6 +246,7 @@ int RunCalibrate() {
     std::printf("  %-9s %s\n", "truth", context.truth->ToString().c_str());
   }
   if (!FLAGS_out.empty()) std::printf("  report    %s\n", FLAGS_out.c_str());
+  if (!FLAGS_plot.empty()) std::printf("  plot      %s\n", FLAGS_plot.c_str());
   if (result.beams_used < 3 || result.inliers < 3) {
     // No walls in view is unusable input, not a pose.
     throw InputError(context.scans_path, 0, result.reason);
@@ -377,7 +395,7 @@ const std::vector<Command>& Commands() {
        "find a sensor's pose from its scans and the map",
        {"map", "scans", "sensor", "x", "y", "theta_deg", "loss",
         "correspondence", "points_per_metre", "method", "threads", "truth",
-        "out"},
+        "out", "plot"},
        RunCalibrate},
       {"crlb",
        "the Cramer-Rao bound of a sensor placement (Censi 2007)",

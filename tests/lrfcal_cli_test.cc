@@ -183,6 +183,43 @@ TEST(LrfcalCli, CrlbSaysWhatAPlacementAllows) {
             2);
 }
 
+TEST(LrfcalCli, PlotWritesTheFileAndABadExtensionExits2) {
+  const std::string map = WriteTemp("room.csv", kRoom);
+  const std::string scans = TempDir() + "/plot_scans.csv";
+  ASSERT_EQ(Lrfcal("simulate --map=" + map + " --pose=4,3,30 --out=" + scans)
+                .exit_code,
+            0);
+  const std::string calibrate = "calibrate --map=" + map + " --scans=" + scans +
+                                " --x=4.5 --y=2.6 --theta_deg=24";
+  const std::string png = TempDir() + "/plot.png";
+  CommandRun run = Lrfcal(calibrate + " --plot=" + png);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.out.find("plot      " + png), std::string::npos) << run.out;
+  EXPECT_EQ(ReadAll(png).rfind("\x89PNG\r\n", 0), 0u);
+  const std::string svg = TempDir() + "/plot.svg";
+  ASSERT_EQ(Lrfcal(calibrate + " --plot=" + svg).exit_code, 0);
+  EXPECT_NE(ReadAll(svg).find("<path"), std::string::npos);
+
+  // A bad extension is found before the calibration runs: no report either.
+  const std::string report = TempDir() + "/plot_report.json";
+  CommandRun bad = Lrfcal(calibrate + " --out=" + report +
+                          " --plot=" + TempDir() + "/p.jpg");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_EQ(Lines(bad.err), 1) << bad.err;
+  EXPECT_NE(bad.err.find("p.jpg"), std::string::npos) << bad.err;
+  EXPECT_TRUE(ReadAll(report).empty());
+  CommandRun nowhere = Lrfcal(calibrate + " --plot=/nonexistent/plot.pdf");
+  EXPECT_EQ(nowhere.exit_code, 2);
+  EXPECT_EQ(Lines(nowhere.err), 1) << nowhere.err;
+  EXPECT_NE(nowhere.err.find("/nonexistent/plot.pdf"), std::string::npos)
+      << nowhere.err;
+  // Only calibrate plots.
+  EXPECT_EQ(Lrfcal("simulate --map=" + map + " --pose=4,3,30 --out=" + scans +
+                   " --plot=" + png)
+                .exit_code,
+            2);
+}
+
 TEST(LrfcalCli, HelpListsTheCommandsFlags) {
   CommandRun top = Lrfcal("--help");
   EXPECT_EQ(top.exit_code, 0);
