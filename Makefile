@@ -30,8 +30,9 @@ demo: deps
 	$(LRFCAL) simulate --map=experiments/maps/asymmetric.csv --pose=75,0,90 \
 	  --sensor=sim180 --scans=100 --seed=1 --out=demo/scans.csv
 	$(LRFCAL) calibrate --map=experiments/maps/asymmetric.csv --scans=demo/scans.csv \
-	  --sensor=sim180 --x=73.55 --y=-5.28 --theta_deg=73 --truth=75,0,90 --out=demo/result.json
-	@echo "report: demo/result.json"
+	  --sensor=sim180 --x=73.55 --y=-5.28 --theta_deg=73 --truth=75,0,90 --out=demo/result.json \
+	  --plot=demo/plot.png
+	@echo "report: demo/result.json, plot: demo/plot.png"
 
 test: deps
 	$(MAKE) build
