@@ -18,6 +18,7 @@
 
 #include "apps/report.h"
 #include "core/error.h"
+#include "core/file_io.h"
 #include "core/internal/text_fields.h"
 #include "core/map.h"
 #include "core/map_index.h"

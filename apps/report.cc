@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 
 #include "core/error.h"
 
@@ -160,21 +159,6 @@ std::string SummaryLine(const CalibrationResult& result) {
     text += "; AMBIGUOUS: another pose fits as well (see the candidates)";
   }
   return text;
-}
-
-void WriteFileAtomically(const std::string& path, const std::string& text) {
-  const std::string temporary = path + ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(path, 0, "cannot write (is the folder there?)");
-    out << text;
-    out.close();
-    if (!out) throw InputError(path, 0, "write failed");
-  }
-  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
-    std::remove(temporary.c_str());
-    throw InputError(path, 0, "cannot rename the temporary file into place");
-  }
 }
 
 }  // namespace lrfcal

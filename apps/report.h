@@ -28,10 +28,6 @@ nlohmann::json CalibrationReport(const CalibrationResult& result,
 // One line for humans: scenario, method, pose, fit and time.
 std::string SummaryLine(const CalibrationResult& result);
 
-// Writes 'text' to 'path' through a temporary file renamed into place, so a
-// reader never sees half a report. Throws InputError when it cannot.
-void WriteFileAtomically(const std::string& path, const std::string& text);
-
 }  // namespace lrfcal
 
 #endif  // LRFCAL_APPS_REPORT_H_

@@ -1,6 +1,7 @@
 add_library(lrfcal_core
   distance_field.cc
   error.cc
+  file_io.cc
   internal/text_fields.cc
   map.cc
   map_index.cc

@@ -10,11 +10,11 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <limits>
 #include <sstream>
 
 #include "core/error.h"
+#include "core/file_io.h"
 
 namespace lrfcal {
 namespace {
@@ -226,28 +226,6 @@ cairo_status_t AppendToString(void* closure, const unsigned char* data,
   static_cast<std::string*>(closure)->append(
       reinterpret_cast<const char*>(data), length);
   return CAIRO_STATUS_SUCCESS;
-}
-
-// 'bytes' to 'path' through a temporary file renamed into place, so that a
-// viewer never shows half a plot.
-void WriteBytes(const std::string& path, const std::string& bytes) {
-  const std::string temporary = path + ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) {
-      throw InputError(path, 0, "cannot write the plot (is the folder there?)");
-    }
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.close();
-    if (!out) {
-      std::remove(temporary.c_str());
-      throw InputError(path, 0, "writing the plot failed");
-    }
-  }
-  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
-    std::remove(temporary.c_str());
-    throw InputError(path, 0, "cannot rename the temporary file into place");
-  }
 }
 
 }  // namespace
@@ -982,7 +960,7 @@ void Plot::Write(const std::string& path) const {
                      std::string("cairo cannot draw the plot: ") +
                          cairo_status_to_string(status));
   }
-  WriteBytes(path, bytes);
+  WriteFileAtomically(path, bytes);
 }
 
 }  // namespace lrfcal

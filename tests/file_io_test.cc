@@ -1,0 +1,42 @@
+#include "core/file_io.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "core/error.h"
+
+namespace lrfcal {
+namespace {
+
+std::string ReadAll(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+TEST(WriteFileAtomically, ReplacesTheFileWholeAndLeavesNoTemporary) {
+  const std::string path = ::testing::TempDir() + "/file_io_test.txt";
+  WriteFileAtomically(path, "first\n");
+  WriteFileAtomically(path, std::string("second\0binary\n", 14));
+  EXPECT_EQ(ReadAll(path), std::string("second\0binary\n", 14));
+  EXPECT_FALSE(std::ifstream(path + ".tmp").good());
+  std::remove(path.c_str());
+}
+
+TEST(WriteFileAtomically, AMissingFolderIsAnInputErrorNamingThePath) {
+  const std::string path = ::testing::TempDir() + "/no/such/folder/r.json";
+  try {
+    WriteFileAtomically(path, "x");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace lrfcal
