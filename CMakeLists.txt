@@ -34,15 +34,16 @@ add_subdirectory(core)
 add_subdirectory(features)
 add_subdirectory(solvers)
 add_subdirectory(plot)
+# The experiments' library is always built: `lrfcal experiment` runs it.
+# LRFCAL_BUILD_EXPERIMENTS adds the benchmarks and stand-alone studies.
+if(LRFCAL_BUILD_EXPERIMENTS)
+  find_package(benchmark REQUIRED)
+endif()
+add_subdirectory(experiments)
 add_subdirectory(apps)
 
 if(LRFCAL_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
-endif()
-
-if(LRFCAL_BUILD_EXPERIMENTS)
-  find_package(benchmark REQUIRED)
-  add_subdirectory(experiments)
 endif()

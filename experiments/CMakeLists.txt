@@ -1,3 +1,17 @@
+add_library(lrfcal_experiments
+  experiment.cc
+  montecarlo.cc
+  scaling.cc
+  table1.cc
+)
+target_link_libraries(lrfcal_experiments PUBLIC lrfcal_solvers)
+# Where the shipped maps are: experiments run from a clone.
+target_compile_definitions(lrfcal_experiments PRIVATE LRFCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+if(NOT LRFCAL_BUILD_EXPERIMENTS)
+  return()
+endif()
+
 add_executable(lrfcal_bench bench/calibrate_benchmark.cc)
 target_link_libraries(lrfcal_bench PRIVATE lrfcal_solvers benchmark::benchmark)
 target_compile_definitions(lrfcal_bench PRIVATE LRFCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

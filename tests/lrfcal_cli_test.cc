@@ -220,6 +220,27 @@ TEST(LrfcalCli, PlotWritesTheFileAndABadExtensionExits2) {
             2);
 }
 
+TEST(LrfcalCli, ExperimentWritesItsTablesAndAnUnknownNameExits2) {
+  const CommandRun list = Lrfcal("experiment --name=list");
+  EXPECT_EQ(list.exit_code, 0);
+  EXPECT_NE(list.out.find("table1"), std::string::npos) << list.out;
+
+  const CommandRun unknown = Lrfcal("experiment --name=table9");
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_EQ(Lines(unknown.err), 1) << unknown.err;
+  EXPECT_NE(unknown.err.find("--name"), std::string::npos) << unknown.err;
+  EXPECT_NE(unknown.err.find("table1"), std::string::npos) << unknown.err;
+
+  const CommandRun run =
+      Lrfcal("experiment --name=table1 --trials=1 --out=" + TempDir());
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(ReadAll(TempDir() + "/table1.md").find("**lrfcal**"),
+            std::string::npos);
+  EXPECT_NE(ReadAll(TempDir() + "/table1.csv").find("map,scenario,trial"),
+            std::string::npos);
+  EXPECT_EQ(Lrfcal("experiment --name=table1 --out=/no/such/dir").exit_code, 2);
+}
+
 TEST(LrfcalCli, HelpListsTheCommandsFlags) {
   CommandRun top = Lrfcal("--help");
   EXPECT_EQ(top.exit_code, 0);
