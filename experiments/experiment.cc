@@ -168,11 +168,20 @@ std::string Format(const char* format, ...) {
   return text;
 }
 
-bool IsRight(const Pose2& truth, const Pose2& estimate,
+bool IsRight(const Pose2& truth, const CalibrationResult& result,
              const RightTolerance& tolerance) {
-  const PoseError e = ComparePoses(truth, estimate);
-  return e.position_m < tolerance.position_m &&
-         e.heading_rad < tolerance.heading_rad;
+  const PoseError e = ComparePoses(truth, result.pose);
+  const PoseStd& bound = result.observability.bound_std;
+  // An infinite bound (a degenerate pose) widens nothing: its unknown
+  // component is not an estimate.
+  auto widened = [&](double fixed, double bound_std) {
+    return std::isfinite(bound_std)
+               ? std::max(fixed, tolerance.bound_stds * bound_std)
+               : fixed;
+  };
+  return e.position_m <
+             widened(tolerance.position_m, std::hypot(bound.x_m, bound.y_m)) &&
+         e.heading_rad < widened(tolerance.heading_rad, bound.theta_rad);
 }
 
 }  // namespace lrfcal

@@ -99,13 +99,17 @@ double Percentile(std::vector<double> values, double q);
 std::string Format(const char* format, ...)
     __attribute__((format(printf, 1, 2)));
 
-// A trial counts as right within these (a single sim180 sweep's pose is
-// known to a few mm; see experiments/results/README.md).
+// A trial counts as right when its error is within the larger of a fixed
+// tolerance (20 mm and 0.2 degrees: what one sim180 sweep of 361 beams
+// gives a few times over) and 'bound_stds' times the Cramer-Rao bound of
+// the result (a sweep of few beams, or a far-off sensor, is noisier).
+// A wrong pose is another place: metres or degrees away.
 struct RightTolerance {
   double position_m = 0.02;
   double heading_rad = 0.2 * M_PI / 180.0;
+  double bound_stds = 5.0;
 };
-bool IsRight(const Pose2& truth, const Pose2& estimate,
+bool IsRight(const Pose2& truth, const CalibrationResult& result,
              const RightTolerance& tolerance = RightTolerance());
 
 }  // namespace lrfcal

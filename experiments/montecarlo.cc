@@ -47,7 +47,7 @@ ExperimentReport MonteCarloStudy(const ExperimentOptions& options) {
         const CalibrationResult r =
             Calibrate(*shipped.index, scans, model, guess, calibration);
         const PoseError e = ComparePoses(truth, r.pose);
-        const bool ok = IsRight(truth, r.pose);
+        const bool ok = IsRight(truth, r);
         right += ok;
         flagged += !ok && (r.ambiguous || r.bad_fit || !r.converged);
         error_mm.push_back(e.position_m * 1e3);
@@ -99,7 +99,8 @@ ExperimentReport MonteCarloStudy(const ExperimentOptions& options) {
           "%d random true poses per map (inside the walls, at least 0.5 m "
           "from any wall, any heading; the same poses for every scenario), "
           "one `sim180` sweep each, guesses 1-5 m and up to 15 deg off where "
-          "given (seed %llu). right = within 20 mm and 0.2 deg; flagged = "
+          "given (seed %llu). right = within 20 mm and 0.2 deg, or 5 times the "
+          "Cramer-Rao bound where that is larger; flagged = "
           "the report said ambiguous, bad fit or not converged; silently "
           "wrong = neither. Error percentiles over all trials. RMS / CRLB: "
           "the error of the right trials in each component over the "

@@ -60,13 +60,14 @@ Map Building(int k, std::mt19937_64* rng) {
 struct Timing {
   double a_ms, d_ms;
   int d_right;
+  int d_flagged;  // wrong, and said so (ambiguous, bad fit)
 };
 
 Timing TimeScenarios(const MapIndex& index, const SensorModel& model,
                      int trials, const ExperimentOptions& options) {
   std::mt19937_64 rng(options.seed);
   std::vector<double> a_ms, d_ms;
-  int d_right = 0;
+  int d_right = 0, d_flagged = 0;
   for (int trial = 0; trial < trials; ++trial) {
     const Pose2 truth = RandomTruePose(index, &rng);
     const InitialGuess near = RandomGuess('A', truth, &rng);
@@ -87,9 +88,11 @@ Timing TimeScenarios(const MapIndex& index, const SensorModel& model,
     const CalibrationResult d =
         Calibrate(index, scans, model, InitialGuess(), calibration);
     d_ms.push_back(d.runtime_s * 1e3);
-    d_right += IsRight(truth, d.pose);
+    const bool right = IsRight(truth, d);
+    d_right += right;
+    d_flagged += !right && (d.ambiguous || d.bad_fit || !d.converged);
   }
-  return {Percentile(a_ms, 0.5), Percentile(d_ms, 0.5), d_right};
+  return {Percentile(a_ms, 0.5), Percentile(d_ms, 0.5), d_right, d_flagged};
 }
 
 }  // namespace
@@ -98,11 +101,11 @@ ExperimentReport ScalingStudy(const ExperimentOptions& options) {
   const int trials = options.trials > 0 ? options.trials : 10;
   ExperimentReport report;
   report.csv = Table({"series", "map", "walls", "beams", "a_median_ms",
-                      "d_median_ms", "d_right", "trials"});
-  Table walls_table(
-      {"rooms", "walls", "A median [ms]", "D median [ms]", "D right"});
+                      "d_median_ms", "d_right", "d_flagged", "trials"});
+  Table walls_table({"rooms", "walls", "A median [ms]", "D median [ms]",
+                     "D right", "D wrong, flagged"});
   Table beams_table({"angular resolution [deg]", "beams", "A median [ms]",
-                     "D median [ms]", "D right"});
+                     "D median [ms]", "D right", "D wrong, flagged"});
   const std::vector<int> ks = {1, 2, 4, 8, 16};
   const std::vector<double> resolutions = {2.0, 1.0, 0.5, 0.25, 0.125};
   const size_t total = ks.size() + resolutions.size();
@@ -116,11 +119,12 @@ ExperimentReport ScalingStudy(const ExperimentOptions& options) {
     const std::string walls = std::to_string(map.segments().size());
     walls_table.AddRow({Format("%d x %d", k, k), walls, Format("%.1f", t.a_ms),
                         Format("%.1f", t.d_ms),
-                        Format("%d/%d", t.d_right, trials)});
+                        Format("%d/%d", t.d_right, trials),
+                        std::to_string(t.d_flagged)});
     report.csv.AddRow({"walls", Format("building_%dx%d", k, k), walls,
                        std::to_string(model.NumBeams()), Format("%.2f", t.a_ms),
                        Format("%.2f", t.d_ms), std::to_string(t.d_right),
-                       std::to_string(trials)});
+                       std::to_string(t.d_flagged), std::to_string(trials)});
     if (options.progress) options.progress(double(++done) / total);
   }
   const ShippedMap shipped = LoadShippedMap(options.maps_dir, "asymmetric");
@@ -131,11 +135,13 @@ ExperimentReport ScalingStudy(const ExperimentOptions& options) {
     const std::string beams = std::to_string(model.NumBeams());
     beams_table.AddRow({Format("%.3f", resolution), beams,
                         Format("%.1f", t.a_ms), Format("%.1f", t.d_ms),
-                        Format("%d/%d", t.d_right, trials)});
+                        Format("%d/%d", t.d_right, trials),
+                        std::to_string(t.d_flagged)});
     report.csv.AddRow({"beams", "asymmetric",
                        std::to_string(shipped.map.segments().size()), beams,
                        Format("%.2f", t.a_ms), Format("%.2f", t.d_ms),
-                       std::to_string(t.d_right), std::to_string(trials)});
+                       std::to_string(t.d_right), std::to_string(t.d_flagged),
+                       std::to_string(trials)});
     if (options.progress) options.progress(double(++done) / total);
   }
   report.markdown =
@@ -146,7 +152,10 @@ ExperimentReport ScalingStudy(const ExperimentOptions& options) {
           "off, without the search around the guess (verify_guess off), so "
           "that the local cost shows. D: no guess, the default dispatcher "
           "(vertex matching, then the global branch and bound when the fit "
-          "is suspect or look-alike places are found). The first call on a "
+          "is suspect or look-alike places are found); a wrong D pose flagged "
+          "ambiguous is a look-alike place (the 1 x 1 building is a room "
+          "with a box, symmetric unless the box is in view). The first call on "
+          "a "
           "map also builds its search rasters (kept for later calls).\n\n",
           trials, static_cast<unsigned long long>(options.seed)) +
       "## Walls: buildings of k x k rooms of random sizes, a door in every "

@@ -107,7 +107,7 @@ ExperimentReport Table1Study(const ExperimentOptions& options) {
       error_mm.push_back(e.position_m * 1e3);
       error_deg.push_back(RadToDeg(e.heading_rad));
       runtime.push_back(r.runtime_s);
-      const bool ok = IsRight(row.truth, r.pose);
+      const bool ok = IsRight(row.truth, r);
       right += ok;
       report.csv.AddRow(
           {row.map, std::string(1, row.scenario), std::to_string(trial),
@@ -141,7 +141,8 @@ ExperimentReport Table1Study(const ExperimentOptions& options) {
           "0.5 deg), one sweep per run. Our rows: P_f of the first run; pp "
           "err. (the root of Eq. 1), abs. err. and RT are medians over %d "
           "runs with fresh noise (seed %llu); right = within 20 mm and 0.2 "
-          "deg. The paper's ITER map is not public: `iter_basement` is our "
+          "deg (or 5 Cramer-Rao bounds if larger). The paper's ITER map is not "
+          "public: `iter_basement` is our "
           "model of a basement with repeated rooms, so its rows compare "
           "methods, not maps. The paper's times are from an i5; ours from "
           "the machine that ran this (see RT).\n\n",
