@@ -35,6 +35,8 @@ add_subdirectory(features)
 add_subdirectory(solvers)
 add_subdirectory(plot)
 add_subdirectory(apps)
+# make install: the libraries as the CMake package lrfcal (lrfcal::lrfcal).
+include(cmake/install.cmake)
 
 if(LRFCAL_BUILD_TESTS)
   enable_testing()

@@ -39,3 +39,6 @@ lrfcal_add_test(branch_and_bound_test lrfcal_solvers)
 # Plots: read back with cairo to check sizes and colours.
 lrfcal_add_test(plot_test lrfcal_plot PkgConfig::CAIRO)
 lrfcal_add_test(calibration_plot_test lrfcal_plot PkgConfig::CAIRO)
+
+# The public header through lrfcal::lrfcal, in this tree.
+lrfcal_add_test(lrfcal_test lrfcal::lrfcal)

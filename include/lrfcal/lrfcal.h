@@ -1,0 +1,84 @@
+#ifndef LRFCAL_LRFCAL_H_
+#define LRFCAL_LRFCAL_H_
+
+// lrfcal as a library: the pose of a fixed 2D laser range finder from its
+// scans and a map of the walls. This one header is the public interface; it
+// includes the headers below, which document each declaration in full. With
+// CMake:
+//
+//   find_package(lrfcal REQUIRED)
+//   target_link_libraries(app PRIVATE lrfcal::lrfcal)
+//
+// A calibration (examples/calibrate_one/main.cc is a whole program):
+//
+//   #include <lrfcal/lrfcal.h>
+//
+//   lrfcal::Map map = lrfcal::LoadMap("walls.csv");
+//   lrfcal::Scans scans = lrfcal::LoadScans("lrf3.csv");
+//   lrfcal::SensorModel model = lrfcal::SensorModelByName("urg04lx");
+//   lrfcal::CheckScansAgainstModel(scans, model, "lrf3.csv");
+//   lrfcal::InitialGuess guess;
+//   guess.x = 14.75;  // heading unknown: scenario B
+//   guess.y = 0.7;
+//   lrfcal::CalibrationResult r = lrfcal::Calibrate(
+//       map, scans, model, guess, lrfcal::CalibrationOptions());
+//   if (r.converged && !r.bad_fit) {
+//     // r.pose.x(), r.pose.y(), r.pose.theta() (radians); r.std;
+//     // r.ambiguous (then r.candidates lists the poses that fit as well).
+//   }
+//
+// The parts, in the order a caller meets them:
+//
+// - Map LoadMap(path): the walls, one segment "x1,y1,x2,y2" a line, metres
+//   (core/map.h). Map(std::vector<Segment>) builds one in code.
+// - Scans LoadScans(path): the sweeps of one sensor, "scan,angle_deg,range_m"
+//   rows; a Scans is a std::vector<Scan> of angles (radians) and ranges
+//   (metres, NaN when invalid), every sweep with the same beams
+//   (core/scan.h). CheckScansAgainstModel(scans, model, name) checks them
+//   against the sensor's field of view.
+// - SensorModel: field of view, range std, range limits and resolutions of
+//   the sensor (core/sensor_model.h). Built in: SensorModel::Sim180() (the
+//   paper's simulated 180-degree LRF) and SensorModel::Urg04lx() (Hokuyo
+//   URG-04LX-UG01); SensorModelByName("sim180" | "urg04lx") picks one by
+//   name.
+// - InitialGuess: what is known of the pose, each of x, y (metres, map
+//   frame) and theta_rad an std::optional. Which parts are given picks the
+//   paper's scenario: A all three, B x and y, C theta, D none; a lone x or y
+//   counts as no position (solvers/calibrate.h).
+// - CalibrationOptions: the methods' settings with working defaults; one
+//   field per stage (preprocess, icp, refiner, ...), 'method' to force an
+//   initialiser, 'num_threads', a 'progress' callback; IsValid(&error).
+// - Calibrate(map, scans, model, guess, options) -> CalibrationResult. The
+//   overload taking a MapIndex (core/map_index.h) instead of the Map reuses
+//   the map's index and rasters across calls: build one MapIndex(map,
+//   options.map_index) per map when calibrating many sensors on it.
+// - CalibrationResult: 'pose' (a Pose2, T_map_sensor: x(), y(), theta() in
+//   radians, ToString()), 'converged' and 'reason', 'bad_fit' (the fit's
+//   error is over 10x the sensor's std: a bad guess or a wrong map),
+//   'rms_error_m', 'std' and 'covariance' (valid when 'covariance_valid'),
+//   'observability' (the Cramer-Rao bound) and 'degenerate' (a corridor: a
+//   direction that cannot be known), 'ambiguous' with every fitting pose in
+//   'candidates' (best first), 'scenario', 'method', 'notes', 'timings'.
+//
+// Errors: a bad file or a bad argument throws lrfcal::InputError
+// (core/error.h), whose what() is one line "file:line: problem". A fit that
+// fails is not an exception: see 'converged', 'bad_fit' and 'reason'. A
+// broken precondition (a bug in the caller) is a glog CHECK.
+//
+// Also here: Simulate (core/simulator.h) makes the scans a sensor would see
+// at a pose, ObservabilityAt (core/observability.h) the Cramer-Rao bound of
+// a planned placement, Pose2 and DegToRad/RadToDeg (core/pose2.h). Plots are
+// a separate component: find_package(lrfcal REQUIRED COMPONENTS plot),
+// lrfcal::lrfcal_plot and "plot/calibration_plot.h" (needs cairo).
+
+#include "core/error.h"
+#include "core/map.h"
+#include "core/map_index.h"
+#include "core/observability.h"
+#include "core/pose2.h"
+#include "core/scan.h"
+#include "core/sensor_model.h"
+#include "core/simulator.h"
+#include "solvers/calibrate.h"
+
+#endif  // LRFCAL_LRFCAL_H_
