@@ -6,8 +6,10 @@ JOBS ?= $(shell nproc)
 # Warnings are errors in CI (CI=true is set there).
 WERROR := $(if $(CI),ON,OFF)
 LRFCAL := $(BUILD_DIR)/apps/lrfcal
+# Where make install puts the libraries, headers, CMake package and command.
+PREFIX ?= /usr/local
 
-.PHONY: all deps configure build demo test bench format format-check clean
+.PHONY: all deps configure build demo test bench install format format-check clean
 
 all: build
 
@@ -50,3 +52,8 @@ format-check:
 
 clean:
 	rm -rf $(BUILD_DIR) demo
+
+# make install [PREFIX=DIR]: lib/, include/lrfcal/, lib/cmake/lrfcal/ (for
+# find_package(lrfcal)) and bin/lrfcal under PREFIX.
+install: build
+	cmake --install $(BUILD_DIR) --prefix $(PREFIX)

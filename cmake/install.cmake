@@ -1,7 +1,13 @@
-# The library as a CMake package (issue 7): lrfcal::lrfcal and
-# <lrfcal/lrfcal.h>. Included from the top CMakeLists.txt once the library
-# folders are added.
+# The library as a CMake package (issue 7). `cmake --install build` puts the
+# static libraries in lib/, the headers in include/lrfcal/ (folder layout
+# kept: include/lrfcal/core/map.h), the command in bin/ and the package in
+# lib/cmake/lrfcal/, so that a consumer writes
+#   find_package(lrfcal REQUIRED)
+#   target_link_libraries(app PRIVATE lrfcal::lrfcal)
+# and includes <lrfcal/lrfcal.h>. Included from the top CMakeLists.txt once
+# the library folders are added.
 include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
 
 # The public headers use std::optional: callers compile as C++17 too.
 target_compile_features(lrfcal_core PUBLIC cxx_std_17)
@@ -15,3 +21,51 @@ target_include_directories(lrfcal_library INTERFACE
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(lrfcal_library INTERFACE lrfcal_solvers)
 add_library(lrfcal::lrfcal ALIAS lrfcal_library)
+
+set(LRFCAL_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/lrfcal)
+
+# lrfcal_plot is installed too, as a component of its own (COMPONENTS plot):
+# the calibration plot is useful to callers, but it links cairo, and static
+# libraries hand their link dependencies to the consumer; apart, the
+# default package does not make every consumer find cairo.
+install(TARGETS lrfcal_core lrfcal_features lrfcal_solvers lrfcal_library
+  EXPORT lrfcalTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS lrfcal_plot
+  EXPORT lrfcalPlotTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS lrfcal RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# Every header of the library folders but internal/ (the .cc files' own).
+foreach(folder core features solvers plot)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/${folder}/
+    DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/lrfcal/${folder}
+    FILES_MATCHING PATTERN "*.h"
+    PATTERN "internal" EXCLUDE)
+endforeach()
+install(FILES ${PROJECT_SOURCE_DIR}/include/lrfcal/lrfcal.h
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/lrfcal)
+
+install(EXPORT lrfcalTargets
+  NAMESPACE lrfcal::
+  DESTINATION ${LRFCAL_CMAKE_DIR})
+install(EXPORT lrfcalPlotTargets
+  NAMESPACE lrfcal::
+  DESTINATION ${LRFCAL_CMAKE_DIR})
+configure_package_config_file(
+  ${CMAKE_CURRENT_LIST_DIR}/lrfcalConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/lrfcalConfig.cmake
+  INSTALL_DESTINATION ${LRFCAL_CMAKE_DIR})
+# 0.x: a minor version may break the interface.
+write_basic_package_version_file(
+  ${PROJECT_BINARY_DIR}/lrfcalConfigVersion.cmake
+  VERSION ${PROJECT_VERSION}
+  COMPATIBILITY SameMinorVersion)
+install(FILES
+  ${PROJECT_BINARY_DIR}/lrfcalConfig.cmake
+  ${PROJECT_BINARY_DIR}/lrfcalConfigVersion.cmake
+  DESTINATION ${LRFCAL_CMAKE_DIR})

@@ -11,7 +11,11 @@ add_library(lrfcal_core
   sensor_model.cc
   simulator.cc
 )
-target_include_directories(lrfcal_core PUBLIC ${PROJECT_SOURCE_DIR})
+# "core/map.h" from the source tree, or from include/lrfcal once installed
+# (cmake/install.cmake).
+target_include_directories(lrfcal_core PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:include/lrfcal>)
 target_include_directories(lrfcal_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(lrfcal_core
   PUBLIC Eigen3::Eigen glog::glog
