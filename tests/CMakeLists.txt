@@ -42,3 +42,12 @@ lrfcal_add_test(calibration_plot_test lrfcal_plot PkgConfig::CAIRO)
 
 # The public header through lrfcal::lrfcal, in this tree.
 lrfcal_add_test(lrfcal_test lrfcal::lrfcal)
+
+# make install: installs this build into a temporary prefix, builds
+# examples/calibrate_one against it and runs it (about 30 s, most of it
+# compiling two consumers). ctest -LE install leaves it out.
+add_test(NAME install_test
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh
+    ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_COMMAND}
+    ${CMAKE_CXX_COMPILER})
+set_tests_properties(install_test PROPERTIES LABELS install TIMEOUT 300)
