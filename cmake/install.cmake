@@ -18,7 +18,7 @@ add_library(lrfcal_library INTERFACE)
 set_target_properties(lrfcal_library PROPERTIES EXPORT_NAME lrfcal)
 target_include_directories(lrfcal_library INTERFACE
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  $<INSTALL_INTERFACE:include>)
 target_link_libraries(lrfcal_library INTERFACE lrfcal_solvers)
 add_library(lrfcal::lrfcal ALIAS lrfcal_library)
 
@@ -41,14 +41,16 @@ install(TARGETS lrfcal_plot
 install(TARGETS lrfcal RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # Every header of the library folders but internal/ (the .cc files' own).
+# include/, not CMAKE_INSTALL_INCLUDEDIR: core/CMakeLists.txt names
+# include/lrfcal as lrfcal_core's installed include directory.
 foreach(folder core features solvers plot)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${folder}/
-    DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/lrfcal/${folder}
+    DESTINATION include/lrfcal/${folder}
     FILES_MATCHING PATTERN "*.h"
     PATTERN "internal" EXCLUDE)
 endforeach()
 install(FILES ${PROJECT_SOURCE_DIR}/include/lrfcal/lrfcal.h
-  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/lrfcal)
+  DESTINATION include/lrfcal)
 
 install(EXPORT lrfcalTargets
   NAMESPACE lrfcal::
