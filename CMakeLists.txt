@@ -41,6 +41,8 @@ if(LRFCAL_BUILD_EXPERIMENTS)
 endif()
 add_subdirectory(experiments)
 add_subdirectory(apps)
+# make install: the libraries as the CMake package lrfcal (lrfcal::lrfcal).
+include(cmake/install.cmake)
 
 if(LRFCAL_BUILD_TESTS)
   enable_testing()
