@@ -15,54 +15,78 @@ namespace lrfcal {
 
 namespace {
 
-// RangeFisherInformation, and the ranges of the beams that carry some.
+// One beam's Fisher information about the pose, from the range to the wall
+// it hits along world direction 'u', averaged over 'returns' returns; false
+// when it hits no wall in range, grazes it, or (when 'wall_reflectivity' is
+// positive) would not be detected.
+bool BeamInformation(const Map& map, const Pose2& T_map_sensor,
+                     const SensorModel& model, double beam_angle, int returns,
+                     double wall_reflectivity, Eigen::Matrix3d* information,
+                     double* range) {
+  const double phi = T_map_sensor.theta() + beam_angle;
+  const Eigen::Vector2d u(std::cos(phi), std::sin(phi));
+  const RayHit hit = CastRay(map, T_map_sensor.translation(), u);
+  if (hit.segment < 0 || hit.range_m < model.min_range_m ||
+      hit.range_m > model.max_range_m) {
+    return false;
+  }
+  const Segment& wall = map.segments()[hit.segment];
+  const Eigen::Vector2d along = (wall.b - wall.a).normalized();
+  const Eigen::Vector2d n(-along.y(), along.x());
+  const double nu = n.dot(u);
+  if (std::abs(nu) < 1e-9) return false;  // grazing: no range to speak of
+  if (wall_reflectivity > 0.0 &&
+      !Detected(model, hit.range_m, std::abs(nu), wall_reflectivity)) {
+    return false;
+  }
+  const Eigen::Vector2d u_turned(-u.y(), u.x());
+  Eigen::Vector3d g;
+  g.head<2>() = -n / nu;
+  g(2) = -hit.range_m * n.dot(u_turned) / nu;
+  // The beam's angular jitter moves its range by dr/dphi = g(2) times the
+  // jitter: the range's variance is the sum, averaged over the returns.
+  const double variance =
+      (model.std_m * model.std_m + std::pow(g(2) * model.angular_std_rad, 2)) /
+      returns;
+  *information = g * g.transpose() / variance;
+  *range = hit.range_m;
+  return true;
+}
+
+// The summed information of the beams, and their ranges.
 Eigen::Matrix3d Information(const Map& map, const Pose2& T_map_sensor,
-                            const SensorModel& model, int num_sweeps,
+                            const SensorModel& model,
+                            const std::vector<double>& angles_rad,
+                            const std::vector<int>& returns,
+                            double wall_reflectivity,
                             std::vector<double>* ranges) {
-  CHECK_GE(num_sweeps, 1);
+  CHECK_EQ(angles_rad.size(), returns.size());
   Eigen::Matrix3d information = Eigen::Matrix3d::Zero();
-  for (int i = 0; i < model.NumBeams(); ++i) {
-    const double phi = T_map_sensor.theta() + model.BeamAngle(i);
-    const Eigen::Vector2d u(std::cos(phi), std::sin(phi));
-    const RayHit hit = CastRay(map, T_map_sensor.translation(), u);
-    if (hit.segment < 0 || hit.range_m < model.min_range_m ||
-        hit.range_m > model.max_range_m) {
-      continue;
+  for (size_t i = 0; i < angles_rad.size(); ++i) {
+    CHECK_GE(returns[i], 1);
+    Eigen::Matrix3d beam;
+    double range;
+    if (BeamInformation(map, T_map_sensor, model, angles_rad[i], returns[i],
+                        wall_reflectivity, &beam, &range)) {
+      information += beam;
+      if (ranges != nullptr) ranges->push_back(range);
     }
-    const Segment& wall = map.segments()[hit.segment];
-    const Eigen::Vector2d along = (wall.b - wall.a).normalized();
-    const Eigen::Vector2d n(-along.y(), along.x());
-    const double nu = n.dot(u);
-    if (std::abs(nu) < 1e-9) continue;  // grazing: no range to speak of
-    const Eigen::Vector2d u_turned(-u.y(), u.x());
-    Eigen::Vector3d g;
-    g.head<2>() = -n / nu;
-    g(2) = -hit.range_m * n.dot(u_turned) / nu;
-    // The beam's angular jitter moves its range by dr/dphi = g(2) times the
-    // jitter: the range's variance is the sum, averaged over the sweeps.
-    const double variance = (model.std_m * model.std_m +
-                             std::pow(g(2) * model.angular_std_rad, 2)) /
-                            num_sweeps;
-    information += g * g.transpose() / variance;
-    if (ranges != nullptr) ranges->push_back(hit.range_m);
   }
   return information;
 }
 
-}  // namespace
-
-Eigen::Matrix3d RangeFisherInformation(const Map& map,
-                                       const Pose2& T_map_sensor,
-                                       const SensorModel& model,
-                                       int num_sweeps) {
-  return Information(map, T_map_sensor, model, num_sweeps, nullptr);
+// Every beam of the model, each averaged over 'num_sweeps'.
+void ModelBeams(const SensorModel& model, int num_sweeps,
+                std::vector<double>* angles, std::vector<int>* returns) {
+  CHECK_GE(num_sweeps, 1);
+  for (int i = 0; i < model.NumBeams(); ++i) {
+    angles->push_back(model.BeamAngle(i));
+    returns->push_back(num_sweeps);
+  }
 }
 
-Observability ObservabilityAt(const Map& map, const Pose2& T_map_sensor,
-                              const SensorModel& model, int num_sweeps) {
-  std::vector<double> ranges;
-  const Eigen::Matrix3d information =
-      Information(map, T_map_sensor, model, num_sweeps, &ranges);
+Observability Analyse(const Eigen::Matrix3d& information,
+                      std::vector<double> ranges) {
   double median = 1.0;  // no beam on a wall: any length, nothing to scale
   if (!ranges.empty()) {
     std::nth_element(ranges.begin(), ranges.begin() + ranges.size() / 2,
@@ -72,6 +96,42 @@ Observability ObservabilityAt(const Map& map, const Pose2& T_map_sensor,
   Observability result = AnalyseInformation(information, median);
   result.beams_on_walls = static_cast<int>(ranges.size());
   return result;
+}
+
+}  // namespace
+
+Eigen::Matrix3d RangeFisherInformation(const Map& map,
+                                       const Pose2& T_map_sensor,
+                                       const SensorModel& model,
+                                       int num_sweeps) {
+  std::vector<double> angles;
+  std::vector<int> returns;
+  ModelBeams(model, num_sweeps, &angles, &returns);
+  return Information(map, T_map_sensor, model, angles, returns,
+                     /*wall_reflectivity=*/0.0, nullptr);
+}
+
+Observability ObservabilityAt(const Map& map, const Pose2& T_map_sensor,
+                              const SensorModel& model, int num_sweeps,
+                              double wall_reflectivity) {
+  CHECK_GT(wall_reflectivity, 0.0);
+  std::vector<double> angles, ranges;
+  std::vector<int> returns;
+  ModelBeams(model, num_sweeps, &angles, &returns);
+  const Eigen::Matrix3d information = Information(
+      map, T_map_sensor, model, angles, returns, wall_reflectivity, &ranges);
+  return Analyse(information, std::move(ranges));
+}
+
+Observability ObservabilityOfBeams(const Map& map, const Pose2& T_map_sensor,
+                                   const SensorModel& model,
+                                   const std::vector<double>& angles_rad,
+                                   const std::vector<int>& returns) {
+  std::vector<double> ranges;
+  const Eigen::Matrix3d information =
+      Information(map, T_map_sensor, model, angles_rad, returns,
+                  /*wall_reflectivity=*/0.0, &ranges);
+  return Analyse(information, std::move(ranges));
 }
 
 Observability AnalyseInformation(const Eigen::Matrix3d& information,

@@ -7,6 +7,7 @@
 // localization").
 
 #include <Eigen/Core>
+#include <vector>
 
 #include "core/map.h"
 #include "core/pose2.h"
@@ -21,7 +22,8 @@ namespace lrfcal {
 // (n . u) (u' = u turned by +90 degrees), weighted by 1 / sigma^2 with
 // sigma^2 = (std_m^2 + (dr/dtheta * angular_std_rad)^2) / num_sweeps: the
 // range noise and the range error the beam's angular jitter causes. Beams
-// with no return (out of range, parallel to the wall) carry none. Units:
+// with no return (out of range, parallel to the wall) carry none; all
+// others count, whatever their reflectivity (see ObservabilityAt). Units:
 // 1/m^2, 1/(m rad), 1/rad^2.
 Eigen::Matrix3d RangeFisherInformation(const Map& map,
                                        const Pose2& T_map_sensor,
@@ -65,9 +67,21 @@ Observability AnalyseInformation(const Eigen::Matrix3d& information,
                                  double length_m);
 
 // RangeFisherInformation then AnalyseInformation at 'T_map_sensor', with
-// the median range of the beams that hit a wall as 'length_m'.
+// the median range of the beams that hit a wall as 'length_m': what a
+// planned placement allows. Beams the model would not detect (a near-grazing
+// hit on a far wall of 'wall_reflectivity', as the simulator decides) carry
+// no information: they return nothing.
 Observability ObservabilityAt(const Map& map, const Pose2& T_map_sensor,
-                              const SensorModel& model, int num_sweeps);
+                              const SensorModel& model, int num_sweeps,
+                              double wall_reflectivity = 0.8);
+
+// The same for the beams actually measured: 'angles_rad' (sensor frame),
+// each the mean of 'returns' valid returns. The bound of the data in hand:
+// a beam the sensor dropped, or preprocessing rejected, does not count.
+Observability ObservabilityOfBeams(const Map& map, const Pose2& T_map_sensor,
+                                   const SensorModel& model,
+                                   const std::vector<double>& angles_rad,
+                                   const std::vector<int>& returns);
 
 }  // namespace lrfcal
 

@@ -74,8 +74,8 @@ Scans Simulate(const Map& world, const Pose2& T_map_sensor,
         const Eigen::Vector2d along = (wall.b - wall.a).normalized();
         const double cos_incidence =
             std::sqrt(std::max(0.0, 1.0 - std::pow(direction.dot(along), 2)));
-        const bool detected = options.wall_reflectivity * cos_incidence >=
-                              model.MinReflectivity(hit.range_m);
+        const bool detected = Detected(model, hit.range_m, cos_incidence,
+                                       options.wall_reflectivity);
         double measured = hit.range_m + range_noise;
         if (model.linear_resolution_m > 0.0) {
           measured = std::round(measured / model.linear_resolution_m) *
@@ -90,6 +90,11 @@ Scans Simulate(const Map& world, const Pose2& T_map_sensor,
     }
   }
   return scans;
+}
+
+bool Detected(const SensorModel& model, double range_m, double cos_incidence,
+              double wall_reflectivity) {
+  return wall_reflectivity * cos_incidence >= model.MinReflectivity(range_m);
 }
 
 }  // namespace lrfcal

@@ -23,6 +23,11 @@ struct SimulatorOptions {
   bool IsValid(std::string* error) const;
 };
 
+// Whether 'model' detects a wall of diffuse 'wall_reflectivity' at
+// 'range_m', hit at an incidence of cosine 'cos_incidence' (paper §4.1).
+bool Detected(const SensorModel& model, double range_m, double cos_incidence,
+              double wall_reflectivity);
+
 // The nearest wall hit by the ray from 'origin' along unit 'direction':
 // range (infinity when nothing is hit) and the wall's index.
 struct RayHit {

@@ -183,7 +183,13 @@ class Dispatcher {
     best.score = std::numeric_limits<double>::infinity();
     const double best_proposed = candidates.empty() ? 0.0 : candidates[0].score;
     RefinerOptions refiner = options_.refiner;
-    refiner.angular_std_rad = model_.angular_std_rad;
+    // Averaging K sweeps shrinks each beam's jitter as it does its range
+    // noise (by sqrt(K)); left at one sweep's, it swamped the far beams that
+    // fix the heading (RMS error 2.2x the Cramer-Rao bound in theta at 100
+    // sweeps, accuracy_study).
+    refiner.angular_std_rad =
+        model_.angular_std_rad /
+        std::sqrt(std::max(1, result_->preprocessed.num_sweeps));
     for (int i = 0; i < n; ++i) {
       // A proposal that leaves over half the beams at the cap, and scores
       // over 4x the best, is another place, not a rival: not worth a
@@ -484,8 +490,12 @@ CalibrationResult Calibrate(const MapIndex& index, const Scans& scans,
                   std::sqrt(result.covariance(1, 1)),
                   std::sqrt(result.covariance(2, 2))};
   }
-  result.observability = ObservabilityAt(index.map(), result.pose, model,
-                                         result.preprocessed.num_sweeps);
+  // The bound of the beams measured and kept, not of every beam the model
+  // has: near-grazing hits on far walls, which would dominate the heading's
+  // information, return nothing.
+  result.observability = ObservabilityOfBeams(index.map(), result.pose, model,
+                                              result.preprocessed.angles_rad,
+                                              result.preprocessed.num_returns);
   result.degenerate = result.observability.degenerate;
   result.runtime_s = SecondsSince(start);
   return result;

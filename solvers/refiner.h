@@ -31,7 +31,8 @@ struct RefinerOptions {
   double min_step_m = 1e-6;
   double min_step_rad = 1e-7;
   int max_solver_iterations = 20;
-  // The beams' angular jitter (SensorModel::angular_std_rad): with it each
+  // The angular jitter of the beams as given (SensorModel::angular_std_rad
+  // over the square root of the sweeps averaged): with it each
   // point-to-line residual is weighted by its full std. Calibrate sets it.
   double angular_std_rad = 0.0;
   // A point-to-line residual's std is at least this fraction of its beam's

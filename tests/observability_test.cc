@@ -83,5 +83,50 @@ TEST(AnalyseInformation, AnAsymmetricRoomIsFullyObservable) {
   EXPECT_LT(o.bound_std.x_m, 0.02);
 }
 
+TEST(ObservabilityOfBeams, AllTheModelsBeamsGiveThePlanningBound) {
+  // A small room: every beam is detected, so the measured beams, all of
+  // them averaged over 10 sweeps, bound the pose as the plan does.
+  const SensorModel model = SensorModel::Sim180();
+  const Pose2 pose(8.3, 2.7, DegToRad(140));
+  std::vector<double> angles;
+  std::vector<int> returns;
+  for (int i = 0; i < model.NumBeams(); ++i) {
+    angles.push_back(model.BeamAngle(i));
+    returns.push_back(10);
+  }
+  const Observability planned =
+      ObservabilityAt(test::RoomMap(), pose, model, 10);
+  const Observability measured =
+      ObservabilityOfBeams(test::RoomMap(), pose, model, angles, returns);
+  EXPECT_NEAR(measured.bound_std.x_m, planned.bound_std.x_m, 1e-12);
+  EXPECT_NEAR(measured.bound_std.theta_rad, planned.bound_std.theta_rad, 1e-15);
+  EXPECT_EQ(measured.beams_on_walls, planned.beams_on_walls);
+  // Half the beams dropped (every other one): a bound sqrt(2) wider.
+  std::vector<double> half_angles;
+  std::vector<int> half_returns;
+  for (size_t i = 0; i < angles.size(); i += 2) {
+    half_angles.push_back(angles[i]);
+    half_returns.push_back(returns[i]);
+  }
+  const Observability half = ObservabilityOfBeams(test::RoomMap(), pose, model,
+                                                  half_angles, half_returns);
+  EXPECT_NEAR(half.bound_std.x_m / measured.bound_std.x_m, std::sqrt(2.0), 0.1);
+}
+
+TEST(ObservabilityAt, BeamsTheSensorWouldNotDetectCarryNothing) {
+  // A long corridor seen from one end: its far side walls are hit near
+  // grazing, too faintly for a dark wall to return.
+  const Map corridor({{{0, -1}, {80, -1}},
+                      {{0, 1}, {80, 1}},
+                      {{80, -1}, {80, 1}},
+                      {{0, -1}, {0, 1}}});
+  const SensorModel model = SensorModel::Sim180();
+  const Pose2 pose(0.5, 0.0, 0.0);
+  const Observability bright = ObservabilityAt(corridor, pose, model, 1, 1.0);
+  const Observability dark = ObservabilityAt(corridor, pose, model, 1, 0.15);
+  EXPECT_LT(dark.beams_on_walls, bright.beams_on_walls);
+  EXPECT_GT(dark.bound_std.theta_rad, bright.bound_std.theta_rad);
+}
+
 }  // namespace
 }  // namespace lrfcal
