@@ -25,6 +25,8 @@ find_package(glog REQUIRED)
 # Debian's VTK config, which fails without MPI.
 find_package(PCL REQUIRED COMPONENTS common kdtree)
 find_package(nlohmann_json 3 REQUIRED)
+# Sensor model files and ROS map_server maps are YAML.
+find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
 
 add_subdirectory(core)

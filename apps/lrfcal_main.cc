@@ -33,7 +33,8 @@ DEFINE_string(map, "", "Map file: one wall a line, x1,y1,x2,y2 in metres.");
 DEFINE_string(scans, "",
               "calibrate, features: scans CSV (scan,angle_deg,range_m). "
               "simulate, crlb: the number of sweeps.");
-DEFINE_string(sensor, "sim180", "Sensor model: sim180 or urg04lx.");
+DEFINE_string(sensor, "sim180",
+              "Sensor model: sim180, urg04lx or a .yaml sensor model file.");
 DEFINE_string(out, "",
               "calibrate: JSON report to write. simulate: scans CSV to write. "
               "features: JSON of the segments and vertices.");
@@ -133,7 +134,7 @@ int RunSimulate() {
   if (!options.IsValid(&error)) FlagError("wall_reflectivity", error);
 
   const Map map = LoadMap(map_path);
-  const SensorModel model = SensorModelByName(FLAGS_sensor);
+  const SensorModel model = LoadSensorModel(FLAGS_sensor);
   const Scans scans = Simulate(map, pose, model, options);
   std::ostringstream text;
   WriteScans(scans, text);
@@ -204,7 +205,7 @@ int RunCalibrate() {
   if (!options.IsValid(&error)) FlagError("points_per_metre", error);
 
   const Map map = LoadMap(context.map_path);
-  const SensorModel model = SensorModelByName(FLAGS_sensor);
+  const SensorModel model = LoadSensorModel(FLAGS_sensor);
   const Scans scans = LoadScans(context.scans_path);
   CheckScansAgainstModel(scans, model, context.scans_path);
   const MapIndex index(map, options.map_index);
@@ -255,7 +256,7 @@ int RunCalibrate() {
 int RunCrlb() {
   const Map map = LoadMap(RequiredFlag("map", FLAGS_map));
   const Pose2 pose = ParsePoseFlag("pose", RequiredFlag("pose", FLAGS_pose));
-  const SensorModel model = SensorModelByName(FLAGS_sensor);
+  const SensorModel model = LoadSensorModel(FLAGS_sensor);
   double sweeps = 1;
   if (!FLAGS_scans.empty() &&
       (!internal::ParseDouble(FLAGS_scans, &sweeps) || sweeps < 1 ||
@@ -297,7 +298,7 @@ int RunCrlb() {
 
 int RunFeatures() {
   const std::string scans_path = RequiredFlag("scans", FLAGS_scans);
-  const SensorModel model = SensorModelByName(FLAGS_sensor);
+  const SensorModel model = LoadSensorModel(FLAGS_sensor);
   FeatureOptions options;
   if (FLAGS_preset == "sensor") {
     options = FeatureOptions::FromSensor(model);

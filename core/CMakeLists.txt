@@ -2,6 +2,7 @@ add_library(lrfcal_core
   distance_field.cc
   error.cc
   internal/text_fields.cc
+  internal/yaml_reader.cc
   map.cc
   map_index.cc
   observability.cc
@@ -15,4 +16,4 @@ target_include_directories(lrfcal_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(lrfcal_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(lrfcal_core
   PUBLIC Eigen3::Eigen glog::glog
-  PRIVATE ${PCL_LIBRARIES})
+  PRIVATE ${PCL_LIBRARIES} yaml-cpp)

@@ -3,8 +3,11 @@
 #include <glog/logging.h>
 
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 
 #include "core/error.h"
+#include "core/internal/yaml_reader.h"
 #include "core/pose2.h"
 
 namespace lrfcal {
@@ -109,6 +112,93 @@ SensorModel SensorModelByName(const std::string& name) {
   if (name == "urg04lx") return SensorModel::Urg04lx();
   throw InputError(name, 0,
                    "unknown sensor model (built-ins: sim180, urg04lx)");
+}
+
+namespace {
+
+bool EndsWith(const std::string& text, const std::string& suffix) {
+  return text.size() >= suffix.size() &&
+         text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+// "dir/urg04lx.yaml" -> "urg04lx".
+std::string Stem(const std::string& path) {
+  const size_t slash = path.find_last_of('/');
+  std::string name = slash == std::string::npos ? path : path.substr(slash + 1);
+  const size_t dot = name.find_last_of('.');
+  return dot == std::string::npos || dot == 0 ? name : name.substr(0, dot);
+}
+
+}  // namespace
+
+SensorModel ParseSensorModel(std::istream& in, const std::string& file_name) {
+  const internal::YamlMap yaml(in, file_name);
+  yaml.CheckKeys({"name", "fov_deg", "std_m", "max_range_m", "min_range_m",
+                  "linear_resolution_m", "angular_resolution_deg",
+                  "angular_std_deg", "reflectivity"});
+  // Each value within bounds that keep the simulator and the solvers sane:
+  // a 1e-9 degree resolution would ask for billions of beams.
+  auto number = [&yaml](const char* key, double min, bool min_open,
+                        double max) {
+    const double v = yaml.Number(key);
+    if (v < min || (min_open && v == min) || v > max) {
+      char range[96];
+      std::snprintf(range, sizeof(range), "%s%g, %g]", min_open ? "(" : "[",
+                    min, max);
+      yaml.Fail(key,
+                "must be in " + std::string(range) + ", is " + yaml.Text(key));
+    }
+    return v;
+  };
+  SensorModel m;
+  m.name = yaml.Has("name") ? yaml.Text("name") : Stem(file_name);
+  if (m.name.empty()) yaml.Fail("name", "is empty");
+  const double fov_deg = number("fov_deg", 0.0, true, 360.0);
+  m.fov_rad = DegToRad(fov_deg);
+  m.std_m = number("std_m", 0.0, true, 10.0);
+  m.max_range_m = number("max_range_m", 0.0, true, 1e5);
+  m.min_range_m = number("min_range_m", 0.0, false, 1e5);
+  if (!(m.min_range_m < m.max_range_m)) {
+    yaml.Fail("min_range_m", "must be below max_range_m");
+  }
+  m.linear_resolution_m = number("linear_resolution_m", 0.0, false, 1.0);
+  m.angular_resolution_rad =
+      DegToRad(number("angular_resolution_deg", 0.001, false, fov_deg));
+  if (yaml.Has("angular_std_deg")) {
+    m.angular_std_rad = DegToRad(number("angular_std_deg", 0.0, false, 10.0));
+  }
+  if (yaml.Has("reflectivity")) {
+    m.reflectivity_curve = yaml.Pairs("reflectivity");
+    for (size_t i = 0; i < m.reflectivity_curve.size(); ++i) {
+      const auto& [range_m, reflectivity] = m.reflectivity_curve[i];
+      const std::string entry = "entry " + std::to_string(i) + " ";
+      if (range_m < 0.0) yaml.Fail("reflectivity", entry + "has range < 0");
+      if (reflectivity < 0.0 || reflectivity > 1.0) {
+        yaml.Fail("reflectivity", entry + "has reflectivity outside [0, 1]");
+      }
+      if (i > 0 && !(range_m > m.reflectivity_curve[i - 1].first)) {
+        yaml.Fail("reflectivity", entry + "does not increase in range");
+      }
+    }
+  }
+  std::string error;
+  // The bounds above imply a valid model; a failure here is a bug in them.
+  CHECK(m.IsValid(&error)) << file_name << ": " << error;
+  return m;
+}
+
+SensorModel LoadSensorModel(const std::string& name_or_path) {
+  if (!EndsWith(name_or_path, ".yaml") && !EndsWith(name_or_path, ".yml")) {
+    if (name_or_path == "sim180" || name_or_path == "urg04lx") {
+      return SensorModelByName(name_or_path);
+    }
+    throw InputError(name_or_path, 0,
+                     "unknown sensor model (built-ins: sim180, urg04lx; or "
+                     "a .yaml sensor model file)");
+  }
+  std::ifstream in(name_or_path);
+  if (!in) throw InputError(name_or_path, 0, "cannot open sensor model file");
+  return ParseSensorModel(in, name_or_path);
 }
 
 }  // namespace lrfcal

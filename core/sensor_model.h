@@ -1,6 +1,7 @@
 #ifndef LRFCAL_CORE_SENSOR_MODEL_H_
 #define LRFCAL_CORE_SENSOR_MODEL_H_
 
+#include <istream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -43,6 +44,26 @@ struct SensorModel {
 // A built-in model by name ("sim180", "urg04lx"); throws InputError for an
 // unknown name, listing the known ones.
 SensorModel SensorModelByName(const std::string& name);
+
+// Reads a sensor model file (YAML, one "key: value" a line):
+//   name: urg04lx                 # optional; default: the file name's stem
+//   fov_deg: 240                  # (0, 360]
+//   std_m: 0.05                   # range noise, (0, 10]
+//   max_range_m: 4                # (min_range_m, 1e5]
+//   min_range_m: 0.02             # [0, max_range_m)
+//   linear_resolution_m: 0.001    # [0, 1]
+//   angular_resolution_deg: 0.36  # [0.001, fov_deg]
+//   angular_std_deg: 0.01         # optional, [0, 10]; default 0
+//   reflectivity:                 # optional: [range_m, min_reflectivity]
+//     - [0, 0.02]                 #   ranges ascending, reflectivity in [0, 1];
+//     - [4, 0.10]                 #   default: every return detected
+// A missing or unknown key, a value that is not a finite number or out of
+// its range throws InputError naming 'file_name' and the line.
+SensorModel ParseSensorModel(std::istream& in, const std::string& file_name);
+
+// 'name_or_path' ending in .yaml or .yml is read as a sensor model file;
+// anything else must be a built-in name (SensorModelByName).
+SensorModel LoadSensorModel(const std::string& name_or_path);
 
 }  // namespace lrfcal
 

@@ -8,6 +8,7 @@ packages=(
   libceres-dev libeigen3-dev libgoogle-glog-dev libgflags-dev
   libpcl-dev libgtest-dev libbenchmark-dev
   nlohmann-json3-dev  # JSON reports
+  libyaml-cpp-dev     # sensor model files and ROS map_server maps are YAML
 )
 
 missing=()

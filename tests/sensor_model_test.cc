@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <functional>
 #include <limits>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -154,6 +156,188 @@ TEST(SensorModelByName, UnknownNameIsAnInputError) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("hokuyo"), std::string::npos);
   }
+}
+
+// Success when every field of 'a' and 'b' is exactly equal.
+::testing::AssertionResult SameModel(const SensorModel& a,
+                                     const SensorModel& b) {
+  if (a.name == b.name && a.fov_rad == b.fov_rad && a.std_m == b.std_m &&
+      a.max_range_m == b.max_range_m && a.min_range_m == b.min_range_m &&
+      a.linear_resolution_m == b.linear_resolution_m &&
+      a.angular_resolution_rad == b.angular_resolution_rad &&
+      a.angular_std_rad == b.angular_std_rad &&
+      a.reflectivity_curve == b.reflectivity_curve) {
+    return ::testing::AssertionSuccess();
+  }
+  return ::testing::AssertionFailure()
+         << "models '" << a.name << "' and '" << b.name << "' differ";
+}
+
+constexpr char kYamlFile[] = "lrf.yaml";
+
+SensorModel ParseYaml(const std::string& text) {
+  std::istringstream in(text);
+  return ParseSensorModel(in, kYamlFile);
+}
+
+// Every key, one a line: line 1 is name, line 2 fov_deg, and so on.
+const char kFullYaml[] =
+    "name: my_lms\n"
+    "fov_deg: 270\n"
+    "std_m: 0.03\n"
+    "max_range_m: 30\n"
+    "min_range_m: 0.05\n"
+    "linear_resolution_m: 0.001\n"
+    "angular_resolution_deg: 0.25\n"
+    "angular_std_deg: 0.02\n"
+    "reflectivity: [[0, 0.01], [10, 0.05], [30, 0.1]]\n";
+
+TEST(ParseSensorModel, ReadsEveryKey) {
+  const SensorModel m = ParseYaml(kFullYaml);
+  EXPECT_EQ(m.name, "my_lms");
+  EXPECT_EQ(m.fov_rad, DegToRad(270.0));
+  EXPECT_EQ(m.std_m, 0.03);
+  EXPECT_EQ(m.max_range_m, 30.0);
+  EXPECT_EQ(m.min_range_m, 0.05);
+  EXPECT_EQ(m.linear_resolution_m, 0.001);
+  EXPECT_EQ(m.angular_resolution_rad, DegToRad(0.25));
+  EXPECT_EQ(m.angular_std_rad, DegToRad(0.02));
+  ASSERT_EQ(m.reflectivity_curve.size(), 3u);
+  EXPECT_EQ(m.reflectivity_curve[1], std::make_pair(10.0, 0.05));
+  EXPECT_EQ(m.NumBeams(), 1081);
+}
+
+TEST(ParseSensorModel, OptionalKeysHaveDefaults) {
+  const SensorModel m = ParseYaml(
+      "# comment\n"
+      "fov_deg: 180\nstd_m: 0.05\nmax_range_m: 80\nmin_range_m: 0\n"
+      "linear_resolution_m: 0.01\nangular_resolution_deg: 1\n");
+  EXPECT_EQ(m.name, "lrf");  // the file name's stem
+  EXPECT_EQ(m.angular_std_rad, 0.0);
+  EXPECT_TRUE(m.reflectivity_curve.empty());
+}
+
+// A change to kFullYaml and what the error must say.
+struct BadYaml {
+  const char* name;
+  const char* from;  // replaced in kFullYaml ...
+  const char* to;    // ... by this
+  const char* where;
+  const char* problem;
+};
+
+void PrintTo(const BadYaml& bad, std::ostream* os) { *os << bad.name; }
+
+class ParseSensorModelBadInput : public ::testing::TestWithParam<BadYaml> {};
+
+TEST_P(ParseSensorModelBadInput, ThrowsNamingFileLineAndProblem) {
+  std::string text = kFullYaml;
+  const size_t at = text.find(GetParam().from);
+  ASSERT_NE(at, std::string::npos) << GetParam().from;
+  text.replace(at, std::string(GetParam().from).size(), GetParam().to);
+  EXPECT_TRUE(ThrowsInputError([&] { ParseYaml(text); },
+                               {GetParam().where, GetParam().problem}));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    AllKinds, ParseSensorModelBadInput,
+    ::testing::Values(
+        BadYaml{"MissingKey", "std_m: 0.03\n", "",
+                "lrf.yaml:", "missing key 'std_m'"},
+        BadYaml{"UnknownKey", "angular_std_deg", "angular_sigma_deg",
+                "lrf.yaml:8:", "unknown key 'angular_sigma_deg' (known:"},
+        BadYaml{"RepeatedKey", "min_range_m: 0.05", "std_m: 0.05",
+                "lrf.yaml:5:", "key 'std_m' given twice"},
+        BadYaml{"NonNumeric", "std_m: 0.03", "std_m: 3cm",
+                "lrf.yaml:3:", "std_m '3cm' is not a number"},
+        BadYaml{"NaN", "std_m: 0.03", "std_m: nan",
+                "lrf.yaml:3:", "std_m is nan"},
+        BadYaml{"YamlInf", "max_range_m: 30", "max_range_m: .inf",
+                "lrf.yaml:4:", "'.inf' is not a number"},
+        BadYaml{"Inf", "max_range_m: 30", "max_range_m: inf",
+                "lrf.yaml:4:", "max_range_m is inf"},
+        BadYaml{"NoValue", "std_m: 0.03",
+                "std_m:", "lrf.yaml:3:", "std_m: has no value"},
+        BadYaml{"ListForNumber", "std_m: 0.03", "std_m: [1, 2]",
+                "lrf.yaml:3:", "must be a number"},
+        BadYaml{"ZeroFov", "fov_deg: 270", "fov_deg: 0",
+                "lrf.yaml:2:", "fov_deg: must be in (0, 360]"},
+        BadYaml{"FovBeyond360", "fov_deg: 270", "fov_deg: 400",
+                "lrf.yaml:2:", "must be in (0, 360]"},
+        BadYaml{"NegativeStd", "std_m: 0.03", "std_m: -0.03",
+                "lrf.yaml:3:", "std_m: must be in (0, 10]"},
+        BadYaml{"MinAboveMax", "min_range_m: 0.05", "min_range_m: 31",
+                "lrf.yaml:5:", "must be below max_range_m"},
+        BadYaml{"TinyResolution", "angular_resolution_deg: 0.25",
+                "angular_resolution_deg: 1e-9",
+                "lrf.yaml:7:", "must be in [0.001, 270]"},
+        BadYaml{"ResolutionBeyondFov", "angular_resolution_deg: 0.25",
+                "angular_resolution_deg: 300",
+                "lrf.yaml:7:", "must be in [0.001, 270]"},
+        BadYaml{"NegativeAngularStd", "angular_std_deg: 0.02",
+                "angular_std_deg: -1", "lrf.yaml:8:", "must be in [0, 10]"},
+        BadYaml{"CurveNotIncreasing", "[10, 0.05]", "[0, 0.05]",
+                "lrf.yaml:9:", "entry 1 does not increase in range"},
+        BadYaml{"CurveReflectivityAbove1", "[10, 0.05]", "[10, 5]",
+                "lrf.yaml:9:", "entry 1 has reflectivity outside [0, 1]"},
+        BadYaml{"CurveNotPairs", "[10, 0.05]", "[10, 0.05, 1]",
+                "lrf.yaml:9:", "reflectivity[1] must be a pair"},
+        BadYaml{"CurveNonNumeric", "[10, 0.05]", "[ten, 0.05]",
+                "lrf.yaml:9:", "reflectivity[1][0] 'ten' is not a number"},
+        BadYaml{"CurveNotAList", "[[0, 0.01], [10, 0.05], [30, 0.1]]", "0.1",
+                "lrf.yaml:9:", "must be a list of [a, b] pairs"},
+        BadYaml{"EmptyName", "name: my_lms", "name: ''",
+                "lrf.yaml:1:", "name: is empty"},
+        BadYaml{"SyntaxError", "std_m: 0.03", "std_m: [0.03",
+                "lrf.yaml:", "YAML:"},
+        BadYaml{"TabIndent", "std_m: 0.03\n", "std_m: 0.03\n\t x: 1\n",
+                "lrf.yaml:", "YAML:"}),
+    [](const ::testing::TestParamInfo<BadYaml>& info) {
+      return std::string(info.param.name);
+    });
+
+TEST(ParseSensorModel, EmptyOrNotAMappingIsAnError) {
+  for (const char* text : {"", "# nothing\n", "---\n"}) {
+    EXPECT_TRUE(ThrowsInputError([&] { ParseYaml(text); },
+                                 {"lrf.yaml", "empty YAML file"}))
+        << "'" << text << "'";
+  }
+  EXPECT_TRUE(ThrowsInputError([] { ParseYaml("- 1\n- 2\n"); },
+                               {"lrf.yaml:1:", "'key: value' lines"}));
+  EXPECT_TRUE(ThrowsInputError([] { ParseYaml("just text\n"); },
+                               {"lrf.yaml:1:", "'key: value' lines"}));
+  EXPECT_TRUE(ThrowsInputError(
+      [] { ParseYaml(std::string("std_m: 1\nfov_deg: 1\0\x01\n", 21)); },
+      {"lrf.yaml:2:", "binary"}));
+}
+
+TEST(LoadSensorModel, ShippedFilesEqualTheBuiltIns) {
+  const std::string dir =
+      std::string(LRFCAL_SOURCE_DIR) + "/experiments/sensors/";
+  EXPECT_TRUE(
+      SameModel(LoadSensorModel(dir + "sim180.yaml"), SensorModel::Sim180()));
+  EXPECT_TRUE(
+      SameModel(LoadSensorModel(dir + "urg04lx.yaml"), SensorModel::Urg04lx()));
+}
+
+TEST(LoadSensorModel, TakesABuiltInNameOrAFile) {
+  EXPECT_TRUE(SameModel(LoadSensorModel("sim180"), SensorModel::Sim180()));
+  EXPECT_TRUE(SameModel(LoadSensorModel("urg04lx"), SensorModel::Urg04lx()));
+  const std::string path = ::testing::TempDir() + "lrfcal_lms.yml";
+  {
+    std::ofstream out(path);
+    out << kFullYaml;
+  }
+  EXPECT_EQ(LoadSensorModel(path).name, "my_lms");
+}
+
+TEST(LoadSensorModel, UnknownNameOrMissingFileIsAnInputError) {
+  EXPECT_TRUE(ThrowsInputError(
+      [] { LoadSensorModel("lms200"); },
+      {"lms200", "unknown sensor model", "sim180, urg04lx", ".yaml"}));
+  const std::string missing = ::testing::TempDir() + "lrfcal_no_such.yaml";
+  EXPECT_TRUE(ThrowsInputError([&] { LoadSensorModel(missing); },
+                               {missing, "cannot open sensor model file"}));
 }
 
 }  // namespace
