@@ -2,8 +2,11 @@ add_library(lrfcal_core
   distance_field.cc
   error.cc
   internal/text_fields.cc
+  internal/wall_builder.cc
   internal/yaml_reader.cc
   map.cc
+  map_dxf.cc
+  map_ros.cc
   map_index.cc
   observability.cc
   pose2.cc

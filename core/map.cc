@@ -3,23 +3,18 @@
 #include <glog/logging.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <limits>
-#include <set>
-#include <tuple>
 
 #include "core/error.h"
 #include "core/internal/text_fields.h"
+#include "core/internal/wall_builder.h"
+#include "core/map_dxf.h"
+#include "core/map_ros.h"
 
 namespace lrfcal {
-namespace {
-
-// Coordinates beyond this are taken for a unit mistake (millimetres, or a
-// corrupt file), not a building: 1000 km.
-constexpr double kMaxCoordinateM = 1e6;
-
-}  // namespace
 
 SegmentPoint ClosestPointOnSegment(const Segment& segment,
                                    const Eigen::Vector2d& query) {
@@ -84,15 +79,8 @@ ClosestPoint Map::FindClosest(const Eigen::Vector2d& query) const {
 Map ParseMap(std::istream& in, const std::string& file_name,
              std::vector<std::string>* warnings) {
   internal::FieldReader reader(&in, file_name);
-  std::vector<Segment> segments;
-  std::set<std::tuple<double, double, double, double>> seen;
+  internal::WallBuilder walls(file_name, warnings);
   bool first = true;
-  auto warn = [&](const std::string& text) {
-    if (warnings != nullptr) {
-      warnings->push_back(file_name + ":" +
-                          std::to_string(reader.line_number()) + ": " + text);
-    }
-  };
   while (reader.Next()) {
     const std::vector<std::string>& fields = reader.fields();
     if (first) {
@@ -114,35 +102,55 @@ Map ParseMap(std::istream& in, const std::string& file_name,
     double v[4];
     for (int i = 0; i < 4; ++i) {
       v[i] = reader.Finite(i, names[i]);
-      if (std::abs(v[i]) > kMaxCoordinateM) {
+      if (std::abs(v[i]) > internal::kMaxCoordinateM) {
         reader.Fail(std::string(names[i]) + " = " + fields[i] +
                     " m is beyond 1e6 m: wrong units?");
       }
     }
-    Segment s{{v[0], v[1]}, {v[2], v[3]}};
-    if (!(s.Length() > 0.0)) {
-      warn("zero-length wall skipped");
-      continue;
-    }
-    // The same wall twice (either direction) would count double in e_pp.
-    auto key = std::make_tuple(v[0], v[1], v[2], v[3]);
-    auto reversed = std::make_tuple(v[2], v[3], v[0], v[1]);
-    if (seen.count(key) || seen.count(reversed)) {
-      warn("duplicate wall skipped");
-      continue;
-    }
-    seen.insert(key);
-    segments.push_back(s);
+    walls.Add({v[0], v[1]}, {v[2], v[3]},
+              file_name + ":" + std::to_string(reader.line_number()));
   }
-  if (segments.empty()) {
-    throw InputError(file_name, 0, "map has no walls");
-  }
-  return Map(std::move(segments));
+  return walls.Finish();
 }
 
+namespace {
+
+// The extension of 'path' in lower case, without the dot ("" if none).
+std::string Extension(const std::string& path) {
+  const size_t dot = path.find_last_of('.');
+  const size_t slash = path.find_last_of('/');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) {
+    return "";
+  }
+  std::string ext = path.substr(dot + 1);
+  for (char& c : ext) c = static_cast<char>(std::tolower(c));
+  return ext;
+}
+
+}  // namespace
+
 Map LoadMap(const std::string& path, std::vector<std::string>* warnings) {
-  std::ifstream in(path);
+  return LoadMap(path, MapLoadOptions(), warnings);
+}
+
+Map LoadMap(const std::string& path, const MapLoadOptions& options,
+            std::vector<std::string>* warnings) {
+  std::string error;
+  CHECK(options.IsValid(&error)) << error;
+  const std::string ext = Extension(path);
+  // Formats users may try that have a reader next door.
+  if (ext == "pgm" || ext == "png") {
+    throw InputError(path, 0,
+                     "give the map_server .yaml file that names this image, "
+                     "not the image");
+  }
+  if (ext == "dwg") {
+    throw InputError(path, 0, "DWG is not read: save the drawing as DXF");
+  }
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, 0, "cannot open map file");
+  if (ext == "dxf") return ParseDxfMap(in, path, options.dxf, warnings);
+  if (ext == "yaml" || ext == "yml") return ParseRosMap(in, path, warnings);
   return ParseMap(in, path, warnings);
 }
 

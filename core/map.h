@@ -68,12 +68,40 @@ class Map {
   Bounds bounds_;
 };
 
-// Reads a map in the CSV format of DESIGN.md: one wall a line, "x1,y1,x2,y2"
-// (commas or blanks), an optional header line, '#' comments. Zero-length and
-// duplicate segments are skipped with a note in 'warnings' (if given).
-// Throws InputError naming the file, the line and the problem.
+// How LoadMap reads a CAD drawing (.dxf).
+struct DxfOptions {
+  // Layers whose entities are walls, compared ignoring case (as CAD
+  // programs do); empty: every layer. A layer the drawing lacks is an error.
+  std::vector<std::string> layers;
+  // Arcs, circles and polyline bulges become chords whose vertices lie on
+  // the curve and that stray at most this far (metres) from it.
+  double chord_tolerance_m = 0.01;
+  // Metres per drawing unit; 0: from the header's $INSUNITS, metres when it
+  // is absent or 0 ("unitless").
+  double unit_m = 0.0;
+
+  bool IsValid(std::string* error) const;
+};
+
+struct MapLoadOptions {
+  DxfOptions dxf;
+  bool IsValid(std::string* error) const { return dxf.IsValid(error); }
+};
+
+// Reads a map, choosing the reader by the file's extension (ignoring case):
+//   .csv, .txt   the CSV format below (ParseMap);
+//   .dxf         an ASCII CAD drawing (core/map_dxf.h);
+//   .yaml, .yml  a ROS map_server occupancy grid (core/map_ros.h).
+// Every reader skips zero-length and duplicate walls with a note in
+// 'warnings' (if given) and throws InputError naming the file, the line (or
+// entity) and the problem. CHECKs that 'options' are valid.
 Map LoadMap(const std::string& path,
             std::vector<std::string>* warnings = nullptr);
+Map LoadMap(const std::string& path, const MapLoadOptions& options,
+            std::vector<std::string>* warnings = nullptr);
+
+// Reads a map in the CSV format of DESIGN.md: one wall a line, "x1,y1,x2,y2"
+// (commas or blanks), an optional header line, '#' comments.
 Map ParseMap(std::istream& in, const std::string& file_name,
              std::vector<std::string>* warnings = nullptr);
 

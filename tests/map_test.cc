@@ -209,6 +209,75 @@ TEST_F(LoadMapTest, WarningsNameTheFile) {
   EXPECT_EQ(warnings[0], path + ":2: duplicate wall skipped");
 }
 
+std::string DataFile(const std::string& name) {
+  return std::string(LRFCAL_SOURCE_DIR) + "/tests/data/" + name;
+}
+
+TEST(LoadMap, EveryFormatOfOnePlanGivesTheSameWalls) {
+  const Map csv = LoadMap(DataFile("plan.csv"));
+  ASSERT_EQ(csv.segments().size(), 5u);
+  std::vector<std::string> warnings;
+  EXPECT_TRUE(
+      test::SameWalls(csv, LoadMap(DataFile("plan.dxf"), &warnings), 1e-12));
+  EXPECT_EQ(warnings,
+            (std::vector<std::string>{DataFile("plan.dxf") +
+                                      ": skipped 1 TEXT entity (not walls)"}));
+  // Millimetres ($INSUNITS 4), as dxflib's writer wrote it.
+  EXPECT_TRUE(
+      test::SameWalls(csv, LoadMap(DataFile("plan_dxflib.dxf")), 1e-12));
+  // The occupancy grid's cell centres lie on the walls.
+  warnings.clear();
+  EXPECT_TRUE(
+      test::SameWalls(csv, LoadMap(DataFile("plan.yaml"), &warnings), 1e-12));
+  EXPECT_TRUE(warnings.empty());
+}
+
+TEST_F(LoadMapTest, ChoosesTheReaderByExtensionIgnoringCase) {
+  const std::string dxf =
+      "0\nSECTION\n2\nENTITIES\n0\nLINE\n8\nWALLS\n10\n0\n20\n0\n11\n2\n"
+      "21\n0\n0\nLINE\n8\nDOORS\n10\n0\n20\n1\n11\n2\n21\n1\n0\nENDSEC\n0\n"
+      "EOF\n";
+  const std::string path = WriteFile("lrfcal_walls.DXF", dxf);
+  EXPECT_EQ(LoadMap(path).segments().size(), 2u);
+  MapLoadOptions options;
+  options.dxf.layers = {"walls"};
+  EXPECT_EQ(LoadMap(path, options).segments().size(), 1u);
+  // A .txt or unknown extension is the CSV format.
+  EXPECT_EQ(
+      LoadMap(WriteFile("lrfcal_walls.txt", "0 0 1 0\n")).segments().size(),
+      1u);
+  EXPECT_EQ(LoadMap(WriteFile("lrfcal_walls", "0 0 1 0\n")).segments().size(),
+            1u);
+  // The same text as CSV is a CSV error, naming the line.
+  const std::string as_csv = WriteFile("lrfcal_dxf_as.csv", dxf);
+  EXPECT_TRUE(ThrowsInputError([&] { LoadMap(as_csv); },
+                               {as_csv + ":1:", "expected 4 fields"}));
+}
+
+TEST_F(LoadMapTest, ErrorsOfEachReaderNameTheFileAndLine) {
+  const std::string dxf = WriteFile(
+      "lrfcal_bad.dxf",
+      "0\nSECTION\n2\nENTITIES\n0\nLINE\n5\nA1\n10\nx\n0\nENDSEC\n0\nEOF\n");
+  EXPECT_TRUE(
+      ThrowsInputError([&] { LoadMap(dxf); },
+                       {dxf + ":10:", "LINE A1: x1 'x' is not a number"}));
+  const std::string yaml =
+      WriteFile("lrfcal_bad.yaml", "image: a.pgm\nresolution: x\n");
+  EXPECT_TRUE(
+      ThrowsInputError([&] { LoadMap(yaml); },
+                       {yaml + ":2:", "resolution 'x' is not a number"}));
+  const std::string missing = ::testing::TempDir() + "lrfcal_no_such.dxf";
+  EXPECT_TRUE(ThrowsInputError([&] { LoadMap(missing); },
+                               {missing, "cannot open map file"}));
+}
+
+TEST_F(LoadMapTest, PointsUsersFromImagesAndDwgToWhatIsRead) {
+  EXPECT_TRUE(ThrowsInputError([] { LoadMap("map.pgm"); },
+                               {"map.pgm", "give the map_server .yaml file"}));
+  EXPECT_TRUE(ThrowsInputError([] { LoadMap("plan.dwg"); },
+                               {"plan.dwg", "save the drawing as DXF"}));
+}
+
 TEST(MapSample, SpacingAtMostInverseDensityWithEndPoints) {
   const Map map({{{0, 0}, {1, 0}},
                  {{1, 0}, {1, 0.3}},

@@ -65,6 +65,37 @@ inline ::testing::AssertionResult ThrowsInputError(
   return ::testing::AssertionFailure() << "did not throw";
 }
 
+// Success when 'actual' has the walls of 'expected', each within
+// 'tolerance_m' at both ends, in any order and either direction.
+inline ::testing::AssertionResult SameWalls(const Map& expected,
+                                            const Map& actual,
+                                            double tolerance_m) {
+  const std::vector<Segment>& want = expected.segments();
+  const std::vector<Segment>& got = actual.segments();
+  if (want.size() != got.size()) {
+    return ::testing::AssertionFailure()
+           << "expected " << want.size() << " walls, got " << got.size();
+  }
+  std::vector<bool> used(got.size(), false);
+  for (const Segment& w : want) {
+    bool found = false;
+    for (size_t i = 0; i < got.size() && !found; ++i) {
+      const Segment& g = got[i];
+      const bool same = (g.a - w.a).norm() <= tolerance_m &&
+                        (g.b - w.b).norm() <= tolerance_m;
+      const bool flipped = (g.a - w.b).norm() <= tolerance_m &&
+                           (g.b - w.a).norm() <= tolerance_m;
+      if (!used[i] && (same || flipped)) used[i] = found = true;
+    }
+    if (!found) {
+      return ::testing::AssertionFailure()
+             << "no wall (" << w.a.x() << ", " << w.a.y() << ") - (" << w.b.x()
+             << ", " << w.b.y() << ") in the map read";
+    }
+  }
+  return ::testing::AssertionSuccess();
+}
+
 // Range values compare equal, NaN (an invalid return) equal to NaN.
 inline bool SameRange(double a, double b) {
   return (std::isnan(a) && std::isnan(b)) || a == b;

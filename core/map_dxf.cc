@@ -1,0 +1,719 @@
+// DXF is read by hand rather than with dxflib: dxflib gives no line numbers,
+// reads "1.5abc" as 1.5 and "abc" as 0, turns a line longer than 1024 bytes
+// into a silently shifted stream of groups, and allocates whatever vertex
+// count a file claims (an abort under fuzzing). The subset walls need is
+// small: group-code pairs, three sections, five entity types.
+
+#include "core/map_dxf.h"
+
+#include <glog/logging.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <iterator>
+#include <map>
+#include <set>
+
+#include "core/error.h"
+#include "core/internal/text_fields.h"
+#include "core/internal/wall_builder.h"
+
+namespace lrfcal {
+namespace {
+
+// One chord per this many radians at most, whatever the tolerance: a curve
+// needing more is a unit mistake or a corrupt radius.
+constexpr int kMaxChordsPerCurve = 100000;
+
+// A group: the code line and the value line after it.
+struct Group {
+  int code = 0;
+  std::string value;  // trimmed
+  int line = 0;       // 1-based line of the value
+};
+
+std::string Trim(const std::string& text) {
+  const size_t first = text.find_first_not_of(" \t\r");
+  if (first == std::string::npos) return "";
+  const size_t last = text.find_last_not_of(" \t\r");
+  return text.substr(first, last - first + 1);
+}
+
+std::string Upper(std::string text) {
+  for (char& c : text) c = static_cast<char>(std::toupper(c));
+  return text;
+}
+
+std::vector<Group> ReadGroups(std::istream& in, const std::string& file) {
+  const std::string text((std::istreambuf_iterator<char>(in)),
+                         std::istreambuf_iterator<char>());
+  if (text.rfind("AutoCAD Binary DXF", 0) == 0) {
+    throw InputError(file, 1,
+                     "binary DXF is not read: save the drawing as ASCII DXF");
+  }
+  std::vector<std::string> lines;
+  size_t start = 0;
+  while (start < text.size()) {
+    size_t end = text.find('\n', start);
+    if (end == std::string::npos) end = text.size();
+    lines.push_back(text.substr(start, end - start));
+    start = end + 1;
+  }
+  std::vector<Group> groups;
+  for (size_t i = 0; i < lines.size(); ++i) {
+    const int line = static_cast<int>(i) + 1;
+    for (unsigned char c : lines[i]) {
+      if (c == 0 || (c < 32 && c != '\t' && c != '\r')) {
+        throw InputError(file, line,
+                         "not a text line (control byte " + std::to_string(c) +
+                             "): is this a binary file?");
+      }
+    }
+  }
+  for (size_t i = 0; i < lines.size(); i += 2) {
+    const int line = static_cast<int>(i) + 1;
+    const std::string code_text = Trim(lines[i]);
+    // Group codes run from -5 to 1071.
+    const bool digits =
+        !code_text.empty() && code_text.size() <= 5 &&
+        std::all_of(code_text.begin() + (code_text[0] == '-' ? 1 : 0),
+                    code_text.end(), [](char c) { return std::isdigit(c); }) &&
+        code_text != "-";
+    if (!digits) {
+      throw InputError(file, line,
+                       "group code '" + code_text.substr(0, 40) +
+                           "' is not an integer: not an ASCII DXF file, or "
+                           "a line added or lost");
+    }
+    const int code = std::stoi(code_text);
+    if (i + 1 >= lines.size()) {
+      throw InputError(
+          file, line,
+          "group code " + code_text + " has no value line: truncated file?");
+    }
+    groups.push_back({code, Trim(lines[i + 1]), line + 1});
+  }
+  return groups;
+}
+
+// An entity of the ENTITIES section: its type and the groups after it.
+struct Entity {
+  std::string type;
+  int line = 0;  // of the type name
+  std::vector<Group> groups;
+  std::string handle;
+  std::string layer = "0";
+  bool paper_space = false;
+
+  // "LINE 1F", or "LINE" when the file has no handles.
+  std::string Name() const {
+    return handle.empty() ? type : type + " " + handle;
+  }
+};
+
+class DxfReader {
+ public:
+  DxfReader(const std::string& file, const DxfOptions& options,
+            std::vector<std::string>* warnings)
+      : file_(file), options_(options), walls_(file, warnings) {}
+
+  Map Read(std::istream& in);
+
+ private:
+  [[noreturn]] void Fail(int line, const std::string& problem) const {
+    throw InputError(file_, line, problem);
+  }
+  [[noreturn]] void Fail(const Entity& e, int line,
+                         const std::string& problem) const {
+    throw InputError(file_, line, e.Name() + ": " + problem);
+  }
+
+  void ReadHeader(const std::vector<Group>& groups);
+  void ReadLayerTable(const std::vector<Group>& groups);
+  std::vector<Entity> SplitEntities(const std::vector<Group>& groups) const;
+  void ReadEntities(const std::vector<Entity>& entities);
+
+  bool Selected(const Entity& e) const;
+  // The one group 'code' of 'e' (an error if repeated), or null.
+  const Group* Find(const Entity& e, int code) const;
+  double Number(const Entity& e, const Group& g, const std::string& what) const;
+  double Required(const Entity& e, int code, const std::string& what) const;
+  double Optional(const Entity& e, int code, const std::string& what,
+                  double default_value) const;
+  int Flags(const Entity& e, int code) const;
+  // +1, or -1 when the entity's extrusion is (0, 0, -1): its object
+  // coordinate system then has x mirrored.
+  double OcsSign(const Entity& e) const;
+
+  // Map coordinates of a drawing point, checked against kMaxCoordinateM.
+  Eigen::Vector2d Point(const Entity& e, int line, double x, double y) const {
+    return Checked(e, line, Eigen::Vector2d(x, y) * unit_m_);
+  }
+  // 'p_m' (map metres) if within kMaxCoordinateM.
+  Eigen::Vector2d Checked(const Entity& e, int line,
+                          const Eigen::Vector2d& p_m) const;
+  // Line of group 'code' of 'e', or of the entity when it lacks one.
+  int LineOf(const Entity& e, int code) const {
+    const Group* g = Find(e, code);
+    return g != nullptr ? g->line : e.line;
+  }
+  int Chords(const Entity& e, int line, double radius_m,
+             double sweep_rad) const;
+  // Adds chords of the arc about 'center' (map metres), radius 'radius_m',
+  // from 'start_rad' through 'sweep_rad' (signed, counter-clockwise).
+  void AddArc(const Entity& e, int line, const Eigen::Vector2d& center,
+              double radius_m, double start_rad, double sweep_rad);
+  // Adds the edge p -> q of a polyline with 'bulge' (tan of a quarter of
+  // the included angle, positive counter-clockwise).
+  void AddEdge(const Entity& e, int line, const Eigen::Vector2d& p,
+               const Eigen::Vector2d& q, double bulge);
+  void AddWall(const Entity& e, int line, const Eigen::Vector2d& a,
+               const Eigen::Vector2d& b);
+
+  struct Vertex {
+    Eigen::Vector2d point;
+    double bulge = 0.0;
+    int line = 0;
+  };
+  void AddPolyline(const Entity& e, const std::vector<Vertex>& vertices,
+                   bool closed);
+  void ReadLine(const Entity& e);
+  void ReadCircle(const Entity& e);
+  void ReadArc(const Entity& e);
+  void ReadLwPolyline(const Entity& e);
+  // Reads the POLYLINE at entities[i] with its VERTEX entities and SEQEND;
+  // returns the index of the SEQEND.
+  size_t ReadPolyline(const std::vector<Entity>& entities, size_t i);
+
+  const std::string& file_;
+  const DxfOptions& options_;
+  internal::WallBuilder walls_;
+  double unit_m_ = 1.0;
+  std::set<std::string> layers_;  // upper case, from the table and entities
+  std::set<std::string> selected_;
+  std::map<std::string, int> skipped_;  // annotation type -> count
+};
+
+Map DxfReader::Read(std::istream& in) {
+  const std::vector<Group> groups = ReadGroups(in, file_);
+  for (const std::string& layer : options_.layers) {
+    selected_.insert(Upper(layer));
+  }
+  std::vector<Entity> entities;
+  bool have_entities = false;
+  bool have_eof = false;
+  size_t i = 0;
+  while (i < groups.size()) {
+    const Group& g = groups[i];
+    if (g.code == 999) {  // comment
+      ++i;
+      continue;
+    }
+    if (g.code != 0 || (g.value != "SECTION" && g.value != "EOF")) {
+      Fail(g.line, "expected 0 and SECTION or EOF, found " +
+                       std::to_string(g.code) + " '" + g.value.substr(0, 40) +
+                       "'");
+    }
+    if (g.value == "EOF") {
+      have_eof = true;
+      break;
+    }
+    const int section_line = g.line;
+    ++i;
+    if (i >= groups.size() || groups[i].code != 2) {
+      Fail(section_line, "SECTION without a name (group 2)");
+    }
+    const std::string name = groups[i].value;
+    ++i;
+    const size_t begin = i;
+    while (i < groups.size() &&
+           !(groups[i].code == 0 && groups[i].value == "ENDSEC")) {
+      ++i;
+    }
+    if (i >= groups.size()) {
+      Fail(section_line,
+           "section " + name + " has no 0/ENDSEC: truncated file?");
+    }
+    const std::vector<Group> body(groups.begin() + begin, groups.begin() + i);
+    ++i;
+    if (name == "HEADER") {
+      ReadHeader(body);
+    } else if (name == "TABLES") {
+      ReadLayerTable(body);
+    } else if (name == "ENTITIES") {
+      if (have_entities) Fail(section_line, "a second ENTITIES section");
+      have_entities = true;
+      entities = SplitEntities(body);
+    }
+    // CLASSES, BLOCKS (drawn only through INSERT, which is refused),
+    // OBJECTS, THUMBNAILIMAGE: nothing for walls.
+  }
+  if (groups.empty()) Fail(0, "empty DXF file");
+  if (!have_eof) {
+    Fail(groups.back().line, "no 0/EOF at the end: truncated file?");
+  }
+  if (!have_entities) Fail(0, "no ENTITIES section");
+  for (const Entity& e : entities) layers_.insert(Upper(e.layer));
+  for (const std::string& layer : options_.layers) {
+    if (!layers_.count(Upper(layer))) {
+      std::string known;
+      for (const std::string& l : layers_) {
+        known += (known.empty() ? "" : ", ") + l;
+      }
+      Fail(0, "layer '" + layer + "' is not in the drawing (layers: " + known +
+                  ")");
+    }
+  }
+  ReadEntities(entities);
+  for (const auto& [type, count] : skipped_) {
+    walls_.Warn(file_, "skipped " + std::to_string(count) + " " + type +
+                           (count == 1 ? " entity" : " entities") +
+                           " (not walls)");
+  }
+  return walls_.Finish(options_.layers.empty()
+                           ? std::string(" (no LINE, LWPOLYLINE, POLYLINE, "
+                                         "ARC or CIRCLE in model space)")
+                           : std::string(" on the selected layers"));
+}
+
+void DxfReader::ReadHeader(const std::vector<Group>& groups) {
+  for (size_t i = 0; i < groups.size(); ++i) {
+    if (groups[i].code != 9 || groups[i].value != "$INSUNITS") continue;
+    if (i + 1 >= groups.size() || groups[i + 1].code != 70) {
+      Fail(groups[i].line, "$INSUNITS without its value (group 70)");
+    }
+    const Group& g = groups[i + 1];
+    double units = 0.0;
+    if (!internal::ParseDouble(g.value, &units) || units != std::floor(units)) {
+      Fail(g.line, "$INSUNITS '" + g.value + "' is not an integer");
+    }
+    // AutoCAD's unit codes 0-21; 0 is "unitless", taken for metres.
+    static const double kMetres[] = {1.0,
+                                     0.0254,
+                                     0.3048,
+                                     1609.344,
+                                     1e-3,
+                                     1e-2,
+                                     1.0,
+                                     1e3,
+                                     2.54e-8,
+                                     2.54e-5,
+                                     0.9144,
+                                     1e-10,
+                                     1e-9,
+                                     1e-6,
+                                     0.1,
+                                     10.0,
+                                     100.0,
+                                     1e9,
+                                     1.495978707e11,
+                                     9.4607304725808e15,
+                                     3.0856775814913673e16,
+                                     1200.0 / 3937.0};
+    if (units < 0 || units > 21) {
+      Fail(g.line, "$INSUNITS " + g.value + " is not a unit code 0-21");
+    }
+    unit_m_ = kMetres[static_cast<int>(units)];
+  }
+  if (options_.unit_m > 0.0) unit_m_ = options_.unit_m;
+}
+
+void DxfReader::ReadLayerTable(const std::vector<Group>& groups) {
+  // Table entries start with "0 LAYER"; the entry's name is its group 2.
+  // ("0 TABLE / 2 LAYER" opens the table itself, hence the entry type.)
+  std::string entry;
+  for (const Group& g : groups) {
+    if (g.code == 0) {
+      entry = g.value;
+    } else if (g.code == 2 && entry == "LAYER") {
+      layers_.insert(Upper(g.value));
+      entry.clear();
+    }
+  }
+}
+
+std::vector<Entity> DxfReader::SplitEntities(
+    const std::vector<Group>& groups) const {
+  std::vector<Entity> entities;
+  for (const Group& g : groups) {
+    if (g.code == 0) {
+      if (g.value.empty()) Fail(g.line, "entity without a type name");
+      Entity e;
+      e.type = g.value;
+      e.line = g.line;
+      entities.push_back(e);
+      continue;
+    }
+    if (g.code == 999) continue;
+    if (entities.empty()) {
+      Fail(g.line, "expected 0 and an entity type, found group code " +
+                       std::to_string(g.code));
+    }
+    Entity& e = entities.back();
+    if (g.code == 5) e.handle = g.value;
+    if (g.code == 8) e.layer = g.value;
+    if (g.code == 67) e.paper_space = g.value == "1";
+    e.groups.push_back(g);
+  }
+  return entities;
+}
+
+bool DxfReader::Selected(const Entity& e) const {
+  return selected_.empty() || selected_.count(Upper(e.layer)) > 0;
+}
+
+const Group* DxfReader::Find(const Entity& e, int code) const {
+  const Group* found = nullptr;
+  for (const Group& g : e.groups) {
+    if (g.code != code) continue;
+    if (found != nullptr) {
+      Fail(e, g.line, "group " + std::to_string(code) + " given twice");
+    }
+    found = &g;
+  }
+  return found;
+}
+
+double DxfReader::Number(const Entity& e, const Group& g,
+                         const std::string& what) const {
+  double v = 0.0;
+  if (!internal::ParseDouble(g.value, &v)) {
+    Fail(e, g.line, what + " '" + g.value.substr(0, 40) + "' is not a number");
+  }
+  if (!std::isfinite(v)) Fail(e, g.line, what + " is " + g.value);
+  return v;
+}
+
+double DxfReader::Required(const Entity& e, int code,
+                           const std::string& what) const {
+  const Group* g = Find(e, code);
+  if (g == nullptr) {
+    Fail(e, e.line,
+         "missing " + what + " (group " + std::to_string(code) + ")");
+  }
+  return Number(e, *g, what);
+}
+
+double DxfReader::Optional(const Entity& e, int code, const std::string& what,
+                           double default_value) const {
+  const Group* g = Find(e, code);
+  return g == nullptr ? default_value : Number(e, *g, what);
+}
+
+int DxfReader::Flags(const Entity& e, int code) const {
+  const Group* g = Find(e, code);
+  if (g == nullptr) return 0;
+  const double v = Number(e, *g, "flags");
+  if (v != std::floor(v) || v < 0 || v > 65535) {
+    Fail(e, g->line, "flags '" + g->value + "' are not an integer 0-65535");
+  }
+  return static_cast<int>(v);
+}
+
+double DxfReader::OcsSign(const Entity& e) const {
+  const double nx = Optional(e, 210, "extrusion x", 0.0);
+  const double ny = Optional(e, 220, "extrusion y", 0.0);
+  const double nz = Optional(e, 230, "extrusion z", 1.0);
+  const double norm = std::sqrt(nx * nx + ny * ny + nz * nz);
+  // Drawn in the plan, seen from above or (mirrored) from below.
+  if (norm > 0.0 && std::abs(nx) < 1e-6 * norm && std::abs(ny) < 1e-6 * norm) {
+    return nz > 0.0 ? 1.0 : -1.0;
+  }
+  char text[128];
+  std::snprintf(text, sizeof(text),
+                "drawn outside the plan (extrusion %g, %g, %g): not a wall", nx,
+                ny, nz);
+  Fail(e, e.line, text);
+}
+
+Eigen::Vector2d DxfReader::Checked(const Entity& e, int line,
+                                   const Eigen::Vector2d& p) const {
+  if (!p.allFinite() || p.cwiseAbs().maxCoeff() > internal::kMaxCoordinateM) {
+    char text[160];
+    std::snprintf(text, sizeof(text),
+                  "point (%g, %g) m is beyond 1e6 m: wrong units ($INSUNITS, "
+                  "DxfOptions::unit_m)?",
+                  p.x(), p.y());
+    Fail(e, line, text);
+  }
+  return p;
+}
+
+int DxfReader::Chords(const Entity& e, int line, double radius_m,
+                      double sweep_rad) const {
+  // A chord spanning angle a strays r (1 - cos(a/2)) from the arc.
+  const double cos_half =
+      std::max(-1.0, 1.0 - options_.chord_tolerance_m / radius_m);
+  const double max_step = 2.0 * std::acos(cos_half);
+  const double n = std::ceil(std::abs(sweep_rad) / max_step - 1e-9);
+  if (!(n <= kMaxChordsPerCurve)) {
+    Fail(e, line,
+         "radius " + std::to_string(radius_m) + " m needs more than " +
+             std::to_string(kMaxChordsPerCurve) +
+             " chords: wrong units, or a corrupt radius or bulge?");
+  }
+  return std::max(1, static_cast<int>(n));
+}
+
+void DxfReader::AddWall(const Entity& e, int line, const Eigen::Vector2d& a,
+                        const Eigen::Vector2d& b) {
+  walls_.Add(a, b, file_ + ":" + std::to_string(line) + ": " + e.Name());
+}
+
+void DxfReader::AddArc(const Entity& e, int line, const Eigen::Vector2d& center,
+                       double radius_m, double start_rad, double sweep_rad) {
+  const int n = std::max(std::abs(sweep_rad) >= 2.0 * M_PI ? 3 : 1,
+                         Chords(e, line, radius_m, sweep_rad));
+  Eigen::Vector2d previous;
+  for (int k = 0; k <= n; ++k) {
+    const double a = start_rad + sweep_rad * k / n;
+    const Eigen::Vector2d p =
+        center + radius_m * Eigen::Vector2d(std::cos(a), std::sin(a));
+    if (k > 0) {
+      // Checked like a drawn point: a huge radius must not slip through.
+      AddWall(e, line, previous, Checked(e, line, p));
+    }
+    previous = p;
+  }
+}
+
+void DxfReader::AddEdge(const Entity& e, int line, const Eigen::Vector2d& p,
+                        const Eigen::Vector2d& q, double bulge) {
+  const double chord = (q - p).norm();
+  if (std::abs(bulge) < 1e-12 || chord == 0.0) {
+    AddWall(e, line, p, q);
+    return;
+  }
+  // The arc's centre lies on the chord's perpendicular bisector, left of
+  // p -> q for a counter-clockwise bulge below a half turn.
+  const double sweep = 4.0 * std::atan(bulge);
+  const Eigen::Vector2d left =
+      Eigen::Vector2d(-(q - p).y(), (q - p).x()) / chord;
+  const Eigen::Vector2d center =
+      0.5 * (p + q) + left * (chord * (1.0 - bulge * bulge) / (4.0 * bulge));
+  const double radius = (p - center).norm();
+  const double start = std::atan2(p.y() - center.y(), p.x() - center.x());
+  if (!center.allFinite() || !(radius <= 2.0 * internal::kMaxCoordinateM)) {
+    Fail(e, line,
+         "bulge " + std::to_string(bulge) + " makes an arc beyond 1e6 m");
+  }
+  const int n = Chords(e, line, radius, sweep);
+  Eigen::Vector2d previous = p;
+  for (int k = 1; k <= n; ++k) {
+    const double a = start + sweep * k / n;
+    // The last point is q itself, not its recomputation.
+    const Eigen::Vector2d point =
+        k == n ? q
+               : Checked(e, line,
+                         center + radius * Eigen::Vector2d(std::cos(a),
+                                                           std::sin(a)));
+    AddWall(e, line, previous, point);
+    previous = point;
+  }
+}
+
+void DxfReader::AddPolyline(const Entity& e,
+                            const std::vector<Vertex>& vertices, bool closed) {
+  if (vertices.size() < 2) {
+    walls_.Warn(file_ + ":" + std::to_string(e.line) + ": " + e.Name(),
+                "polyline with fewer than 2 vertices skipped");
+    return;
+  }
+  const size_t edges = closed ? vertices.size() : vertices.size() - 1;
+  for (size_t i = 0; i < edges; ++i) {
+    const Vertex& v = vertices[i];
+    const Vertex& w = vertices[(i + 1) % vertices.size()];
+    AddEdge(e, v.line, v.point, w.point, v.bulge);
+  }
+}
+
+// Values are read in the file's order, one statement each, so that the
+// first bad group is the one reported.
+void DxfReader::ReadLine(const Entity& e) {
+  const double x1 = Required(e, 10, "x1");
+  const double y1 = Required(e, 20, "y1");
+  const double x2 = Required(e, 11, "x2");
+  const double y2 = Required(e, 21, "y2");
+  const Eigen::Vector2d a = Point(e, LineOf(e, 10), x1, y1);
+  const Eigen::Vector2d b = Point(e, LineOf(e, 11), x2, y2);
+  AddWall(e, e.line, a, b);
+}
+
+void DxfReader::ReadCircle(const Entity& e) {
+  const double cx = Required(e, 10, "center x");
+  const double cy = Required(e, 20, "center y");
+  const double radius = Required(e, 40, "radius") * unit_m_;
+  if (!(radius > 0.0)) Fail(e, LineOf(e, 40), "radius must be positive");
+  const double sign = OcsSign(e);
+  const Eigen::Vector2d center = Point(e, LineOf(e, 10), sign * cx, cy);
+  AddArc(e, e.line, center, radius, 0.0, 2.0 * M_PI);
+}
+
+void DxfReader::ReadArc(const Entity& e) {
+  const double cx = Required(e, 10, "center x");
+  const double cy = Required(e, 20, "center y");
+  const double radius = Required(e, 40, "radius") * unit_m_;
+  if (!(radius > 0.0)) Fail(e, LineOf(e, 40), "radius must be positive");
+  const double start_deg = Required(e, 50, "start angle");
+  const double end_deg = Required(e, 51, "end angle");
+  if (std::abs(start_deg) > 1e6 || std::abs(end_deg) > 1e6) {
+    Fail(e, LineOf(e, std::abs(start_deg) > 1e6 ? 50 : 51),
+         "angle beyond 1e6 degrees");
+  }
+  const double sign = OcsSign(e);
+  const Eigen::Vector2d center = Point(e, LineOf(e, 10), sign * cx, cy);
+  // Counter-clockwise from start to end in the object's coordinates; equal
+  // angles are a full turn.
+  double sweep_deg = std::fmod(end_deg - start_deg, 360.0);
+  if (sweep_deg <= 0.0) sweep_deg += 360.0;
+  double start = start_deg * M_PI / 180.0;
+  double sweep = sweep_deg * M_PI / 180.0;
+  if (sign < 0.0) {
+    // Mirrored x: the angle a becomes pi - a and the turn clockwise.
+    start = M_PI - start;
+    sweep = -sweep;
+  }
+  AddArc(e, e.line, center, radius, start, sweep);
+}
+
+void DxfReader::ReadLwPolyline(const Entity& e) {
+  const double sign = OcsSign(e);
+  const int flags = Flags(e, 70);
+  std::vector<Vertex> vertices;
+  bool have_y = true;
+  int count_line = 0;
+  double count = -1;
+  for (const Group& g : e.groups) {
+    if (g.code == 10) {
+      if (!have_y) Fail(e, g.line, "vertex without a y (group 20)");
+      vertices.push_back({{sign * Number(e, g, "x"), 0.0}, 0.0, g.line});
+      have_y = false;
+    } else if (g.code == 20) {
+      if (vertices.empty() || have_y) {
+        Fail(e, g.line, "y (group 20) without an x (group 10) before it");
+      }
+      vertices.back().point.y() = Number(e, g, "y");
+      have_y = true;
+    } else if (g.code == 42) {
+      if (vertices.empty()) Fail(e, g.line, "bulge (group 42) before a vertex");
+      vertices.back().bulge = Number(e, g, "bulge");
+    } else if (g.code == 90) {
+      count = Number(e, g, "vertex count");
+      count_line = g.line;
+    }
+  }
+  if (!have_y) Fail(e, vertices.back().line, "vertex without a y (group 20)");
+  if (count >= 0 && count != static_cast<double>(vertices.size())) {
+    Fail(e, count_line,
+         "says " + std::to_string(static_cast<long long>(count)) +
+             " vertices (group 90), has " + std::to_string(vertices.size()));
+  }
+  for (Vertex& v : vertices) {
+    v.point = Point(e, v.line, v.point.x(), v.point.y());
+    // Mirroring x reverses the turn of every bulge.
+    v.bulge *= sign;
+  }
+  AddPolyline(e, vertices, (flags & 1) != 0);
+}
+
+size_t DxfReader::ReadPolyline(const std::vector<Entity>& entities, size_t i) {
+  const Entity& e = entities[i];
+  const int flags = Flags(e, 70);
+  const bool selected = Selected(e) && !e.paper_space;
+  if (selected && (flags & (16 | 64))) {
+    Fail(e, e.line, "polygon and polyface meshes (flags 16, 64) are not walls");
+  }
+  // A 3D polyline's (flag 8) vertices are world coordinates; a 2D one's are
+  // in its object coordinate system.
+  const double sign = (flags & 8) ? 1.0 : (selected ? OcsSign(e) : 1.0);
+  std::vector<Vertex> vertices;
+  size_t j = i + 1;
+  for (; j < entities.size() && entities[j].type == "VERTEX"; ++j) {
+    if (!selected) continue;
+    const Entity& v = entities[j];
+    // A spline-fit polyline lists its control points too (flag 16); the
+    // fitted vertices are the curve.
+    if (Flags(v, 70) & 16) continue;
+    const double x = sign * Required(v, 10, "x");
+    const double y = Required(v, 20, "y");
+    const double bulge = sign * Optional(v, 42, "bulge", 0.0);
+    vertices.push_back({Point(v, LineOf(v, 10), x, y), bulge, LineOf(v, 10)});
+  }
+  if (j >= entities.size() || entities[j].type != "SEQEND") {
+    Fail(e, e.line, "POLYLINE without SEQEND after its vertices: truncated?");
+  }
+  if (selected) AddPolyline(e, vertices, (flags & 1) != 0);
+  return j;
+}
+
+void DxfReader::ReadEntities(const std::vector<Entity>& entities) {
+  // Not walls: text, dimensions, fills, markers, views.
+  static const std::set<std::string> kAnnotation = {
+      "TEXT",          "MTEXT",     "ATTRIB",     "ATTDEF",      "DIMENSION",
+      "ARC_DIMENSION", "LEADER",    "MLEADER",    "MULTILEADER", "TOLERANCE",
+      "HATCH",         "POINT",     "VIEWPORT",   "IMAGE",       "WIPEOUT",
+      "OLEFRAME",      "OLE2FRAME", "ACAD_TABLE", "SHAPE"};
+  for (size_t i = 0; i < entities.size(); ++i) {
+    const Entity& e = entities[i];
+    if (e.type == "POLYLINE") {
+      i = ReadPolyline(entities, i);
+      continue;
+    }
+    if (e.type == "VERTEX" || e.type == "SEQEND") {
+      Fail(e, e.line, "without a POLYLINE before it");
+    }
+    if (!Selected(e)) continue;
+    if (e.paper_space) {
+      ++skipped_["paper-space"];
+      continue;
+    }
+    if (e.type == "LINE") {
+      ReadLine(e);
+    } else if (e.type == "LWPOLYLINE") {
+      ReadLwPolyline(e);
+    } else if (e.type == "ARC") {
+      ReadArc(e);
+    } else if (e.type == "CIRCLE") {
+      ReadCircle(e);
+    } else if (kAnnotation.count(e.type)) {
+      ++skipped_[e.type];
+    } else {
+      Fail(e, e.line,
+           "on layer '" + e.layer +
+               "' cannot be read as walls (LINE, "
+               "LWPOLYLINE, POLYLINE, ARC and CIRCLE can): explode it into "
+               "lines in the CAD program, or leave its layer out of "
+               "DxfOptions::layers");
+    }
+  }
+}
+
+}  // namespace
+
+bool DxfOptions::IsValid(std::string* error) const {
+  auto fail = [error](const std::string& text) {
+    if (error != nullptr) *error = text;
+    return false;
+  };
+  if (!(chord_tolerance_m >= 1e-4 && chord_tolerance_m <= 1.0)) {
+    return fail("chord_tolerance_m must be in [1e-4, 1]");
+  }
+  if (!(unit_m >= 0.0 && std::isfinite(unit_m))) {
+    return fail("unit_m must be >= 0 (0: from $INSUNITS)");
+  }
+  for (const std::string& layer : layers) {
+    if (layer.empty()) return fail("empty layer name");
+  }
+  return true;
+}
+
+Map ParseDxfMap(std::istream& in, const std::string& file_name,
+                const DxfOptions& options, std::vector<std::string>* warnings) {
+  std::string error;
+  CHECK(options.IsValid(&error)) << error;
+  return DxfReader(file_name, options, warnings).Read(in);
+}
+
+}  // namespace lrfcal

@@ -1,0 +1,55 @@
+#ifndef LRFCAL_CORE_MAP_ROS_H_
+#define LRFCAL_CORE_MAP_ROS_H_
+
+#include <cstdint>
+#include <istream>
+#include <string>
+#include <vector>
+
+#include "core/map.h"
+#include "core/pose2.h"
+
+namespace lrfcal {
+
+// Which cells of an occupancy grid are walls. Row 0 is the bottom row (the
+// image's last), column 0 the left; 'origin' is the pose of the bottom-left
+// corner of cell (0, 0) in the map frame, as in ROS.
+struct OccupancyGrid {
+  int width = 0;
+  int height = 0;
+  double resolution_m = 0.0;  // cell side
+  Pose2 origin;
+  std::vector<uint8_t> occupied;  // width * height, row by row; 1 occupied
+
+  bool Occupied(int column, int row) const {
+    return occupied[static_cast<size_t>(row) * width + column] != 0;
+  }
+};
+
+// The walls of 'grid': every maximal horizontal or vertical run of two or
+// more occupied cells becomes a wall through the centres of its end cells,
+// kept when at least one of its cells has no longer run across it (so a
+// thick wall gives walls along it, not a wall per cell across it). Cells in
+// no such run are joined by 45-degree diagonal runs the same way. Walls at
+// other angles come out as a staircase of short runs, within a cell of the
+// true wall. Isolated occupied cells are skipped with one warning.
+// 'file_name' names the image in warnings and errors.
+Map WallsFromGrid(const OccupancyGrid& grid, const std::string& file_name,
+                  std::vector<std::string>* warnings = nullptr);
+
+// Reads a ROS map_server map: 'yaml' (read from 'yaml_path') has the keys
+//   image: room.pgm          # relative to the YAML file's folder
+//   resolution: 0.05         # metres per cell
+//   origin: [x, y, yaw]      # of the bottom-left corner (yaw in radians)
+//   negate: 0                # 0: black is occupied; 1: white is
+//   occupied_thresh: 0.65    # occupied when p > occupied_thresh, where
+//   free_thresh: 0.196       #   p = (255 - value) / 255 (negate 0)
+//   mode: trinary            # optional: trinary, scale or raw (p = value/100)
+// and the image is an 8-bit PGM, binary (P5) or text (P2). The occupied
+// cells become walls by WallsFromGrid. Errors name the file and the line.
+Map ParseRosMap(std::istream& yaml, const std::string& yaml_path,
+                std::vector<std::string>* warnings = nullptr);
+
+}  // namespace lrfcal
+
+#endif  // LRFCAL_CORE_MAP_ROS_H_

@@ -1,0 +1,274 @@
+#include "core/map_ros.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "core/error.h"
+#include "tests/test_helpers.h"
+
+namespace lrfcal {
+namespace {
+
+using test::SameWalls;
+using test::ThrowsInputError;
+
+// A grid from rows of text, top row first: '#' occupied, '.' free.
+OccupancyGrid Grid(const std::vector<std::string>& rows,
+                   double resolution = 1.0, Pose2 origin = Pose2()) {
+  OccupancyGrid grid;
+  grid.height = static_cast<int>(rows.size());
+  grid.width = static_cast<int>(rows[0].size());
+  grid.resolution_m = resolution;
+  grid.origin = origin;
+  grid.occupied.assign(grid.width * grid.height, 0);
+  for (int r = 0; r < grid.height; ++r) {
+    for (int c = 0; c < grid.width; ++c) {
+      grid.occupied[(grid.height - 1 - r) * grid.width + c] = rows[r][c] == '#';
+    }
+  }
+  return grid;
+}
+
+Map Walls(std::vector<Segment> segments) { return Map(std::move(segments)); }
+
+TEST(WallsFromGrid, RunsThroughCellCentres) {
+  // An L: a row of 4 cells and a column of 3 sharing the corner cell.
+  const OccupancyGrid grid = Grid({
+      "#...",
+      "#...",
+      "####",
+  });
+  EXPECT_TRUE(
+      SameWalls(Walls({{{0.5, 0.5}, {3.5, 0.5}}, {{0.5, 0.5}, {0.5, 2.5}}}),
+                WallsFromGrid(grid, "g.pgm"), 1e-12));
+}
+
+TEST(WallsFromGrid, AThickWallGivesWallsAlongItOnly) {
+  const OccupancyGrid grid = Grid({
+      "..........",
+      "##########",
+      "##########",
+      "##########",
+  });
+  const Map map = WallsFromGrid(grid, "g.pgm");
+  EXPECT_TRUE(SameWalls(Walls({{{0.5, 0.5}, {9.5, 0.5}},
+                               {{0.5, 1.5}, {9.5, 1.5}},
+                               {{0.5, 2.5}, {9.5, 2.5}}}),
+                        map, 1e-12));
+}
+
+TEST(WallsFromGrid, DiagonalsAndIsolatedCells) {
+  std::vector<std::string> warnings;
+  const Map map = WallsFromGrid(Grid({
+                                    "...#......",
+                                    "..#.......",
+                                    ".#......#.",
+                                    "#.........",
+                                }),
+                                "g.pgm", &warnings);
+  EXPECT_TRUE(SameWalls(Walls({{{0.5, 0.5}, {3.5, 3.5}}}), map, 1e-12));
+  EXPECT_EQ(warnings, (std::vector<std::string>{
+                          "g.pgm: 1 isolated occupied cells skipped (no "
+                          "occupied neighbour to make a wall with)"}));
+  EXPECT_TRUE(ThrowsInputError(
+      [] {
+        WallsFromGrid(Grid({"#.#", "...", "#.."}), "g.pgm");
+      },
+      {"g.pgm: map has no walls (no two neighbouring occupied cells)"}));
+}
+
+TEST(WallsFromGrid, WallsAtOtherAnglesStayWithinACell) {
+  // A wall at atan(1/2), rasterised with a cell a step.
+  std::vector<std::string> rows(8, std::string(16, '.'));
+  for (int c = 0; c < 16; ++c) rows[7 - c / 2][c] = '#';
+  const Map map = WallsFromGrid(Grid(rows, 0.1), "g.pgm");
+  const Segment truth{{0.05, 0.05}, {1.55, 0.75}};
+  for (const Segment& s : map.segments()) {
+    for (const Eigen::Vector2d& p : {s.a, s.b}) {
+      EXPECT_LT((ClosestPointOnSegment(truth, p).point - p).norm(), 0.1);
+    }
+  }
+  EXPECT_EQ(map.segments().size(), 8u);
+}
+
+TEST(WallsFromGrid, OriginPlacesAndTurnsTheGrid) {
+  const Map map =
+      WallsFromGrid(Grid({"###"}, 0.5, Pose2(10, 20, M_PI / 2)), "g.pgm");
+  // The row runs along the grid's x, which the origin turns to the map's y.
+  EXPECT_TRUE(SameWalls(Walls({{{9.75, 20.25}, {9.75, 21.25}}}), map, 1e-12));
+}
+
+class RosMapFiles : public ::testing::Test {
+ protected:
+  std::string Write(const std::string& name, const std::string& text) {
+    const std::string path = ::testing::TempDir() + name;
+    std::ofstream out(path, std::ios::binary);
+    out << text;
+    return path;
+  }
+  Map Load(const std::string& yaml_name, const std::string& yaml,
+           std::vector<std::string>* warnings = nullptr) {
+    const std::string path = Write(yaml_name, yaml);
+    std::ifstream in(path);
+    return ParseRosMap(in, path, warnings);
+  }
+  static std::string Yaml(const std::string& image,
+                          const std::string& extra = "") {
+    return "image: " + image +
+           "\nresolution: 0.5\norigin: [1.0, 2.0, 0.0]\nnegate: 0\n"
+           "occupied_thresh: 0.65\nfree_thresh: 0.196\n" +
+           extra;
+  }
+};
+
+// A 4 x 2 image: its top row black (occupied), its bottom row white.
+const std::string kP5 = std::string("P5\n# a comment\n4 2\n255\n") +
+                        std::string(4, '\0') + std::string(4, '\xfe');
+
+TEST_F(RosMapFiles, ReadsP5AndP2WithTheImageRelativeToTheYaml) {
+  Write("lrfcal_ros_p5.pgm", kP5);
+  // The top image row is grid row 1: cell centres at y = 2 + 1.5 * 0.5.
+  const Map expected = Walls({{{1.25, 2.75}, {2.75, 2.75}}});
+  EXPECT_TRUE(SameWalls(
+      expected, Load("lrfcal_ros_p5.yaml", Yaml("lrfcal_ros_p5.pgm")), 1e-12));
+  Write("lrfcal_ros_p2.pgm", "P2\n4 2 # size\n15\n0 0 0 0\n15 15 15 15\n");
+  EXPECT_TRUE(SameWalls(
+      expected, Load("lrfcal_ros_p2.yaml", Yaml("lrfcal_ros_p2.pgm")), 1e-12));
+  // An absolute image path; negate 1 makes white the occupied colour.
+  const std::string absolute = Write("lrfcal_ros_abs.pgm", kP5);
+  const Map negated = Load(
+      "lrfcal_ros_abs.yaml",
+      Yaml(absolute).replace(Yaml(absolute).find("negate: 0"), 9, "negate: 1"));
+  EXPECT_TRUE(SameWalls(Walls({{{1.25, 2.25}, {2.75, 2.25}}}), negated, 1e-12));
+}
+
+TEST_F(RosMapFiles, ThresholdAndModes) {
+  // Grey 100: p = 155 / 255 = 0.61, below 0.65; grey 80: 0.69, above.
+  Write("lrfcal_ros_grey.pgm", "P2 4 1 255 100 100 80 80\n");
+  EXPECT_TRUE(SameWalls(
+      Walls({{{2.25, 2.25}, {2.75, 2.25}}}),
+      Load("lrfcal_ros_grey.yaml", Yaml("lrfcal_ros_grey.pgm")), 1e-12));
+  EXPECT_TRUE(SameWalls(Walls({{{2.25, 2.25}, {2.75, 2.25}}}),
+                        Load("lrfcal_ros_grey2.yaml",
+                             Yaml("lrfcal_ros_grey.pgm", "mode: scale\n")),
+                        1e-12));
+  // raw: the value is the occupancy in percent; above 100 unknown.
+  Write("lrfcal_ros_raw.pgm", "P2 4 1 255 100 100 255 255\n");
+  EXPECT_TRUE(SameWalls(
+      Walls({{{1.25, 2.25}, {1.75, 2.25}}}),
+      Load("lrfcal_ros_raw.yaml", Yaml("lrfcal_ros_raw.pgm", "mode: raw\n")),
+      1e-12));
+}
+
+// A change to a good YAML (or its image) and what the error must say.
+struct BadRosMap {
+  const char* name;
+  std::string yaml;   // the whole YAML file; "": a good one
+  std::string image;  // written as lrfcal_ros_bad.pgm
+  const char* file;   // the file the error names: "yaml" or "image"
+  int line;           // the line it names (0: none)
+  const char* problem;
+};
+
+void PrintTo(const BadRosMap& bad, std::ostream* os) { *os << bad.name; }
+
+class ParseRosMapBadInput : public RosMapFiles,
+                            public ::testing::WithParamInterface<BadRosMap> {};
+
+TEST_P(ParseRosMapBadInput, ThrowsNamingFileLineAndProblem) {
+  const BadRosMap& bad = GetParam();
+  const std::string image = Write("lrfcal_ros_bad.pgm", bad.image);
+  const std::string yaml = ::testing::TempDir() + "lrfcal_ros_bad.yaml";
+  const std::string file = std::string(bad.file) == "yaml" ? yaml : image;
+  const std::string where =
+      bad.line > 0 ? file + ":" + std::to_string(bad.line) + ":" : file + ":";
+  const std::string text =
+      bad.yaml.empty() ? Yaml("lrfcal_ros_bad.pgm") : bad.yaml;
+  EXPECT_TRUE(ThrowsInputError([&] { Load("lrfcal_ros_bad.yaml", text); },
+                               {where, bad.problem}));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    AllKinds, ParseRosMapBadInput,
+    ::testing::Values(
+        BadRosMap{"MissingKey", "image: lrfcal_ros_bad.pgm\nresolution: 0.5\n",
+                  kP5, "yaml", 0, "missing key 'origin'"},
+        BadRosMap{"UnknownKey",
+                  "image: lrfcal_ros_bad.pgm\nresolution: 0.5\norigin: [0, 0, "
+                  "0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: "
+                  "0.2\nfoo: 1\n",
+                  kP5, "yaml", 7, "unknown key 'foo'"},
+        BadRosMap{"NonNumericResolution",
+                  "image: lrfcal_ros_bad.pgm\nresolution: fine\n", kP5, "yaml",
+                  2, "resolution 'fine' is not a number"},
+        BadRosMap{"NaNResolution",
+                  "image: lrfcal_ros_bad.pgm\nresolution: nan\n", kP5, "yaml",
+                  2, "resolution is nan"},
+        BadRosMap{"NegativeResolution",
+                  "image: lrfcal_ros_bad.pgm\nresolution: -0.05\n", kP5, "yaml",
+                  2, "must be in (0, 100]"},
+        BadRosMap{"OriginOfTwo",
+                  "image: lrfcal_ros_bad.pgm\nresolution: 0.5\norigin: [0, "
+                  "0]\n",
+                  kP5, "yaml", 3, "origin: must be a list of 3 numbers, has 2"},
+        BadRosMap{"OriginInf",
+                  "image: lrfcal_ros_bad.pgm\nresolution: 0.5\norigin: [0, "
+                  "inf, 0]\n",
+                  kP5, "yaml", 3, "origin[1] is inf"},
+        BadRosMap{"NegateTwo",
+                  "image: lrfcal_ros_bad.pgm\nresolution: 0.5\norigin: [0, 0, "
+                  "0]\nnegate: 2\n",
+                  kP5, "yaml", 4, "negate: must be 0 or 1"},
+        BadRosMap{"ThresholdsSwapped",
+                  "image: lrfcal_ros_bad.pgm\nresolution: 0.5\norigin: [0, 0, "
+                  "0]\nnegate: 0\noccupied_thresh: 0.2\nfree_thresh: 0.65\n",
+                  kP5, "yaml", 6, "free_thresh: must be in [0, occupied"},
+        BadRosMap{"UnknownMode",
+                  "image: lrfcal_ros_bad.pgm\nresolution: 0.5\norigin: [0, 0, "
+                  "0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: "
+                  "0.2\nmode: fancy\n",
+                  kP5, "yaml", 7, "mode: must be trinary, scale or raw"},
+        BadRosMap{"NotAPgm", "", "\x89PNG\r\n", "image", 1, "not a PGM"},
+        BadRosMap{"EmptyImage", "", "", "image", 1, "not a PGM"},
+        BadRosMap{"TruncatedP5", "", std::string("P5 4 2 255\n\0\0\0", 14),
+                  "image", 0,
+                  "image data has 3 bytes, 4 x 2 needs 8: truncated?"},
+        BadRosMap{"SixteenBit", "", "P5 4 2 65535\n", "image", 1,
+                  "needs 16 bits"},
+        BadRosMap{"NonNumericWidth", "", "P2\nfour 2 255\n", "image", 2,
+                  "width 'four' is not a whole number"},
+        BadRosMap{"ZeroHeight", "", "P2\n4 0 255\n", "image", 2,
+                  "height 0 is outside [1, 100000]"},
+        BadRosMap{"HugeImage", "", "P5 100000 100000 255\n", "image", 1,
+                  "is more than 1e8"},
+        BadRosMap{"NonNumericPixel", "", "P2 2 1 255\n0\nx\n", "image", 3,
+                  "pixel 1 'x' is not a whole number"},
+        BadRosMap{"PixelAboveMax", "", "P2 2 1 15\n0 16\n", "image", 2,
+                  "pixel 1 16 is outside [0, 15]"},
+        BadRosMap{"MissingPixels", "", "P2 2 2 255\n0 0 0\n", "image", 3,
+                  "ends before the pixel 3: truncated?"},
+        BadRosMap{"ExtraPixels", "", "P2 2 1 255\n0 0 0\n", "image", 2,
+                  "more pixels than 2 x 1"},
+        BadRosMap{"BeyondTheLimit",
+                  "image: lrfcal_ros_bad.pgm\nresolution: 100\norigin: "
+                  "[999999, 0, 0]\nnegate: 0\noccupied_thresh: "
+                  "0.65\nfree_thresh: 0.2\n",
+                  "P2 2 1 255 0 0\n", "image", 0, "beyond 1e6 m"}),
+    [](const ::testing::TestParamInfo<BadRosMap>& info) {
+      return std::string(info.param.name);
+    });
+
+TEST_F(RosMapFiles, MissingImageNamesTheImage) {
+  const std::string yaml = Yaml("lrfcal_ros_none.pgm");
+  EXPECT_TRUE(ThrowsInputError(
+      [&] { Load("lrfcal_ros_none.yaml", yaml); },
+      {::testing::TempDir() + "lrfcal_ros_none.pgm", "cannot open map image"}));
+}
+
+}  // namespace
+}  // namespace lrfcal
