@@ -1,13 +1,15 @@
 add_library(lrfcal_core
+  carmen_log.cc
   distance_field.cc
   error.cc
   internal/text_fields.cc
   internal/wall_builder.cc
   internal/yaml_reader.cc
+  laser_scan_csv.cc
   map.cc
   map_dxf.cc
-  map_ros.cc
   map_index.cc
+  map_ros.cc
   observability.cc
   pose2.cc
   preprocess.cc

@@ -1,11 +1,14 @@
 #include "core/scan.h"
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 
+#include "core/carmen_log.h"
 #include "core/error.h"
 #include "core/internal/text_fields.h"
+#include "core/laser_scan_csv.h"
 #include "core/pose2.h"
 
 namespace lrfcal {
@@ -110,6 +113,27 @@ Scans ParseScans(std::istream& in, const std::string& file_name) {
 Scans LoadScans(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw InputError(path, 0, "cannot open scans file");
+  std::string ext;
+  const size_t dot = path.find_last_of('.');
+  if (dot != std::string::npos && path.find('/', dot) == std::string::npos) {
+    ext = path.substr(dot + 1);
+    for (char& c : ext) c = static_cast<char>(std::tolower(c));
+  }
+  if (ext == "log") return ParseCarmenLog(in, path).scans;
+  // Otherwise the first line tells: a CARMEN message, a LaserScan header, or
+  // the scans CSV (with or without its header).
+  std::vector<std::string> first;
+  {
+    internal::FieldReader peek(&in, path);
+    if (peek.Next()) first = peek.fields();
+  }
+  in.clear();
+  in.seekg(0);
+  if (!first.empty() && (first[0] == "FLASER" || first[0] == "ROBOTLASER1" ||
+                         first[0] == "ODOM" || first[0] == "PARAM")) {
+    return ParseCarmenLog(in, path).scans;
+  }
+  if (IsLaserScanCsvHeader(first)) return ParseLaserScanCsv(in, path);
   return ParseScans(in, path);
 }
 

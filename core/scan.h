@@ -26,11 +26,18 @@ struct Scan {
 // Many sweeps of one fixed sensor, all with the same beam angles.
 using Scans = std::vector<Scan>;
 
+// Reads the scans of one sensor, choosing the reader by the file:
+//   *.log, or a first line that is a CARMEN message: a CARMEN log
+//     (core/carmen_log.h, default options: FLASER beams over 180 degrees);
+//   a header naming angle_min and angle_increment: ROS LaserScan messages
+//     as CSV (core/laser_scan_csv.h);
+//   anything else: the scans CSV below (ParseScans).
+// Throws InputError naming the file, the line and the problem.
+Scans LoadScans(const std::string& path);
+
 // Reads the scans CSV of DESIGN.md: header "scan,angle_deg,range_m" with an
 // optional 4th column "intensity"; one row a beam; sweeps numbered 0..K-1 in
-// order; an invalid return is "nan", empty, "inf" or 0. Throws InputError
-// naming the file, the line and the problem.
-Scans LoadScans(const std::string& path);
+// order; an invalid return is "nan", empty, "inf" or 0.
 Scans ParseScans(std::istream& in, const std::string& file_name);
 
 // Writes 'scans' in the format LoadScans reads; invalid returns as "nan".

@@ -196,4 +196,49 @@ TEST(LrfcalCli, HelpListsTheCommandsFlags) {
   }
 }
 
+// The same room as a DXF drawing (LINEs in millimetres) and a sensor model
+// from a YAML file, end to end.
+TEST(LrfcalCli, ReadsDxfMapsAndYamlSensorModels) {
+  std::string dxf =
+      "0\nSECTION\n2\nHEADER\n9\n$INSUNITS\n70\n4\n0\nENDSEC\n"
+      "0\nSECTION\n2\nENTITIES\n";
+  std::istringstream walls(kRoom);
+  std::string line;
+  std::getline(walls, line);  // header
+  while (std::getline(walls, line)) {
+    double v[4];
+    char comma;
+    std::istringstream(line) >> v[0] >> comma >> v[1] >> comma >> v[2] >>
+        comma >> v[3];
+    dxf += "0\nLINE\n8\nWALLS\n10\n" + std::to_string(v[0] * 1e3) + "\n20\n" +
+           std::to_string(v[1] * 1e3) + "\n11\n" + std::to_string(v[2] * 1e3) +
+           "\n21\n" + std::to_string(v[3] * 1e3) + "\n";
+  }
+  dxf += "0\nENDSEC\n0\nEOF\n";
+  const std::string map = WriteTemp("room.dxf", dxf);
+  const std::string sensor = WriteTemp(
+      "lms.yaml",
+      "fov_deg: 190\nstd_m: 0.02\nmax_range_m: 30\nmin_range_m: 0.05\n"
+      "linear_resolution_m: 0.001\nangular_resolution_deg: 0.5\n");
+  const std::string scans = TempDir() + "/lms_scans.csv";
+  CommandRun sim = Lrfcal("simulate --map=" + map + " --sensor=" + sensor +
+                          " --pose=4,3,30 --scans=5 --out=" + scans);
+  ASSERT_EQ(sim.exit_code, 0) << sim.err;
+  EXPECT_NE(sim.out.find("381 beams of lms"), std::string::npos) << sim.out;
+  CommandRun cal = Lrfcal("calibrate --map=" + map + " --sensor=" + sensor +
+                          " --scans=" + scans +
+                          " --x=4.5 --y=2.6 --theta_deg=24 --truth=4,3,30");
+  EXPECT_EQ(cal.exit_code, 0) << cal.err;
+
+  // A bad sensor model file: exit 2, one line naming the file and line.
+  const std::string bad = WriteTemp("bad.yaml", "fov_deg: 190\nstd_m: -1\n");
+  CommandRun run =
+      Lrfcal("crlb --map=" + map + " --sensor=" + bad + " --pose=4,3,30");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(Lines(run.err), 1) << run.err;
+  EXPECT_NE(run.err.find(bad + ":2: std_m: must be in (0, 10]"),
+            std::string::npos)
+      << run.err;
+}
+
 }  // namespace

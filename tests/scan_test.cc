@@ -246,6 +246,48 @@ TEST(LoadScans, ReadsAFileAndReportsAMissingOne) {
                                {missing, "cannot open scans file"}));
 }
 
+std::string WriteTemp(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+TEST(LoadScans, ChoosesTheReaderByExtensionOrFirstLine) {
+  // A CARMEN log by its extension ...
+  const Scans carmen = LoadScans(std::string(LRFCAL_SOURCE_DIR) +
+                                 "/experiments/data/intel_excerpt.log");
+  ASSERT_EQ(carmen.size(), 20u);
+  EXPECT_EQ(carmen[0].size(), 180u);
+  // ... or by its first line.
+  const std::string flaser =
+      "FLASER 3 1 2 3 0 0 0 0 0 0 1.5 host 1.5\n"
+      "FLASER 3 1 2 3 0 0 0 0 0 0 1.6 host 1.6\n";
+  EXPECT_EQ(LoadScans(WriteTemp("lrfcal_carmen.txt", flaser)).size(), 2u);
+  // A LaserScan CSV by its header.
+  const Scans ros = LoadScans(WriteTemp(
+      "lrfcal_laserscan.csv",
+      "# exported\nangle_min,angle_increment,range_min,range_max,ranges\n"
+      "-0.1,0.1,0,9,1,2,3\n"));
+  ASSERT_EQ(ros.size(), 1u);
+  EXPECT_EQ(ros[0].ranges_m, (std::vector<double>{1, 2, 3}));
+  // The scans CSV, with or without its header.
+  EXPECT_EQ(LoadScans(WriteTemp("lrfcal_plain.csv", "0,0,1\n0,1,1\n")).size(),
+            1u);
+  // Each reader's errors name the file and line.
+  const std::string bad_log =
+      WriteTemp("lrfcal_bad.log",
+                "ODOM 0 0 0 0 0 0 0 h 0\nFLASER 3 1 x 3 0 0 0 0 0 0 1 h 1\n");
+  EXPECT_TRUE(
+      ThrowsInputError([&] { LoadScans(bad_log); },
+                       {bad_log + ":2:", "range 1 'x' is not a number"}));
+  const std::string bad_ros = WriteTemp(
+      "lrfcal_bad_ros.csv",
+      "angle_min,angle_increment,range_min,range_max,ranges\n0,x,0,9,1\n");
+  EXPECT_TRUE(ThrowsInputError(
+      [&] { LoadScans(bad_ros); },
+      {bad_ros + ":2:", "angle_increment 'x' is not a number"}));
+}
+
 Scans ScansAt(std::vector<double> angles_deg, double range) {
   Scan scan;
   for (double a : angles_deg) {
