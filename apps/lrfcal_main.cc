@@ -29,10 +29,13 @@
 #include "features/features.h"
 #include "solvers/calibrate.h"
 
-DEFINE_string(map, "", "Map file: one wall a line, x1,y1,x2,y2 in metres.");
+DEFINE_string(map, "",
+              "Map file: .csv/.txt (x1,y1,x2,y2 in metres a line), .dxf (CAD) "
+              "or .yaml (ROS map_server).");
 DEFINE_string(scans, "",
-              "calibrate, features: scans CSV (scan,angle_deg,range_m). "
-              "simulate, crlb: the number of sweeps.");
+              "calibrate, features: scans CSV (scan,angle_deg,range_m), "
+              "CARMEN .log or ROS LaserScan CSV. simulate, crlb: the number "
+              "of sweeps.");
 DEFINE_string(sensor, "sim180",
               "Sensor model: sim180, urg04lx or a .yaml sensor model file.");
 DEFINE_string(out, "",
