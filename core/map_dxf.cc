@@ -47,8 +47,12 @@ std::string Upper(std::string text) {
 }
 
 std::vector<Group> ReadGroups(std::istream& in, const std::string& file) {
-  const std::string text((std::istreambuf_iterator<char>(in)),
-                         std::istreambuf_iterator<char>());
+  std::string text((std::istreambuf_iterator<char>(in)),
+                   std::istreambuf_iterator<char>());
+  // Some writers start with a UTF-8 byte order mark; DOS-era ones end with
+  // Ctrl-Z. Neither is a group.
+  if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);
+  while (!text.empty() && text.back() == '\x1a') text.pop_back();
   if (text.rfind("AutoCAD Binary DXF", 0) == 0) {
     throw InputError(file, 1,
                      "binary DXF is not read: save the drawing as ASCII DXF");

@@ -252,6 +252,10 @@ Map WallsFromGrid(const OccupancyGrid& grid, const std::string& file_name,
   for (size_t i = 0; i < lone.size(); ++i) {
     lone[i] = grid.occupied[i] && horizontal[i] == 1 && vertical[i] == 1;
   }
+  // Freed before the diagonal runs: the peak memory is what a 1e8-cell grid
+  // can afford.
+  std::vector<int>().swap(horizontal);
+  std::vector<int>().swap(vertical);
   std::vector<int> rising, falling;
   std::vector<Run> rises, falls;
   find_runs(1, 1, lone, &rising, &rises);

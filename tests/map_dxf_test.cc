@@ -77,6 +77,11 @@ TEST(ParseDxfMap, AcceptsIndentedCodesCrlfCommentsAndNoHandles) {
   EXPECT_TRUE(SameWalls(Walls({{{1.5, -2}, {1.5, 2}}}), Parse(text), 0));
 }
 
+TEST(ParseDxfMap, IgnoresAByteOrderMarkAndATrailingCtrlZ) {
+  const std::string text = "\xEF\xBB\xBF" + Dxf(Line("1", 0, 0, 1, 0)) + "\x1a";
+  EXPECT_EQ(Parse(text).segments().size(), 1u);
+}
+
 TEST(ParseDxfMap, LwPolylineHonoursTheClosedFlag) {
   const std::string vertices = "10\n0\n20\n0\n10\n2\n20\n0\n10\n2\n20\n1\n";
   const Map open =
