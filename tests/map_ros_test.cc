@@ -182,14 +182,17 @@ class ParseRosMapBadInput : public RosMapFiles,
 
 TEST_P(ParseRosMapBadInput, ThrowsNamingFileLineAndProblem) {
   const BadRosMap& bad = GetParam();
-  const std::string image = Write("lrfcal_ros_bad.pgm", bad.image);
-  const std::string yaml = ::testing::TempDir() + "lrfcal_ros_bad.yaml";
+  // Files of their own: ctest runs the cases in parallel processes.
+  const std::string base = std::string("lrfcal_ros_bad_") + bad.name;
+  const std::string image = Write(base + ".pgm", bad.image);
+  const std::string yaml = ::testing::TempDir() + base + ".yaml";
   const std::string file = std::string(bad.file) == "yaml" ? yaml : image;
   const std::string where =
       bad.line > 0 ? file + ":" + std::to_string(bad.line) + ":" : file + ":";
-  const std::string text =
-      bad.yaml.empty() ? Yaml("lrfcal_ros_bad.pgm") : bad.yaml;
-  EXPECT_TRUE(ThrowsInputError([&] { Load("lrfcal_ros_bad.yaml", text); },
+  std::string text = bad.yaml.empty() ? Yaml("lrfcal_ros_bad.pgm") : bad.yaml;
+  const size_t at = text.find("lrfcal_ros_bad.pgm");
+  if (at != std::string::npos) text.replace(at, 18, base + ".pgm");
+  EXPECT_TRUE(ThrowsInputError([&] { Load(base + ".yaml", text); },
                                {where, bad.problem}));
 }
 
