@@ -1,10 +1,16 @@
 add_library(lrfcal_core
+  carmen_log.cc
   distance_field.cc
   error.cc
   file_io.cc
   internal/text_fields.cc
+  internal/wall_builder.cc
+  internal/yaml_reader.cc
+  laser_scan_csv.cc
   map.cc
+  map_dxf.cc
   map_index.cc
+  map_ros.cc
   observability.cc
   pose2.cc
   preprocess.cc
@@ -20,4 +26,4 @@ target_include_directories(lrfcal_core PUBLIC
 target_include_directories(lrfcal_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(lrfcal_core
   PUBLIC Eigen3::Eigen glog::glog
-  PRIVATE ${PCL_LIBRARIES})
+  PRIVATE ${PCL_LIBRARIES} yaml-cpp)

@@ -10,6 +10,7 @@ packages=(
   nlohmann-json3-dev  # JSON reports
   libcairo2-dev pkg-config  # plots (calibrate --plot): PNG, SVG and PDF from one
                             # drawing API; CMake finds cairo with pkg-config
+  libyaml-cpp-dev     # sensor model files and ROS map_server maps are YAML
 )
 
 missing=()
