@@ -329,6 +329,8 @@ std::vector<GridPeak> BranchAndBoundPeaks(
     return a.bound > b.bound || (a.bound == b.bound && a.heading < b.heading);
   });
   for (const Node& root : roots) search(root);
+  // Peaks kept before the best was found may lie below the final margin.
+  while (!peaks.empty() && peaks.back().score < threshold()) peaks.pop_back();
   return peaks;
 }
 

@@ -30,6 +30,11 @@ TEST(BranchAndBound, FindsTheExhaustiveSearchsBestGridPose) {
     EXPECT_FLOAT_EQ(peaks[0].score, exhaustive);
     for (size_t i = 1; i < peaks.size(); ++i)
       EXPECT_LE(peaks[i].score, peaks[i - 1].score);
+    // Peaks further below the best than the grid can cost the truth (a
+    // cell a beam, (1 / blur_cells)^2 each, twice over) are not kept.
+    const double margin =
+        2.0 * options.max_beams / (options.blur_cells * options.blur_cells);
+    EXPECT_GE(peaks.back().score, peaks[0].score - margin);
   }
 }
 
