@@ -68,6 +68,9 @@ const std::vector<Experiment>& Experiments() {
        MonteCarloStudy},
       {"scaling", "run time against the number of walls and of beams",
        ScalingStudy},
+      {"figures",
+       "plots like the paper's Figures 5, 6 and 10, and a look-alike room",
+       FiguresStudy},
   };
   return experiments;
 }

@@ -10,6 +10,7 @@ namespace lrfcal {
 ExperimentReport Table1Study(const ExperimentOptions& options);
 ExperimentReport MonteCarloStudy(const ExperimentOptions& options);
 ExperimentReport ScalingStudy(const ExperimentOptions& options);
+ExperimentReport FiguresStudy(const ExperimentOptions& options);
 
 }  // namespace lrfcal
 

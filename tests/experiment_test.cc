@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <set>
 #include <string>
 
@@ -113,6 +114,26 @@ TEST(ScalingStudy, OneRunPerSizeAndTimesPositive) {
     EXPECT_GT(Cell(r.csv, i, "d_median_ms"), 0.0);
   }
   EXPECT_EQ(Cell(r.csv, 9, "beams"), 1441.0);
+}
+
+TEST(FiguresStudy, WritesEveryFigureAndTheLookAlikeRoomIsAmbiguous) {
+  ExperimentOptions options;
+  options.out_dir = ::testing::TempDir();
+  const ExperimentReport r = RunExperiment(*FindExperiment("figures"), options);
+  ASSERT_EQ(r.csv.rows().size(), 5u);
+  // .md, .csv, then one PNG a figure, each a real PNG.
+  ASSERT_EQ(r.files.size(), 7u);
+  for (size_t i = 2; i < r.files.size(); ++i) {
+    std::ifstream in(r.files[i], std::ios::binary);
+    char magic[4] = {};
+    in.read(magic, 4);
+    EXPECT_EQ(std::string(magic + 1, 3), "PNG") << r.files[i];
+  }
+  // The paper's pose from the paper's guess: every method right.
+  for (size_t i = 0; i < 4; ++i) EXPECT_LT(Cell(r.csv, i, "error_mm"), 20.0);
+  // The look-alike room: wrong, but said so, with the rooms as candidates.
+  EXPECT_EQ(Cell(r.csv, 4, "ambiguous"), 1.0);
+  EXPECT_GE(Cell(r.csv, 4, "candidates"), 2.0);
 }
 
 TEST(RunExperiment, WritesMarkdownAndCsvIntoTheFolder) {
