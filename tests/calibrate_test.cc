@@ -54,16 +54,36 @@ TEST(Calibrate, ForcedMethodNeedsItsPartOfTheGuess) {
       {"'voting' needs theta"}));
 }
 
+TEST(Calibrate, AGuessFarOutsideTheMapIsBadInput) {
+  const Map map = test::RoomMap();
+  const MapIndex index(map, MapIndexOptions());
+  const Scans scans = Simulate(map, Pose2(3, 2, 0.5), SensorModel::Sim180(),
+                               SimulatorOptions());
+  // Millimetres for metres: 3000, 2000 is kilometres off a 12 m room.
+  EXPECT_TRUE(test::ThrowsInputError(
+      [&] {
+        Calibrate(index, scans, SensorModel::Sim180(), Guess(3000, 2000, 0.5),
+                  CalibrationOptions());
+      },
+      {"initial guess", "outside the map's bounds"}));
+  // A guess a few metres off the walls is still a guess.
+  const CalibrationResult r =
+      Calibrate(index, scans, SensorModel::Sim180(), Guess(-2.0, 2.0, 0.5),
+                CalibrationOptions());
+  EXPECT_TRUE(test::PosesNear(Pose2(3, 2, 0.5), r.pose, 0.05, 0.01));
+}
+
 TEST(Calibrate, NoWallsInViewIsNotConverged) {
-  // Scans taken in a room, calibrated against a map of a single far wall.
+  // Scans taken in a room, calibrated against a map of a single wall, 3 m
+  // behind the guessed pose (a guess farther off is bad input).
   const Map room = test::RoomMap();
   const Scans scans =
       Simulate(room, Pose2(3, 2, 0), SensorModel::Sim180(), SimulatorOptions());
   const Map far_wall({Segment{{500, 500}, {501, 500}}});
   const MapIndex index(far_wall, MapIndexOptions());
   const CalibrationResult result =
-      Calibrate(index, scans, SensorModel::Sim180(), Guess(3, 2, 0),
-                CalibrationOptions());
+      Calibrate(index, scans, SensorModel::Sim180(),
+                Guess(500.5, 503, M_PI / 2), CalibrationOptions());
   EXPECT_FALSE(result.converged);
   EXPECT_NE(result.reason.find("near a wall"), std::string::npos)
       << result.reason;

@@ -133,8 +133,9 @@ TEST(LrfcalCli, NoWallsInViewExit2) {
   ASSERT_EQ(Lrfcal("simulate --map=" + room + " --pose=4,3,30 --out=" + scans)
                 .exit_code,
             0);
+  // The guess 3 m in front of the wall, facing away from it.
   CommandRun run = Lrfcal("calibrate --map=" + far + " --scans=" + scans +
-                          " --x=4 --y=3 --theta_deg=30");
+                          " --x=500.5 --y=503 --theta_deg=90");
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.err.find("near a wall"), std::string::npos) << run.err;
 }
