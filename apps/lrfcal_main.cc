@@ -120,6 +120,17 @@ std::string RequiredFlag(const std::string& name, const std::string& value) {
   return value;
 }
 
+// LoadMap, with its warnings (walls skipped: zero length, duplicates) told
+// on stderr: a map that lost walls should not look whole.
+Map LoadMapWarning(const std::string& path) {
+  std::vector<std::string> warnings;
+  Map map = LoadMap(path, &warnings);
+  for (const std::string& w : warnings) {
+    std::fprintf(stderr, "lrfcal: warning: %s\n", w.c_str());
+  }
+  return map;
+}
+
 // "X,Y,THETA_DEG" -> Pose2.
 Pose2 ParsePoseFlag(const std::string& name, const std::string& text) {
   std::stringstream in(text);
@@ -155,7 +166,7 @@ int RunSimulate() {
   std::string error;
   if (!options.IsValid(&error)) FlagError("wall_reflectivity", error);
 
-  const Map map = LoadMap(map_path);
+  const Map map = LoadMapWarning(map_path);
   const SensorModel model = LoadSensorModel(FLAGS_sensor);
   const Scans scans = Simulate(map, pose, model, options);
   std::ostringstream text;
@@ -228,7 +239,7 @@ int RunCalibrate() {
   std::string error;
   if (!options.IsValid(&error)) FlagError("points_per_metre", error);
 
-  const Map map = LoadMap(context.map_path);
+  const Map map = LoadMapWarning(context.map_path);
   const SensorModel model = LoadSensorModel(FLAGS_sensor);
   const Scans scans = LoadScans(context.scans_path);
   CheckScansAgainstModel(scans, model, context.scans_path);
@@ -288,7 +299,7 @@ int RunCalibrate() {
 
 // The Cramer-Rao bound for a sensor placement, before installing it.
 int RunCrlb() {
-  const Map map = LoadMap(RequiredFlag("map", FLAGS_map));
+  const Map map = LoadMapWarning(RequiredFlag("map", FLAGS_map));
   const Pose2 pose = ParsePoseFlag("pose", RequiredFlag("pose", FLAGS_pose));
   const SensorModel model = LoadSensorModel(FLAGS_sensor);
   double sweeps = 1;

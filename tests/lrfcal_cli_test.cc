@@ -242,6 +242,20 @@ TEST(LrfcalCli, ExperimentWritesItsTablesAndAnUnknownNameExits2) {
   EXPECT_EQ(Lrfcal("experiment --name=table1 --out=/no/such/dir").exit_code, 2);
 }
 
+TEST(LrfcalCli, SkippedWallsAreWarnedOfAndTheRunGoesOn) {
+  const std::string map = WriteTemp(
+      "skips.csv",
+      "0,0,10,0\n10,0,10,0\n0,0,10,0\n10,0,10,8\n10,8,0,8\n0,8,0,0\n");
+  const CommandRun run = Lrfcal("crlb --map=" + map + " --pose=5,4,0");
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.err.find("skips.csv:2: zero-length wall skipped"),
+            std::string::npos)
+      << run.err;
+  EXPECT_NE(run.err.find("skips.csv:3: duplicate wall skipped"),
+            std::string::npos)
+      << run.err;
+}
+
 TEST(LrfcalCli, HelpListsTheCommandsFlags) {
   CommandRun top = Lrfcal("--help");
   EXPECT_EQ(top.exit_code, 0);
