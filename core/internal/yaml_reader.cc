@@ -48,6 +48,11 @@ YamlMap::YamlMap(std::istream& in, std::string file_name)
   }
 }
 
+YamlMap::YamlMap(const YAML::Node& node, std::string file_name)
+    : file_name_(std::move(file_name)),
+      root_(node),
+      line_(LineOf(node.Mark())) {}
+
 void YamlMap::CheckKeys(std::initializer_list<const char*> known) const {
   std::set<std::string> seen;
   // By value: yaml-cpp's iterators hand out temporaries.
@@ -90,6 +95,10 @@ YAML::Node YamlMap::Value(const std::string& key) const {
   return root[key];
 }
 
+void YamlMap::FailMissing(const std::string& key) const {
+  throw InputError(file_name_, line_, "missing key '" + key + "'");
+}
+
 void YamlMap::Fail(const std::string& key, const std::string& problem) const {
   throw InputError(file_name_, Line(key), key + ": " + problem);
 }
@@ -112,9 +121,7 @@ double YamlMap::ScalarNumber(const YAML::Node& node,
 
 double YamlMap::Number(const std::string& key) const {
   const YAML::Node node = Value(key);
-  if (!node.IsDefined()) {
-    throw InputError(file_name_, 0, "missing key '" + key + "'");
-  }
+  if (!node.IsDefined()) FailMissing(key);
   if (node.IsNull()) Fail(key, "has no value");
   if (!node.IsScalar()) Fail(key, "must be a number");
   return ScalarNumber(node, key);
@@ -122,9 +129,7 @@ double YamlMap::Number(const std::string& key) const {
 
 std::string YamlMap::Text(const std::string& key) const {
   const YAML::Node node = Value(key);
-  if (!node.IsDefined()) {
-    throw InputError(file_name_, 0, "missing key '" + key + "'");
-  }
+  if (!node.IsDefined()) FailMissing(key);
   if (node.IsNull()) Fail(key, "has no value");
   if (!node.IsScalar()) Fail(key, "must be a text");
   return node.Scalar();
@@ -133,9 +138,7 @@ std::string YamlMap::Text(const std::string& key) const {
 std::vector<double> YamlMap::Numbers(const std::string& key,
                                      size_t size) const {
   const YAML::Node node = Value(key);
-  if (!node.IsDefined()) {
-    throw InputError(file_name_, 0, "missing key '" + key + "'");
-  }
+  if (!node.IsDefined()) FailMissing(key);
   const std::string want =
       size > 0 ? "a list of " + std::to_string(size) + " numbers"
                : std::string("a list of numbers");
@@ -154,9 +157,7 @@ std::vector<double> YamlMap::Numbers(const std::string& key,
 std::vector<std::pair<double, double>> YamlMap::Pairs(
     const std::string& key) const {
   const YAML::Node node = Value(key);
-  if (!node.IsDefined()) {
-    throw InputError(file_name_, 0, "missing key '" + key + "'");
-  }
+  if (!node.IsDefined()) FailMissing(key);
   if (!node.IsSequence()) Fail(key, "must be a list of [a, b] pairs");
   std::vector<std::pair<double, double>> pairs;
   for (size_t i = 0; i < node.size(); ++i) {
@@ -169,6 +170,34 @@ std::vector<std::pair<double, double>> YamlMap::Pairs(
                        ScalarNumber(pair[1], what + "[1]"));
   }
   return pairs;
+}
+
+YamlMap YamlMap::Mapping(const std::string& key) const {
+  const YAML::Node node = Value(key);
+  if (!node.IsDefined()) FailMissing(key);
+  if (node.IsNull()) Fail(key, "has no value");
+  if (!node.IsMap()) Fail(key, "must be a mapping of 'key: value' entries");
+  YamlMap map(node, file_name_);
+  // An empty flow mapping '{}' has the mark of its key's line, too.
+  if (map.line_ == 0) map.line_ = Line(key);
+  return map;
+}
+
+std::vector<YamlMap> YamlMap::Mappings(const std::string& key) const {
+  const YAML::Node node = Value(key);
+  if (!node.IsDefined()) FailMissing(key);
+  if (node.IsNull()) Fail(key, "has no value");
+  if (!node.IsSequence()) Fail(key, "must be a list ('- key: value' entries)");
+  std::vector<YamlMap> maps;
+  for (size_t i = 0; i < node.size(); ++i) {
+    const YAML::Node entry = node[i];
+    if (!entry.IsMap()) {
+      FailAt(entry, key + "[" + std::to_string(i) +
+                        "] must be a mapping of 'key: value' entries");
+    }
+    maps.push_back(YamlMap(entry, file_name_));
+  }
+  return maps;
 }
 
 }  // namespace internal

@@ -22,6 +22,9 @@ class YamlMap {
   YamlMap(std::istream& in, std::string file_name);
 
   const std::string& file_name() const { return file_name_; }
+  // 1-based line where this mapping starts; 0 for the top level, whose
+  // missing keys are not tied to a line.
+  int line() const { return line_; }
 
   // Throws for a key not in 'known' (listing them) or a repeated key.
   void CheckKeys(std::initializer_list<const char*> known) const;
@@ -40,19 +43,30 @@ class YamlMap {
   std::vector<double> Numbers(const std::string& key, size_t size = 0) const;
   // A list of pairs, e.g. [[0, 0.02], [4, 0.1]].
   std::vector<std::pair<double, double>> Pairs(const std::string& key) const;
+  // A nested mapping (e.g. 'guess: {x: 1}'), read by the same rules; its
+  // missing keys name the line it starts on. Throws unless it is a mapping.
+  YamlMap Mapping(const std::string& key) const;
+  // A list of mappings (e.g. 'sensors: [- name: a ...]'); throws unless
+  // 'key' is a list and every entry a mapping.
+  std::vector<YamlMap> Mappings(const std::string& key) const;
 
   // Throws InputError at the line of 'key' with "key: problem".
   [[noreturn]] void Fail(const std::string& key,
                          const std::string& problem) const;
 
  private:
+  // A nested mapping 'node' of 'file_name'.
+  YamlMap(const YAML::Node& node, std::string file_name);
+
   YAML::Node Value(const std::string& key) const;
+  [[noreturn]] void FailMissing(const std::string& key) const;
   double ScalarNumber(const YAML::Node& node, const std::string& what) const;
   [[noreturn]] void FailAt(const YAML::Node& node,
                            const std::string& problem) const;
 
   std::string file_name_;
   YAML::Node root_;
+  int line_ = 0;
 };
 
 }  // namespace internal
