@@ -5,6 +5,7 @@ add_library(lrfcal_solvers
   candidates.cc
   grid_search.cc
   icp.cc
+  network.cc
   parallel.cc
   refiner.cc
   vertex_matching.cc

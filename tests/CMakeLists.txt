@@ -44,6 +44,7 @@ lrfcal_add_test(features_test lrfcal_features)
 lrfcal_add_test(observability_test lrfcal_core)
 lrfcal_add_test(uncertainty_test lrfcal_solvers)
 lrfcal_add_test(branch_and_bound_test lrfcal_solvers)
+lrfcal_add_test(network_test lrfcal_solvers)
 
 # Plots: read back with cairo to check sizes and colours.
 lrfcal_add_test(plot_test lrfcal_plot PkgConfig::CAIRO)

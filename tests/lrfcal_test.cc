@@ -56,5 +56,21 @@ TEST_F(LrfcalHeader, TheMapOverloadIsTheIndexOverload) {
   EXPECT_EQ(from_index.candidates.size(), from_map.candidates.size());
 }
 
+TEST_F(LrfcalHeader, CalibrateNetworkIsPublicToo) {
+  const MapIndex index(map_, MapIndexOptions());
+  NetworkSensor sensor;
+  sensor.name = "lrf1";
+  sensor.scans = scans_;
+  sensor.model = model_;
+  sensor.guess = guess_;
+  const NetworkResult result =
+      CalibrateNetwork(index, {sensor}, NetworkOptions());
+  ASSERT_EQ(result.sensors.size(), 1u);
+  EXPECT_EQ(result.sensors[0].status, SensorStatus::kOk)
+      << result.sensors[0].reason;
+  EXPECT_TRUE(test::PosesNear(truth_, result.sensors[0].calibration->pose, 0.01,
+                              DegToRad(0.1)));
+}
+
 }  // namespace
 }  // namespace lrfcal

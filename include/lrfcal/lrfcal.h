@@ -60,6 +60,13 @@
 //   direction that cannot be known), 'ambiguous' with every fitting pose in
 //   'candidates' (best first), 'scenario', 'method', 'notes', 'timings'.
 //
+// - CalibrateNetwork(index, sensors, options) -> NetworkResult: many
+//   sensors on one map at once, sharing one MapIndex, each NetworkSensor
+//   with its name, scans (in memory or a file), model and guess; every
+//   sensor gets a status (ok, ambiguous, degenerate, failed with its
+//   reason), and one sensor's unreadable file or failed fit never stops
+//   the others (solvers/network.h).
+//
 // Errors: a bad file or a bad argument throws lrfcal::InputError
 // (core/error.h), whose what() is one line "file:line: problem". A fit that
 // fails is not an exception: see 'converged', 'bad_fit' and 'reason'. A
@@ -80,5 +87,6 @@
 #include "core/sensor_model.h"
 #include "core/simulator.h"
 #include "solvers/calibrate.h"
+#include "solvers/network.h"
 
 #endif  // LRFCAL_LRFCAL_H_

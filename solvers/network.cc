@@ -1,0 +1,151 @@
+#include "solvers/network.h"
+
+#include <glog/logging.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <exception>
+#include <mutex>
+#include <set>
+
+#include "core/error.h"
+#include "solvers/parallel.h"
+
+namespace lrfcal {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double SecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// A pose needs this many beams near walls (as Calibrate's kMinBeams).
+constexpr int kMinBeams = 3;
+
+// Reads what 'sensor' lacks and calibrates it; every failure is data.
+NetworkSensorResult CalibrateOne(const MapIndex& index,
+                                 const NetworkSensor& sensor,
+                                 const CalibrationOptions& options) {
+  const Clock::time_point start = Clock::now();
+  NetworkSensorResult out;
+  out.name = sensor.name;
+  out.scans_path = sensor.scans_path;
+  out.guess = sensor.guess;
+  try {
+    out.model =
+        sensor.model ? *sensor.model : LoadSensorModel(sensor.model_name);
+    const Scans scans =
+        sensor.scans ? *sensor.scans : LoadScans(sensor.scans_path);
+    CheckScansAgainstModel(scans, *out.model, sensor.scans_path);
+    out.calibration =
+        Calibrate(index, scans, *out.model, sensor.guess, options);
+    out.status = StatusOf(*out.calibration, &out.reason);
+  } catch (const InputError& e) {
+    out.status = SensorStatus::kFailed;
+    out.reason = e.what();
+  } catch (const std::exception& e) {
+    // Out of memory on a huge file, say: still this sensor's alone.
+    out.status = SensorStatus::kFailed;
+    out.reason = std::string("error: ") + e.what();
+  }
+  out.runtime_s = SecondsSince(start);
+  return out;
+}
+
+}  // namespace
+
+const char* SensorStatusName(SensorStatus status) {
+  switch (status) {
+    case SensorStatus::kOk:
+      return "ok";
+    case SensorStatus::kAmbiguous:
+      return "ambiguous";
+    case SensorStatus::kDegenerate:
+      return "degenerate";
+    case SensorStatus::kFailed:
+      return "failed";
+  }
+  return "?";
+}
+
+bool NetworkOptions::IsValid(std::string* error) const {
+  if (num_threads < 0) {
+    if (error != nullptr) *error = "num_threads must be >= 0";
+    return false;
+  }
+  return calibration.IsValid(error);
+}
+
+int NetworkResult::Count(SensorStatus status) const {
+  return static_cast<int>(std::count_if(
+      sensors.begin(), sensors.end(),
+      [status](const NetworkSensorResult& s) { return s.status == status; }));
+}
+
+SensorStatus StatusOf(const CalibrationResult& result, std::string* reason) {
+  CHECK(reason != nullptr);
+  reason->clear();
+  if (result.beams_used < kMinBeams || result.inliers < kMinBeams) {
+    *reason = "no walls in view: " + result.reason;
+    return SensorStatus::kFailed;
+  }
+  if (!result.converged) {
+    *reason = "not converged: " + result.reason;
+    return SensorStatus::kFailed;
+  }
+  if (result.bad_fit) {
+    char text[200];
+    std::snprintf(text, sizeof(text),
+                  "bad fit: e_pp %.0f mm is many times the sensor's std (a "
+                  "bad guess, or the map does not match)",
+                  result.rms_error_m * 1e3);
+    *reason = text;
+    return SensorStatus::kFailed;
+  }
+  // Degenerate says more than ambiguous: along a corridor every position
+  // fits as well, and it says which direction is unknown.
+  if (result.degenerate) return SensorStatus::kDegenerate;
+  if (result.ambiguous) return SensorStatus::kAmbiguous;
+  return SensorStatus::kOk;
+}
+
+NetworkResult CalibrateNetwork(const MapIndex& index,
+                               const std::vector<NetworkSensor>& sensors,
+                               const NetworkOptions& options) {
+  std::string error;
+  CHECK(options.IsValid(&error)) << error;
+  std::set<std::string> names;
+  for (const NetworkSensor& s : sensors) {
+    CHECK(names.insert(s.name).second)
+        << "sensor name '" << s.name << "' given twice";
+  }
+  const Clock::time_point start = Clock::now();
+  const int n = static_cast<int>(sensors.size());
+  const int threads = ResolveThreads(options.num_threads);
+  // Sensors first (they are independent, and scale best); each gets an
+  // equal share of the threads left over for its searches.
+  const int outer = std::max(1, std::min(threads, n));
+  CalibrationOptions calibration = options.calibration;
+  calibration.num_threads = std::max(1, threads / outer);
+  calibration.progress = nullptr;
+
+  NetworkResult result;
+  result.sensors.resize(sensors.size());
+  result.num_threads = threads;
+  result.threads_per_sensor = calibration.num_threads;
+  std::mutex progress_mutex;
+  int done = 0;
+  ParallelFor(n, outer, [&](int i) {
+    result.sensors[i] = CalibrateOne(index, sensors[i], calibration);
+    if (options.progress) {
+      std::lock_guard<std::mutex> lock(progress_mutex);
+      options.progress(++done, n);
+    }
+  });
+  result.runtime_s = SecondsSince(start);
+  return result;
+}
+
+}  // namespace lrfcal
