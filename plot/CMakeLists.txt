@@ -1,5 +1,6 @@
 add_library(lrfcal_plot
   calibration_plot.cc
+  network_plot.cc
   plot.cc
 )
 # cairo stays out of the headers (plot.h declares cairo_t only), so it is a

@@ -679,6 +679,38 @@ void PlotView::DrawFeatures(const Pose2& T_map_sensor,
   End();
 }
 
+void PlotView::DrawCross(const Eigen::Vector2d& p_map, const Rgb& colour,
+                         double half_px) {
+  const Eigen::Vector2d p = ToPixel(p_map);
+  Begin();
+  cairo_set_line_cap(cr_, CAIRO_LINE_CAP_ROUND);
+  cairo_move_to(cr_, p.x() - half_px, p.y() - half_px);
+  cairo_line_to(cr_, p.x() + half_px, p.y() + half_px);
+  cairo_move_to(cr_, p.x() - half_px, p.y() + half_px);
+  cairo_line_to(cr_, p.x() + half_px, p.y() - half_px);
+  cairo_set_source_rgb(cr_, 1, 1, 1);
+  cairo_set_line_width(cr_, 5.5);
+  cairo_stroke_preserve(cr_);
+  SetColour(cr_, colour);
+  cairo_set_line_width(cr_, 2.8);
+  cairo_stroke(cr_);
+  End();
+}
+
+void PlotView::DrawPoints(const std::vector<Eigen::Vector2d>& points_map,
+                          const Rgb& colour, double radius_px) {
+  if (points_map.empty()) return;
+  Begin();
+  for (const Eigen::Vector2d& m : points_map) {
+    const Eigen::Vector2d p = ToPixel(m);
+    cairo_new_sub_path(cr_);
+    cairo_arc(cr_, p.x(), p.y(), radius_px, 0.0, 2.0 * M_PI);
+  }
+  SetColour(cr_, colour);
+  cairo_fill(cr_);
+  End();
+}
+
 void PlotView::DrawLabel(const Eigen::Vector2d& p_map, const std::string& text,
                          const Rgb& colour, const Eigen::Vector2d& offset_px) {
   const Eigen::Vector2d p = ToPixel(p_map) + offset_px;

@@ -157,6 +157,13 @@ class PlotView {
   // The segments (thick lines) and vertices (squares) of a scan's features,
   // in the sensor frame, moved by 'T_map_sensor'.
   void DrawFeatures(const Pose2& T_map_sensor, const ScanFeatures& features);
+  // A cross ('x') of half-width 'half_px' at 'p_map', with a white halo:
+  // a sensor that failed, where it was guessed to be.
+  void DrawCross(const Eigen::Vector2d& p_map, const Rgb& colour,
+                 double half_px = 7.0);
+  // Dots of 'radius_px' at 'points_map' (beam end points of an overview).
+  void DrawPoints(const std::vector<Eigen::Vector2d>& points_map,
+                  const Rgb& colour, double radius_px = 1.7);
   // 'text' at 'p_map', offset by 'offset_px' (pixels, x right, y down).
   void DrawLabel(const Eigen::Vector2d& p_map, const std::string& text,
                  const Rgb& colour,

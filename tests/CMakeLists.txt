@@ -49,6 +49,7 @@ lrfcal_add_test(network_test lrfcal_solvers)
 # Plots: read back with cairo to check sizes and colours.
 lrfcal_add_test(plot_test lrfcal_plot PkgConfig::CAIRO)
 lrfcal_add_test(calibration_plot_test lrfcal_plot PkgConfig::CAIRO)
+lrfcal_add_test(network_plot_test lrfcal_plot PkgConfig::CAIRO)
 lrfcal_add_test(experiment_test lrfcal_experiments)
 
 # The public header through lrfcal::lrfcal, in this tree.
