@@ -17,6 +17,8 @@
 #include <string>
 #include <vector>
 
+#include "apps/network_config.h"
+#include "apps/network_report.h"
 #include "apps/report.h"
 #include "core/error.h"
 #include "core/file_io.h"
@@ -31,8 +33,10 @@
 #include "experiments/experiment.h"
 #include "features/features.h"
 #include "plot/calibration_plot.h"
+#include "plot/network_plot.h"
 #include "plot/plot.h"
 #include "solvers/calibrate.h"
+#include "solvers/network.h"
 
 DEFINE_string(map, "",
               "Map file: .csv/.txt (x1,y1,x2,y2 in metres a line), .dxf (CAD) "
@@ -46,7 +50,8 @@ DEFINE_string(sensor, "sim180",
 DEFINE_string(out, "",
               "calibrate: JSON report to write. simulate: scans CSV to write. "
               "features: JSON of the segments and vertices. experiment: "
-              "folder for <name>.md, .csv and plots.");
+              "folder for <name>.md, .csv and plots. network: JSON report "
+              "of every sensor.");
 DEFINE_string(pose, "",
               "simulate: true pose X,Y,THETA_DEG (m, m, degrees). crlb: the "
               "sensor's planned pose.");
@@ -70,7 +75,8 @@ DEFINE_string(
     "vertex, with fallbacks), or one forced alone: icp, sweep, voting, "
     "vertex, grid, bnb.");
 DEFINE_int32(threads, 0,
-             "calibrate: threads for the searches (0: every core).");
+             "calibrate: threads for the searches (0: every core). "
+             "network: threads in all, shared by the sensors.");
 DEFINE_string(preset, "sensor",
               "features: thresholds: 'sensor' (derived from --sensor), "
               "'simulation' or 'field' (the paper's presets).");
@@ -94,6 +100,12 @@ DEFINE_int32(trials, 0,
 DEFINE_string(maps_dir, "",
               "experiment: folder of the shipped maps (default: "
               "experiments/maps of the source tree).");
+DEFINE_string(config, "",
+              "network: the network's YAML file: the map, and each sensor's "
+              "name, scans, model and optional guess (README).");
+DEFINE_string(plot_dir, "",
+              "network: folder (created if missing) for a plot per sensor, "
+              "<name>.png, and the overview of them all, network.png.");
 DEFINE_string(truth, "",
               "calibrate: true pose X,Y,THETA_DEG when known (simulated "
               "scans): the errors are printed and reported.");
@@ -286,6 +298,94 @@ int RunCalibrate() {
   return kExitOk;
 }
 
+// Every sensor of a network, several at once. A sensor that fails is a
+// row of the report and the table; only a config or a map that cannot be
+// used is bad input.
+int RunNetwork() {
+  const std::string config_path = RequiredFlag("config", FLAGS_config);
+  if (FLAGS_threads < 0) FlagError("threads", "must be >= 0");
+  const NetworkConfig config = LoadNetworkConfig(config_path);
+  // The plots' folder, before minutes of calibrations rather than after.
+  const std::filesystem::path plot_dir(FLAGS_plot_dir);
+  constexpr const char* kOverview = "network";
+  if (!FLAGS_plot_dir.empty()) {
+    for (size_t i = 0; i < config.sensors.size(); ++i) {
+      if (config.sensors[i].name == kOverview) {
+        throw InputError(config.path, config.sensor_lines[i],
+                         "a sensor named 'network' would overwrite "
+                         "--plot_dir's overview network.png: rename it");
+      }
+    }
+    std::error_code error;
+    std::filesystem::create_directories(plot_dir, error);
+    if (!std::filesystem::is_directory(plot_dir)) {
+      FlagError("plot_dir", "cannot create the folder '" + FLAGS_plot_dir +
+                                "'" + (error ? ": " + error.message() : ""));
+    }
+  }
+  const Map map = LoadMap(config.map_path);
+  NetworkOptions options;
+  options.calibration = config.options;
+  options.num_threads = FLAGS_threads;
+  if (isatty(fileno(stderr))) {
+    options.progress = [](int done, int total) {
+      std::fprintf(stderr, "\rsensors %d/%d%s", done, total,
+                   done == total ? "\n" : "");
+    };
+  }
+  const MapIndex index(map, options.calibration.map_index);
+  const NetworkResult result = CalibrateNetwork(index, config.sensors, options);
+
+  if (!FLAGS_out.empty()) {
+    WriteFileAtomically(FLAGS_out,
+                        NetworkReport(config, result).dump(2) + "\n");
+  }
+  if (!FLAGS_plot_dir.empty()) {
+    for (size_t i = 0; i < result.sensors.size(); ++i) {
+      const NetworkSensor& sensor = config.sensors[i];
+      const NetworkSensorResult& s = result.sensors[i];
+      // A sensor that failed before its fit gets a plot too: the map, its
+      // guess and why.
+      CalibrationResult failed;
+      if (!s.calibration) {
+        failed.scenario = ScenarioOf(sensor.guess);
+        failed.reason = s.reason;
+      }
+      CalibrationPlotContext plot_context;
+      plot_context.guess = sensor.guess;
+      plot_context.title = "lrfcal network: " + s.name + " (" +
+                           SensorStatusName(s.status) +
+                           "): " + sensor.scans_path + " (" +
+                           (s.model ? s.model->name : sensor.model_name) +
+                           ") on " + config.map_path;
+      PlotCalibration(map, s.calibration ? *s.calibration : failed,
+                      plot_context, PlotOptions())
+          .Write((plot_dir / (s.name + ".png")).string());
+    }
+    NetworkPlotContext overview;
+    overview.title =
+        "lrfcal network: " + config.path + " on " + config.map_path;
+    PlotNetwork(map, result, overview, PlotOptions())
+        .Write((plot_dir / (std::string(kOverview) + ".png")).string());
+  }
+  std::printf(
+      "lrfcal network: %zu sensors on %s: %d ok, %d ambiguous, %d "
+      "degenerate, %d failed; %.2f s on %d thread%s\n",
+      result.sensors.size(), config.map_path.c_str(),
+      result.Count(SensorStatus::kOk), result.Count(SensorStatus::kAmbiguous),
+      result.Count(SensorStatus::kDegenerate),
+      result.Count(SensorStatus::kFailed), result.runtime_s, result.num_threads,
+      result.num_threads == 1 ? "" : "s");
+  std::printf("%s", NetworkSummaryTable(result).c_str());
+  if (!FLAGS_out.empty()) std::printf("  report    %s\n", FLAGS_out.c_str());
+  if (!FLAGS_plot_dir.empty()) {
+    std::printf("  plots     %s/<name>.png, overview %s\n",
+                FLAGS_plot_dir.c_str(),
+                (plot_dir / (std::string(kOverview) + ".png")).c_str());
+  }
+  return kExitOk;
+}
+
 // The Cramer-Rao bound for a sensor placement, before installing it.
 int RunCrlb() {
   const Map map = LoadMap(RequiredFlag("map", FLAGS_map));
@@ -470,6 +570,10 @@ const std::vector<Command>& Commands() {
        {"scans", "sensor", "preset", "cluster_m", "split_m", "slope_deg",
         "proximity_m", "out"},
        RunFeatures},
+      {"network",
+       "calibrate every sensor of a network (a YAML config), in parallel",
+       {"config", "out", "plot_dir", "threads"},
+       RunNetwork},
       {"simulate",
        "simulate sweeps of a sensor at a pose (paper section 4.1)",
        {"map", "pose", "sensor", "scans", "seed", "wall_reflectivity", "out"},
@@ -487,7 +591,8 @@ void PrintUsage() {
   std::printf(
       "\n'lrfcal <command> --help' lists a command's flags.\n"
       "exit codes: 0 a pose (read its ambiguous/degenerate flags); 1 ran, but "
-      "the fit failed; 2 bad input.\n");
+      "the fit failed; 2 bad input. network: 0 once every sensor ran (each "
+      "has its status), 2 when its config or map is unusable.\n");
 }
 
 void PrintCommandHelp(const Command& command) {

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -297,6 +298,114 @@ TEST(LrfcalCli, ReadsDxfMapsAndYamlSensorModels) {
   EXPECT_NE(run.err.find(bad + ":2: std_m: must be in (0, 10]"),
             std::string::npos)
       << run.err;
+}
+
+// A network of two sensors and a dead one: the run completes (exit 0), the
+// dead sensor's status says it failed and why, and every sensor is in the
+// report and has a plot. A config that cannot be used exits 2.
+TEST(LrfcalCli, NetworkReportsEverySensorAndExits0WithAFailedOne) {
+  const std::string dir = TempDir() + "/network";
+  ASSERT_EQ(std::system(("mkdir -p " + dir + "/scans").c_str()), 0);
+  WriteTemp("network/room.csv", kRoom);
+  ASSERT_EQ(Lrfcal("simulate --map=" + dir + "/room.csv --pose=4,3,30 " +
+                   "--scans=2 --out=" + dir + "/scans/a.csv")
+                .exit_code,
+            0);
+  ASSERT_EQ(Lrfcal("simulate --map=" + dir + "/room.csv --pose=8.3,2.7,140 " +
+                   "--scans=2 --seed=2 --out=" + dir + "/scans/b.csv")
+                .exit_code,
+            0);
+  WriteTemp("network/scans/dead.csv",
+            "scan,angle_deg,range_m\n0,-90,nan\n0,0,nan\n0,90,0\n");
+  const std::string config =
+      WriteTemp("network/net.yaml",
+                "map: room.csv\n"
+                "sensors:\n"
+                "  - name: a\n    scans: scans/a.csv\n    model: sim180\n"
+                "    guess: {x: 4.5, y: 2.6, theta_deg: 24}\n"
+                "  - name: dead\n    scans: scans/dead.csv\n    model: sim180\n"
+                "    guess: {x: 6, y: 4}\n"
+                "  - name: b\n    scans: scans/b.csv\n    model: sim180\n"
+                "    guess: {x: 8, y: 3}\n");
+  const std::string report = dir + "/report.json";
+  const std::string plots = dir + "/plots";
+  CommandRun run = Lrfcal("network --config=" + config + " --out=" + report +
+                          " --plot_dir=" + plots + " --threads=2");
+  ASSERT_EQ(run.exit_code, 0) << run.err << run.out;
+  EXPECT_NE(run.out.find("2 ok, 0 ambiguous, 0 degenerate, 1 failed"),
+            std::string::npos)
+      << run.out;
+  EXPECT_NE(run.out.find("dead failed: " + dir +
+                         "/scans/dead.csv: no valid returns in any sweep"),
+            std::string::npos)
+      << run.out;
+  const nlohmann::json j = nlohmann::json::parse(ReadAll(report));
+  ASSERT_EQ(j["sensors"].size(), 3u);
+  EXPECT_EQ(j["summary"]["failed"], 1);
+  const std::vector<std::string> names = {"a", "dead", "b"};
+  for (size_t i = 0; i < names.size(); ++i) {
+    const nlohmann::json& s = j["sensors"][i];
+    EXPECT_EQ(s["name"], names[i]);
+    for (const char* key :
+         {"status", "pose", "std", "e_pp_mm", "scenario", "method", "reason"}) {
+      EXPECT_TRUE(s.contains(key)) << names[i] << ": " << key;
+    }
+    EXPECT_EQ(ReadAll(plots + "/" + names[i] + ".png").rfind("\x89PNG", 0), 0u)
+        << names[i];
+  }
+  EXPECT_EQ(ReadAll(plots + "/network.png").rfind("\x89PNG", 0), 0u);
+  const nlohmann::json& a = j["sensors"][0];
+  EXPECT_EQ(a["status"], "ok");
+  EXPECT_EQ(a["scenario"], "A");
+  EXPECT_NEAR(a["pose"]["x"].get<double>(), 4.0, 0.02);
+  EXPECT_NEAR(a["pose"]["theta_deg"].get<double>(), 30.0, 0.2);
+  // The calibrate report's detail, too.
+  EXPECT_TRUE(a.contains("candidates") && a.contains("crlb")) << a.dump();
+  const nlohmann::json& dead = j["sensors"][1];
+  EXPECT_EQ(dead["status"], "failed");
+  EXPECT_NE(dead["reason"].get<std::string>().find("no valid returns"),
+            std::string::npos);
+  EXPECT_TRUE(dead["pose"].is_null());
+  EXPECT_EQ(dead["scenario"], "B");
+  EXPECT_EQ(j["sensors"][2]["status"], "ok");
+  EXPECT_EQ(j["sensors"][2]["scenario"], "B");
+  EXPECT_NEAR(j["sensors"][2]["pose"]["y"].get<double>(), 2.7, 0.02);
+
+  // gflags reads --plot-dir as --plot_dir; one thread, the same poses.
+  const std::string report1 = dir + "/report1.json";
+  CommandRun serial =
+      Lrfcal("network --config=" + config + " --out=" + report1 +
+             " --plot-dir=" + dir + "/plots1" + " --threads=1");
+  ASSERT_EQ(serial.exit_code, 0) << serial.err;
+  EXPECT_EQ(ReadAll(dir + "/plots1/network.png").rfind("\x89PNG", 0), 0u);
+  const nlohmann::json j1 = nlohmann::json::parse(ReadAll(report1));
+  for (size_t i = 0; i < names.size(); ++i) {
+    EXPECT_EQ(j1["sensors"][i]["pose"], j["sensors"][i]["pose"]) << names[i];
+  }
+
+  // The config itself unusable: exit 2, one line naming file and line.
+  const std::string broken =
+      WriteTemp("network/broken.yaml",
+                "map: room.csv\nsensors:\n  - name: a\n    scans: scans/a.csv\n"
+                "    model: sim180\n    guess: {x: four}\n");
+  CommandRun bad =
+      Lrfcal("network --config=" + broken + " --out=" + dir + "/broken.json");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_EQ(Lines(bad.err), 1) << bad.err;
+  EXPECT_NE(bad.err.find(broken + ":6: x 'four' is not a number"),
+            std::string::npos)
+      << bad.err;
+  EXPECT_TRUE(ReadAll(dir + "/broken.json").empty());
+  // No map, nothing can run: exit 2 too.
+  const std::string no_map = WriteTemp(
+      "network/no_map.yaml",
+      "map: missing.csv\nsensors:\n  - name: a\n    scans: scans/a.csv\n"
+      "    model: sim180\n");
+  CommandRun map = Lrfcal("network --config=" + no_map);
+  EXPECT_EQ(map.exit_code, 2);
+  EXPECT_NE(map.err.find(dir + "/missing.csv"), std::string::npos) << map.err;
+  EXPECT_EQ(Lrfcal("network").exit_code, 2);  // --config is required
+  EXPECT_EQ(Lrfcal("network --config=" + config + " --x=1").exit_code, 2);
 }
 
 }  // namespace

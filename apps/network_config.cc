@@ -1,0 +1,139 @@
+#include "apps/network_config.h"
+
+#include <cctype>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "core/error.h"
+#include "core/internal/yaml_reader.h"
+#include "core/pose2.h"
+#include "core/sensor_model.h"
+#include "solvers/refiner.h"
+
+namespace lrfcal {
+namespace {
+
+bool EndsWith(const std::string& text, const std::string& suffix) {
+  return text.size() >= suffix.size() &&
+         text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+// 'path' as seen from the working folder, 'path' being relative to 'dir'
+// (the config's folder) unless absolute.
+std::string Resolve(const std::filesystem::path& dir, const std::string& path) {
+  const std::filesystem::path p(path);
+  if (p.is_absolute() || dir.empty()) return p.lexically_normal().string();
+  return (dir / p).lexically_normal().string();
+}
+
+// A path value: present, a text, not empty.
+std::string PathValue(const internal::YamlMap& yaml, const char* key,
+                      const std::filesystem::path& dir) {
+  const std::string text = yaml.Text(key);
+  if (text.empty()) yaml.Fail(key, "is empty");
+  return Resolve(dir, text);
+}
+
+// Names become file names (--plot_dir writes <name>.png) and table cells.
+bool IsValidName(const std::string& name) {
+  if (name.empty() || name[0] == '.' || name.size() > 100) return false;
+  for (unsigned char c : name) {
+    if (!std::isalnum(c) && c != '_' && c != '-' && c != '.') return false;
+  }
+  return true;
+}
+
+InitialGuess ParseGuess(const internal::YamlMap& guess) {
+  guess.CheckKeys({"x", "y", "theta_deg"});
+  InitialGuess g;
+  if (guess.Has("x")) g.x = guess.Number("x");
+  if (guess.Has("y")) g.y = guess.Number("y");
+  if (guess.Has("theta_deg")) {
+    g.theta_rad = DegToRad(guess.Number("theta_deg"));
+  }
+  return g;
+}
+
+}  // namespace
+
+NetworkConfig ParseNetworkConfig(std::istream& in,
+                                 const std::string& file_name) {
+  const internal::YamlMap yaml(in, file_name);
+  yaml.CheckKeys({"map", "sensors", "loss", "method"});
+  const std::filesystem::path dir =
+      std::filesystem::path(file_name).parent_path();
+  NetworkConfig config;
+  config.path = file_name;
+  config.map_path = PathValue(yaml, "map", dir);
+  if (yaml.Has("loss")) {
+    const std::string loss = yaml.Text("loss");
+    if (!ParseLoss(loss, &config.options.refiner.loss)) {
+      yaml.Fail("loss", "'" + loss + "' is not one of huber, cauchy, none");
+    }
+  }
+  if (yaml.Has("method")) {
+    const std::string method = yaml.Text("method");
+    if (!ParseMethod(method, &config.options.method)) {
+      yaml.Fail("method",
+                "'" + method +
+                    "' is not one of auto, icp, sweep, voting, vertex, grid, "
+                    "bnb");
+    }
+  }
+  const std::vector<internal::YamlMap> entries = yaml.Mappings("sensors");
+  if (entries.empty()) yaml.Fail("sensors", "lists no sensor");
+  std::map<std::string, int> lines_by_name;
+  for (const internal::YamlMap& entry : entries) {
+    entry.CheckKeys({"name", "scans", "model", "guess"});
+    NetworkSensor sensor;
+    sensor.name = entry.Text("name");
+    if (!IsValidName(sensor.name)) {
+      entry.Fail("name", "'" + sensor.name +
+                             "' is not a sensor name (letters, digits, _ - "
+                             "and ., not first a '.'; at most 100)");
+    }
+    const auto [it, inserted] =
+        lines_by_name.emplace(sensor.name, entry.Line("name"));
+    if (!inserted) {
+      entry.Fail("name", "sensor '" + sensor.name +
+                             "' is named twice (first at line " +
+                             std::to_string(it->second) + ")");
+    }
+    sensor.scans_path = PathValue(entry, "scans", dir);
+    const std::string model = entry.Text("model");
+    if (EndsWith(model, ".yaml") || EndsWith(model, ".yml")) {
+      sensor.model_name = Resolve(dir, model);
+    } else {
+      try {
+        SensorModelByName(model);
+      } catch (const InputError&) {
+        entry.Fail("model", "'" + model +
+                                "' is neither a built-in model (sim180, "
+                                "urg04lx) nor a .yaml model file");
+      }
+      sensor.model_name = model;
+    }
+    if (entry.Has("guess")) sensor.guess = ParseGuess(entry.Mapping("guess"));
+    const std::string missing =
+        MissingGuessFor(config.options.method, sensor.guess);
+    if (!missing.empty()) {
+      const char* key = entry.Has("guess") ? "guess" : "name";
+      entry.Fail(key, std::string("method '") +
+                          MethodName(config.options.method) + "' needs " +
+                          missing + " in the guess of sensor '" + sensor.name +
+                          "'");
+    }
+    config.sensors.push_back(std::move(sensor));
+    config.sensor_lines.push_back(entry.line());
+  }
+  return config;
+}
+
+NetworkConfig LoadNetworkConfig(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, 0, "cannot open network config");
+  return ParseNetworkConfig(in, path);
+}
+
+}  // namespace lrfcal
