@@ -36,6 +36,16 @@ demo: deps
 	  --plot=demo/plot.png
 	@echo "report: demo/result.json, plot: demo/plot.png"
 
+# Calibrates the four sensors of experiments/network/network.yaml at once;
+# one has no valid return and fails alone, the others find their poses.
+.PHONY: network-demo
+network-demo: deps
+	$(MAKE) build
+	@mkdir -p demo
+	$(LRFCAL) network --config=experiments/network/network.yaml \
+	  --out=demo/network.json --plot_dir=demo/network
+	@echo "report: demo/network.json, plots: demo/network/<name>.png and demo/network/network.png"
+
 test: deps
 	$(MAKE) build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
