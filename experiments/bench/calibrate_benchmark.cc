@@ -11,43 +11,22 @@
 
 #include <benchmark/benchmark.h>
 
-#include <algorithm>
-#include <cmath>
-#include <memory>
 #include <random>
 #include <string>
 #include <vector>
 
 #include "core/map.h"
 #include "core/map_index.h"
-#include "core/simulator.h"
+#include "experiments/bench/bench_cases.h"
 #include "solvers/calibrate.h"
 
 namespace lrfcal {
 namespace {
 
-constexpr int kDatasets = 20;
-
-struct Case {
-  std::string map_name;
-  Pose2 truth;
-  Pose2 guess;
-};
-
-const std::vector<Case>& Cases() {
-  // Table 1's simulated poses and scenario A guesses.
-  static const std::vector<Case> cases = {
-      {"asymmetric", Pose2(75.0, 0.0, DegToRad(90.0)),
-       Pose2(73.55, -5.28, DegToRad(73.0))},
-      {"iter_basement", Pose2(33.75, 1.0, DegToRad(90.0)),
-       Pose2(32.75, 2.0, DegToRad(80.0))},
-  };
-  return cases;
-}
-
-std::string MapPath(const std::string& name) {
-  return std::string(LRFCAL_SOURCE_DIR) + "/experiments/maps/" + name + ".csv";
-}
+using bench::Case;
+using bench::Cases;
+using bench::kDatasets;
+using bench::MapPath;
 
 void BM_ScenarioA(benchmark::State& state, const Case& c, int sweeps,
                   Correspondence correspondence, bool verify_guess) {
@@ -58,47 +37,25 @@ void BM_ScenarioA(benchmark::State& state, const Case& c, int sweeps,
   options.refiner.residual = correspondence;
   options.verify_guess = verify_guess;
   const MapIndex index(map, options.map_index);
-  std::vector<Scans> datasets;
-  for (int k = 0; k < kDatasets; ++k) {
-    SimulatorOptions sim;
-    sim.num_scans = sweeps;
-    sim.seed = 1000 + k;
-    datasets.push_back(Simulate(map, c.truth, model, sim));
-  }
-  InitialGuess guess;
-  guess.x = c.guess.x();
-  guess.y = c.guess.y();
-  guess.theta_rad = c.guess.theta();
+  const std::vector<Scans> datasets =
+      bench::SimulateDatasets(map, c, model, sweeps);
+  const InitialGuess guess = bench::GuessOf(c);
 
-  std::vector<double> position_errors(kDatasets), heading_errors(kDatasets);
+  bench::DatasetErrors errors(c.truth);
   int converged = 0, runs = 0;
-  size_t next = 0;
+  int next = 0;
   for (auto _ : state) {
     const CalibrationResult result =
         Calibrate(index, datasets[next], model, guess, options);
     benchmark::DoNotOptimize(result.pose);
     state.PauseTiming();
-    const PoseError e = ComparePoses(c.truth, result.pose);
-    position_errors[next] = e.position_m;
-    heading_errors[next] = e.heading_rad;
+    errors.Record(next, result.pose);
     converged += result.converged ? 1 : 0;
     ++runs;
     next = (next + 1) % kDatasets;
     state.ResumeTiming();
   }
-  const int n = std::min<int>(runs, kDatasets);
-  auto rms = [n](const std::vector<double>& v) {
-    double s = 0.0;
-    for (int i = 0; i < n; ++i) s += v[i] * v[i];
-    return std::sqrt(s / n);
-  };
-  state.counters["rms_err_mm"] = rms(position_errors) * 1e3;
-  state.counters["max_err_mm"] =
-      *std::max_element(position_errors.begin(), position_errors.begin() + n) *
-      1e3;
-  state.counters["rms_err_deg"] = RadToDeg(rms(heading_errors));
-  state.counters["max_err_deg"] = RadToDeg(
-      *std::max_element(heading_errors.begin(), heading_errors.begin() + n));
+  errors.SetCounters(&state);
   state.counters["converged_pct"] = 100.0 * converged / runs;
 }
 
