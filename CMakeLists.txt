@@ -21,8 +21,9 @@ find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(Ceres REQUIRED)
 find_package(gflags REQUIRED)
 find_package(glog REQUIRED)
-# Only the kd-tree is used. PCL's registration or io components pull in
-# Debian's VTK config, which fails without MPI.
+# The library uses only the kd-tree. PCL's registration or io components
+# pull in Debian's VTK config, which fails without MPI; experiments/ finds
+# registration (MPI first) for the peer benchmark alone.
 find_package(PCL REQUIRED COMPONENTS common kdtree)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)

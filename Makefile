@@ -40,6 +40,7 @@ test: deps
 bench: deps
 	$(MAKE) build
 	$(BUILD_DIR)/experiments/lrfcal_bench
+	$(BUILD_DIR)/experiments/lrfcal_peer_bench
 
 format:
 	clang-format -i $$(git ls-files '*.h' '*.cc')

@@ -9,3 +9,25 @@ target_compile_definitions(lrfcal_scenario_study PRIVATE LRFCAL_SOURCE_DIR="${PR
 add_executable(lrfcal_accuracy_study accuracy_study.cc)
 target_link_libraries(lrfcal_accuracy_study PRIVATE lrfcal_solvers gflags)
 target_compile_definitions(lrfcal_accuracy_study PRIVATE LRFCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# lrfcal against the ICP of PCL and, when found, MRPT. Only this benchmark
+# links PCL's registration: that component pulls in Debian's VTK config,
+# which needs MPI's targets, so MPI is looked for first.
+find_package(MPI)
+find_package(PCL REQUIRED COMPONENTS registration)
+add_executable(lrfcal_peer_bench bench/peer_benchmark.cc)
+target_link_libraries(lrfcal_peer_bench PRIVATE lrfcal_solvers benchmark::benchmark ${PCL_REGISTRATION_LIBRARIES})
+target_compile_definitions(lrfcal_peer_bench PRIVATE LRFCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# GCC 12's false -Warray-bounds in Eigen's float umeyama, which PCL's ICP
+# instantiates (GCC bug 106247, Eigen issue 2506).
+target_compile_options(lrfcal_peer_bench PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-array-bounds>)
+# MRPT is big and optional (scripts/install_deps.sh installs it only with
+# LRFCAL_WITH_MRPT=1); MRPT 2 has one CMake package per module.
+find_package(mrpt-slam QUIET)
+if(mrpt-slam_FOUND)
+  message(STATUS "lrfcal_peer_bench: with MRPT ${mrpt-slam_VERSION} (mrpt::slam::CICP)")
+  target_link_libraries(lrfcal_peer_bench PRIVATE mrpt::slam)
+  target_compile_definitions(lrfcal_peer_bench PRIVATE LRFCAL_WITH_MRPT)
+else()
+  message(STATUS "lrfcal_peer_bench: MRPT not found, built without mrpt::slam::CICP (LRFCAL_WITH_MRPT=1 scripts/install_deps.sh installs it)")
+endif()
