@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian packages lrfcal needs, skipping those already present.
 # Runs apt-get update once, and only when something is missing.
+# LRFCAL_WITH_MRPT=1 also installs MRPT, which only the peer benchmark uses
+# (mrpt::slam::CICP); it is big, so not by default.
 set -euo pipefail
 
 packages=(
@@ -9,6 +11,9 @@ packages=(
   libpcl-dev libgtest-dev libbenchmark-dev
   nlohmann-json3-dev  # JSON reports
 )
+if [ "${LRFCAL_WITH_MRPT:-0}" = "1" ]; then
+  packages+=(libmrpt-dev)
+fi
 
 missing=()
 for p in "${packages[@]}"; do
