@@ -19,13 +19,14 @@
 // kd-tree (ours, PCL's, MRPT's) is built once before the timing; the
 // preprocessing and the scan's point cloud are timed for every scan.
 //
-// The benchmark's time is the peer's (manual time). Counters: 'lrfcal_ms'
-// Calibrate's mean time; 'time_ratio' the peer's total time over lrfcal's;
-// the peer's errors ('rms_err_mm', 'max_err_mm', 'rms_err_deg',
-// 'max_err_deg') and lrfcal's ('lrfcal_...') against the truth, over the
-// data sets; 'converged_pct' the peer stopping on its own tolerance before
-// its iteration cap; 'iterations' its mean ICP iterations, beside lrfcal's
-// 'lrfcal_icp_iterations'.
+// The benchmark's times (wall and CPU) are the peer's: lrfcal's runs are
+// paused out. Counters: 'lrfcal_ms' Calibrate's mean wall time;
+// 'time_ratio' the peer's total wall time over lrfcal's, both measured in
+// the same iterations; the peer's errors ('rms_err_mm', 'max_err_mm',
+// 'rms_err_deg', 'max_err_deg') and lrfcal's ('lrfcal_...') against the
+// truth, over the data sets; 'converged_pct' the peer stopping on its own
+// tolerance before its iteration cap; 'iterations' its mean ICP
+// iterations, beside lrfcal's 'lrfcal_icp_iterations'.
 //
 //   make bench   (or build/experiments/lrfcal_peer_bench, which takes
 //                 --benchmark_filter=...)
@@ -253,19 +254,20 @@ void BM_Peer(benchmark::State& state, const Case& c, int sweeps) {
   int converged = 0, peer_iterations = 0, lrfcal_iterations = 0, runs = 0;
   int next = 0;
   for (auto _ : state) {
+    state.PauseTiming();  // the benchmark times the peer alone
     auto start = std::chrono::steady_clock::now();
     const CalibrationResult ours =
         Calibrate(index, datasets[next], model, guess, options);
     benchmark::DoNotOptimize(ours.pose);
     lrfcal_seconds += SecondsSince(start);
+    state.ResumeTiming();
 
     start = std::chrono::steady_clock::now();
     const PeerResult theirs = run_peer(datasets[next]);
     benchmark::DoNotOptimize(theirs.pose);
-    const double seconds = SecondsSince(start);
-    state.SetIterationTime(seconds);
-    peer_seconds += seconds;
+    peer_seconds += SecondsSince(start);
 
+    state.PauseTiming();
     lrfcal_errors.Record(next, ours.pose);
     peer_errors.Record(next, theirs.pose);
     converged += theirs.converged ? 1 : 0;
@@ -273,6 +275,7 @@ void BM_Peer(benchmark::State& state, const Case& c, int sweeps) {
     lrfcal_iterations += ours.icp_iterations;
     ++runs;
     next = (next + 1) % kDatasets;
+    state.ResumeTiming();
   }
   peer_errors.SetCounters(&state);
   lrfcal_errors.SetCounters(&state, "lrfcal_");
@@ -291,9 +294,8 @@ void Register(const Case& c, int sweeps) {
                            Peer::kName;
   benchmark::RegisterBenchmark(name.c_str(), BM_Peer<Peer>, c, sweeps)
       ->Unit(benchmark::kMillisecond)
-      ->UseManualTime()
       ->Iterations(kDatasets)  // each data set once per repetition
-      ->Repetitions(3)
+      ->Repetitions(5)
       ->ReportAggregatesOnly(true);
 }
 
