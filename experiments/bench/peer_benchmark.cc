@@ -22,11 +22,12 @@
 // The benchmark's times (wall and CPU) are the peer's: lrfcal's runs are
 // paused out. Counters: 'lrfcal_ms' Calibrate's mean wall time;
 // 'time_ratio' the peer's total wall time over lrfcal's, both measured in
-// the same iterations; the peer's errors ('rms_err_mm', 'max_err_mm',
-// 'rms_err_deg', 'max_err_deg') and lrfcal's ('lrfcal_...') against the
-// truth, over the data sets; 'converged_pct' the peer stopping on its own
-// tolerance before its iteration cap; 'iterations' its mean ICP
-// iterations, beside lrfcal's 'lrfcal_icp_iterations'.
+// the same iterations; 'lrfcal_cpu_ms' and 'cpu_ratio' the same in
+// processor time, steadier on a shared machine; the peer's errors
+// ('rms_err_mm', 'max_err_mm', 'rms_err_deg', 'max_err_deg') and lrfcal's
+// ('lrfcal_...') against the truth, over the data sets; 'converged_pct' the
+// peer stopping on its own tolerance before its iteration cap; 'iterations' its
+// mean ICP iterations, beside lrfcal's 'lrfcal_icp_iterations'.
 //
 //   make bench   (or build/experiments/lrfcal_peer_bench, which takes
 //                 --benchmark_filter=...)
@@ -51,6 +52,7 @@
 #include <Eigen/Core>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -230,6 +232,11 @@ double SecondsSince(std::chrono::steady_clock::time_point start) {
       .count();
 }
 
+// Processor time of the process (every thread) since 'start'.
+double CpuSecondsSince(std::clock_t start) {
+  return static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC;
+}
+
 template <typename Peer>
 void BM_Peer(benchmark::State& state, const Case& c, int sweeps) {
   const Map map = LoadMap(MapPath(c.map_name));
@@ -251,20 +258,25 @@ void BM_Peer(benchmark::State& state, const Case& c, int sweeps) {
 
   bench::DatasetErrors peer_errors(c.truth), lrfcal_errors(c.truth);
   double peer_seconds = 0.0, lrfcal_seconds = 0.0;
+  double peer_cpu_seconds = 0.0, lrfcal_cpu_seconds = 0.0;
   int converged = 0, peer_iterations = 0, lrfcal_iterations = 0, runs = 0;
   int next = 0;
   for (auto _ : state) {
     state.PauseTiming();  // the benchmark times the peer alone
     auto start = std::chrono::steady_clock::now();
+    std::clock_t cpu_start = std::clock();
     const CalibrationResult ours =
         Calibrate(index, datasets[next], model, guess, options);
     benchmark::DoNotOptimize(ours.pose);
+    lrfcal_cpu_seconds += CpuSecondsSince(cpu_start);
     lrfcal_seconds += SecondsSince(start);
     state.ResumeTiming();
 
     start = std::chrono::steady_clock::now();
+    cpu_start = std::clock();
     const PeerResult theirs = run_peer(datasets[next]);
     benchmark::DoNotOptimize(theirs.pose);
+    peer_cpu_seconds += CpuSecondsSince(cpu_start);
     peer_seconds += SecondsSince(start);
 
     state.PauseTiming();
@@ -281,6 +293,8 @@ void BM_Peer(benchmark::State& state, const Case& c, int sweeps) {
   lrfcal_errors.SetCounters(&state, "lrfcal_");
   state.counters["lrfcal_ms"] = 1e3 * lrfcal_seconds / runs;
   state.counters["time_ratio"] = peer_seconds / lrfcal_seconds;
+  state.counters["lrfcal_cpu_ms"] = 1e3 * lrfcal_cpu_seconds / runs;
+  state.counters["cpu_ratio"] = peer_cpu_seconds / lrfcal_cpu_seconds;
   state.counters["converged_pct"] = 100.0 * converged / runs;
   state.counters["iterations"] = static_cast<double>(peer_iterations) / runs;
   state.counters["lrfcal_icp_iterations"] =
