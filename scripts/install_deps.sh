@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian packages lrfcal needs, skipping those already present.
 # Runs apt-get update once, and only when something is missing.
+# LRFCAL_WITH_MRPT=1 also installs MRPT, which only the peer benchmark uses
+# (mrpt::slam::CICP); it is big, so not by default.
 set -euo pipefail
 
 packages=(
@@ -12,6 +14,9 @@ packages=(
                             # drawing API; CMake finds cairo with pkg-config
   libyaml-cpp-dev     # sensor model files and ROS map_server maps are YAML
 )
+if [ "${LRFCAL_WITH_MRPT:-0}" = "1" ]; then
+  packages+=(libmrpt-dev)
+fi
 
 missing=()
 for p in "${packages[@]}"; do
