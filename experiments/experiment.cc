@@ -6,7 +6,9 @@
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
+#include <thread>
 
 #include "core/file_io.h"
 #include "experiments/studies.h"
@@ -85,6 +87,13 @@ const Experiment* FindExperiment(const std::string& name) {
 ExperimentReport RunExperiment(const Experiment& experiment,
                                const ExperimentOptions& options) {
   ExperimentReport report = experiment.run(options);
+  // Times mean little without the machine's load: these machines are shared.
+  double load[1] = {0.0};
+  if (getloadavg(load, 1) == 1) {
+    report.markdown +=
+        Format("\n_Times measured with a load average of %.1f on %u cores._\n",
+               load[0], std::thread::hardware_concurrency());
+  }
   if (!options.out_dir.empty()) {
     const std::string base = options.out_dir + "/" + experiment.name;
     WriteFileAtomically(base + ".md", report.markdown);
