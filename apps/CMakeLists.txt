@@ -1,10 +1,14 @@
-add_executable(lrfcal lrfcal_main.cc report.cc)
+add_executable(lrfcal lrfcal_main.cc)
 target_link_libraries(lrfcal PRIVATE lrfcal_solvers gflags nlohmann_json::nlohmann_json)
 target_link_libraries(lrfcal PRIVATE lrfcal_plot lrfcal_experiments)
-# lrfcal network: its report and table in the command, its config reader a
-# library of its own so that its tests link it (yaml-cpp: it reads with
-# core/internal/yaml_reader.h).
-target_sources(lrfcal PRIVATE network_report.cc)
+# lrfcal network: its config reader a library of its own so that its tests
+# link it (yaml-cpp: it reads with core/internal/yaml_reader.h).
 add_library(lrfcal_network_config network_config.cc)
 target_link_libraries(lrfcal_network_config PUBLIC lrfcal_solvers PRIVATE yaml-cpp)
 target_link_libraries(lrfcal PRIVATE lrfcal_network_config)
+# The reports (calibrate's and network's) and a network run's resume: a
+# library so that tests build reports as the command does, and compare them.
+add_library(lrfcal_report report.cc network_report.cc network_resume.cc)
+target_link_libraries(lrfcal_report PUBLIC lrfcal_network_config nlohmann_json::nlohmann_json)
+target_compile_definitions(lrfcal_report PRIVATE LRFCAL_VERSION="${PROJECT_VERSION}")
+target_link_libraries(lrfcal PRIVATE lrfcal_report)

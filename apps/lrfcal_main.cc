@@ -8,17 +8,21 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
 #include <iostream>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "apps/network_config.h"
 #include "apps/network_report.h"
+#include "apps/network_resume.h"
 #include "apps/report.h"
 #include "core/error.h"
 #include "core/file_io.h"
@@ -106,6 +110,10 @@ DEFINE_string(config, "",
 DEFINE_string(plot_dir, "",
               "network: folder (created if missing) for a plot per sensor, "
               "<name>.png, and the overview of them all, network.png.");
+DEFINE_bool(resume, false,
+            "network: keep the sensors that --out (and its progress file "
+            "<out>.partial) already has, finished and with unchanged "
+            "inputs, and run the rest.");
 DEFINE_string(truth, "",
               "calibrate: true pose X,Y,THETA_DEG when known (simulated "
               "scans): the errors are printed and reported.");
@@ -116,6 +124,43 @@ namespace {
 constexpr int kExitOk = 0;
 constexpr int kExitUntrusted = 1;  // ran, but the pose is not to be trusted
 constexpr int kExitBadInput = 2;
+// network: SIGINT or SIGTERM stopped it; the report holds what finished
+// (128 + SIGINT, as a shell reports a command that Ctrl-C ended).
+constexpr int kExitInterrupted = 130;
+
+// Set by the first SIGINT or SIGTERM of a network run. Lock-free, so a
+// signal handler may store to it.
+std::atomic<bool> interrupt_requested{false};
+static_assert(std::atomic<bool>::is_always_lock_free);
+
+extern "C" void RequestInterrupt(int) {
+  // Only this: async-signal-safe. SA_RESETHAND restored the default, so a
+  // second Ctrl-C ends the run at once.
+  interrupt_requested.store(true);
+}
+
+// Until destroyed, SIGINT and SIGTERM ask a network run to stop.
+class InterruptHandler {
+ public:
+  InterruptHandler() {
+    struct sigaction action = {};
+    action.sa_handler = RequestInterrupt;
+    action.sa_flags = SA_RESETHAND;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, &old_int_);
+    sigaction(SIGTERM, &action, &old_term_);
+  }
+  ~InterruptHandler() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  InterruptHandler(const InterruptHandler&) = delete;
+  InterruptHandler& operator=(const InterruptHandler&) = delete;
+
+ private:
+  struct sigaction old_int_ = {};
+  struct sigaction old_term_ = {};
+};
 
 // A bad flag value: reported like a bad file line.
 [[noreturn]] void FlagError(const std::string& flag,
@@ -334,22 +379,94 @@ int RunNetwork() {
                                 "'" + (error ? ": " + error.message() : ""));
     }
   }
+  if (FLAGS_resume && FLAGS_out.empty()) {
+    FlagError("resume", "needs --out, the report to resume");
+  }
   const Map map = LoadMap(config.map_path);
   NetworkOptions options;
   options.calibration = config.options;
   options.num_threads = FLAGS_threads;
+  const int n = static_cast<int>(config.sensors.size());
+  // What each sensor's result depends on, kept in the report for --resume.
+  std::vector<nlohmann::json> fingerprints;
+  if (!FLAGS_out.empty()) {
+    const std::string map_digest = FileDigest(config.map_path);
+    for (int i = 0; i < n; ++i) {
+      fingerprints.push_back(SensorFingerprint(config, i, map_digest));
+    }
+  }
+  ResumeState resume;
+  resume.kept.assign(n, nullptr);
+  if (FLAGS_resume) {
+    resume = LoadResume(config, fingerprints, FLAGS_out);
+    int kept = 0;
+    for (int i = 0; i < n; ++i) kept += !resume.kept[i].is_null();
+    if (!resume.found) {
+      std::fprintf(stderr, "lrfcal: note: --resume: no %s yet, running all\n",
+                   FLAGS_out.c_str());
+    } else {
+      std::fprintf(stderr, "lrfcal: note: --resume: %d of %d sensors kept",
+                   kept, n);
+      for (int i = 0; i < n; ++i) {
+        if (resume.kept[i].is_null()) {
+          std::fprintf(stderr, "; %s rerun (%s)",
+                       config.sensors[i].name.c_str(),
+                       resume.why_rerun[i].c_str());
+        }
+      }
+      std::fprintf(stderr, "\n");
+    }
+    options.skip.resize(n);
+    for (int i = 0; i < n; ++i) options.skip[i] = !resume.kept[i].is_null();
+  }
+  // Each finished sensor's entry as it finishes: a run killed outright
+  // (kill -9, power) still leaves them for --resume.
+  std::unique_ptr<ProgressFile> progress;
+  const int threads_per_sensor = ThreadsPerSensor(FLAGS_threads, n);
+  if (!FLAGS_out.empty()) {
+    progress = std::make_unique<ProgressFile>(FLAGS_out, config);
+    for (int i = 0; i < n; ++i) {
+      if (!resume.kept[i].is_null()) {
+        progress->Append(
+            {{"name", config.sensors[i].name}, {"entry", resume.kept[i]}});
+      }
+    }
+    options.finished = [&](int i, const NetworkSensorResult& s) {
+      nlohmann::json entry =
+          NetworkSensorReport(config, i, s, threads_per_sensor);
+      entry["fingerprint"] = fingerprints[i];
+      progress->Append({{"name", s.name}, {"entry", entry}});
+    };
+  }
   if (isatty(fileno(stderr))) {
     options.progress = [](int done, int total) {
       std::fprintf(stderr, "\rsensors %d/%d%s", done, total,
                    done == total ? "\n" : "");
     };
   }
+  interrupt_requested = false;
+  options.cancelled = [] { return interrupt_requested.load(); };
   const MapIndex index(map, options.calibration.map_index);
-  const NetworkResult result = CalibrateNetwork(index, config.sensors, options);
+  NetworkResult result;
+  {
+    const InterruptHandler handler;
+    result = CalibrateNetwork(index, config.sensors, options);
+  }
+  for (int i = 0; i < n; ++i) {
+    if (!resume.kept[i].is_null()) {
+      result.sensors[i] =
+          ResultFromEntry(resume.kept[i], config.sensors[i], map,
+                          config.options, !FLAGS_plot_dir.empty());
+    }
+  }
 
   if (!FLAGS_out.empty()) {
-    WriteFileAtomically(FLAGS_out,
-                        NetworkReport(config, result).dump(2) + "\n");
+    // Kept entries as they were: the report an uninterrupted run writes.
+    WriteFileAtomically(
+        FLAGS_out,
+        ResumedNetworkReport(config, result, resume, fingerprints).dump(2) +
+            "\n");
+    progress->Remove();  // the report holds all it held
   }
   if (!FLAGS_plot_dir.empty()) {
     for (size_t i = 0; i < result.sensors.size(); ++i) {
@@ -381,18 +498,34 @@ int RunNetwork() {
   }
   std::printf(
       "lrfcal network: %zu sensors on %s: %d ok, %d ambiguous, %d "
-      "degenerate, %d failed; %.2f s on %d thread%s\n",
+      "degenerate, %d failed%s; %.2f s on %d thread%s\n",
       result.sensors.size(), config.map_path.c_str(),
       result.Count(SensorStatus::kOk), result.Count(SensorStatus::kAmbiguous),
       result.Count(SensorStatus::kDegenerate),
-      result.Count(SensorStatus::kFailed), result.runtime_s, result.num_threads,
-      result.num_threads == 1 ? "" : "s");
+      result.Count(SensorStatus::kFailed),
+      result.Count(SensorStatus::kNotRun) == 0
+          ? ""
+          : (", " + std::to_string(result.Count(SensorStatus::kNotRun)) +
+             " not run")
+                .c_str(),
+      result.runtime_s, result.num_threads, result.num_threads == 1 ? "" : "s");
   std::printf("%s", NetworkSummaryTable(result).c_str());
   if (!FLAGS_out.empty()) std::printf("  report    %s\n", FLAGS_out.c_str());
   if (!FLAGS_plot_dir.empty()) {
     std::printf("  plots     %s/<name>.png, overview %s\n",
                 FLAGS_plot_dir.c_str(),
                 (plot_dir / (std::string(kOverview) + ".png")).c_str());
+  }
+  if (result.interrupted) {
+    std::fprintf(stderr, "\nlrfcal: interrupted: %d of %d sensors not run%s\n",
+                 result.Count(SensorStatus::kNotRun), n,
+                 FLAGS_out.empty()
+                     ? ""
+                     : ("; the report has the rest: rerun with --resume to "
+                        "finish " +
+                        FLAGS_out)
+                           .c_str());
+    return kExitInterrupted;
   }
   return kExitOk;
 }
@@ -583,7 +716,7 @@ const std::vector<Command>& Commands() {
        RunFeatures},
       {"network",
        "calibrate every sensor of a network (a YAML config), in parallel",
-       {"config", "out", "plot_dir", "threads"},
+       {"config", "out", "plot_dir", "threads", "resume"},
        RunNetwork},
       {"simulate",
        "simulate sweeps of a sensor at a pose (paper section 4.1)",
@@ -603,7 +736,9 @@ void PrintUsage() {
       "\n'lrfcal <command> --help' lists a command's flags.\n"
       "exit codes: 0 a pose (read its ambiguous/degenerate flags); 1 ran, but "
       "the fit failed; 2 bad input. network: 0 once every sensor ran (each "
-      "has its status), 2 when its config or map is unusable.\n");
+      "has its status), 2 when its config or map is unusable (or --resume "
+      "meets another network's report), 130 when SIGINT or SIGTERM stopped "
+      "it (the report has what finished).\n");
 }
 
 void PrintCommandHelp(const Command& command) {
@@ -645,7 +780,14 @@ int Main(int argc, char** argv) {
   // Flags are set one by one, rather than by gflags' parser, so that an
   // unknown flag or a bad value is bad input (exit 2) like any other.
   for (int i = 2; i < argc; ++i) {
-    const std::string arg = argv[i];
+    std::string arg = argv[i];
+    // A bool flag alone is true: --resume is --resume=true.
+    gflags::CommandLineFlagInfo bool_info;
+    if (arg.rfind("--", 0) == 0 && arg.find('=') == std::string::npos &&
+        gflags::GetCommandLineFlagInfo(arg.substr(2).c_str(), &bool_info) &&
+        bool_info.type == "bool") {
+      arg += "=true";
+    }
     if (arg.rfind("--", 0) != 0 || arg.find('=') == std::string::npos) {
       std::fprintf(stderr,
                    "lrfcal: error: unexpected argument '%s' (flags are "

@@ -70,7 +70,9 @@ nlohmann::json SensorEntry(const NetworkConfig& config,
   entry["status"] = SensorStatusName(s.status);
   // A failed sensor's reason says why it failed; any other keeps the fit's
   // (why it converged), as calibrate's report has it.
-  if (s.status == SensorStatus::kFailed) entry["reason"] = s.reason;
+  if (s.status == SensorStatus::kFailed || s.status == SensorStatus::kNotRun) {
+    entry["reason"] = s.reason;
+  }
   // Reading the files and the fit, for this sensor.
   entry["runtime_s"] = s.runtime_s;
   return entry;
@@ -85,6 +87,14 @@ std::string StdCell(const CalibrationResult& r, double value, double scale,
 }
 
 }  // namespace
+
+nlohmann::json NetworkSensorReport(const NetworkConfig& config, int index,
+                                   const NetworkSensorResult& result,
+                                   int threads_per_sensor) {
+  CalibrationOptions options = config.options;
+  options.num_threads = threads_per_sensor;
+  return SensorEntry(config, config.sensors.at(index), result, options);
+}
 
 nlohmann::json NetworkReport(const NetworkConfig& config,
                              const NetworkResult& result) {
@@ -107,7 +117,9 @@ nlohmann::json NetworkReport(const NetworkConfig& config,
                        {"ok", result.Count(SensorStatus::kOk)},
                        {"ambiguous", result.Count(SensorStatus::kAmbiguous)},
                        {"degenerate", result.Count(SensorStatus::kDegenerate)},
-                       {"failed", result.Count(SensorStatus::kFailed)}};
+                       {"failed", result.Count(SensorStatus::kFailed)},
+                       {"not_run", result.Count(SensorStatus::kNotRun)}};
+  report["interrupted"] = result.interrupted;
   report["runtime_s"] = result.runtime_s;
   report["sensors"] = sensors;
   return report;
@@ -146,6 +158,8 @@ std::string NetworkSummaryTable(const NetworkResult& result) {
   for (const NetworkSensorResult& s : result.sensors) {
     if (s.status == SensorStatus::kFailed) {
       text += "  " + s.name + " failed: " + s.reason + "\n";
+    } else if (s.status == SensorStatus::kNotRun) {
+      text += "  " + s.name + " not run: " + s.reason + "\n";
     } else if (s.status == SensorStatus::kAmbiguous) {
       text += "  " + s.name +
               " is ambiguous: another pose fits as well (see its "

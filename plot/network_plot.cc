@@ -125,17 +125,19 @@ Plot PlotNetwork(const Map& map, const NetworkResult& result,
     const NetworkSensorResult& s = result.sensors[i];
     const Rgb colour = NetworkSensorColour(static_cast<int>(i));
     if (!HasPose(s)) {
+      const std::string label =
+          s.status == SensorStatus::kNotRun ? "NOT RUN" : "FAILED";
       std::string where = "no position known";
       if (s.guess.x && s.guess.y) {
         const Eigen::Vector2d at(*s.guess.x, *s.guess.y);
         view.DrawCross(at, failed_colour);
-        view.DrawLabel(at, s.name + ": FAILED", failed_colour,
+        view.DrawLabel(at, s.name + ": " + label, failed_colour,
                        Eigen::Vector2d(10, -8));
         where = Format("cross at its guessed position (%.2f, %.2f)", *s.guess.x,
                        *s.guess.y);
       }
       plot.AddLegend(LegendSymbol::kCross, failed_colour,
-                     s.name + ": FAILED (" + where + "): " + s.reason);
+                     s.name + ": " + label + " (" + where + "): " + s.reason);
       continue;
     }
     const CalibrationResult& r = *s.calibration;

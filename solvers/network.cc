@@ -3,6 +3,7 @@
 #include <glog/logging.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <exception>
@@ -66,6 +67,8 @@ const char* SensorStatusName(SensorStatus status) {
       return "degenerate";
     case SensorStatus::kFailed:
       return "failed";
+    case SensorStatus::kNotRun:
+      return "not_run";
   }
   return "?";
 }
@@ -82,6 +85,11 @@ int NetworkResult::Count(SensorStatus status) const {
   return static_cast<int>(std::count_if(
       sensors.begin(), sensors.end(),
       [status](const NetworkSensorResult& s) { return s.status == status; }));
+}
+
+int ThreadsPerSensor(int num_threads, int num_sensors) {
+  const int threads = ResolveThreads(num_threads);
+  return std::max(1, threads / std::max(1, std::min(threads, num_sensors)));
 }
 
 SensorStatus StatusOf(const CalibrationResult& result, std::string* reason) {
@@ -116,6 +124,9 @@ NetworkResult CalibrateNetwork(const MapIndex& index,
                                const NetworkOptions& options) {
   std::string error;
   CHECK(options.IsValid(&error)) << error;
+  CHECK(options.skip.empty() || options.skip.size() == sensors.size())
+      << "'skip' has " << options.skip.size() << " entries for "
+      << sensors.size() << " sensors";
   std::set<std::string> names;
   for (const NetworkSensor& s : sensors) {
     CHECK(names.insert(s.name).second)
@@ -128,7 +139,7 @@ NetworkResult CalibrateNetwork(const MapIndex& index,
   // equal share of the threads left over for its searches.
   const int outer = std::max(1, std::min(threads, n));
   CalibrationOptions calibration = options.calibration;
-  calibration.num_threads = std::max(1, threads / outer);
+  calibration.num_threads = ThreadsPerSensor(options.num_threads, n);
   calibration.progress = nullptr;
 
   NetworkResult result;
@@ -137,13 +148,33 @@ NetworkResult CalibrateNetwork(const MapIndex& index,
   result.threads_per_sensor = calibration.num_threads;
   std::mutex progress_mutex;
   int done = 0;
+  std::atomic<bool> interrupted{false};
   ParallelFor(n, outer, [&](int i) {
-    result.sensors[i] = CalibrateOne(index, sensors[i], calibration);
-    if (options.progress) {
-      std::lock_guard<std::mutex> lock(progress_mutex);
-      options.progress(++done, n);
+    NetworkSensorResult& out = result.sensors[i];
+    const bool skipped = !options.skip.empty() && options.skip[i];
+    // Asked once per sensor, in the order they start: a sensor that found
+    // the flag unset runs to its end.
+    if (skipped || interrupted || (options.cancelled && options.cancelled())) {
+      if (!skipped) interrupted = true;
+      out.name = sensors[i].name;
+      out.scans_path = sensors[i].scans_path;
+      out.guess = sensors[i].guess;
+      out.status = SensorStatus::kNotRun;
+      out.reason = skipped ? "skipped" : "interrupted";
+      if (skipped && options.progress) {
+        // Done already: the count still reaches the total.
+        std::lock_guard<std::mutex> lock(progress_mutex);
+        options.progress(++done, n);
+      }
+      return;
     }
+    out = CalibrateOne(index, sensors[i], calibration);
+    std::lock_guard<std::mutex> lock(progress_mutex);
+    ++done;
+    if (options.finished) options.finished(i, out);
+    if (options.progress) options.progress(done, n);
   });
+  result.interrupted = interrupted;
   result.runtime_s = SecondsSince(start);
   return result;
 }

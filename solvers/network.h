@@ -27,6 +27,8 @@ struct NetworkSensor {
   InitialGuess guess;  // any parts; they pick the sensor's scenario
 };
 
+struct NetworkSensorResult;
+
 struct NetworkOptions {
   // Every sensor's calibration. Its 'num_threads' and 'progress' are
   // ignored: 'num_threads' below is shared out, and 'progress' reports
@@ -39,6 +41,19 @@ struct NetworkOptions {
   // Told (sensors done, sensors in all) as each sensor ends, one call at a
   // time, from any thread; may be empty.
   std::function<void(int, int)> progress;
+  // Asked before each sensor starts, from any thread; once it answers true
+  // no further sensor starts (those running finish), and each left out is
+  // kNotRun, reason "interrupted". May be empty. A signal handler's flag
+  // belongs here: the check must be cheap and thread-safe.
+  std::function<bool()> cancelled;
+  // Empty, or one per sensor: a sensor marked true is not run (kNotRun,
+  // reason "skipped"), e.g. one a resumed run already has. The threads are
+  // shared out over all sensors, skipped or not, so that each calibration
+  // gets the same 'threads_per_sensor' as in a run of them all.
+  std::vector<bool> skip;
+  // Told (index, result) as each sensor that ran ends, one call at a time
+  // (with 'progress'), from any thread; may be empty.
+  std::function<void(int, const NetworkSensorResult&)> finished;
 
   bool IsValid(std::string* error) const;
 };
@@ -49,15 +64,17 @@ enum class SensorStatus {
   kAmbiguous,   // a pose, but another distinct one fits as well
   kDegenerate,  // a pose, but a direction of it cannot be known
   kFailed,      // no pose: unreadable input, no walls in view, a failed fit
+  kNotRun,      // not calibrated: interrupted before it started, or skipped
 };
-// "ok", "ambiguous", "degenerate", "failed".
+// "ok", "ambiguous", "degenerate", "failed", "not_run".
 const char* SensorStatusName(SensorStatus status);
 
 struct NetworkSensorResult {
   std::string name;
   SensorStatus status = SensorStatus::kFailed;
   // kFailed: why, in one line (an InputError's "file:line: problem", or
-  // what the fit says). Empty otherwise.
+  // what the fit says); kNotRun: "interrupted" or "skipped". Empty
+  // otherwise.
   std::string reason;
   std::string scans_path;  // as given
   InitialGuess guess;      // as given
@@ -75,8 +92,14 @@ struct NetworkResult {
   int num_threads = 0;         // threads used in all
   int threads_per_sensor = 0;  // each calibration's num_threads
   double runtime_s = 0.0;
+  // 'cancelled' answered true: some sensors may be kNotRun.
+  bool interrupted = false;
   int Count(SensorStatus status) const;
 };
+
+// Each calibration's num_threads when CalibrateNetwork shares 'num_threads'
+// (0: every core) out over 'num_sensors' sensors.
+int ThreadsPerSensor(int num_threads, int num_sensors);
 
 // The status of a finished calibration: kFailed when it has no usable pose
 // (fewer than 3 beams, or near walls; not converged; a bad fit), with
@@ -87,8 +110,9 @@ SensorStatus StatusOf(const CalibrationResult& result, std::string* reason);
 // all), several at once. Each sensor's scans and model are read (when not
 // given) and checked (CheckScansAgainstModel) in its own task; one
 // sensor's failure, an unreadable or malformed file or a fit that fails, is
-// its status and reason, and never stops the others. CHECKs that 'options'
-// are valid and the names unique.
+// its status and reason, and never stops the others. Sensors start in the
+// order given; once 'options.cancelled' says so, the rest are kNotRun.
+// CHECKs that 'options' are valid, 'skip' sized, and the names unique.
 NetworkResult CalibrateNetwork(const MapIndex& index,
                                const std::vector<NetworkSensor>& sensors,
                                const NetworkOptions& options);

@@ -64,3 +64,7 @@ add_test(NAME install_test
     ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_COMMAND}
     ${CMAKE_CXX_COMPILER})
 set_tests_properties(install_test PROPERTIES LABELS install TIMEOUT 300)
+
+# The reports and a network run's resume, as the command builds them.
+lrfcal_add_test(report_test lrfcal_report)
+lrfcal_add_test(network_resume_test lrfcal_report)

@@ -1,0 +1,89 @@
+#ifndef LRFCAL_APPS_NETWORK_RESUME_H_
+#define LRFCAL_APPS_NETWORK_RESUME_H_
+
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "apps/network_config.h"
+#include "apps/network_report.h"
+#include "core/map.h"
+#include "solvers/network.h"
+
+namespace lrfcal {
+
+// "size N fnv1a64 H" of the bytes of the file 'path' (FNV-1a, 64 bits: a
+// change detector, not a secure hash), or "absent" when it cannot be read.
+std::string FileDigest(const std::string& path);
+
+// What sensor 'index' of 'config' depends on, as the report stores it in
+// its entry's 'fingerprint': the digests of its scans file, its model (a
+// file's digest, or the built-in name) and the map, its guess, the
+// config's loss and method, and lrfcal's version. 'map_digest' is
+// FileDigest(config.map_path), computed once for all sensors.
+nlohmann::json SensorFingerprint(const NetworkConfig& config, int index,
+                                 const std::string& map_digest);
+
+// What a resumed run keeps of an earlier one.
+struct ResumeState {
+  // One per sensor of the config: the earlier report's entry to keep as it
+  // is, or null when the sensor is to run (none, not final, or changed).
+  std::vector<nlohmann::json> kept;
+  std::vector<std::string> why_rerun;  // per sensor, empty when kept
+  bool found = false;                  // a report or progress file was read
+};
+
+// The progress file next to a network report 'out': "<out>.partial".
+std::string ProgressPath(const std::string& out);
+
+// Reads the report 'out' and its progress file (either may be missing;
+// the progress file's entries are the newer) and keeps each sensor whose
+// entry has a final status (ok, ambiguous, degenerate, failed) and the
+// fingerprint 'fingerprints[i]'. Throws InputError when either file is of
+// another config or map, or is not a network report.
+ResumeState LoadResume(const NetworkConfig& config,
+                       const std::vector<nlohmann::json>& fingerprints,
+                       const std::string& out);
+
+// NetworkReport of 'result', each entry with its 'fingerprints[i]', and
+// each sensor 'resume' kept its entry as it was: the report a run of them
+// all writes, but for timings (and 'interrupted'). 'resume.kept' may be
+// empty: nothing kept.
+nlohmann::json ResumedNetworkReport(
+    const NetworkConfig& config, const NetworkResult& result,
+    const ResumeState& resume, const std::vector<nlohmann::json>& fingerprints);
+
+// A report entry back as a result, for the table, the counts and the
+// plots: status, reason, model and what the report holds of the
+// calibration. With 'for_plot', the scans are read and preprocessed again
+// (cheap next to a fit) for the beams and the bound the plots draw.
+NetworkSensorResult ResultFromEntry(const nlohmann::json& entry,
+                                    const NetworkSensor& sensor, const Map& map,
+                                    const CalibrationOptions& options,
+                                    bool for_plot);
+
+// "<out>.partial": a header line (config, map), then one JSON line per
+// finished sensor ({"name", "entry"}), each appended, flushed and synced
+// as it is written, so that a run killed outright loses at most the
+// sensors in flight. Not thread-safe: callers serialise Append.
+class ProgressFile {
+ public:
+  // Creates (truncates) the file; throws InputError when it cannot.
+  ProgressFile(const std::string& out, const NetworkConfig& config);
+  ~ProgressFile();
+  ProgressFile(const ProgressFile&) = delete;
+  ProgressFile& operator=(const ProgressFile&) = delete;
+
+  void Append(const nlohmann::json& entry);
+  // Closes and deletes it: the report now holds all it held.
+  void Remove();
+
+ private:
+  std::string path_;
+  std::FILE* file_ = nullptr;
+};
+
+}  // namespace lrfcal
+
+#endif  // LRFCAL_APPS_NETWORK_RESUME_H_
