@@ -2,13 +2,17 @@
 // report. Runs the built binary.
 
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace {
@@ -421,6 +425,100 @@ TEST(LrfcalCli, NetworkReportsEverySensorAndExits0WithAFailedOne) {
   EXPECT_NE(map.err.find(dir + "/missing.csv"), std::string::npos) << map.err;
   EXPECT_EQ(Lrfcal("network").exit_code, 2);  // --config is required
   EXPECT_EQ(Lrfcal("network --config=" + config + " --x=1").exit_code, 2);
+}
+
+// 'report' without the clock's keys.
+nlohmann::json WithoutTimings(nlohmann::json report) {
+  if (report.is_object()) {
+    report.erase("timings_s");
+    report.erase("runtime_s");
+    for (auto& [key, value] : report.items()) value = WithoutTimings(value);
+  } else if (report.is_array()) {
+    for (nlohmann::json& value : report) value = WithoutTimings(value);
+  }
+  return report;
+}
+
+TEST(LrfcalCli, NetworkStoppedBySigintKeepsWhatFinishedAndResumes) {
+  const std::string dir = TempDir() + "/sigint";
+  ASSERT_EQ(std::system(("mkdir -p " + dir).c_str()), 0);
+  WriteTemp("sigint/room.csv", kRoom);
+  // Four sensors with no guess (scenario D: the searches run, a fraction
+  // of a second each), one at a time.
+  const char* poses[] = {"4,3,30", "8.3,2.7,140", "10.5,6.5,-120", "2,6,-45"};
+  std::string yaml = "map: room.csv\nsensors:\n";
+  for (int i = 0; i < 4; ++i) {
+    const std::string name = "s" + std::to_string(i);
+    ASSERT_EQ(Lrfcal("simulate --map=" + dir + "/room.csv --pose=" + poses[i] +
+                     " --scans=2 --seed=" + std::to_string(i + 1) +
+                     " --out=" + dir + "/" + name + ".csv")
+                  .exit_code,
+              0);
+    yaml += "  - name: " + name + "\n    scans: " + name +
+            ".csv\n    model: sim180\n";
+  }
+  const std::string config = WriteTemp("sigint/net.yaml", yaml);
+  const std::string whole = dir + "/whole.json";
+  ASSERT_EQ(
+      Lrfcal("network --config=" + config + " --out=" + whole + " --threads=1")
+          .exit_code,
+      0);
+
+  // Ctrl-C once the first sensor's entry is in the progress file.
+  const std::string report = dir + "/report.json";
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    if (freopen("/dev/null", "w", stdout) == nullptr ||
+        freopen("/dev/null", "w", stderr) == nullptr) {
+      _exit(127);
+    }
+    const std::string config_flag = "--config=" + config;
+    const std::string out_flag = "--out=" + report;
+    execl(LRFCAL_BINARY, LRFCAL_BINARY, "network", config_flag.c_str(),
+          out_flag.c_str(), "--threads=1", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (Lines(ReadAll(report + ".partial")) < 2 &&
+         std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  kill(pid, SIGINT);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  const nlohmann::json stopped = nlohmann::json::parse(ReadAll(report));
+  EXPECT_EQ(stopped["interrupted"], true);
+  EXPECT_NE(stopped["sensors"][0]["status"], "not_run");
+  // The one running when the signal came finishes; the others do not start.
+  EXPECT_EQ(stopped["sensors"][3]["status"], "not_run");
+  EXPECT_EQ(stopped["sensors"][3]["reason"], "interrupted");
+  EXPECT_GE(stopped["summary"]["not_run"].get<int>(), 1);
+  // The report holds all the progress file did.
+  EXPECT_TRUE(ReadAll(report + ".partial").empty());
+
+  CommandRun resumed = Lrfcal("network --config=" + config +
+                              " --out=" + report + " --threads=1 --resume");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_NE(resumed.err.find("sensors kept"), std::string::npos) << resumed.err;
+  nlohmann::json a = WithoutTimings(nlohmann::json::parse(ReadAll(report)));
+  nlohmann::json b = WithoutTimings(nlohmann::json::parse(ReadAll(whole)));
+  EXPECT_EQ(a.dump(2), b.dump(2));
+
+  // Another network's report is refused.
+  const std::string other =
+      WriteTemp("sigint/other.yaml", yaml +
+                                         "  - name: extra\n    scans: "
+                                         "s0.csv\n    model: sim180\n");
+  CommandRun refused =
+      Lrfcal("network --config=" + other + " --out=" + report + " --resume");
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.err.find("is the report of config"), std::string::npos)
+      << refused.err;
+  EXPECT_EQ(Lrfcal("network --config=" + config + " --resume").exit_code, 2);
 }
 
 }  // namespace
