@@ -121,6 +121,36 @@ TEST_F(NetworkTest, SameResultForAnyThreadCount) {
   }
 }
 
+TEST_F(NetworkTest, CancelledStartsNoFurtherSensorAndSkippedOnesDoNotRun) {
+  NetworkOptions options;
+  options.num_threads = 1;
+  int finished = 0;
+  options.finished = [&](int, const NetworkSensorResult&) { ++finished; };
+  options.cancelled = [&] { return finished >= 1; };
+  const NetworkResult stopped = CalibrateNetwork(index_, sensors_, options);
+  EXPECT_TRUE(stopped.interrupted);
+  EXPECT_EQ(stopped.sensors[0].status, SensorStatus::kOk);
+  for (size_t i = 1; i < sensors_.size(); ++i) {
+    EXPECT_EQ(stopped.sensors[i].status, SensorStatus::kNotRun);
+    EXPECT_EQ(stopped.sensors[i].reason, "interrupted");
+    EXPECT_EQ(stopped.sensors[i].name, sensors_[i].name);
+    EXPECT_FALSE(stopped.sensors[i].calibration);
+  }
+  EXPECT_EQ(stopped.Count(SensorStatus::kNotRun), 3);
+
+  NetworkOptions skip;
+  skip.num_threads = 2;
+  skip.skip = {true, false, true, true};
+  const NetworkResult one = CalibrateNetwork(index_, sensors_, skip);
+  EXPECT_FALSE(one.interrupted);
+  EXPECT_EQ(one.sensors[0].status, SensorStatus::kNotRun);
+  EXPECT_EQ(one.sensors[0].reason, "skipped");
+  EXPECT_EQ(one.sensors[1].status, SensorStatus::kOk);
+  // Threads shared as over all four sensors, as a run of them all.
+  EXPECT_EQ(one.threads_per_sensor, ThreadsPerSensor(2, 4));
+  EXPECT_STREQ(SensorStatusName(SensorStatus::kNotRun), "not_run");
+}
+
 TEST_F(NetworkTest, ThreadsLeftOverGoToEachSensorsSearches) {
   std::vector<NetworkSensor> two(sensors_.begin(), sensors_.begin() + 2);
   NetworkOptions options;
