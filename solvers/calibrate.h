@@ -177,8 +177,8 @@ struct CalibrationResult {
 // options.method) picks, then the Ceres refinement of its best candidates.
 // Throws InputError when a forced method lacks the part of the guess it
 // needs, or when the guessed position lies farther outside the map's bounds
-// than 'position_uncertainty_m' (another frame or unit). A fit that fails is data, not an error: see 'converged', 'bad_fit'
-// and 'reason'.
+// than 'position_uncertainty_m' (another frame or unit). A fit that fails is
+// data, not an error: see 'converged', 'bad_fit' and 'reason'.
 CalibrationResult Calibrate(const MapIndex& index, const Scans& scans,
                             const SensorModel& model, const InitialGuess& guess,
                             const CalibrationOptions& options);
