@@ -1,5 +1,6 @@
 add_library(lrfcal_experiments
   experiment.cc
+  field_map.cc
   montecarlo.cc
   scaling.cc
   table1.cc
@@ -23,3 +24,6 @@ target_compile_definitions(lrfcal_scenario_study PRIVATE LRFCAL_SOURCE_DIR="${PR
 add_executable(lrfcal_accuracy_study accuracy_study.cc)
 target_link_libraries(lrfcal_accuracy_study PRIVATE lrfcal_solvers gflags)
 target_compile_definitions(lrfcal_accuracy_study PRIVATE LRFCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(lrfcal_field_map field_map_main.cc)
+target_link_libraries(lrfcal_field_map PRIVATE lrfcal_experiments gflags)
