@@ -68,6 +68,7 @@ const std::vector<Experiment>& Experiments() {
        MonteCarloStudy},
       {"scaling", "run time against the number of walls and of beams",
        ScalingStudy},
+      {"field", "Table 1's field half, on real Intel Lab sweeps", FieldStudy},
   };
   return experiments;
 }
@@ -103,6 +104,14 @@ ShippedMap LoadShippedMap(const std::string& maps_dir,
 
 std::string DefaultMapsDir() {
   return std::string(LRFCAL_SOURCE_DIR) + "/experiments/maps";
+}
+
+std::string DefaultDataDir() {
+  return std::string(LRFCAL_SOURCE_DIR) + "/experiments/data";
+}
+
+std::string DefaultSensorsDir() {
+  return std::string(LRFCAL_SOURCE_DIR) + "/experiments/sensors";
 }
 
 std::vector<std::string> ShippedMapNames() {

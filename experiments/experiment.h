@@ -17,6 +17,10 @@ namespace lrfcal {
 
 // experiments/maps of the source tree this was built from.
 std::string DefaultMapsDir();
+// experiments/data (real logs) and experiments/sensors (sensor model files)
+// of that tree.
+std::string DefaultDataDir();
+std::string DefaultSensorsDir();
 
 // What every experiment takes (`lrfcal experiment --name=...`).
 struct ExperimentOptions {
@@ -26,6 +30,9 @@ struct ExperimentOptions {
   std::string out_dir;
   // The shipped maps (asymmetric.csv, iter_basement.csv).
   std::string maps_dir = DefaultMapsDir();
+  // The real logs and their sensors' models (the field study).
+  std::string data_dir = DefaultDataDir();
+  std::string sensors_dir = DefaultSensorsDir();
   int num_threads = 0;  // for Calibrate (0: every core)
   // Told the fraction done; may be empty.
   std::function<void(double)> progress;

@@ -6,6 +6,8 @@
 #include <set>
 #include <string>
 
+#include "experiments/studies.h"
+
 namespace lrfcal {
 namespace {
 
@@ -113,6 +115,37 @@ TEST(ScalingStudy, OneRunPerSizeAndTimesPositive) {
     EXPECT_GT(Cell(r.csv, i, "d_median_ms"), 0.0);
   }
   EXPECT_EQ(Cell(r.csv, 9, "beams"), 1441.0);
+}
+
+// Two well-mapped sweeps of the Intel log (every scenario finds them
+// within a second): a row per sweep and scenario, finite values, right.
+TEST(FieldStudy, TwoSweepsGiveARowPerScenarioFiniteAndRight) {
+  ExperimentOptions options;
+  const ExperimentReport r = FieldStudyOfSweeps(options, {136, 530});
+  // 2 sweeps x (A, B, C, D and the paper's ICP-only A).
+  ASSERT_EQ(r.csv.rows().size(), 10u);
+  for (size_t i = 0; i < r.csv.rows().size(); ++i) {
+    for (const char* column :
+         {"t_s", "ref_x", "ref_y", "ref_theta_deg", "x", "y", "theta_deg",
+          "e_pp_mm", "error_mm", "error_deg", "runtime_s", "map_walls",
+          "map_sweeps", "explained"}) {
+      EXPECT_TRUE(std::isfinite(Cell(r.csv, i, column))) << i << " " << column;
+    }
+    // The maps leave out the sweep's own visit and minute.
+    EXPECT_LT(Cell(r.csv, i, "map_sweeps"), 910.0);
+    EXPECT_GT(Cell(r.csv, i, "map_walls"), 100.0);
+    EXPECT_GT(Cell(r.csv, i, "explained"), 0.8);
+    EXPECT_LT(Cell(r.csv, i, "error_mm"), 100.0) << i;
+    EXPECT_EQ(Cell(r.csv, i, "right"), 1.0) << i;
+  }
+  // Scenario D has no guess; A has all of it.
+  EXPECT_EQ(r.csv.rows()[3][4], "D");
+  EXPECT_EQ(r.csv.rows()[3][8], "");
+  EXPECT_NE(r.csv.rows()[0][10], "");
+  // The paper's field rows beside ours.
+  EXPECT_NE(r.markdown.find("| IPFN | D | paper |"), std::string::npos);
+  EXPECT_NE(r.markdown.find("| Intel Lab | D | **lrfcal** |"),
+            std::string::npos);
 }
 
 TEST(RunExperiment, WritesMarkdownAndCsvIntoTheFolder) {
