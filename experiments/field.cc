@@ -157,6 +157,95 @@ double ExplainedFraction(const Scan& scan, const Pose2& pose,
   return valid > 0 ? static_cast<double>(explained) / valid : 0.0;
 }
 
+// What the outcomes say, counted: the well-mapped sweeps' failures one by
+// one, the rest in sums, the flags' false alarms, and where the paper's
+// ICP-only scenario A ends when the dispatcher's does not.
+std::string Reading(const std::vector<Variant>& variants,
+                    const std::vector<std::vector<Outcome>>& outcomes,
+                    const std::vector<double>& explained,
+                    const std::vector<int>& sweeps) {
+  const size_t count = explained.size();
+  std::string text = "Reading it:\n\n";
+  std::string failures;
+  int poorly = 0;
+  for (size_t k = 0; k < count; ++k) {
+    if (explained[k] < kWellMapped) {
+      ++poorly;
+      continue;
+    }
+    for (size_t v = 0; v < variants.size(); ++v) {
+      const Outcome& o = outcomes[v][k];
+      if (o.right) continue;
+      failures += Format(
+          "%s k %zu (sweep %d) %s %.2f m and %.1f deg off (%s)",
+          failures.empty() ? "" : ";", k, sweeps[k], variants[v].label,
+          o.error.position_m, RadToDeg(o.error.heading_rad),
+          o.result.ambiguous ? "flagged ambiguous: another place fits as well"
+          : o.flagged        ? "flagged"
+                             : "not flagged");
+    }
+  }
+  text += Format("- Well mapped (%zu sweeps): %s.\n", count - poorly,
+                 count == static_cast<size_t>(poorly) ? "none"
+                 : failures.empty() ? "right in every scenario"
+                                    : ("wrong in" + failures).c_str());
+  int poor_wrong = 0, poor_flagged = 0, poor_right = 0;
+  for (size_t k = 0; k < count; ++k) {
+    if (explained[k] >= kWellMapped) continue;
+    for (size_t v = 0; v + 1 < variants.size(); ++v) {  // A-D
+      const Outcome& o = outcomes[v][k];
+      poor_right += o.right;
+      poor_wrong += !o.right;
+      poor_flagged += !o.right && o.flagged;
+    }
+  }
+  text += Format(
+      "- Poorly mapped (%d sweeps: what they see no revisit mapped, or only "
+      "in passing): %d of %d scenario runs right; %d of the %d wrong ones "
+      "flagged. Matching cannot place a sweep whose walls the map lacks: "
+      "lrfcal returns the best-fitting pose it finds elsewhere, and the "
+      "flags say whether to trust it.\n",
+      poorly, poor_right, 4 * poorly, poor_flagged, poor_wrong);
+  int right = 0, right_bad = 0;
+  std::vector<double> unexplained;
+  for (size_t v = 0; v + 1 < variants.size(); ++v) {
+    for (size_t k = 0; k < count; ++k) {
+      const Outcome& o = outcomes[v][k];
+      right += o.right;
+      right_bad += o.right && o.result.bad_fit;
+      if (o.right) unexplained.push_back(1.0 - explained[k]);
+    }
+  }
+  text += Format(
+      "- Bad fit is a false alarm on real scans: %d of the %d right runs "
+      "say it, because e_pp is over all beams and those on unmapped "
+      "furniture, people and open doors (a median %.0f%% of the beams of "
+      "the right runs' sweeps) lift it over 10 sigma. `ambiguous` is the "
+      "flag to read here.\n",
+      right_bad, right, 100.0 * Percentile(unexplained, 0.5));
+  std::vector<double> dispatcher_m, icp_m;
+  int dispatcher_flagged = 0;
+  const Variant& last = variants.back();
+  CHECK(last.icp_alone && last.scenario == 'A');
+  for (size_t k = 0; k < count; ++k) {
+    if (outcomes[0][k].right) continue;
+    dispatcher_m.push_back(outcomes[0][k].error.position_m);
+    dispatcher_flagged += outcomes[0][k].flagged;
+    icp_m.push_back(outcomes.back()[k].error.position_m);
+  }
+  if (!dispatcher_m.empty()) {
+    text += Format(
+        "- Where scenario A is wrong (%zu sweeps), the dispatcher's answer "
+        "lies a median %.1f m from P_m, ICP alone (the paper's A) %.2f m: "
+        "when the fit at the guess is poor, lrfcal searches further and "
+        "returns the best-fitting pose it finds (%d of the %zu flagged) "
+        "rather than the poor fit near the guess.\n",
+        dispatcher_m.size(), Percentile(dispatcher_m, 0.5),
+        Percentile(icp_m, 0.5), dispatcher_flagged, dispatcher_m.size());
+  }
+  return text + "\n";
+}
+
 // The map of all sweeps with the recorded poses of the test sweeps and
 // what scenario D made of them.
 void PlotField(const Map& map, const std::vector<Pose2>& recorded,
@@ -423,7 +512,10 @@ ExperimentReport FieldStudyOfSweeps(const ExperimentOptions& options,
   }
 
   std::string text =
-      "# Table 1, field half: real scans of the Intel Research Lab\n\n";
+      "# Table 1, field half: real scans of the Intel Research Lab\n\n"
+      "Written by `lrfcal experiment --name=field "
+      "--out=experiments/results` (no randomness: the seed is unused; RT "
+      "is the machine's that ran it, the paper's an i5's).\n\n";
   text += Format(
       "What: %d single sweeps of the SICK LMS 200 (180 beams over 180 deg) "
       "of experiments/data/%s (the Intel Research Lab log, D. Haehnel, via "
@@ -474,6 +566,7 @@ ExperimentReport FieldStudyOfSweeps(const ExperimentOptions& options,
       "unmapped ones included), rel. err. and RT are medians over all test "
       "sweeps; right over all.\n\n" +
       table.Markdown() + "\n" + summary.Markdown() + "\n" +
+      Reading(variants, outcomes, explained_of, sweeps) +
       "Per test sweep: rel. err. of each scenario, bold when not right; "
       "amb. = ambiguous, bad = bad fit, n.c. = not converged.\n\n" +
       per_sweep.Markdown();
