@@ -97,8 +97,8 @@ DEFINE_string(plot, "",
               "guess, the estimate with its uncertainty, the beams, the "
               "candidates and the ICP path.");
 DEFINE_string(name, "",
-              "experiment: which one (table1, montecarlo, scaling; "
-              "--name=list lists them).");
+              "experiment: which one (table1, field, montecarlo, scaling, "
+              "figures, ...; --name=list lists them).");
 DEFINE_int32(trials, 0,
              "experiment: trials per case (0: the experiment's default).");
 DEFINE_string(maps_dir, "",

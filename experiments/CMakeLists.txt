@@ -1,6 +1,8 @@
 add_library(lrfcal_experiments
   experiment.cc
   figures.cc
+  field.cc
+  field_map.cc
   montecarlo.cc
   scaling.cc
   table1.cc
@@ -46,3 +48,5 @@ if(mrpt-slam_FOUND)
 else()
   message(STATUS "lrfcal_peer_bench: MRPT not found, built without mrpt::slam::CICP (LRFCAL_WITH_MRPT=1 scripts/install_deps.sh installs it)")
 endif()
+add_executable(lrfcal_field_map field_map_main.cc)
+target_link_libraries(lrfcal_field_map PRIVATE lrfcal_experiments gflags)

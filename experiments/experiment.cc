@@ -73,6 +73,7 @@ const std::vector<Experiment>& Experiments() {
       {"figures",
        "plots like the paper's Figures 5, 6 and 10, and a look-alike room",
        FiguresStudy},
+      {"field", "Table 1's field half, on real Intel Lab sweeps", FieldStudy},
   };
   return experiments;
 }
@@ -115,6 +116,14 @@ ShippedMap LoadShippedMap(const std::string& maps_dir,
 
 std::string DefaultMapsDir() {
   return std::string(LRFCAL_SOURCE_DIR) + "/experiments/maps";
+}
+
+std::string DefaultDataDir() {
+  return std::string(LRFCAL_SOURCE_DIR) + "/experiments/data";
+}
+
+std::string DefaultSensorsDir() {
+  return std::string(LRFCAL_SOURCE_DIR) + "/experiments/sensors";
 }
 
 std::vector<std::string> ShippedMapNames() {
