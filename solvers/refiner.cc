@@ -3,7 +3,9 @@
 #include <ceres/ceres.h>
 #include <glog/logging.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 
 namespace lrfcal {
@@ -65,8 +67,48 @@ std::unique_ptr<ceres::LossFunction> MakeLoss(const RefinerOptions& options) {
       return std::make_unique<ceres::HuberLoss>(options.LossScale());
     case LossType::kCauchy:
       return std::make_unique<ceres::CauchyLoss>(options.LossScale());
+    case LossType::kTrimmed:  // plain least squares over the inliers
+      return nullptr;
   }
   return nullptr;
+}
+
+constexpr double kMadToStd = 1.4826;  // see IcpOptions::trim_sigmas
+
+// The radius of a two-dimensional standard normal that holds as much as
+// [-k, k] of a one-dimensional one: sqrt of chi-square(2)'s quantile.
+double EqualCoverageRadius2d(double k) {
+  return std::sqrt(-2.0 * std::log(std::erfc(k / std::sqrt(2.0))));
+}
+
+// RefinerOptions::trim_sigmas' rule: marks 'active' the beams whose
+// whitened residual 'z' is within the cut, with the scale '*s' updated from
+// the last round's inliers (those 'active' on entry). 'two_d' tells which
+// residuals are two-dimensional. Returns the number of inliers; every beam
+// is kept when fewer than 3 would be.
+int TrimBeams(const std::vector<double>& z, const std::vector<char>& two_d,
+              double trim_sigmas, double* s, std::vector<char>* active) {
+  std::vector<double> previous;
+  for (size_t i = 0; i < z.size(); ++i) {
+    if ((*active)[i] && !two_d[i]) previous.push_back(z[i]);
+  }
+  if (!previous.empty()) {
+    auto middle = previous.begin() + previous.size() / 2;
+    std::nth_element(previous.begin(), middle, previous.end());
+    *s = std::min(*s, std::max(1.0, kMadToStd * *middle));
+  }
+  const double cut = trim_sigmas * *s;
+  const double cut_2d = EqualCoverageRadius2d(trim_sigmas) * *s;
+  int count = 0;
+  for (size_t i = 0; i < z.size(); ++i) {
+    (*active)[i] = z[i] <= (two_d[i] ? cut_2d : cut);
+    count += (*active)[i];
+  }
+  if (count < 3) {
+    std::fill(active->begin(), active->end(), 1);
+    count = static_cast<int>(active->size());
+  }
+  return count;
 }
 
 }  // namespace
@@ -79,12 +121,15 @@ const char* LossName(LossType loss) {
       return "huber";
     case LossType::kCauchy:
       return "cauchy";
+    case LossType::kTrimmed:
+      return "trimmed";
   }
   return "?";
 }
 
 bool ParseLoss(const std::string& text, LossType* loss) {
-  for (LossType l : {LossType::kNone, LossType::kHuber, LossType::kCauchy}) {
+  for (LossType l : {LossType::kNone, LossType::kHuber, LossType::kCauchy,
+                     LossType::kTrimmed}) {
     if (text == LossName(l)) {
       *loss = l;
       return true;
@@ -99,6 +144,7 @@ bool RefinerOptions::IsValid(std::string* error) const {
     return false;
   };
   if (!(loss_scale_sigmas >= 0.0)) return fail("loss scale must be >= 0");
+  if (!(trim_sigmas > 0.0)) return fail("trim_sigmas must be positive");
   if (max_rounds < 1) return fail("max_rounds must be >= 1");
   if (max_solver_iterations < 1)
     return fail("max_solver_iterations must be >= 1");
@@ -136,7 +182,14 @@ RefinerResult Refine(const std::vector<Eigen::Vector2d>& points_sensor,
 
   const auto& segments = index.map().segments();
   double pose[3] = {initial.x(), initial.y(), initial.theta()};
-  std::vector<Match> matches(points_sensor.size());
+  const size_t n = points_sensor.size();
+  std::vector<Match> matches(n);
+  // kTrimmed's state: which beams the last round fitted, and its scale.
+  const bool trimmed = options.loss == LossType::kTrimmed;
+  std::vector<char> active(n, 1), previous_active, two_d(n, 0);
+  std::vector<double> z(n, 0.0);
+  double trim_scale = std::numeric_limits<double>::infinity();
+  int num_active = static_cast<int>(n);
   ceres::Problem problem(problem_options);
   for (size_t i = 0; i < points_sensor.size(); ++i) {
     problem.AddResidualBlock(
@@ -178,6 +231,18 @@ RefinerResult Refine(const std::vector<Eigen::Vector2d>& points_sensor,
         match.use_normal = false;
         match.weight = 1.0 / sigmas_m[i];
       }
+      two_d[i] = !match.use_normal;
+      z[i] = match.weight * (match.use_normal
+                                 ? std::abs(match.normal.dot(q - match.point))
+                                 : (q - match.point).norm());
+    }
+    if (trimmed) {
+      previous_active = active;
+      num_active =
+          TrimBeams(z, two_d, options.trim_sigmas, &trim_scale, &active);
+      for (size_t i = 0; i < n; ++i) {
+        if (!active[i]) matches[i].weight = 0.0;
+      }
     }
     ceres::Solver::Summary summary;
     ceres::Solve(solver_options, &problem, &summary);
@@ -195,12 +260,15 @@ RefinerResult Refine(const std::vector<Eigen::Vector2d>& points_sensor,
       result.reason = "Ceres: " + summary.message;
       break;
     }
-    if (step_m < options.min_step_m && step_rad < options.min_step_rad) {
+    if (step_m < options.min_step_m && step_rad < options.min_step_rad &&
+        (!trimmed || active == previous_active)) {
       result.converged = true;
-      result.reason = "pose stopped moving";
+      result.reason = trimmed ? "pose and inlier set stopped changing"
+                              : "pose stopped moving";
       break;
     }
   }
+  result.trimmed = static_cast<int>(n) - num_active;
 
   // Covariance at the solution, with the last round's matches.
   {
@@ -219,8 +287,8 @@ RefinerResult Refine(const std::vector<Eigen::Vector2d>& points_sensor,
       double cost = 0.0;
       problem.Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr,
                        nullptr, nullptr);
-      const int dof =
-          std::max<int>(1, static_cast<int>(points_sensor.size()) - 3);
+      // Dropped beams have no residual.
+      const int dof = std::max<int>(1, num_active - 3);
       const double residual_variance = 2.0 * cost / dof;
       result.covariance =
           Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(

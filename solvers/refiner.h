@@ -10,9 +10,12 @@
 
 namespace lrfcal {
 
-enum class LossType { kNone, kHuber, kCauchy };
+// How the refiner weighs a beam by its residual. kTrimmed is a hard cut:
+// each round fits by plain least squares the beams within a chi-square cut
+// of their own std, the rest weigh nothing (see RefinerOptions).
+enum class LossType { kNone, kHuber, kCauchy, kTrimmed };
 const char* LossName(LossType loss);
-// "none", "huber", "cauchy"; false for anything else.
+// "none", "huber", "cauchy", "trimmed"; false for anything else.
 bool ParseLoss(const std::string& text, LossType* loss);
 
 struct RefinerOptions {
@@ -21,6 +24,19 @@ struct RefinerOptions {
   // defaults give 95% efficiency on Gaussian noise: Huber 1.345, Cauchy
   // 2.385 (Holland and Welsch 1977). 0 picks the default for 'loss'.
   double loss_scale_sigmas = 0.0;
+  // kTrimmed: a round fits the beams whose whitened residual z (distance
+  // over the residual's own std, below) is at most 'trim_sigmas' x s, where
+  // s = max(1, 1.4826 x the median z of the last round's inliers) never
+  // grows from round to round; a two-dimensional residual (a match at a
+  // wall's end) gets the radius of equal coverage. At 3 a Gaussian beam is
+  // dropped with probability 0.27%, so the fit loses next to nothing where
+  // the map is right, while a beam on an unmapped object or a misplaced wall
+  // beyond the cut weighs nothing (Huber still gives it a bounded pull, all
+  // of them on one side). s is 1 once the fit explains the inliers, and
+  // keeps a start that is not yet there from cutting good beams. With s
+  // fixed the rounds minimise sum min(z^2, cut^2) and never raise it, so
+  // the inlier set settles; 'max_rounds' caps it anyway.
+  double trim_sigmas = 3.0;
   // Residual of a beam: the distance to the exact closest wall point (its
   // line when the point is inside the wall), or to the nearest sampled map
   // point (the paper's Eq. 1 over its point map).
@@ -52,6 +68,7 @@ struct RefinerResult {
   double mean_squared_error = 0.0;  // Eq. 1 at 'pose' (unweighted), m^2
   double final_cost = 0.0;          // Ceres cost of the last round
   int inliers = 0;  // beams within 3 standard deviations of their wall
+  int trimmed = 0;  // kTrimmed: beams the last round left out
   // Covariance of (x, y, theta) at 'pose' from the Jacobian of the last
   // round (ceres::Covariance), scaled by the residuals' variance (their
   // sum of squares over N - 3: 1 when the stds were right). Invalid when
@@ -61,9 +78,10 @@ struct RefinerResult {
 };
 
 // Finishes a pose: minimises Eq. 1 over (x, y, theta) with Ceres, each beam
-// weighted by 1/'sigmas_m'[i] and passed through the robust loss, and
-// alternates correspondence search and solve from 'initial' until the pose
-// stops moving.
+// weighted by 1/'sigmas_m'[i] and passed through the robust loss (or, with
+// kTrimmed, kept or dropped), and alternates correspondence search and
+// solve from 'initial' until the pose stops moving (and, trimmed, the
+// inlier set stops changing).
 RefinerResult Refine(const std::vector<Eigen::Vector2d>& points_sensor,
                      const std::vector<double>& sigmas_m, const MapIndex& index,
                      const Pose2& initial, const RefinerOptions& options);

@@ -103,6 +103,70 @@ TEST_F(RefinerTest, RobustLossIgnoresUnmappedObjects) {
   EXPECT_LT(e_cauchy.position_m, 4.0 * limit.position_m);
 }
 
+// A third of the beams on an unmapped box (as in TrimmedIcp's test): the
+// trimmed loss leaves them out and ends within the noise of the others.
+TEST_F(RefinerTest, TrimmedLossIgnoresAThirdOfTheBeamsOnAnUnmappedBox) {
+  const Map world =
+      test::WithBox(map_, Eigen::Vector2d(3.8, 3.3), Eigen::Vector2d(0.6, 0.6));
+  const double on_box = test::FractionOfBeamsOn(
+      world, static_cast<int>(map_.segments().size()), truth_, model_);
+  const test::PredictedStd limit = test::PredictPoseStd(map_, truth_, model_);
+  const double position_tolerance =
+      4.0 * limit.position_m / std::sqrt(1.0 - on_box);
+  const double heading_tolerance =
+      4.0 * limit.heading_rad / std::sqrt(1.0 - on_box);
+  const Pose2 start = Pose2(0.1, -0.05, DegToRad(2.0)) * truth_;
+  for (uint64_t seed = 1; seed <= 5; ++seed) {
+    SimulatorOptions sim;
+    sim.seed = seed;
+    const PreprocessedScan scan = Preprocess(
+        Simulate(world, truth_, model_, sim), model_, PreprocessOptions());
+    const std::vector<Eigen::Vector2d> points = scan.Points();
+    RefinerOptions trimmed;
+    trimmed.loss = LossType::kTrimmed;
+    trimmed.angular_std_rad = model_.angular_std_rad;
+    const RefinerResult t =
+        Refine(points, scan.range_std_m, index_, start, trimmed);
+    EXPECT_TRUE(t.converged) << t.reason;
+    EXPECT_TRUE(
+        test::PosesNear(truth_, t.pose, position_tolerance, heading_tolerance));
+    // The box's beams, and few others, are left out.
+    EXPECT_GT(t.trimmed, (on_box - 0.02) * points.size());
+    EXPECT_LT(t.trimmed, (on_box + 0.02) * points.size());
+    RefinerOptions plain = trimmed;
+    plain.loss = LossType::kNone;
+    const RefinerResult p =
+        Refine(points, scan.range_std_m, index_, start, plain);
+    EXPECT_GT(ComparePoses(truth_, p.pose).position_m, 10 * position_tolerance);
+    EXPECT_EQ(p.trimmed, 0);
+  }
+}
+
+TEST_F(RefinerTest, TrimmedLossOnCleanDataIsAtTheStatisticalLimit) {
+  const test::PredictedStd limit = test::PredictPoseStd(map_, truth_, model_);
+  RefinerOptions trimmed;
+  trimmed.loss = LossType::kTrimmed;
+  double sum_position = 0.0, sum_heading = 0.0;
+  const int trials = 30;
+  for (int k = 0; k < trials; ++k) {
+    std::vector<Eigen::Vector2d> points;
+    std::vector<double> sigmas;
+    Sweep(100 + k, true, &points, &sigmas);
+    const RefinerResult result =
+        Refine(points, sigmas, index_, truth_, trimmed);
+    EXPECT_TRUE(result.converged) << result.reason;
+    // Beyond 3 sigma: 0.27% of Gaussian beams, 1 of 361 on average.
+    EXPECT_LE(result.trimmed, 6);
+    const PoseError e = ComparePoses(truth_, result.pose);
+    sum_position += e.position_m * e.position_m;
+    sum_heading += e.heading_rad * e.heading_rad;
+  }
+  // As ErrorMatchesPredictedStatisticalLimit: 30 trials put the RMS within
+  // ~25% of the true std.
+  EXPECT_LT(std::sqrt(sum_position / trials), 1.5 * limit.position_m);
+  EXPECT_LT(std::sqrt(sum_heading / trials), 1.5 * limit.heading_rad);
+}
+
 TEST_F(RefinerTest, SampledPointResidualIsCoarserThanSegments) {
   std::vector<Eigen::Vector2d> points;
   std::vector<double> sigmas;
@@ -116,7 +180,8 @@ TEST_F(RefinerTest, SampledPointResidualIsCoarserThanSegments) {
 }
 
 TEST(LossName, RoundTrips) {
-  for (LossType loss : {LossType::kNone, LossType::kHuber, LossType::kCauchy}) {
+  for (LossType loss : {LossType::kNone, LossType::kHuber, LossType::kCauchy,
+                        LossType::kTrimmed}) {
     LossType parsed = LossType::kNone;
     ASSERT_TRUE(ParseLoss(LossName(loss), &parsed));
     EXPECT_EQ(parsed, loss);

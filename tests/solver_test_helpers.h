@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <Eigen/LU>
 #include <cmath>
+#include <vector>
 
 #include "core/map.h"
 #include "core/pose2.h"
@@ -51,6 +52,38 @@ inline PredictedStd PredictPoseStd(const Map& world, const Pose2& truth,
   const Eigen::Matrix3d covariance = inverse * meat * inverse;
   return {std::sqrt(covariance(0, 0) + covariance(1, 1)),
           std::sqrt(covariance(2, 2))};
+}
+
+// 'map' with the four walls of an axis-aligned box of half sides 'half'
+// around 'center' appended: a world with an object its map lacks.
+inline Map WithBox(const Map& map, const Eigen::Vector2d& center,
+                   const Eigen::Vector2d& half) {
+  std::vector<Segment> walls = map.segments();
+  const Eigen::Vector2d corners[] = {
+      center + Eigen::Vector2d(-1, -1).cwiseProduct(half),
+      center + Eigen::Vector2d(1, -1).cwiseProduct(half),
+      center + Eigen::Vector2d(1, 1).cwiseProduct(half),
+      center + Eigen::Vector2d(-1, 1).cwiseProduct(half)};
+  for (int k = 0; k < 4; ++k)
+    walls.push_back({corners[k], corners[(k + 1) % 4]});
+  return Map(walls);
+}
+
+// The fraction of the beams of 'model' from 'pose' in 'world' that end on
+// its walls from 'first_segment' on (of those that hit anything).
+inline double FractionOfBeamsOn(const Map& world, int first_segment,
+                                const Pose2& pose, const SensorModel& model) {
+  int hits = 0, on = 0;
+  for (int i = 0; i < model.NumBeams(); ++i) {
+    const double angle = pose.theta() + model.BeamAngle(i);
+    const RayHit hit =
+        CastRay(world, pose.translation(),
+                Eigen::Vector2d(std::cos(angle), std::sin(angle)));
+    if (hit.segment < 0 || hit.range_m > model.max_range_m) continue;
+    ++hits;
+    on += hit.segment >= first_segment;
+  }
+  return hits > 0 ? static_cast<double>(on) / hits : 0.0;
 }
 
 }  // namespace test
