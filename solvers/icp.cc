@@ -4,11 +4,49 @@
 
 #include <Eigen/LU>
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
 
 #include "solvers/parallel.h"
 
 namespace lrfcal {
+namespace {
+
+// 1 / Phi^-1(3/4): the MAD of a zero-mean normal residual times this is its
+// std.
+constexpr double kMadToStd = 1.4826;
+// The fewest pairs a rigid transform is solved on; a cut that keeps fewer
+// keeps every pair instead.
+constexpr int kMinPairs = 3;
+
+// Which of 'distances' an iteration of trimmed ICP keeps (see
+// IcpOptions::trim_sigmas), the scale from those 'kept' so far, which is
+// updated. Returns the number kept.
+int TrimPairs(const std::vector<double>& distances, const IcpOptions& options,
+              std::vector<char>* kept) {
+  std::vector<double> previous;
+  previous.reserve(distances.size());
+  for (size_t i = 0; i < distances.size(); ++i) {
+    if ((*kept)[i]) previous.push_back(distances[i]);
+  }
+  if (previous.empty()) previous = distances;
+  auto middle = previous.begin() + previous.size() / 2;
+  std::nth_element(previous.begin(), middle, previous.end());
+  const double scale = std::max(options.sigma_m, kMadToStd * *middle);
+  const double cut = options.trim_sigmas * scale;
+  int count = 0;
+  for (size_t i = 0; i < distances.size(); ++i) {
+    (*kept)[i] = distances[i] <= cut;
+    count += (*kept)[i];
+  }
+  if (count < kMinPairs) {
+    std::fill(kept->begin(), kept->end(), 1);
+    count = static_cast<int>(kept->size());
+  }
+  return count;
+}
+
+}  // namespace
 
 bool IcpOptions::IsValid(std::string* error) const {
   if (max_iterations < 1) {
@@ -19,12 +57,17 @@ bool IcpOptions::IsValid(std::string* error) const {
     if (error != nullptr) *error = "minimum steps must be >= 0";
     return false;
   }
+  if (!(trim_sigmas >= 0.0 && sigma_m >= 0.0)) {
+    if (error != nullptr) *error = "trim_sigmas and sigma_m must be >= 0";
+    return false;
+  }
   return true;
 }
 
 IcpOptions SearchIcpOptions() {
   IcpOptions options;
   options.max_iterations = 50;
+  options.trim_sigmas = 0.0;
   return options;
 }
 
@@ -63,14 +106,18 @@ IcpResult AlignIcp(const std::vector<Eigen::Vector2d>& points_sensor,
   CHECK(!points_sensor.empty());
   IcpResult result;
   result.pose = initial;
-  std::vector<Eigen::Vector2d> moved(points_sensor.size());
-  std::vector<Eigen::Vector2d> matched(points_sensor.size());
-  std::vector<int> associations(points_sensor.size(), -1);
+  const size_t n = points_sensor.size();
+  const bool trimmed = options.trim_sigmas > 0.0;
+  std::vector<Eigen::Vector2d> moved(n), matched(n);
+  std::vector<Eigen::Vector2d> moved_kept, matched_kept;
+  std::vector<double> distances(n);
+  std::vector<char> kept(n, 1);
+  std::vector<int> associations(n, -1);
   std::vector<int> previous_associations;
   result.stop_reason = "iteration cap";
   for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
     const Eigen::Matrix2d rotation = result.pose.rotation();
-    for (size_t i = 0; i < points_sensor.size(); ++i) {
+    for (size_t i = 0; i < n; ++i) {
       moved[i] = rotation * points_sensor[i] + result.pose.translation();
       if (options.correspondence == Correspondence::kSampledPoint) {
         double squared_distance;
@@ -80,6 +127,13 @@ IcpResult AlignIcp(const std::vector<Eigen::Vector2d>& points_sensor,
       } else {
         matched[i] = index.NearestOnSegments(moved[i]).point;
       }
+      distances[i] = (moved[i] - matched[i]).norm();
+    }
+    result.inliers =
+        trimmed ? TrimPairs(distances, options, &kept) : static_cast<int>(n);
+    // A dropped pair is told apart from a kept one with the same map point.
+    for (size_t i = 0; i < n; ++i) {
+      if (!kept[i]) associations[i] = -2 - associations[i];
     }
     // The paper's criterion: the same associations as the last iteration
     // give the same transform again.
@@ -90,7 +144,19 @@ IcpResult AlignIcp(const std::vector<Eigen::Vector2d>& points_sensor,
       break;
     }
     previous_associations = associations;
-    const Pose2 step = SolveRigidTransform(moved, matched);
+    Pose2 step;
+    if (result.inliers == static_cast<int>(n)) {
+      step = SolveRigidTransform(moved, matched);
+    } else {
+      moved_kept.clear();
+      matched_kept.clear();
+      for (size_t i = 0; i < n; ++i) {
+        if (!kept[i]) continue;
+        moved_kept.push_back(moved[i]);
+        matched_kept.push_back(matched[i]);
+      }
+      step = SolveRigidTransform(moved_kept, matched_kept);
+    }
     result.pose = step * result.pose;
     result.path.push_back(result.pose);
     result.iterations = iteration + 1;

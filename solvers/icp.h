@@ -22,13 +22,26 @@ struct IcpOptions {
   // iterations and changes nothing after the refinement.
   double min_step_m = 1e-3;
   double min_step_rad = 1e-4;
+  // Trimmed ICP: an iteration solves on the pairs at most 'trim_sigmas'
+  // times 'scale' apart, 'scale' = max('sigma_m', 1.4826 x the median
+  // distance of the pairs kept the iteration before; all at the first). The
+  // median is a residual std that beams on unmapped objects do not inflate
+  // (MAD; it holds below half outliers): far from the fit it is large and
+  // nearly every pair counts, as in the paper; near it the cut shrinks to
+  // 'trim_sigmas' of the sensor's std, beyond which an inlier lies with
+  // probability 0.27% at 3. 0: every pair counts (the paper's ICP, §3.2).
+  double trim_sigmas = 3.0;
+  // The beams' range std (m), the floor of the cut's scale: a fit that is
+  // better than the noise does not cut into the noise. Calibrate sets it.
+  double sigma_m = 0.0;
 
   bool IsValid(std::string* error) const;
 };
 
 // ICP for the many starts of a search: at most 50 iterations, on at most
-// kSearchIcpPoints beams (see AlignIcpFromEach). A start in the right basin
-// is there by then; the refiner finishes every candidate on all beams.
+// kSearchIcpPoints beams (see AlignIcpFromEach), untrimmed. A start in the
+// right basin is there by then; the searches rank by a truncated score and
+// the refiner finishes every candidate on all beams.
 IcpOptions SearchIcpOptions();
 constexpr int kSearchIcpPoints = 90;
 
@@ -37,8 +50,9 @@ struct IcpResult {
   int iterations = 0;
   bool converged = false;
   std::string stop_reason;
-  double mean_squared_error = 0.0;  // Eq. 1 at 'pose', m^2
-  std::vector<Pose2> path;          // the pose after each iteration
+  double mean_squared_error = 0.0;  // Eq. 1 at 'pose', m^2 (every point)
+  int inliers = 0;  // pairs the last iteration solved on (all untrimmed)
+  std::vector<Pose2> path;  // the pose after each iteration
 };
 
 // The rigid transform T minimising sum ||T * source_i - target_i||^2, in
@@ -48,9 +62,10 @@ Pose2 SolveRigidTransform(const std::vector<Eigen::Vector2d>& source,
                           const std::vector<Eigen::Vector2d>& target);
 
 // Point-to-point ICP (paper §3.2, Eq. 3) of 'points_sensor' against the map
-// from 'initial' (T_map_sensor): match, solve in closed form, repeat until
-// the associations repeat (sampled points, as the paper), the pose stops
-// moving, or 'max_iterations'.
+// from 'initial' (T_map_sensor): match, drop the pairs beyond the trimming
+// cut (options.trim_sigmas), solve in closed form, repeat until the
+// associations and kept pairs repeat (sampled points, as the paper), the
+// pose stops moving, or 'max_iterations'.
 IcpResult AlignIcp(const std::vector<Eigen::Vector2d>& points_sensor,
                    const MapIndex& index, const Pose2& initial,
                    const IcpOptions& options);

@@ -2,10 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include "core/preprocess.h"
 #include "core/simulator.h"
+#include "solver_test_helpers.h"
 #include "test_helpers.h"
 
 namespace lrfcal {
@@ -93,6 +95,66 @@ TEST_F(IcpTest, IterationCapIsReported) {
   EXPECT_FALSE(result.converged);
   EXPECT_EQ(result.iterations, 1);
   EXPECT_EQ(result.stop_reason, "iteration cap");
+}
+
+// An unmapped box in front of the sensor catches about a third of its
+// beams: the paper's ICP fits the box too, trimmed ICP leaves it out and
+// ends within the noise of the beams left.
+TEST(TrimmedIcp, IgnoresAThirdOfTheBeamsOnAnUnmappedBox) {
+  const Map map = test::RoomMap();
+  const MapIndex index(map, MapIndexOptions());
+  const SensorModel model = SensorModel::Sim180();
+  const Pose2 truth(3.0, 2.0, DegToRad(50.0));
+  const Map world =
+      test::WithBox(map, Eigen::Vector2d(3.8, 3.3), Eigen::Vector2d(0.6, 0.6));
+  const double on_box = test::FractionOfBeamsOn(
+      world, static_cast<int>(map.segments().size()), truth, model);
+  ASSERT_GT(on_box, 0.3);
+  ASSERT_LT(on_box, 0.35);
+  // 4 stds of a fit to the beams the box leaves.
+  const test::PredictedStd limit = test::PredictPoseStd(map, truth, model);
+  const double position_tolerance =
+      4.0 * limit.position_m / std::sqrt(1.0 - on_box);
+  const double heading_tolerance =
+      4.0 * limit.heading_rad / std::sqrt(1.0 - on_box);
+  const Pose2 start = Pose2(0.4, -0.3, DegToRad(5.0)) * truth;
+  IcpOptions trimmed;
+  trimmed.sigma_m = model.std_m;
+  IcpOptions plain;
+  plain.trim_sigmas = 0.0;
+  for (uint64_t seed = 1; seed <= 5; ++seed) {
+    const std::vector<Eigen::Vector2d> points =
+        test::SweepPoints(world, truth, seed);
+    const IcpResult t = AlignIcp(points, index, start, trimmed);
+    EXPECT_TRUE(
+        test::PosesNear(truth, t.pose, position_tolerance, heading_tolerance));
+    // The box's beams, and few others, are left out.
+    EXPECT_LT(t.inliers, (1.0 - on_box + 0.02) * points.size());
+    EXPECT_GT(t.inliers, (1.0 - on_box - 0.02) * points.size());
+    const IcpResult p = AlignIcp(points, index, start, plain);
+    EXPECT_GT(ComparePoses(truth, p.pose).position_m, 10 * position_tolerance);
+    EXPECT_EQ(p.inliers, static_cast<int>(points.size()));
+  }
+}
+
+TEST(TrimmedIcp, CleanDataLosesNothingToTheCut) {
+  const Map map = test::RoomMap();
+  const MapIndex index(map, MapIndexOptions());
+  const SensorModel model = SensorModel::Sim180();
+  const Pose2 truth(3.0, 2.0, DegToRad(50.0));
+  const test::PredictedStd limit = test::PredictPoseStd(map, truth, model);
+  const Pose2 start = Pose2(0.4, -0.3, DegToRad(5.0)) * truth;
+  IcpOptions trimmed;
+  trimmed.sigma_m = model.std_m;
+  for (uint64_t seed = 1; seed <= 5; ++seed) {
+    const std::vector<Eigen::Vector2d> points =
+        test::SweepPoints(map, truth, seed);
+    const IcpResult t = AlignIcp(points, index, start, trimmed);
+    EXPECT_TRUE(test::PosesNear(truth, t.pose, 4 * limit.position_m,
+                                4 * limit.heading_rad));
+    // 3 sigma: about 0.3% of Gaussian beams fall beyond it.
+    EXPECT_GE(t.inliers, 0.98 * points.size());
+  }
 }
 
 }  // namespace
