@@ -54,7 +54,10 @@ DEFINE_double(x, 0.0, "calibrate: guessed x (m); leave out if unknown.");
 DEFINE_double(y, 0.0, "calibrate: guessed y (m); leave out if unknown.");
 DEFINE_double(theta_deg, 0.0,
               "calibrate: guessed heading (deg); leave out if unknown.");
-DEFINE_string(loss, "huber", "calibrate: robust loss: huber, cauchy or none.");
+DEFINE_string(loss, "huber",
+              "calibrate: robust loss: huber, cauchy, trimmed, or none (the "
+              "paper's method end to end: plain ICP, plain least squares; "
+              "the robust ones also trim ICP).");
 DEFINE_string(correspondence, "segment",
               "calibrate: match beams to the exact wall ('segment') or to the "
               "nearest sampled map point ('sampled_point', the paper).");
@@ -187,9 +190,12 @@ int RunCalibrate() {
   if (!FLAGS_plot.empty()) PlotFormatOf(FLAGS_plot);
 
   CalibrationOptions& options = context.options;
-  if (!ParseLoss(FLAGS_loss, &options.refiner.loss)) {
-    FlagError("loss", "'" + FLAGS_loss + "' is not one of huber, cauchy, none");
+  LossType loss;
+  if (!ParseLoss(FLAGS_loss, &loss)) {
+    FlagError("loss", "'" + FLAGS_loss +
+                          "' is not one of huber, cauchy, trimmed, none");
   }
+  UseLoss(loss, &options);
   if (FLAGS_correspondence == "segment") {
     options.icp.correspondence = options.refiner.residual =
         Correspondence::kSegment;

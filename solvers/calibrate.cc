@@ -97,7 +97,7 @@ class Dispatcher {
     switch (method) {
       case Method::kIcp: {
         const Pose2 guess(*guess_.x, *guess_.y, *guess_.theta_rad);
-        const IcpResult icp = AlignIcp(points_, index_, guess, options_.icp);
+        const IcpResult icp = AlignIcp(points_, index_, guess, FinalIcp());
         result_->icp_iterations += icp.iterations;
         result_->icp_path = icp.path;
         candidates.push_back({icp.pose,
@@ -194,9 +194,13 @@ class Dispatcher {
         continue;
       }
       // The search ICP settings: a candidate is in its basin already or
-      // not worth 200 iterations.
+      // not worth 200 iterations; trimmed as the final ICP is, or it would
+      // pull scenario A's trimmed result back to the clutter's.
+      IcpOptions search_icp = SearchIcpOptions();
+      search_icp.trim_sigmas = options_.icp.trim_sigmas;
+      search_icp.sigma_m = FinalIcp().sigma_m;
       const IcpResult icp =
-          AlignIcp(points_, index_, candidates[i].pose, SearchIcpOptions());
+          AlignIcp(points_, index_, candidates[i].pose, search_icp);
       const RefinerResult refined =
           lrfcal::Refine(points_, sigmas_, index_, icp.pose, refiner);
       RefinedCandidate c;
@@ -242,6 +246,18 @@ class Dispatcher {
   }
 
   const RefinerResult& best_refinement() const { return best_refinement_; }
+
+  // options.icp with the beams' median range std as its trimming floor.
+  IcpOptions FinalIcp() const {
+    IcpOptions icp = options_.icp;
+    if (icp.sigma_m == 0.0) {
+      std::vector<double> sigmas = sigmas_;
+      auto middle = sigmas.begin() + sigmas.size() / 2;
+      std::nth_element(sigmas.begin(), middle, sigmas.end());
+      icp.sigma_m = *middle;
+    }
+    return icp;
+  }
 
   // The paper's test (e_pp over 'bad_fit_factor' stds).
   bool BadFit(const RefinedCandidate& c) const {
@@ -334,6 +350,12 @@ std::string MissingGuessFor(Method method, const InitialGuess& guess) {
     default:
       return "";
   }
+}
+
+void UseLoss(LossType loss, CalibrationOptions* options) {
+  options->refiner.loss = loss;
+  options->icp.trim_sigmas =
+      loss == LossType::kNone ? 0.0 : IcpOptions().trim_sigmas;
 }
 
 bool CalibrationOptions::IsValid(std::string* error) const {

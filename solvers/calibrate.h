@@ -108,6 +108,11 @@ struct CalibrationOptions {
   bool IsValid(std::string* error) const;
 };
 
+// Sets the refiner's 'loss' and whether the final ICP trims: kNone is the
+// paper's method end to end (plain ICP, plain least squares); every robust
+// loss gets trimmed ICP, which hands it a start the clutter did not pull.
+void UseLoss(LossType loss, CalibrationOptions* options);
+
 // A refined candidate, as the report lists it.
 struct RefinedCandidate {
   Pose2 pose;
