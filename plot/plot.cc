@@ -679,12 +679,45 @@ void PlotView::DrawFeatures(const Pose2& T_map_sensor,
   End();
 }
 
+void PlotView::DrawPolyline(const std::vector<Eigen::Vector2d>& points_map,
+                            const Rgb& colour, double width_px, bool dashed,
+                            double dot_px) {
+  if (points_map.empty()) return;
+  Begin();
+  if (dashed) {
+    const double dash[] = {3.0 * width_px, 2.0 * width_px};
+    cairo_set_dash(cr_, dash, 2, 0.0);
+  }
+  cairo_set_line_join(cr_, CAIRO_LINE_JOIN_ROUND);
+  for (size_t i = 0; i < points_map.size(); ++i) {
+    const Eigen::Vector2d p = ToPixel(points_map[i]);
+    if (i == 0) {
+      cairo_move_to(cr_, p.x(), p.y());
+    } else {
+      cairo_line_to(cr_, p.x(), p.y());
+    }
+  }
+  SetColour(cr_, colour);
+  cairo_set_line_width(cr_, width_px);
+  cairo_stroke(cr_);
+  if (dot_px > 0.0) {
+    for (const Eigen::Vector2d& m : points_map) {
+      const Eigen::Vector2d p = ToPixel(m);
+      cairo_new_sub_path(cr_);
+      cairo_arc(cr_, p.x(), p.y(), dot_px, 0.0, 2.0 * M_PI);
+    }
+    cairo_fill(cr_);
+  }
+  End();
+}
+
 void PlotView::DrawLabel(const Eigen::Vector2d& p_map, const std::string& text,
-                         const Rgb& colour, const Eigen::Vector2d& offset_px) {
+                         const Rgb& colour, const Eigen::Vector2d& offset_px,
+                         double align) {
   const Eigen::Vector2d p = ToPixel(p_map) + offset_px;
   Begin();
   SetFont(cr_, options_->font_px * 0.9);
-  ShowText(cr_, p.x(), p.y(), text, colour, 0.0, true);
+  ShowText(cr_, p.x(), p.y(), text, colour, align, true);
   End();
 }
 

@@ -157,10 +157,18 @@ class PlotView {
   // The segments (thick lines) and vertices (squares) of a scan's features,
   // in the sensor frame, moved by 'T_map_sensor'.
   void DrawFeatures(const Pose2& T_map_sensor, const ScanFeatures& features);
-  // 'text' at 'p_map', offset by 'offset_px' (pixels, x right, y down).
+  // A polyline through 'points_map', 'width_px' wide, solid or dashed, with
+  // a dot of radius 'dot_px' at each point (none at 0): a chart's curve or
+  // axis (the view's frame need not be metres).
+  void DrawPolyline(const std::vector<Eigen::Vector2d>& points_map,
+                    const Rgb& colour, double width_px = 2.0,
+                    bool dashed = false, double dot_px = 0.0);
+  // 'text' at 'p_map', offset by 'offset_px' (pixels, x right, y down),
+  // starting there ('align' 0), centred on it (0.5) or ending there (1).
   void DrawLabel(const Eigen::Vector2d& p_map, const std::string& text,
                  const Rgb& colour,
-                 const Eigen::Vector2d& offset_px = Eigen::Vector2d(6, -6));
+                 const Eigen::Vector2d& offset_px = Eigen::Vector2d(6, -6),
+                 double align = 0.0);
 
  private:
   friend class Plot;

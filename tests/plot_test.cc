@@ -282,5 +282,35 @@ TEST(Plot, FeaturesAreDrawnAtThePose) {
                       options.colours.feature_vertex, 40));
 }
 
+TEST(Plot, PolylineIsSolidThroughItsPointsWithDots) {
+  // A chart's frame: units that are not metres.
+  PlotOptions options;
+  options.width_px = 600;
+  Plot plot(Bounds{Eigen::Vector2d(0, 0), Eigen::Vector2d(100, 50)}, options);
+  PlotView& view = plot.map_view();
+  const Rgb red{0.8, 0.1, 0.1}, blue{0.1, 0.1, 0.8};
+  view.DrawPolyline({{10, 10}, {50, 40}, {90, 10}}, red, 3.0, false, 4.0);
+  view.DrawPolyline({{10, 25}, {90, 25}}, blue, 3.0, true);
+  view.DrawLabel(Eigen::Vector2d(50, 5), "label", blue, {0, 0}, 0.5);
+  const std::string path = PlotTempDir() + "/polyline.png";
+  plot.Write(path);
+  const test::Image image = ReadPng(path);
+  // Along the first leg, at a point and in its dot's rim.
+  EXPECT_TRUE(PixelIs(image, view.ToPixel(Eigen::Vector2d(30, 25)), red, 40));
+  EXPECT_TRUE(PixelIs(image, view.ToPixel(Eigen::Vector2d(90, 10)), red, 40));
+  EXPECT_TRUE(PixelIs(
+      image, view.ToPixel(Eigen::Vector2d(90, 10)) + Eigen::Vector2d(0, 3), red,
+      40));
+  // Dashed: both colour and gaps along the blue line.
+  int on = 0, off = 0;
+  for (double x = 60; x < 88; x += 0.25) {
+    const bool blue_here =
+        PixelIs(image, view.ToPixel(Eigen::Vector2d(x, 25)), blue, 60);
+    ++(blue_here ? on : off);
+  }
+  EXPECT_GT(on, 10);
+  EXPECT_GT(off, 10);
+}
+
 }  // namespace
 }  // namespace lrfcal
