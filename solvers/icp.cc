@@ -15,9 +15,25 @@ namespace {
 // 1 / Phi^-1(3/4): the MAD of a zero-mean normal residual times this is its
 // std.
 constexpr double kMadToStd = 1.4826;
-// The fewest pairs a rigid transform is solved on; a cut that keeps fewer
-// keeps every pair instead.
-constexpr int kMinPairs = 3;
+// Marks 'kept' the closest half of 'values' (ties kept), when the cut kept
+// fewer ('count'): the median scale holds below half outliers, so a cut
+// that keeps fewer is no inlier test; the best-fitting half is least
+// trimmed squares' choice at its breakdown point (Rousseeuw 1984). Returns
+// the new count.
+int KeepAtLeastHalf(const std::vector<double>& values, int count,
+                    std::vector<char>* kept) {
+  const size_t half = (values.size() + 1) / 2;
+  if (static_cast<size_t>(count) >= half) return count;
+  std::vector<double> sorted = values;
+  std::nth_element(sorted.begin(), sorted.begin() + (half - 1), sorted.end());
+  const double bound = sorted[half - 1];
+  count = 0;
+  for (size_t i = 0; i < values.size(); ++i) {
+    (*kept)[i] = values[i] <= bound;
+    count += (*kept)[i];
+  }
+  return count;
+}
 
 // Which of 'distances' an iteration of trimmed ICP keeps (see
 // IcpOptions::trim_sigmas), the scale from those 'kept' so far, which is
@@ -39,11 +55,7 @@ int TrimPairs(const std::vector<double>& distances, const IcpOptions& options,
     (*kept)[i] = distances[i] <= cut;
     count += (*kept)[i];
   }
-  if (count < kMinPairs) {
-    std::fill(kept->begin(), kept->end(), 1);
-    count = static_cast<int>(kept->size());
-  }
-  return count;
+  return KeepAtLeastHalf(distances, count, kept);
 }
 
 }  // namespace

@@ -26,9 +26,10 @@ struct IcpOptions {
   // times 'scale' apart, 'scale' = max('sigma_m', 1.4826 x the median
   // distance of the pairs kept the iteration before; all at the first). The
   // median is a residual std that beams on unmapped objects do not inflate
-  // (MAD; it holds below half outliers): far from the fit it is large and
-  // nearly every pair counts, as in the paper; near it the cut shrinks to
-  // 'trim_sigmas' of the sensor's std, beyond which an inlier lies with
+  // (MAD; it holds below half outliers, and a cut that would keep fewer
+  // than half the pairs keeps the closest half): far from the fit it is
+  // large and nearly every pair counts, as in the paper; near it the cut
+  // shrinks to 'trim_sigmas' sensor stds, beyond which an inlier lies with
   // probability 0.27% at 3. 0: every pair counts (the paper's ICP, §3.2).
   double trim_sigmas = 3.0;
   // The beams' range std (m), the floor of the cut's scale: a fit that is

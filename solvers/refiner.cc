@@ -84,8 +84,7 @@ double EqualCoverageRadius2d(double k) {
 // RefinerOptions::trim_sigmas' rule: marks 'active' the beams whose
 // whitened residual 'z' is within the cut, with the scale '*s' updated from
 // the last round's inliers (those 'active' on entry). 'two_d' tells which
-// residuals are two-dimensional. Returns the number of inliers; every beam
-// is kept when fewer than 3 would be.
+// residuals are two-dimensional. Returns the number of inliers.
 int TrimBeams(const std::vector<double>& z, const std::vector<char>& two_d,
               double trim_sigmas, double* s, std::vector<char>* active) {
   std::vector<double> previous;
@@ -104,9 +103,17 @@ int TrimBeams(const std::vector<double>& z, const std::vector<char>& two_d,
     (*active)[i] = z[i] <= (two_d[i] ? cut_2d : cut);
     count += (*active)[i];
   }
-  if (count < 3) {
-    std::fill(active->begin(), active->end(), 1);
-    count = static_cast<int>(active->size());
+  // Never fewer than the best-fitting half, as trimmed ICP (icp.cc): below
+  // that the median is no inlier scale.
+  const size_t half = (z.size() + 1) / 2;
+  if (static_cast<size_t>(count) < half) {
+    std::vector<double> sorted = z;
+    std::nth_element(sorted.begin(), sorted.begin() + (half - 1), sorted.end());
+    count = 0;
+    for (size_t i = 0; i < z.size(); ++i) {
+      (*active)[i] = z[i] <= sorted[half - 1];
+      count += (*active)[i];
+    }
   }
   return count;
 }
@@ -155,6 +162,7 @@ bool RefinerOptions::IsValid(std::string* error) const {
 }
 
 double RefinerOptions::LossScale() const {
+  if (loss == LossType::kTrimmed) return trim_sigmas;
   if (loss_scale_sigmas > 0.0) return loss_scale_sigmas;
   return loss == LossType::kCauchy ? 2.385 : 1.345;
 }
@@ -170,6 +178,16 @@ RefinerResult Refine(const std::vector<Eigen::Vector2d>& points_sensor,
   RefinerResult result;
   result.pose = initial;
   result.reason = "round cap reached";
+  if (options.loss == LossType::kTrimmed && options.trim_from_cauchy) {
+    RefinerOptions soft = options;
+    soft.loss = LossType::kCauchy;
+    soft.loss_scale_sigmas = 0.0;
+    const RefinerResult warm =
+        Refine(points_sensor, sigmas_m, index, initial, soft);
+    result.pose = warm.pose;
+    result.rounds = warm.rounds;
+    result.solver_iterations = warm.solver_iterations;
+  }
   const std::unique_ptr<ceres::LossFunction> loss = MakeLoss(options);
 
   ceres::Problem::Options problem_options;
@@ -181,7 +199,7 @@ RefinerResult Refine(const std::vector<Eigen::Vector2d>& points_sensor,
   solver_options.num_threads = 1;
 
   const auto& segments = index.map().segments();
-  double pose[3] = {initial.x(), initial.y(), initial.theta()};
+  double pose[3] = {result.pose.x(), result.pose.y(), result.pose.theta()};
   const size_t n = points_sensor.size();
   std::vector<Match> matches(n);
   // kTrimmed's state: which beams the last round fitted, and its scale.
@@ -195,6 +213,7 @@ RefinerResult Refine(const std::vector<Eigen::Vector2d>& points_sensor,
     problem.AddResidualBlock(
         BeamResidual::Create(points_sensor[i], &matches[i]), loss.get(), pose);
   }
+  const int warm_rounds = result.rounds;
   for (int round = 0; round < options.max_rounds; ++round) {
     const Eigen::Matrix2d rotation = result.pose.rotation();
     for (size_t i = 0; i < points_sensor.size(); ++i) {
@@ -248,7 +267,7 @@ RefinerResult Refine(const std::vector<Eigen::Vector2d>& points_sensor,
     ceres::Solve(solver_options, &problem, &summary);
     result.solver_iterations += static_cast<int>(summary.iterations.size());
     result.final_cost = summary.final_cost;
-    result.rounds = round + 1;
+    result.rounds = warm_rounds + round + 1;
     const Pose2 updated(pose[0], pose[1], pose[2]);
     pose[2] = updated.theta();  // normalised for the next round
     const double step_m =

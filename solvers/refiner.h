@@ -22,21 +22,31 @@ struct RefinerOptions {
   LossType loss = LossType::kHuber;
   // Scale of the robust loss, in standard deviations of each residual. The
   // defaults give 95% efficiency on Gaussian noise: Huber 1.345, Cauchy
-  // 2.385 (Holland and Welsch 1977). 0 picks the default for 'loss'.
+  // 2.385 (Holland and Welsch 1977). 0 picks the default for 'loss'; not
+  // used by kTrimmed, whose cut is 'trim_sigmas'.
   double loss_scale_sigmas = 0.0;
   // kTrimmed: a round fits the beams whose whitened residual z (distance
   // over the residual's own std, below) is at most 'trim_sigmas' x s, where
   // s = max(1, 1.4826 x the median z of the last round's inliers) never
   // grows from round to round; a two-dimensional residual (a match at a
-  // wall's end) gets the radius of equal coverage. At 3 a Gaussian beam is
-  // dropped with probability 0.27%, so the fit loses next to nothing where
-  // the map is right, while a beam on an unmapped object or a misplaced wall
-  // beyond the cut weighs nothing (Huber still gives it a bounded pull, all
-  // of them on one side). s is 1 once the fit explains the inliers, and
-  // keeps a start that is not yet there from cutting good beams. With s
-  // fixed the rounds minimise sum min(z^2, cut^2) and never raise it, so
-  // the inlier set settles; 'max_rounds' caps it anyway.
+  // wall's end) gets the radius of equal coverage, and a cut that would keep
+  // fewer than half the beams keeps the best-fitting half (as trimmed ICP).
+  // At 3 a Gaussian beam is dropped with probability 0.27%, so the fit loses
+  // next to nothing where the map is right, while a beam on an unmapped
+  // object or a misplaced wall beyond the cut weighs nothing (Huber still
+  // gives it a bounded pull, all of them on one side). s is 1 once the fit
+  // explains the inliers, and keeps a start that is not yet there from
+  // cutting good beams. With s fixed the rounds minimise sum min(z^2,
+  // cut^2) and never raise it, so the inlier set settles; 'max_rounds' caps
+  // it anyway.
   double trim_sigmas = 3.0;
+  // kTrimmed starts from a Cauchy fit. A hard cut has plateaus: a start slid
+  // along a wall, whose few beams on the end walls are cut, fits the rest
+  // perfectly and no longer feels the end walls (100 sweeps, a random pose:
+  // 0.3 m off). Cauchy's weights never vanish, so it slides back; the cut
+  // then removes the pull Cauchy still leaves to a beam a few stds off (at
+  // 5 stds, a fifth of its least-squares weight).
+  bool trim_from_cauchy = true;
   // Residual of a beam: the distance to the exact closest wall point (its
   // line when the point is inside the wall), or to the nearest sampled map
   // point (the paper's Eq. 1 over its point map).
@@ -56,6 +66,7 @@ struct RefinerOptions {
   double min_incidence_factor = 0.1;
 
   bool IsValid(std::string* error) const;
+  // The robust loss's scale in stds (kTrimmed: its cut, 'trim_sigmas').
   double LossScale() const;
 };
 
