@@ -97,13 +97,32 @@ class Dispatcher {
     switch (method) {
       case Method::kIcp: {
         const Pose2 guess(*guess_.x, *guess_.y, *guess_.theta_rad);
-        const IcpResult icp = AlignIcp(points_, index_, guess, FinalIcp());
+        const IcpOptions trimmed = FinalIcp();
+        const IcpResult icp = AlignIcp(points_, index_, guess, trimmed);
         result_->icp_iterations += icp.iterations;
         result_->icp_path = icp.path;
         candidates.push_back({icp.pose,
                               TruncatedMeanSquaredError(points_, icp.pose,
                                                         index_, truncation_m_),
                               "icp"});
+        // Trimmed ICP ignores the clutter, and sometimes also the far beams
+        // that pull a guess a metre and ten degrees off out of a basement's
+        // pillars; the paper's ICP follows them. Both are refined and the
+        // truncated score picks.
+        if (trimmed.trim_sigmas > 0.0) {
+          IcpOptions plain = trimmed;
+          plain.trim_sigmas = 0.0;
+          const IcpResult paper = AlignIcp(points_, index_, guess, plain);
+          result_->icp_iterations += paper.iterations;
+          candidates.push_back({paper.pose,
+                                TruncatedMeanSquaredError(
+                                    points_, paper.pose, index_, truncation_m_),
+                                "icp"});
+          std::stable_sort(candidates.begin(), candidates.end(),
+                           [](const Candidate& a, const Candidate& b) {
+                             return a.score < b.score;
+                           });
+        }
         break;
       }
       case Method::kSweep: {
