@@ -54,8 +54,8 @@ DEFINE_double(x, 0.0, "calibrate: guessed x (m); leave out if unknown.");
 DEFINE_double(y, 0.0, "calibrate: guessed y (m); leave out if unknown.");
 DEFINE_double(theta_deg, 0.0,
               "calibrate: guessed heading (deg); leave out if unknown.");
-DEFINE_string(loss, "huber",
-              "calibrate: robust loss: huber, cauchy, trimmed, or none (the "
+DEFINE_string(loss, "trimmed",
+              "calibrate: robust loss: trimmed, huber, cauchy, or none (the "
               "paper's method end to end: plain ICP, plain least squares; "
               "the robust ones also trim ICP).");
 DEFINE_string(correspondence, "segment",
@@ -193,7 +193,7 @@ int RunCalibrate() {
   LossType loss;
   if (!ParseLoss(FLAGS_loss, &loss)) {
     FlagError("loss", "'" + FLAGS_loss +
-                          "' is not one of huber, cauchy, trimmed, none");
+                          "' is not one of trimmed, huber, cauchy, none");
   }
   UseLoss(loss, &options);
   if (FLAGS_correspondence == "segment") {

@@ -19,7 +19,10 @@ const char* LossName(LossType loss);
 bool ParseLoss(const std::string& text, LossType* loss);
 
 struct RefinerOptions {
-  LossType loss = LossType::kHuber;
+  // Trimmed by measurement: with 5-40% of the beams on unmapped objects it
+  // was right most often (Cauchy next, Huber far behind) and as accurate as
+  // the others on clean scans (experiments/results/outliers.md).
+  LossType loss = LossType::kTrimmed;
   // Scale of the robust loss, in standard deviations of each residual. The
   // defaults give 95% efficiency on Gaussian noise: Huber 1.345, Cauchy
   // 2.385 (Holland and Welsch 1977). 0 picks the default for 'loss'; not

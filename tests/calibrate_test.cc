@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 #include <string>
 
@@ -324,6 +325,43 @@ TEST_P(ShippedMapTest, ScenariosBCDFromThePapersPartialGuesses) {
         << "scenario " << ScenarioName(r.scenario);
     EXPECT_TRUE(r.converged) << r.reason;
     EXPECT_FALSE(r.ambiguous || r.bad_fit);
+  }
+}
+
+// A third of the beams on an unmapped box (as in the ICP and refiner
+// tests): the default loss recovers the pose within the noise of the beams
+// left, the paper's method end to end (plain ICP, least squares) does not.
+TEST(Calibrate, DefaultLossIgnoresAThirdOfTheBeamsOnAnUnmappedBox) {
+  const Map map = test::RoomMap();
+  const MapIndex index(map, MapIndexOptions());
+  const SensorModel model = SensorModel::Sim180();
+  const Pose2 truth(3.0, 2.0, DegToRad(50.0));
+  const Map world =
+      test::WithBox(map, Eigen::Vector2d(3.8, 3.3), Eigen::Vector2d(0.6, 0.6));
+  const double on_box = test::FractionOfBeamsOn(
+      world, static_cast<int>(map.segments().size()), truth, model);
+  const test::PredictedStd limit = test::PredictPoseStd(map, truth, model);
+  const double position_tolerance =
+      4.0 * limit.position_m / std::sqrt(1.0 - on_box);
+  const double heading_tolerance =
+      4.0 * limit.heading_rad / std::sqrt(1.0 - on_box);
+  const Pose2 start = Pose2(0.4, -0.3, DegToRad(5.0)) * truth;
+  const InitialGuess guess =
+      Guess(start.x(), start.y(), RadToDeg(start.theta()));
+  CalibrationOptions paper;
+  UseLoss(LossType::kNone, &paper);
+  EXPECT_EQ(paper.icp.trim_sigmas, 0.0);
+  for (uint64_t seed = 1; seed <= 2; ++seed) {
+    SimulatorOptions sim;
+    sim.seed = seed;
+    const Scans scans = Simulate(world, truth, model, sim);
+    const CalibrationResult r =
+        Calibrate(index, scans, model, guess, CalibrationOptions());
+    EXPECT_TRUE(
+        test::PosesNear(truth, r.pose, position_tolerance, heading_tolerance));
+    EXPECT_EQ(r.method, "icp");
+    const CalibrationResult p = Calibrate(index, scans, model, guess, paper);
+    EXPECT_GT(ComparePoses(truth, p.pose).position_m, 10 * position_tolerance);
   }
 }
 

@@ -53,14 +53,15 @@ TEST_F(RefinerTest, ConvergesToTruthOnNoiseFreeData) {
 
 TEST_F(RefinerTest, ErrorMatchesPredictedStatisticalLimit) {
   const test::PredictedStd limit = test::PredictPoseStd(map_, truth_, model_);
+  RefinerOptions huber;
+  huber.loss = LossType::kHuber;
   double sum_position = 0.0, sum_heading = 0.0;
   const int trials = 30;
   for (int k = 0; k < trials; ++k) {
     std::vector<Eigen::Vector2d> points;
     std::vector<double> sigmas;
     Sweep(100 + k, true, &points, &sigmas);
-    const RefinerResult result =
-        Refine(points, sigmas, index_, truth_, RefinerOptions());
+    const RefinerResult result = Refine(points, sigmas, index_, truth_, huber);
     const PoseError e = ComparePoses(truth_, result.pose);
     sum_position += e.position_m * e.position_m;
     sum_heading += e.heading_rad * e.heading_rad;
@@ -93,8 +94,10 @@ TEST_F(RefinerTest, RobustLossIgnoresUnmappedObjects) {
   cauchy.loss = LossType::kCauchy;
   const PoseError e_none =
       ComparePoses(truth_, Refine(points, sigmas, index_, truth_, plain).pose);
-  const PoseError e_huber = ComparePoses(
-      truth_, Refine(points, sigmas, index_, truth_, RefinerOptions()).pose);
+  RefinerOptions huber;
+  huber.loss = LossType::kHuber;
+  const PoseError e_huber =
+      ComparePoses(truth_, Refine(points, sigmas, index_, truth_, huber).pose);
   const PoseError e_cauchy =
       ComparePoses(truth_, Refine(points, sigmas, index_, truth_, cauchy).pose);
   const test::PredictedStd limit = test::PredictPoseStd(map_, truth_, model_);
