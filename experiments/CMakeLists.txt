@@ -1,10 +1,12 @@
 add_library(lrfcal_experiments
   experiment.cc
   montecarlo.cc
+  outliers.cc
   scaling.cc
   table1.cc
 )
-target_link_libraries(lrfcal_experiments PUBLIC lrfcal_solvers)
+# lrfcal_plot draws the outliers study's chart.
+target_link_libraries(lrfcal_experiments PUBLIC lrfcal_solvers lrfcal_plot)
 # Where the shipped maps are: experiments run from a clone.
 target_compile_definitions(lrfcal_experiments PRIVATE LRFCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

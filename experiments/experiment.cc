@@ -68,6 +68,10 @@ const std::vector<Experiment>& Experiments() {
        MonteCarloStudy},
       {"scaling", "run time against the number of walls and of beams",
        ScalingStudy},
+      {"outliers",
+       "scenario A with unmapped objects, map errors and spurious returns: "
+       "error and success per loss",
+       OutliersStudy},
   };
   return experiments;
 }

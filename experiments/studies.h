@@ -10,6 +10,7 @@ namespace lrfcal {
 ExperimentReport Table1Study(const ExperimentOptions& options);
 ExperimentReport MonteCarloStudy(const ExperimentOptions& options);
 ExperimentReport ScalingStudy(const ExperimentOptions& options);
+ExperimentReport OutliersStudy(const ExperimentOptions& options);
 
 }  // namespace lrfcal
 

@@ -2,9 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <map>
 #include <set>
 #include <string>
+#include <vector>
 
 namespace lrfcal {
 namespace {
@@ -113,6 +117,57 @@ TEST(ScalingStudy, OneRunPerSizeAndTimesPositive) {
     EXPECT_GT(Cell(r.csv, i, "d_median_ms"), 0.0);
   }
   EXPECT_EQ(Cell(r.csv, 9, "beams"), 1441.0);
+}
+
+TEST(OutliersStudy, EveryKindLevelAndLossHasFiniteRowsAndSuccessCounted) {
+  ExperimentOptions options;
+  options.trials = 1;
+  options.out_dir = ::testing::TempDir();
+  const ExperimentReport r =
+      RunExperiment(*FindExperiment("outliers"), options);
+  // Each (kind, level, loss) once per pose set (4) and sweep count (2).
+  std::map<std::string, int> cases;
+  const Table& t = r.csv;
+  auto text = [&](size_t row, const std::string& column) {
+    for (size_t c = 0; c < t.header().size(); ++c) {
+      if (t.header()[c] == column) return t.rows()[row][c];
+    }
+    ADD_FAILURE() << "no column " << column;
+    return std::string();
+  };
+  for (size_t i = 0; i < t.rows().size(); ++i) {
+    ++cases[text(i, "kind") + "/" + text(i, "level") + "/" + text(i, "loss")];
+    for (const char* column :
+         {"position_p50_mm", "position_p90_mm", "heading_p50_deg",
+          "heading_p90_deg", "outlier_fraction", "runtime_p50_ms"}) {
+      const double v = Cell(t, i, column);
+      EXPECT_TRUE(std::isfinite(v) && v >= 0.0) << column << " row " << i;
+    }
+    // One trial: right exactly when its error is within 20 mm and 0.2 deg.
+    ASSERT_EQ(Cell(t, i, "trials"), 1.0);
+    const bool right = Cell(t, i, "position_p50_mm") < 20.0 &&
+                       Cell(t, i, "heading_p50_deg") < 0.2;
+    EXPECT_EQ(Cell(t, i, "right"), right ? 1.0 : 0.0) << "row " << i;
+    EXPECT_EQ(Cell(t, i, "success_rate"), Cell(t, i, "right"));
+    EXPECT_LE(Cell(t, i, "flagged"), 1.0);
+  }
+  const std::vector<std::string> losses = {"none", "huber", "cauchy", "trimmed",
+                                           "huber_plain_icp"};
+  // Objects 0-40% (7), map errors (6), spurious 1-40% (6).
+  EXPECT_EQ(cases.size(), 19u * losses.size());
+  for (const auto& [key, count] : cases) EXPECT_EQ(count, 8) << key;
+  for (const std::string& loss : losses) {
+    EXPECT_EQ(cases.count("objects/20%/" + loss), 1u) << loss;
+    EXPECT_EQ(cases.count("map/wall missing/" + loss), 1u) << loss;
+    EXPECT_EQ(cases.count("spurious/5%/" + loss), 1u) << loss;
+  }
+  // The chart is written and listed.
+  EXPECT_NE(std::find(r.files.begin(), r.files.end(),
+                      options.out_dir + "/outliers.png"),
+            r.files.end());
+  EXPECT_TRUE(std::ifstream(options.out_dir + "/outliers.png").good());
+  EXPECT_NE(r.markdown.find("At 20% of the beams on unmapped objects"),
+            std::string::npos);
 }
 
 TEST(RunExperiment, WritesMarkdownAndCsvIntoTheFolder) {
