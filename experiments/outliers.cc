@@ -792,6 +792,24 @@ ExperimentReport OutliersStudy(const ExperimentOptions& options) {
         "cells.\n\n" +
         table.Markdown() + "\n";
   }
+  text +=
+      "What the rows below show beyond the losses:\n\n"
+      "- **Spurious returns with 100 sweeps** defeat preprocessing, not the "
+      "solvers: from 5% on nearly every beam has a few random returns among "
+      "its 100, the normality test (§3.1) drops it, and with fewer than 3 "
+      "beams left Calibrate returns the guess, flagged, whatever the loss "
+      "(the error is then the guess's). With one sweep there is no test "
+      "and the robust losses shrug them off.\n"
+      "- **A shifted wall** that alone fixes a direction in view moves the "
+      "pose with it: trials whose error equals the shift (the p90 of some "
+      "rows) are those; the scan cannot tell the map is wrong there. A "
+      "shift of 0.1 m is 2 sigma of one sweep, within the noise, and pulls "
+      "every loss part of the way.\n"
+      "- **An extra wall** costs scenario A nothing here: the beams that "
+      "cross it in the map still end on the real walls, which are their "
+      "nearest. **A missing wall** leaves its beams far from any wall: the "
+      "robust losses drop them (and the bad-fit test fires, as for "
+      "objects).\n\n";
 
   // The full tables: one per sweep count.
   for (size_t k = 0; k < std::size(kSweeps); ++k) {
