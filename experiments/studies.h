@@ -19,6 +19,7 @@ ExperimentReport FieldStudy(const ExperimentOptions& options);
 // short runs.
 ExperimentReport FieldStudyOfSweeps(const ExperimentOptions& options,
                                     const std::vector<int>& test_sweeps);
+ExperimentReport OutliersStudy(const ExperimentOptions& options);
 
 }  // namespace lrfcal
 
