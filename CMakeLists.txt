@@ -11,10 +11,31 @@ endif()
 option(LRFCAL_WERROR "Treat warnings as errors" OFF)
 option(LRFCAL_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(LRFCAL_BUILD_EXPERIMENTS "Build benchmarks and experiments" ON)
+# make test-asan: everything built with AddressSanitizer and UBSan.
+option(LRFCAL_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+# make fuzz: the libFuzzer targets in fuzz/ (clang only), with the sanitizers.
+option(LRFCAL_FUZZ "Build the libFuzzer targets in fuzz/ (clang)" OFF)
 
 add_compile_options(-Wall -Wextra)
 if(LRFCAL_WERROR)
   add_compile_options(-Werror)
+endif()
+if(LRFCAL_SANITIZE OR LRFCAL_FUZZ)
+  # Any report is fatal (no recovery); float-cast-overflow is not part of
+  # gcc's "undefined". _GLIBCXX_ASSERTIONS adds libstdc++'s bounds checks
+  # (operator[], front() on empty), which see what ASan cannot: an index
+  # past the size but within the capacity.
+  add_compile_options(-fsanitize=address,undefined,float-cast-overflow
+    -fno-sanitize-recover=all -fno-omit-frame-pointer -D_GLIBCXX_ASSERTIONS)
+  add_link_options(-fsanitize=address,undefined,float-cast-overflow)
+endif()
+if(LRFCAL_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "LRFCAL_FUZZ needs clang (libFuzzer): "
+      "configure with CC=clang CXX=clang++ in a build dir of its own")
+  endif()
+  # Coverage for libFuzzer in every library; the fuzzers link libFuzzer.
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 find_package(Eigen3 REQUIRED NO_MODULE)
@@ -51,3 +72,6 @@ if(LRFCAL_BUILD_TESTS)
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
 endif()
+# One fuzz target per reader: libFuzzer with LRFCAL_FUZZ, else a ctest that
+# runs each over its seeds.
+add_subdirectory(fuzz)

@@ -1,0 +1,50 @@
+# Fuzz targets, one per reader: <name>_fuzzer.cc defines
+# LLVMFuzzerTestOneInput and checks the reader's contract (fuzz_checks.h).
+#
+# With LRFCAL_FUZZ (clang, a build dir of its own: make fuzz) each target
+# links libFuzzer, and seeds/<name>/ in the build dir gets the project's
+# example files of its format; fuzz/run.sh fuzzes from those and
+# fuzz/seeds/<name>/ (handwritten seeds, and every input that once crashed
+# the target). Otherwise, in the normal build with the tests, each target is
+# linked with fuzz_replay_main.cc instead, and ctest runs it once over the
+# same files (<name>_fuzzer_seeds): the targets build and pass their seeds.
+
+set(LRFCAL_FUZZERS
+  map_csv map_dxf map_ros_yaml map_ros_pgm
+  scans_csv laser_scan_csv carmen_log sensor_model)
+
+# Example files, by target (relative to the source tree).
+set(examples_map_csv experiments/maps/asymmetric.csv
+  experiments/maps/iter_basement.csv tests/data/plan.csv)
+set(examples_map_dxf tests/data/plan.dxf tests/data/plan_dxflib.dxf)
+set(examples_map_ros_yaml tests/data/plan.yaml)
+set(examples_map_ros_pgm tests/data/plan.pgm)
+set(examples_scans_csv)
+set(examples_laser_scan_csv)
+set(examples_carmen_log experiments/data/intel_excerpt.log)
+set(examples_sensor_model experiments/sensors/sim180.yaml
+  experiments/sensors/urg04lx.yaml)
+
+if(LRFCAL_FUZZ)
+  add_custom_target(lrfcal_fuzzers)
+endif()
+foreach(name IN LISTS LRFCAL_FUZZERS)
+  set(examples ${examples_${name}})
+  list(TRANSFORM examples PREPEND ${PROJECT_SOURCE_DIR}/)
+  if(LRFCAL_FUZZ)
+    add_executable(${name}_fuzzer ${name}_fuzzer.cc)
+    target_link_libraries(${name}_fuzzer PRIVATE lrfcal_core)
+    target_link_options(${name}_fuzzer PRIVATE -fsanitize=fuzzer)
+    add_dependencies(lrfcal_fuzzers ${name}_fuzzer)
+    file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/seeds/${name})
+    if(examples)
+      file(COPY ${examples} DESTINATION ${CMAKE_CURRENT_BINARY_DIR}/seeds/${name})
+    endif()
+  elseif(LRFCAL_BUILD_TESTS)
+    add_executable(${name}_fuzzer_replay ${name}_fuzzer.cc fuzz_replay_main.cc)
+    target_link_libraries(${name}_fuzzer_replay PRIVATE lrfcal_core)
+    add_test(NAME ${name}_fuzzer_seeds
+      COMMAND ${name}_fuzzer_replay ${examples}
+        ${CMAKE_CURRENT_SOURCE_DIR}/seeds/${name})
+  endif()
+endforeach()
