@@ -10,6 +10,7 @@ LRFCAL := $(BUILD_DIR)/apps/lrfcal
 PREFIX ?= /usr/local
 
 .PHONY: all deps configure build demo test bench install format format-check clean
+.PHONY: fuzz
 
 all: build
 
@@ -57,3 +58,20 @@ clean:
 # find_package(lrfcal)) and bin/lrfcal under PREFIX.
 install: build
 	cmake --install $(BUILD_DIR) --prefix $(PREFIX)
+
+# make fuzz [FUZZ_SECONDS=N]: builds a libFuzzer target per file reader
+# (fuzz/; clang, ASan and UBSan, in build-fuzz) and runs each for
+# FUZZ_SECONDS (default 30) from the example files; a crash fails it and
+# leaves its input in build-fuzz/fuzz/artifacts/ (fuzz/run.sh).
+FUZZ_BUILD_DIR ?= build-fuzz
+FUZZ_SECONDS ?= 30
+
+$(FUZZ_BUILD_DIR)/CMakeCache.txt:
+	@bash scripts/install_deps.sh clang libclang-rt-dev
+	CC=clang CXX=clang++ cmake -S . -B $(FUZZ_BUILD_DIR) \
+	  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLRFCAL_FUZZ=ON \
+	  -DLRFCAL_BUILD_TESTS=OFF -DLRFCAL_BUILD_EXPERIMENTS=OFF -DLRFCAL_WERROR=$(WERROR)
+
+fuzz: deps $(FUZZ_BUILD_DIR)/CMakeCache.txt
+	cmake --build $(FUZZ_BUILD_DIR) --target lrfcal_fuzzers -j $(JOBS)
+	bash fuzz/run.sh $(FUZZ_BUILD_DIR) $(FUZZ_SECONDS)

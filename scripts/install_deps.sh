@@ -12,6 +12,8 @@ packages=(
                             # drawing API; CMake finds cairo with pkg-config
   libyaml-cpp-dev     # sensor model files and ROS map_server maps are YAML
 )
+# Extra packages a target needs besides these (make fuzz: clang, libFuzzer).
+packages+=("$@")
 
 missing=()
 for p in "${packages[@]}"; do
