@@ -587,7 +587,7 @@ void DxfReader::ReadLwPolyline(const Entity& e) {
   const int flags = Flags(e, 70);
   std::vector<Vertex> vertices;
   bool have_y = true;
-  int count_line = 0;
+  const Group* count_group = nullptr;
   double count = -1;
   for (const Group& g : e.groups) {
     if (g.code == 10) {
@@ -605,13 +605,14 @@ void DxfReader::ReadLwPolyline(const Entity& e) {
       vertices.back().bulge = Number(e, g, "bulge");
     } else if (g.code == 90) {
       count = Number(e, g, "vertex count");
-      count_line = g.line;
+      count_group = &g;
     }
   }
   if (!have_y) Fail(e, vertices.back().line, "vertex without a y (group 20)");
   if (count >= 0 && count != static_cast<double>(vertices.size())) {
-    Fail(e, count_line,
-         "says " + std::to_string(static_cast<long long>(count)) +
+    // The count as written: one beyond long long (1e300) has no integer.
+    Fail(e, count_group->line,
+         "says " + count_group->value.substr(0, 40) +
              " vertices (group 90), has " + std::to_string(vertices.size()));
   }
   for (Vertex& v : vertices) {

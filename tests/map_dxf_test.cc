@@ -369,6 +369,11 @@ INSTANTIATE_TEST_SUITE_P(
         BadDxf{"HugeVertexCount",
                Dxf("0\nLWPOLYLINE\n90\n2000000000\n10\n0\n20\n0\n"),
                "2000000000", "says 2000000000 vertices"},
+        // UBSan in fuzz/map_dxf_fuzzer: a count beyond long long was cast
+        // to one for the message (undefined behaviour).
+        BadDxf{"VertexCountBeyondAnyInteger",
+               Dxf("0\nLWPOLYLINE\n90\n1e300\n10\n0\n20\n0\n"), "1e300",
+               "says 1e300 vertices (group 90), has 1"},
         BadDxf{"VertexWithoutY",
                Dxf("0\nLWPOLYLINE\n10\n0\n20\n0\n10\n1\n10\n4\n20\n0\n"), "4",
                "vertex without a y"},
