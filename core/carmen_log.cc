@@ -182,6 +182,16 @@ CarmenLog ParseCarmenLog(std::istream& in, const std::string& file_name,
           options.max_range_m > 0.0 ? options.max_range_m : max_range;
       for (int i = 0; i < n; ++i) {
         scan.angles_rad.push_back(start + i * step);
+        // A step below the angles' precision (1e-300 from 1.5) gives beams
+        // of one angle, which Scan's strictly increasing angles exclude.
+        if (i > 0 &&
+            !(step > 0.0 ? scan.angles_rad[i] > scan.angles_rad[i - 1]
+                         : scan.angles_rad[i] < scan.angles_rad[i - 1])) {
+          reader.Fail("angular_resolution " + fields[4] +
+                      " rad is too small to tell beams " +
+                      std::to_string(i - 1) + " and " + std::to_string(i) +
+                      " apart from start_angle " + fields[2]);
+        }
         scan.ranges_m.push_back(Reading(Range(reader, 9 + i, i), threshold));
       }
       if (step < 0.0) {

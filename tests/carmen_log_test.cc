@@ -215,6 +215,23 @@ TEST(ParseCarmenLog, BadRobotLaserLines) {
       "needs 27 fields, has 13");
 }
 
+// fuzz/carmen_log_fuzzer's contract check: a step too small to change the
+// angle gave a sweep of three beams at 1.5 rad, not strictly increasing.
+TEST(ParseCarmenLog, AStepTooSmallToSeparateTheBeamsIsAnError) {
+  for (const std::string step : {"1e-300", "-1e-300"}) {
+    EXPECT_TRUE(ThrowsInputError(
+        [&] {
+          Parse(RobotLaser({"1", "2", "3"}, "1.5", step));
+        },
+        {"robot.log:1:", "angular_resolution " + step +
+                             " rad is too small to tell beams 0 and 1 apart "
+                             "from start_angle 1.5"}));
+  }
+  // From 0 the same step still separates them.
+  const CarmenLog log = Parse(RobotLaser({"1", "2", "3"}, "0", "1e-300"));
+  EXPECT_EQ(log.scans[0].angles_rad, (std::vector<double>{0, 1e-300, 2e-300}));
+}
+
 TEST(ParseCarmenLog, NoSweepsIsAnError) {
   for (const std::string text :
        {"", "# only a comment\n", "ODOM 0 0 0 0 0 0 0 h 0\nPARAM a 1 h 0\n"}) {
