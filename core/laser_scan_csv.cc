@@ -123,6 +123,16 @@ Scans ParseLaserScanCsv(std::istream& in, const std::string& file_name) {
       // ROS: values outside [range_min, range_max] are to be discarded.
       if (!(r >= range_min && r <= range_max && r > 0.0)) r = NAN;
       scan.angles_rad.push_back(angle_min + i * increment);
+      // An increment below the angles' precision (1e-300 from 1) gives
+      // beams of one angle, which Scan's strictly increasing angles exclude.
+      if (i > 0 &&
+          !(increment > 0.0 ? scan.angles_rad[i] > scan.angles_rad[i - 1]
+                            : scan.angles_rad[i] < scan.angles_rad[i - 1])) {
+        reader.Fail("angle_increment " + fields[increment_col] +
+                    " rad is too small to tell beams " + std::to_string(i - 1) +
+                    " and " + std::to_string(i) + " apart from angle_min " +
+                    fields[angle_min_col]);
+      }
       scan.ranges_m.push_back(r);
     }
     if (increment < 0.0) {

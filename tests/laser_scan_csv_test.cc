@@ -62,6 +62,23 @@ TEST(ParseLaserScanCsv, NegativeIncrementReversesTheBeams) {
   EXPECT_EQ(scans[0].ranges_m, (std::vector<double>{3, 2, 1}));
 }
 
+// fuzz/laser_scan_csv_fuzzer's contract check: an increment too small to
+// change the angle gave three beams at 1 rad, not strictly increasing.
+TEST(ParseLaserScanCsv, AnIncrementTooSmallToSeparateTheBeamsIsAnError) {
+  for (const std::string increment : {"1e-300", "-1e-300"}) {
+    EXPECT_TRUE(ThrowsInputError(
+        [&] {
+          Parse(std::string(kHeader) + "1," + increment + ",0,9,1,2,3\n");
+        },
+        {"scan.csv:2:", "angle_increment " + increment +
+                            " rad is too small to tell beams 0 and 1 apart "
+                            "from angle_min 1"}));
+  }
+  // From 0 the same increment still separates them.
+  EXPECT_EQ(Parse(std::string(kHeader) + "0,1e-300,0,9,1,2,3\n")[0].angles_rad,
+            (std::vector<double>{0, 1e-300, 2e-300}));
+}
+
 TEST(IsLaserScanCsvHeader, NamesAngleMinAndIncrement) {
   EXPECT_TRUE(IsLaserScanCsvHeader(
       {"angle_min", "angle_increment", "range_min", "range_max", "ranges"}));
