@@ -122,7 +122,6 @@ Pgm ReadPgm(const std::string& path) {
   if (max_value < 1) tokens.Fail("maximum grey value must be 1-255");
   pgm.max_value = static_cast<int>(max_value);
   const size_t cells = static_cast<size_t>(pgm.width) * pgm.height;
-  pgm.pixels.reserve(cells);
   if (magic[1] == '5') {
     // One whitespace byte, then a byte per pixel.
     const size_t start = tokens.pos() + 1;
@@ -134,6 +133,9 @@ Pgm ReadPgm(const std::string& path) {
                            std::to_string(pgm.height) + " needs " +
                            std::to_string(cells) + ": truncated?");
     }
+    // Only now: the header alone (19 bytes claiming 1e8 cells) must not
+    // make the reader allocate what the data cannot fill.
+    pgm.pixels.reserve(cells);
     for (size_t i = 0; i < cells; ++i) {
       const uint8_t v = static_cast<uint8_t>(data[start + i]);
       if (v > pgm.max_value) {
