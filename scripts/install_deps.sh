@@ -17,6 +17,8 @@ packages=(
 if [ "${LRFCAL_WITH_MRPT:-0}" = "1" ]; then
   packages+=(libmrpt-dev)
 fi
+# Extra packages a target needs besides these (make fuzz: clang, libFuzzer).
+packages+=("$@")
 
 missing=()
 for p in "${packages[@]}"; do
