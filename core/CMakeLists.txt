@@ -8,6 +8,7 @@ add_library(lrfcal_core
   internal/yaml_reader.cc
   laser_scan_csv.cc
   map.cc
+  map_points.cc
   map_dxf.cc
   map_index.cc
   map_ros.cc

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <limits>
 
@@ -12,6 +13,7 @@
 #include "core/internal/text_fields.h"
 #include "core/internal/wall_builder.h"
 #include "core/map_dxf.h"
+#include "core/map_points.h"
 #include "core/map_ros.h"
 
 namespace lrfcal {
@@ -80,6 +82,10 @@ Map ParseMap(std::istream& in, const std::string& file_name,
              std::vector<std::string>* warnings) {
   internal::FieldReader reader(&in, file_name);
   internal::WallBuilder walls(file_name, warnings);
+  // The first line with numbers says what the file holds: walls
+  // "x1,y1,x2,y2", or points "x,y" (a map of points, made walls below).
+  int columns = 0, first_data_line = 0;
+  std::vector<Eigen::Vector2d> points;
   bool first = true;
   while (reader.Next()) {
     const std::vector<std::string>& fields = reader.fields();
@@ -94,23 +100,63 @@ Map ParseMap(std::istream& in, const std::string& file_name,
         continue;
       }
     }
-    if (fields.size() != 4) {
-      reader.Fail("expected 4 fields x1,y1,x2,y2, found " +
-                  std::to_string(fields.size()));
+    if (columns == 0) {
+      if (fields.size() != 2 && fields.size() != 4) {
+        reader.Fail(
+            "expected 4 fields x1,y1,x2,y2 (a wall) or 2 fields x,y "
+            "(a map of points), found " +
+            std::to_string(fields.size()));
+      }
+      columns = static_cast<int>(fields.size());
+      first_data_line = reader.line_number();
     }
-    const char* names[] = {"x1", "y1", "x2", "y2"};
+    if (static_cast<int>(fields.size()) != columns) {
+      reader.Fail("expected " + std::to_string(columns) + " fields " +
+                  (columns == 4 ? "x1,y1,x2,y2" : "x,y (a map of points)") +
+                  " as on line " + std::to_string(first_data_line) +
+                  ", found " + std::to_string(fields.size()));
+    }
+    const char* wall_names[] = {"x1", "y1", "x2", "y2"};
+    const char* point_names[] = {"x", "y"};
     double v[4];
-    for (int i = 0; i < 4; ++i) {
-      v[i] = reader.Finite(i, names[i]);
+    for (int i = 0; i < columns; ++i) {
+      const char* name = columns == 4 ? wall_names[i] : point_names[i];
+      v[i] = reader.Finite(i, name);
       if (std::abs(v[i]) > internal::kMaxCoordinateM) {
-        reader.Fail(std::string(names[i]) + " = " + fields[i] +
+        reader.Fail(std::string(name) + " = " + fields[i] +
                     " m is beyond 1e6 m: wrong units?");
       }
+    }
+    if (columns == 2) {
+      points.emplace_back(v[0], v[1]);
+      continue;
     }
     walls.Add({v[0], v[1]}, {v[2], v[3]},
               file_name + ":" + std::to_string(reader.line_number()));
   }
-  return walls.Finish();
+  if (columns != 2) return walls.Finish();
+
+  PointMapStats stats;
+  const std::vector<Segment> extracted =
+      WallsFromPoints(points, PointMapOptions(), &stats);
+  char summary[200];
+  std::snprintf(summary, sizeof(summary),
+                "%d points made %d walls (spacing %.3g m, tolerance %.3g m, "
+                "gaps up to %.3g m)",
+                stats.points, stats.walls, stats.spacing_m, stats.tolerance_m,
+                stats.max_gap_m);
+  walls.Warn(file_name, summary);
+  if (stats.unexplained_points > 0 && stats.walls > 0) {
+    walls.Warn(file_name, std::to_string(stats.unexplained_points) +
+                              " points lie on no wall and were skipped");
+  }
+  for (size_t i = 0; i < extracted.size(); ++i) {
+    walls.Add(extracted[i].a, extracted[i].b,
+              file_name + ": extracted wall " + std::to_string(i + 1));
+  }
+  return walls.Finish(": its " + std::to_string(stats.points) +
+                      " points make no straight wall of " +
+                      std::to_string(PointMapOptions().min_points) + " points");
 }
 
 namespace {

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/map_points.h"
 
 namespace lrfcal {
 namespace {
@@ -153,65 +154,6 @@ void MergeWalls(std::vector<Wall>* walls, const FieldMapOptions& options) {
   }
 }
 
-// Where the lines of 'p' and 'q' cross, as parameters along each (from a
-// and along b - a); false when they are nearly parallel.
-bool Crossing(const Segment& p, const Segment& q, double min_angle_rad,
-              double* tp, double* tq) {
-  const Eigen::Vector2d dp = p.b - p.a, dq = q.b - q.a;
-  const double cross = dp.x() * dq.y() - dp.y() * dq.x();
-  if (std::abs(cross) < std::sin(min_angle_rad) * dp.norm() * dq.norm()) {
-    return false;
-  }
-  const Eigen::Vector2d w = q.a - p.a;
-  *tp = (w.x() * dq.y() - w.y() * dq.x()) / cross;
-  *tq = (w.x() * dp.y() - w.y() * dp.x()) / cross;
-  return true;
-}
-
-// Moves wall ends to the corners their lines make with other walls (see
-// FieldMapOptions::corner_join_m), the nearest corner first for each end.
-int JoinCorners(std::vector<Segment>* walls, const FieldMapOptions& options) {
-  int joined = 0;
-  const double reach = options.corner_join_m;
-  for (size_t i = 0; i < walls->size(); ++i) {
-    for (int end = 0; end < 2; ++end) {
-      Segment& s = (*walls)[i];
-      const double length = s.Length();
-      int best = -1;
-      double best_distance = reach, best_tq = 0.0;
-      Eigen::Vector2d best_point = Eigen::Vector2d::Zero();
-      for (size_t j = 0; j < walls->size(); ++j) {
-        if (j == i) continue;
-        const Segment& q = (*walls)[j];
-        double tp = 0.0, tq = 0.0;
-        if (!Crossing(s, q, options.min_corner_angle_rad, &tp, &tq)) continue;
-        // The crossing must be near this end (not past the other end) and
-        // on the other wall or within reach of its ends.
-        const double along = (end == 0 ? -tp : tp - 1.0) * length;
-        if (std::abs(along) >= best_distance ||
-            (end == 0 ? tp : 1 - tp) > 0.5) {
-          continue;
-        }
-        const double q_length = q.Length();
-        if (tq < -reach / q_length || tq > 1.0 + reach / q_length) continue;
-        best = static_cast<int>(j);
-        best_distance = std::abs(along);
-        best_tq = tq;
-        best_point = s.a + tp * (s.b - s.a);
-      }
-      if (best < 0) continue;
-      Eigen::Vector2d& moved = end == 0 ? s.a : s.b;
-      if ((moved - best_point).norm() > 1e-9) ++joined;
-      moved = best_point;
-      // The other wall stops short of the corner: extend it there.
-      Segment& q = (*walls)[best];
-      if (best_tq < 0.0) q.a = best_point;
-      if (best_tq > 1.0) q.b = best_point;
-    }
-  }
-  return joined;
-}
-
 }  // namespace
 
 FeatureOptions FieldMapOptions::MapFeatureOptions() {
@@ -324,7 +266,8 @@ Map MergeWallPieces(const std::vector<WallPiece>& pieces,
     }
     segments.push_back({w.A(), w.B()});
   }
-  const int joined = JoinCorners(&segments, options);
+  const int joined = JoinCorners(&segments, options.corner_join_m,
+                                 options.min_corner_angle_rad);
   // Joining may leave a wall of zero length (both ends at one corner).
   segments.erase(
       std::remove_if(segments.begin(), segments.end(),

@@ -1,0 +1,481 @@
+#include "core/map_points.h"
+
+#include <glog/logging.h>
+#include <pcl/kdtree/kdtree_flann.h>
+#include <pcl/point_types.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cstdint>
+#include <limits>
+#include <numeric>
+#include <utility>
+
+namespace lrfcal {
+namespace {
+
+// Count, sum and sum of outer products of a set of points: the total least
+// squares line of the set follows from them, and they grow one point at a
+// time.
+struct Moments {
+  double count = 0.0;
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d sum_outer = Eigen::Matrix2d::Zero();
+
+  void Add(const Eigen::Vector2d& p) {
+    count += 1.0;
+    sum += p;
+    sum_outer += p * p.transpose();
+  }
+};
+
+// A total least squares line: through 'centroid' along 'direction'.
+struct LineFit {
+  Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
+  Eigen::Vector2d direction = Eigen::Vector2d(1, 0);
+  double across_m2 = 0.0;  // variance across the line
+  double along_m2 = 0.0;   // variance along it
+
+  double Distance(const Eigen::Vector2d& p) const {
+    return direction.x() * (p.y() - centroid.y()) -
+           direction.y() * (p.x() - centroid.x());
+  }
+  double Along(const Eigen::Vector2d& p) const {
+    return direction.dot(p - centroid);
+  }
+};
+
+LineFit Fit(const Moments& m) {
+  LineFit fit;
+  fit.centroid = m.sum / m.count;
+  const Eigen::Matrix2d covariance =
+      m.sum_outer / m.count - fit.centroid * fit.centroid.transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(covariance);
+  fit.direction = eigen.eigenvectors().col(1);
+  fit.across_m2 = std::max(0.0, eigen.eigenvalues()(0));
+  fit.along_m2 = std::max(0.0, eigen.eigenvalues()(1));
+  return fit;
+}
+
+// The points, moved so that their mean is the origin (the kd-tree holds
+// floats: centred, a map 100 km from its origin keeps millimetres), and a
+// kd-tree over them.
+class PointIndex {
+ public:
+  explicit PointIndex(const std::vector<Eigen::Vector2d>& points) {
+    centre_ = Eigen::Vector2d::Zero();
+    for (const Eigen::Vector2d& p : points) centre_ += p;
+    centre_ /= static_cast<double>(points.size());
+    pcl::PointCloud<pcl::PointXY>::Ptr cloud(new pcl::PointCloud<pcl::PointXY>);
+    cloud->points.reserve(points.size());
+    points_.reserve(points.size());
+    for (const Eigen::Vector2d& p : points) {
+      points_.push_back(p - centre_);
+      pcl::PointXY q;
+      q.x = static_cast<float>(points_.back().x());
+      q.y = static_cast<float>(points_.back().y());
+      cloud->points.push_back(q);
+    }
+    cloud->width = static_cast<uint32_t>(cloud->points.size());
+    cloud->height = 1;
+    tree_.setInputCloud(cloud);
+  }
+
+  const Eigen::Vector2d& centre() const { return centre_; }
+  const Eigen::Vector2d& point(int i) const { return points_[i]; }
+  int size() const { return static_cast<int>(points_.size()); }
+
+  // Distance from point 'i' to its nearest other point at a distinct
+  // place; 0 when every one of its few nearest lies on it.
+  double NearestDistance(int i) const {
+    const int k = std::min(size(), 4);
+    indices_.resize(k);
+    distances_.resize(k);
+    tree_.nearestKSearch(Query(point(i)), k, indices_, distances_);
+    for (int j = 0; j < static_cast<int>(indices_.size()); ++j) {
+      const double d = (point(indices_[j]) - point(i)).norm();
+      if (d > 0.0) return d;
+    }
+    return 0.0;
+  }
+
+  // The points within 'radius' of 'p' (centred), in any order.
+  const std::vector<int>& Within(const Eigen::Vector2d& p,
+                                 double radius) const {
+    tree_.radiusSearch(Query(p), radius, indices_, distances_);
+    return indices_;
+  }
+
+ private:
+  static pcl::PointXY Query(const Eigen::Vector2d& p) {
+    pcl::PointXY q;
+    q.x = static_cast<float>(p.x());
+    q.y = static_cast<float>(p.y());
+    return q;
+  }
+
+  Eigen::Vector2d centre_;
+  std::vector<Eigen::Vector2d> points_;
+  pcl::KdTreeFLANN<pcl::PointXY> tree_;
+  // Scratch of the searches (the index is used by one thread).
+  mutable std::vector<int> indices_;
+  mutable std::vector<float> distances_;
+};
+
+// The line through a point's neighbourhood: the points within 2.5
+// spacings (5 points of a line), then 5, 10... up to 40 until the
+// neighbourhood is straight (its spread
+// across at most a tenth of that along, in variance). Not 'straight' at a
+// corner, in clutter, or where too few points lie near.
+struct LocalFit {
+  LineFit line;
+  double scatter_m = 0.0;  // RMS distance across, unbiased
+  bool straight = false;
+};
+
+LocalFit FitNeighbourhood(const PointIndex& index, int i, double spacing_m,
+                          int min_points) {
+  LocalFit local;
+  for (double radius = 2.5 * spacing_m; radius <= 40.0 * spacing_m + 1e-12;
+       radius *= 2.0) {
+    const std::vector<int>& near = index.Within(index.point(i), radius);
+    if (static_cast<int>(near.size()) < std::max(min_points, 3)) continue;
+    Moments m;
+    for (int j : near) m.Add(index.point(j));
+    local.line = Fit(m);
+    // n / (n - 2): a line fitted to n points takes two degrees of freedom.
+    local.scatter_m =
+        std::sqrt(local.line.across_m2 * m.count / (m.count - 2.0));
+    if (local.line.across_m2 <= 0.1 * local.line.along_m2) {
+      local.straight = true;
+      return local;
+    }
+  }
+  return local;
+}
+
+double Median(std::vector<double> values) {
+  CHECK(!values.empty());
+  const size_t mid = values.size() / 2;
+  std::nth_element(values.begin(), values.begin() + mid, values.end());
+  return values[mid];
+}
+
+// Where the lines of 'p' and 'q' cross, as parameters along each (from a
+// and along b - a); false when they cross at less than 'min_angle_rad'.
+bool Crossing(const Segment& p, const Segment& q, double min_angle_rad,
+              double* tp, double* tq) {
+  const Eigen::Vector2d dp = p.b - p.a, dq = q.b - q.a;
+  const double cross = dp.x() * dq.y() - dp.y() * dq.x();
+  if (std::abs(cross) < std::sin(min_angle_rad) * dp.norm() * dq.norm()) {
+    return false;
+  }
+  const Eigen::Vector2d w = q.a - p.a;
+  *tp = (w.x() * dq.y() - w.y() * dq.x()) / cross;
+  *tq = (w.x() * dp.y() - w.y() * dp.x()) / cross;
+  return true;
+}
+
+// Grows the wall seeded at 'seed' over the unassigned points (wall_of < 0)
+// within 'tolerance_m' of its line and 'max_gap_m' of a point already on
+// it, refitting the line as the wall grows. Then keeps the points within
+// the tolerance of the final line, in the longest run without a gap wider
+// than 'max_gap_m' along it (the chord of a curve crosses it twice: only
+// one crossing's points are a wall), and grows again from the refitted
+// line, until the points settle. 'stamp' marks the members with 'id'.
+std::vector<int> GrowWall(const PointIndex& index, int seed,
+                          const LineFit& seed_line, double tolerance_m,
+                          double max_gap_m, const std::vector<int>& wall_of,
+                          int id, std::vector<int>* stamp, LineFit* line) {
+  std::vector<int> members = {seed};
+  (*stamp)[seed] = id;
+  *line = seed_line;
+  // Each round refits the line from more points, so a few suffice; the
+  // cap only guards against a wall that keeps trading points.
+  for (int round = 0; round < 8; ++round) {
+    Moments m;
+    for (int i : members) m.Add(index.point(i));
+    size_t fitted = members.size();
+    const size_t before = members.size();
+    for (size_t head = 0; head < members.size(); ++head) {
+      // A copy: Within returns the index's scratch list.
+      const std::vector<int> near =
+          index.Within(index.point(members[head]), max_gap_m);
+      for (int j : near) {
+        if (wall_of[j] >= 0 || (*stamp)[j] == id) continue;
+        if (std::abs(line->Distance(index.point(j))) > tolerance_m) continue;
+        (*stamp)[j] = id;
+        members.push_back(j);
+        m.Add(index.point(j));
+      }
+      // Refit as the wall grows by a quarter: a line from a dozen noisy
+      // points, extrapolated, would turn the wall's far points away.
+      if (4 * members.size() >= 5 * fitted && members.size() >= 3) {
+        *line = Fit(m);
+        fitted = members.size();
+      }
+    }
+    if (members.size() >= 2) *line = Fit(m);
+    // The points on the final line, by their place along it.
+    std::vector<std::pair<double, int>> along;
+    along.reserve(members.size());
+    for (int i : members) {
+      if (std::abs(line->Distance(index.point(i))) <= tolerance_m) {
+        along.emplace_back(line->Along(index.point(i)), i);
+      }
+    }
+    std::sort(along.begin(), along.end());
+    size_t best_first = 0, best_last = 0, first = 0;
+    for (size_t k = 1; k <= along.size(); ++k) {
+      if (k == along.size() ||
+          along[k].first - along[k - 1].first > max_gap_m) {
+        if (k - first > best_last - best_first) {
+          best_first = first;
+          best_last = k;
+        }
+        first = k;
+      }
+    }
+    for (int i : members) (*stamp)[i] = -1;
+    std::vector<int> kept;
+    kept.reserve(best_last - best_first);
+    for (size_t k = best_first; k < best_last; ++k) {
+      kept.push_back(along[k].second);
+      (*stamp)[along[k].second] = id;
+    }
+    const bool settled = kept.size() == members.size() && before == kept.size();
+    members = std::move(kept);
+    if (members.empty() || settled) break;
+  }
+  if (members.size() >= 2) {
+    Moments m;
+    for (int i : members) m.Add(index.point(i));
+    *line = Fit(m);
+  }
+  return members;
+}
+
+// A wall found by GrowWall: its points' moments, its line and its extent
+// along the line (centred coordinates).
+struct Piece {
+  Moments moments;
+  LineFit line;
+  double t_min = 0.0;
+  double t_max = 0.0;
+  double Length() const { return t_max - t_min; }
+  Eigen::Vector2d End(double t) const {
+    return line.centroid + t * line.direction;
+  }
+};
+
+// Merges pieces of one straight wall that growing left apart (a wall
+// whose first line, from a dozen noisy points, turned away from its far
+// points): the shorter joins the longer when both its ends lie within
+// 'tolerance_m' of the longer's line and the gap between them along it is
+// at most 'max_gap_m'. Chords of a curve stay apart: the next chord's far
+// end leaves the line by several tolerances. Longest first, until none
+// merges.
+void MergeCollinear(std::vector<Piece>* pieces, double tolerance_m,
+                    double max_gap_m) {
+  bool changed = true;
+  while (changed) {
+    changed = false;
+    std::stable_sort(
+        pieces->begin(), pieces->end(),
+        [](const Piece& a, const Piece& b) { return a.Length() > b.Length(); });
+    std::vector<bool> alive(pieces->size(), true);
+    for (size_t i = 0; i < pieces->size(); ++i) {
+      if (!alive[i]) continue;
+      Piece& large = (*pieces)[i];
+      for (size_t j = i + 1; j < pieces->size(); ++j) {
+        if (!alive[j]) continue;
+        const Piece& small = (*pieces)[j];
+        const Eigen::Vector2d a = small.End(small.t_min);
+        const Eigen::Vector2d b = small.End(small.t_max);
+        if (std::abs(large.line.Distance(a)) > tolerance_m ||
+            std::abs(large.line.Distance(b)) > tolerance_m) {
+          continue;
+        }
+        const double ta = large.line.Along(a), tb = large.line.Along(b);
+        const double gap = std::max(std::min(ta, tb) - large.t_max,
+                                    large.t_min - std::max(ta, tb));
+        if (gap > max_gap_m) continue;
+        const Eigen::Vector2d ends[4] = {large.End(large.t_min),
+                                         large.End(large.t_max), a, b};
+        large.moments.count += small.moments.count;
+        large.moments.sum += small.moments.sum;
+        large.moments.sum_outer += small.moments.sum_outer;
+        large.line = Fit(large.moments);
+        large.t_min = std::numeric_limits<double>::infinity();
+        large.t_max = -large.t_min;
+        for (const Eigen::Vector2d& e : ends) {
+          large.t_min = std::min(large.t_min, large.line.Along(e));
+          large.t_max = std::max(large.t_max, large.line.Along(e));
+        }
+        alive[j] = false;
+        changed = true;
+      }
+    }
+    size_t kept = 0;
+    for (size_t i = 0; i < pieces->size(); ++i) {
+      if (alive[i]) (*pieces)[kept++] = (*pieces)[i];
+    }
+    pieces->resize(kept);
+  }
+}
+
+}  // namespace
+
+bool PointMapOptions::IsValid(std::string* error) const {
+  auto fail = [error](const std::string& why) {
+    if (error != nullptr) *error = why;
+    return false;
+  };
+  if (!(tolerance_m >= 0.0)) return fail("tolerance_m must be >= 0");
+  if (!(max_gap_m >= 0.0)) return fail("max_gap_m must be >= 0");
+  if (min_points < 2) return fail("min_points must be >= 2");
+  if (neighbours < 3) return fail("neighbours must be >= 3");
+  if (!(min_join_angle_rad > 0.0 && min_join_angle_rad <= M_PI / 2)) {
+    return fail("min_join_angle_rad must be in (0, pi/2]");
+  }
+  return true;
+}
+
+std::vector<Segment> WallsFromPoints(const std::vector<Eigen::Vector2d>& points,
+                                     const PointMapOptions& options,
+                                     PointMapStats* stats) {
+  std::string error;
+  CHECK(options.IsValid(&error)) << error;
+  for (const Eigen::Vector2d& p : points) CHECK(p.allFinite());
+  PointMapStats local_stats;
+  PointMapStats& s = stats != nullptr ? *stats : local_stats;
+  s = PointMapStats();
+  s.points = static_cast<int>(points.size());
+  s.unexplained_points = s.points;
+  std::vector<Segment> walls;
+  if (static_cast<int>(points.size()) < options.min_points) return walls;
+
+  const PointIndex index(points);
+  const int n = index.size();
+  std::vector<double> nearest;
+  nearest.reserve(n);
+  for (int i = 0; i < n; ++i) {
+    const double d = index.NearestDistance(i);
+    if (d > 0.0) nearest.push_back(d);
+  }
+  if (nearest.empty()) return walls;  // every point at one place
+  s.spacing_m = Median(nearest);
+  s.max_gap_m = options.max_gap_m > 0.0 ? options.max_gap_m : 4.0 * s.spacing_m;
+
+  // Local fits of every point up to kMaxSeeds, then of every stride-th:
+  // they seed the walls and measure the scatter, and a wall of a dense
+  // cloud has many candidate seeds.
+  constexpr int kMaxSeeds = 20000;
+  const int stride = (n + kMaxSeeds - 1) / kMaxSeeds;
+  std::vector<LocalFit> local(n);
+  std::vector<double> scatter;
+  for (int i = 0; i < n; i += stride) {
+    local[i] = FitNeighbourhood(index, i, s.spacing_m, options.min_points);
+    if (local[i].straight) scatter.push_back(local[i].scatter_m);
+  }
+  if (scatter.empty()) return walls;  // no straight neighbourhood anywhere
+  s.tolerance_m = options.tolerance_m > 0.0
+                      ? options.tolerance_m
+                      : std::max(3.0 * Median(scatter), 0.1 * s.spacing_m);
+
+  // Seeds: the straightest neighbourhoods first, so that a wall starts in
+  // its middle, not at a corner.
+  std::vector<int> order;
+  for (int i = 0; i < n; ++i) {
+    if (local[i].straight) order.push_back(i);
+  }
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return local[a].scatter_m < local[b].scatter_m;
+  });
+  std::vector<int> wall_of(n, -1), stamp(n, -1);
+  std::vector<Piece> pieces;
+  int explained = 0;
+  for (int seed : order) {
+    if (wall_of[seed] >= 0) continue;
+    Piece piece;
+    const std::vector<int> members =
+        GrowWall(index, seed, local[seed].line, s.tolerance_m, s.max_gap_m,
+                 wall_of, seed, &stamp, &piece.line);
+    if (static_cast<int>(members.size()) < options.min_points) continue;
+    piece.t_min = std::numeric_limits<double>::infinity();
+    piece.t_max = -piece.t_min;
+    for (int i : members) {
+      const double t = piece.line.Along(index.point(i));
+      piece.t_min = std::min(piece.t_min, t);
+      piece.t_max = std::max(piece.t_max, t);
+      piece.moments.Add(index.point(i));
+    }
+    if (!(piece.t_max > piece.t_min)) continue;
+    for (int i : members) wall_of[i] = static_cast<int>(pieces.size());
+    explained += static_cast<int>(members.size());
+    pieces.push_back(piece);
+  }
+  MergeCollinear(&pieces, s.tolerance_m, s.max_gap_m);
+  for (const Piece& p : pieces) {
+    const Eigen::Vector2d origin = index.centre() + p.line.centroid;
+    walls.push_back({origin + p.t_min * p.line.direction,
+                     origin + p.t_max * p.line.direction});
+  }
+  s.joined_corners =
+      JoinCorners(&walls, s.max_gap_m, options.min_join_angle_rad);
+  walls.erase(
+      std::remove_if(walls.begin(), walls.end(),
+                     [](const Segment& w) { return !(w.Length() > 0); }),
+      walls.end());
+  s.walls = static_cast<int>(walls.size());
+  s.unexplained_points = n - explained;
+  return walls;
+}
+
+int JoinCorners(std::vector<Segment>* walls, double reach_m,
+                double min_angle_rad) {
+  int joined = 0;
+  for (size_t i = 0; i < walls->size(); ++i) {
+    for (int end = 0; end < 2; ++end) {
+      Segment& s = (*walls)[i];
+      const double length = s.Length();
+      if (!(length > 0.0)) continue;
+      int best = -1;
+      double best_distance = reach_m, best_tq = 0.0;
+      Eigen::Vector2d best_point = Eigen::Vector2d::Zero();
+      for (size_t j = 0; j < walls->size(); ++j) {
+        if (j == i) continue;
+        const Segment& q = (*walls)[j];
+        const double q_length = q.Length();
+        if (!(q_length > 0.0)) continue;
+        double tp = 0.0, tq = 0.0;
+        if (!Crossing(s, q, min_angle_rad, &tp, &tq)) continue;
+        // The crossing must be near this end (not past the other end) and
+        // on the other wall or within reach of its ends.
+        const double along = (end == 0 ? -tp : tp - 1.0) * length;
+        if (std::abs(along) >= best_distance ||
+            (end == 0 ? tp : 1 - tp) > 0.5) {
+          continue;
+        }
+        if (tq < -reach_m / q_length || tq > 1.0 + reach_m / q_length) {
+          continue;
+        }
+        best = static_cast<int>(j);
+        best_distance = std::abs(along);
+        best_tq = tq;
+        best_point = s.a + tp * (s.b - s.a);
+      }
+      if (best < 0) continue;
+      Eigen::Vector2d& moved = end == 0 ? s.a : s.b;
+      if ((moved - best_point).norm() > 1e-9) ++joined;
+      moved = best_point;
+      // The other wall stops short of the corner: extend it there.
+      Segment& q = (*walls)[best];
+      if (best_tq < 0.0) q.a = best_point;
+      if (best_tq > 1.0) q.b = best_point;
+    }
+  }
+  return joined;
+}
+
+}  // namespace lrfcal
