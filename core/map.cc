@@ -141,8 +141,8 @@ Map ParseMap(std::istream& in, const std::string& file_name,
       WallsFromPoints(points, PointMapOptions(), &stats);
   char summary[200];
   std::snprintf(summary, sizeof(summary),
-                "%d points made %d walls (spacing %.3g m, tolerance %.3g m, "
-                "gaps up to %.3g m)",
+                "%d points made %d walls (median spacing %.3g m, tolerance "
+                "%.3g m, median gap bridged %.3g m)",
                 stats.points, stats.walls, stats.spacing_m, stats.tolerance_m,
                 stats.max_gap_m);
   walls.Warn(file_name, summary);

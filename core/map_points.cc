@@ -99,6 +99,15 @@ class PointIndex {
     return 0.0;
   }
 
+  // The 'k' points nearest to point 'i' (itself among them).
+  const std::vector<int>& Nearest(int i, int k) const {
+    k = std::min(size(), k);
+    indices_.resize(k);
+    distances_.resize(k);
+    tree_.nearestKSearch(Query(point(i)), k, indices_, distances_);
+    return indices_;
+  }
+
   // The points within 'radius' of 'p' (centred), in any order.
   const std::vector<int>& Within(const Eigen::Vector2d& p,
                                  double radius) const {
@@ -177,16 +186,17 @@ bool Crossing(const Segment& p, const Segment& q, double min_angle_rad,
 }
 
 // Grows the wall seeded at 'seed' over the unassigned points (wall_of < 0)
-// within 'tolerance_m' of its line and 'max_gap_m' of a point already on
+// within 'tolerance_m' of its line and gap_m[p] of a point p already on
 // it, refitting the line as the wall grows. Then keeps the points within
-// the tolerance of the final line, in the longest run without a gap wider
-// than 'max_gap_m' along it (the chord of a curve crosses it twice: only
-// one crossing's points are a wall), and grows again from the refitted
+// the tolerance of the final line, in the longest run without a gap along
+// it wider than its two points' gap_m (the chord of a curve crosses it twice:
+// only one crossing's points are a wall), and grows again from the refitted
 // line, until the points settle. 'stamp' marks the members with 'id'.
 std::vector<int> GrowWall(const PointIndex& index, int seed,
                           const LineFit& seed_line, double tolerance_m,
-                          double max_gap_m, const std::vector<int>& wall_of,
-                          int id, std::vector<int>* stamp, LineFit* line) {
+                          const std::vector<double>& gap_m,
+                          const std::vector<int>& wall_of, int id,
+                          std::vector<int>* stamp, LineFit* line) {
   std::vector<int> members = {seed};
   (*stamp)[seed] = id;
   *line = seed_line;
@@ -200,7 +210,7 @@ std::vector<int> GrowWall(const PointIndex& index, int seed,
     for (size_t head = 0; head < members.size(); ++head) {
       // A copy: Within returns the index's scratch list.
       const std::vector<int> near =
-          index.Within(index.point(members[head]), max_gap_m);
+          index.Within(index.point(members[head]), gap_m[members[head]]);
       for (int j : near) {
         if (wall_of[j] >= 0 || (*stamp)[j] == id) continue;
         if (std::abs(line->Distance(index.point(j))) > tolerance_m) continue;
@@ -228,7 +238,8 @@ std::vector<int> GrowWall(const PointIndex& index, int seed,
     size_t best_first = 0, best_last = 0, first = 0;
     for (size_t k = 1; k <= along.size(); ++k) {
       if (k == along.size() ||
-          along[k].first - along[k - 1].first > max_gap_m) {
+          along[k].first - along[k - 1].first >
+              std::max(gap_m[along[k].second], gap_m[along[k - 1].second])) {
         if (k - first > best_last - best_first) {
           best_first = first;
           best_last = k;
@@ -262,6 +273,7 @@ struct Piece {
   LineFit line;
   double t_min = 0.0;
   double t_max = 0.0;
+  double gap_m = 0.0;  // the median gap_m of its points
   double Length() const { return t_max - t_min; }
   Eigen::Vector2d End(double t) const {
     return line.centroid + t * line.direction;
@@ -272,11 +284,10 @@ struct Piece {
 // whose first line, from a dozen noisy points, turned away from its far
 // points): the shorter joins the longer when both its ends lie within
 // 'tolerance_m' of the longer's line and the gap between them along it is
-// at most 'max_gap_m'. Chords of a curve stay apart: the next chord's far
-// end leaves the line by several tolerances. Longest first, until none
-// merges.
-void MergeCollinear(std::vector<Piece>* pieces, double tolerance_m,
-                    double max_gap_m) {
+// at most the larger of their gap_m. Chords of a curve stay apart: the next
+// chord's far end leaves the line by several tolerances. Longest first, until
+// none merges.
+void MergeCollinear(std::vector<Piece>* pieces, double tolerance_m) {
   bool changed = true;
   while (changed) {
     changed = false;
@@ -299,9 +310,10 @@ void MergeCollinear(std::vector<Piece>* pieces, double tolerance_m,
         const double ta = large.line.Along(a), tb = large.line.Along(b);
         const double gap = std::max(std::min(ta, tb) - large.t_max,
                                     large.t_min - std::max(ta, tb));
-        if (gap > max_gap_m) continue;
+        if (gap > std::max(large.gap_m, small.gap_m)) continue;
         const Eigen::Vector2d ends[4] = {large.End(large.t_min),
                                          large.End(large.t_max), a, b};
+        large.gap_m = std::max(large.gap_m, small.gap_m);
         large.moments.count += small.moments.count;
         large.moments.sum += small.moments.sum;
         large.moments.sum_outer += small.moments.sum_outer;
@@ -322,6 +334,58 @@ void MergeCollinear(std::vector<Piece>* pieces, double tolerance_m,
     }
     pieces->resize(kept);
   }
+}
+
+// JoinCorners with a reach of its own for each wall: a corner joins walls
+// i and j within the larger of reach_m[i] and reach_m[j].
+int JoinCornersWithin(std::vector<Segment>* walls,
+                      const std::vector<double>& reach_m,
+                      double min_angle_rad) {
+  CHECK_EQ(walls->size(), reach_m.size());
+  int joined = 0;
+  for (size_t i = 0; i < walls->size(); ++i) {
+    for (int end = 0; end < 2; ++end) {
+      Segment& s = (*walls)[i];
+      const double length = s.Length();
+      if (!(length > 0.0)) continue;
+      int best = -1;
+      double best_distance = std::numeric_limits<double>::infinity();
+      double best_tq = 0.0;
+      Eigen::Vector2d best_point = Eigen::Vector2d::Zero();
+      for (size_t j = 0; j < walls->size(); ++j) {
+        if (j == i) continue;
+        const Segment& q = (*walls)[j];
+        const double q_length = q.Length();
+        if (!(q_length > 0.0)) continue;
+        double tp = 0.0, tq = 0.0;
+        if (!Crossing(s, q, min_angle_rad, &tp, &tq)) continue;
+        const double reach = std::max(reach_m[i], reach_m[j]);
+        // The crossing must be near this end (not past the other end) and
+        // on the other wall or within reach of its ends.
+        const double along = (end == 0 ? -tp : tp - 1.0) * length;
+        if (std::abs(along) >= std::min(best_distance, reach) ||
+            (end == 0 ? tp : 1 - tp) > 0.5) {
+          continue;
+        }
+        if (tq < -reach / q_length || tq > 1.0 + reach / q_length) {
+          continue;
+        }
+        best = static_cast<int>(j);
+        best_distance = std::abs(along);
+        best_tq = tq;
+        best_point = s.a + tp * (s.b - s.a);
+      }
+      if (best < 0) continue;
+      Eigen::Vector2d& moved = end == 0 ? s.a : s.b;
+      if ((moved - best_point).norm() > 1e-9) ++joined;
+      moved = best_point;
+      // The other wall stops short of the corner: extend it there.
+      Segment& q = (*walls)[best];
+      if (best_tq < 0.0) q.a = best_point;
+      if (best_tq > 1.0) q.b = best_point;
+    }
+  }
+  return joined;
 }
 
 }  // namespace
@@ -357,15 +421,32 @@ std::vector<Segment> WallsFromPoints(const std::vector<Eigen::Vector2d>& points,
 
   const PointIndex index(points);
   const int n = index.size();
-  std::vector<double> nearest;
+  std::vector<double> nearest_of(n), nearest;
   nearest.reserve(n);
   for (int i = 0; i < n; ++i) {
-    const double d = index.NearestDistance(i);
-    if (d > 0.0) nearest.push_back(d);
+    nearest_of[i] = index.NearestDistance(i);
+    if (nearest_of[i] > 0.0) nearest.push_back(nearest_of[i]);
   }
   if (nearest.empty()) return walls;  // every point at one place
   s.spacing_m = Median(nearest);
-  s.max_gap_m = options.max_gap_m > 0.0 ? options.max_gap_m : 4.0 * s.spacing_m;
+  // The spacing near each point: the median nearest-neighbour distance of
+  // its 8 nearest points, or the median of all if that is larger. A cloud of many sweeps is dense where the robot
+  // went often and sparse on walls it saw from afar; one spacing for all
+  // would leave the sparse walls unconnected.
+  std::vector<double> spacing(n), gap(n);
+  std::vector<double> around;
+  for (int i = 0; i < n; ++i) {
+    around.clear();
+    for (int j : index.Nearest(i, 8)) {
+      if (nearest_of[j] > 0.0) around.push_back(nearest_of[j]);
+    }
+    // Never below the median: only sparse places need wider reaches, and
+    // a dense place's own estimate would be noisy.
+    spacing[i] = around.empty() ? s.spacing_m
+                                : std::max(s.spacing_m, Median(around));
+    gap[i] = options.max_gap_m > 0.0 ? options.max_gap_m : 4.0 * spacing[i];
+  }
+  s.max_gap_m = Median(gap);
 
   // Local fits of every point up to kMaxSeeds, then of every stride-th:
   // they seed the walls and measure the scatter, and a wall of a dense
@@ -375,7 +456,7 @@ std::vector<Segment> WallsFromPoints(const std::vector<Eigen::Vector2d>& points,
   std::vector<LocalFit> local(n);
   std::vector<double> scatter;
   for (int i = 0; i < n; i += stride) {
-    local[i] = FitNeighbourhood(index, i, s.spacing_m, options.min_points);
+    local[i] = FitNeighbourhood(index, i, spacing[i], options.min_points);
     if (local[i].straight) scatter.push_back(local[i].scatter_m);
   }
   if (scatter.empty()) return walls;  // no straight neighbourhood anywhere
@@ -399,8 +480,8 @@ std::vector<Segment> WallsFromPoints(const std::vector<Eigen::Vector2d>& points,
     if (wall_of[seed] >= 0) continue;
     Piece piece;
     const std::vector<int> members =
-        GrowWall(index, seed, local[seed].line, s.tolerance_m, s.max_gap_m,
-                 wall_of, seed, &stamp, &piece.line);
+        GrowWall(index, seed, local[seed].line, s.tolerance_m, gap, wall_of,
+                 seed, &stamp, &piece.line);
     if (static_cast<int>(members.size()) < options.min_points) continue;
     piece.t_min = std::numeric_limits<double>::infinity();
     piece.t_max = -piece.t_min;
@@ -411,18 +492,23 @@ std::vector<Segment> WallsFromPoints(const std::vector<Eigen::Vector2d>& points,
       piece.moments.Add(index.point(i));
     }
     if (!(piece.t_max > piece.t_min)) continue;
+    std::vector<double> gaps;
+    for (int i : members) gaps.push_back(gap[i]);
+    piece.gap_m = Median(gaps);
     for (int i : members) wall_of[i] = static_cast<int>(pieces.size());
     explained += static_cast<int>(members.size());
     pieces.push_back(piece);
   }
-  MergeCollinear(&pieces, s.tolerance_m, s.max_gap_m);
+  MergeCollinear(&pieces, s.tolerance_m);
+  std::vector<double> reach;
   for (const Piece& p : pieces) {
+    reach.push_back(p.gap_m);
     const Eigen::Vector2d origin = index.centre() + p.line.centroid;
     walls.push_back({origin + p.t_min * p.line.direction,
                      origin + p.t_max * p.line.direction});
   }
   s.joined_corners =
-      JoinCorners(&walls, s.max_gap_m, options.min_join_angle_rad);
+      JoinCornersWithin(&walls, reach, options.min_join_angle_rad);
   walls.erase(
       std::remove_if(walls.begin(), walls.end(),
                      [](const Segment& w) { return !(w.Length() > 0); }),
@@ -434,48 +520,8 @@ std::vector<Segment> WallsFromPoints(const std::vector<Eigen::Vector2d>& points,
 
 int JoinCorners(std::vector<Segment>* walls, double reach_m,
                 double min_angle_rad) {
-  int joined = 0;
-  for (size_t i = 0; i < walls->size(); ++i) {
-    for (int end = 0; end < 2; ++end) {
-      Segment& s = (*walls)[i];
-      const double length = s.Length();
-      if (!(length > 0.0)) continue;
-      int best = -1;
-      double best_distance = reach_m, best_tq = 0.0;
-      Eigen::Vector2d best_point = Eigen::Vector2d::Zero();
-      for (size_t j = 0; j < walls->size(); ++j) {
-        if (j == i) continue;
-        const Segment& q = (*walls)[j];
-        const double q_length = q.Length();
-        if (!(q_length > 0.0)) continue;
-        double tp = 0.0, tq = 0.0;
-        if (!Crossing(s, q, min_angle_rad, &tp, &tq)) continue;
-        // The crossing must be near this end (not past the other end) and
-        // on the other wall or within reach of its ends.
-        const double along = (end == 0 ? -tp : tp - 1.0) * length;
-        if (std::abs(along) >= best_distance ||
-            (end == 0 ? tp : 1 - tp) > 0.5) {
-          continue;
-        }
-        if (tq < -reach_m / q_length || tq > 1.0 + reach_m / q_length) {
-          continue;
-        }
-        best = static_cast<int>(j);
-        best_distance = std::abs(along);
-        best_tq = tq;
-        best_point = s.a + tp * (s.b - s.a);
-      }
-      if (best < 0) continue;
-      Eigen::Vector2d& moved = end == 0 ? s.a : s.b;
-      if ((moved - best_point).norm() > 1e-9) ++joined;
-      moved = best_point;
-      // The other wall stops short of the corner: extend it there.
-      Segment& q = (*walls)[best];
-      if (best_tq < 0.0) q.a = best_point;
-      if (best_tq > 1.0) q.b = best_point;
-    }
-  }
-  return joined;
+  return JoinCornersWithin(walls, std::vector<double>(walls->size(), reach_m),
+                           min_angle_rad);
 }
 
 }  // namespace lrfcal

@@ -27,8 +27,10 @@ struct PointMapOptions {
   // and at least a tenth of the spacing (for exact samples of a plan).
   double tolerance_m = 0.0;
   // Neighbouring points of one wall are at most this far apart; a wider
-  // gap (a doorway) ends the wall. 0: four times the median distance from a
-  // point to its nearest neighbour.
+  // gap (a doorway) ends the wall. 0: four times the spacing near the
+  // point (the median, over its 8 nearest points, of their distances to
+  // their nearest neighbours; at least the median over all points): a
+  // cloud of many sweeps is sparse on walls seen from afar.
   double max_gap_m = 0.0;
   // A wall needs this many points.
   int min_points = 5;
@@ -50,7 +52,7 @@ struct PointMapStats {
   int joined_corners = 0;
   double spacing_m = 0.0;  // median nearest-neighbour distance
   double tolerance_m = 0.0;
-  double max_gap_m = 0.0;
+  double max_gap_m = 0.0;  // the median over the points
 };
 
 // The walls through 'points' (see the file comment), in the order they were

@@ -74,6 +74,9 @@ const std::vector<Experiment>& Experiments() {
        "plots like the paper's Figures 5, 6 and 10, and a look-alike room",
        FiguresStudy},
       {"field", "Table 1's field half, on real Intel Lab sweeps", FieldStudy},
+      {"field_points",
+       "the field half again, each map made of the revisits' points",
+       FieldPointsStudy},
       {"outliers",
        "scenario A with unmapped objects, map errors and spurious returns: "
        "error and success per loss",

@@ -22,6 +22,7 @@
 
 #include "core/carmen_log.h"
 #include "core/map_index.h"
+#include "core/map_points.h"
 #include "experiments/field_map.h"
 #include "experiments/studies.h"
 #include "plot/plot.h"
@@ -296,8 +297,14 @@ ExperimentReport FieldStudy(const ExperimentOptions& options) {
   return FieldStudyOfSweeps(options, {});
 }
 
+ExperimentReport FieldPointsStudy(const ExperimentOptions& options) {
+  return FieldStudyOfSweeps(options, {}, FieldMapKind::kPoints);
+}
+
 ExperimentReport FieldStudyOfSweeps(const ExperimentOptions& options,
-                                    const std::vector<int>& test_sweeps) {
+                                    const std::vector<int>& test_sweeps,
+                                    FieldMapKind kind) {
+  const bool of_points = kind == FieldMapKind::kPoints;
   const std::string log_name = "intel_field.log";
   const std::string log_path = options.data_dir + "/" + log_name;
   const CarmenLog log = LoadCarmenLog(log_path);
@@ -323,10 +330,25 @@ ExperimentReport FieldStudyOfSweeps(const ExperimentOptions& options,
   const FieldMapOptions map_options;
   const RevisitOptions revisit;
   std::vector<std::vector<WallPiece>> pieces(n);
+  // Or each sweep's beam end points in the world, within the same range.
+  std::vector<std::vector<Eigen::Vector2d>> points(n);
   for (int j = 0; j < n; ++j) {
-    pieces[j] =
-        ExtractWallPieces(log.scans[j], log.laser_poses[j], j, map_options);
+    if (!of_points) {
+      pieces[j] =
+          ExtractWallPieces(log.scans[j], log.laser_poses[j], j, map_options);
+      continue;
+    }
+    const Scan& scan = log.scans[j];
+    for (size_t i = 0; i < scan.size(); ++i) {
+      const double r = scan.ranges_m[i];
+      if (!Scan::IsValidRange(r) || !(r <= map_options.max_range_m)) continue;
+      points[j].push_back(log.laser_poses[j] *
+                          Eigen::Vector2d(r * std::cos(scan.angles_rad[i]),
+                                          r * std::sin(scan.angles_rad[i])));
+    }
   }
+  PointMapStats point_stats;
+  std::vector<double> tolerance_of, unexplained_of;
 
   // The four scenarios by lrfcal's dispatcher, and the paper's scenario A
   // (ICP from the guess alone, no search around it, no fallback).
@@ -367,13 +389,25 @@ ExperimentReport FieldStudyOfSweeps(const ExperimentOptions& options,
     const std::vector<bool> use =
         RevisitSweeps(log.timestamps_s, log.laser_poses, sweep, revisit);
     std::vector<WallPiece> mapping;
+    std::vector<Eigen::Vector2d> mapped_points;
     int map_sweeps = 0;
     for (int j = 0; j < n; ++j) {
       if (!use[j]) continue;
       ++map_sweeps;
       mapping.insert(mapping.end(), pieces[j].begin(), pieces[j].end());
+      mapped_points.insert(mapped_points.end(), points[j].begin(),
+                           points[j].end());
     }
-    const Map map = MergeWallPieces(mapping, map_options);
+    Map map;
+    if (of_points) {
+      map =
+          Map(WallsFromPoints(mapped_points, PointMapOptions(), &point_stats));
+      tolerance_of.push_back(point_stats.tolerance_m);
+      unexplained_of.push_back(double(point_stats.unexplained_points) /
+                               point_stats.points);
+    } else {
+      map = MergeWallPieces(mapping, map_options);
+    }
     walls_of.push_back(map.segments().size());
     sweeps_of.push_back(map_sweeps);
     const MapIndex index(map, calibration[0].map_index);
@@ -504,7 +538,7 @@ ExperimentReport FieldStudyOfSweeps(const ExperimentOptions& options,
                 Percentile(right_deg, 0.9))});
   }
 
-  if (!options.out_dir.empty()) {
+  if (!options.out_dir.empty() && !of_points) {
     const Map all = MakeFieldMap(log.scans, log.laser_poses, {}, map_options);
     const std::string png = options.out_dir + "/field.png";
     PlotField(all, recorded, outcomes[3], png);  // Variants()[3]: D
@@ -512,9 +546,12 @@ ExperimentReport FieldStudyOfSweeps(const ExperimentOptions& options,
   }
 
   std::string text =
-      "# Table 1, field half: real scans of the Intel Research Lab\n\n"
-      "Written by `lrfcal experiment --name=field "
-      "--out=experiments/results` (no randomness: the seed is unused; RT "
+      std::string(of_points ? "# Table 1, field half, on maps of points: "
+                            : "# Table 1, field half: ") +
+      "real scans of the Intel Research Lab\n\n"
+      "Written by `lrfcal experiment --name=" +
+      (of_points ? "field_points" : "field") +
+      " --out=experiments/results` (no randomness: the seed is unused; RT "
       "is the machine's that ran it, the paper's an i5's).\n\n";
   text += Format(
       "What: %d single sweeps of the SICK LMS 200 (180 beams over 180 deg) "
@@ -532,31 +569,54 @@ ExperimentReport FieldStudyOfSweeps(const ExperimentOptions& options,
       log.timestamps_s.back() - log.timestamps_s.front(),
       test_sweeps.empty() ? "evenly spread over the log" : "chosen by hand",
       model.std_m * 1e3, kRightPositionM * 100, kRightHeadingDeg);
-  text += Format(
-      "Map: one per test sweep, from the sweeps that revisit its place and "
-      "nothing else: every sweep recorded over %.0f s from it and outside "
-      "its visit (the run of sweeps around it within %.0f m of it) is "
-      "mapped (median %.0f of %d sweeps). Each mapping sweep's straight "
-      "pieces (split and merge, the paper's field thresholds, merge slope "
-      "3 deg; beams within %.0f m and %.0f deg of the wall normal; pieces of "
-      "%.1f m or more) are moved into the world by its recorded pose; "
-      "pieces within %.0f deg, %.0f cm of each other's line, overlapping or "
-      "less than %.1f m apart and seen from the same side are merged into "
-      "walls (total least squares over all their points); walls seen by "
-      "fewer than %d sweeps are dropped; wall ends within %.1f m of another "
-      "wall's line are joined to it (corners for scenario D). Median %.0f "
-      "walls a map. `explained`: the test sweep's beams that end within "
-      "%.0f cm of a wall of its map at P_m; well mapped = %.0f%% or more "
-      "(%d of %d). experiments/data/intel_map.csv is the map of all %d "
-      "sweeps made the same way (for looking at, and drawn in field.png), "
-      "never the one a sweep was tested against.\n\n",
-      revisit.min_separation_s, revisit.visit_radius_m,
-      Percentile(sweeps_of, 0.5), n, map_options.max_range_m,
-      RadToDeg(map_options.max_incidence_rad), map_options.min_piece_length_m,
-      RadToDeg(map_options.merge_angle_rad), map_options.merge_offset_m * 100,
-      map_options.merge_gap_m, map_options.min_sweeps,
-      map_options.corner_join_m, Percentile(walls_of, 0.5), kExplainedM * 100,
-      100 * kWellMapped, well_mapped, count, n);
+  if (of_points) {
+    text += Format(
+        "Map: one per test sweep, from the sweeps that revisit its place and "
+        "nothing else: every sweep recorded over %.0f s from it and outside "
+        "its visit (the run of sweeps around it within %.0f m of it) is "
+        "mapped (median %.0f of %d sweeps). The map is a map of points, as "
+        "a user would record one: the end points of the mapping sweeps' "
+        "beams within %.0f m, moved into the world by their recorded poses "
+        "(no line extraction per sweep, no incidence or sweep-count filter), "
+        "made walls as LoadMap makes a CSV of x,y points walls "
+        "(WallsFromPoints: tolerance from the points' own scatter, median "
+        "%.0f mm; median %.0f%% of the points on no wall: people, chairs, "
+        "passes that disagree). Median %.0f walls a map. `explained`: the "
+        "test sweep's beams that end within %.0f cm of a wall of its map at "
+        "P_m; well mapped = %.0f%% or more (%d of %d). Compare field.md, "
+        "the same sweeps on maps made of wall pieces.\n\n",
+        revisit.min_separation_s, revisit.visit_radius_m,
+        Percentile(sweeps_of, 0.5), n, map_options.max_range_m,
+        Percentile(tolerance_of, 0.5) * 1e3,
+        Percentile(unexplained_of, 0.5) * 100, Percentile(walls_of, 0.5),
+        kExplainedM * 100, 100 * kWellMapped, well_mapped, count);
+  } else {
+    text += Format(
+        "Map: one per test sweep, from the sweeps that revisit its place and "
+        "nothing else: every sweep recorded over %.0f s from it and outside "
+        "its visit (the run of sweeps around it within %.0f m of it) is "
+        "mapped (median %.0f of %d sweeps). Each mapping sweep's straight "
+        "pieces (split and merge, the paper's field thresholds, merge slope "
+        "3 deg; beams within %.0f m and %.0f deg of the wall normal; pieces of "
+        "%.1f m or more) are moved into the world by its recorded pose; "
+        "pieces within %.0f deg, %.0f cm of each other's line, overlapping or "
+        "less than %.1f m apart and seen from the same side are merged into "
+        "walls (total least squares over all their points); walls seen by "
+        "fewer than %d sweeps are dropped; wall ends within %.1f m of another "
+        "wall's line are joined to it (corners for scenario D). Median %.0f "
+        "walls a map. `explained`: the test sweep's beams that end within "
+        "%.0f cm of a wall of its map at P_m; well mapped = %.0f%% or more "
+        "(%d of %d). experiments/data/intel_map.csv is the map of all %d "
+        "sweeps made the same way (for looking at, and drawn in field.png), "
+        "never the one a sweep was tested against.\n\n",
+        revisit.min_separation_s, revisit.visit_radius_m,
+        Percentile(sweeps_of, 0.5), n, map_options.max_range_m,
+        RadToDeg(map_options.max_incidence_rad), map_options.min_piece_length_m,
+        RadToDeg(map_options.merge_angle_rad), map_options.merge_offset_m * 100,
+        map_options.merge_gap_m, map_options.min_sweeps,
+        map_options.corner_join_m, Percentile(walls_of, 0.5), kExplainedM * 100,
+        100 * kWellMapped, well_mapped, count, n);
+  }
   text +=
       "The paper's rows: its real half (Hokuyo URG-04LX, 100+ averaged "
       "sweeps, pose measured by hand, one pose per map). Ours: P_m, P_i and "

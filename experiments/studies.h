@@ -17,8 +17,14 @@ ExperimentReport FieldStudy(const ExperimentOptions& options);
 // The field study on the sweeps 'test_sweeps' (indices into the log)
 // instead of options.trials sweeps spread over it (empty: those); for
 // short runs.
-ExperimentReport FieldStudyOfSweeps(const ExperimentOptions& options,
-                                    const std::vector<int>& test_sweeps);
+// The same with each test sweep's map made of points: the end points of
+// its revisit sweeps' beams at their recorded poses, a map recorded
+// earlier, which LoadMap would make walls (WallsFromPoints).
+ExperimentReport FieldPointsStudy(const ExperimentOptions& options);
+enum class FieldMapKind { kWallPieces, kPoints };
+ExperimentReport FieldStudyOfSweeps(
+    const ExperimentOptions& options, const std::vector<int>& test_sweeps,
+    FieldMapKind kind = FieldMapKind::kWallPieces);
 ExperimentReport OutliersStudy(const ExperimentOptions& options);
 
 }  // namespace lrfcal

@@ -142,10 +142,18 @@ TEST(FiguresStudy, WritesEveryFigureAndTheLookAlikeRoomIsAmbiguous) {
 }
 
 // Two well-mapped sweeps of the Intel log (every scenario finds them
-// within a second): a row per sweep and scenario, finite values, right.
-TEST(FieldStudy, TwoSweepsGiveARowPerScenarioFiniteAndRight) {
+// within a second): a row per sweep and scenario, finite values, right,
+// on maps of wall pieces and on maps of points.
+class FieldStudyTest : public ::testing::TestWithParam<FieldMapKind> {};
+
+INSTANTIATE_TEST_SUITE_P(MapKinds, FieldStudyTest,
+                         ::testing::Values(FieldMapKind::kWallPieces,
+                                           FieldMapKind::kPoints));
+
+TEST_P(FieldStudyTest, TwoSweepsGiveARowPerScenarioFiniteAndRight) {
   ExperimentOptions options;
-  const ExperimentReport r = FieldStudyOfSweeps(options, {136, 530});
+  const ExperimentReport r =
+      FieldStudyOfSweeps(options, {136, 530}, GetParam());
   // 2 sweeps x (A, B, C, D and the paper's ICP-only A).
   ASSERT_EQ(r.csv.rows().size(), 10u);
   for (size_t i = 0; i < r.csv.rows().size(); ++i) {

@@ -29,8 +29,11 @@
 //
 // The parts, in the order a caller meets them:
 //
-// - Map LoadMap(path): the walls, one segment "x1,y1,x2,y2" a line, metres
-//   (core/map.h). Map(std::vector<Segment>) builds one in code.
+// - Map LoadMap(path): the walls, one segment "x1,y1,x2,y2" a line, metres,
+//   or a map of points "x,y" made walls by line extraction; DXF and ROS
+//   map_server maps too (core/map.h). Map(std::vector<Segment>) builds one
+//   in code, Map(WallsFromPoints(points, PointMapOptions())) one from a
+//   point cloud in memory (core/map_points.h).
 // - Scans LoadScans(path): the sweeps of one sensor, "scan,angle_deg,range_m"
 //   rows; a Scans is a std::vector<Scan> of angles (radians) and ranges
 //   (metres, NaN when invalid), every sweep with the same beams
@@ -81,6 +84,7 @@
 #include "core/error.h"
 #include "core/map.h"
 #include "core/map_index.h"
+#include "core/map_points.h"
 #include "core/observability.h"
 #include "core/pose2.h"
 #include "core/scan.h"
