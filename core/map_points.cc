@@ -1,14 +1,13 @@
 #include "core/map_points.h"
 
 #include <glog/logging.h>
-#include <pcl/kdtree/kdtree_flann.h>
-#include <pcl/point_types.h>
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cstdint>
 #include <limits>
 #include <numeric>
+#include <unordered_map>
 #include <utility>
 
 namespace lrfcal {
@@ -57,28 +56,44 @@ LineFit Fit(const Moments& m) {
   return fit;
 }
 
-// The points, moved so that their mean is the origin (the kd-tree holds
-// floats: centred, a map 100 km from its origin keeps millimetres), and a
-// kd-tree over them.
+// The points, moved so that their mean is the origin, in a uniform grid of
+// square cells (about one point a cell over the points' bounding box) for
+// radius and nearest-neighbour queries. Not PCL's kd-tree: its FLANN
+// search opens an OpenMP parallel region per query, which took two thirds
+// of the time here, and it holds floats.
 class PointIndex {
  public:
   explicit PointIndex(const std::vector<Eigen::Vector2d>& points) {
     centre_ = Eigen::Vector2d::Zero();
     for (const Eigen::Vector2d& p : points) centre_ += p;
     centre_ /= static_cast<double>(points.size());
-    pcl::PointCloud<pcl::PointXY>::Ptr cloud(new pcl::PointCloud<pcl::PointXY>);
-    cloud->points.reserve(points.size());
     points_.reserve(points.size());
+    Eigen::Vector2d lo =
+        Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
+    Eigen::Vector2d hi = -lo;
     for (const Eigen::Vector2d& p : points) {
       points_.push_back(p - centre_);
-      pcl::PointXY q;
-      q.x = static_cast<float>(points_.back().x());
-      q.y = static_cast<float>(points_.back().y());
-      cloud->points.push_back(q);
+      lo = lo.cwiseMin(points_.back());
+      hi = hi.cwiseMax(points_.back());
     }
-    cloud->width = static_cast<uint32_t>(cloud->points.size());
-    cloud->height = 1;
-    tree_.setInputCloud(cloud);
+    const Eigen::Vector2d extent = hi - lo;
+    const double n = static_cast<double>(points_.size());
+    diagonal_ = extent.norm();
+    // The floor keeps cell indices within 1e7 of 0 (coordinates are
+    // within 2e6 m of the centre).
+    cell_ = std::max({std::sqrt(extent.x() * extent.y() / n),
+                      extent.maxCoeff() / n, 1e-7 * extent.maxCoeff(), 1e-9});
+    std::vector<std::pair<int64_t, int>> keyed(points_.size());
+    for (int i = 0; i < size(); ++i) keyed[i] = {KeyOf(point(i)), i};
+    std::sort(keyed.begin(), keyed.end());
+    order_.resize(keyed.size());
+    for (size_t k = 0; k < keyed.size(); ++k) {
+      order_[k] = keyed[k].second;
+      if (k == 0 || keyed[k].first != keyed[k - 1].first) {
+        cells_[keyed[k].first] = {static_cast<int>(k), static_cast<int>(k)};
+      }
+      cells_[keyed[k].first].second = static_cast<int>(k) + 1;
+    }
   }
 
   const Eigen::Vector2d& centre() const { return centre_; }
@@ -86,49 +101,100 @@ class PointIndex {
   int size() const { return static_cast<int>(points_.size()); }
 
   // Distance from point 'i' to its nearest other point at a distinct
-  // place; 0 when every one of its few nearest lies on it.
+  // place; 0 when every point lies on it.
   double NearestDistance(int i) const {
-    const int k = std::min(size(), 4);
-    indices_.resize(k);
-    distances_.resize(k);
-    tree_.nearestKSearch(Query(point(i)), k, indices_, distances_);
-    for (int j = 0; j < static_cast<int>(indices_.size()); ++j) {
-      const double d = (point(indices_[j]) - point(i)).norm();
-      if (d > 0.0) return d;
+    const Eigen::Vector2d& p = point(i);
+    for (int ring = 1;; ++ring) {
+      const double radius = ring * cell_;
+      double best = std::numeric_limits<double>::infinity();
+      ForEachNear(p, radius, [&](int j) {
+        const double d = (point(j) - p).norm();
+        if (d > 0.0 && d < best) best = d;
+      });
+      // Every point within 'radius' was seen: the nearest is exact once
+      // it is that close, or once the search covers every point.
+      if (best <= radius) return best;
+      if (radius > diagonal_) return std::isfinite(best) ? best : 0.0;
     }
-    return 0.0;
   }
 
-  // The 'k' points nearest to point 'i' (itself among them).
+  // The 'k' points nearest to point 'i' (itself among them), nearest
+  // first, ties by index.
   const std::vector<int>& Nearest(int i, int k) const {
+    const Eigen::Vector2d& p = point(i);
     k = std::min(size(), k);
-    indices_.resize(k);
-    distances_.resize(k);
-    tree_.nearestKSearch(Query(point(i)), k, indices_, distances_);
-    return indices_;
+    for (int ring = 1;; ++ring) {
+      const double radius = ring * cell_;
+      ranked_.clear();
+      ForEachNear(p, radius, [&](int j) {
+        ranked_.emplace_back((point(j) - p).squaredNorm(), j);
+      });
+      if (static_cast<int>(ranked_.size()) < k && radius <= diagonal_) {
+        continue;
+      }
+      std::partial_sort(ranked_.begin(), ranked_.begin() + k, ranked_.end());
+      if (ranked_[k - 1].first <= radius * radius || radius > diagonal_) break;
+    }
+    result_.clear();
+    for (int j = 0; j < k; ++j) result_.push_back(ranked_[j].second);
+    return result_;
   }
 
-  // The points within 'radius' of 'p' (centred), in any order.
+  // The points within 'radius' of 'p' (centred), in cell order.
   const std::vector<int>& Within(const Eigen::Vector2d& p,
                                  double radius) const {
-    tree_.radiusSearch(Query(p), radius, indices_, distances_);
-    return indices_;
+    result_.clear();
+    const double r2 = radius * radius;
+    ForEachNear(p, radius, [&](int j) {
+      if ((point(j) - p).squaredNorm() <= r2) result_.push_back(j);
+    });
+    return result_;
   }
 
  private:
-  static pcl::PointXY Query(const Eigen::Vector2d& p) {
-    pcl::PointXY q;
-    q.x = static_cast<float>(p.x());
-    q.y = static_cast<float>(p.y());
-    return q;
+  int64_t CellIndex(double v) const {
+    return static_cast<int64_t>(std::floor(v / cell_));
+  }
+  static int64_t Key(int64_t ix, int64_t iy) {
+    return (ix << 32) ^ (iy & 0xffffffffLL);
+  }
+  int64_t KeyOf(const Eigen::Vector2d& p) const {
+    return Key(CellIndex(p.x()), CellIndex(p.y()));
+  }
+
+  // Calls 'f' with every point in the cells the square of half side
+  // 'radius' around 'p' touches (every point within 'radius' among them).
+  template <typename F>
+  void ForEachNear(const Eigen::Vector2d& p, double radius, F f) const {
+    const int64_t x0 = CellIndex(p.x() - radius),
+                  x1 = CellIndex(p.x() + radius);
+    const int64_t y0 = CellIndex(p.y() - radius),
+                  y1 = CellIndex(p.y() + radius);
+    if (static_cast<double>(x1 - x0 + 1) * static_cast<double>(y1 - y0 + 1) >
+        static_cast<double>(cells_.size())) {
+      for (int j : order_) f(j);  // fewer cells hold points than the square
+      return;
+    }
+    for (int64_t ix = x0; ix <= x1; ++ix) {
+      for (int64_t iy = y0; iy <= y1; ++iy) {
+        const auto cell = cells_.find(Key(ix, iy));
+        if (cell == cells_.end()) continue;
+        for (int k = cell->second.first; k < cell->second.second; ++k) {
+          f(order_[k]);
+        }
+      }
+    }
   }
 
   Eigen::Vector2d centre_;
   std::vector<Eigen::Vector2d> points_;
-  pcl::KdTreeFLANN<pcl::PointXY> tree_;
-  // Scratch of the searches (the index is used by one thread).
-  mutable std::vector<int> indices_;
-  mutable std::vector<float> distances_;
+  double cell_ = 1.0;
+  double diagonal_ = 0.0;
+  std::vector<int> order_;  // point indices by cell
+  std::unordered_map<int64_t, std::pair<int, int>> cells_;  // ranges of order_
+  // Scratch of the queries (the index is used by one thread).
+  mutable std::vector<int> result_;
+  mutable std::vector<std::pair<double, int>> ranked_;
 };
 
 // The line through a point's neighbourhood: the points within 2.5
@@ -430,9 +496,9 @@ std::vector<Segment> WallsFromPoints(const std::vector<Eigen::Vector2d>& points,
   if (nearest.empty()) return walls;  // every point at one place
   s.spacing_m = Median(nearest);
   // The spacing near each point: the median nearest-neighbour distance of
-  // its 8 nearest points, or the median of all if that is larger. A cloud of many sweeps is dense where the robot
-  // went often and sparse on walls it saw from afar; one spacing for all
-  // would leave the sparse walls unconnected.
+  // its 8 nearest points, or the median of all if that is larger. A cloud of
+  // many sweeps is dense where the robot went often and sparse on walls it saw
+  // from afar; one spacing for all would leave the sparse walls unconnected.
   std::vector<double> spacing(n), gap(n);
   std::vector<double> around;
   for (int i = 0; i < n; ++i) {
@@ -442,8 +508,8 @@ std::vector<Segment> WallsFromPoints(const std::vector<Eigen::Vector2d>& points,
     }
     // Never below the median: only sparse places need wider reaches, and
     // a dense place's own estimate would be noisy.
-    spacing[i] = around.empty() ? s.spacing_m
-                                : std::max(s.spacing_m, Median(around));
+    spacing[i] =
+        around.empty() ? s.spacing_m : std::max(s.spacing_m, Median(around));
     gap[i] = options.max_gap_m > 0.0 ? options.max_gap_m : 4.0 * spacing[i];
   }
   s.max_gap_m = Median(gap);
