@@ -5,7 +5,7 @@
 // and once with the default search around the guess. Each iteration calibrates
 // the next of kDatasets simulated data sets (different seeds); the counters
 // give the errors over those data sets. Also the cost of one nearest-wall
-// query.
+// query, and of reading a map of points.
 //
 //   make bench   (or build/experiments/lrfcal_bench --benchmark_filter=...)
 
@@ -17,6 +17,7 @@
 
 #include "core/map.h"
 #include "core/map_index.h"
+#include "core/map_points.h"
 #include "experiments/bench/bench_cases.h"
 #include "solvers/calibrate.h"
 
@@ -80,7 +81,33 @@ void BM_NearestWall(benchmark::State& state, const std::string& map_name,
   }
 }
 
+// Reading a map of points: WallsFromPoints on a shipped map's walls
+// sampled at 'per_metre' points a metre, each moved by 10 mm noise.
+void BM_WallsFromPoints(benchmark::State& state, const std::string& map_name,
+                        double per_metre) {
+  std::vector<Eigen::Vector2d> points =
+      LoadMap(MapPath(map_name)).Sample(per_metre).points;
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> noise(0.0, 0.01);
+  for (Eigen::Vector2d& p : points)
+    p += Eigen::Vector2d(noise(rng), noise(rng));
+  PointMapStats stats;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(
+        WallsFromPoints(points, PointMapOptions(), &stats));
+  }
+  state.counters["points"] = stats.points;
+  state.counters["walls"] = stats.walls;
+}
+
 void RegisterAll() {
+  for (double per_metre : {50.0, 500.0}) {
+    const std::string name = "WallsFromPoints/iter_basement/per_metre:" +
+                             std::to_string(static_cast<int>(per_metre));
+    benchmark::RegisterBenchmark(name.c_str(), BM_WallsFromPoints,
+                                 "iter_basement", per_metre)
+        ->Unit(benchmark::kMillisecond);
+  }
   for (const Case& c : Cases()) {
     // The paper's scenario A: ICP from the guess, then the refiner.
     for (int sweeps : {1, 100}) {
