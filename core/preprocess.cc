@@ -20,6 +20,29 @@ double SampleStd(const std::vector<double>& v, double mean) {
   return std::sqrt(sum / (v.size() - 1));
 }
 
+double MedianOf(std::vector<double> v) {
+  const size_t mid = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + mid, v.end());
+  if (v.size() % 2 == 1) return v[mid];
+  return 0.5 * (v[mid] + *std::max_element(v.begin(), v.begin() + mid));
+}
+
+// Leaves out the returns farther than 'sigmas' robust stds (1.4826 x the
+// MAD, at least 'min_std_m') from the median (PreprocessOptions).
+void RemoveStrays(std::vector<double>* returns, double sigmas,
+                  double min_std_m) {
+  const double median = MedianOf(*returns);
+  std::vector<double> deviations;
+  deviations.reserve(returns->size());
+  for (double r : *returns) deviations.push_back(std::abs(r - median));
+  const double scale = std::max(1.4826 * MedianOf(deviations), min_std_m);
+  returns->erase(std::remove_if(returns->begin(), returns->end(),
+                                [&](double r) {
+                                  return std::abs(r - median) > sigmas * scale;
+                                }),
+                 returns->end());
+}
+
 double StandardNormalCdf(double z) {
   return 0.5 * std::erfc(-z / std::sqrt(2.0));
 }
@@ -40,6 +63,9 @@ bool PreprocessOptions::IsValid(std::string* error) const {
   if (!(window_sigmas > 0.0)) return fail("window_sigmas must be positive");
   if (min_returns_for_normality_test < 3) {
     return fail("min_returns_for_normality_test must be >= 3");
+  }
+  if (!(stray_sigmas == 0.0 || stray_sigmas >= 3.0)) {
+    return fail("stray_sigmas must be 0 (off) or at least 3");
   }
   return true;
 }
@@ -142,6 +168,13 @@ PreprocessedScan Preprocess(const Scans& scans, const SensorModel& model,
     if (static_cast<int>(returns.size()) < min_returns) {
       ++out.beams_dropped_few_returns;
       continue;
+    }
+    if (options.stray_sigmas > 0.0 &&
+        static_cast<int>(returns.size()) >=
+            options.min_returns_for_normality_test) {
+      const size_t before = returns.size();
+      RemoveStrays(&returns, options.stray_sigmas, model.std_m);
+      out.returns_dropped_stray += static_cast<int>(before - returns.size());
     }
     const double mean = Mean(returns);
     const double std = SampleStd(returns, mean);

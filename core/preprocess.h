@@ -25,6 +25,15 @@ struct PreprocessOptions {
   double window_sigmas = 3.0;
   // Below this many returns the test has no power; the beam is kept.
   int min_returns_for_normality_test = 8;
+  // Before the test, a return farther than this many robust stds from its
+  // beam's median is a stray (a spurious return, a passer-by) and is left
+  // out: with 5% spurious returns nearly every beam of 100 sweeps has some,
+  // and the test would drop it (the outliers study). The std is 1.4826 x
+  // the MAD, at least the model's std_m; 5 of them leave a Gaussian return
+  // out with probability 6e-7. Needs min_returns_for_normality_test
+  // returns; a beam whose returns are mostly astray keeps a wide MAD and
+  // fails the test as before. 0: no stray removal (the paper).
+  double stray_sigmas = 5.0;
 
   bool IsValid(std::string* error) const;
 };
@@ -56,6 +65,7 @@ struct PreprocessedScan {
   int beams_total = 0;
   int beams_dropped_few_returns = 0;
   int beams_dropped_non_normal = 0;
+  int returns_dropped_stray = 0;  // over all beams
   // Pooled sample standard deviation of one return, from beams with enough
   // returns (0 when there were none): to compare with the model's std_m.
   double sigma_one_return_m = 0.0;
@@ -66,10 +76,10 @@ struct PreprocessedScan {
   std::vector<Eigen::Vector2d> Points() const;
 };
 
-// Paper §3.1 over the K sweeps of 'scans': per beam, the valid returns are
-// tested for normality, then averaged by SigmaWindowMean (window from the
-// options). With K = 1 the
-// valid beams pass through with the model's std. Beams are dropped (and
+// Paper §3.1 over the K sweeps of 'scans': per beam, the valid returns
+// (strays left out, see PreprocessOptions::stray_sigmas) are tested for
+// normality, then averaged by SigmaWindowMean (window from the options). With K
+// = 1 the valid beams pass through with the model's std. Beams are dropped (and
 // counted) for too few returns or a failed normality test.
 PreprocessedScan Preprocess(const Scans& scans, const SensorModel& model,
                             const PreprocessOptions& options);

@@ -144,6 +144,11 @@ TEST(PreprocessOptions, IsValid) {
   options = PreprocessOptions();
   options.min_returns_for_normality_test = 2;
   EXPECT_FALSE(options.IsValid(nullptr));
+  options = PreprocessOptions();
+  options.stray_sigmas = 2.0;  // would cut good returns
+  EXPECT_FALSE(options.IsValid(nullptr));
+  options.stray_sigmas = 0.0;  // off
+  EXPECT_TRUE(options.IsValid(nullptr));
 }
 
 // Sweeps of one sensor with fixed beam angles and the given per-beam ranges:
@@ -293,6 +298,42 @@ TEST(Preprocess, DropsAndCountsABimodalBeam) {
   PreprocessOptions no_test;
   no_test.normality_alpha = 0.0;
   EXPECT_EQ(Preprocess(scans, model, no_test).size(), 3u);
+}
+
+TEST(Preprocess, LeavesOutStrayReturnsBeforeTheNormalityTest) {
+  // 100 sweeps of beams on walls 2-6 m away, 5 of each beam's returns
+  // spurious (uniform over 0-30 m, as a dusty window or crosstalk gives):
+  // every beam would fail the normality test. Without the strays each is
+  // its wall's Gaussian, and its average as good as a clean beam's.
+  const SensorModel model = SensorModel::Sim180();
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> spurious(0.0, 30.0);
+  std::vector<std::vector<double>> ranges;
+  for (int i = 0; i < 20; ++i) {
+    std::vector<double> beam = NormalSample(100, 2.0 + 0.2 * i, 0.05, 30 + i);
+    for (int k = 0; k < 5; ++k) beam[17 * k + i % 7] = spurious(rng);
+    ranges.push_back(beam);
+  }
+  const Scans scans = MakeScans(ranges);
+  PreprocessOptions paper;
+  paper.stray_sigmas = 0.0;
+  const PreprocessedScan without = Preprocess(scans, model, paper);
+  EXPECT_GE(without.beams_dropped_non_normal, 18);
+  const PreprocessedScan out = Preprocess(scans, model, PreprocessOptions());
+  // The test's own false rejections (alpha = 1%) aside, every beam stays.
+  EXPECT_LE(out.beams_dropped_non_normal, 1);
+  // A spurious return within 5 sigmas of the wall stays, and is harmless.
+  EXPECT_GE(out.returns_dropped_stray, 90);
+  EXPECT_LE(out.returns_dropped_stray, 100);
+  for (size_t j = 0; j < out.size(); ++j) {
+    const int i =
+        static_cast<int>(std::lround(RadToDeg(out.angles_rad[j]) + 10));
+    EXPECT_NEAR(out.ranges_m[j], 2.0 + 0.2 * i, 4.0 * 0.05 / std::sqrt(95.0));
+  }
+  // An edge beam split evenly between two surfaces has no majority to
+  // call the rest strays: still dropped.
+  const Scans edge = MakeScans({BimodalSample(100, 3.0, 0.05, 0.5, 21)});
+  EXPECT_EQ(Preprocess(edge, model, PreprocessOptions()).size(), 0u);
 }
 
 TEST(Preprocess, SkipsTheNormalityTestBelowTheResolution) {
