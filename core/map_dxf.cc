@@ -12,11 +12,11 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
-#include <iterator>
 #include <map>
 #include <set>
 
 #include "core/error.h"
+#include "core/internal/limits.h"
 #include "core/internal/text_fields.h"
 #include "core/internal/wall_builder.h"
 
@@ -46,39 +46,19 @@ std::string Upper(std::string text) {
   return text;
 }
 
-std::vector<Group> ReadGroups(std::istream& in, const std::string& file) {
-  std::string text((std::istreambuf_iterator<char>(in)),
-                   std::istreambuf_iterator<char>());
-  // Some writers start with a UTF-8 byte order mark; DOS-era ones end with
-  // Ctrl-Z. Neither is a group.
-  if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);
-  while (!text.empty() && text.back() == '\x1a') text.pop_back();
-  if (text.rfind("AutoCAD Binary DXF", 0) == 0) {
-    throw InputError(file, 1,
-                     "binary DXF is not read: save the drawing as ASCII DXF");
-  }
-  std::vector<std::string> lines;
-  size_t start = 0;
-  while (start < text.size()) {
-    size_t end = text.find('\n', start);
-    if (end == std::string::npos) end = text.size();
-    lines.push_back(text.substr(start, end - start));
-    start = end + 1;
-  }
-  std::vector<Group> groups;
-  for (size_t i = 0; i < lines.size(); ++i) {
-    const int line = static_cast<int>(i) + 1;
-    for (unsigned char c : lines[i]) {
-      if (c == 0 || (c < 32 && c != '\t' && c != '\r')) {
-        throw InputError(file, line,
-                         "not a text line (control byte " + std::to_string(c) +
-                             "): is this a binary file?");
-      }
-    }
-  }
-  for (size_t i = 0; i < lines.size(); i += 2) {
-    const int line = static_cast<int>(i) + 1;
-    const std::string code_text = Trim(lines[i]);
+// Streams the groups of a DXF file, a code line and a value line at a time
+// (each bounded by ReadTextLine), never holding the whole file.
+class GroupReader {
+ public:
+  GroupReader(std::istream& in, const std::string& file)
+      : in_(in), file_(file) {}
+
+  // The next group into 'g'; false at the end of the file.
+  bool Next(Group* g) {
+    std::string code_text;
+    if (!Line(&code_text)) return false;
+    const int line = line_;
+    code_text = Trim(code_text);
     // Group codes run from -5 to 1071.
     const bool digits =
         !code_text.empty() && code_text.size() <= 5 &&
@@ -86,21 +66,64 @@ std::vector<Group> ReadGroups(std::istream& in, const std::string& file) {
                     code_text.end(), [](char c) { return std::isdigit(c); }) &&
         code_text != "-";
     if (!digits) {
-      throw InputError(file, line,
+      throw InputError(file_, line,
                        "group code '" + code_text.substr(0, 40) +
                            "' is not an integer: not an ASCII DXF file, or "
                            "a line added or lost");
     }
-    const int code = std::stoi(code_text);
-    if (i + 1 >= lines.size()) {
+    std::string value;
+    if (!Line(&value)) {
       throw InputError(
-          file, line,
+          file_, line,
           "group code " + code_text + " has no value line: truncated file?");
     }
-    groups.push_back({code, Trim(lines[i + 1]), line + 1});
+    g->code = std::stoi(code_text);
+    g->value = Trim(value);
+    g->line = line + 1;
+    return true;
   }
-  return groups;
-}
+
+ private:
+  bool Line(std::string* text) {
+    if (!internal::ReadTextLine(in_, file_, line_ + 1, text,
+                                /*allow_ctrl_z=*/true)) {
+      return false;
+    }
+    ++line_;
+    if (ctrl_z_line_ > 0) {
+      // Ctrl-Z ends a DOS-era file: anything after it is not text.
+      throw InputError(file_, ctrl_z_line_,
+                       "not a text line (control byte 26): is this a binary "
+                       "file?");
+    }
+    if (line_ == 1) {
+      // Some writers start with a UTF-8 byte order mark; it is no group.
+      if (text->rfind("\xEF\xBB\xBF", 0) == 0) text->erase(0, 3);
+      if (text->rfind("AutoCAD Binary DXF", 0) == 0) {
+        throw InputError(
+            file_, 1, "binary DXF is not read: save the drawing as ASCII DXF");
+      }
+    }
+    const size_t z = text->find('\x1a');
+    if (z != std::string::npos) {
+      if (text->find_first_not_of('\x1a', z) != std::string::npos) {
+        throw InputError(file_, line_,
+                         "not a text line (control byte 26): is this a "
+                         "binary file?");
+      }
+      text->resize(z);
+      ctrl_z_line_ = line_;
+      // A line of Ctrl-Z alone is no line: the file ends before it.
+      if (z == 0) return Line(text);
+    }
+    return true;
+  }
+
+  std::istream& in_;
+  const std::string& file_;
+  int line_ = 0;
+  int ctrl_z_line_ = 0;  // the line of a closing Ctrl-Z
+};
 
 // An entity of the ENTITIES section: its type and the groups after it.
 struct Entity {
@@ -136,7 +159,9 @@ class DxfReader {
 
   void ReadHeader(const std::vector<Group>& groups);
   void ReadLayerTable(const std::vector<Group>& groups);
-  std::vector<Entity> SplitEntities(const std::vector<Group>& groups) const;
+  // Adds a group of the ENTITIES section: a 0 starts an entity, the others
+  // belong to the last one.
+  void AddToEntities(Group&& g, std::vector<Entity>* entities) const;
   void ReadEntities(const std::vector<Entity>& entities);
 
   bool Selected(const Entity& e) const;
@@ -201,20 +226,21 @@ class DxfReader {
 };
 
 Map DxfReader::Read(std::istream& in) {
-  const std::vector<Group> groups = ReadGroups(in, file_);
+  GroupReader reader(in, file_);
   for (const std::string& layer : options_.layers) {
     selected_.insert(Upper(layer));
   }
   std::vector<Entity> entities;
   bool have_entities = false;
   bool have_eof = false;
-  size_t i = 0;
-  while (i < groups.size()) {
-    const Group& g = groups[i];
-    if (g.code == 999) {  // comment
-      ++i;
-      continue;
-    }
+  bool any = false;
+  int last_line = 0;
+  size_t held = 0;  // groups kept, against kMaxDxfGroups
+  Group g;
+  while (reader.Next(&g)) {
+    any = true;
+    last_line = g.line;
+    if (g.code == 999) continue;  // comment
     if (g.code != 0 || (g.value != "SECTION" && g.value != "EOF")) {
       Fail(g.line, "expected 0 and SECTION or EOF, found " +
                        std::to_string(g.code) + " '" + g.value.substr(0, 40) +
@@ -222,42 +248,56 @@ Map DxfReader::Read(std::istream& in) {
     }
     if (g.value == "EOF") {
       have_eof = true;
+      // What follows is ignored, but must still be groups: a line lost
+      // before it would have shifted them.
+      while (reader.Next(&g)) {
+      }
       break;
     }
     const int section_line = g.line;
-    ++i;
-    if (i >= groups.size() || groups[i].code != 2) {
+    if (!reader.Next(&g) || g.code != 2) {
       Fail(section_line, "SECTION without a name (group 2)");
     }
-    const std::string name = groups[i].value;
-    ++i;
-    const size_t begin = i;
-    while (i < groups.size() &&
-           !(groups[i].code == 0 && groups[i].value == "ENDSEC")) {
-      ++i;
+    last_line = g.line;
+    const std::string name = g.value;
+    if (name == "ENTITIES") {
+      if (have_entities) Fail(section_line, "a second ENTITIES section");
+      have_entities = true;
     }
-    if (i >= groups.size()) {
+    // CLASSES, BLOCKS (drawn only through INSERT, which is refused),
+    // OBJECTS, THUMBNAILIMAGE: nothing for walls, skipped as they stream.
+    const bool keep =
+        name == "HEADER" || name == "TABLES" || name == "ENTITIES";
+    std::vector<Group> body;
+    bool ended = false;
+    while (reader.Next(&g)) {
+      last_line = g.line;
+      if (g.code == 0 && g.value == "ENDSEC") {
+        ended = true;
+        break;
+      }
+      if (!keep) continue;
+      if (++held > internal::kMaxDxfGroups) {
+        Fail(g.line, "more than " + std::to_string(internal::kMaxDxfGroups) +
+                         " groups in the HEADER, TABLES and ENTITIES "
+                         "sections: a drawing too large to read (split it, "
+                         "or purge what is not walls)");
+      }
+      if (name == "ENTITIES") {
+        AddToEntities(std::move(g), &entities);
+      } else {
+        body.push_back(std::move(g));
+      }
+    }
+    if (!ended) {
       Fail(section_line,
            "section " + name + " has no 0/ENDSEC: truncated file?");
     }
-    const std::vector<Group> body(groups.begin() + begin, groups.begin() + i);
-    ++i;
-    if (name == "HEADER") {
-      ReadHeader(body);
-    } else if (name == "TABLES") {
-      ReadLayerTable(body);
-    } else if (name == "ENTITIES") {
-      if (have_entities) Fail(section_line, "a second ENTITIES section");
-      have_entities = true;
-      entities = SplitEntities(body);
-    }
-    // CLASSES, BLOCKS (drawn only through INSERT, which is refused),
-    // OBJECTS, THUMBNAILIMAGE: nothing for walls.
+    if (name == "HEADER") ReadHeader(body);
+    if (name == "TABLES") ReadLayerTable(body);
   }
-  if (groups.empty()) Fail(0, "empty DXF file");
-  if (!have_eof) {
-    Fail(groups.back().line, "no 0/EOF at the end: truncated file?");
-  }
+  if (!any) Fail(0, "empty DXF file");
+  if (!have_eof) Fail(last_line, "no 0/EOF at the end: truncated file?");
   if (!have_entities) Fail(0, "no ENTITIES section");
   for (const Entity& e : entities) layers_.insert(Upper(e.layer));
   for (const std::string& layer : options_.layers) {
@@ -338,30 +378,25 @@ void DxfReader::ReadLayerTable(const std::vector<Group>& groups) {
   }
 }
 
-std::vector<Entity> DxfReader::SplitEntities(
-    const std::vector<Group>& groups) const {
-  std::vector<Entity> entities;
-  for (const Group& g : groups) {
-    if (g.code == 0) {
-      if (g.value.empty()) Fail(g.line, "entity without a type name");
-      Entity e;
-      e.type = g.value;
-      e.line = g.line;
-      entities.push_back(e);
-      continue;
-    }
-    if (g.code == 999) continue;
-    if (entities.empty()) {
-      Fail(g.line, "expected 0 and an entity type, found group code " +
-                       std::to_string(g.code));
-    }
-    Entity& e = entities.back();
-    if (g.code == 5) e.handle = g.value;
-    if (g.code == 8) e.layer = g.value;
-    if (g.code == 67) e.paper_space = g.value == "1";
-    e.groups.push_back(g);
+void DxfReader::AddToEntities(Group&& g, std::vector<Entity>* entities) const {
+  if (g.code == 0) {
+    if (g.value.empty()) Fail(g.line, "entity without a type name");
+    Entity e;
+    e.type = std::move(g.value);
+    e.line = g.line;
+    entities->push_back(std::move(e));
+    return;
   }
-  return entities;
+  if (g.code == 999) return;
+  if (entities->empty()) {
+    Fail(g.line, "expected 0 and an entity type, found group code " +
+                     std::to_string(g.code));
+  }
+  Entity& e = entities->back();
+  if (g.code == 5) e.handle = g.value;
+  if (g.code == 8) e.layer = g.value;
+  if (g.code == 67) e.paper_space = g.value == "1";
+  e.groups.push_back(std::move(g));
 }
 
 bool DxfReader::Selected(const Entity& e) const {

@@ -2,12 +2,13 @@
 
 #include <glog/logging.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <fstream>
-#include <iterator>
 
 #include "core/error.h"
+#include "core/internal/limits.h"
 #include "core/internal/wall_builder.h"
 #include "core/internal/yaml_reader.h"
 
@@ -26,34 +27,49 @@ struct Pgm {
   std::vector<uint8_t> pixels;
 };
 
-// Reads the text tokens of a PGM header and of a P2 body, keeping the line
-// for error messages.
+// Reads the text tokens of a PGM header and of a P2 body from the stream,
+// keeping the line for error messages; never more than a token (or a
+// comment of at most kMaxLineBytes) at a time.
 class PgmTokens {
  public:
-  PgmTokens(const std::string& data, const std::string& file)
-      : data_(data), file_(file) {}
+  PgmTokens(std::istream& in, const std::string& file) : in_(in), file_(file) {}
 
   // The next whitespace-separated token, skipping '#' comments; empty at
-  // the end of the data.
+  // the end of the data. A token longer than any number stops at 64 bytes
+  // (and is then no number).
   std::string Next() {
-    while (pos_ < data_.size()) {
-      const char c = data_[pos_];
+    using Traits = std::char_traits<char>;
+    std::streambuf* buffer = in_.rdbuf();
+    for (;;) {
+      const Traits::int_type c = buffer->sgetc();
+      if (Traits::eq_int_type(c, Traits::eof())) return "";
       if (c == '#') {
-        while (pos_ < data_.size() && data_[pos_] != '\n') ++pos_;
-      } else if (std::isspace(static_cast<unsigned char>(c))) {
+        size_t length = 0;
+        for (Traits::int_type d = buffer->sbumpc();
+             !Traits::eq_int_type(d, Traits::eof()) && d != '\n';
+             d = buffer->sbumpc()) {
+          if (++length > internal::kMaxLineBytes) {
+            Fail("a comment longer than " +
+                 std::to_string(internal::kMaxLineBytes >> 20) +
+                 " MiB: not a PGM image?");
+          }
+        }
+        ++line_;
+      } else if (std::isspace(c)) {
         if (c == '\n') ++line_;
-        ++pos_;
+        buffer->sbumpc();
       } else {
         break;
       }
     }
-    const size_t start = pos_;
-    while (pos_ < data_.size() &&
-           !std::isspace(static_cast<unsigned char>(data_[pos_])) &&
-           data_[pos_] != '#') {
-      ++pos_;
+    std::string token;
+    for (Traits::int_type c = buffer->sgetc();
+         !Traits::eq_int_type(c, Traits::eof()) && !std::isspace(c) &&
+         c != '#' && token.size() < 64;
+         c = buffer->sgetc()) {
+      token.push_back(static_cast<char>(buffer->sbumpc()));
     }
-    return data_.substr(start, pos_ - start);
+    return token;
   }
 
   // The next token as an integer in [min, max]; 'what' names it.
@@ -76,13 +92,9 @@ class PgmTokens {
     throw InputError(file_, line_, problem);
   }
 
-  size_t pos() const { return pos_; }
-  void Skip(size_t n) { pos_ += n; }
-
  private:
-  const std::string& data_;
+  std::istream& in_;
   const std::string& file_;
-  size_t pos_ = 0;
   int line_ = 1;
 };
 
@@ -96,9 +108,7 @@ Pgm ReadPgm(const std::string& path) {
                      "not a PGM image (P5 or P2): convert the map image to "
                      "8-bit PGM");
   }
-  const std::string data((std::istreambuf_iterator<char>(in)),
-                         std::istreambuf_iterator<char>());
-  PgmTokens tokens(data, path);
+  PgmTokens tokens(in, path);
   Pgm pgm;
   pgm.width = tokens.Integer("width", 1, 100000);
   pgm.height = tokens.Integer("height", 1, 100000);
@@ -123,28 +133,35 @@ Pgm ReadPgm(const std::string& path) {
   pgm.max_value = static_cast<int>(max_value);
   const size_t cells = static_cast<size_t>(pgm.width) * pgm.height;
   if (magic[1] == '5') {
-    // One whitespace byte, then a byte per pixel.
-    const size_t start = tokens.pos() + 1;
-    const size_t available = data.size() > start ? data.size() - start : 0;
-    if (available < cells) {
+    // One whitespace byte, then a byte per pixel, read as the data holds
+    // them: the header alone (19 bytes claiming 1e8 cells) must not make
+    // the reader allocate what the data cannot fill. Bytes after the
+    // pixels are not read.
+    in.get();
+    constexpr size_t kChunk = 1 << 20;
+    while (pgm.pixels.size() < cells && in) {
+      const size_t have = pgm.pixels.size();
+      const size_t want = std::min(kChunk, cells - have);
+      pgm.pixels.resize(have + want);
+      in.read(reinterpret_cast<char*>(pgm.pixels.data() + have),
+              static_cast<std::streamsize>(want));
+      pgm.pixels.resize(have + static_cast<size_t>(in.gcount()));
+    }
+    if (pgm.pixels.size() < cells) {
       throw InputError(path, 0,
-                       "image data has " + std::to_string(available) +
+                       "image data has " + std::to_string(pgm.pixels.size()) +
                            " bytes, " + std::to_string(pgm.width) + " x " +
                            std::to_string(pgm.height) + " needs " +
                            std::to_string(cells) + ": truncated?");
     }
-    // Only now: the header alone (19 bytes claiming 1e8 cells) must not
-    // make the reader allocate what the data cannot fill.
-    pgm.pixels.reserve(cells);
     for (size_t i = 0; i < cells; ++i) {
-      const uint8_t v = static_cast<uint8_t>(data[start + i]);
-      if (v > pgm.max_value) {
+      if (pgm.pixels[i] > pgm.max_value) {
         throw InputError(path, 0,
                          "pixel " + std::to_string(i) + " is " +
-                             std::to_string(v) + ", above the maximum " +
+                             std::to_string(pgm.pixels[i]) +
+                             ", above the maximum " +
                              std::to_string(pgm.max_value));
       }
-      pgm.pixels.push_back(v);
     }
   } else {
     for (size_t i = 0; i < cells; ++i) {

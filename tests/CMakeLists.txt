@@ -46,6 +46,8 @@ lrfcal_add_test(uncertainty_test lrfcal_solvers)
 lrfcal_add_test(branch_and_bound_test lrfcal_solvers)
 lrfcal_add_test(network_test lrfcal_solvers)
 lrfcal_add_test(network_config_test lrfcal_network_config)
+# Every reader against core/internal/limits.h, on endless streams.
+lrfcal_add_test(reader_limits_test lrfcal_network_config)
 
 # Plots: read back with cairo to check sizes and colours.
 lrfcal_add_test(plot_test lrfcal_plot PkgConfig::CAIRO)

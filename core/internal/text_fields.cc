@@ -5,6 +5,7 @@
 #include <cstdlib>
 
 #include "core/error.h"
+#include "core/internal/limits.h"
 
 namespace lrfcal {
 namespace internal {
@@ -13,14 +14,8 @@ FieldReader::FieldReader(std::istream* in, std::string file_name)
     : in_(in), file_name_(std::move(file_name)) {}
 
 bool FieldReader::Next() {
-  while (std::getline(*in_, line_)) {
+  while (ReadTextLine(*in_, file_name_, line_number_ + 1, &line_)) {
     ++line_number_;
-    for (unsigned char c : line_) {
-      if (c == 0 || (c < 32 && c != '\t' && c != '\r')) {
-        Fail("not a text line (control byte " + std::to_string(c) +
-             "): is this a binary file?");
-      }
-    }
     const size_t hash = line_.find('#');
     if (hash != std::string::npos) line_.resize(hash);
     fields_.clear();
@@ -50,6 +45,38 @@ bool FieldReader::Next() {
     if (!fields_.empty()) return true;
   }
   return false;
+}
+
+bool ReadTextLine(std::istream& in, const std::string& file, int line_number,
+                  std::string* line, bool allow_ctrl_z) {
+  line->clear();
+  std::streambuf* buffer = in.rdbuf();
+  if (buffer == nullptr || !in.good()) return false;
+  using Traits = std::char_traits<char>;
+  bool any = false;
+  for (;;) {
+    const Traits::int_type c = buffer->sbumpc();
+    if (Traits::eq_int_type(c, Traits::eof())) {
+      in.setstate(std::ios::eofbit);
+      return any;
+    }
+    any = true;
+    const unsigned char byte = static_cast<unsigned char>(c);
+    if (byte == '\n') return true;
+    if (byte < 32 && byte != '\t' && byte != '\r' &&
+        !(allow_ctrl_z && byte == 0x1a)) {
+      throw InputError(file, line_number,
+                       "not a text line (control byte " + std::to_string(byte) +
+                           "): is this a binary file?");
+    }
+    if (line->size() >= kMaxLineBytes) {
+      throw InputError(file, line_number,
+                       "line longer than " +
+                           std::to_string(kMaxLineBytes >> 20) +
+                           " MiB: is this a text file?");
+    }
+    line->push_back(static_cast<char>(byte));
+  }
 }
 
 double FieldReader::Finite(size_t i, const std::string& what) const {

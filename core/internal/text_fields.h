@@ -17,7 +17,8 @@ class FieldReader {
 
   // Advances to the next line that is not blank after stripping comments.
   // Returns false at the end of the input. Throws InputError on a line with
-  // bytes that cannot be text (a binary file).
+  // bytes that cannot be text (a binary file) or one longer than
+  // kMaxLineBytes (ReadTextLine).
   bool Next();
 
   int line_number() const { return line_number_; }
@@ -38,6 +39,15 @@ class FieldReader {
   std::string line_;
   std::vector<std::string> fields_;
 };
+
+// Reads the next line of 'in' into 'line', without its '\n'; returns false
+// at the end of the input. Reads at most kMaxLineBytes and stops at the first
+// byte that cannot be text (a control byte other than tab and CR; also
+// Ctrl-Z when 'allow_ctrl_z'), throwing InputError for 'file' at
+// 'line_number': a binary file or a 1 GB file without newlines fails at once,
+// in bounded memory.
+bool ReadTextLine(std::istream& in, const std::string& file, int line_number,
+                  std::string* line, bool allow_ctrl_z = false);
 
 // Parses 'text' as a double (accepting "nan", "inf"). Returns false when the
 // whole text is not a number.

@@ -1,10 +1,10 @@
 #include "core/internal/yaml_reader.h"
 
 #include <cmath>
-#include <iterator>
 #include <set>
 
 #include "core/error.h"
+#include "core/internal/limits.h"
 #include "core/internal/text_fields.h"
 
 namespace lrfcal {
@@ -21,17 +21,20 @@ int LineOf(const YAML::Mark& mark) {
 YamlMap::YamlMap(std::istream& in, std::string file_name)
     : file_name_(std::move(file_name)) {
   // Binary bytes get the same message as in the text readers, rather than
-  // whatever yaml-cpp makes of them.
-  const std::string text((std::istreambuf_iterator<char>(in)),
-                         std::istreambuf_iterator<char>());
-  int line = 1;
-  for (unsigned char c : text) {
-    if (c == '\n') ++line;
-    if (c == 0 || (c < 32 && c != '\t' && c != '\r' && c != '\n')) {
-      throw InputError(file_name_, line,
-                       "not a text line (control byte " + std::to_string(c) +
-                           "): is this a binary file?");
+  // whatever yaml-cpp makes of them; read line by line, so that a binary or
+  // huge file fails at its first bad byte or beyond kMaxYamlBytes.
+  std::string text, line;
+  int line_number = 0;
+  while (ReadTextLine(in, file_name_, line_number + 1, &line)) {
+    ++line_number;
+    if (text.size() + line.size() + 1 > kMaxYamlBytes) {
+      throw InputError(file_name_, line_number,
+                       "the file is larger than " +
+                           std::to_string(kMaxYamlBytes >> 20) +
+                           " MiB: not a YAML file of lrfcal's?");
     }
+    text += line;
+    text += '\n';
   }
   try {
     root_ = YAML::Load(text);

@@ -1,0 +1,38 @@
+#ifndef LRFCAL_CORE_INTERNAL_LIMITS_H_
+#define LRFCAL_CORE_INTERNAL_LIMITS_H_
+
+// How much of a file the readers hold, so that any input, a 1 GB log or a
+// 1 GB run of NUL bytes, is read in bounded memory and a corrupt one fails
+// early with an InputError naming the line, rather than exhausting memory.
+
+#include <cstddef>
+
+namespace lrfcal {
+namespace internal {
+
+// The most beams a sweep may have: 100,000 (a 360 degree sensor at 0.0036
+// degrees; real ones have at most a few thousand).
+constexpr int kMaxBeamsPerSweep = 100000;
+
+// The longest text line a reader accepts: twice what the longest valid one
+// needs, a CARMEN ROBOTLASER1 (or a LaserScan row) of kMaxBeamsPerSweep
+// readings and as many remissions, 20 characters each (8 MiB). A longer
+// line is a binary file or a file without newlines.
+constexpr size_t kMaxLineBytes = 8u << 20;
+
+// The largest YAML file (a sensor model, a ROS map, a network config):
+// 4 MiB, a network of 20,000 sensors. yaml-cpp holds the whole document as
+// a tree of many times its size.
+constexpr size_t kMaxYamlBytes = 4u << 20;
+
+// The most DXF groups (code and value line pairs) of the HEADER, TABLES and
+// ENTITIES sections held while a drawing is read: 2 million, about 150 MB
+// held (75 bytes a group with its entity's share), a plan of 150,000 LINEs.
+// Other sections (BLOCKS, OBJECTS) are skipped as they stream by; a bigger
+// drawing is mostly annotation, to purge or leave on layers not exported.
+constexpr size_t kMaxDxfGroups = 2000000;
+
+}  // namespace internal
+}  // namespace lrfcal
+
+#endif  // LRFCAL_CORE_INTERNAL_LIMITS_H_
