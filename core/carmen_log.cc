@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "core/error.h"
+#include "core/internal/limits.h"
 #include "core/internal/text_fields.h"
 #include "core/internal/wall_builder.h"
 
@@ -16,7 +17,7 @@ namespace lrfcal {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr int kMaxReadings = 100000;
+constexpr int kMaxReadings = internal::kMaxBeamsPerSweep;
 
 // A whole number in [min, max] in field 'i'.
 int Count(const internal::FieldReader& reader, size_t i,
@@ -117,6 +118,12 @@ CarmenLog ParseCarmenLog(std::istream& in, const std::string& file_name,
     }
     const bool first = log.scans.empty();
     if (first) first_line = reader.line_number();
+    if (!first &&
+        (log.scans.size() + 1) * log.scans[0].size() > internal::kMaxBeams) {
+      reader.Fail("more than " + std::to_string(internal::kMaxBeams) +
+                  " beams in all: more sweeps than a calibration can use "
+                  "(keep fewer)");
+    }
     Scan scan;
     if (name == "FLASER") {
       const int n = Count(reader, 1, "num_readings", 1, kMaxReadings);

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/internal/limits.h"
 #include "core/internal/text_fields.h"
 
 namespace lrfcal {
@@ -88,6 +89,16 @@ Scans ParseLaserScanCsv(std::istream& in, const std::string& file_name) {
     const double range_max = reader.Finite(range_max_col, "range_max");
     const size_t n =
         ranges_col >= 0 ? fields.size() - ranges_col : range_cols.size();
+    if (n > static_cast<size_t>(internal::kMaxBeamsPerSweep)) {
+      reader.Fail(std::to_string(n) + " ranges: more than " +
+                  std::to_string(internal::kMaxBeamsPerSweep) +
+                  " beams a sweep");
+    }
+    if ((scans.size() + 1) * n > internal::kMaxBeams) {
+      reader.Fail("more than " + std::to_string(internal::kMaxBeams) +
+                  " beams in all: more sweeps than a calibration can use "
+                  "(keep fewer)");
+    }
     if (std::abs(angle_min) > 2.0 * M_PI + 1e-6) {
       reader.Fail("angle_min " + fields[angle_min_col] +
                   " rad is beyond +-2 pi: degrees?");

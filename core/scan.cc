@@ -7,6 +7,7 @@
 
 #include "core/carmen_log.h"
 #include "core/error.h"
+#include "core/internal/limits.h"
 #include "core/internal/text_fields.h"
 #include "core/laser_scan_csv.h"
 #include "core/pose2.h"
@@ -24,6 +25,7 @@ Scans ParseScans(std::istream& in, const std::string& file_name) {
   Scans scans;
   bool first = true;
   size_t columns = 0;
+  size_t beams = 0;
   while (reader.Next()) {
     const std::vector<std::string>& fields = reader.fields();
     if (first) {
@@ -93,6 +95,11 @@ Scans ParseScans(std::istream& in, const std::string& file_name) {
                     " has an angle sweep 0 does not have: every sweep must "
                     "have the same beams");
       }
+    }
+    if (++beams > internal::kMaxBeams) {
+      reader.Fail("more than " + std::to_string(internal::kMaxBeams) +
+                  " beams in all: more sweeps than a calibration can use "
+                  "(keep fewer)");
     }
     scan.angles_rad.push_back(angle);
     scan.ranges_m.push_back(range);

@@ -211,5 +211,18 @@ TEST(ReadTextLine, TheLongestLineIsAcceptedOneMoreByteIsNot) {
       {"f:3: line longer than 8 MiB"}));
 }
 
+TEST(WallBuilder, WarningsOfAFileOfDuplicatesAreBounded) {
+  std::string text = "0,0,1,0\n";
+  for (int i = 0; i < 10000; ++i) text += "0,0,1,0\n";
+  std::istringstream in(text);
+  std::vector<std::string> warnings;
+  const Map map = ParseMap(in, "m.csv", &warnings);
+  EXPECT_EQ(map.segments().size(), 1u);
+  ASSERT_EQ(warnings.size(), 101u);
+  EXPECT_EQ(warnings[0], "m.csv:2: duplicate wall skipped");
+  EXPECT_EQ(warnings.back(),
+            "m.csv: 9900 more warnings like these (not listed)");
+}
+
 }  // namespace
 }  // namespace lrfcal

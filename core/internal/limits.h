@@ -20,6 +20,16 @@ constexpr int kMaxBeamsPerSweep = 100000;
 // line is a binary file or a file without newlines.
 constexpr size_t kMaxLineBytes = 8u << 20;
 
+// The most beams (all sweeps together) a scans file may hold: 10 million,
+// 160 MB parsed (an angle and a range each). That is 27,000 sweeps of 361
+// beams, twice the 13,631 sweeps of the whole Intel Research Lab log; a
+// calibration gains nothing from more, its error then set by the map.
+constexpr size_t kMaxBeams = 10000000;
+
+// The most walls a map may have: a million (about 100 MB while read, more
+// in the map index), far beyond a building plan's thousands.
+constexpr size_t kMaxWalls = 1000000;
+
 // The largest YAML file (a sensor model, a ROS map, a network config):
 // 4 MiB, a network of 20,000 sensors. yaml-cpp holds the whole document as
 // a tree of many times its size.

@@ -3,6 +3,7 @@
 #include <glog/logging.h>
 
 #include "core/error.h"
+#include "core/internal/limits.h"
 
 namespace lrfcal {
 namespace internal {
@@ -12,7 +13,14 @@ WallBuilder::WallBuilder(std::string file_name,
     : file_name_(std::move(file_name)), warnings_(warnings) {}
 
 void WallBuilder::Warn(const std::string& where, const std::string& text) {
-  if (warnings_ != nullptr) warnings_->push_back(where + ": " + text);
+  if (warnings_ == nullptr) return;
+  // A file of a million duplicates must not make a million warnings.
+  if (warned_ == kMaxWarnings) {
+    ++suppressed_;
+    return;
+  }
+  ++warned_;
+  warnings_->push_back(where + ": " + text);
 }
 
 void WallBuilder::Add(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
@@ -30,11 +38,20 @@ void WallBuilder::Add(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
     Warn(where, "duplicate wall skipped");
     return;
   }
+  if (segments_.size() >= kMaxWalls) {
+    throw InputError(where, 0,
+                     "more than " + std::to_string(kMaxWalls) +
+                         " walls: not a building plan (or one to split)");
+  }
   seen_.insert(key);
   segments_.push_back(s);
 }
 
 Map WallBuilder::Finish(const std::string& hint) {
+  if (suppressed_ > 0) {
+    warnings_->push_back(file_name_ + ": " + std::to_string(suppressed_) +
+                         " more warnings like these (not listed)");
+  }
   if (segments_.empty()) {
     throw InputError(file_name_, 0, "map has no walls" + hint);
   }

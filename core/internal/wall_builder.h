@@ -26,11 +26,15 @@ class WallBuilder {
   // Adds the wall a-b, or skips it with the warning "'where': zero-length
   // wall skipped" / "... duplicate wall skipped". 'where' is what the
   // reader names the wall by, e.g. "walls.csv:3". CHECKs finite points (the
-  // readers reject non-finite ones with an InputError first).
+  // readers reject non-finite ones with an InputError first). Throws
+  // InputError at 'where' beyond kMaxWalls walls.
   void Add(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
            const std::string& where);
-  // Adds "'where': 'text'" to the warnings.
+  // Adds "'where': 'text'" to the warnings; after kMaxWarnings, only
+  // counts them, and Finish adds one warning with the count.
   void Warn(const std::string& where, const std::string& text);
+
+  static constexpr size_t kMaxWarnings = 100;
 
   size_t size() const { return segments_.size(); }
 
@@ -40,6 +44,8 @@ class WallBuilder {
  private:
   std::string file_name_;
   std::vector<std::string>* warnings_;
+  size_t warned_ = 0;
+  size_t suppressed_ = 0;
   std::vector<Segment> segments_;
   std::set<std::tuple<double, double, double, double>> seen_;
 };
