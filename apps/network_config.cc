@@ -6,6 +6,7 @@
 #include <map>
 
 #include "core/error.h"
+#include "core/file_io.h"
 #include "core/internal/yaml_reader.h"
 #include "core/pose2.h"
 #include "core/sensor_model.h"
@@ -131,8 +132,8 @@ NetworkConfig ParseNetworkConfig(std::istream& in,
 }
 
 NetworkConfig LoadNetworkConfig(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, 0, "cannot open network config");
+  std::ifstream in;
+  OpenForReading(path, "network config", &in);
   return ParseNetworkConfig(in, path);
 }
 

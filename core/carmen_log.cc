@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "core/error.h"
+#include "core/file_io.h"
 #include "core/internal/limits.h"
 #include "core/internal/text_fields.h"
 #include "core/internal/wall_builder.h"
@@ -250,8 +251,8 @@ CarmenLog ParseCarmenLog(std::istream& in, const std::string& file_name,
 }
 
 CarmenLog LoadCarmenLog(const std::string& path, const CarmenOptions& options) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, 0, "cannot open CARMEN log");
+  std::ifstream in;
+  OpenForReading(path, "CARMEN log", &in);
   return ParseCarmenLog(in, path, options);
 }
 

@@ -1,11 +1,22 @@
 #include "core/file_io.h"
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 
 #include "core/error.h"
 
 namespace lrfcal {
+
+void OpenForReading(const std::string& path, const std::string& what,
+                    std::ifstream* in) {
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error)) {
+    throw InputError(path, 0, what + " is a folder, not a file");
+  }
+  in->open(path, std::ios::binary);
+  if (!*in) throw InputError(path, 0, "cannot open " + what);
+}
 
 void WriteFileAtomically(const std::string& path, const std::string& bytes) {
   const std::string temporary = path + ".tmp";

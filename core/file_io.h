@@ -1,6 +1,7 @@
 #ifndef LRFCAL_CORE_FILE_IO_H_
 #define LRFCAL_CORE_FILE_IO_H_
 
+#include <fstream>
 #include <string>
 
 namespace lrfcal {
@@ -10,6 +11,12 @@ namespace lrfcal {
 // run leaves the previous file whole. Throws InputError naming 'path' when
 // it cannot.
 void WriteFileAtomically(const std::string& path, const std::string& bytes);
+
+// Opens 'path' for reading into 'in' (binary). Throws InputError naming
+// 'path': "cannot open 'what'" when it cannot, "... is a folder, not a file"
+// for a folder (which would otherwise read as an empty file).
+void OpenForReading(const std::string& path, const std::string& what,
+                    std::ifstream* in);
 
 }  // namespace lrfcal
 

@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "core/error.h"
+#include "core/file_io.h"
 #include "core/internal/text_fields.h"
 #include "core/internal/wall_builder.h"
 #include "core/map_dxf.h"
@@ -147,8 +148,8 @@ Map LoadMap(const std::string& path, const MapLoadOptions& options,
   if (ext == "dwg") {
     throw InputError(path, 0, "DWG is not read: save the drawing as DXF");
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "cannot open map file");
+  std::ifstream in;
+  OpenForReading(path, "map file", &in);
   if (ext == "dxf") return ParseDxfMap(in, path, options.dxf, warnings);
   if (ext == "yaml" || ext == "yml") return ParseRosMap(in, path, warnings);
   return ParseMap(in, path, warnings);

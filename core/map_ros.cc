@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "core/error.h"
+#include "core/file_io.h"
 #include "core/internal/limits.h"
 #include "core/internal/wall_builder.h"
 #include "core/internal/yaml_reader.h"
@@ -99,8 +100,8 @@ class PgmTokens {
 };
 
 Pgm ReadPgm(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "cannot open map image");
+  std::ifstream in;
+  OpenForReading(path, "map image", &in);
   char magic[2] = {0, 0};
   in.read(magic, 2);
   if (!in || magic[0] != 'P' || (magic[1] != '5' && magic[1] != '2')) {

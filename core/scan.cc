@@ -7,6 +7,7 @@
 
 #include "core/carmen_log.h"
 #include "core/error.h"
+#include "core/file_io.h"
 #include "core/internal/limits.h"
 #include "core/internal/text_fields.h"
 #include "core/laser_scan_csv.h"
@@ -118,8 +119,8 @@ Scans ParseScans(std::istream& in, const std::string& file_name) {
 }
 
 Scans LoadScans(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, 0, "cannot open scans file");
+  std::ifstream in;
+  OpenForReading(path, "scans file", &in);
   std::string ext;
   const size_t dot = path.find_last_of('.');
   if (dot != std::string::npos && path.find('/', dot) == std::string::npos) {
@@ -135,7 +136,10 @@ Scans LoadScans(const std::string& path) {
     if (peek.Next()) first = peek.fields();
   }
   in.clear();
-  in.seekg(0);
+  if (!in.seekg(0)) {
+    throw InputError(path, 0,
+                     "cannot read the scans twice (a pipe?): give a file");
+  }
   if (!first.empty() && (first[0] == "FLASER" || first[0] == "ROBOTLASER1" ||
                          first[0] == "ODOM" || first[0] == "PARAM")) {
     return ParseCarmenLog(in, path).scans;

@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "core/error.h"
+#include "core/file_io.h"
 #include "core/internal/yaml_reader.h"
 #include "core/pose2.h"
 
@@ -196,8 +197,8 @@ SensorModel LoadSensorModel(const std::string& name_or_path) {
                      "unknown sensor model (built-ins: sim180, urg04lx; or "
                      "a .yaml sensor model file)");
   }
-  std::ifstream in(name_or_path);
-  if (!in) throw InputError(name_or_path, 0, "cannot open sensor model file");
+  std::ifstream in;
+  OpenForReading(name_or_path, "sensor model file", &in);
   return ParseSensorModel(in, name_or_path);
 }
 

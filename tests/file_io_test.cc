@@ -38,5 +38,32 @@ TEST(WriteFileAtomically, AMissingFolderIsAnInputErrorNamingThePath) {
   }
 }
 
+TEST(OpenForReading, OpensAFileAndRefusesAFolderOrNothing) {
+  const std::string path = ::testing::TempDir() + "lrfcal_open_me.txt";
+  std::ofstream(path) << "text";
+  std::ifstream in;
+  OpenForReading(path, "text file", &in);
+  std::string word;
+  in >> word;
+  EXPECT_EQ(word, "text");
+  std::remove(path.c_str());
+  std::ifstream folder;
+  try {
+    OpenForReading(::testing::TempDir(), "map file", &folder);
+    ADD_FAILURE() << "a folder was opened";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("map file is a folder, not a file"),
+              std::string::npos)
+        << e.what();
+  }
+  std::ifstream missing;
+  try {
+    OpenForReading(path, "map file", &missing);
+    ADD_FAILURE() << "a missing file was opened";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), path + ": cannot open map file");
+  }
+}
+
 }  // namespace
 }  // namespace lrfcal
