@@ -389,6 +389,17 @@ int RunNetwork() {
     FlagError("resume", "needs --out, the report to resume");
   }
   const Map map = LoadMap(config.map_path);
+  // A guess in another frame or unit is the config's mistake, found before
+  // any sensor runs.
+  for (size_t i = 0; i < config.sensors.size(); ++i) {
+    const std::string outside = GuessOutsideMap(
+        map, config.sensors[i].guess, config.options.position_uncertainty_m);
+    if (!outside.empty()) {
+      throw InputError(
+          config.path, config.sensor_lines[i],
+          "sensor '" + config.sensors[i].name + "': guess " + outside);
+    }
+  }
   NetworkOptions options;
   options.calibration = config.options;
   options.num_threads = FLAGS_threads;

@@ -407,6 +407,29 @@ bool CalibrationOptions::IsValid(std::string* error) const {
   return true;
 }
 
+std::string GuessOutsideMap(const Map& map, const InitialGuess& guess,
+                            double position_uncertainty_m) {
+  if (!guess.x || !guess.y) return "";
+  // Farther from the map than a guess may be off: another frame or unit,
+  // not a guess (it would be searched around for nothing).
+  const Bounds b = map.bounds();
+  const Eigen::Vector2d p(*guess.x, *guess.y);
+  const Eigen::Vector2d outside = (b.min - p).cwiseMax(p - b.max).cwiseMax(0.0);
+  char text[200];
+  if (!p.allFinite()) {
+    std::snprintf(text, sizeof(text), "x, y = (%g, %g) is not a position",
+                  p.x(), p.y());
+    return text;
+  }
+  if (outside.norm() <= position_uncertainty_m) return "";
+  std::snprintf(text, sizeof(text),
+                "x, y = (%g, %g) lies %.1f m outside the map's bounds "
+                "(%g..%g, %g..%g): another frame or unit?",
+                p.x(), p.y(), outside.norm(), b.min.x(), b.max.x(), b.min.y(),
+                b.max.y());
+  return text;
+}
+
 CalibrationResult Calibrate(const MapIndex& index, const Scans& scans,
                             const SensorModel& model, const InitialGuess& guess,
                             const CalibrationOptions& options) {
@@ -433,23 +456,9 @@ CalibrationResult Calibrate(const MapIndex& index, const Scans& scans,
                      std::string("method '") + MethodName(chain[0].method) +
                          "' needs " + missing + " in the guess");
   }
-  if (guess.x && guess.y) {
-    // Farther from the map than a guess may be off: another frame or unit,
-    // not a guess (it would be searched around for nothing).
-    const Bounds b = index.map().bounds();
-    const Eigen::Vector2d p(*guess.x, *guess.y);
-    const Eigen::Vector2d outside =
-        (b.min - p).cwiseMax(p - b.max).cwiseMax(0.0);
-    if (!p.allFinite() || outside.norm() > options.position_uncertainty_m) {
-      char text[200];
-      std::snprintf(text, sizeof(text),
-                    "x, y = (%g, %g) lies %.1f m outside the map's bounds "
-                    "(%g..%g, %g..%g): another frame or unit?",
-                    p.x(), p.y(), outside.norm(), b.min.x(), b.max.x(),
-                    b.min.y(), b.max.y());
-      throw InputError("initial guess", 0, text);
-    }
-  }
+  const std::string outside =
+      GuessOutsideMap(index.map(), guess, options.position_uncertainty_m);
+  if (!outside.empty()) throw InputError("initial guess", 0, outside);
 
   Clock::time_point stage = Clock::now();
   result.preprocessed = Preprocess(scans, model, options.preprocess);

@@ -188,6 +188,14 @@ CalibrationResult Calibrate(const MapIndex& index, const Scans& scans,
                             const SensorModel& model, const InitialGuess& guess,
                             const CalibrationOptions& options);
 
+// Why 'guess' is no guess on 'map': its position (when it has x and y) is
+// not finite or lies farther outside the map's bounds than
+// 'position_uncertainty_m' (another frame or unit); empty when it is fine.
+// Calibrate throws it as an InputError; a network checks every sensor's
+// before any runs.
+std::string GuessOutsideMap(const Map& map, const InitialGuess& guess,
+                            double position_uncertainty_m);
+
 // The same, building the map index first (once per call: reuse a MapIndex
 // for many sensors on one map).
 CalibrationResult Calibrate(const Map& map, const Scans& scans,

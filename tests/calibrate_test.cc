@@ -74,6 +74,17 @@ TEST(Calibrate, AGuessFarOutsideTheMapIsBadInput) {
   EXPECT_TRUE(test::PosesNear(Pose2(3, 2, 0.5), r.pose, 0.05, 0.01));
 }
 
+TEST(GuessOutsideMap, SaysWhyAGuessIsNoGuess) {
+  const Map map = test::RoomMap();  // (0, 0) to (12, 9)
+  EXPECT_EQ(GuessOutsideMap(map, Guess(-5, 4, {}), 6.0), "");
+  EXPECT_EQ(GuessOutsideMap(map, Guess(1e7, {}, {}), 6.0), "");  // no position
+  EXPECT_NE(GuessOutsideMap(map, Guess(1e7, 0, 0), 6.0)
+                .find("x, y = (1e+07, 0) lies 9999988.0 m outside"),
+            std::string::npos);
+  EXPECT_EQ(GuessOutsideMap(map, Guess(NAN, 0, {}), 6.0),
+            "x, y = (nan, 0) is not a position");
+}
+
 TEST(Calibrate, NoWallsInViewIsNotConverged) {
   // Scans taken in a room, calibrated against a map of a single wall, 3 m
   // behind the guessed pose (a guess farther off is bad input).
