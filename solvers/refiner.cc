@@ -268,6 +268,18 @@ RefinerResult Refine(const std::vector<Eigen::Vector2d>& points_sensor,
     result.solver_iterations += static_cast<int>(summary.iterations.size());
     result.final_cost = summary.final_cost;
     result.rounds = warm_rounds + round + 1;
+    if (!summary.IsSolutionUsable() ||
+        !(std::isfinite(pose[0]) && std::isfinite(pose[1]) &&
+          std::isfinite(pose[2]))) {
+      // The last usable pose stands: never a NaN one.
+      result.reason = "Ceres: " + (summary.IsSolutionUsable()
+                                       ? std::string("a non-finite pose")
+                                       : summary.message);
+      pose[0] = result.pose.x();
+      pose[1] = result.pose.y();
+      pose[2] = result.pose.theta();
+      break;
+    }
     const Pose2 updated(pose[0], pose[1], pose[2]);
     pose[2] = updated.theta();  // normalised for the next round
     const double step_m =
@@ -275,10 +287,6 @@ RefinerResult Refine(const std::vector<Eigen::Vector2d>& points_sensor,
     const double step_rad =
         std::abs(NormalizeAngle(updated.theta() - result.pose.theta()));
     result.pose = updated;
-    if (!summary.IsSolutionUsable()) {
-      result.reason = "Ceres: " + summary.message;
-      break;
-    }
     if (step_m < options.min_step_m && step_rad < options.min_step_rad &&
         (!trimmed || active == previous_active)) {
       result.converged = true;

@@ -5,10 +5,13 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 
 #include "apps/network_report.h"
+#include "core/map_index.h"
 #include "core/simulator.h"
+#include "solvers/calibrate.h"
 #include "solvers/network.h"
 #include "test_helpers.h"
 
@@ -107,6 +110,111 @@ TEST_F(ReportDeterminismTest, NetworkReportSameBytesForAnyThreadCount) {
   const std::string one = report(1);
   EXPECT_EQ(one, report(2));
   EXPECT_EQ(one, report(5));  // more threads than sensors: searches share
+}
+
+// Numerical guards: a fit that cannot be trusted says converged: false and
+// why, and no number of the report or the summary line is NaN.
+class NumericalGuardTest : public ::testing::Test {
+ protected:
+  // The report of calibrating 'scans' on 'map' from 'guess'.
+  nlohmann::json Report(const Map& map, const Scans& scans,
+                        const InitialGuess& guess,
+                        const CalibrationOptions& options,
+                        CalibrationResult* result) const {
+    const MapIndex index(map, options.map_index);
+    *result = Calibrate(index, scans, model_, guess, options);
+    ReportContext context;
+    context.map_path = "map.csv";
+    context.scans_path = "scans.csv";
+    context.sensor = "sim180";
+    context.guess = guess;
+    context.options = options;
+    return CalibrationReport(*result, context);
+  }
+
+  // Every number in 'j' finite (nlohmann writes NaN as null: no pose or
+  // e_pp may be null either).
+  static void ExpectNoNaN(const nlohmann::json& j, const CalibrationResult& r) {
+    const std::string text = j.dump();
+    EXPECT_EQ(text.find("nan"), std::string::npos) << text;
+    for (const char* key : {"x", "y", "theta_deg"}) {
+      EXPECT_TRUE(j["pose"][key].is_number()) << j["pose"].dump();
+    }
+    EXPECT_TRUE(j["e_pp_mm"].is_number());
+    EXPECT_TRUE(std::isfinite(j["e_pp_mm"].get<double>()));
+    const std::string line = SummaryLine(r);
+    EXPECT_EQ(line.find("nan"), std::string::npos) << line;
+  }
+
+  static InitialGuess Guess(double x, double y, double theta_rad) {
+    InitialGuess g;
+    g.x = x;
+    g.y = y;
+    g.theta_rad = theta_rad;
+    return g;
+  }
+
+  const SensorModel model_ = SensorModel::Sim180();
+  const Map room_ = test::RoomMap();
+};
+
+TEST_F(NumericalGuardTest, FewerBeamsThanThePoseNeedsIsNotConverged) {
+  Scans scans(1);
+  scans[0].angles_rad = {-0.1, 0.0, 0.1};
+  scans[0].ranges_m = {2.0, NAN, 2.0};  // two returns for three unknowns
+  CalibrationResult r;
+  const nlohmann::json j =
+      Report(room_, scans, Guess(4, 3, 0.5), CalibrationOptions(), &r);
+  EXPECT_FALSE(j["converged"].get<bool>());
+  EXPECT_NE(j["reason"].get<std::string>().find("usable beams"),
+            std::string::npos)
+      << j["reason"];
+  ExpectNoNaN(j, r);
+}
+
+TEST_F(NumericalGuardTest, CeresRoundCapIsNotConverged) {
+  const Scans scans =
+      Simulate(room_, Pose2(4, 3, 0.5), model_, SimulatorOptions());
+  CalibrationOptions options;
+  options.method = Method::kIcp;
+  options.verify_guess = false;
+  options.refiner.max_rounds = 1;
+  options.refiner.max_solver_iterations = 1;
+  CalibrationResult r;
+  const nlohmann::json j =
+      Report(room_, scans, Guess(4.5, 2.6, 0.3), options, &r);
+  EXPECT_FALSE(j["converged"].get<bool>());
+  EXPECT_FALSE(j["reason"].get<std::string>().empty());
+  ExpectNoNaN(j, r);
+}
+
+TEST_F(NumericalGuardTest, IcpIterationCapStillGivesAFinitePose) {
+  const Scans scans =
+      Simulate(room_, Pose2(4, 3, 0.5), model_, SimulatorOptions());
+  CalibrationOptions options;
+  options.method = Method::kIcp;
+  options.icp.max_iterations = 1;
+  options.refiner.max_rounds = 1;
+  CalibrationResult r;
+  const nlohmann::json j =
+      Report(room_, scans, Guess(5.5, 2.0, 0.1), options, &r);
+  EXPECT_FALSE(j["converged"].get<bool>());
+  EXPECT_FALSE(j["reason"].get<std::string>().empty());
+  ExpectNoNaN(j, r);
+}
+
+TEST_F(NumericalGuardTest, AllBeamsOnOneWallSaysWhatIsUnknown) {
+  // A sensor 3 m from a 2 km wall, facing it: the position along the wall
+  // cannot be known.
+  const Map wall({Segment{{-1000, 0}, {1000, 0}}});
+  const Scans scans =
+      Simulate(wall, Pose2(0, 3, -M_PI / 2), model_, SimulatorOptions());
+  CalibrationResult r;
+  const nlohmann::json j =
+      Report(wall, scans, Guess(0.5, 2.8, -1.5), CalibrationOptions(), &r);
+  EXPECT_TRUE(j["degenerate"].get<bool>()) << j.dump();
+  EXPECT_EQ(j["pose"]["unknown"], nlohmann::json({"x"})) << j["pose"];
+  ExpectNoNaN(j, r);
 }
 
 }  // namespace
