@@ -1,8 +1,10 @@
 // The command line as a user meets it: exit codes, the one-line errors, the
 // report. Runs the built binary.
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -519,6 +521,635 @@ TEST(LrfcalCli, NetworkStoppedBySigintKeepsWhatFinishedAndResumes) {
   EXPECT_NE(refused.err.find("is the report of config"), std::string::npos)
       << refused.err;
   EXPECT_EQ(Lrfcal("network --config=" + config + " --resume").exit_code, 2);
+}
+
+// Bad input, class by class and reader by reader, through the commands
+// that read it: exit 2 and one stderr line naming the file, the line (or
+// entity) and the problem (README, exit codes).
+struct BadInput {
+  BadInput(const char* name, const char* command, const char* file,
+           std::string text, std::vector<std::string> expected,
+           bool missing = false, const char* other_file = nullptr,
+           std::string other_text = "")
+      : name(name),
+        command(command),
+        file(file),
+        text(std::move(text)),
+        expected(std::move(expected)),
+        missing(missing),
+        other_file(other_file),
+        other_text(std::move(other_text)) {}
+
+  const char* name;
+  // The command; {F} is the bad file, {DIR} its folder, {ROOM} a good map,
+  // {SCANS} good scans of it.
+  const char* command;
+  const char* file;  // written into {DIR}, unless 'missing'
+  std::string text;
+  // Fragments the one stderr line must hold; {F} and {DIR} as above.
+  std::vector<std::string> expected;
+  bool missing;
+  // A second file in {DIR} (a ROS map's image, a sensor model).
+  const char* other_file;
+  std::string other_text;
+};
+
+void PrintTo(const BadInput& bad, std::ostream* os) { *os << bad.name; }
+
+std::string Replace(std::string text, const std::string& from,
+                    const std::string& to) {
+  for (size_t at = text.find(from); at != std::string::npos;
+       at = text.find(from, at + to.size())) {
+    text.replace(at, from.size(), to);
+  }
+  return text;
+}
+
+// kRoom and sweeps of it, simulated once.
+const std::string& GoodScans() {
+  static const std::string scans = [] {
+    const std::string map = WriteTemp("good_room.csv", kRoom);
+    const std::string path = TempDir() + "/good_scans.csv";
+    EXPECT_EQ(Lrfcal("simulate --map=" + map +
+                     " --pose=4,3,30 --scans=2 --out=" + path)
+                  .exit_code,
+              0);
+    return path;
+  }();
+  return scans;
+}
+
+class LrfcalCliBadInput : public ::testing::TestWithParam<BadInput> {};
+
+TEST_P(LrfcalCliBadInput, ExitsTwoWithOneLineNamingFileLineAndProblem) {
+  const BadInput& bad = GetParam();
+  const std::string dir = TempDir() + "/bad_" + bad.name;
+  ASSERT_EQ(mkdir(dir.c_str(), 0755), 0) << dir;
+  const std::string file = dir + "/" + bad.file;
+  auto fill = [&](const std::string& text) {
+    std::string t = Replace(text, "{F}", file);
+    t = Replace(t, "{DIR}", dir);
+    t = Replace(t, "{ROOM}", TempDir() + "/good_room.csv");
+    return Replace(t, "{SCANS}", GoodScans());
+  };
+  if (!bad.missing) {
+    std::ofstream(file, std::ios::binary) << fill(bad.text);
+  }
+  if (bad.other_file != nullptr) {
+    std::ofstream(dir + "/" + bad.other_file, std::ios::binary)
+        << fill(bad.other_text);
+  }
+  const CommandRun run = Lrfcal(fill(bad.command));
+  EXPECT_EQ(run.exit_code, 2) << run.err << run.out;
+  EXPECT_EQ(Lines(run.err), 1) << run.err;
+  EXPECT_EQ(run.err.rfind("lrfcal: error: ", 0), 0u) << run.err;
+  for (const std::string& fragment : bad.expected) {
+    EXPECT_NE(run.err.find(fill(fragment)), std::string::npos)
+        << "want '" << fill(fragment) << "' in: " << run.err;
+  }
+  EXPECT_EQ(run.out.find("nan"), std::string::npos) << run.out;
+}
+
+const char* kMapCommand =
+    "calibrate --map={F} --scans={SCANS} --x=4.5 --y=2.6 --theta_deg=24";
+const char* kScansCommand =
+    "calibrate --map={ROOM} --scans={F} --x=4.5 --y=2.6 --theta_deg=24";
+const char* kSensorCommand = "crlb --map={ROOM} --sensor={F} --pose=4,3,30";
+const char* kNetworkCommand = "network --config={F}";
+
+std::string Dxf(const std::string& entities) {
+  return "0\nSECTION\n2\nENTITIES\n" + entities + "0\nENDSEC\n0\nEOF\n";
+}
+// A LINE whose x1 (line 8 of Dxf()) is 'x1'.
+std::string DxfLine(const std::string& x1) {
+  return Dxf("0\nLINE\n10\n" + x1 + "\n20\n0\n11\n1\n21\n0\n");
+}
+const char* kRosYaml =
+    "image: map.pgm\nresolution: 0.05\norigin: [0, 0, 0]\nnegate: 0\n"
+    "occupied_thresh: 0.65\nfree_thresh: 0.196\n";
+const char* kPgm = "P2\n3 3\n255\n0 0 0\n255 255 255\n255 255 255\n";
+const char* kSensor =
+    "fov_deg: 180\nstd_m: 0.05\nmax_range_m: 30\nmin_range_m: 0.02\n"
+    "linear_resolution_m: 0.001\nangular_resolution_deg: 0.5\n";
+const char* kScansHeader = "scan,angle_deg,range_m\n";
+const char* kLaserScanHeader =
+    "angle_min,angle_increment,range_min,range_max,ranges\n";
+// A FLASER line of three readings.
+std::string Flaser(const std::string& r1, const std::string& laser_x = "0") {
+  return "FLASER 3 1.0 " + r1 + " 3.0 " + laser_x + " 0 0 0 0 0 1.0 host 1.0\n";
+}
+std::string Network(const std::string& guess) {
+  return "map: {ROOM}\nsensors:\n  - name: a\n    scans: {SCANS}\n"
+         "    model: sim180\n" +
+         guess;
+}
+const std::string kBinary(
+    "\x7f"
+    "ELF\x02\x01\x01\0\0\0",
+    10);
+
+INSTANTIATE_TEST_SUITE_P(
+    EveryReader, LrfcalCliBadInput,
+    ::testing::Values(
+        // Map CSV.
+        BadInput{"MapCsvMissing",
+                 kMapCommand,
+                 "m.csv",
+                 "",
+                 {"{F}: cannot open map file"},
+                 true},
+        BadInput{"MapFolder",
+                 "crlb --map={DIR} --pose=4,3,30",
+                 "unused",
+                 "",
+                 {"{DIR}: map file is a folder, not a file"}},
+        BadInput{
+            "MapCsvEmpty", kMapCommand, "m.csv", "", {"{F}: map has no walls"}},
+        BadInput{"MapCsvColumns",
+                 kMapCommand,
+                 "m.csv",
+                 "x1,y1,x2,y2\n0,0,1\n",
+                 {"{F}:2: expected 4 fields"}},
+        BadInput{"MapCsvNonNumeric",
+                 kMapCommand,
+                 "m.csv",
+                 "0,0,1,0\n0,0,one,1\n",
+                 {"{F}:2: x2 'one' is not a number"}},
+        BadInput{"MapCsvNaN",
+                 kMapCommand,
+                 "m.csv",
+                 "0,nan,1,1\n",
+                 {"{F}:1: y1 is nan"}},
+        BadInput{"MapCsvInf",
+                 kMapCommand,
+                 "m.csv",
+                 "0,0,-inf,1\n",
+                 {"{F}:1: x2 is -inf"}},
+        BadInput{"MapCsvHuge",
+                 kMapCommand,
+                 "m.csv",
+                 "0,0,1e7,1\n",
+                 {"{F}:1: x2 = 1e7 m is beyond 1e6 m"}},
+        BadInput{"MapCsvBinary",
+                 kMapCommand,
+                 "m.csv",
+                 kBinary,
+                 {"{F}:1: not a text line", "binary file"}},
+        BadInput{"MapCsvNoWalls",
+                 kMapCommand,
+                 "m.csv",
+                 "# walls to come\n",
+                 {"{F}: map has no walls"}},
+        BadInput{"MapCsvOnlySkippedWalls",
+                 kMapCommand,
+                 "m.csv",
+                 "1,1,1,1\n0,0,0,0\n",
+                 {"{F}: map has no walls"}},
+        BadInput{"MapCsvLongLine",
+                 kMapCommand,
+                 "m.csv",
+                 std::string(9 << 20, '1'),
+                 {"{F}:1: line longer than 8 MiB"}},
+        BadInput{"MapCsvViaSimulate",
+                 "simulate --map={F} --pose=4,3,30 --out={DIR}/o.csv",
+                 "m.csv",
+                 "0,0,1,0\n0,0,one,1\n",
+                 {"{F}:2: x2 'one' is not a number"}},
+        BadInput{"MapCsvViaCrlb",
+                 "crlb --map={F} --pose=4,3,30",
+                 "m.csv",
+                 "0,0,1,0\n0,0,one,1\n",
+                 {"{F}:2: x2 'one' is not a number"}},
+        BadInput{"MapCsvViaNetwork",
+                 kNetworkCommand,
+                 "net.yaml",
+                 "map: m.csv\nsensors:\n  - name: a\n    scans: {SCANS}\n"
+                 "    model: sim180\n",
+                 {"{DIR}/m.csv:1: y1 is nan"},
+                 false,
+                 "m.csv",
+                 "0,nan,1,1\n"},
+        // Map DXF.
+        BadInput{"DxfMissing",
+                 kMapCommand,
+                 "m.dxf",
+                 "",
+                 {"{F}: cannot open map file"},
+                 true},
+        BadInput{"DxfEmpty", kMapCommand, "m.dxf", "", {"{F}: empty DXF file"}},
+        BadInput{"DxfGroupLost",
+                 kMapCommand,
+                 "m.dxf",
+                 "0\nSECTION\nENTITIES\n0\n",
+                 {"{F}:3: group code 'ENTITIES' is not an integer"}},
+        BadInput{"DxfNonNumeric",
+                 kMapCommand,
+                 "m.dxf",
+                 DxfLine("abc"),
+                 {"{F}:8: LINE: x1 'abc' is not a number"}},
+        BadInput{"DxfNaN",
+                 kMapCommand,
+                 "m.dxf",
+                 DxfLine("nan"),
+                 {"{F}:8: LINE: x1 is nan"}},
+        BadInput{"DxfHuge",
+                 kMapCommand,
+                 "m.dxf",
+                 DxfLine("1e7"),
+                 {"{F}:8: LINE: point (1e+07, 0) m is beyond 1e6 m"}},
+        BadInput{"DxfBinary",
+                 kMapCommand,
+                 "m.dxf",
+                 "0\nSECTION\n" + kBinary,
+                 {"{F}:3: not a text line", "binary file"}},
+        BadInput{"DxfBinaryDxf",
+                 kMapCommand,
+                 "m.dxf",
+                 std::string("AutoCAD Binary DXF\r\n\x1a\0", 22),
+                 {"{F}:1: binary DXF is not read"}},
+        BadInput{"DxfNoWalls",
+                 kMapCommand,
+                 "m.dxf",
+                 Dxf("0\nTEXT\n1\nhello\n"),
+                 {"{F}: map has no walls"}},
+        BadInput{"DxfTruncated",
+                 kMapCommand,
+                 "m.dxf",
+                 "0\nSECTION\n2\nENTITIES\n0\nLINE\n",
+                 {"{F}:2: section ENTITIES has no 0/ENDSEC"}},
+        // ROS map_server YAML + PGM.
+        BadInput{"RosYamlMissing",
+                 kMapCommand,
+                 "m.yaml",
+                 "",
+                 {"{F}: cannot open map file"},
+                 true},
+        BadInput{"RosYamlEmpty",
+                 kMapCommand,
+                 "m.yaml",
+                 "",
+                 {"{F}: empty YAML file"}},
+        BadInput{"RosYamlNonNumeric",
+                 kMapCommand,
+                 "m.yaml",
+                 Replace(kRosYaml, "0.05", "abc"),
+                 {"{F}:2: resolution 'abc' is not a number"}},
+        BadInput{"RosYamlNaN",
+                 kMapCommand,
+                 "m.yaml",
+                 Replace(kRosYaml, "0.05", "nan"),
+                 {"{F}:2: resolution is nan"}},
+        BadInput{"RosYamlColumns",
+                 kMapCommand,
+                 "m.yaml",
+                 Replace(kRosYaml, "[0, 0, 0]", "[0, 0]"),
+                 {"{F}:3: origin: must be a list of 3 numbers, has 2"}},
+        BadInput{"RosYamlHuge",
+                 kMapCommand,
+                 "m.yaml",
+                 Replace(kRosYaml, "[0, 0, 0]", "[1e7, 0, 0]"),
+                 {"{F}:3: origin: is beyond 1e6 m"}},
+        BadInput{"RosYamlBinary",
+                 kMapCommand,
+                 "m.yaml",
+                 "image: map.pgm\n" + kBinary,
+                 {"{F}:2: not a text line", "binary file"}},
+        BadInput{"RosImageMissing",
+                 kMapCommand,
+                 "m.yaml",
+                 kRosYaml,
+                 {"{DIR}/map.pgm: cannot open map image"}},
+        BadInput{"RosImageEmpty",
+                 kMapCommand,
+                 "m.yaml",
+                 kRosYaml,
+                 {"{DIR}/map.pgm:1: not a PGM image"},
+                 false,
+                 "map.pgm",
+                 ""},
+        BadInput{"RosImageBinary",
+                 kMapCommand,
+                 "m.yaml",
+                 kRosYaml,
+                 {"{DIR}/map.pgm:1: not a PGM image"},
+                 false,
+                 "map.pgm",
+                 kBinary},
+        BadInput{"RosImageNonNumeric",
+                 kMapCommand,
+                 "m.yaml",
+                 kRosYaml,
+                 {"{DIR}/map.pgm:4: pixel 1 'x' is not a whole number"},
+                 false,
+                 "map.pgm",
+                 Replace(kPgm, "0 0 0", "0 x 0")},
+        BadInput{"RosImageTooFewPixels",
+                 kMapCommand,
+                 "m.yaml",
+                 kRosYaml,
+                 {"{DIR}/map.pgm:5: ends before the pixel 3"},
+                 false,
+                 "map.pgm",
+                 "P2\n3 3\n255\n0 0 0\n"},
+        BadInput{"RosNoWalls",
+                 kMapCommand,
+                 "m.yaml",
+                 kRosYaml,
+                 {"{DIR}/map.pgm: map has no walls"},
+                 false,
+                 "map.pgm",
+                 Replace(kPgm, "0 0 0", "255 255 255")},
+        // Scans CSV.
+        BadInput{"ScansMissing",
+                 kScansCommand,
+                 "s.csv",
+                 "",
+                 {"{F}: cannot open scans file"},
+                 true},
+        BadInput{"ScansFolder",
+                 "calibrate --map={ROOM} --scans={DIR} --x=4.5 --y=2.6",
+                 "unused",
+                 "",
+                 {"{DIR}: scans file is a folder, not a file"}},
+        BadInput{"ScansEmpty",
+                 kScansCommand,
+                 "s.csv",
+                 "",
+                 {"{F}: no beams in scans file"}},
+        BadInput{"ScansColumns",
+                 kScansCommand,
+                 "s.csv",
+                 std::string(kScansHeader) + "0,0\n",
+                 {"{F}:2: expected 3 fields"}},
+        BadInput{"ScansNonNumeric",
+                 kScansCommand,
+                 "s.csv",
+                 std::string(kScansHeader) + "0,zero,1\n",
+                 {"{F}:2: angle_deg 'zero' is not a number"}},
+        BadInput{"ScansNaNAngle",
+                 kScansCommand,
+                 "s.csv",
+                 std::string(kScansHeader) + "0,nan,1\n",
+                 {"{F}:2: angle_deg is nan"}},
+        BadInput{"ScansUnsorted",
+                 kScansCommand,
+                 "s.csv",
+                 std::string(kScansHeader) + "0,1,1\n0,0,1\n",
+                 {"{F}:3: angle_deg 0 does not increase"}},
+        BadInput{"ScansRepeatedAngle",
+                 kScansCommand,
+                 "s.csv",
+                 std::string(kScansHeader) + "0,1,1\n0,1,1\n",
+                 {"{F}:3: angle_deg 1 does not increase"}},
+        BadInput{"ScansNoValidReturn",
+                 kScansCommand,
+                 "s.csv",
+                 std::string(kScansHeader) + "0,-1,nan\n0,0,0\n0,1,\n",
+                 {"{F}: no valid returns in any sweep"}},
+        BadInput{"ScansOutsideFov",
+                 kScansCommand,
+                 "s.csv",
+                 std::string(kScansHeader) + "0,-100,1\n0,0,1\n",
+                 {"{F}: beam angle -100", "outside the field of view"}},
+        BadInput{"ScansHugeRange",
+                 kScansCommand,
+                 "s.csv",
+                 std::string(kScansHeader) + "0,0,1e7\n",
+                 {"{F}:2: range_m 1e7 is beyond 100 km"}},
+        BadInput{"ScansBinary",
+                 kScansCommand,
+                 "s.csv",
+                 kBinary,
+                 {"{F}:1: not a text line", "binary file"}},
+        BadInput{"ScansLongLine",
+                 kScansCommand,
+                 "s.csv",
+                 std::string(kScansHeader) + std::string(9 << 20, '0'),
+                 {"{F}:2: line longer than 8 MiB"}},
+        BadInput{"ScansViaFeatures",
+                 "features --scans={F}",
+                 "s.csv",
+                 std::string(kScansHeader) + "0,-1,nan\n0,0,0\n",
+                 {"{F}: no valid returns in any sweep"}},
+        // CARMEN log.
+        BadInput{"CarmenEmpty",
+                 kScansCommand,
+                 "s.log",
+                 "",
+                 {"{F}: no FLASER or ROBOTLASER1 lines"}},
+        BadInput{"CarmenColumns",
+                 kScansCommand,
+                 "s.log",
+                 "FLASER 3 1.0 2.0 0 0 0 0 0 0 1.0 host 1.0\n",
+                 {"{F}:1: FLASER with 3 readings needs 14 fields, has 13"}},
+        BadInput{"CarmenNonNumeric",
+                 kScansCommand,
+                 "s.log",
+                 Flaser("x"),
+                 {"{F}:1: range 1 'x' is not a number"}},
+        BadInput{"CarmenNaN",
+                 kScansCommand,
+                 "s.log",
+                 Flaser("nan"),
+                 {"{F}:1: range 1 is nan"}},
+        BadInput{"CarmenHugePose",
+                 kScansCommand,
+                 "s.log",
+                 Flaser("2", "1e7"),
+                 {"{F}:1: laser pose beyond 1e6 m"}},
+        BadInput{"CarmenRepeatedAngles",
+                 kScansCommand,
+                 "s.log",
+                 "ROBOTLASER1 0 -1.0 2.0 0 8.0 0.01 0 3 1 2 3 0 0 0 0 0 0 0 "
+                 "0 0 0 0 0 1.0 host 1.0\n",
+                 {"{F}:1: angular_resolution 0 rad is zero"}},
+        BadInput{"CarmenNoValidReturn",
+                 kScansCommand,
+                 "s.log",
+                 "FLASER 3 0 0 0 0 0 0 0 0 0 1.0 host 1.0\n",
+                 {"{F}: no valid returns in any sweep"}},
+        BadInput{"CarmenOutsideFov",
+                 "calibrate --map={ROOM} --scans={F} --sensor={DIR}/narrow.yaml"
+                 " --x=4.5 --y=2.6 --theta_deg=24",
+                 "s.log",
+                 Flaser("2"),
+                 {"{F}: beam angle -90", "outside the field of view"},
+                 false,
+                 "narrow.yaml",
+                 Replace(kSensor, "fov_deg: 180", "fov_deg: 90")},
+        BadInput{"CarmenBinary",
+                 kScansCommand,
+                 "s.log",
+                 "FLASER " + kBinary,
+                 {"{F}:1: not a text line", "binary file"}},
+        // ROS LaserScan CSV.
+        BadInput{"LaserScanColumns",
+                 kScansCommand,
+                 "s.csv",
+                 "angle_min,angle_increment,range_min,range_max,ranges0,"
+                 "ranges1\n-0.1,0.1,0.1,10,1\n",
+                 {"{F}:2: expected 6 fields as in the header, found 5"}},
+        BadInput{"LaserScanNonNumeric",
+                 kScansCommand,
+                 "s.csv",
+                 std::string(kLaserScanHeader) + "-0.1,0.1,0.1,10,1,abc\n",
+                 {"{F}:2: range 1 'abc' is not a number"}},
+        BadInput{"LaserScanNaN",
+                 kScansCommand,
+                 "s.csv",
+                 std::string(kLaserScanHeader) + "nan,0.1,0.1,10,1,1\n",
+                 {"{F}:2: angle_min is nan"}},
+        BadInput{"LaserScanHuge",
+                 kScansCommand,
+                 "s.csv",
+                 std::string(kLaserScanHeader) + "1e7,0.1,0.1,10,1,1\n",
+                 {"{F}:2: angle_min 1e7 rad is beyond +-2 pi"}},
+        BadInput{"LaserScanRepeatedAngles",
+                 kScansCommand,
+                 "s.csv",
+                 std::string(kLaserScanHeader) + "-0.1,0,0.1,10,1,1\n",
+                 {"{F}:2: angle_increment 0 rad is zero"}},
+        BadInput{"LaserScanNoValidReturn",
+                 kScansCommand,
+                 "s.csv",
+                 std::string(kLaserScanHeader) + "-0.1,0.1,0.1,10,nan,0\n",
+                 {"{F}: no valid returns in any sweep"}},
+        BadInput{"LaserScanOutsideFov",
+                 kScansCommand,
+                 "s.csv",
+                 std::string(kLaserScanHeader) + "-2.0,0.1,0.1,10,1,1\n",
+                 {"{F}: beam angle -114", "outside the field of view"}},
+        BadInput{"LaserScanNoRows",
+                 kScansCommand,
+                 "s.csv",
+                 kLaserScanHeader,
+                 {"{F}: no messages after the header (line 1)"}},
+        BadInput{"LaserScanBinary",
+                 kScansCommand,
+                 "s.csv",
+                 std::string(kLaserScanHeader) + kBinary,
+                 {"{F}:2: not a text line", "binary file"}},
+        // Sensor model YAML.
+        BadInput{"SensorMissing",
+                 kSensorCommand,
+                 "lrf.yaml",
+                 "",
+                 {"{F}: cannot open sensor model file"},
+                 true},
+        BadInput{"SensorEmpty",
+                 kSensorCommand,
+                 "lrf.yaml",
+                 "",
+                 {"{F}: empty YAML file"}},
+        BadInput{"SensorNonNumeric",
+                 kSensorCommand,
+                 "lrf.yaml",
+                 Replace(kSensor, "0.05", "abc"),
+                 {"{F}:2: std_m 'abc' is not a number"}},
+        BadInput{"SensorNaN",
+                 kSensorCommand,
+                 "lrf.yaml",
+                 Replace(kSensor, "0.05", "nan"),
+                 {"{F}:2: std_m is nan"}},
+        BadInput{"SensorHuge",
+                 kSensorCommand,
+                 "lrf.yaml",
+                 Replace(kSensor, "max_range_m: 30", "max_range_m: 1e7"),
+                 {"{F}:3: max_range_m: must be in (0, 100000], is 1e7"}},
+        BadInput{"SensorColumns",
+                 kSensorCommand,
+                 "lrf.yaml",
+                 std::string(kSensor) + "reflectivity: [[0, 0.1, 3]]\n",
+                 {"{F}:7: reflectivity[0] must be a pair"}},
+        BadInput{"SensorBinary",
+                 kSensorCommand,
+                 "lrf.yaml",
+                 "fov_deg: 180\n" + kBinary,
+                 {"{F}:2: not a text line", "binary file"}},
+        BadInput{"SensorViaCalibrate",
+                 "calibrate --map={ROOM} --scans={SCANS} --sensor={F}",
+                 "lrf.yaml",
+                 Replace(kSensor, "0.05", "nan"),
+                 {"{F}:2: std_m is nan"}},
+        // Network config YAML.
+        BadInput{"NetworkMissing",
+                 kNetworkCommand,
+                 "net.yaml",
+                 "",
+                 {"{F}: cannot open network config"},
+                 true},
+        BadInput{"NetworkEmpty",
+                 kNetworkCommand,
+                 "net.yaml",
+                 "",
+                 {"{F}: empty YAML file"}},
+        BadInput{"NetworkNonNumeric",
+                 kNetworkCommand,
+                 "net.yaml",
+                 Network("    guess: {x: four}\n"),
+                 {"{F}:6: x 'four' is not a number"}},
+        BadInput{"NetworkNaN",
+                 kNetworkCommand,
+                 "net.yaml",
+                 Network("    guess: {x: nan, y: 0}\n"),
+                 {"{F}:6: x is nan"}},
+        BadInput{"NetworkGuessOutsideTheMap",
+                 kNetworkCommand,
+                 "net.yaml",
+                 Network("    guess: {x: 1e7, y: 0}\n"),
+                 {"{F}:3: sensor 'a': guess x, y = (1e+07, 0) lies",
+                  "outside the map's bounds"}},
+        BadInput{"NetworkUnknownKey",
+                 kNetworkCommand,
+                 "net.yaml",
+                 Network("    pose: 1\n"),
+                 {"{F}:6: unknown key 'pose'"}},
+        BadInput{"NetworkBinary",
+                 kNetworkCommand,
+                 "net.yaml",
+                 "map: m.csv\n" + kBinary,
+                 {"{F}:2: not a text line", "binary file"}},
+        // Guesses.
+        BadInput{"GuessOutsideTheMap",
+                 "calibrate --map={ROOM} --scans={SCANS} --x=1e7 --y=0",
+                 "unused",
+                 "",
+                 {"initial guess: x, y = (1e+07, 0) lies",
+                  "outside the map's bounds"}},
+        BadInput{"GuessNaN",
+                 "calibrate --map={ROOM} --scans={SCANS} --x=nan --y=0",
+                 "unused",
+                 "",
+                 {"initial guess: x, y = (nan, 0) is not a position"}}),
+    [](const ::testing::TestParamInfo<BadInput>& info) {
+      return std::string(info.param.name);
+    });
+
+// Scans are read twice (the first line tells the format): from a pipe the
+// second read would start mid-file, so a pipe is refused, not misread.
+TEST(LrfcalCliBadInput, ScansFromAPipeAreRefused) {
+  const std::string fifo = TempDir() + "/scans_fifo.csv";
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0644), 0);
+  const std::string text = ReadAll(GoodScans());
+  signal(SIGPIPE, SIG_IGN);  // lrfcal may stop reading before the end
+  std::thread writer([&] {
+    const int fd = open(fifo.c_str(), O_WRONLY);
+    if (fd < 0) return;
+    if (write(fd, text.data(), text.size()) < 0) {
+      // lrfcal closed the pipe early: what the test expects.
+    }
+    close(fd);
+  });
+  const CommandRun run =
+      Lrfcal("calibrate --map=" + TempDir() + "/good_room.csv --scans=" + fifo +
+             " --x=4.5 --y=2.6");
+  writer.join();
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(Lines(run.err), 1) << run.err;
+  EXPECT_NE(run.err.find(fifo + ": cannot read the scans twice (a pipe?)"),
+            std::string::npos)
+      << run.err;
+  unlink(fifo.c_str());
 }
 
 }  // namespace
