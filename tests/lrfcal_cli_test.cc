@@ -4,10 +4,12 @@
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
@@ -23,6 +25,8 @@ struct CommandRun {
   int exit_code = -1;
   std::string out;
   std::string err;
+  double seconds = 0.0;  // wall time
+  long max_rss_kb = 0;   // peak resident memory of the command
 };
 
 std::string ReadAll(const std::string& path) {
@@ -46,12 +50,26 @@ std::string WriteTemp(const std::string& name, const std::string& text) {
   return path;
 }
 
+// Runs lrfcal with 'args' (split by the shell), timing it and measuring its
+// peak memory (the shell's rusage includes the lrfcal it waited for).
 CommandRun Lrfcal(const std::string& args) {
   const std::string out = TempDir() + "/stdout", err = TempDir() + "/stderr";
   const std::string command =
       std::string(LRFCAL_BINARY) + " " + args + " >" + out + " 2>" + err;
-  const int status = std::system(command.c_str());
   CommandRun run;
+  const auto start = std::chrono::steady_clock::now();
+  const pid_t pid = fork();
+  if (pid == 0) {
+    execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  int status = 0;
+  struct rusage usage = {};
+  if (pid < 0 || wait4(pid, &status, 0, &usage) != pid) return run;
+  run.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+          .count();
+  run.max_rss_kb = usage.ru_maxrss;
   run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   run.out = ReadAll(out);
   run.err = ReadAll(err);
@@ -1150,6 +1168,192 @@ TEST(LrfcalCliBadInput, ScansFromAPipeAreRefused) {
             std::string::npos)
       << run.err;
   unlink(fifo.c_str());
+}
+
+// The most memory a command given a huge file may take: 300 MB, under a
+// third of a GiB file read whole (AddressSanitizer's shadow memory and red
+// zones allow it more, still under the GiB).
+#if defined(__SANITIZE_ADDRESS__)
+constexpr long kMaxRssKb = 900 * 1024;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr long kMaxRssKb = 900 * 1024;
+#else
+constexpr long kMaxRssKb = 300 * 1024;
+#endif
+#else
+constexpr long kMaxRssKb = 300 * 1024;
+#endif
+
+// How long lrfcal takes to start and exit, doing nothing.
+double StartSeconds() {
+  static const double seconds = [] {
+    double best = 1e9;
+    for (int i = 0; i < 3; ++i) best = std::min(best, Lrfcal("--help").seconds);
+    return best;
+  }();
+  return seconds;
+}
+
+// A 1 GiB file that is 'head' and then a hole of NUL bytes: sparse, so it
+// takes no disk and no time to make.
+std::string SparseGiB(const std::string& name, const std::string& head) {
+  const std::string path = TempDir() + "/" + name;
+  const int fd = open(path.c_str(), O_CREAT | O_TRUNC | O_WRONLY, 0644);
+  EXPECT_GE(fd, 0) << path;
+  EXPECT_EQ(write(fd, head.data(), head.size()),
+            static_cast<ssize_t>(head.size()));
+  EXPECT_EQ(ftruncate(fd, off_t{1} << 30), 0);
+  close(fd);
+  return path;
+}
+
+struct HugeInput {
+  const char* name;
+  const char* file;
+  std::string head;     // the text before the NUL bytes
+  const char* command;  // {F} the file, {ROOM} and {SCANS} good ones
+  const char* where;    // ":line:" the error names, after the file
+};
+
+void PrintTo(const HugeInput& huge, std::ostream* os) { *os << huge.name; }
+
+class LrfcalCliHugeInput : public ::testing::TestWithParam<HugeInput> {};
+
+// Every reader stops at the first NUL byte of a 1 GiB file: exit 2 naming
+// the line, at once (not after reading 1 GiB) and in bounded memory.
+TEST_P(LrfcalCliHugeInput, FailsAtTheFirstBinaryLineInBoundedTimeAndMemory) {
+  const HugeInput& huge = GetParam();
+  const std::string file =
+      SparseGiB(std::string(huge.name) + "_" + huge.file, huge.head);
+  std::string command = Replace(huge.command, "{F}", file);
+  command = Replace(command, "{ROOM}", TempDir() + "/good_room.csv");
+  command = Replace(command, "{SCANS}", GoodScans());
+  const CommandRun run = Lrfcal(command);
+  EXPECT_EQ(run.exit_code, 2) << run.err;
+  EXPECT_EQ(Lines(run.err), 1) << run.err;
+  EXPECT_NE(run.err.find(file + huge.where +
+                         " not a text line (control byte "
+                         "0): is this a binary file?"),
+            std::string::npos)
+      << run.err;
+  // Reading the whole GiB (even its holes) takes seconds and, slurped, a
+  // GiB of memory; stopping at the first NUL takes what lrfcal's start does.
+  EXPECT_LT(run.seconds, StartSeconds() + 0.5) << command;
+  EXPECT_LT(run.max_rss_kb, kMaxRssKb) << command;
+  unlink(file.c_str());
+  std::printf("%s: exit %d in %.3f s (lrfcal --help: %.3f s), peak %ld MB\n",
+              huge.name, run.exit_code, run.seconds, StartSeconds(),
+              run.max_rss_kb / 1024);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    EveryReader, LrfcalCliHugeInput,
+    ::testing::Values(
+        HugeInput{"MapCsv", "m.csv", "",
+                  "calibrate --map={F} --scans={SCANS} --x=4 --y=3", ":1:"},
+        HugeInput{"MapCsvAfterAWall", "m.csv", "0,0,1,0\n",
+                  "crlb --map={F} --pose=4,3,30", ":2:"},
+        HugeInput{"MapDxf", "m.dxf", "0\nSECTION\n",
+                  "crlb --map={F} --pose=4,3,30", ":3:"},
+        HugeInput{"MapRosYaml", "m.yaml", "image: map.pgm\n",
+                  "crlb --map={F} --pose=4,3,30", ":2:"},
+        HugeInput{"ScansCsv", "s.csv", "scan,angle_deg,range_m\n0,0,1\n",
+                  "calibrate --map={ROOM} --scans={F} --x=4 --y=3", ":3:"},
+        HugeInput{"ScansCarmen", "s.log", "", "features --scans={F}", ":1:"},
+        HugeInput{"ScansLaserScan", "s.csv",
+                  "angle_min,angle_increment,range_min,range_max,ranges\n",
+                  "features --scans={F}", ":2:"},
+        HugeInput{"Sensor", "lrf.yaml", "fov_deg: 180\n",
+                  "crlb --map={ROOM} --sensor={F} --pose=4,3,30", ":2:"},
+        HugeInput{"NetworkConfig", "net.yaml", "", "network --config={F}",
+                  ":1:"}),
+    [](const ::testing::TestParamInfo<HugeInput>& info) {
+      return std::string(info.param.name);
+    });
+
+// A ROS map's image of 1 GiB: only its 2-byte magic is read.
+TEST(LrfcalCliHugeInput, RosImageIsNotReadBeyondItsHeader) {
+  const std::string dir = TempDir() + "/huge_ros";
+  ASSERT_EQ(mkdir(dir.c_str(), 0755), 0);
+  std::ofstream(dir + "/m.yaml") << kRosYaml;
+  const std::string image = SparseGiB("huge_ros/map.pgm", "");
+  const CommandRun run = Lrfcal("crlb --map=" + dir + "/m.yaml --pose=4,3,30");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(Lines(run.err), 1) << run.err;
+  EXPECT_NE(run.err.find(image + ":1: not a PGM image"), std::string::npos)
+      << run.err;
+  EXPECT_LT(run.seconds, StartSeconds() + 0.5);
+  EXPECT_LT(run.max_rss_kb, kMaxRssKb);
+  unlink(image.c_str());
+}
+
+// Files of valid lines beyond what a calibration can use stop at the
+// documented caps (core/internal/limits.h), in memory bounded by the parsed
+// data at the cap, not by the file.
+TEST(LrfcalCliHugeInput, ScansBeyondTenMillionBeamsStopAtTheCap) {
+  // 101 LaserScan messages of 100,000 beams (20 MB): the 101st passes 1e7.
+  std::string row = "-1.5,0.00003,0.1,30";
+  for (int i = 0; i < 100000; ++i) row += ",2";
+  row += "\n";
+  const std::string path = TempDir() + "/many_beams.csv";
+  {
+    std::ofstream out(path);
+    out << "angle_min,angle_increment,range_min,range_max,ranges\n";
+    for (int k = 0; k < 101; ++k) out << row;
+  }
+  const CommandRun run = Lrfcal("features --scans=" + path);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(Lines(run.err), 1) << run.err;
+  EXPECT_NE(run.err.find(path + ":102: more than 10000000 beams in all"),
+            std::string::npos)
+      << run.err;
+  // 1e7 beams of 16 bytes: 160 MB.
+  EXPECT_LT(run.max_rss_kb, kMaxRssKb);
+  std::printf("1e7 beams: exit %d in %.3f s, peak %ld MB\n", run.exit_code,
+              run.seconds, run.max_rss_kb / 1024);
+  unlink(path.c_str());
+}
+
+TEST(LrfcalCliHugeInput, MapsBeyondAMillionWallsStopAtTheCap) {
+  const std::string path = TempDir() + "/many_walls.csv";
+  {
+    std::ofstream out(path);
+    for (int i = 0; i <= 1000000; ++i) out << i << ",0," << i << ",1\n";
+  }
+  const CommandRun run = Lrfcal("crlb --map=" + path + " --pose=4,3,30");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(Lines(run.err), 1) << run.err;
+  EXPECT_NE(run.err.find(path + ":1000001: more than 1000000 walls"),
+            std::string::npos)
+      << run.err;
+  EXPECT_LT(run.max_rss_kb, kMaxRssKb);
+  std::printf("1e6 walls: exit %d in %.3f s, peak %ld MB\n", run.exit_code,
+              run.seconds, run.max_rss_kb / 1024);
+  unlink(path.c_str());
+}
+
+TEST(LrfcalCliHugeInput, DxfBeyondTwoMillionGroupsStopsAtTheCap) {
+  const std::string path = TempDir() + "/many_groups.dxf";
+  {
+    std::ofstream out(path);
+    out << "0\nSECTION\n2\nENTITIES\n";
+    // 5 groups a LINE: 400,001 of them pass 2 million.
+    for (int i = 0; i <= 400000; ++i) {
+      out << "0\nLINE\n10\n" << i << "\n20\n0\n11\n" << i << "\n21\n1\n";
+    }
+    out << "0\nENDSEC\n0\nEOF\n";
+  }
+  const CommandRun run = Lrfcal("crlb --map=" + path + " --pose=4,3,30");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(Lines(run.err), 1) << run.err;
+  EXPECT_NE(run.err.find(path + ":4000006: more than 2000000 groups"),
+            std::string::npos)
+      << run.err;
+  EXPECT_LT(run.max_rss_kb, kMaxRssKb);
+  std::printf("2e6 DXF groups: exit %d in %.3f s, peak %ld MB\n", run.exit_code,
+              run.seconds, run.max_rss_kb / 1024);
+  unlink(path.c_str());
 }
 
 }  // namespace
