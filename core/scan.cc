@@ -7,6 +7,8 @@
 
 #include "core/carmen_log.h"
 #include "core/error.h"
+#include "core/file_io.h"
+#include "core/internal/limits.h"
 #include "core/internal/text_fields.h"
 #include "core/laser_scan_csv.h"
 #include "core/pose2.h"
@@ -24,6 +26,7 @@ Scans ParseScans(std::istream& in, const std::string& file_name) {
   Scans scans;
   bool first = true;
   size_t columns = 0;
+  size_t beams = 0;
   while (reader.Next()) {
     const std::vector<std::string>& fields = reader.fields();
     if (first) {
@@ -94,6 +97,11 @@ Scans ParseScans(std::istream& in, const std::string& file_name) {
                     "have the same beams");
       }
     }
+    if (++beams > internal::kMaxBeams) {
+      reader.Fail("more than " + std::to_string(internal::kMaxBeams) +
+                  " beams in all: more sweeps than a calibration can use "
+                  "(keep fewer)");
+    }
     scan.angles_rad.push_back(angle);
     scan.ranges_m.push_back(range);
   }
@@ -111,8 +119,8 @@ Scans ParseScans(std::istream& in, const std::string& file_name) {
 }
 
 Scans LoadScans(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, 0, "cannot open scans file");
+  std::ifstream in;
+  OpenForReading(path, "scans file", &in);
   std::string ext;
   const size_t dot = path.find_last_of('.');
   if (dot != std::string::npos && path.find('/', dot) == std::string::npos) {
@@ -128,7 +136,10 @@ Scans LoadScans(const std::string& path) {
     if (peek.Next()) first = peek.fields();
   }
   in.clear();
-  in.seekg(0);
+  if (!in.seekg(0)) {
+    throw InputError(path, 0,
+                     "cannot read the scans twice (a pipe?): give a file");
+  }
   if (!first.empty() && (first[0] == "FLASER" || first[0] == "ROBOTLASER1" ||
                          first[0] == "ODOM" || first[0] == "PARAM")) {
     return ParseCarmenLog(in, path).scans;
