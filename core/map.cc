@@ -11,6 +11,7 @@
 
 #include "core/error.h"
 #include "core/file_io.h"
+#include "core/internal/limits.h"
 #include "core/internal/text_fields.h"
 #include "core/internal/wall_builder.h"
 #include "core/map_dxf.h"
@@ -129,6 +130,11 @@ Map ParseMap(std::istream& in, const std::string& file_name,
       }
     }
     if (columns == 2) {
+      if (points.size() >= internal::kMaxMapPoints) {
+        reader.Fail("more than " + std::to_string(internal::kMaxMapPoints) +
+                    " points: thin the cloud first (a point a centimetre "
+                    "is plenty)");
+      }
       points.emplace_back(v[0], v[1]);
       continue;
     }

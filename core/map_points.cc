@@ -519,11 +519,12 @@ std::vector<Segment> WallsFromPoints(const std::vector<Eigen::Vector2d>& points,
   // cloud has many candidate seeds.
   constexpr int kMaxSeeds = 20000;
   const int stride = (n + kMaxSeeds - 1) / kMaxSeeds;
-  std::vector<LocalFit> local(n);
+  std::vector<LocalFit> local((n + stride - 1) / stride);  // of i * stride
   std::vector<double> scatter;
   for (int i = 0; i < n; i += stride) {
-    local[i] = FitNeighbourhood(index, i, spacing[i], options.min_points);
-    if (local[i].straight) scatter.push_back(local[i].scatter_m);
+    LocalFit& fit = local[i / stride];
+    fit = FitNeighbourhood(index, i, spacing[i], options.min_points);
+    if (fit.straight) scatter.push_back(fit.scatter_m);
   }
   if (scatter.empty()) return walls;  // no straight neighbourhood anywhere
   s.tolerance_m = options.tolerance_m > 0.0
@@ -533,11 +534,11 @@ std::vector<Segment> WallsFromPoints(const std::vector<Eigen::Vector2d>& points,
   // Seeds: the straightest neighbourhoods first, so that a wall starts in
   // its middle, not at a corner.
   std::vector<int> order;
-  for (int i = 0; i < n; ++i) {
-    if (local[i].straight) order.push_back(i);
+  for (int i = 0; i < n; i += stride) {
+    if (local[i / stride].straight) order.push_back(i);
   }
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-    return local[a].scatter_m < local[b].scatter_m;
+    return local[a / stride].scatter_m < local[b / stride].scatter_m;
   });
   std::vector<int> wall_of(n, -1), stamp(n, -1);
   std::vector<Piece> pieces;
@@ -546,8 +547,8 @@ std::vector<Segment> WallsFromPoints(const std::vector<Eigen::Vector2d>& points,
     if (wall_of[seed] >= 0) continue;
     Piece piece;
     const std::vector<int> members =
-        GrowWall(index, seed, local[seed].line, s.tolerance_m, gap, wall_of,
-                 seed, &stamp, &piece.line);
+        GrowWall(index, seed, local[seed / stride].line, s.tolerance_m, gap,
+                 wall_of, seed, &stamp, &piece.line);
     if (static_cast<int>(members.size()) < options.min_points) continue;
     piece.t_min = std::numeric_limits<double>::infinity();
     piece.t_max = -piece.t_min;

@@ -1333,6 +1333,26 @@ TEST(LrfcalCliHugeInput, MapsBeyondAMillionWallsStopAtTheCap) {
   unlink(path.c_str());
 }
 
+TEST(LrfcalCliHugeInput, MapsBeyondTwoMillionPointsStopAtTheCap) {
+  const std::string path = TempDir() + "/many_points.csv";
+  {
+    std::ofstream out(path);
+    out << "x,y\n";
+    for (int i = 0; i <= 2000000; ++i) out << i * 0.01 << ",0\n";
+  }
+  const CommandRun run = Lrfcal("crlb --map=" + path + " --pose=4,3,30");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(Lines(run.err), 1) << run.err;
+  // The header is line 1.
+  EXPECT_NE(run.err.find(path + ":2000002: more than 2000000 points"),
+            std::string::npos)
+      << run.err;
+  EXPECT_LT(run.max_rss_kb, kMaxRssKb);
+  std::printf("2e6 points: exit %d in %.3f s, peak %ld MB\n", run.exit_code,
+              run.seconds, run.max_rss_kb / 1024);
+  unlink(path.c_str());
+}
+
 TEST(LrfcalCliHugeInput, DxfBeyondTwoMillionGroupsStopsAtTheCap) {
   const std::string path = TempDir() + "/many_groups.dxf";
   {

@@ -30,6 +30,12 @@ constexpr size_t kMaxBeams = 10000000;
 // in the map index), far beyond a building plan's thousands.
 constexpr size_t kMaxWalls = 1000000;
 
+// The most points a map of points may have: 2 million (about 300 MB while
+// they are made walls), 20 km of walls at a point a centimetre, finer than
+// the extraction needs (its tolerance is three times the points' scatter):
+// thin a denser cloud first.
+constexpr size_t kMaxMapPoints = 2000000;
+
 // The largest YAML file (a sensor model, a ROS map, a network config):
 // 4 MiB, a network of 20,000 sensors. yaml-cpp holds the whole document as
 // a tree of many times its size.
