@@ -34,8 +34,6 @@ if(LRFCAL_FUZZ)
     message(FATAL_ERROR "LRFCAL_FUZZ needs clang (libFuzzer): "
       "configure with CC=clang CXX=clang++ in a build dir of its own")
   endif()
-  # Coverage for libFuzzer in every library; the fuzzers link libFuzzer.
-  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 find_package(Eigen3 REQUIRED NO_MODULE)
@@ -55,6 +53,14 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
 add_subdirectory(core)
+if(LRFCAL_FUZZ)
+  # libFuzzer's coverage in the readers' library, which is all the fuzz
+  # targets link; the solvers and tests stay uninstrumented, so that the
+  # test suite in the same tree (make test-asan) runs at ASan's speed. The
+  # sanitizer runtime defines the coverage callbacks for the binaries that
+  # do not link libFuzzer.
+  target_compile_options(lrfcal_core PRIVATE -fsanitize=fuzzer-no-link)
+endif()
 add_subdirectory(features)
 add_subdirectory(solvers)
 add_subdirectory(plot)

@@ -1,13 +1,15 @@
 # Fuzz targets, one per reader: <name>_fuzzer.cc defines
 # LLVMFuzzerTestOneInput and checks the reader's contract (fuzz_checks.h).
 #
-# With LRFCAL_FUZZ (clang, a build dir of its own: make fuzz) each target
+# With LRFCAL_FUZZ (clang, with the sanitizers: make fuzz, make test-asan) each target
 # links libFuzzer, and seeds/<name>/ in the build dir gets the project's
 # example files of its format; fuzz/run.sh fuzzes from those and
 # fuzz/seeds/<name>/ (handwritten seeds, and every input that once crashed
 # the target). Otherwise, in the normal build with the tests, each target is
 # linked with fuzz_replay_main.cc instead, and ctest runs it once over the
 # same files (<name>_fuzzer_seeds): the targets build and pass their seeds.
+# With LRFCAL_FUZZ and the tests, <name>_fuzzer_seeds runs the libFuzzer
+# target itself over those seeds.
 
 set(LRFCAL_FUZZERS
   map_csv map_dxf map_ros_yaml map_ros_pgm
@@ -39,6 +41,13 @@ foreach(name IN LISTS LRFCAL_FUZZERS)
     file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/seeds/${name})
     if(examples)
       file(COPY ${examples} DESTINATION ${CMAKE_CURRENT_BINARY_DIR}/seeds/${name})
+    endif()
+    if(LRFCAL_BUILD_TESTS)
+      # The same replay as below, by libFuzzer itself: -runs=0 runs every
+      # input of the folders once and stops.
+      add_test(NAME ${name}_fuzzer_seeds
+        COMMAND ${name}_fuzzer -runs=0 ${CMAKE_CURRENT_BINARY_DIR}/seeds/${name}
+          ${CMAKE_CURRENT_SOURCE_DIR}/seeds/${name})
     endif()
   elseif(LRFCAL_BUILD_TESTS)
     add_executable(${name}_fuzzer_replay ${name}_fuzzer.cc fuzz_replay_main.cc)
