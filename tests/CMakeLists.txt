@@ -69,3 +69,19 @@ set_tests_properties(install_test PROPERTIES LABELS install TIMEOUT 300)
 # The reports and a network run's resume, as the command builds them.
 lrfcal_add_test(report_test lrfcal_report)
 lrfcal_add_test(network_resume_test lrfcal_report)
+
+# Label heavy: tests that take minutes under ASan and add nothing it checks
+# that the others do not; make test-asan leaves them out (ctest -LE heavy),
+# make test runs them. The outliers study calibrates every kind, level and
+# loss of outliers on every pose set: 300 s under ASan, a quarter of the
+# ASan suite's time, in code that calibrate_test and the other studies
+# already run under ASan. The label
+# is set once gtest_discover_tests has defined the tests: an include file
+# ctest reads after theirs (set_tests_properties fails loudly if a test is
+# renamed).
+set(LRFCAL_HEAVY_TESTS
+  OutliersStudy.EveryKindLevelAndLossHasFiniteRowsAndSuccessCounted)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/heavy_labels.cmake
+  "set_tests_properties(${LRFCAL_HEAVY_TESTS} PROPERTIES LABELS heavy)\n")
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
+  ${CMAKE_CURRENT_BINARY_DIR}/heavy_labels.cmake)
