@@ -73,9 +73,9 @@ lrfcal_add_test(network_resume_test lrfcal_report)
 # Label heavy: tests that take minutes under ASan and add nothing it checks
 # that the others do not; make test-asan leaves them out (ctest -LE heavy),
 # make test runs them. The outliers study calibrates every kind, level and
-# loss of outliers on every pose set: 300 s under ASan, a quarter of the
-# ASan suite's time, in code that calibrate_test and the other studies
-# already run under ASan. The label
+# loss of outliers on every pose set: 14 s in the Release build, 300 s
+# under ASan (a quarter of the ASan suite's time), in code that
+# calibrate_test and the other studies already run under ASan. The label
 # is set once gtest_discover_tests has defined the tests: an include file
 # ctest reads after theirs (set_tests_properties fails loudly if a test is
 # renamed).
