@@ -1,15 +1,15 @@
 # Fuzz targets, one per reader: <name>_fuzzer.cc defines
 # LLVMFuzzerTestOneInput and checks the reader's contract (fuzz_checks.h).
 #
-# With LRFCAL_FUZZ (clang, with the sanitizers: make fuzz, make test-asan) each target
-# links libFuzzer, and seeds/<name>/ in the build dir gets the project's
-# example files of its format; fuzz/run.sh fuzzes from those and
-# fuzz/seeds/<name>/ (handwritten seeds, and every input that once crashed
-# the target). Otherwise, in the normal build with the tests, each target is
-# linked with fuzz_replay_main.cc instead, and ctest runs it once over the
-# same files (<name>_fuzzer_seeds): the targets build and pass their seeds.
-# With LRFCAL_FUZZ and the tests, <name>_fuzzer_seeds runs the libFuzzer
-# target itself over those seeds.
+# With LRFCAL_FUZZ (clang, with the sanitizers, in build-asan: make fuzz,
+# make test-asan) each target links libFuzzer, and seeds/<name>/ in the
+# build dir gets the project's example files of its format; fuzz/run.sh
+# fuzzes from those and fuzz/seeds/<name>/ (handwritten seeds, and every
+# input that once crashed the target), and with the tests ctest runs the
+# target over the same folders once (<name>_fuzzer_seeds). Otherwise, in
+# the normal build with the tests, each target is linked with
+# fuzz_replay_main.cc instead, and <name>_fuzzer_seeds runs it once over
+# the same files: the targets build and pass their seeds.
 
 set(LRFCAL_FUZZERS
   map_csv map_dxf map_ros_yaml map_ros_pgm
