@@ -794,11 +794,13 @@ ExperimentReport OutliersStudy(const ExperimentOptions& options) {
   }
   text +=
       "What the rows below show beyond the losses:\n\n"
-      "- **Spurious returns with 100 sweeps** defeat preprocessing, not the "
-      "solvers: from 5% on nearly every beam has a few random returns among "
-      "its 100, the normality test (§3.1) drops it, and with fewer than 3 "
-      "beams left Calibrate returns the guess, flagged, whatever the loss "
-      "(the error is then the guess's). With one sweep there is no test "
+      "- **Spurious returns with 100 sweeps**: from 5% on nearly every "
+      "beam has a few random returns among its 100, and the normality test "
+      "(§3.1) alone would drop it (then fewer than 3 beams are left and "
+      "Calibrate returns the guess, flagged). Preprocessing leaves out a "
+      "beam's returns over 5 robust stds from its median first "
+      "(PreprocessOptions::stray_sigmas), so the rows below are the clean "
+      "rows' whatever the loss, up to 40%. With one sweep there is no test "
       "and the robust losses shrug them off.\n"
       "- **A shifted wall** that alone fixes a direction in view moves the "
       "pose with it: trials whose error equals the shift (the p90 of some "
