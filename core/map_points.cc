@@ -83,7 +83,7 @@ class PointIndex {
     // within 2e6 m of the centre).
     cell_ = std::max({std::sqrt(extent.x() * extent.y() / n),
                       extent.maxCoeff() / n, 1e-7 * extent.maxCoeff(), 1e-9});
-    std::vector<std::pair<int64_t, int>> keyed(points_.size());
+    std::vector<std::pair<uint64_t, int>> keyed(points_.size());
     for (int i = 0; i < size(); ++i) keyed[i] = {KeyOf(point(i)), i};
     std::sort(keyed.begin(), keyed.end());
     order_.resize(keyed.size());
@@ -155,10 +155,13 @@ class PointIndex {
   int64_t CellIndex(double v) const {
     return static_cast<int64_t>(std::floor(v / cell_));
   }
-  static int64_t Key(int64_t ix, int64_t iy) {
-    return (ix << 32) ^ (iy & 0xffffffffLL);
+  // Both indices in one key; unsigned, as shifting a negative index is
+  // undefined (UBSan caught it).
+  static uint64_t Key(int64_t ix, int64_t iy) {
+    return (static_cast<uint64_t>(ix) << 32) ^
+           static_cast<uint32_t>(static_cast<uint64_t>(iy));
   }
-  int64_t KeyOf(const Eigen::Vector2d& p) const {
+  uint64_t KeyOf(const Eigen::Vector2d& p) const {
     return Key(CellIndex(p.x()), CellIndex(p.y()));
   }
 
@@ -191,7 +194,7 @@ class PointIndex {
   double cell_ = 1.0;
   double diagonal_ = 0.0;
   std::vector<int> order_;  // point indices by cell
-  std::unordered_map<int64_t, std::pair<int, int>> cells_;  // ranges of order_
+  std::unordered_map<uint64_t, std::pair<int, int>> cells_;  // ranges of order_
   // Scratch of the queries (the index is used by one thread).
   mutable std::vector<int> result_;
   mutable std::vector<std::pair<double, int>> ranked_;

@@ -146,9 +146,12 @@ TEST(FiguresStudy, WritesEveryFigureAndTheLookAlikeRoomIsAmbiguous) {
 // on maps of wall pieces and on maps of points.
 class FieldStudyTest : public ::testing::TestWithParam<FieldMapKind> {};
 
-INSTANTIATE_TEST_SUITE_P(MapKinds, FieldStudyTest,
-                         ::testing::Values(FieldMapKind::kWallPieces,
-                                           FieldMapKind::kPoints));
+INSTANTIATE_TEST_SUITE_P(
+    MapKinds, FieldStudyTest,
+    ::testing::Values(FieldMapKind::kWallPieces, FieldMapKind::kPoints),
+    [](const ::testing::TestParamInfo<FieldMapKind>& info) {
+      return info.param == FieldMapKind::kPoints ? "Points" : "WallPieces";
+    });
 
 TEST_P(FieldStudyTest, TwoSweepsGiveARowPerScenarioFiniteAndRight) {
   ExperimentOptions options;
