@@ -351,11 +351,16 @@ struct Piece {
 
 // Merges pieces of one straight wall that growing left apart (a wall
 // whose first line, from a dozen noisy points, turned away from its far
-// points): the shorter joins the longer when both its ends lie within
-// 'tolerance_m' of the longer's line and the gap between them along it is
-// at most the larger of their gap_m. Chords of a curve stay apart: the next
-// chord's far end leaves the line by several tolerances. Longest first, until
-// none merges.
+// points; a wall a crossing wall took a band of points from): the shorter
+// joins the longer when the gap between them along it is at most the
+// larger of their gap_m plus twice the tolerance (the band a crossing
+// wall takes), and the two are one line: both ends of the shorter within
+// 'tolerance_m' of the longer's line, or, for a piece too short for its
+// ends to say (its line is a fit of a few points), its centroid within
+// half the tolerance and the merged points' RMS distance from their line
+// within half the tolerance (1.5 sigma). Chords of a curve stay apart:
+// the next chord's far end leaves the line by several tolerances, and the
+// two bulge by more together. Longest first, until none merges.
 void MergeCollinear(std::vector<Piece>* pieces, double tolerance_m) {
   bool changed = true;
   while (changed) {
@@ -372,14 +377,27 @@ void MergeCollinear(std::vector<Piece>* pieces, double tolerance_m) {
         const Piece& small = (*pieces)[j];
         const Eigen::Vector2d a = small.End(small.t_min);
         const Eigen::Vector2d b = small.End(small.t_max);
-        if (std::abs(large.line.Distance(a)) > tolerance_m ||
-            std::abs(large.line.Distance(b)) > tolerance_m) {
-          continue;
-        }
         const double ta = large.line.Along(a), tb = large.line.Along(b);
         const double gap = std::max(std::min(ta, tb) - large.t_max,
                                     large.t_min - std::max(ta, tb));
-        if (gap > std::max(large.gap_m, small.gap_m)) continue;
+        if (gap > std::max(large.gap_m, small.gap_m) + 2.0 * tolerance_m) {
+          continue;
+        }
+        const bool ends_on_line =
+            std::abs(large.line.Distance(a)) <= tolerance_m &&
+            std::abs(large.line.Distance(b)) <= tolerance_m;
+        if (!ends_on_line) {
+          Moments merged = large.moments;
+          merged.count += small.moments.count;
+          merged.sum += small.moments.sum;
+          merged.sum_outer += small.moments.sum_outer;
+          const Eigen::Vector2d centroid =
+              small.moments.sum / small.moments.count;
+          if (std::abs(large.line.Distance(centroid)) > 0.5 * tolerance_m ||
+              std::sqrt(Fit(merged).across_m2) > 0.5 * tolerance_m) {
+            continue;
+          }
+        }
         const Eigen::Vector2d ends[4] = {large.End(large.t_min),
                                          large.End(large.t_max), a, b};
         large.gap_m = std::max(large.gap_m, small.gap_m);

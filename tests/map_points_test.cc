@@ -28,11 +28,14 @@ Map ShippedMap(const std::string& name) {
 std::vector<Eigen::Vector2d> Points(const Map& map, double per_metre,
                                     double noise_m, uint64_t seed) {
   std::vector<Eigen::Vector2d> points = map.Sample(per_metre).points;
+  if (noise_m == 0.0) return points;
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> noise(0.0, noise_m);
-  if (noise_m > 0.0) {
-    for (Eigen::Vector2d& p : points)
-      p += Eigen::Vector2d(noise(rng), noise(rng));
+  for (Eigen::Vector2d& p : points) {
+    // x first, then y: the order of two calls in one expression is the
+    // compiler's, and the points must be the same under gcc and clang.
+    const double dx = noise(rng);
+    p += Eigen::Vector2d(dx, noise(rng));
   }
   return points;
 }
