@@ -343,8 +343,9 @@ int RunCalibrate() {
     throw InputError(context.scans_path, 0, result.reason);
   }
   // Ambiguous and degenerate results are answers, said in the summary
-  // line, and exit 0; a fit that failed is not.
-  if (!result.converged || result.bad_fit) {
+  // line, and exit 0 (a degenerate one is reported not converged, with the
+  // components it cannot fix as the reason); a fit that failed is not.
+  if ((!result.converged && !result.degenerate) || result.bad_fit) {
     std::string why;
     if (!result.converged) why += result.reason + "; ";
     if (result.bad_fit) {

@@ -68,11 +68,7 @@ nlohmann::json CalibrationReport(const CalibrationResult& result,
     // The pose's components along the weakest direction are no estimates.
     report["unobservable"] = {obs.weakest(0), obs.weakest(1), obs.weakest(2)};
     report["unobservable_theta_scale_m"] = obs.length_m;
-    nlohmann::json unknown = nlohmann::json::array();
-    if (!std::isfinite(obs.bound_std.x_m)) unknown.push_back("x");
-    if (!std::isfinite(obs.bound_std.y_m)) unknown.push_back("y");
-    if (!std::isfinite(obs.bound_std.theta_rad)) unknown.push_back("theta_deg");
-    report["pose"]["unknown"] = unknown;
+    report["pose"]["unknown"] = UnknownComponents(obs);
   }
   report["notes"] = result.notes;
   nlohmann::json candidates = nlohmann::json::array();
@@ -138,7 +134,9 @@ std::string SummaryLine(const CalibrationResult& result) {
                 ScenarioName(result.scenario), result.method.c_str(),
                 result.pose.ToString().c_str(), result.rms_error_m * 1e3,
                 result.inliers, result.beams_used,
-                result.converged ? "converged" : "NOT CONVERGED",
+                result.converged    ? "converged"
+                : result.degenerate ? "not converged (degenerate)"
+                                    : "NOT CONVERGED",
                 result.runtime_s * 1e3);
   std::string text = line;
   if (result.covariance_valid) {

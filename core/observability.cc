@@ -181,4 +181,12 @@ Observability AnalyseInformation(const Eigen::Matrix3d& information,
   return result;
 }
 
+std::vector<std::string> UnknownComponents(const Observability& o) {
+  std::vector<std::string> unknown;
+  if (!std::isfinite(o.bound_std.x_m)) unknown.push_back("x");
+  if (!std::isfinite(o.bound_std.y_m)) unknown.push_back("y");
+  if (!std::isfinite(o.bound_std.theta_rad)) unknown.push_back("theta_deg");
+  return unknown;
+}
+
 }  // namespace lrfcal

@@ -7,6 +7,7 @@
 // localization").
 
 #include <Eigen/Core>
+#include <string>
 #include <vector>
 
 #include "core/map.h"
@@ -60,6 +61,10 @@ struct Observability {
 // one carries none that noise will not swamp: 1e-6 is a std a thousand
 // times the best-known direction's.
 constexpr double kRelativeInformationFloor = 1e-6;
+
+// The pose components with an infinite bound ("x", "y", "theta_deg", as
+// the report names them): empty unless 'o.degenerate'.
+std::vector<std::string> UnknownComponents(const Observability& o);
 
 // Eigen-analysis of 'information' (as RangeFisherInformation gives it)
 // with 'length_m' scaling theta (see Observability::length_m).

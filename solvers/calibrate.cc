@@ -564,6 +564,18 @@ CalibrationResult Calibrate(const MapIndex& index, const Scans& scans,
                                               result.preprocessed.angles_rad,
                                               result.preprocessed.num_returns);
   result.degenerate = result.observability.degenerate;
+  if (result.degenerate && result.converged) {
+    // The solver stopped, but at one of a line of poses that fit as well
+    // (all beams on one wall, a corridor with no end in view): the pose as
+    // a whole is not found, so the caller's 'converged' check must fail.
+    result.converged = false;
+    std::string unknown;
+    for (const std::string& name : UnknownComponents(result.observability)) {
+      unknown += (unknown.empty() ? "" : ", ") + name;
+    }
+    result.reason = "degenerate: the beams do not fix " + unknown +
+                    " (all returns on one wall, or on parallel walls only)";
+  }
   result.runtime_s = SecondsSince(start);
   return result;
 }

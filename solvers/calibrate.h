@@ -157,7 +157,8 @@ struct CalibrationResult {
   // 'pose' for the sensor model and the number of sweeps averaged, and the
   // weakest direction. 'degenerate' (a corridor with no end in view) means
   // 'observability.weakest' cannot be known at all: the pose's components
-  // along it are not estimates.
+  // along it are not estimates; 'converged' is then false and 'reason'
+  // names them.
   Observability observability;
   bool degenerate = false;
   int icp_iterations = 0;

@@ -99,7 +99,9 @@ SensorStatus StatusOf(const CalibrationResult& result, std::string* reason) {
     *reason = "no walls in view: " + result.reason;
     return SensorStatus::kFailed;
   }
-  if (!result.converged) {
+  // A degenerate fit is reported not converged (its pose is not whole),
+  // but it is an answer: status 'degenerate' below says what is unknown.
+  if (!result.converged && !result.degenerate) {
     *reason = "not converged: " + result.reason;
     return SensorStatus::kFailed;
   }

@@ -230,7 +230,12 @@ TEST(NetworkStatus, DegenerateAndAmbiguousAreAnswersWithTheirStatus) {
   r.bad_fit = true;
   EXPECT_EQ(StatusOf(r, &reason), SensorStatus::kFailed);
   EXPECT_NE(reason.find("bad fit"), std::string::npos) << reason;
+  // Calibrate reports a degenerate fit as not converged, with the reason.
+  r.bad_fit = false;
   r.converged = false;
+  r.reason = "degenerate: the beams do not fix x";
+  EXPECT_EQ(StatusOf(r, &reason), SensorStatus::kDegenerate);
+  r.degenerate = false;
   r.reason = "no convergence in 50 rounds";
   EXPECT_EQ(StatusOf(r, &reason), SensorStatus::kFailed);
   EXPECT_NE(reason.find("no convergence in 50 rounds"), std::string::npos);

@@ -214,6 +214,12 @@ TEST_F(NumericalGuardTest, AllBeamsOnOneWallSaysWhatIsUnknown) {
       Report(wall, scans, Guess(0.5, 2.8, -1.5), CalibrationOptions(), &r);
   EXPECT_TRUE(j["degenerate"].get<bool>()) << j.dump();
   EXPECT_EQ(j["pose"]["unknown"], nlohmann::json({"x"})) << j["pose"];
+  // Not converged, and the reason names what the beams cannot fix.
+  EXPECT_FALSE(j["converged"].get<bool>());
+  EXPECT_NE(j["reason"].get<std::string>().find("degenerate: the beams do "
+                                                "not fix x"),
+            std::string::npos)
+      << j["reason"];
   ExpectNoNaN(j, r);
 }
 

@@ -70,6 +70,8 @@ TEST(Uncertainty, CorridorIsReportedDegenerate) {
       Calibrate(index, Simulate(corridor, truth, model, {}), model,
                 FullGuess(Pose2(0.5, 0.05, 0.02) * truth), options);
   EXPECT_TRUE(r.degenerate);
+  EXPECT_FALSE(r.converged);
+  EXPECT_NE(r.reason.find("x"), std::string::npos) << r.reason;
   EXPECT_NEAR(std::abs(r.observability.weakest(0)), 1.0, 1e-6);
   // Across the corridor and in heading the pose is still right.
   EXPECT_NEAR(r.pose.y(), truth.y(), 0.02);

@@ -59,8 +59,9 @@
 //   radians, ToString()), 'converged' and 'reason', 'bad_fit' (the fit's
 //   error is over 10x the sensor's std: a bad guess or a wrong map),
 //   'rms_error_m', 'std' and 'covariance' (valid when 'covariance_valid'),
-//   'observability' (the Cramer-Rao bound) and 'degenerate' (a corridor: a
-//   direction that cannot be known), 'ambiguous' with every fitting pose in
+//   'observability' (the Cramer-Rao bound) and 'degenerate' (a corridor, or
+//   one wall: a direction that cannot be known; 'converged' is then false
+//   and 'reason' names the components), 'ambiguous' with every fitting pose in
 //   'candidates' (best first), 'scenario', 'method', 'notes', 'timings'.
 //
 // - CalibrateNetwork(index, sensors, options) -> NetworkResult: many
