@@ -119,11 +119,12 @@ test-asan: deps $(ASAN_BUILD_DIR)/CMakeCache.txt
 
 # make fuzz [FUZZ_SECONDS=N]: builds a libFuzzer target per file reader
 # (fuzz/; clang, ASan and UBSan, in ASAN_BUILD_DIR) and runs each for
-# FUZZ_SECONDS (default 30) from the example files; a crash fails it and
-# leaves its input in build-asan/fuzz/artifacts/ (fuzz/run.sh). Copy such
-# an input into fuzz/seeds/<name>/: ctest replays it from then on.
+# FUZZ_SECONDS (default 30), JOBS at a time, from the example files; a
+# crash fails it and leaves its input in build-asan/fuzz/artifacts/
+# (fuzz/run.sh). Copy such an input into fuzz/seeds/<name>/: ctest replays
+# it from then on.
 FUZZ_SECONDS ?= 30
 
 fuzz: deps $(ASAN_BUILD_DIR)/CMakeCache.txt
 	cmake --build $(ASAN_BUILD_DIR) --target lrfcal_fuzzers -j $(JOBS)
-	bash fuzz/run.sh $(ASAN_BUILD_DIR) $(FUZZ_SECONDS)
+	bash fuzz/run.sh $(ASAN_BUILD_DIR) $(FUZZ_SECONDS) $(JOBS)

@@ -1,8 +1,12 @@
 # One line per test executable: lrfcal_add_test(<name> <libraries...>) builds
 # <name>.cc, links the libraries and GoogleTest's main, and registers every
-# TEST with ctest.
+# TEST with ctest. The tests' own code is compiled at -O1 outside Debug: the
+# work they time and check runs in the libraries (at the build's level), and
+# -O3 on GoogleTest's expansions costs a third more compile time for
+# nothing (map_test.cc: 16.5 s at -O3, 12.2 s at -O1).
 function(lrfcal_add_test name)
   add_executable(${name} ${name}.cc)
+  target_compile_options(${name} PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O1>)
   target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
@@ -75,17 +79,33 @@ set_tests_properties(install_test PROPERTIES LABELS install TIMEOUT 300)
 lrfcal_add_test(report_test lrfcal_report)
 lrfcal_add_test(network_resume_test lrfcal_report)
 
-# Label heavy: tests that take minutes under ASan and add nothing it checks
-# that the others do not; make test-asan leaves them out (ctest -LE heavy),
-# make test runs them. The outliers study calibrates every kind, level and
-# loss of outliers on every pose set: 14 s in the Release build, 300 s
-# under ASan (a quarter of the ASan suite's time), in code that
-# calibrate_test and the other studies already run under ASan. The label
-# is set once gtest_discover_tests has defined the tests: an include file
-# ctest reads after theirs (set_tests_properties fails loudly if a test is
-# renamed).
+# Label heavy: tests that take half a minute or more under ASan (10-15 times
+# their Release time) and run no code that lighter tests do not also run
+# under ASan; make test-asan leaves them out (ctest -LE heavy) so that CI
+# (tests, ASan + UBSan, fuzzing) stays well under 30 minutes on 2 cores;
+# make test runs them. ASan seconds, as measured on a 2-core CI machine:
+# - the outliers study (300 s): every kind, level and loss of outliers on
+#   every pose set, in code calibrate_test and the other studies run;
+# - the field study on point maps (133 s): WallsFromPoints on clouds of
+#   200k points; map_points_test runs it on small ones, the wall-piece
+#   field study the same harness;
+# - 20 guesses off by the paper's magnitudes on each shipped map (49-59 s):
+#   the dispatcher's fallbacks, which the scenario tests on the same maps
+#   run;
+# - the Monte Carlo check of the reported std (53 s): the loop
+#   MonteCarloStudy runs;
+# - the default loss against an unmapped box (53 s): the losses
+#   RefinerTest runs on the same box, and the dispatcher's fallbacks.
+# The label is set once gtest_discover_tests has defined the tests: an
+# include file ctest reads after theirs (set_tests_properties fails loudly
+# if a test is renamed).
 set(LRFCAL_HEAVY_TESTS
-  OutliersStudy.EveryKindLevelAndLossHasFiniteRowsAndSuccessCounted)
+  OutliersStudy.EveryKindLevelAndLossHasFiniteRowsAndSuccessCounted
+  MapKinds/FieldStudyTest.TwoSweepsGiveARowPerScenarioFiniteAndRight/Points
+  Maps/ShippedMapTest.GuessesOffByPaperMagnitudesConvergeOrSayTheyDidNot/asymmetric
+  Maps/ShippedMapTest.GuessesOffByPaperMagnitudesConvergeOrSayTheyDidNot/iter_basement
+  Uncertainty.ReportedStdMatchesMonteCarloAndTheBound
+  Calibrate.DefaultLossIgnoresAThirdOfTheBeamsOnAnUnmappedBox)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/heavy_labels.cmake
   "set_tests_properties(${LRFCAL_HEAVY_TESTS} PROPERTIES LABELS heavy)\n")
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
