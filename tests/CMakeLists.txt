@@ -8,7 +8,10 @@ function(lrfcal_add_test name)
   add_executable(${name} ${name}.cc)
   target_compile_options(${name} PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O1>)
   target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  # NO_PRETTY_VALUES: a parametrized test is named by its name generator
+  # (Suite.Test/Name), without CMake 3.25's "  # GetParam() = ..." tail,
+  # so that it can be named below and with ctest -R.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
 endfunction()
 include(GoogleTest)
 lrfcal_add_test(pose2_test lrfcal_core)
@@ -97,8 +100,8 @@ lrfcal_add_test(network_resume_test lrfcal_report)
 # - the default loss against an unmapped box (53 s): the losses
 #   RefinerTest runs on the same box, and the dispatcher's fallbacks.
 # The label is set once gtest_discover_tests has defined the tests: an
-# include file ctest reads after theirs (set_tests_properties fails loudly
-# if a test is renamed).
+# include file ctest reads after theirs. ctest ignores a name there that
+# matches no test, so heavy_labels_test checks that every name labels one.
 set(LRFCAL_HEAVY_TESTS
   OutliersStudy.EveryKindLevelAndLossHasFiniteRowsAndSuccessCounted
   MapKinds/FieldStudyTest.TwoSweepsGiveARowPerScenarioFiniteAndRight/Points
@@ -110,3 +113,9 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/heavy_labels.cmake
   "set_tests_properties(${LRFCAL_HEAVY_TESTS} PROPERTIES LABELS heavy)\n")
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
   ${CMAKE_CURRENT_BINARY_DIR}/heavy_labels.cmake)
+list(LENGTH LRFCAL_HEAVY_TESTS LRFCAL_NUM_HEAVY_TESTS)
+add_test(NAME heavy_labels_test
+  COMMAND ${CMAKE_CTEST_COMMAND} -N -L heavy
+  WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+set_tests_properties(heavy_labels_test PROPERTIES
+  PASS_REGULAR_EXPRESSION "Total Tests: ${LRFCAL_NUM_HEAVY_TESTS}\n")
