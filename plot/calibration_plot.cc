@@ -172,7 +172,9 @@ Plot PlotCalibration(const Map& map, const CalibrationResult& result,
     std::string text = "estimate " + result.pose.ToString() + ": scenario " +
                        ScenarioName(result.scenario) + " by " + result.method +
                        Format(", e_pp %.1f mm, ", result.rms_error_m * 1e3) +
-                       (result.converged ? "converged" : "NOT converged");
+                       (result.converged    ? "converged"
+                        : result.degenerate ? "not converged (degenerate)"
+                                            : "NOT converged");
     plot.AddLegend(LegendSymbol::kArrow, colours.estimate, text);
   }
 
@@ -294,7 +296,8 @@ Plot PlotCalibration(const Map& map, const CalibrationResult& result,
                           "%.2f, %.2f) [x, y, theta]",
                           w(0), w(1), w(2)));
   }
-  if (!result.converged) {
+  // A degenerate fit is not converged for that reason, said just above.
+  if (!result.converged && !result.degenerate) {
     plot.AddLegend(LegendSymbol::kNone, colours.outlier,
                    "NOT CONVERGED: " + result.reason);
   }
