@@ -67,6 +67,15 @@ DEFINE_double(x, 0.0, "calibrate: guessed x (m); leave out if unknown.");
 DEFINE_double(y, 0.0, "calibrate: guessed y (m); leave out if unknown.");
 DEFINE_double(theta_deg, 0.0,
               "calibrate: guessed heading (deg); leave out if unknown.");
+DEFINE_string(guess_std, "2,10",
+              "calibrate: how far off the guess may be, one std: POS_M,"
+              "THETA_DEG. A pose outside the guess's 99% region wins only on "
+              "a decisive fit, and is then flagged ambiguous.");
+DEFINE_double(map_std_m, 0.0,
+              "calibrate: how far the map's walls may lie from the real ones "
+              "(m, one std). Default: a grid map's from its cell size, a map "
+              "of points' from their scatter, a drawing (CSV, DXF) 0, taken "
+              "as built.");
 DEFINE_string(loss, "trimmed",
               "calibrate: robust loss: trimmed, huber, cauchy, or none (the "
               "paper's method end to end: plain ICP, plain least squares; "
@@ -208,6 +217,29 @@ Pose2 ParsePoseFlag(const std::string& name, const std::string& text) {
   return Pose2(v[0], v[1], DegToRad(v[2]));
 }
 
+// --guess_std's "POS_M,THETA_DEG" into 'guess'.
+void ParseGuessStd(const std::string& text, InitialGuess* guess) {
+  std::stringstream in(text);
+  std::vector<double> v;
+  std::string part;
+  while (std::getline(in, part, ',')) {
+    double value;
+    if (!internal::ParseDouble(part, &value) || !std::isfinite(value) ||
+        !(value > 0.0)) {
+      FlagError("guess_std", "'" + part +
+                                 "' is not a positive number (want "
+                                 "POS_M,THETA_DEG)");
+    }
+    v.push_back(value);
+  }
+  if (v.size() != 2) {
+    FlagError("guess_std",
+              "want two positive numbers POS_M,THETA_DEG, got '" + text + "'");
+  }
+  guess->position_std_m = v[0];
+  guess->heading_std_rad = DegToRad(v[1]);
+}
+
 int RunSimulate() {
   const std::string map_path = RequiredFlag("map", FLAGS_map);
   const std::string out_path = RequiredFlag("out", FLAGS_out);
@@ -257,6 +289,7 @@ int RunCalibrate() {
   if (FlagGiven("y")) context.guess.y = FLAGS_y;
   if (FlagGiven("theta_deg"))
     context.guess.theta_rad = DegToRad(FLAGS_theta_deg);
+  ParseGuessStd(FLAGS_guess_std, &context.guess);
   if (FLAGS_truth.size()) context.truth = ParsePoseFlag("truth", FLAGS_truth);
   // A plot format is checked before the calibration runs, not after.
   if (!FLAGS_plot.empty()) PlotFormatOf(FLAGS_plot);
@@ -298,6 +331,12 @@ int RunCalibrate() {
                    fraction >= 1.0 ? "\n" : "");
     };
   }
+  if (FlagGiven("map_std_m")) {
+    if (!(FLAGS_map_std_m >= 0.0 && FLAGS_map_std_m < 1e3)) {
+      FlagError("map_std_m", "must be a number of metres >= 0");
+    }
+    options.map_std_m = FLAGS_map_std_m;
+  }
   options.map_index.points_per_metre = FLAGS_points_per_metre;
   std::string error;
   if (!options.IsValid(&error)) FlagError("points_per_metre", error);
@@ -338,27 +377,20 @@ int RunCalibrate() {
   }
   if (!FLAGS_out.empty()) std::printf("  report    %s\n", FLAGS_out.c_str());
   if (!FLAGS_plot.empty()) std::printf("  plot      %s\n", FLAGS_plot.c_str());
-  if (result.beams_used < 3 || result.inliers < 3) {
-    // No walls in view is unusable input, not a pose.
-    throw InputError(context.scans_path, 0, result.reason);
+  switch (result.status) {
+    case CalibrationStatus::kOk:
+      return kExitOk;
+    case CalibrationStatus::kNoWallsInView:
+      // No walls in view is unusable input, not a pose.
+      throw InputError(context.scans_path, 0, result.reason);
+    default:
+      // A pose, but not one to use as it stands: the summary line and the
+      // report say why (ambiguous, degenerate, bad fit, not converged).
+      std::fprintf(stderr,
+                   "lrfcal: warning: do not use this pose as it is: %s\n",
+                   result.reason.c_str());
+      return kExitUntrusted;
   }
-  // Ambiguous and degenerate results are answers, said in the summary
-  // line, and exit 0 (a degenerate one is reported not converged, with the
-  // components it cannot fix as the reason); a fit that failed is not.
-  if ((!result.converged && !result.degenerate) || result.bad_fit) {
-    std::string why;
-    if (!result.converged) why += result.reason + "; ";
-    if (result.bad_fit) {
-      why +=
-          "the fit's error is over 10x the sensor's std (a bad guess, or the "
-          "map does not match); ";
-    }
-    why.resize(why.size() - 2);
-    std::fprintf(stderr, "lrfcal: warning: do not trust this pose: %s\n",
-                 why.c_str());
-    return kExitUntrusted;
-  }
-  return kExitOk;
 }
 
 // Every sensor of a network, several at once. A sensor that fails is a
@@ -393,8 +425,7 @@ int RunNetwork() {
   // A guess in another frame or unit is the config's mistake, found before
   // any sensor runs.
   for (size_t i = 0; i < config.sensors.size(); ++i) {
-    const std::string outside = GuessOutsideMap(
-        map, config.sensors[i].guess, config.options.position_uncertainty_m);
+    const std::string outside = GuessOutsideMap(map, config.sensors[i].guess);
     if (!outside.empty()) {
       throw InputError(
           config.path, config.sensor_lines[i],
@@ -752,8 +783,10 @@ void PrintUsage() {
     std::printf("  %-10s %s\n", c.name, c.summary);
   std::printf(
       "\n'lrfcal <command> --help' lists a command's flags.\n"
-      "exit codes: 0 a pose (read its ambiguous/degenerate flags); 1 ran, but "
-      "the fit failed; 2 bad input. network: 0 once every sensor ran (each "
+      "exit codes: 0 a pose to use (status ok); 1 ran, but the pose is not "
+      "to be used as it is (status ambiguous, degenerate, bad_fit or "
+      "not_converged, said on stderr); 2 bad input (no walls in view too). "
+      "network: 0 once every sensor ran (each "
       "has its status), 2 when its config or map is unusable (or --resume "
       "meets another network's report), 130 when SIGINT or SIGTERM stopped "
       "it (the report has what finished).\n");

@@ -1,6 +1,7 @@
 #include "apps/network_config.h"
 
 #include <cctype>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -61,7 +62,7 @@ InitialGuess ParseGuess(const internal::YamlMap& guess) {
 NetworkConfig ParseNetworkConfig(std::istream& in,
                                  const std::string& file_name) {
   const internal::YamlMap yaml(in, file_name);
-  yaml.CheckKeys({"map", "sensors", "loss", "method"});
+  yaml.CheckKeys({"map", "sensors", "loss", "method", "map_std_m"});
   const std::filesystem::path dir =
       std::filesystem::path(file_name).parent_path();
   NetworkConfig config;
@@ -69,9 +70,20 @@ NetworkConfig ParseNetworkConfig(std::istream& in,
   config.map_path = PathValue(yaml, "map", dir);
   if (yaml.Has("loss")) {
     const std::string loss = yaml.Text("loss");
-    if (!ParseLoss(loss, &config.options.refiner.loss)) {
-      yaml.Fail("loss", "'" + loss + "' is not one of huber, cauchy, none");
+    LossType type;
+    if (!ParseLoss(loss, &type)) {
+      yaml.Fail("loss",
+                "'" + loss + "' is not one of trimmed, huber, cauchy, none");
     }
+    // As calibrate --loss does: 'none' is the paper's method end to end.
+    UseLoss(type, &config.options);
+  }
+  if (yaml.Has("map_std_m")) {
+    const double map_std_m = yaml.Number("map_std_m");
+    if (!(map_std_m >= 0.0 && map_std_m < 1e3)) {
+      yaml.Fail("map_std_m", "must be a number of metres >= 0");
+    }
+    config.options.map_std_m = map_std_m;
   }
   if (yaml.Has("method")) {
     const std::string method = yaml.Text("method");
@@ -86,7 +98,7 @@ NetworkConfig ParseNetworkConfig(std::istream& in,
   if (entries.empty()) yaml.Fail("sensors", "lists no sensor");
   std::map<std::string, int> lines_by_name;
   for (const internal::YamlMap& entry : entries) {
-    entry.CheckKeys({"name", "scans", "model", "guess"});
+    entry.CheckKeys({"name", "scans", "model", "guess", "guess_std"});
     NetworkSensor sensor;
     sensor.name = entry.Text("name");
     if (!IsValidName(sensor.name)) {
@@ -116,6 +128,16 @@ NetworkConfig ParseNetworkConfig(std::istream& in,
       sensor.model_name = model;
     }
     if (entry.Has("guess")) sensor.guess = ParseGuess(entry.Mapping("guess"));
+    if (entry.Has("guess_std")) {
+      const std::vector<double> std = entry.Numbers("guess_std", 2);
+      if (!(std[0] > 0.0 && std[1] > 0.0 && std::isfinite(std[0]) &&
+            std::isfinite(std[1]))) {
+        entry.Fail("guess_std",
+                   "wants two positive numbers [POSITION_M, THETA_DEG]");
+      }
+      sensor.guess.position_std_m = std[0];
+      sensor.guess.heading_std_rad = DegToRad(std[1]);
+    }
     const std::string missing =
         MissingGuessFor(config.options.method, sensor.guess);
     if (!missing.empty()) {

@@ -18,19 +18,21 @@ struct NetworkConfig {
   // a YAML path.
   std::vector<NetworkSensor> sensors;
   std::vector<int> sensor_lines;  // where each sensor's entry starts
-  // Defaults but for 'refiner.loss' and 'method', from the file.
+  // Defaults but for the loss, 'method' and 'map_std_m', from the file.
   CalibrationOptions options;
 };
 
 // Reads a network config (YAML):
 //   map: ../maps/asymmetric.csv     # relative to the YAML file's folder
-//   loss: huber                     # optional: huber, cauchy, none
+//   loss: huber                     # optional: trimmed, huber, cauchy, none
 //   method: auto                    # optional: as calibrate's --method
+//   map_std_m: 0.02                 # optional: as calibrate's --map_std_m
 //   sensors:
 //     - name: north                 # unique; letters, digits, _ - .
 //       scans: north.csv            # relative to the YAML file's folder
 //       model: sim180               # built-in, or a model YAML (relative)
 //       guess: {x: 75, y: 0, theta_deg: 90}  # optional, any of the three
+//       guess_std: [2, 10]          # optional: metres, degrees (default)
 // Paths are resolved against the folder of 'file_name'. A syntax error, an
 // unknown, missing or repeated key, a duplicate sensor name, a value that
 // is not a number or not one of the choices, an unknown built-in model, or

@@ -67,6 +67,9 @@ nlohmann::json SensorEntry(const NetworkConfig& config,
                        {"sensor", sensor.model_name}};
   }
   entry["name"] = s.name;
+  // The calibration's own verdict, beside the sensor's (which adds failed
+  // and not_run).
+  if (entry.contains("status")) entry["calibration_status"] = entry["status"];
   entry["status"] = SensorStatusName(s.status);
   // A failed sensor's reason says why it failed; any other keeps the fit's
   // (why it converged), as calibrate's report has it.

@@ -249,6 +249,18 @@ NetworkSensorResult ResultFromEntry(const nlohmann::json& entry,
   r.bad_fit = entry.value("bad_fit", false);
   r.ambiguous = entry.value("ambiguous", false);
   r.degenerate = entry.value("degenerate", false);
+  const std::string status = entry.value("calibration_status", "");
+  for (CalibrationStatus c :
+       {CalibrationStatus::kOk, CalibrationStatus::kAmbiguous,
+        CalibrationStatus::kDegenerate, CalibrationStatus::kBadFit,
+        CalibrationStatus::kNotConverged, CalibrationStatus::kNoWallsInView}) {
+    if (status == StatusName(c)) r.status = c;
+  }
+  if (entry.contains("noise")) {
+    r.noise.model_m = Number(entry["noise"]["model_m"]);
+    r.noise.map_m = Number(entry["noise"]["map_m"]);
+    r.noise.estimated_m = Number(entry["noise"]["estimated_m"]);
+  }
   r.covariance_valid = entry["covariance"].is_object();
   if (r.covariance_valid) {
     const nlohmann::json& rows = entry["covariance"]["matrix"];

@@ -41,8 +41,14 @@ nlohmann::json CalibrationReport(const CalibrationResult& result,
   report["method"] = result.method;
   // Eq. 1 reported as its root, the RMS distance to the walls, in mm.
   report["e_pp_mm"] = result.rms_error_m * 1e3;
+  // The verdict, and why; the flags below are its facts.
+  report["status"] = StatusName(result.status);
+  report["usable"] = result.IsUsable();
   report["converged"] = result.converged;
   report["reason"] = result.reason;
+  report["noise"] = {{"model_m", result.noise.model_m},
+                     {"map_m", result.noise.map_m},
+                     {"estimated_m", result.noise.estimated_m}};
   report["bad_fit"] = result.bad_fit;
   report["ambiguous"] = result.ambiguous;
   // How sure the fit is, and how sure anyone could be (the Cramer-Rao bound
@@ -101,7 +107,10 @@ nlohmann::json CalibrationReport(const CalibrationResult& result,
   report["guess"] = {
       {"x", OptionalJson(context.guess.x, 1.0)},
       {"y", OptionalJson(context.guess.y, 1.0)},
-      {"theta_deg", OptionalJson(context.guess.theta_rad, 180.0 / M_PI)}};
+      {"theta_deg", OptionalJson(context.guess.theta_rad, 180.0 / M_PI)},
+      {"std",
+       {{"position_m", context.guess.position_std_m},
+        {"theta_deg", RadToDeg(context.guess.heading_std_rad)}}}};
   report["inputs"] = {{"map", context.map_path},
                       {"scans", context.scans_path},
                       {"sensor", context.sensor}};
@@ -156,6 +165,11 @@ std::string SummaryLine(const CalibrationResult& result) {
   if (result.ambiguous) {
     text += "; AMBIGUOUS: another pose fits as well (see the candidates)";
   }
+  if (result.bad_fit) text += "; BAD FIT";
+  std::snprintf(line, sizeof(line), "; noise %.1f mm (expected %.1f mm)",
+                result.noise.estimated_m * 1e3, result.noise.ExpectedM() * 1e3);
+  text += line;
+  text += std::string("; status ") + StatusName(result.status);
   return text;
 }
 

@@ -41,6 +41,11 @@ Map::Map(std::vector<Segment> segments) : segments_(std::move(segments)) {
   }
 }
 
+void Map::set_std_m(double std_m) {
+  CHECK(std::isfinite(std_m) && std_m >= 0.0) << std_m;
+  std_m_ = std_m;
+}
+
 double Map::TotalLength() const {
   double total = 0.0;
   for (const Segment& s : segments_) total += s.Length();
@@ -161,9 +166,14 @@ Map ParseMap(std::istream& in, const std::string& file_name,
     walls.Add(extracted[i].a, extracted[i].b,
               file_name + ": extracted wall " + std::to_string(i + 1));
   }
-  return walls.Finish(": its " + std::to_string(stats.points) +
-                      " points make no straight wall of " +
-                      std::to_string(PointMapOptions().min_points) + " points");
+  Map map =
+      walls.Finish(": its " + std::to_string(stats.points) +
+                   " points make no straight wall of " +
+                   std::to_string(PointMapOptions().min_points) + " points");
+  // The walls are fitted through points scattered about them by this much
+  // (the tolerance is three times the median scatter, map_points.h).
+  map.set_std_m(stats.tolerance_m / 3.0);
+  return map;
 }
 
 namespace {

@@ -54,6 +54,12 @@ class Map {
   bool empty() const { return segments_.empty(); }
   Bounds bounds() const { return bounds_; }
   double TotalLength() const;
+  // How far the walls may lie from the real ones (one std, metres), as the
+  // map's own source knows it: an occupancy grid from its cell size, a map
+  // of points from their scatter; 0 when the source does not say (a vector
+  // drawing), and the calibration's MapStd option decides.
+  double std_m() const { return std_m_; }
+  void set_std_m(double std_m);
 
   // Points along every wall, end points included, at most 1/'points_per_metre'
   // apart (the paper converts its maps at 50 points per metre).
@@ -66,6 +72,7 @@ class Map {
  private:
   std::vector<Segment> segments_;
   Bounds bounds_;
+  double std_m_ = 0.0;
 };
 
 // How LoadMap reads a CAD drawing (.dxf).

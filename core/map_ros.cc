@@ -295,7 +295,13 @@ Map WallsFromGrid(const OccupancyGrid& grid, const std::string& file_name,
                               " isolated occupied cells skipped (no occupied "
                               "neighbour to make a wall with)");
   }
-  return walls.Finish(" (no two neighbouring occupied cells)");
+  Map map = walls.Finish(" (no two neighbouring occupied cells)");
+  // A wall runs through the centres of its edge cells while its face, where
+  // a beam ends, lies anywhere in the cell, half a cell nearer the sensor on
+  // average: uniform over one cell about a point half a cell off, an RMS of
+  // sqrt(r^2/12 + r^2/4) = r/sqrt(3).
+  map.set_std_m(grid.resolution_m / std::sqrt(3.0));
+  return map;
 }
 
 Map ParseRosMap(std::istream& yaml_in, const std::string& yaml_path,

@@ -49,7 +49,7 @@ ExperimentReport MonteCarloStudy(const ExperimentOptions& options) {
         const PoseError e = ComparePoses(truth, r.pose);
         const bool ok = IsRight(truth, r);
         right += ok;
-        flagged += !ok && (r.ambiguous || r.bad_fit || !r.converged);
+        flagged += !ok && !r.IsUsable();
         error_mm.push_back(e.position_m * 1e3);
         error_deg.push_back(RadToDeg(e.heading_rad));
         ms.push_back(r.runtime_s * 1e3);

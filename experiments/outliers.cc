@@ -309,7 +309,7 @@ struct Outcome {
   double position_mm = 0.0;
   double heading_deg = 0.0;
   bool right = false;
-  bool flagged = false;  // bad_fit or not converged
+  bool flagged = false;  // not usable (CalibrationResult::IsUsable)
   double runtime_ms = 0.0;
 };
 
@@ -409,7 +409,7 @@ Trial RunTrial(const ShippedMap& shipped, const PoseSet& set, int set_index,
         o.position_mm = e.position_m * 1e3;
         o.heading_deg = RadToDeg(e.heading_rad);
         o.right = IsRight(truth, r);
-        o.flagged = r.bad_fit || !r.converged;
+        o.flagged = !r.IsUsable();
         o.runtime_ms = r.runtime_s * 1e3;
         trial.outcomes[l][k].push_back(o);
       }

@@ -90,7 +90,7 @@ Timing TimeScenarios(const MapIndex& index, const SensorModel& model,
     d_ms.push_back(d.runtime_s * 1e3);
     const bool right = IsRight(truth, d);
     d_right += right;
-    d_flagged += !right && (d.ambiguous || d.bad_fit || !d.converged);
+    d_flagged += !right && !d.IsUsable();
   }
   return {Percentile(a_ms, 0.5), Percentile(d_ms, 0.5), d_right, d_flagged};
 }

@@ -166,7 +166,7 @@ int Run() {
         const PoseError e = ComparePoses(truth, r.pose);
         Outcome o;
         o.right = e.position_m < 0.02 && e.heading_rad < DegToRad(0.2);
-        o.flagged = !o.right && (r.ambiguous || r.bad_fit || !r.converged);
+        o.flagged = !o.right && !r.IsUsable();
         if (o.flagged && r.ambiguous) {
           for (const RefinedCandidate& c : r.candidates) {
             const PoseError ce = ComparePoses(truth, c.pose);

@@ -303,8 +303,12 @@ Plot PlotCalibration(const Map& map, const CalibrationResult& result,
   }
   if (result.bad_fit) {
     plot.AddLegend(LegendSymbol::kNone, colours.outlier,
-                   "BAD FIT: do not trust this pose (e_pp over 10x the "
-                   "sensor's std, or too few beams on walls)");
+                   "BAD FIT: do not trust this pose (" + result.reason + ")");
+  }
+  if (!result.IsUsable()) {
+    plot.AddLegend(LegendSymbol::kNone, colours.outlier,
+                   std::string("status ") + StatusName(result.status) +
+                       ": not a pose to use as it is");
   }
   for (const std::string& note : result.notes) {
     plot.AddLegend(LegendSymbol::kNone, Rgb{0.35, 0.35, 0.35}, "note: " + note);

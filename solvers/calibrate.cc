@@ -66,11 +66,92 @@ bool HasRival(const RefinedCandidate& best,
               const SensorModel& model) {
   const double distinct_m = std::max(0.5, 5.0 * model.std_m);
   for (const RefinedCandidate& c : candidates) {
+    // A look-alike far outside the guess is no rival of a fit inside it
+    // (Choose says when one outside wins).
+    if (!c.inside_guess) continue;
     const PoseError e = ComparePoses(best.pose, c.pose);
     if (e.position_m <= distinct_m && e.heading_rad <= DegToRad(5.0)) continue;
     return c.score <= best.score + 3.0 * best.score_standard_error;
   }
   return false;
+}
+
+// chi-square's 99% points for 1, 2 and 3 degrees of freedom: the guess's
+// 99% region in its stds, squared.
+constexpr double kChiSquare99[] = {6.635, 9.210, 11.345};
+// A candidate outside the guess's region beats the best inside it only by
+// this many standard errors of the score difference: 3.09 is the one-sided
+// 0.1% point of the standard normal, "decisive" (a look-alike place that
+// fits a little better by chance does not move the sensor).
+constexpr double kDecisiveZ = 3.09;
+
+// The guess's squared distance of 'pose' in its stds (RefinedCandidate::
+// guess_distance2) and the number of parts given.
+double GuessDistance2(const InitialGuess& guess, const Pose2& pose, int* dof) {
+  double d2 = 0.0;
+  *dof = 0;
+  if (guess.x && guess.y) {
+    d2 += (pose.translation() - Eigen::Vector2d(*guess.x, *guess.y))
+              .squaredNorm() /
+          (guess.position_std_m * guess.position_std_m);
+    *dof += 2;
+  }
+  if (guess.theta_rad) {
+    const double e = NormalizeAngle(pose.theta() - *guess.theta_rad);
+    d2 += e * e / (guess.heading_std_rad * guess.heading_std_rad);
+    *dof += 1;
+  }
+  return d2;
+}
+
+// The winner among 'candidates' (best first, non-empty) given the guess: the
+// best-scoring one inside the guess's 99% region, unless one outside it
+// scores better by kDecisiveZ standard errors (or none is inside); '*far'
+// then says why it is flagged. Scenario D has every candidate inside.
+size_t Choose(const std::vector<RefinedCandidate>& candidates,
+              std::string* far) {
+  far->clear();
+  size_t inside = candidates.size();
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    if (candidates[i].inside_guess) {
+      inside = i;
+      break;
+    }
+  }
+  if (inside == 0) return 0;
+  const RefinedCandidate& best = candidates[0];
+  char text[300];
+  if (inside == candidates.size()) {
+    std::snprintf(text, sizeof(text),
+                  "no fit lies inside the guess's 99%% region; the best is "
+                  "%.1f stds from the guess",
+                  std::sqrt(best.guess_distance2));
+    *far = text;
+    return 0;
+  }
+  const RefinedCandidate& near = candidates[inside];
+  const double margin = kDecisiveZ * std::hypot(near.score_standard_error,
+                                                best.score_standard_error);
+  if (near.score - best.score <= margin) return inside;
+  std::snprintf(text, sizeof(text),
+                "the best fit lies %.1f stds from the guess, outside its 99%% "
+                "region, and beats the best fit inside it (%.1f stds) "
+                "decisively: a moved sensor or a look-alike place",
+                std::sqrt(best.guess_distance2),
+                std::sqrt(near.guess_distance2));
+  *far = text;
+  return 0;
+}
+
+// Refined candidates, best first, the winner (Choose) moved to the front.
+std::vector<RefinedCandidate> WinnerFirst(
+    std::vector<RefinedCandidate> candidates, std::string* far) {
+  candidates = BestFirst(std::move(candidates));
+  if (candidates.empty()) return candidates;
+  const size_t winner = Choose(candidates, far);
+  std::rotate(candidates.begin(), candidates.begin() + winner,
+              candidates.begin() + winner + 1);
+  return candidates;
 }
 
 // Runs the calibration stages for one sensor; one object per Calibrate call.
@@ -87,7 +168,9 @@ class Dispatcher {
         points_(points),
         sigmas_(sigmas),
         result_(result),
-        truncation_m_(options.truncation_sigmas * model.std_m) {}
+        map_std_m_(options.map_std_m.value_or(index.map().std_m())),
+        truncation_m_(options.truncation_sigmas *
+                      std::hypot(model.std_m, map_std_m_)) {}
 
   // Initial candidates of 'step', scored, best first.
   std::vector<Candidate> Propose(const Step& step) {
@@ -136,7 +219,7 @@ class Dispatcher {
         candidates = SweepHeadings(points_, index_, position, sweep);
         GridSearchOptions grid = GridOptions();
         grid.window.center = position;
-        grid.window.radius_m = options_.position_uncertainty_m;
+        grid.window.radius_m = kGuessSearchSigmas * guess_.position_std_m;
         const std::vector<Candidate> nearby =
             GridIcpSearch(points_, index_, grid);
         candidates.insert(candidates.end(), nearby.begin(), nearby.end());
@@ -174,7 +257,7 @@ class Dispatcher {
         // A partial guess narrows the search as it does the others'.
         if (step.use_guess && guess_.x && guess_.y) {
           bnb.window.center = Eigen::Vector2d(*guess_.x, *guess_.y);
-          bnb.window.radius_m = options_.position_uncertainty_m;
+          bnb.window.radius_m = kGuessSearchSigmas * guess_.position_std_m;
         }
         if (step.use_guess && guess_.theta_rad) {
           bnb.window.heading_rad = *guess_.theta_rad;
@@ -209,6 +292,7 @@ class Dispatcher {
     refiner.angular_std_rad =
         model_.angular_std_rad /
         std::sqrt(std::max(1, result_->preprocessed.num_sweeps));
+    refiner.map_std_m = map_std_m_;
     for (int i = 0; i < n; ++i) {
       // A proposal that leaves over half the beams at the cap, and scores
       // over 4x the best, is another place, not a rival: not worth a
@@ -239,6 +323,10 @@ class Dispatcher {
           static_cast<double>(stats.through_walls) / points_.size();
       c.method = candidates[i].method;
       c.inlier_fraction = static_cast<double>(refined.inliers) / points_.size();
+      int dof = 0;
+      c.guess_distance2 = GuessDistance2(guess_, c.pose, &dof);
+      c.inside_guess = dof == 0 || c.guess_distance2 <= kChiSquare99[dof - 1];
+      c.refinement = refined;
       // An initialiser that refines onto a pose an earlier one found adds
       // nothing: the first keeps the credit (scenario A's ICP, not the
       // search that verified it).
@@ -251,10 +339,7 @@ class Dispatcher {
                       });
       if (known) continue;
       result_->candidates.push_back(c);
-      if (c.score < best.score) {
-        best = c;
-        best_refinement_ = refined;
-      }
+      if (c.score < best.score) best = c;
     }
     result_->timings.push_back({"refine", SecondsSince(start)});
     return best;
@@ -270,8 +355,6 @@ class Dispatcher {
     return grid;
   }
 
-  const RefinerResult& best_refinement() const { return best_refinement_; }
-
   // options.icp with the beams' median range std as its trimming floor.
   IcpOptions FinalIcp() const {
     IcpOptions icp = options_.icp;
@@ -284,15 +367,60 @@ class Dispatcher {
     return icp;
   }
 
-  // The paper's test (e_pp over 'bad_fit_factor' stds).
-  bool BadFit(const RefinedCandidate& c) const {
-    return c.rms_error_m > options_.bad_fit_factor * model_.std_m;
+  double map_std_m() const { return map_std_m_; }
+
+  // What a right fit's residuals show (NoiseModel::ExpectedM) for the
+  // beams as averaged: their median range std and the map's.
+  double ExpectedNoiseM() const {
+    return std::hypot(MedianBeamStdM(), map_std_m_);
   }
-  // Worth trying the next initialiser for: the paper's test, or too few
-  // beams explained (near a wall, and not seen through another).
-  bool Suspect(const RefinedCandidate& c) const {
-    return BadFit(c) || c.inlier_fraction - c.through_wall_fraction <
-                            options_.min_inlier_fraction;
+  double MedianBeamStdM() const {
+    std::vector<double> sigmas = sigmas_;
+    auto middle = sigmas.begin() + sigmas.size() / 2;
+    std::nth_element(sigmas.begin(), middle, sigmas.end());
+    return *middle;
+  }
+
+  // Replaces the paper's test (e_pp over all beams above 10 stds, which
+  // every person and cupboard in view trips): the map does not match at
+  // 'c' when fewer than half the beams end within 3 expected stds of a wall
+  // (beyond the trimmed estimators' breakdown point: the fit is then
+  // decided by what it chose to ignore), or when the residuals it fitted
+  // are over twice the expected noise (their mean square 4 times the
+  // expected: chi-square with 3 degrees of freedom exceeds 3 x 4 with
+  // probability 0.7%, fewer with more beams, so a right fit trips it under
+  // 1% of the time even with the fewest beams that fix a pose).
+  std::string BadFitReason(const RefinedCandidate& c) const {
+    char text[300];
+    if (c.inlier_fraction < 0.5) {
+      std::snprintf(text, sizeof(text),
+                    "bad fit: %.0f%% of the beams end within 3 expected stds "
+                    "(%.0f mm) of a wall, fewer than half: the map does not "
+                    "match here",
+                    100.0 * c.inlier_fraction, 3e3 * ExpectedNoiseM());
+      return text;
+    }
+    if (c.refinement.inlier_rms_m > 2.0 * ExpectedNoiseM()) {
+      std::snprintf(text, sizeof(text),
+                    "bad fit: the fitted beams' RMS distance to the walls is "
+                    "%.0f mm, over twice the %.0f mm the sensor and the map "
+                    "explain",
+                    1e3 * c.refinement.inlier_rms_m, 1e3 * ExpectedNoiseM());
+      return text;
+    }
+    return "";
+  }
+  bool BadFit(const RefinedCandidate& c) const {
+    return !BadFitReason(c).empty();
+  }
+  // Measurably worse than its noise: the fitted beams' mean square over the
+  // expected exceeds 1 by more than 2.33 of its standard errors (sqrt(2 /
+  // n), chi-square; one-sided 1%). Not bad, but a fit scenario D does not
+  // take without the global search.
+  bool MeasurablyWorse(const RefinedCandidate& c) const {
+    const int n = std::max(1, c.refinement.fitted);
+    return BadFit(c) ||
+           c.refinement.inlier_mean_z2 > 1.0 + 2.326 * std::sqrt(2.0 / n);
   }
 
  private:
@@ -303,8 +431,8 @@ class Dispatcher {
   const std::vector<Eigen::Vector2d>& points_;
   const std::vector<double>& sigmas_;
   CalibrationResult* result_;
+  const double map_std_m_;
   const double truncation_m_;
-  RefinerResult best_refinement_;
 };
 
 }  // namespace
@@ -394,21 +522,51 @@ bool CalibrationOptions::IsValid(std::string* error) const {
     if (error != nullptr) *error = text;
     return false;
   };
-  if (!(bad_fit_factor > 0.0)) return fail("bad_fit_factor must be positive");
   if (!(truncation_sigmas > 0.0))
     return fail("truncation_sigmas must be positive");
   if (refine_candidates < 1) return fail("refine_candidates must be >= 1");
-  if (!(min_inlier_fraction >= 0.0 && min_inlier_fraction <= 1.0)) {
-    return fail("min_inlier_fraction must be in [0, 1]");
+  if (map_std_m && !(*map_std_m >= 0.0 && std::isfinite(*map_std_m))) {
+    return fail("map_std_m must be a finite number >= 0");
   }
-  if (!(position_uncertainty_m > 0.0))
-    return fail("position_uncertainty_m must be positive");
   if (num_threads < 0) return fail("num_threads must be >= 0");
   return true;
 }
 
-std::string GuessOutsideMap(const Map& map, const InitialGuess& guess,
-                            double position_uncertainty_m) {
+bool InitialGuess::IsValid(std::string* error) const {
+  auto fail = [error](const char* text) {
+    if (error != nullptr) *error = text;
+    return false;
+  };
+  if (!(position_std_m > 0.0 && std::isfinite(position_std_m))) {
+    return fail("the guess's position std must be a positive number");
+  }
+  if (!(heading_std_rad > 0.0 && std::isfinite(heading_std_rad))) {
+    return fail("the guess's heading std must be a positive number");
+  }
+  return true;
+}
+
+const char* StatusName(CalibrationStatus status) {
+  switch (status) {
+    case CalibrationStatus::kOk:
+      return "ok";
+    case CalibrationStatus::kAmbiguous:
+      return "ambiguous";
+    case CalibrationStatus::kDegenerate:
+      return "degenerate";
+    case CalibrationStatus::kBadFit:
+      return "bad_fit";
+    case CalibrationStatus::kNotConverged:
+      return "not_converged";
+    case CalibrationStatus::kNoWallsInView:
+      return "no_walls_in_view";
+  }
+  return "?";
+}
+
+std::string GuessOutsideMap(const Map& map, const InitialGuess& guess) {
+  std::string error;
+  if (!guess.IsValid(&error)) return error;
   if (!guess.x || !guess.y) return "";
   // Farther from the map than a guess may be off: another frame or unit,
   // not a guess (it would be searched around for nothing).
@@ -421,14 +579,67 @@ std::string GuessOutsideMap(const Map& map, const InitialGuess& guess,
                   p.x(), p.y());
     return text;
   }
-  if (outside.norm() <= position_uncertainty_m) return "";
+  if (outside.norm() <= kGuessSearchSigmas * guess.position_std_m) return "";
   std::snprintf(text, sizeof(text),
                 "x, y = (%g, %g) lies %.1f m outside the map's bounds "
-                "(%g..%g, %g..%g): another frame or unit?",
+                "(%g..%g, %g..%g), over %g stds of the guess: another frame "
+                "or unit?",
                 p.x(), p.y(), outside.norm(), b.min.x(), b.max.x(), b.min.y(),
-                b.max.y());
+                b.max.y(), kGuessSearchSigmas);
   return text;
 }
+
+namespace {
+
+// The verdict (CalibrationResult::status and reason) from the facts the
+// rest of Calibrate found, in one place: the first that applies of no walls
+// in view, not converged, bad fit, degenerate, ambiguous, ok.
+void Assess(const std::string& refiner_reason, const std::string& bad_fit,
+            const std::string& far, CalibrationResult* result) {
+  if (result->inliers < kMinBeams) {
+    result->converged = false;
+    result->status = CalibrationStatus::kNoWallsInView;
+    result->reason = "fewer than " + std::to_string(kMinBeams) +
+                     " beams end near a wall: are the walls in view mapped?";
+    return;
+  }
+  if (!result->converged) {
+    result->status = CalibrationStatus::kNotConverged;
+    result->reason = "not converged: " + refiner_reason;
+    return;
+  }
+  if (result->bad_fit) {
+    result->status = CalibrationStatus::kBadFit;
+    result->reason = bad_fit + " (a bad guess, or the map does not match)";
+    return;
+  }
+  if (result->degenerate) {
+    // The solver stopped, but at one of a line of poses that fit as well
+    // (all beams on one wall, a corridor with no end in view): the pose as
+    // a whole is not found, so the caller's 'converged' check must fail.
+    result->converged = false;
+    std::string unknown;
+    for (const std::string& name : UnknownComponents(result->observability)) {
+      unknown += (unknown.empty() ? "" : ", ") + name;
+    }
+    result->status = CalibrationStatus::kDegenerate;
+    result->reason = "degenerate: the beams do not fix " + unknown +
+                     " (all returns on one wall, or on parallel walls only)";
+    return;
+  }
+  if (result->ambiguous) {
+    result->status = CalibrationStatus::kAmbiguous;
+    result->reason = far.empty()
+                         ? "ambiguous: another distinct pose fits as well "
+                           "(see the candidates)"
+                         : "ambiguous: " + far;
+    return;
+  }
+  result->status = CalibrationStatus::kOk;
+  result->reason = refiner_reason;
+}
+
+}  // namespace
 
 CalibrationResult Calibrate(const MapIndex& index, const Scans& scans,
                             const SensorModel& model, const InitialGuess& guess,
@@ -456,8 +667,7 @@ CalibrationResult Calibrate(const MapIndex& index, const Scans& scans,
                      std::string("method '") + MethodName(chain[0].method) +
                          "' needs " + missing + " in the guess");
   }
-  const std::string outside =
-      GuessOutsideMap(index.map(), guess, options.position_uncertainty_m);
+  const std::string outside = GuessOutsideMap(index.map(), guess);
   if (!outside.empty()) throw InputError("initial guess", 0, outside);
 
   Clock::time_point stage = Clock::now();
@@ -472,6 +682,7 @@ CalibrationResult Calibrate(const MapIndex& index, const Scans& scans,
                     " usable beams after preprocessing; a pose needs " +
                     std::to_string(kMinBeams);
     result.bad_fit = true;
+    result.status = CalibrationStatus::kNoWallsInView;
     result.runtime_s = SecondsSince(start);
     return result;
   }
@@ -479,79 +690,81 @@ CalibrationResult Calibrate(const MapIndex& index, const Scans& scans,
   Dispatcher dispatcher(index, model, guess, options, points,
                         result.preprocessed.range_std_m, &result);
 
-  RefinedCandidate best;
-  RefinerResult best_refinement;
-  bool have_best = false;
+  std::string far;
   for (size_t i = 0; i < chain.size(); ++i) {
     const std::vector<Candidate> proposed = dispatcher.Propose(chain[i]);
-    if (!proposed.empty()) {
-      const RefinedCandidate c = dispatcher.Refine(proposed);
-      // Infinite when every proposal refined onto a pose already known.
-      if (std::isfinite(c.score) && (!have_best || c.score < best.score)) {
-        best = c;
-        best_refinement = dispatcher.best_refinement();
-        have_best = true;
-      }
-    }
+    if (!proposed.empty()) dispatcher.Refine(proposed);
     if (i + 1 == chain.size()) break;
-    const bool bad = !have_best || dispatcher.Suspect(best);
+    const std::vector<RefinedCandidate> ranked =
+        WinnerFirst(result.candidates, &far);
+    const bool have_best = !ranked.empty();
+    const RefinedCandidate* best = have_best ? &ranked[0] : nullptr;
+    const bool bad = !have_best || dispatcher.BadFit(*best);
     if (!bad) {
       // A good ICP fit can still be the wrong one of two look-alike places
       // within the guess's uncertainty (two corners, a row of pillars): the
       // search of scenario B around the guess finds the other, and the
       // ambiguity test below then says so.
       if (chain[i].method == Method::kIcp && options.verify_guess) continue;
-      // Vertex matching that found look-alike places may have missed others
-      // (one of them the truth): the global search lists them all.
+      // Scenario D takes no initialiser's answer on its own: vertex
+      // matching that found look-alike places may have missed others (one
+      // of them the truth), and a fit measurably worse than its noise may be
+      // a look-alike of the truth (a point-symmetric map): the global search
+      // lists them all.
       if (chain[i].method == Method::kVertex) {
-        if (HasRival(best, BestFirst(result.candidates), model)) {
+        if (HasRival(*best, ranked, model)) {
           result.notes.push_back(
               "vertex found look-alike places: searched the whole map for "
               "more");
           continue;
         }
+        if (dispatcher.MeasurablyWorse(*best)) {
+          result.notes.push_back(
+              "vertex's best fit is measurably worse than the noise model: "
+              "searched the whole map for a better one");
+          continue;
+        }
       }
       break;
     }
-    char note[200];
+    char note[300];
     std::snprintf(
-        note, sizeof(note),
-        "%s ended with e_pp %.0f mm and %.0f%% of the beams on walls: "
-        "fell back to %s",
-        MethodName(chain[i].method), have_best ? best.rms_error_m * 1e3 : 0.0,
-        have_best ? 100.0 * (best.inlier_fraction - best.through_wall_fraction)
-                  : 0.0,
+        note, sizeof(note), "%s ended with %s: fell back to %s",
+        MethodName(chain[i].method),
+        have_best ? dispatcher.BadFitReason(*best).c_str() : "no candidate",
         MethodName(chain[i + 1].method));
     result.notes.push_back(note);
   }
 
-  result.candidates = BestFirst(std::move(result.candidates));
-  if (!have_best) {
+  result.candidates = WinnerFirst(std::move(result.candidates), &far);
+  result.noise.model_m = dispatcher.MedianBeamStdM();
+  result.noise.map_m = dispatcher.map_std_m();
+  if (result.candidates.empty()) {
+    result.status = CalibrationStatus::kNoWallsInView;
     result.reason =
         "no initial pose to refine (no grid position inside the walls?)";
     result.bad_fit = true;
     result.runtime_s = SecondsSince(start);
     return result;
   }
-  result.ambiguous = HasRival(best, result.candidates, model);
+  const RefinedCandidate& best = result.candidates[0];
+  const RefinerResult& refined = best.refinement;
   result.method = best.method;
   result.pose = best.pose;
-  result.converged = best_refinement.converged;
-  result.reason = best_refinement.reason;
-  result.refiner_rounds = best_refinement.rounds;
-  result.solver_iterations = best_refinement.solver_iterations;
-  result.inliers = best_refinement.inliers;
+  result.converged = refined.converged;
+  result.refiner_rounds = refined.rounds;
+  result.solver_iterations = refined.solver_iterations;
+  result.inliers = refined.inliers;
   result.rms_error_m = best.rms_error_m;
-  result.bad_fit = dispatcher.BadFit(best);
-  if (result.inliers < kMinBeams) {
-    result.converged = false;
-    result.reason = "fewer than " + std::to_string(kMinBeams) +
-                    " beams end near a wall: are the walls in view mapped?";
-  }
+  result.noise.estimated_m = refined.inlier_rms_m;
+  const std::string bad_fit = dispatcher.BadFitReason(best);
+  result.bad_fit = !bad_fit.empty();
+  result.ambiguous = !far.empty() || HasRival(best, result.candidates, model);
+  if (!far.empty()) result.notes.push_back(far);
 
   // Uncertainty: what the fit says, and what the geometry allows.
-  result.covariance = best_refinement.covariance;
-  result.covariance_valid = best_refinement.covariance_valid;
+  result.covariance = refined.covariance;
+  result.covariance_valid = refined.covariance_valid;
   if (result.covariance_valid) {
     result.std = {std::sqrt(result.covariance(0, 0)),
                   std::sqrt(result.covariance(1, 1)),
@@ -564,18 +777,7 @@ CalibrationResult Calibrate(const MapIndex& index, const Scans& scans,
                                               result.preprocessed.angles_rad,
                                               result.preprocessed.num_returns);
   result.degenerate = result.observability.degenerate;
-  if (result.degenerate && result.converged) {
-    // The solver stopped, but at one of a line of poses that fit as well
-    // (all beams on one wall, a corridor with no end in view): the pose as
-    // a whole is not found, so the caller's 'converged' check must fail.
-    result.converged = false;
-    std::string unknown;
-    for (const std::string& name : UnknownComponents(result.observability)) {
-      unknown += (unknown.empty() ? "" : ", ") + name;
-    }
-    result.reason = "degenerate: the beams do not fix " + unknown +
-                    " (all returns on one wall, or on parallel walls only)";
-  }
+  Assess(refined.reason, bad_fit, far, &result);
   result.runtime_s = SecondsSince(start);
   return result;
 }

@@ -1,6 +1,7 @@
 #ifndef LRFCAL_SOLVERS_CALIBRATE_H_
 #define LRFCAL_SOLVERS_CALIBRATE_H_
 
+#include <cmath>
 #include <functional>
 #include <optional>
 #include <string>
@@ -29,7 +30,22 @@ struct InitialGuess {
   std::optional<double> x;  // metres, map frame
   std::optional<double> y;
   std::optional<double> theta_rad;
+  // How far off the given parts may be, one std (CLI --guess_std, network
+  // YAML guess_std). The defaults put the paper's scenario A guess (5.5 m
+  // and 17 deg off, Table 1) at 2.75 and 1.7 stds, inside the guess's 99%
+  // region; a candidate outside that region wins only on a decisive score
+  // and is then flagged (CalibrationStatus::kAmbiguous). The searches
+  // around a given position reach kGuessSearchSigmas stds.
+  double position_std_m = 2.0;
+  double heading_std_rad = 10.0 * M_PI / 180.0;
+
+  // Both stds positive and finite; false with the reason otherwise.
+  bool IsValid(std::string* error) const;
 };
+
+// How far around a given position scenario B (and A's verification) search:
+// 3 stds hold 98.9% of a two-dimensional normal position error.
+constexpr double kGuessSearchSigmas = 3.0;
 
 enum class Scenario { kA, kB, kC, kD };
 // A: x, y, theta; B: x and y; C: theta; D: nothing (a lone x or y counts as
@@ -69,25 +85,18 @@ struct CalibrationOptions {
   // D, B -> D, C -> D, where D is vertex, then a global branch and bound.
   // A forced method runs alone.
   Method method = Method::kAuto;
-  // The paper's sign of a bad guess (§3.2): the fit's RMS error ends this
-  // many times above the sensor's one-sweep std.
-  double bad_fit_factor = 10.0;
-  // Beyond the paper's test, a fit also counts as bad (and auto falls
-  // back) when fewer than this fraction of the beams end within 3 stds of a
-  // wall without crossing another: ICP trapped a wall or a pillar row away
-  // from the truth can keep e_pp under 10 stds. At the true pose, beams
-  // miss only on unmapped objects.
-  double min_inlier_fraction = 0.9;
+  // How far the map's walls may lie from the real ones, one std, for a map
+  // that does not know it itself (a vector drawing: CSV, DXF); a grid or a
+  // map of points carries its own (Map::std_m), which this overrides when
+  // set. Unset and a vector map: 0, the drawing taken as built (set your
+  // survey's tolerance). Part of the noise model (NoiseModel).
+  std::optional<double> map_std_m;
   // Candidates are compared by Eq. 1 with each beam's squared distance
-  // capped at this many sensor stds (TruncatedErrorStats; refined ones also
-  // pay the cap for each beam that would pass through a wall), so that
-  // unmapped objects cost the cap instead of deciding the ranking. Sets the
-  // initialisers' truncation_m.
+  // capped at this many expected stds (NoiseModel::ExpectedM(), one sweep;
+  // TruncatedErrorStats; refined ones also pay the cap for each beam that
+  // would pass through a wall), so that unmapped objects cost the cap
+  // instead of deciding the ranking. Sets the initialisers' truncation_m.
   double truncation_sigmas = 5.0;
-  // How far a given position may be from the truth: scenario B (and A's
-  // fallback to it) also searches the grid of poses within this radius. The
-  // paper's scenario B guess is 5.5 m off.
-  double position_uncertainty_m = 6.0;
   // Scenario A also searches around its guess (as scenario B does) even
   // when ICP fits well, so that a look-alike place within
   // 'position_uncertainty_m' is reported as an ambiguity rather than
@@ -124,6 +133,11 @@ struct RefinedCandidate {
   std::string method;                  // the initialiser that proposed it
   double inlier_fraction = 0.0;        // beams within 3 stds of a wall
   double through_wall_fraction = 0.0;  // beams that would cross a wall
+  // Squared distance from the guess in its stds, over the parts given (0
+  // in scenario D), and whether that is inside the guess's 99% region.
+  double guess_distance2 = 0.0;
+  bool inside_guess = true;
+  RefinerResult refinement;  // the refiner's whole answer for this pose
 };
 
 struct StageTime {
@@ -131,25 +145,63 @@ struct StageTime {
   double seconds = 0.0;
 };
 
+// The one verdict on a calibration (as ceres::Solver::Summary's
+// termination type): every caller reads it, or IsUsable(), not its own mix
+// of the facts below it in CalibrationResult.
+enum class CalibrationStatus {
+  kOk,             // a pose to use
+  kAmbiguous,      // another pose fits as well, or the best lies far
+                   // outside the guess: see 'candidates'
+  kDegenerate,     // some components cannot be known (a corridor)
+  kBadFit,         // the beams do not fit the map at the best pose found
+  kNotConverged,   // the refinement did not settle
+  kNoWallsInView,  // too few beams end on a wall to fix a pose
+};
+const char* StatusName(CalibrationStatus status);
+
+// The noise a fit was judged with (docs/ARCHITECTURE.md, "Noise model").
+struct NoiseModel {
+  double model_m = 0.0;      // the beams' range std, median, after averaging
+  double map_m = 0.0;        // the walls' own std (Map::std_m or the option)
+  double estimated_m = 0.0;  // RMS residual of the inliers at the solution
+  // What a right fit's residuals should show: model and map in quadrature.
+  double ExpectedM() const { return std::hypot(model_m, map_m); }
+};
+
 struct CalibrationResult {
   Pose2 pose;  // T_map_sensor
   Scenario scenario = Scenario::kA;
   std::string method;  // the initialiser whose candidate won, e.g. "icp"
-  bool converged = false;
-  std::string reason;  // why it did or did not converge
+  // The verdict and why; IsUsable() is the test a caller makes.
+  CalibrationStatus status = CalibrationStatus::kNoWallsInView;
+  std::string reason;
+  bool IsUsable() const { return status == CalibrationStatus::kOk; }
 
-  // Root of Eq. 1's mean squared error at 'pose', metres.
+  // The facts the status is made of, all set where it is (Assess in
+  // calibrate.cc):
+  // The refiner settled, and the pose is whole (false when degenerate).
+  bool converged = false;
+  // Root of Eq. 1's mean squared error at 'pose', metres (every beam).
   double rms_error_m = 0.0;
-  // rms_error_m > bad_fit_factor * model std: the guess was bad.
+  // Fewer than half the beams end within 3 expected stds of a wall, or the
+  // inliers' residuals are over twice the expected noise: the map does not
+  // match the beams at this pose.
   bool bad_fit = false;
   // Another distinct pose (over max(0.5 m, 5 sensor stds) or 5 degrees
-  // away) fits within 3 standard errors of the best score: the map looks
-  // the same from both (a symmetric room, repeated rooms). Both are in
-  // 'candidates'; the scan alone cannot tell which is right.
+  // away, and inside the guess's 99% region) fits within 3 standard errors
+  // of the best score: the map looks the same from both (a symmetric room,
+  // repeated rooms); or the best fit lies outside that region (won on a
+  // decisive score). Both are in 'candidates'.
   bool ambiguous = false;
+  // The noise model of the fit; weights, trimming, the bad-fit test and
+  // 'std' use it.
+  NoiseModel noise;
 
   // How sure: the refined pose's covariance (Ceres, scaled by the residual
   // variance) and its stds, when the problem was of full rank.
+  // It holds the beams' noise and the map's (shared by the beams on one
+  // surface, so it does not average away), inflated by any significant
+  // excess of 'noise.estimated_m'.
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
   bool covariance_valid = false;
   PoseStd std;
@@ -182,20 +234,20 @@ struct CalibrationResult {
 // 'index' (paper §3): preprocessing (§3.1), the initialiser the scenario (or
 // options.method) picks, then the Ceres refinement of its best candidates.
 // Throws InputError when a forced method lacks the part of the guess it
-// needs, or when the guessed position lies farther outside the map's bounds
-// than 'position_uncertainty_m' (another frame or unit). A fit that fails is
-// data, not an error: see 'converged', 'bad_fit' and 'reason'.
+// needs, when the guess's stds are not positive, or when the guessed
+// position lies farther outside the map's bounds than its search radius
+// (another frame or unit). A fit that fails is data, not an error: see
+// 'status' and 'reason'.
 CalibrationResult Calibrate(const MapIndex& index, const Scans& scans,
                             const SensorModel& model, const InitialGuess& guess,
                             const CalibrationOptions& options);
 
-// Why 'guess' is no guess on 'map': its position (when it has x and y) is
-// not finite or lies farther outside the map's bounds than
-// 'position_uncertainty_m' (another frame or unit); empty when it is fine.
-// Calibrate throws it as an InputError; a network checks every sensor's
-// before any runs.
-std::string GuessOutsideMap(const Map& map, const InitialGuess& guess,
-                            double position_uncertainty_m);
+// Why 'guess' is no guess on 'map': its stds are not positive, or its
+// position (when it has x and y) is not finite or lies farther outside the
+// map's bounds than kGuessSearchSigmas position stds (another frame or
+// unit); empty when it is fine. Calibrate throws it as an InputError; a
+// network checks every sensor's before any runs.
+std::string GuessOutsideMap(const Map& map, const InitialGuess& guess);
 
 // The same, building the map index first (once per call: reuse a MapIndex
 // for many sensors on one map).

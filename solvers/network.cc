@@ -22,9 +22,6 @@ double SecondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-// A pose needs this many beams near walls (as Calibrate's kMinBeams).
-constexpr int kMinBeams = 3;
-
 // Reads what 'sensor' lacks and calibrates it; every failure is data.
 NetworkSensorResult CalibrateOne(const MapIndex& index,
                                  const NetworkSensor& sensor,
@@ -95,30 +92,22 @@ int ThreadsPerSensor(int num_threads, int num_sensors) {
 SensorStatus StatusOf(const CalibrationResult& result, std::string* reason) {
   CHECK(reason != nullptr);
   reason->clear();
-  if (result.beams_used < kMinBeams || result.inliers < kMinBeams) {
-    *reason = "no walls in view: " + result.reason;
-    return SensorStatus::kFailed;
+  switch (result.status) {
+    case CalibrationStatus::kOk:
+      return SensorStatus::kOk;
+    case CalibrationStatus::kAmbiguous:
+      return SensorStatus::kAmbiguous;
+    case CalibrationStatus::kDegenerate:
+      return SensorStatus::kDegenerate;
+    case CalibrationStatus::kNoWallsInView:
+      *reason = "no walls in view: " + result.reason;
+      return SensorStatus::kFailed;
+    case CalibrationStatus::kBadFit:
+    case CalibrationStatus::kNotConverged:
+      *reason = result.reason;
+      return SensorStatus::kFailed;
   }
-  // A degenerate fit is reported not converged (its pose is not whole),
-  // but it is an answer: status 'degenerate' below says what is unknown.
-  if (!result.converged && !result.degenerate) {
-    *reason = "not converged: " + result.reason;
-    return SensorStatus::kFailed;
-  }
-  if (result.bad_fit) {
-    char text[200];
-    std::snprintf(text, sizeof(text),
-                  "bad fit: e_pp %.0f mm is many times the sensor's std (a "
-                  "bad guess, or the map does not match)",
-                  result.rms_error_m * 1e3);
-    *reason = text;
-    return SensorStatus::kFailed;
-  }
-  // Degenerate says more than ambiguous: along a corridor every position
-  // fits as well, and it says which direction is unknown.
-  if (result.degenerate) return SensorStatus::kDegenerate;
-  if (result.ambiguous) return SensorStatus::kAmbiguous;
-  return SensorStatus::kOk;
+  return SensorStatus::kFailed;
 }
 
 NetworkResult CalibrateNetwork(const MapIndex& index,

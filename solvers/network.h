@@ -101,9 +101,9 @@ struct NetworkResult {
 // (0: every core) out over 'num_sensors' sensors.
 int ThreadsPerSensor(int num_threads, int num_sensors);
 
-// The status of a finished calibration: kFailed when it has no usable pose
-// (fewer than 3 beams, or near walls; not converged; a bad fit), with
-// 'reason' set; else kDegenerate, kAmbiguous or kOk, in that order.
+// The status of a finished calibration, a view of CalibrationResult::status:
+// kFailed when it has no pose (no walls in view, not converged, a bad fit),
+// with 'reason' set; else kDegenerate, kAmbiguous or kOk as it says.
 SensorStatus StatusOf(const CalibrationResult& result, std::string* reason);
 
 // Calibrates every sensor of 'sensors' on the map of 'index' (shared by

@@ -3,6 +3,7 @@
 #include <ceres/ceres.h>
 #include <glog/logging.h>
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -19,7 +20,8 @@ struct Match {
   Eigen::Vector2d point = Eigen::Vector2d::Zero();
   Eigen::Vector2d normal = Eigen::Vector2d::Zero();
   bool use_normal = false;
-  double weight = 1.0;  // 1 / the residual's std
+  double weight = 1.0;    // 1 / the residual's std (the beam's and the map's)
+  double beam_std = 1.0;  // the beam's own part of it, metres
 };
 
 // Residual of one beam end point 'p' (sensor frame) against its current
@@ -116,6 +118,105 @@ int TrimBeams(const std::vector<double>& z, const std::vector<char>& two_d,
     }
   }
   return count;
+}
+
+// The one-sided 1% point of the standard normal: a measured noise counts as
+// over the expected one when its excess is this many of its own standard
+// errors.
+constexpr double kExcessZ = 2.326;
+
+// Whether consecutive beam end points 'a' and 'b' (sensor frame) lie on one
+// surface: no farther apart than 5 beam spacings at their range (the
+// spacing is the range times the angle between them, so any gap in the
+// angles also breaks a surface only where the points are far apart).
+bool SameSurface(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const double step = std::abs(
+      NormalizeAngle(std::atan2(b.y(), b.x()) - std::atan2(a.y(), a.x())));
+  const double spacing = std::max(a.norm(), b.norm()) * step;
+  return (a - b).norm() <= 5.0 * spacing;
+}
+
+// The covariance of the pose at 'pose' (RefinerResult::covariance), from the
+// last round's 'matches' of the beams 'active' (all when empty), with the
+// measured noise of those beams. False when the information is rank
+// deficient.
+bool PoseCovariance(const std::vector<Eigen::Vector2d>& points_sensor,
+                    const std::vector<Match>& matches,
+                    const std::vector<char>& active, const Pose2& pose,
+                    double map_std_m, Eigen::Matrix3d* covariance,
+                    double* inlier_rms_m, double* inlier_mean_z2, int* fitted) {
+  const Eigen::Matrix2d rotation = pose.rotation();
+  const size_t n = points_sensor.size();
+  // Per beam: the whitened Jacobian rows (one for a point-to-line match,
+  // two for a point match), the share of its variance that is its own, and
+  // its surface.
+  Eigen::Matrix3d information = Eigen::Matrix3d::Zero();
+  Eigen::Matrix3d own = Eigen::Matrix3d::Zero();
+  std::vector<Eigen::Vector3d> shared;  // per surface: sum of J / std
+  double sum_d2 = 0.0, sum_z2 = 0.0, sum_std2 = 0.0;
+  int count = 0;
+  int last = -1;
+  for (size_t i = 0; i < n; ++i) {
+    const Match& m = matches[i];
+    if (!active.empty() && !active[i]) continue;
+    if (m.weight == 0.0) continue;
+    const Eigen::Vector2d rp = rotation * points_sensor[i];
+    const Eigen::Vector2d q = rp + pose.translation();
+    const Eigen::Vector2d d_theta(-rp.y(), rp.x());
+    const double std = 1.0 / m.weight;
+    const double own_share = m.beam_std * m.beam_std / (std * std);
+    if (m.use_normal) {
+      const Eigen::Vector3d j(m.normal.x(), m.normal.y(),
+                              m.normal.dot(d_theta));
+      const Eigen::Vector3d jw = j * m.weight;
+      information += jw * jw.transpose();
+      own += own_share * jw * jw.transpose();
+      const double r = m.normal.dot(q - m.point);
+      sum_d2 += r * r;
+      sum_z2 += r * r * m.weight * m.weight;
+      // A wall offset moves every residual of its surface alike.
+      if (last < 0 || shared.empty() ||
+          !SameSurface(points_sensor[last], points_sensor[i])) {
+        shared.push_back(Eigen::Vector3d::Zero());
+      }
+      shared.back() += jw * m.weight;
+      last = static_cast<int>(i);
+    } else {
+      Eigen::Matrix<double, 2, 3> j;
+      j << 1.0, 0.0, d_theta.x(), 0.0, 1.0, d_theta.y();
+      const Eigen::Matrix<double, 2, 3> jw = j * m.weight;
+      information += jw.transpose() * jw;
+      // A match at a wall's end: the map's part counted as its own.
+      own += jw.transpose() * jw;
+      const double r2 = (q - m.point).squaredNorm();
+      sum_d2 += r2 / 2.0;
+      sum_z2 += r2 * m.weight * m.weight / 2.0;
+    }
+    sum_std2 += std * std;
+    ++count;
+  }
+  *fitted = count;
+  if (count == 0) return false;
+  *inlier_rms_m = std::sqrt(sum_d2 / count);
+  *inlier_mean_z2 = sum_z2 / count;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(information);
+  const Eigen::Vector3d values = eigen.eigenvalues();
+  if (!(values(0) > 1e-12 * values(2))) return false;
+  const Eigen::Matrix3d inverse = eigen.eigenvectors() *
+                                  values.cwiseInverse().asDiagonal() *
+                                  eigen.eigenvectors().transpose();
+  // The measured noise over the expected: its mean square has a standard
+  // error of sqrt(2 / count) (chi-square) when the model holds. A
+  // significant excess is noise the model lacks: counted as shared by each
+  // surface's beams, the cautious choice (it does not average away).
+  double shared_var = map_std_m * map_std_m;
+  if (*inlier_mean_z2 > 1.0 + kExcessZ * std::sqrt(2.0 / count)) {
+    shared_var += (*inlier_mean_z2 - 1.0) * sum_std2 / count;
+  }
+  Eigen::Matrix3d surfaces = Eigen::Matrix3d::Zero();
+  for (const Eigen::Vector3d& u : shared) surfaces += u * u.transpose();
+  *covariance = inverse * (own + shared_var * surfaces) * inverse;
+  return covariance->allFinite();
 }
 
 }  // namespace
@@ -220,11 +321,11 @@ RefinerResult Refine(const std::vector<Eigen::Vector2d>& points_sensor,
       const Eigen::Vector2d q =
           rotation * points_sensor[i] + result.pose.translation();
       Match& match = matches[i];
+      match.beam_std = sigmas_m[i];
       if (options.residual == Correspondence::kSegment) {
         const ClosestPoint closest = index.NearestOnSegments(q);
         match.point = closest.point;
         match.use_normal = closest.interior;
-        match.weight = 1.0 / sigmas_m[i];
         if (closest.interior) {
           const Segment& wall = segments[closest.segment];
           const Eigen::Vector2d along = (wall.b - wall.a).normalized();
@@ -240,16 +341,14 @@ RefinerResult Refine(const std::vector<Eigen::Vector2d>& points_sensor,
           const double across =
               range * options.angular_std_rad *
               match.normal.dot(Eigen::Vector2d(-u.y(), u.x()));
-          const double std =
-              std::max(std::hypot(along_range, across),
-                       options.min_incidence_factor * sigmas_m[i]);
-          match.weight = 1.0 / std;
+          match.beam_std = std::max(std::hypot(along_range, across),
+                                    options.min_incidence_factor * sigmas_m[i]);
         }
       } else {
         match.point = index.Match(q, Correspondence::kSampledPoint);
         match.use_normal = false;
-        match.weight = 1.0 / sigmas_m[i];
       }
+      match.weight = 1.0 / std::hypot(match.beam_std, options.map_std_m);
       two_d[i] = !match.use_normal;
       z[i] = match.weight * (match.use_normal
                                  ? std::abs(match.normal.dot(q - match.point))
@@ -298,32 +397,16 @@ RefinerResult Refine(const std::vector<Eigen::Vector2d>& points_sensor,
   result.trimmed = static_cast<int>(n) - num_active;
 
   // Covariance at the solution, with the last round's matches.
-  {
-    ceres::Covariance::Options covariance_options;
-    // Jacobi SVD: a rank-deficient problem (a corridor) is detected
-    // rather than inverted into nonsense.
-    covariance_options.algorithm_type = ceres::DENSE_SVD;
-    covariance_options.null_space_rank = 0;
-    covariance_options.min_reciprocal_condition_number = 1e-12;
-    ceres::Covariance covariance(covariance_options);
-    std::vector<std::pair<const double*, const double*>> blocks = {
-        {pose, pose}};
-    double values[9];
-    if (covariance.Compute(blocks, &problem) &&
-        covariance.GetCovarianceBlock(pose, pose, values)) {
-      double cost = 0.0;
-      problem.Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr,
-                       nullptr, nullptr);
-      // Dropped beams have no residual.
-      const int dof = std::max<int>(1, num_active - 3);
-      const double residual_variance = 2.0 * cost / dof;
-      result.covariance =
-          Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(
-              values) *
-          residual_variance;
-      result.covariance_valid = result.covariance.allFinite();
-    }
+  // The beams it was fitted on: kTrimmed's last inliers; a soft loss's
+  // within 3 stds of their match (the rest it fitted with little weight).
+  std::vector<char> fit_set = active;
+  if (!trimmed) {
+    for (size_t i = 0; i < n; ++i) fit_set[i] = z[i] <= 3.0;
   }
+  result.covariance_valid = PoseCovariance(
+      points_sensor, matches, fit_set, result.pose, options.map_std_m,
+      &result.covariance, &result.inlier_rms_m, &result.inlier_mean_z2,
+      &result.fitted);
 
   // Final statistics at the returned pose, against the same metric.
   const Eigen::Matrix2d rotation = result.pose.rotation();
@@ -333,7 +416,9 @@ RefinerResult Refine(const std::vector<Eigen::Vector2d>& points_sensor,
         rotation * points_sensor[i] + result.pose.translation();
     const double d2 = (index.Match(q, options.residual) - q).squaredNorm();
     sum += d2;
-    if (d2 <= 9.0 * sigmas_m[i] * sigmas_m[i]) ++result.inliers;
+    const double expected2 =
+        sigmas_m[i] * sigmas_m[i] + options.map_std_m * options.map_std_m;
+    if (d2 <= 9.0 * expected2) ++result.inliers;
   }
   result.mean_squared_error = sum / points_sensor.size();
   return result;

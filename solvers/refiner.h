@@ -68,6 +68,11 @@ struct RefinerOptions {
   // range std: a near-grazing beam, whose match is the least sure, does not
   // rule the fit.
   double min_incidence_factor = 0.1;
+  // How far the walls may lie from the real ones (NoiseModel::map_m): added
+  // in quadrature to every residual's std for its weight and its trimming
+  // cut, and in the covariance as an offset shared by the beams on one
+  // surface. Calibrate sets it.
+  double map_std_m = 0.0;
 
   bool IsValid(std::string* error) const;
   // The robust loss's scale in stds (kTrimmed: its cut, 'trim_sigmas').
@@ -82,12 +87,22 @@ struct RefinerResult {
   int solver_iterations = 0;        // Ceres iterations over all rounds
   double mean_squared_error = 0.0;  // Eq. 1 at 'pose' (unweighted), m^2
   double final_cost = 0.0;          // Ceres cost of the last round
-  int inliers = 0;  // beams within 3 standard deviations of their wall
+  // Beams within 3 expected stds (the beam's and the map's in quadrature)
+  // of their wall: explained by the map at 'pose'.
+  int inliers = 0;
   int trimmed = 0;  // kTrimmed: beams the last round left out
-  // Covariance of (x, y, theta) at 'pose' from the Jacobian of the last
-  // round (ceres::Covariance), scaled by the residuals' variance (their
-  // sum of squares over N - 3: 1 when the stds were right). Invalid when
-  // the problem is rank deficient (an unobservable direction).
+  // RMS distance to the wall of the beams the last round fitted (kTrimmed's
+  // inliers; the explained beams otherwise), metres: the noise as measured.
+  double inlier_rms_m = 0.0;
+  // The same over the expected stds, squared: 1 when the noise model holds.
+  double inlier_mean_z2 = 0.0;
+  int fitted = 0;  // beams behind inlier_rms_m
+  // Covariance of (x, y, theta) at 'pose' from the last round's Jacobian:
+  // the beams' own noise, plus 'map_std_m' as an offset shared by the beams
+  // of one surface (consecutive beams whose end points lie within a few
+  // beam spacings), plus the inliers' excess over the expected noise when
+  // it is significant (at 1%), counted as shared too. Invalid when the
+  // problem is rank deficient (an unobservable direction).
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
   bool covariance_valid = false;
 };

@@ -76,12 +76,12 @@ TEST(Calibrate, AGuessFarOutsideTheMapIsBadInput) {
 
 TEST(GuessOutsideMap, SaysWhyAGuessIsNoGuess) {
   const Map map = test::RoomMap();  // (0, 0) to (12, 9)
-  EXPECT_EQ(GuessOutsideMap(map, Guess(-5, 4, {}), 6.0), "");
-  EXPECT_EQ(GuessOutsideMap(map, Guess(1e7, {}, {}), 6.0), "");  // no position
-  EXPECT_NE(GuessOutsideMap(map, Guess(1e7, 0, 0), 6.0)
+  EXPECT_EQ(GuessOutsideMap(map, Guess(-5, 4, {})), "");
+  EXPECT_EQ(GuessOutsideMap(map, Guess(1e7, {}, {})), "");  // no position
+  EXPECT_NE(GuessOutsideMap(map, Guess(1e7, 0, 0))
                 .find("x, y = (1e+07, 0) lies 9999988.0 m outside"),
             std::string::npos);
-  EXPECT_EQ(GuessOutsideMap(map, Guess(NAN, 0, {}), 6.0),
+  EXPECT_EQ(GuessOutsideMap(map, Guess(NAN, 0, {})),
             "x, y = (nan, 0) is not a position");
 }
 

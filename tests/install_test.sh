@@ -71,7 +71,7 @@ awk -v x="$x" -v y="$y" -v t="$theta" 'BEGIN {
   fail "pose $x, $y, $theta is not 75, 0, 90"
 grep -q "^std *x [0-9.]* mm, y [0-9.]* mm, theta [0-9.]* deg$" "$tmp/out" ||
   fail "no std line"
-grep -q "^ambiguous no$" "$tmp/out" || fail "not 'ambiguous no'"
+grep -q "^status    ok$" "$tmp/out" || fail "not 'status ok'"
 
 # Bad input: exit 2 and one line naming the file.
 status=0

@@ -118,8 +118,9 @@ TEST(NetworkConfig, BadNumberNamesItsLine) {
 
 TEST(NetworkConfig, BadValuesNameTheirLine) {
   const std::string one = "  - name: a\n    scans: a.csv\n    model: sim180\n";
-  EXPECT_TRUE(FailsWith("map: m.csv\nloss: l2\nsensors:\n" + one,
-                        {"site/net.yaml:2:", "'l2' is not one of huber"}));
+  EXPECT_TRUE(
+      FailsWith("map: m.csv\nloss: l2\nsensors:\n" + one,
+                {"site/net.yaml:2:", "'l2' is not one of trimmed, huber"}));
   EXPECT_TRUE(FailsWith("map: m.csv\nmethod: magic\nsensors:\n" + one,
                         {"site/net.yaml:2:", "'magic' is not one of auto"}));
   EXPECT_TRUE(FailsWith(

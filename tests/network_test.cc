@@ -216,29 +216,28 @@ TEST(NetworkStatus, AFitThatFailedIsFailedWithTheFitsReason) {
   EXPECT_FALSE(result.sensors[0].reason.empty());
 }
 
-TEST(NetworkStatus, DegenerateAndAmbiguousAreAnswersWithTheirStatus) {
+TEST(NetworkStatus, IsAViewOfTheCalibrationStatus) {
   CalibrationResult r;
-  r.beams_used = r.inliers = 100;
-  r.converged = true;
   std::string reason;
+  r.status = CalibrationStatus::kOk;
   EXPECT_EQ(StatusOf(r, &reason), SensorStatus::kOk);
-  r.ambiguous = true;
+  r.status = CalibrationStatus::kAmbiguous;
   EXPECT_EQ(StatusOf(r, &reason), SensorStatus::kAmbiguous);
-  r.degenerate = true;
+  r.status = CalibrationStatus::kDegenerate;
   EXPECT_EQ(StatusOf(r, &reason), SensorStatus::kDegenerate);
   EXPECT_TRUE(reason.empty());
-  r.bad_fit = true;
+  // A fit with no pose to use fails, with the calibration's reason.
+  r.status = CalibrationStatus::kBadFit;
+  r.reason = "bad fit: 20% of the beams end within 3 expected stds";
   EXPECT_EQ(StatusOf(r, &reason), SensorStatus::kFailed);
   EXPECT_NE(reason.find("bad fit"), std::string::npos) << reason;
-  // Calibrate reports a degenerate fit as not converged, with the reason.
-  r.bad_fit = false;
-  r.converged = false;
-  r.reason = "degenerate: the beams do not fix x";
-  EXPECT_EQ(StatusOf(r, &reason), SensorStatus::kDegenerate);
-  r.degenerate = false;
-  r.reason = "no convergence in 50 rounds";
+  r.status = CalibrationStatus::kNotConverged;
+  r.reason = "not converged: round cap reached";
   EXPECT_EQ(StatusOf(r, &reason), SensorStatus::kFailed);
-  EXPECT_NE(reason.find("no convergence in 50 rounds"), std::string::npos);
+  EXPECT_NE(reason.find("round cap reached"), std::string::npos);
+  r.status = CalibrationStatus::kNoWallsInView;
+  EXPECT_EQ(StatusOf(r, &reason), SensorStatus::kFailed);
+  EXPECT_NE(reason.find("no walls in view"), std::string::npos);
   EXPECT_STREQ(SensorStatusName(SensorStatus::kDegenerate), "degenerate");
 }
 

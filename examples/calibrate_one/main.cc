@@ -65,18 +65,17 @@ int Run(int argc, char** argv) {
   } else {
     std::printf("std       unknown (the problem is not of full rank)\n");
   }
-  std::printf("ambiguous %s\n", result.ambiguous ? "yes" : "no");
-  if (result.ambiguous) {
+  std::printf("status    %s\n", lrfcal::StatusName(result.status));
+  if (result.status == lrfcal::CalibrationStatus::kAmbiguous) {
     for (const lrfcal::RefinedCandidate& candidate : result.candidates) {
       std::printf("  candidate %s (e_pp %.1f mm)\n",
                   candidate.pose.ToString().c_str(),
                   1e3 * candidate.rms_error_m);
     }
   }
-  if (!result.converged || result.bad_fit) {
-    std::fprintf(stderr, "calibrate_one: the fit failed: %s\n",
-                 result.bad_fit ? "its error is over 10x the sensor's std"
-                                : result.reason.c_str());
+  if (!result.IsUsable()) {
+    std::fprintf(stderr, "calibrate_one: do not use this pose: %s\n",
+                 result.reason.c_str());
     return 1;
   }
   return 0;

@@ -22,9 +22,11 @@
 //   guess.y = 0.7;
 //   lrfcal::CalibrationResult r = lrfcal::Calibrate(
 //       map, scans, model, guess, lrfcal::CalibrationOptions());
-//   if (r.converged && !r.bad_fit) {
-//     // r.pose.x(), r.pose.y(), r.pose.theta() (radians); r.std;
-//     // r.ambiguous (then r.candidates lists the poses that fit as well).
+//   if (r.IsUsable()) {
+//     // r.pose.x(), r.pose.y(), r.pose.theta() (radians); r.std.
+//   } else {
+//     // lrfcal::StatusName(r.status) and r.reason say why not; when
+//     // ambiguous, r.candidates lists the poses that fit as well.
 //   }
 //
 // The parts, in the order a caller meets them:
@@ -45,9 +47,10 @@
 //   URG-04LX-UG01); SensorModelByName("sim180" | "urg04lx") picks one by
 //   name.
 // - InitialGuess: what is known of the pose, each of x, y (metres, map
-//   frame) and theta_rad an std::optional. Which parts are given picks the
-//   paper's scenario: A all three, B x and y, C theta, D none; a lone x or y
-//   counts as no position (solvers/calibrate.h).
+//   frame) and theta_rad an std::optional, and how far off it may be
+//   ('position_std_m', 'heading_std_rad'; 2 m and 10 deg by default). Which
+//   parts are given picks the paper's scenario: A all three, B x and y, C
+//   theta, D none; a lone x or y counts as no position (solvers/calibrate.h).
 // - CalibrationOptions: the methods' settings with working defaults; one
 //   field per stage (preprocess, icp, refiner, ...), 'method' to force an
 //   initialiser, 'num_threads', a 'progress' callback; IsValid(&error).
@@ -56,9 +59,12 @@
 //   the map's index and rasters across calls: build one MapIndex(map,
 //   options.map_index) per map when calibrating many sensors on it.
 // - CalibrationResult: 'pose' (a Pose2, T_map_sensor: x(), y(), theta() in
-//   radians, ToString()), 'converged' and 'reason', 'bad_fit' (the fit's
-//   error is over 10x the sensor's std: a bad guess or a wrong map),
-//   'rms_error_m', 'std' and 'covariance' (valid when 'covariance_valid'),
+//   radians, ToString()), the verdict 'status' (ok, ambiguous, degenerate,
+//   bad_fit, not_converged, no_walls_in_view) with its 'reason' and
+//   IsUsable() (status ok), the facts behind it: 'converged', 'bad_fit'
+//   (fewer than half the beams on walls, or residuals over twice the noise
+//   model's 'noise'), 'rms_error_m', 'std' and 'covariance' (valid when
+//   'covariance_valid'; they include the map's own error),
 //   'observability' (the Cramer-Rao bound) and 'degenerate' (a corridor, or
 //   one wall: a direction that cannot be known; 'converged' is then false
 //   and 'reason' names the components), 'ambiguous' with every fitting pose in
@@ -73,7 +79,7 @@
 //
 // Errors: a bad file or a bad argument throws lrfcal::InputError
 // (core/error.h), whose what() is one line "file:line: problem". A fit that
-// fails is not an exception: see 'converged', 'bad_fit' and 'reason'. A
+// fails is not an exception: see 'status' and 'reason'. A
 // broken precondition (a bug in the caller) is a glog CHECK.
 //
 // Also here: Simulate (core/simulator.h) makes the scans a sensor would see
