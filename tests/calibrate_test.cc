@@ -100,6 +100,150 @@ TEST(Calibrate, NoWallsInViewIsNotConverged) {
   EXPECT_NE(result.reason.find("near a wall"), std::string::npos)
       << result.reason;
   EXPECT_TRUE(result.bad_fit);
+  EXPECT_EQ(result.status, CalibrationStatus::kNoWallsInView);
+  EXPECT_FALSE(result.IsUsable());
+}
+
+TEST(InitialGuess, ItsStdsMustBePositive) {
+  InitialGuess g = Guess(3, 2, 0);
+  std::string error;
+  EXPECT_TRUE(g.IsValid(&error));
+  g.position_std_m = 0.0;
+  EXPECT_FALSE(g.IsValid(&error));
+  EXPECT_NE(error.find("position std"), std::string::npos) << error;
+  g.position_std_m = 1.0;
+  g.heading_std_rad = NAN;
+  EXPECT_FALSE(g.IsValid(&error));
+  const Map map = test::RoomMap();
+  const MapIndex index(map, MapIndexOptions());
+  const Scans scans =
+      Simulate(map, Pose2(3, 2, 0), SensorModel::Sim180(), SimulatorOptions());
+  EXPECT_TRUE(test::ThrowsInputError(
+      [&] {
+        Calibrate(index, scans, SensorModel::Sim180(), g, CalibrationOptions());
+      },
+      {"initial guess", "heading std"}));
+}
+
+// Scans with some beams on unmapped objects (a crate, people): each hit
+// 'fraction' of the beams ends 'short_m' nearer than the wall.
+Scans WithClutter(Scans scans, double fraction, double short_m, uint64_t seed) {
+  std::mt19937_64 random(seed);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  for (Scan& scan : scans) {
+    for (double& range : scan.ranges_m) {
+      if (std::isfinite(range) && uniform(random) < fraction) {
+        range = std::max(0.2, range - short_m * (0.5 + uniform(random)));
+      }
+    }
+  }
+  return scans;
+}
+
+TEST(Calibrate, BeamsOnUnmappedObjectsAreNoBadFit) {
+  // A third of the beams on things the map lacks lifts e_pp far over 10
+  // sigma (the paper's bad-fit test); the beams that do end on walls fit
+  // at the sensor's noise, and the verdict says so.
+  const Map map = test::RoomMap();
+  const MapIndex index(map, MapIndexOptions());
+  const Pose2 truth(3, 2, 0.3);
+  const SensorModel model = SensorModel::Sim180();
+  const Scans scans =
+      WithClutter(Simulate(map, truth, model, SimulatorOptions()), 0.3, 2.0, 7);
+  const CalibrationResult r =
+      Calibrate(index, scans, model, Guess(3.3, 2.2, RadToDeg(0.3) + 5), {});
+  EXPECT_GT(r.rms_error_m, 10.0 * model.std_m);
+  EXPECT_FALSE(r.bad_fit) << r.reason;
+  EXPECT_EQ(r.status, CalibrationStatus::kOk) << r.reason;
+  EXPECT_TRUE(r.IsUsable());
+  // One sweep of 50 mm beams: the inliers measure about that.
+  EXPECT_NEAR(r.noise.estimated_m, model.std_m, 0.3 * model.std_m);
+  EXPECT_DOUBLE_EQ(r.noise.map_m, 0.0);  // a drawing, taken as built
+  EXPECT_TRUE(test::PosesNear(truth, r.pose, 0.05, DegToRad(0.5)));
+}
+
+TEST(Calibrate, AMapThatDoesNotMatchIsABadFit) {
+  // Scans of the room, calibrated on a triangular hall: no pose puts half
+  // the beams on its walls.
+  const Map room = test::RoomMap();
+  const Map map({Segment{{0, 0}, {20, 0}}, Segment{{20, 0}, {10, 17}},
+                 Segment{{10, 17}, {0, 0}}});
+  const MapIndex index(map, MapIndexOptions());
+  const Scans scans = Simulate(room, Pose2(3, 2, 0.3), SensorModel::Sim180(),
+                               SimulatorOptions());
+  const CalibrationResult r =
+      Calibrate(index, scans, SensorModel::Sim180(),
+                Guess(3.9, 2.6, RadToDeg(0.3)), CalibrationOptions());
+  EXPECT_TRUE(r.bad_fit);
+  EXPECT_EQ(r.status, CalibrationStatus::kBadFit) << r.reason;
+  EXPECT_NE(r.reason.find("bad fit"), std::string::npos) << r.reason;
+  EXPECT_FALSE(r.IsUsable());
+}
+
+TEST(Calibrate, TheMapsStdWidensThePosesStd) {
+  // 100 averaged sweeps fix the pose to a fraction of a millimetre against
+  // an exact map; against walls each off by 3 cm (one std) the pose is as
+  // unsure as those walls: a few centimetres over the handful of walls in
+  // view, never the beams' millimetre.
+  const Map map = test::RoomMap();
+  const MapIndex index(map, MapIndexOptions());
+  const Pose2 truth(3, 2, 0.3);
+  SimulatorOptions sim;
+  sim.num_scans = 100;
+  const Scans scans = Simulate(map, truth, SensorModel::Sim180(), sim);
+  const InitialGuess guess = Guess(3.1, 2.1, RadToDeg(0.3) + 2);
+  CalibrationOptions exact;
+  const CalibrationResult a =
+      Calibrate(index, scans, SensorModel::Sim180(), guess, exact);
+  CalibrationOptions surveyed;
+  surveyed.map_std_m = 0.03;
+  const CalibrationResult b =
+      Calibrate(index, scans, SensorModel::Sim180(), guess, surveyed);
+  ASSERT_TRUE(a.covariance_valid && b.covariance_valid);
+  EXPECT_EQ(a.status, CalibrationStatus::kOk) << a.reason;
+  EXPECT_EQ(b.status, CalibrationStatus::kOk) << b.reason;
+  const double std_a = std::hypot(a.std.x_m, a.std.y_m);
+  const double std_b = std::hypot(b.std.x_m, b.std.y_m);
+  EXPECT_LT(std_a, 0.002);
+  // The room shows about 9 surfaces: 3 cm over sqrt(9) per direction at
+  // the least.
+  EXPECT_GT(std_b, 0.01);
+  EXPECT_LT(std_b, 0.06);
+  EXPECT_DOUBLE_EQ(b.noise.map_m, 0.03);
+  EXPECT_NEAR(b.noise.ExpectedM(), std::hypot(b.noise.model_m, 0.03), 1e-12);
+}
+
+TEST(Calibrate, ABestFitFarOutsideTheGuessIsFlagged) {
+  // The sensor is 3 m from where it is said to be within 0.5 m: the fit
+  // finds it, but a pose 6 stds from the guess is no silent answer.
+  const Map map = test::RoomMap();
+  const MapIndex index(map, MapIndexOptions());
+  const Pose2 truth(3, 2, 0.3);
+  const Scans scans =
+      Simulate(map, truth, SensorModel::Sim180(), SimulatorOptions());
+  InitialGuess guess = Guess(5.5, 3.5, RadToDeg(0.3));
+  guess.position_std_m = 0.5;
+  const CalibrationResult r = Calibrate(index, scans, SensorModel::Sim180(),
+                                        guess, CalibrationOptions());
+  EXPECT_TRUE(test::PosesNear(truth, r.pose, 0.05, DegToRad(0.5)));
+  EXPECT_EQ(r.status, CalibrationStatus::kAmbiguous) << r.reason;
+  EXPECT_NE(r.reason.find("stds from the guess"), std::string::npos)
+      << r.reason;
+  EXPECT_FALSE(r.IsUsable());
+  // With the default std (2 m) the same guess is a guess, and the pose ok.
+  guess.position_std_m = 2.0;
+  const CalibrationResult ok = Calibrate(index, scans, SensorModel::Sim180(),
+                                         guess, CalibrationOptions());
+  EXPECT_TRUE(test::PosesNear(truth, ok.pose, 0.05, DegToRad(0.5)));
+  EXPECT_EQ(ok.status, CalibrationStatus::kOk) << ok.reason;
+}
+
+TEST(StatusName, NamesEveryStatus) {
+  EXPECT_STREQ(StatusName(CalibrationStatus::kOk), "ok");
+  EXPECT_STREQ(StatusName(CalibrationStatus::kBadFit), "bad_fit");
+  EXPECT_STREQ(StatusName(CalibrationStatus::kNoWallsInView),
+               "no_walls_in_view");
+  EXPECT_STREQ(StatusName(CalibrationStatus::kNotConverged), "not_converged");
 }
 
 bool HasStage(const CalibrationResult& r, const std::string& stage) {

@@ -597,6 +597,34 @@ const std::string& GoodScans() {
   return scans;
 }
 
+TEST(LrfcalCli, GuessStdAndMapStdMustBePositiveNumbers) {
+  const std::string map = WriteTemp("room.csv", kRoom);
+  const std::string base = "calibrate --map=" + map +
+                           " --scans=" + GoodScans() +
+                           " --x=4.5 --y=2.6 --theta_deg=24";
+  for (const char* bad : {"0,5", "1", "1,2,3", "-1,5", "1,nan", "a,b"}) {
+    const CommandRun run = Lrfcal(base + " --guess_std=" + bad);
+    EXPECT_EQ(run.exit_code, 2) << bad;
+    EXPECT_EQ(Lines(run.err), 1) << run.err;
+    EXPECT_NE(run.err.find("--guess_std"), std::string::npos) << run.err;
+  }
+  const CommandRun negative = Lrfcal(base + " --map_std_m=-0.01");
+  EXPECT_EQ(negative.exit_code, 2);
+  EXPECT_NE(negative.err.find("--map_std_m"), std::string::npos)
+      << negative.err;
+  // Given, they are in the report.
+  const std::string report = TempDir() + "/guess_std.json";
+  const CommandRun run =
+      Lrfcal(base + " --guess_std=1.5,8 --map_std_m=0.02" + " --out=" + report);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json j = nlohmann::json::parse(ReadAll(report));
+  EXPECT_DOUBLE_EQ(j["guess"]["std"]["position_m"].get<double>(), 1.5);
+  EXPECT_DOUBLE_EQ(j["guess"]["std"]["theta_deg"].get<double>(), 8.0);
+  EXPECT_DOUBLE_EQ(j["noise"]["map_m"].get<double>(), 0.02);
+  EXPECT_EQ(j["status"], "ok");
+  EXPECT_TRUE(j["usable"].get<bool>());
+}
+
 class LrfcalCliBadInput : public ::testing::TestWithParam<BadInput> {};
 
 TEST_P(LrfcalCliBadInput, ExitsTwoWithOneLineNamingFileLineAndProblem) {
@@ -1106,6 +1134,21 @@ INSTANTIATE_TEST_SUITE_P(
                  "net.yaml",
                  Network("    guess: {x: four}\n"),
                  {"{F}:6: x 'four' is not a number"}},
+        BadInput{"NetworkGuessStdNotPositive",
+                 kNetworkCommand,
+                 "net.yaml",
+                 Network("    guess: {x: 4, y: 3}\n    guess_std: [0, 5]\n"),
+                 {"{F}:7: guess_std", "two positive numbers"}},
+        BadInput{"NetworkGuessStdOneNumber",
+                 kNetworkCommand,
+                 "net.yaml",
+                 Network("    guess_std: [1]\n"),
+                 {"{F}:6: guess_std"}},
+        BadInput{"NetworkMapStdNegative",
+                 kNetworkCommand,
+                 "net.yaml",
+                 "map_std_m: -0.01\n" + Network(""),
+                 {"{F}:1: map_std_m", ">= 0"}},
         BadInput{"NetworkNaN",
                  kNetworkCommand,
                  "net.yaml",

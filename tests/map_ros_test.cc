@@ -48,6 +48,16 @@ TEST(WallsFromGrid, RunsThroughCellCentres) {
                 WallsFromGrid(grid, "g.pgm"), 1e-12));
 }
 
+TEST(WallsFromGrid, TheMapKnowsItsOwnStd) {
+  // A wall face lies anywhere in its edge cell, half a cell from the line
+  // through the cell centres on average: RMS r / sqrt(3).
+  const OccupancyGrid grid = Grid({"####"}, 0.05);
+  EXPECT_NEAR(WallsFromGrid(grid, "g.pgm").std_m(), 0.05 / std::sqrt(3.0),
+              1e-15);
+  // A drawing says nothing of its own error.
+  EXPECT_EQ(Walls({{{0, 0}, {1, 0}}}).std_m(), 0.0);
+}
+
 TEST(WallsFromGrid, AThickWallGivesWallsAlongItOnly) {
   const OccupancyGrid grid = Grid({
       "..........",
