@@ -36,6 +36,8 @@ lrfcal_add_test(icp_test lrfcal_solvers)
 lrfcal_add_test(refiner_test lrfcal_solvers)
 lrfcal_add_test(calibrate_test lrfcal_solvers)
 target_compile_definitions(calibrate_test PRIVATE LRFCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Scenario D on occupancy grids: point-symmetric rooms.
+lrfcal_add_test(calibrate_grid_test lrfcal_solvers)
 # Point maps: their walls, and calibration on them.
 lrfcal_add_test(map_points_test lrfcal_solvers)
 target_compile_definitions(map_points_test PRIVATE LRFCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
