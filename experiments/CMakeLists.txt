@@ -3,6 +3,7 @@ add_library(lrfcal_experiments
   figures.cc
   field.cc
   field_map.cc
+  grid_sweep.cc
   montecarlo.cc
   outliers.cc
   scaling.cc

@@ -81,6 +81,10 @@ const std::vector<Experiment>& Experiments() {
        "scenario A with unmapped objects, map errors and spurious returns: "
        "error and success per loss",
        OutliersStudy},
+      {"grid_sweep",
+       "grid maps, one simulated sweep: scenario A's error over its "
+       "reported std on the nav2 depot map, with and without the map's std",
+       GridSweepStudy},
   };
   return experiments;
 }

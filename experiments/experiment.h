@@ -28,7 +28,7 @@ struct ExperimentOptions {
   int trials = 0;     // 0: the experiment's own default
   // Where <name>.md, <name>.csv and plots are written; empty: nowhere.
   std::string out_dir;
-  // The shipped maps (asymmetric.csv, iter_basement.csv).
+  // The shipped maps (asymmetric.csv, iter_basement.csv, depot.yaml).
   std::string maps_dir = DefaultMapsDir();
   // The real logs and their sensors' models (the field study).
   std::string data_dir = DefaultDataDir();

@@ -26,6 +26,7 @@ ExperimentReport FieldStudyOfSweeps(
     const ExperimentOptions& options, const std::vector<int>& test_sweeps,
     FieldMapKind kind = FieldMapKind::kWallPieces);
 ExperimentReport OutliersStudy(const ExperimentOptions& options);
+ExperimentReport GridSweepStudy(const ExperimentOptions& options);
 
 }  // namespace lrfcal
 

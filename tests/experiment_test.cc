@@ -242,6 +242,63 @@ TEST(OutliersStudy, EveryKindLevelAndLossHasFiniteRowsAndSuccessCounted) {
             std::string::npos);
 }
 
+// A few trials: the study runs on the shipped depot grid, a row per trial
+// and variant with every column, and its summary has a row per variant
+// (the figures themselves are the study's, not the test's).
+TEST(GridSweepStudy, AFewTrialsGiveEveryColumnAndBothVariants) {
+  ExperimentOptions options;
+  options.trials = 3;
+  const ExperimentReport r =
+      RunExperiment(*FindExperiment("grid_sweep"), options);
+  const std::vector<std::string> columns = {"variant",
+                                            "trial",
+                                            "true_x",
+                                            "true_y",
+                                            "true_theta_deg",
+                                            "x",
+                                            "y",
+                                            "theta_deg",
+                                            "error_mm",
+                                            "error_deg",
+                                            "std_x_mm",
+                                            "std_y_mm",
+                                            "std_theta_deg",
+                                            "std_position_mm",
+                                            "ratio_position",
+                                            "ratio_heading",
+                                            "status",
+                                            "right",
+                                            "method",
+                                            "candidates",
+                                            "noise_model_mm",
+                                            "noise_map_mm",
+                                            "noise_estimated_mm",
+                                            "runtime_s",
+                                            "reason"};
+  EXPECT_EQ(r.csv.header(), columns);
+  ASSERT_EQ(r.csv.rows().size(), 2u * 3u);  // 2 variants x 3 trials
+  std::map<std::string, int> variants;
+  for (size_t i = 0; i < r.csv.rows().size(); ++i) {
+    ++variants[r.csv.rows()[i][0]];
+    for (const char* column : {"true_x", "true_y", "error_mm", "error_deg",
+                               "noise_model_mm", "runtime_s"}) {
+      EXPECT_TRUE(std::isfinite(Cell(r.csv, i, column))) << i << " " << column;
+    }
+    EXPECT_FALSE(r.csv.rows()[i][16].empty()) << i;  // status
+  }
+  EXPECT_EQ(variants, (std::map<std::string, int>{{"map_std_0", 3},
+                                                  {"map_std_grid", 3}}));
+  // The map's std: the grid's in one variant, none in the other.
+  EXPECT_NEAR(Cell(r.csv, 0, "noise_map_mm"), 50.0 / std::sqrt(3.0), 0.01);
+  EXPECT_EQ(Cell(r.csv, 1, "noise_map_mm"), 0.0);
+  for (const char* heading :
+       {"| variant | both ratios < 3 | position ratio < 3 |",
+        "| map std from the grid (28.9 mm) |",
+        "| map_std_m = 0 (map taken as exact) |"}) {
+    EXPECT_NE(r.markdown.find(heading), std::string::npos) << heading;
+  }
+}
+
 TEST(RunExperiment, WritesMarkdownAndCsvIntoTheFolder) {
   ExperimentOptions options;
   options.trials = 1;
