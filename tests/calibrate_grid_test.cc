@@ -194,6 +194,45 @@ INSTANTIATE_TEST_SUITE_P(Sweeps, PointSymmetricGrid, ::testing::Values(1, 10),
                            return std::to_string(info.param) + "Sweeps";
                          });
 
+// Nearly point-symmetric, as a real ROS map of a symmetric building is: the
+// free-standing pillar's mirror sits 'shift' cells off its mirror place,
+// so the mirror pose fits somewhat worse than the truth but not badly.
+// The answer: right (and ok or ambiguous), or ambiguous with the truth
+// among the candidates; never a wrong pose with status ok.
+class NearlySymmetricGrid : public ::testing::TestWithParam<int> {};
+
+TEST_P(NearlySymmetricGrid, ScenarioDIsNeverSilentlyTheMirror) {
+  const std::vector<Pillar> one_side = {{40, 1, 12}, {100, 30, 8}};
+  std::vector<Pillar> pillars = one_side;
+  pillars.push_back(Mirrored(one_side[0], kWidth, kHeight));
+  Pillar shifted = Mirrored(one_side[1], kWidth, kHeight);
+  shifted.column += GetParam();
+  pillars.push_back(shifted);
+  const Map map = WallsFromGrid(Room(kWidth, kHeight, pillars), "room.pgm");
+  for (size_t i = 0; i < std::size(kPoses); ++i) {
+    const Pose2& truth = kPoses[i];
+    const CalibrationResult r = CalibrateD(map, truth, 1, 1 + i);
+    SCOPED_TRACE("pose " + std::to_string(i) + ": " + Describe(r, truth));
+    const Tolerance tolerance = ToleranceOf(r);
+    if (r.status == CalibrationStatus::kAmbiguous) {
+      bool truth_listed = false;
+      for (const RefinedCandidate& c : r.candidates) {
+        truth_listed |= Near(truth, c.pose, tolerance);
+      }
+      EXPECT_TRUE(truth_listed);
+    } else {
+      EXPECT_EQ(r.status, CalibrationStatus::kOk);
+      EXPECT_TRUE(Near(truth, r.pose, tolerance));
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(PillarShift, NearlySymmetricGrid,
+                         ::testing::Values(2, 6),
+                         [](const ::testing::TestParamInfo<int>& info) {
+                           return std::to_string(info.param) + "Cells";
+                         });
+
 // How many beams of a noise-free sim180 sweep differ by over 10 cm between
 // 'a' and 'b' on 'map': what tells the two poses apart.
 int BeamsThatDiffer(const Map& map, const Pose2& a, const Pose2& b) {
