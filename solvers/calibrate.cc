@@ -143,6 +143,19 @@ size_t Choose(const std::vector<RefinedCandidate>& candidates,
   return 0;
 }
 
+// The smallest k with P(X <= k) >= 'q' for X ~ Binomial(n, p).
+int BinomialQuantile(int n, double p, double q) {
+  double term = std::pow(1.0 - p, n);  // P(X = 0)
+  double sum = term;
+  int k = 0;
+  while (sum < q && k < n) {
+    term *= (n - k) / (k + 1.0) * p / (1.0 - p);
+    sum += term;
+    ++k;
+  }
+  return k;
+}
+
 // Refined candidates, best first, the winner (Choose) moved to the front.
 std::vector<RefinedCandidate> WinnerFirst(
     std::vector<RefinedCandidate> candidates, std::string* far) {
@@ -417,10 +430,20 @@ class Dispatcher {
   // expected exceeds 1 by more than 2.33 of its standard errors (sqrt(2 /
   // n), chi-square; one-sided 1%). Not bad, but a fit scenario D does not
   // take without the global search.
+  // Or more beams unexplained (beyond 3 expected stds of a wall, or seen
+  // through one) than the noise model allows: at a right pose on a right
+  // map a beam misses with probability 0.27%, so more misses than the 99%
+  // point of that binomial say clutter, a map error or a wrong pose, and
+  // only the global search tells which.
   bool MeasurablyWorse(const RefinedCandidate& c) const {
     const int n = std::max(1, c.refinement.fitted);
+    const int beams = static_cast<int>(points_.size());
+    const double explained =
+        std::max(0.0, c.inlier_fraction - c.through_wall_fraction);
+    const int missed = static_cast<int>(std::lround((1.0 - explained) * beams));
     return BadFit(c) ||
-           c.refinement.inlier_mean_z2 > 1.0 + 2.326 * std::sqrt(2.0 / n);
+           c.refinement.inlier_mean_z2 > 1.0 + 2.326 * std::sqrt(2.0 / n) ||
+           missed > BinomialQuantile(beams, 0.0027, 0.99);
   }
 
  private:
