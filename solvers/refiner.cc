@@ -315,6 +315,8 @@ RefinerResult Refine(const std::vector<Eigen::Vector2d>& points_sensor,
         BeamResidual::Create(points_sensor[i], &matches[i]), loss.get(), pose);
   }
   const int warm_rounds = result.rounds;
+  double last_step_m = std::numeric_limits<double>::infinity();
+  double last_step_rad = std::numeric_limits<double>::infinity();
   for (int round = 0; round < options.max_rounds; ++round) {
     const Eigen::Matrix2d rotation = result.pose.rotation();
     for (size_t i = 0; i < points_sensor.size(); ++i) {
@@ -386,6 +388,8 @@ RefinerResult Refine(const std::vector<Eigen::Vector2d>& points_sensor,
     const double step_rad =
         std::abs(NormalizeAngle(updated.theta() - result.pose.theta()));
     result.pose = updated;
+    last_step_m = step_m;
+    last_step_rad = step_rad;
     if (step_m < options.min_step_m && step_rad < options.min_step_rad &&
         (!trimmed || active == previous_active)) {
       result.converged = true;
@@ -407,6 +411,20 @@ RefinerResult Refine(const std::vector<Eigen::Vector2d>& points_sensor,
       points_sensor, matches, fit_set, result.pose, options.map_std_m,
       &result.covariance, &result.inlier_rms_m, &result.inlier_mean_z2,
       &result.fitted);
+  // On a staircase of grid cells a beam's nearest wall can alternate
+  // between two steps from round to round, and the pose with it, so the
+  // round cap ends a fit that has settled for every purpose: a pose that
+  // moves less than a tenth of its own std (1% of its variance) is found.
+  if (!result.converged && result.reason == "round cap reached" &&
+      result.covariance_valid &&
+      last_step_m <=
+          0.1 * std::sqrt(result.covariance(0, 0) + result.covariance(1, 1)) &&
+      last_step_rad <= 0.1 * std::sqrt(result.covariance(2, 2))) {
+    result.converged = true;
+    result.reason =
+        "the pose moves less than a tenth of its std from round to round "
+        "(matches alternate between walls)";
+  }
 
   // Final statistics at the returned pose, against the same metric.
   const Eigen::Matrix2d rotation = result.pose.rotation();
