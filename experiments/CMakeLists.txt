@@ -2,6 +2,7 @@ add_library(lrfcal_experiments
   experiment.cc
   figures.cc
   field.cc
+  field_grid.cc
   field_map.cc
   montecarlo.cc
   outliers.cc

@@ -65,6 +65,7 @@ lrfcal_add_test(calibration_plot_test lrfcal_plot PkgConfig::CAIRO)
 lrfcal_add_test(network_plot_test lrfcal_plot PkgConfig::CAIRO)
 lrfcal_add_test(experiment_test lrfcal_experiments)
 lrfcal_add_test(field_map_test lrfcal_experiments)
+lrfcal_add_test(field_grid_test lrfcal_experiments)
 
 # The public header through lrfcal::lrfcal, in this tree.
 lrfcal_add_test(lrfcal_test lrfcal::lrfcal)
