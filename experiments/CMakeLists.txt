@@ -4,6 +4,7 @@ add_library(lrfcal_experiments
   field.cc
   field_grid.cc
   field_map.cc
+  field_study.cc
   montecarlo.cc
   outliers.cc
   scaling.cc

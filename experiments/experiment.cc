@@ -73,7 +73,10 @@ const std::vector<Experiment>& Experiments() {
       {"figures",
        "plots like the paper's Figures 5, 6 and 10, and a look-alike room",
        FiguresStudy},
-      {"field", "Table 1's field half, on real Intel Lab sweeps", FieldStudy},
+      {"field",
+       "random real sweeps of the Intel, ACES and FR079 logs on occupancy "
+       "grids of the other passes: A, plain ICP, D and D's ceiling",
+       FieldStudy},
       {"field_points",
        "the field half again, each map made of the revisits' points",
        FieldPointsStudy},

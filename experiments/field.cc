@@ -1,4 +1,7 @@
-// The field half of the paper's Table 1 (issue 6) on real recorded scans:
+// The earlier field study, kept for `lrfcal experiment --name=field_points`
+// and FieldStudyOfSweeps (`--name=field` is now field_study.cc: three logs,
+// random sweeps, occupancy grids). The field half of the paper's Table 1
+// (issue 6) on real recorded scans:
 // single sweeps of the SICK LMS 200 on the robot that mapped the Intel
 // Research Lab, each calibrated as if it were a fixed sensor, in the four
 // scenarios, against a wall map made from the other sweeps of the same log,
@@ -293,10 +296,6 @@ void PlotField(const Map& map, const std::vector<Pose2>& recorded,
 
 }  // namespace
 
-ExperimentReport FieldStudy(const ExperimentOptions& options) {
-  return FieldStudyOfSweeps(options, {});
-}
-
 ExperimentReport FieldPointsStudy(const ExperimentOptions& options) {
   return FieldStudyOfSweeps(options, {}, FieldMapKind::kPoints);
 }
@@ -548,11 +547,14 @@ ExperimentReport FieldStudyOfSweeps(const ExperimentOptions& options,
   std::string text =
       std::string(of_points ? "# Table 1, field half, on maps of points: "
                             : "# Table 1, field half: ") +
-      "real scans of the Intel Research Lab\n\n"
-      "Written by `lrfcal experiment --name=" +
-      (of_points ? "field_points" : "field") +
-      " --out=experiments/results` (no randomness: the seed is unused; RT "
-      "is the machine's that ran it, the paper's an i5's).\n\n";
+      "real scans of the Intel Research Lab\n\n" +
+      (of_points ? "Written by `lrfcal experiment --name=field_points "
+                   "--out=experiments/results`"
+                 : "Written by FieldStudyOfSweeps (the earlier Intel-only "
+                   "field study on wall pieces; `--name=field` is now the "
+                   "three-log study on occupancy grids)") +
+      " (no randomness: the seed is unused; RT is the machine's that ran "
+      "it, the paper's an i5's).\n\n";
   text += Format(
       "What: %d single sweeps of the SICK LMS 200 (180 beams over 180 deg) "
       "of experiments/data/%s (the Intel Research Lab log, D. Haehnel, via "
@@ -583,8 +585,9 @@ ExperimentReport FieldStudyOfSweeps(const ExperimentOptions& options,
         "%.0f mm; median %.0f%% of the points on no wall: people, chairs, "
         "passes that disagree). Median %.0f walls a map. `explained`: the "
         "test sweep's beams that end within %.0f cm of a wall of its map at "
-        "P_m; well mapped = %.0f%% or more (%d of %d). Compare field.md, "
-        "the same sweeps on maps made of wall pieces.\n\n",
+        "P_m; well mapped = %.0f%% or more (%d of %d). Compare the same "
+        "sweeps on maps made of wall pieces (FieldStudyOfSweeps, "
+        "FieldMapKind::kWallPieces).\n\n",
         revisit.min_separation_s, revisit.visit_radius_m,
         Percentile(sweeps_of, 0.5), n, map_options.max_range_m,
         Percentile(tolerance_of, 0.5) * 1e3,

@@ -1,6 +1,7 @@
 #ifndef LRFCAL_EXPERIMENTS_STUDIES_H_
 #define LRFCAL_EXPERIMENTS_STUDIES_H_
 
+#include <string>
 #include <vector>
 
 #include "experiments/experiment.h"
@@ -13,13 +14,19 @@ ExperimentReport Table1Study(const ExperimentOptions& options);
 ExperimentReport MonteCarloStudy(const ExperimentOptions& options);
 ExperimentReport ScalingStudy(const ExperimentOptions& options);
 ExperimentReport FiguresStudy(const ExperimentOptions& options);
+// The field study (field_study.cc): random sweeps of the Intel, ACES and
+// FR079 logs on occupancy grids of the robot's other passes.
 ExperimentReport FieldStudy(const ExperimentOptions& options);
-// The field study on the sweeps 'test_sweeps' (indices into the log)
-// instead of options.trials sweeps spread over it (empty: those); for
-// short runs.
-// The same with each test sweep's map made of points: the end points of
-// its revisit sweeps' beams at their recorded poses, a map recorded
-// earlier, which LoadMap would make walls (WallsFromPoints).
+// The same on the logs named in 'logs' ("intel", "aces", "fr079"; empty:
+// all three), for short runs.
+ExperimentReport FieldStudyOfLogs(const ExperimentOptions& options,
+                                  const std::vector<std::string>& logs);
+// The earlier field study (field.cc), Intel only: options.trials sweeps
+// spread evenly over the log (default 30), or the sweeps 'test_sweeps'
+// (indices into the log) when not empty, each against a map made from its
+// revisits' wall pieces (kWallPieces) or of points: the end points of its
+// revisit sweeps' beams at their recorded poses, a map recorded earlier,
+// which LoadMap would make walls (WallsFromPoints; `--name=field_points`).
 ExperimentReport FieldPointsStudy(const ExperimentOptions& options);
 enum class FieldMapKind { kWallPieces, kPoints };
 ExperimentReport FieldStudyOfSweeps(

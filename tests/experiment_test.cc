@@ -183,6 +183,88 @@ TEST_P(FieldStudyTest, TwoSweepsGiveARowPerScenarioFiniteAndRight) {
             std::string::npos);
 }
 
+// The field study on two random sweeps of the Intel log: a row per sweep
+// and run, A's guess as drawn, D's none, the ceiling's ICP from the
+// reference; and the same tables on one thread as on two.
+TEST(FieldStudyOfLogs, TwoIntelSweepsGiveEveryRunAndTheSameOnAnyThreadCount) {
+  ExperimentOptions options;
+  options.trials = 2;
+  options.seed = 3;
+  options.num_threads = 2;
+  const ExperimentReport r = FieldStudyOfLogs(options, {"intel"});
+  const Table& t = r.csv;
+  // 2 sweeps x (A, A_icp, D, ceiling_bnb, ceiling_truth).
+  ASSERT_EQ(t.rows().size(), 10u);
+  auto text = [&](size_t row, const std::string& column) {
+    for (size_t c = 0; c < t.header().size(); ++c) {
+      if (t.header()[c] == column) return t.rows()[row][c];
+    }
+    ADD_FAILURE() << "no column " << column;
+    return std::string();
+  };
+  const std::vector<std::string> scenarios = {"A", "A_icp", "D", "ceiling_bnb",
+                                              "ceiling_truth"};
+  for (size_t i = 0; i < t.rows().size(); ++i) {
+    EXPECT_EQ(text(i, "log"), "intel");
+    EXPECT_EQ(text(i, "scenario"), scenarios[i % 5]) << i;
+    EXPECT_EQ(text(i, "sweep"), text(i - i % 5, "sweep")) << i;
+    for (const char* column :
+         {"ref_x", "ref_y", "ref_theta_deg", "x", "y", "theta_deg", "error_mm",
+          "error_deg", "runtime_s", "explained"}) {
+      EXPECT_TRUE(std::isfinite(Cell(t, i, column))) << i << " " << column;
+    }
+    const double explained = Cell(t, i, "explained");
+    EXPECT_TRUE(explained >= 0.0 && explained <= 1.0) << i;
+    // The map leaves out the sweep's own visit and minute.
+    EXPECT_LT(Cell(t, i, "map_sweeps"), 910.0);
+    EXPECT_GT(Cell(t, i, "map_sweeps"), 100.0);
+    EXPECT_GT(Cell(t, i, "map_walls"), 100.0);
+    // Usable exactly when no flag is raised; right within 10 cm and 2 deg.
+    EXPECT_EQ(text(i, "usable") == "1", text(i, "flags") == "ok") << i;
+    EXPECT_EQ(text(i, "right") == "1",
+              Cell(t, i, "error_mm") <= 100.0 && Cell(t, i, "error_deg") <= 2.0)
+        << i;
+  }
+  for (size_t k = 0; k < 2; ++k) {
+    const size_t a = 5 * k;
+    // A's guess: 0.3-0.8 m and 5-15 deg off the reference; plain ICP the
+    // same; D none; the ceiling's ICP starts at the reference.
+    const double dx = Cell(t, a, "guess_x") - Cell(t, a, "ref_x");
+    const double dy = Cell(t, a, "guess_y") - Cell(t, a, "ref_y");
+    EXPECT_GE(std::hypot(dx, dy), 0.3 - 1e-3);
+    EXPECT_LE(std::hypot(dx, dy), 0.8 + 1e-3);
+    const double turn = std::abs(std::remainder(
+        Cell(t, a, "guess_theta_deg") - Cell(t, a, "ref_theta_deg"), 360.0));
+    EXPECT_GE(turn, 5.0 - 1e-2);
+    EXPECT_LE(turn, 15.0 + 1e-2);
+    for (const char* column : {"guess_x", "guess_y", "guess_theta_deg"}) {
+      EXPECT_EQ(text(a + 1, column), text(a, column));
+      EXPECT_EQ(text(a + 2, column), "");
+      EXPECT_EQ(text(a + 3, column), "");
+    }
+    EXPECT_NEAR(Cell(t, a + 4, "guess_x"), Cell(t, a, "ref_x"), 1e-3);
+    // The ceiling's verdict is the sweep's, on each of its rows.
+    for (size_t j = 1; j < 5; ++j) {
+      EXPECT_EQ(text(a + j, "unique_best"), text(a, "unique_best"));
+    }
+  }
+  EXPECT_NE(r.markdown.find("| Intel Research Lab | A, plain ICP | 2 |"),
+            std::string::npos);
+  EXPECT_NE(r.markdown.find("The whole study took"), std::string::npos);
+
+  // One thread: the same rows but for the times.
+  options.num_threads = 1;
+  const ExperimentReport one = FieldStudyOfLogs(options, {"intel"});
+  ASSERT_EQ(one.csv.rows().size(), t.rows().size());
+  for (size_t i = 0; i < t.rows().size(); ++i) {
+    for (size_t c = 0; c < t.header().size(); ++c) {
+      if (t.header()[c] == "runtime_s") continue;
+      EXPECT_EQ(one.csv.rows()[i][c], t.rows()[i][c])
+          << "row " << i << " " << t.header()[c];
+    }
+  }
+}
+
 TEST(OutliersStudy, EveryKindLevelAndLossHasFiniteRowsAndSuccessCounted) {
   ExperimentOptions options;
   options.trials = 1;
