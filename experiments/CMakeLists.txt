@@ -2,7 +2,9 @@ add_library(lrfcal_experiments
   experiment.cc
   figures.cc
   field.cc
+  field_grid.cc
   field_map.cc
+  field_study.cc
   grid_sweep.cc
   montecarlo.cc
   outliers.cc
