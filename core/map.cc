@@ -19,6 +19,9 @@
 #include "core/map_ros.h"
 
 namespace lrfcal {
+namespace {
+constexpr double kNoHit = std::numeric_limits<double>::infinity();
+}  // namespace
 
 SegmentPoint ClosestPointOnSegment(const Segment& segment,
                                    const Eigen::Vector2d& query) {
@@ -39,6 +42,19 @@ Map::Map(std::vector<Segment> segments) : segments_(std::move(segments)) {
     bounds_.min = bounds_.min.cwiseMin(s.a).cwiseMin(s.b);
     bounds_.max = bounds_.max.cwiseMax(s.a).cwiseMax(s.b);
   }
+}
+
+double RayRangeToSegment(const Segment& segment, const Eigen::Vector2d& origin,
+                         const Eigen::Vector2d& direction) {
+  const Eigen::Vector2d e = segment.b - segment.a;
+  // Solve origin + r * direction = a + u * e for r > 0, u in [0, 1].
+  const double denominator = direction.x() * e.y() - direction.y() * e.x();
+  if (std::abs(denominator) < 1e-15) return kNoHit;  // parallel
+  const Eigen::Vector2d w = segment.a - origin;
+  const double r = (w.x() * e.y() - w.y() * e.x()) / denominator;
+  const double u =
+      (w.x() * direction.y() - w.y() * direction.x()) / denominator;
+  return r > 0.0 && u >= 0.0 && u <= 1.0 ? r : kNoHit;
 }
 
 void Map::set_std_m(double std_m) {

@@ -32,6 +32,19 @@ struct ClosestPoint {
   bool interior = false;  // false when 'point' is an end point of the segment
 };
 
+// The nearest wall hit by the ray from 'origin' along unit 'direction':
+// range (infinity when nothing is hit) and the wall's index.
+struct RayHit {
+  double range_m;
+  int segment;
+};
+
+// Where the ray from 'origin' along 'direction' meets 'segment': the range
+// r > 0 with origin + r * direction on it, or infinity (parallel, behind,
+// or past its ends).
+double RayRangeToSegment(const Segment& segment, const Eigen::Vector2d& origin,
+                         const Eigen::Vector2d& direction);
+
 struct Bounds {
   Eigen::Vector2d min = Eigen::Vector2d::Zero();
   Eigen::Vector2d max = Eigen::Vector2d::Zero();

@@ -163,6 +163,67 @@ bool MapIndex::CellOf(const Eigen::Vector2d& p, int* ix, int* iy) const {
   return true;
 }
 
+RayHit MapIndex::CastRay(const Eigen::Vector2d& origin,
+                         const Eigen::Vector2d& direction,
+                         double max_range_m) const {
+  RayHit best{std::numeric_limits<double>::infinity(), -1};
+  if (grid_width_ == 0) return best;
+  // The part of the ray inside the grid: [t0, t1].
+  const Eigen::Vector2d size(grid_width_ * cell_size_m_,
+                             grid_height_ * cell_size_m_);
+  double t0 = 0.0, t1 = max_range_m;
+  for (int a = 0; a < 2; ++a) {
+    const double lo = grid_origin_(a), hi = lo + size(a);
+    if (std::abs(direction(a)) < 1e-15) {
+      if (origin(a) < lo || origin(a) >= hi) return best;
+      continue;
+    }
+    double ta = (lo - origin(a)) / direction(a);
+    double tb = (hi - origin(a)) / direction(a);
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+  }
+  if (!(t0 <= t1)) return best;
+  const Eigen::Vector2d g =
+      (origin + t0 * direction - grid_origin_) / cell_size_m_;
+  int cell[2] = {
+      std::clamp(static_cast<int>(std::floor(g.x())), 0, grid_width_ - 1),
+      std::clamp(static_cast<int>(std::floor(g.y())), 0, grid_height_ - 1)};
+  const int limit[2] = {grid_width_, grid_height_};
+  int step[2];
+  double next[2], delta[2];  // ray parameter of the next boundary, per cell
+  for (int a = 0; a < 2; ++a) {
+    if (std::abs(direction(a)) < 1e-15) {
+      step[a] = 0;
+      next[a] = delta[a] = std::numeric_limits<double>::infinity();
+      continue;
+    }
+    step[a] = direction(a) > 0.0 ? 1 : -1;
+    const double boundary =
+        grid_origin_(a) + (cell[a] + (step[a] > 0 ? 1 : 0)) * cell_size_m_;
+    next[a] = (boundary - origin(a)) / direction(a);
+    delta[a] = cell_size_m_ / std::abs(direction(a));
+  }
+  const auto& segments = map_.segments();
+  while (true) {
+    const size_t c = static_cast<size_t>(cell[1]) * grid_width_ + cell[0];
+    for (int k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
+      const int s = cell_walls_[k];
+      const double r = RayRangeToSegment(segments[s], origin, direction);
+      if (r < best.range_m) best = {r, s};
+    }
+    const double exit = std::min(next[0], next[1]);
+    // A wall listed in a later cell meets the ray beyond this cell's exit.
+    if (best.range_m <= exit || exit > t1) break;
+    const int a = next[0] < next[1] ? 0 : 1;
+    cell[a] += step[a];
+    if (cell[a] < 0 || cell[a] >= limit[a]) break;
+    next[a] += delta[a];
+  }
+  return best;
+}
+
 bool MapIndex::NearestNeighbor(const Eigen::Vector2d& query, int* index,
                                double* squared_distance) const {
   pcl::PointXY q;

@@ -55,6 +55,13 @@ class MapIndex {
 
   // Exact closest point on any wall. Same answer as Map::FindClosest.
   ClosestPoint NearestOnSegments(const Eigen::Vector2d& query) const;
+  // The first wall the ray from 'origin' along unit 'direction' meets, by
+  // walking the segment grid's cells along it (Amanatides and Woo 1987)
+  // and stopping at the first cell past which no nearer hit can lie, or
+  // beyond 'max_range_m' (a hit past it may or may not be returned). Same
+  // answer as CastRay(map, ...) (core/simulator.h) within 'max_range_m'.
+  RayHit CastRay(const Eigen::Vector2d& origin,
+                 const Eigen::Vector2d& direction, double max_range_m) const;
 
   // The map's distance field at 'resolution_m', capped at 'truncation_m':
   // rasterised on the first call with these values and shared by every

@@ -25,15 +25,8 @@ RayHit CastRay(const Map& world, const Eigen::Vector2d& origin,
   RayHit hit{std::numeric_limits<double>::infinity(), -1};
   const auto& segments = world.segments();
   for (size_t i = 0; i < segments.size(); ++i) {
-    const Eigen::Vector2d e = segments[i].b - segments[i].a;
-    // Solve origin + r * direction = a + u * e for r >= 0, u in [0, 1].
-    const double denominator = direction.x() * e.y() - direction.y() * e.x();
-    if (std::abs(denominator) < 1e-15) continue;  // parallel
-    const Eigen::Vector2d w = segments[i].a - origin;
-    const double r = (w.x() * e.y() - w.y() * e.x()) / denominator;
-    const double u =
-        (w.x() * direction.y() - w.y() * direction.x()) / denominator;
-    if (r > 0.0 && u >= 0.0 && u <= 1.0 && r < hit.range_m) {
+    const double r = RayRangeToSegment(segments[i], origin, direction);
+    if (r < hit.range_m) {
       hit.range_m = r;
       hit.segment = static_cast<int>(i);
     }

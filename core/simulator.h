@@ -28,12 +28,9 @@ struct SimulatorOptions {
 bool Detected(const SensorModel& model, double range_m, double cos_incidence,
               double wall_reflectivity);
 
-// The nearest wall hit by the ray from 'origin' along unit 'direction':
-// range (infinity when nothing is hit) and the wall's index.
-struct RayHit {
-  double range_m;
-  int segment;
-};
+// The nearest wall of 'world' hit by the ray from 'origin' along unit
+// 'direction' (RayHit, core/map.h), by testing every wall: the reference
+// MapIndex::CastRay is tested against.
 RayHit CastRay(const Map& world, const Eigen::Vector2d& origin,
                const Eigen::Vector2d& direction);
 

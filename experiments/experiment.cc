@@ -152,7 +152,7 @@ Pose2 RandomTruePose(const MapIndex& index, std::mt19937_64* rng,
     const Eigen::Vector2d p(b.min.x() + u(*rng) * (b.max.x() - b.min.x()),
                             b.min.y() + u(*rng) * (b.max.y() - b.min.y()));
     if (index.NearestOnSegments(p).distance < min_wall_distance_m ||
-        !InsideWalls(index.map(), p)) {
+        !InsideWalls(index, p)) {
       continue;
     }
     return Pose2(p, 2.0 * M_PI * u(*rng));

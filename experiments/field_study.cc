@@ -53,6 +53,20 @@ constexpr double kWellMapped = 0.8;
 // and turned by this much, either way (the measurement).
 constexpr double kGuessMinM = 0.3, kGuessMaxM = 0.8;
 constexpr double kGuessMinDeg = 5.0, kGuessMaxDeg = 15.0;
+
+// What the study tells Calibrate of that guess (InitialGuess's stds): the
+// RMS of the perturbation it draws. A distance uniform in [a, b] has mean
+// square (b^3 - a^3) / (3 (b - a)), spread over two axes; a turn uniform in
+// [c, d] the same in one.
+InitialGuess GuessWithItsStd(const Pose2& guess) {
+  InitialGuess g = GuessFrom('A', guess);
+  auto rms = [](double a, double b) {
+    return std::sqrt((b * b * b - a * a * a) / (3.0 * (b - a)));
+  };
+  g.position_std_m = rms(kGuessMinM, kGuessMaxM) / std::sqrt(2.0);
+  g.heading_std_rad = DegToRad(rms(kGuessMinDeg, kGuessMaxDeg));
+  return g;
+}
 // The D ceiling: a candidate farther than this from the reference is
 // another place, and it ties the truth's fit within this many standard
 // errors of the score.
@@ -261,11 +275,31 @@ std::string Flags(const CalibrationResult& r, const std::string& failure) {
   add(r.bad_fit, "bad_fit");
   add(r.ambiguous, "ambiguous");
   add(r.degenerate, "degenerate");
-  return flags.empty() ? "ok" : flags;
+  // The verdict first, then the facts behind it.
+  return std::string(StatusName(r.status)) + (flags.empty() ? "" : ":" + flags);
 }
 
 std::string Optional(const std::optional<double>& v, double scale) {
   return v ? Format("%.4f", *v * scale) : std::string();
+}
+
+// "stage=seconds;..." of 'r', a stage that ran twice added up.
+std::string Timings(const CalibrationResult& r) {
+  std::vector<std::pair<std::string, double>> total;
+  for (const StageTime& t : r.timings) {
+    auto it = std::find_if(total.begin(), total.end(),
+                           [&](const auto& p) { return p.first == t.stage; });
+    if (it == total.end()) {
+      total.push_back({t.stage, t.seconds});
+    } else {
+      it->second += t.seconds;
+    }
+  }
+  std::string text;
+  for (const auto& [stage, seconds] : total) {
+    text += (text.empty() ? "" : ";") + stage + Format("=%.3f", seconds);
+  }
+  return text;
 }
 
 void AddCsvRow(const LogOutcome& log, const SweepOutcome& t,
@@ -278,40 +312,48 @@ void AddCsvRow(const LogOutcome& log, const SweepOutcome& t,
   const double candidate_se = r.candidates.empty()
                                   ? std::numeric_limits<double>::quiet_NaN()
                                   : r.candidates[0].score_standard_error;
-  csv->AddRow({log.spec->name,
-               std::to_string(t.sweep),
-               scenario,
-               Format("%.4f", t.reference.x()),
-               Format("%.4f", t.reference.y()),
-               Format("%.3f", RadToDeg(t.reference.theta())),
-               Optional(guess.x, 1.0),
-               Optional(guess.y, 1.0),
-               Optional(guess.theta_rad, 180.0 / M_PI),
-               Format("%.4f", r.pose.x()),
-               Format("%.4f", r.pose.y()),
-               Format("%.3f", RadToDeg(r.pose.theta())),
-               Format("%.2f", run.error.position_m * 1e3),
-               Format("%.4f", RadToDeg(run.error.heading_rad)),
-               run.right ? "1" : "0",
-               run.usable ? "1" : "0",
-               run.ambiguous_with_truth ? "1" : "0",
-               Flags(r, run.failure),
-               r.method,
-               Format("%.4f", r.runtime_s),
-               r.covariance_valid ? "1" : "0",
-               Format("%.2f", r.std.x_m * 1e3),
-               Format("%.2f", r.std.y_m * 1e3),
-               Format("%.4f", RadToDeg(r.std.theta_rad)),
-               std::isnan(run.error_over_std)
-                   ? std::string()
-                   : Format("%.3f", run.error_over_std),
-               std::to_string(r.candidates.size()),
-               Format("%.6g", candidate_score),
-               Format("%.6g", candidate_se),
-               Format("%.4f", t.explained),
-               std::to_string(t.map_walls),
-               std::to_string(t.map_sweeps),
-               t.unique ? "1" : "0"});
+  csv->AddRow(
+      {log.spec->name,
+       std::to_string(t.sweep),
+       scenario,
+       Format("%.4f", t.reference.x()),
+       Format("%.4f", t.reference.y()),
+       Format("%.3f", RadToDeg(t.reference.theta())),
+       Optional(guess.x, 1.0),
+       Optional(guess.y, 1.0),
+       Optional(guess.theta_rad, 180.0 / M_PI),
+       Format("%.4f", r.pose.x()),
+       Format("%.4f", r.pose.y()),
+       Format("%.3f", RadToDeg(r.pose.theta())),
+       Format("%.2f", run.error.position_m * 1e3),
+       Format("%.4f", RadToDeg(run.error.heading_rad)),
+       run.right ? "1" : "0",
+       run.usable ? "1" : "0",
+       run.ambiguous_with_truth ? "1" : "0",
+       Flags(r, run.failure),
+       r.method,
+       Format("%.4f", r.runtime_s),
+       r.covariance_valid ? "1" : "0",
+       Format("%.2f", r.std.x_m * 1e3),
+       Format("%.2f", r.std.y_m * 1e3),
+       Format("%.4f", RadToDeg(r.std.theta_rad)),
+       std::isnan(run.error_over_std) ? std::string()
+                                      : Format("%.3f", run.error_over_std),
+       std::to_string(r.candidates.size()),
+       Format("%.6g", candidate_score),
+       Format("%.6g", candidate_se),
+       Format("%.4f", t.explained),
+       std::to_string(t.map_walls),
+       std::to_string(t.map_sweeps),
+       t.unique ? "1" : "0",
+       r.candidates.empty() ? std::string()
+                            : Format("%.4f", r.candidates[0].inlier_fraction),
+       r.candidates.empty()
+           ? std::string()
+           : Format("%.4f", r.candidates[0].through_wall_fraction),
+       Format("%.2f", r.noise.estimated_m * 1e3),
+       Format("%.2f", r.noise.ExpectedM() * 1e3),
+       Timings(r)});
 }
 
 // Counts over a set of runs of one row.
@@ -454,7 +496,7 @@ LogOutcome RunLog(const ExperimentOptions& options, const FieldLogSpec& spec,
     const MapIndex index(map, rows[kA].map_index);
     const Scan& scan = log.scans[t.sweep];
     t.explained = ExplainedFraction(scan, t.reference, index);
-    const InitialGuess a = GuessFrom('A', t.guess);
+    const InitialGuess a = GuessWithItsStd(t.guess);
     t.runs[kA] =
         CalibrateAndJudge(index, scan, model, a, rows[kA], t.reference);
     t.runs[kAIcp] =
@@ -548,7 +590,12 @@ ExperimentReport FieldStudyOfLogs(const ExperimentOptions& options,
                       "explained",
                       "map_walls",
                       "map_sweeps",
-                      "unique_best"});
+                      "unique_best",
+                      "inlier_fraction",
+                      "through_wall_fraction",
+                      "noise_estimated_mm",
+                      "noise_expected_mm",
+                      "timings_s"});
   Table summary({"log", "row", "n", "right", "right, usable",
                  "flagged (not usable)", "silent wrong (usable, not right)",
                  "time p50 [s]", "error / std p50 (runs)",
@@ -576,8 +623,8 @@ ExperimentReport FieldStudyOfLogs(const ExperimentOptions& options,
         combined[row].Add(t.runs[row], t);
         by_mapping[is_well][row].Add(t.runs[row], t);
       }
-      AddCsvRow(log, t, "A", GuessFrom('A', t.guess), t.runs[kA], &report.csv);
-      AddCsvRow(log, t, "A_icp", GuessFrom('A', t.guess), t.runs[kAIcp],
+      AddCsvRow(log, t, "A", GuessWithItsStd(t.guess), t.runs[kA], &report.csv);
+      AddCsvRow(log, t, "A_icp", GuessWithItsStd(t.guess), t.runs[kAIcp],
                 &report.csv);
       AddCsvRow(log, t, "D", InitialGuess(), t.runs[kD], &report.csv);
       AddCsvRow(log, t, "ceiling_bnb", InitialGuess(), t.global, &report.csv);

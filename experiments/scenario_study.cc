@@ -141,7 +141,8 @@ int Run() {
         while (true) {
           const Eigen::Vector2d p(b.min.x() + u(rng) * (b.max.x() - b.min.x()),
                                   b.min.y() + u(rng) * (b.max.y() - b.min.y()));
-          if (index.NearestOnSegments(p).distance < 0.5 || !InsideWalls(map, p))
+          if (index.NearestOnSegments(p).distance < 0.5 ||
+              !InsideWalls(index, p))
             continue;
           truth = Pose2(p, 2.0 * M_PI * u(rng));
           if (FLAGS_require_corner && !SeesCorner(map, corners, truth, model))

@@ -110,8 +110,8 @@ std::shared_ptr<const ScoreGrids> Grids(const MapIndex& index,
 
 // 1 m cells inside the walls (InsideWalls), to skip positions outside.
 struct InsideMask {
-  explicit InsideMask(const Map& map) {
-    const Bounds b = map.bounds();
+  explicit InsideMask(const MapIndex& index) {
+    const Bounds b = index.map().bounds();
     origin = b.min.array().floor();
     width = static_cast<int>(std::ceil(b.max.x() - origin.x())) + 1;
     height = static_cast<int>(std::ceil(b.max.y() - origin.y())) + 1;
@@ -119,7 +119,7 @@ struct InsideMask {
     for (int y = 0; y < height; ++y) {
       for (int x = 0; x < width; ++x) {
         inside[static_cast<size_t>(y) * width + x] =
-            InsideWalls(map, origin + Eigen::Vector2d(x + 0.5, y + 0.5));
+            InsideWalls(index, origin + Eigen::Vector2d(x + 0.5, y + 0.5));
       }
     }
   }
@@ -183,7 +183,7 @@ SearchSetup Setup(const std::vector<Eigen::Vector2d>& points,
     setup.y1 = std::min(grids.height(), hi.y() + 1);
   }
   setup.inside = index.Cached<InsideMask>("bnb::InsideMask 1", [&] {
-    return std::make_shared<const InsideMask>(index.map());
+    return std::make_shared<const InsideMask>(index);
   });
   return setup;
 }

@@ -63,8 +63,9 @@ TruncatedError TruncatedErrorStats(
     double e = std::min(cap, std::pow(index.NearestOnSegments(q).distance, 2));
     if (free_space) {
       const double range = p.norm();
-      const RayHit hit = CastRay(index.map(), T_map_sensor.translation(),
-                                 (rotation * p) / range);
+      const RayHit hit =
+          index.CastRay(T_map_sensor.translation(), (rotation * p) / range,
+                        range - truncation_m);
       if (hit.segment >= 0 && hit.range_m < range - truncation_m) {
         e = cap;
         ++result.through_walls;

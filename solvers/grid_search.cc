@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/distance_field.h"
 #include "core/simulator.h"
@@ -43,12 +44,14 @@ bool GridSearchOptions::IsValid(std::string* error) const {
   return icp.IsValid(error);
 }
 
-bool InsideWalls(const Map& map, const Eigen::Vector2d& point) {
+bool InsideWalls(const MapIndex& index, const Eigen::Vector2d& point) {
   constexpr int kRays = 16;
   int hits = 0;
   for (int k = 0; k < kRays; ++k) {
     const double a = 2.0 * M_PI * (k + 0.5) / kRays;
-    if (CastRay(map, point, Eigen::Vector2d(std::cos(a), std::sin(a)))
+    if (index
+            .CastRay(point, Eigen::Vector2d(std::cos(a), std::sin(a)),
+                     std::numeric_limits<double>::infinity())
             .segment >= 0) {
       ++hits;
     }
@@ -80,7 +83,7 @@ std::vector<Eigen::Vector2d> GridStartPositions(const MapIndex& index,
       if (window.center && (p - *window.center).norm() > window.radius_m)
         continue;
       if (index.NearestOnSegments(p).distance < 0.25 * spacing_m) continue;
-      if (!InsideWalls(index.map(), p)) continue;
+      if (!InsideWalls(index, p)) continue;
       positions.push_back(p);
     }
   }

@@ -54,7 +54,7 @@ struct GridSearchOptions {
 // True when 'point' is enclosed by walls: of 16 rays cast from it, at least
 // 3/4 hit a wall (a few may escape through doors). Outside a building,
 // about half the rays or fewer hit.
-bool InsideWalls(const Map& map, const Eigen::Vector2d& point);
+bool InsideWalls(const MapIndex& index, const Eigen::Vector2d& point);
 
 // Grid points 'spacing_m' apart within the map's bounds (and the window),
 // inside the walls and at least a quarter spacing from every wall.

@@ -123,6 +123,43 @@ TEST_P(NearestOnSegmentsTest, EqualsBruteForce) {
   }
 }
 
+TEST_P(NearestOnSegmentsTest, CastRayEqualsBruteForce) {
+  // Rays from inside and outside the map in every direction: the grid walk
+  // finds the wall every-wall ray casting finds, within the range asked.
+  std::mt19937_64 random(5);
+  std::uniform_real_distribution<double> angle(0.0, 2.0 * M_PI);
+  std::uniform_real_distribution<double> range(0.0, 30.0);
+  for (const Map& map : {GridStressMap(), ClutterMap()}) {
+    MapIndexOptions options;
+    options.cell_size_m = GetParam();
+    const MapIndex index(map, options);
+    int hits = 0;
+    for (const Eigen::Vector2d& origin : RandomQueries(map, 8.0, 2000, 23)) {
+      const double a = angle(random);
+      const Eigen::Vector2d direction(std::cos(a), std::sin(a));
+      const double max_range = range(random);
+      const RayHit expected = CastRay(map, origin, direction);
+      const RayHit found = index.CastRay(origin, direction, max_range);
+      if (expected.range_m <= max_range) {
+        ASSERT_EQ(found.segment >= 0, true) << origin.transpose();
+        EXPECT_NEAR(found.range_m, expected.range_m, 1e-9)
+            << origin.transpose() << " along " << direction.transpose();
+        ++hits;
+      } else {
+        EXPECT_TRUE(found.segment < 0 || found.range_m > max_range);
+      }
+      // Unbounded, it is the brute force's answer.
+      const RayHit all = index.CastRay(origin, direction,
+                                       std::numeric_limits<double>::infinity());
+      EXPECT_EQ(all.segment >= 0, expected.segment >= 0);
+      if (expected.segment >= 0) {
+        EXPECT_NEAR(all.range_m, expected.range_m, 1e-9);
+      }
+    }
+    EXPECT_GT(hits, 200);
+  }
+}
+
 TEST_P(NearestOnSegmentsTest, ExactOnAndNearWalls) {
   // Points on the walls and a hair off them, where cell boundaries matter.
   const Map map = GridStressMap();

@@ -87,9 +87,10 @@ TEST(GridStartPositions, InsideTheWallsAndClearOfThem) {
         << p.transpose();
     EXPECT_GE(map.FindClosest(p).distance, 0.125);
   }
-  EXPECT_TRUE(InsideWalls(map, Eigen::Vector2d(6, 4)));
-  EXPECT_FALSE(InsideWalls(map, Eigen::Vector2d(20, 4)));
-  EXPECT_FALSE(InsideWalls(map, Eigen::Vector2d(6, -3)));
+  const MapIndex walls(map, MapIndexOptions());
+  EXPECT_TRUE(InsideWalls(walls, Eigen::Vector2d(6, 4)));
+  EXPECT_FALSE(InsideWalls(walls, Eigen::Vector2d(20, 4)));
+  EXPECT_FALSE(InsideWalls(walls, Eigen::Vector2d(6, -3)));
 }
 
 TEST(GridStartPositions, WindowKeepsOnlyNearbyPositions) {
