@@ -48,6 +48,25 @@ std::vector<Step> AutoChain(Scenario scenario) {
   return {vertex, global};
 }
 
+// The smallest k with P(X <= k) >= 0.99 for X ~ Binomial(n, p): summed
+// term by term while the variance is small (P(X = 0) stays far from
+// underflow), else the normal approximation's 99% point (z = 2.326).
+int BinomialQuantile99(int n, double p) {
+  const double variance = n * p * (1.0 - p);
+  if (variance > 25.0) {
+    return static_cast<int>(std::ceil(n * p + 2.326 * std::sqrt(variance)));
+  }
+  double term = std::pow(1.0 - p, n);  // P(X = 0)
+  double sum = term;
+  int k = 0;
+  while (sum < 0.99 && k < n) {
+    term *= (n - k) / (k + 1.0) * p / (1.0 - p);
+    sum += term;
+    ++k;
+  }
+  return k;
+}
+
 // Sorted by score, best first; ties keep the order found.
 std::vector<RefinedCandidate> BestFirst(
     std::vector<RefinedCandidate> candidates) {
@@ -141,19 +160,6 @@ size_t Choose(const std::vector<RefinedCandidate>& candidates,
                 std::sqrt(near.guess_distance2));
   *far = text;
   return 0;
-}
-
-// The smallest k with P(X <= k) >= 'q' for X ~ Binomial(n, p).
-int BinomialQuantile(int n, double p, double q) {
-  double term = std::pow(1.0 - p, n);  // P(X = 0)
-  double sum = term;
-  int k = 0;
-  while (sum < q && k < n) {
-    term *= (n - k) / (k + 1.0) * p / (1.0 - p);
-    sum += term;
-    ++k;
-  }
-  return k;
 }
 
 // Refined candidates, best first, the winner (Choose) moved to the front.
@@ -413,6 +419,17 @@ class Dispatcher {
                     100.0 * c.inlier_fraction, 3e3 * ExpectedNoiseM());
       return text;
     }
+    const int beams = static_cast<int>(points_.size());
+    const int through =
+        static_cast<int>(std::lround(c.through_wall_fraction * beams));
+    if (through > BinomialQuantile99(beams, options_.through_wall_rate)) {
+      std::snprintf(text, sizeof(text),
+                    "bad fit: %.0f%% of the beams would pass through walls, "
+                    "more than a map that misdraws %.0f%% of them explains",
+                    100.0 * c.through_wall_fraction,
+                    100.0 * options_.through_wall_rate);
+      return text;
+    }
     if (c.refinement.inlier_rms_m > 2.0 * ExpectedNoiseM()) {
       std::snprintf(text, sizeof(text),
                     "bad fit: the fitted beams' RMS distance to the walls is "
@@ -443,7 +460,7 @@ class Dispatcher {
     const int missed = static_cast<int>(std::lround((1.0 - explained) * beams));
     return BadFit(c) ||
            c.refinement.inlier_mean_z2 > 1.0 + 2.326 * std::sqrt(2.0 / n) ||
-           missed > BinomialQuantile(beams, 0.0027, 0.99);
+           missed > BinomialQuantile99(beams, 0.0027);
   }
 
  private:
@@ -550,6 +567,9 @@ bool CalibrationOptions::IsValid(std::string* error) const {
   if (refine_candidates < 1) return fail("refine_candidates must be >= 1");
   if (map_std_m && !(*map_std_m >= 0.0 && std::isfinite(*map_std_m))) {
     return fail("map_std_m must be a finite number >= 0");
+  }
+  if (!(through_wall_rate >= 0.0 && through_wall_rate < 1.0)) {
+    return fail("through_wall_rate must be in [0, 1)");
   }
   if (num_threads < 0) return fail("num_threads must be >= 0");
   return true;

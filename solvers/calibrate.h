@@ -91,6 +91,13 @@ struct CalibrationOptions {
   // set. Unset and a vector map: 0, the drawing taken as built (set your
   // survey's tolerance). Part of the noise model (NoiseModel).
   std::optional<double> map_std_m;
+  // How often, at most, a beam at the right pose may pass through a mapped
+  // wall because the map is wrong there (a door drawn shut, glass, a gap
+  // the map closed). Light does not pass through walls, so more beams seen
+  // through walls than the 99% point of Binomial(beams, this) make the fit
+  // a bad one: 5% is a map that misdraws one wall in twenty along the
+  // beams' paths.
+  double through_wall_rate = 0.05;
   // Candidates are compared by Eq. 1 with each beam's squared distance
   // capped at this many expected stds (NoiseModel::ExpectedM(), one sweep;
   // TruncatedErrorStats; refined ones also pay the cap for each beam that

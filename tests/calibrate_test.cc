@@ -180,6 +180,25 @@ TEST(Calibrate, AMapThatDoesNotMatchIsABadFit) {
   EXPECT_FALSE(r.IsUsable());
 }
 
+TEST(Calibrate, BeamsSeenThroughAMappedWallAreABadFit) {
+  // The map has a wall across the room that the world lacks, right in
+  // front of the sensor: a third of the beams would pass through it. Light
+  // does not, so the map does not match, however well the rest fits.
+  const Map room = test::RoomMap();
+  std::vector<Segment> walls = room.segments();
+  walls.push_back({{6, 0.5}, {6, 7.5}});
+  const Map map(walls);
+  const MapIndex index(map, MapIndexOptions());
+  const Scans scans = Simulate(room, Pose2(3, 2, 0.0), SensorModel::Sim180(),
+                               SimulatorOptions());
+  CalibrationOptions options;
+  options.method = Method::kIcp;  // the fit at the truth, no search
+  const CalibrationResult r =
+      Calibrate(index, scans, SensorModel::Sim180(), Guess(3, 2, 0), options);
+  EXPECT_EQ(r.status, CalibrationStatus::kBadFit) << r.reason;
+  EXPECT_NE(r.reason.find("pass through walls"), std::string::npos) << r.reason;
+}
+
 TEST(Calibrate, TheMapsStdWidensThePosesStd) {
   // 100 averaged sweeps fix the pose to a fraction of a millimetre against
   // an exact map; against walls each off by 3 cm (one std) the pose is as

@@ -258,7 +258,8 @@ TEST(FieldStudyOfLogs, TwoIntelSweepsGiveEveryRunAndTheSameOnAnyThreadCount) {
   ASSERT_EQ(one.csv.rows().size(), t.rows().size());
   for (size_t i = 0; i < t.rows().size(); ++i) {
     for (size_t c = 0; c < t.header().size(); ++c) {
-      if (t.header()[c] == "runtime_s") continue;
+      if (t.header()[c] == "runtime_s" || t.header()[c] == "timings_s")
+        continue;
       EXPECT_EQ(one.csv.rows()[i][c], t.rows()[i][c])
           << "row " << i << " " << t.header()[c];
     }

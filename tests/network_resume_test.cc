@@ -40,7 +40,7 @@ class NetworkResumeTest : public ::testing::Test {
     std::filesystem::create_directories(dir_);
     std::ofstream(dir_ + "/room.csv")
         << "x1,y1,x2,y2\n0,0,12,0\n12,0,12,8\n12,8,9,8\n9,8,9,9\n9,9,7,9\n"
-           "7,9,7,8\n7,8,0,8\n0,8,0,0\n3,5,5,6.5\n";
+           "7,9,7,8\n7,8,0,8\n0,8,0,0\n2,5,4,6.5\n";  // test::RoomMap
     WriteSensorScans("a", Pose2(4, 3, DegToRad(30)), 1);
     WriteSensorScans("b", Pose2(8.3, 2.7, DegToRad(140)), 2);
     WriteSensorScans("c", Pose2(10.5, 6.5, DegToRad(-120)), 3);
