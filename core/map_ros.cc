@@ -6,6 +6,8 @@
 #include <cctype>
 #include <cmath>
 #include <fstream>
+#include <limits>
+#include <utility>
 
 #include "core/error.h"
 #include "core/file_io.h"
@@ -182,6 +184,267 @@ std::string Folder(const std::string& path) {
   return slash == std::string::npos ? std::string() : path.substr(0, slash + 1);
 }
 
+// Straight walls at any angle from the staircases of cells they rasterise
+// to, found before the axis-aligned and diagonal runs.
+//
+// A straight wall rasterised to cells is, seen along its nearer axis (u:
+// columns for a wall within 45 degrees of the rows, rows otherwise), a
+// chain of runs along u in successive lines v, v +- 1, ..., each run
+// starting just after the previous one ends (u0 = previous u1 + 1, the
+// cells the wall's centre line rounds to) or at its last cell (u0 =
+// previous u1, every cell the wall passes through): a staircase. The
+// chains are found among the boundary cells (occupied, with a free side),
+// so that a thick wall's two faces are staircases of their own, and cut
+// greedily into pieces whose cells a total least squares line fits within
+// kToleranceCells; a piece of three runs or more is one wall.
+//
+// The tolerance: a cell that a straight line passes through has its centre
+// within (r/2)(|cos a| + |sin a|) of it (the half-width of the square seen
+// across a line at angle a), at most r/sqrt(2) at 45 degrees; a line
+// rounded to one cell per column (or row) is within r/2 of its cells'
+// centres. So every cell a straight wall covers, by either rasterisation,
+// is within r/sqrt(2) of it, and a fitted line with all its cells within
+// r/sqrt(2) could have produced them. Three runs at least: two runs in
+// neighbouring lines (a wall that steps by one cell, or an L corner
+// missing its corner cell) fit a line within r/sqrt(2) whatever they are,
+// and are left to the axis-aligned runs; with three, the middle run pins
+// the line (two long runs joined by a step fit no line within r/sqrt(2)).
+constexpr double kToleranceCells = 0.70710678118654752;  // 1 / sqrt(2)
+
+// Cells (u0..u1, v) in a staircase's coordinates: u along the runs.
+struct LineRun {
+  int v, u0, u1;
+};
+
+// Sums over cells for a total least squares line, in coordinates relative
+// to a chain's first cell (exact in double up to 2^53 / 4000^3).
+struct CellSums {
+  double n = 0, su = 0, sv = 0, suu = 0, suv = 0, svv = 0;
+
+  void Add(const LineRun& run, int u_ref, int v_ref) {
+    const double a = run.u0 - u_ref, b = run.u1 - u_ref, v = run.v - v_ref;
+    const double count = b - a + 1;
+    // sum of k^2 for k in [a, b]: S(b) - S(a - 1), S(k) = k(k+1)(2k+1)/6,
+    // a polynomial identity, so negative a and b too.
+    auto s2 = [](double k) { return k * (k + 1) * (2 * k + 1) / 6; };
+    const double sum_u = count * (a + b) / 2;
+    n += count;
+    su += sum_u;
+    sv += count * v;
+    suu += s2(b) - s2(a - 1);
+    suv += v * sum_u;
+    svv += count * v * v;
+  }
+};
+
+// The line through the cells of 'sums': a point and its unit direction.
+struct FittedLine {
+  Eigen::Vector2d centre, direction;
+};
+
+FittedLine Fit(const CellSums& s) {
+  const Eigen::Vector2d centre(s.su / s.n, s.sv / s.n);
+  const double cuu = s.suu / s.n - centre.x() * centre.x();
+  const double cvv = s.svv / s.n - centre.y() * centre.y();
+  const double cuv = s.suv / s.n - centre.x() * centre.y();
+  const double angle = 0.5 * std::atan2(2 * cuv, cuu - cvv);
+  return {centre, Eigen::Vector2d(std::cos(angle), std::sin(angle))};
+}
+
+// A staircase wall found: its cells and its ends, in grid cell units (cell
+// (c, r) has its centre at (c + 0.5, r + 0.5)).
+struct StairWall {
+  bool transposed;  // u is the row, v the column
+  int side;         // its cells have a free neighbour at v + side
+  std::vector<LineRun> runs;
+  size_t cells = 0;
+  Eigen::Vector2d a, b;
+};
+
+// The convex hull of points appended in increasing (u, v) order (Andrew's
+// monotone chain, kept as they come), and its width: the narrowest strip
+// that holds the points.
+class StripHull {
+ public:
+  void Clear() {
+    lower_.clear();
+    upper_.clear();
+  }
+  void Add(const Eigen::Vector2d& p) {
+    Push(&lower_, p, 1.0);
+    Push(&upper_, p, -1.0);
+  }
+  double Width() const {
+    std::vector<Eigen::Vector2d> hull(lower_.begin(), lower_.end());
+    for (size_t i = upper_.size(); i-- > 0;) {
+      if (i + 1 < upper_.size() && i > 0) hull.push_back(upper_[i]);
+    }
+    if (hull.size() < 3) return 0.0;
+    double width = std::numeric_limits<double>::infinity();
+    for (size_t i = 0; i < hull.size(); ++i) {
+      const Eigen::Vector2d a = hull[i], d = hull[(i + 1) % hull.size()] - a;
+      const double length = d.norm();
+      if (length == 0.0) continue;
+      double far = 0.0;
+      for (const Eigen::Vector2d& p : hull) {
+        far = std::max(far, std::abs(Cross(d, p - a)) / length);
+      }
+      width = std::min(width, far);
+    }
+    return width;
+  }
+
+ private:
+  static double Cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() * b.y() - a.y() * b.x();
+  }
+  static void Push(std::vector<Eigen::Vector2d>* chain,
+                   const Eigen::Vector2d& p, double sign) {
+    while (
+        chain->size() >= 2 &&
+        sign * Cross((*chain)[chain->size() - 1] - (*chain)[chain->size() - 2],
+                     p - (*chain)[chain->size() - 2]) <=
+            0.0) {
+      chain->pop_back();
+    }
+    chain->push_back(p);
+  }
+  std::vector<Eigen::Vector2d> lower_, upper_;
+};
+
+// The staircase walls of 'grid' (see above), largest first.
+std::vector<StairWall> FindStairWalls(const OccupancyGrid& grid) {
+  const int w = grid.width, h = grid.height;
+  auto occupied = [&](int c, int r) {
+    return c >= 0 && c < w && r >= 0 && r < h && grid.Occupied(c, r);
+  };
+  std::vector<StairWall> found;
+  std::vector<LineRun> runs;
+  std::vector<long> next;
+  std::vector<uint8_t> has_previous;
+  std::vector<size_t> chain;
+  for (const bool transposed : {false, true}) {
+    const int nu = transposed ? h : w, nv = transposed ? w : h;
+    auto at = [&](int u, int v) {
+      return transposed ? occupied(v, u) : occupied(u, v);
+    };
+    for (const int side : {1, -1}) {
+      // The face: occupied cells with a free neighbour at v + side.
+      auto on = [&](int u, int v) { return at(u, v) && !at(u, v + side); };
+      runs.clear();
+      std::vector<size_t> line_begin(static_cast<size_t>(nv) + 1);
+      for (int v = 0; v < nv; ++v) {
+        line_begin[v] = runs.size();
+        for (int u = 0; u < nu; ++u) {
+          if (!on(u, v)) continue;
+          const int u0 = u;
+          while (u + 1 < nu && on(u + 1, v)) ++u;
+          runs.push_back({v, u0, u});
+        }
+      }
+      line_begin[nv] = runs.size();
+      // The run of line v starting at u0, or -1.
+      auto starting_at = [&](int v, int u0) -> long {
+        if (v < 0 || v >= nv) return -1;
+        const auto first = runs.begin() + line_begin[v];
+        const auto last = runs.begin() + line_begin[v + 1];
+        const auto it = std::lower_bound(
+            first, last, u0,
+            [](const LineRun& run, int value) { return run.u0 < value; });
+        return it != last && it->u0 == u0 ? it - runs.begin() : -1;
+      };
+      next.resize(runs.size());
+      has_previous.resize(runs.size());
+      for (const int step : {1, -1}) {
+        std::fill(has_previous.begin(), has_previous.end(), 0);
+        for (size_t i = 0; i < runs.size(); ++i) {
+          const LineRun& run = runs[i];
+          // Just after its end; or at its last cell, for a run of two or
+          // more (a run of one so continued would be a line along v).
+          long j = starting_at(run.v + step, run.u1 + 1);
+          if (j < 0 && run.u1 > run.u0) j = starting_at(run.v + step, run.u1);
+          next[i] = j;
+          if (j >= 0) has_previous[j] = 1;
+        }
+        for (size_t first = 0; first < runs.size(); ++first) {
+          if (has_previous[first] || next[first] < 0) continue;
+          chain.clear();
+          for (long i = first; i >= 0; i = next[i]) chain.push_back(i);
+          if (chain.size() < 3) continue;
+          const int u_ref = runs[chain[0]].u0, v_ref = runs[chain[0]].v;
+          // Run ends relative to the chain's first cell, v along the steps
+          // (so that the ends come in increasing (u, v) order).
+          auto end = [&](size_t k, bool last) {
+            const LineRun& run = runs[chain[k]];
+            return Eigen::Vector2d((last ? run.u1 : run.u0) - u_ref,
+                                   step * (run.v - v_ref));
+          };
+          StripHull hull;
+          auto restart = [&](size_t s, size_t e, CellSums* sums) {
+            hull.Clear();
+            *sums = CellSums();
+            for (size_t k = s; k <= e; ++k) {
+              hull.Add(end(k, false));
+              hull.Add(end(k, true));
+              sums->Add(runs[chain[k]], u_ref, v_ref);
+            }
+            return hull.Width() <= 2 * kToleranceCells;
+          };
+          auto emit = [&](size_t s, size_t e, const CellSums& sums) {
+            if (e - s + 1 < 3) return;
+            // Cells exactly on a line are a 45-degree diagonal, which the
+            // diagonal runs give exactly.
+            if (hull.Width() < 1e-9) return;
+            const FittedLine line = Fit(sums);
+            StairWall wall;
+            wall.transposed = transposed;
+            wall.side = side;
+            for (size_t k = s; k <= e; ++k) wall.runs.push_back(runs[chain[k]]);
+            wall.cells = static_cast<size_t>(sums.n);
+            auto project = [&](int u, int v) {
+              const Eigen::Vector2d p(u - u_ref, v - v_ref);
+              const Eigen::Vector2d q =
+                  line.centre +
+                  line.direction.dot(p - line.centre) * line.direction +
+                  Eigen::Vector2d(u_ref + 0.5, v_ref + 0.5);
+              return transposed ? Eigen::Vector2d(q.y(), q.x()) : q;
+            };
+            wall.a = project(runs[chain[s]].u0, runs[chain[s]].v);
+            wall.b = project(runs[chain[e]].u1, runs[chain[e]].v);
+            found.push_back(std::move(wall));
+          };
+          // Greedy pieces: grow while the cells fit in the strip; a new
+          // piece starts at the last run of the one before (walls meeting
+          // at a corner share its cells) when the two fit, else after it.
+          size_t s = 0;
+          CellSums sums;
+          restart(0, 0, &sums);
+          for (size_t j = 1;; ++j) {
+            if (j < chain.size()) {
+              const StripHull before = hull;
+              hull.Add(end(j, false));
+              hull.Add(end(j, true));
+              if (hull.Width() <= 2 * kToleranceCells) {
+                sums.Add(runs[chain[j]], u_ref, v_ref);
+                continue;
+              }
+              hull = before;
+            }
+            emit(s, j - 1, sums);
+            if (j == chain.size()) break;
+            s = j - 1;
+            if (!restart(s, j, &sums)) restart(s = j, j, &sums);
+          }
+        }
+      }
+    }
+  }
+  std::stable_sort(
+      found.begin(), found.end(),
+      [](const StairWall& x, const StairWall& y) { return x.cells > y.cells; });
+  return found;
+}
+
 }  // namespace
 
 Map WallsFromGrid(const OccupancyGrid& grid, const std::string& file_name,
@@ -257,20 +520,85 @@ Map WallsFromGrid(const OccupancyGrid& grid, const std::string& file_name,
     walls.Add(centre(run.c0, run.r0), centre(run.c1, run.r1), file_name);
   };
 
+  // Staircases first: each becomes one wall, and its cells are taken.
+  std::vector<uint8_t> taken(grid.occupied.size(), 0);
+  {
+    std::vector<StairWall> stairs = FindStairWalls(grid);
+    for (const StairWall& stair : stairs) {
+      auto cell = [&](int u, int v) {
+        return stair.transposed ? index(v, u) : index(u, v);
+      };
+      // Cells taken, or beside a taken one: mostly so, it is a wall found
+      // already, seen from its other face (a wall a cell or two thick) or
+      // along the other axis (a wall near 45 degrees is a staircase both
+      // ways); its cells are the wall's all the same.
+      size_t shadowed = 0;
+      for (const LineRun& run : stair.runs) {
+        for (int u = run.u0; u <= run.u1; ++u) {
+          const int c = stair.transposed ? run.v : u;
+          const int r = stair.transposed ? u : run.v;
+          bool near = taken[index(c, r)] == 1;
+          for (const auto& [dc, dr] :
+               {std::pair<int, int>{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
+            near = near || (inside(c + dc, r + dr) &&
+                            taken[index(c + dc, r + dr)] == 1);
+          }
+          shadowed += near;
+        }
+      }
+      const bool again = 2 * shadowed >= stair.cells;
+      for (const LineRun& run : stair.runs) {
+        for (int u = run.u0; u <= run.u1; ++u) {
+          uint8_t& t = taken[cell(u, run.v)];
+          t = again ? std::max<uint8_t>(t, 2) : 1;
+        }
+      }
+      if (again) continue;
+      auto to_map = [&](const Eigen::Vector2d& p) {
+        return grid.origin * (p * grid.resolution_m);
+      };
+      walls.Add(to_map(stair.a), to_map(stair.b), file_name);
+    }
+  }
+  auto boundary = [&](int c, int r) {
+    auto free = [&](int c2, int r2) {
+      return !inside(c2, r2) || !grid.occupied[index(c2, r2)];
+    };
+    return free(c - 1, r) || free(c + 1, r) || free(c, r - 1) || free(c, r + 1);
+  };
+  // A run the staircases replace: all its cells taken, or its two ends
+  // taken and its cells between them taken or inside a thick wall (a run
+  // across a thick staircase wall, from one face to the other).
+  auto replaced = [&](const Run& run, int dc, int dr) {
+    if (!taken[index(run.c0, run.r0)] || !taken[index(run.c1, run.r1)]) {
+      return false;
+    }
+    for (int c = run.c0, r = run.r0; c != run.c1 || r != run.r1;
+         c += dc, r += dr) {
+      if (!taken[index(c, r)] && boundary(c, r)) return false;
+    }
+    return true;
+  };
+
   std::vector<int> horizontal, vertical;
   std::vector<Run> rows, columns;
   find_runs(1, 0, grid.occupied, &horizontal, &rows);
   find_runs(0, 1, grid.occupied, &vertical, &columns);
   for (const Run& run : rows) {
-    if (keep(run, 1, 0, horizontal, vertical)) add(run);
+    if (keep(run, 1, 0, horizontal, vertical) && !replaced(run, 1, 0)) {
+      add(run);
+    }
   }
   for (const Run& run : columns) {
-    if (keep(run, 0, 1, vertical, horizontal)) add(run);
+    if (keep(run, 0, 1, vertical, horizontal) && !replaced(run, 0, 1)) {
+      add(run);
+    }
   }
-  // Cells in no horizontal or vertical run: diagonal walls.
+  // Cells in no horizontal or vertical run, nor a staircase: diagonal walls.
   std::vector<uint8_t> lone(grid.occupied.size(), 0);
   for (size_t i = 0; i < lone.size(); ++i) {
-    lone[i] = grid.occupied[i] && horizontal[i] == 1 && vertical[i] == 1;
+    lone[i] =
+        grid.occupied[i] && !taken[i] && horizontal[i] == 1 && vertical[i] == 1;
   }
   // Freed before the diagonal runs: the peak memory is what a 1e8-cell grid
   // can afford.

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -93,17 +94,199 @@ TEST(WallsFromGrid, DiagonalsAndIsolatedCells) {
 }
 
 TEST(WallsFromGrid, WallsAtOtherAnglesStayWithinACell) {
-  // A wall at atan(1/2), rasterised with a cell a step.
+  // A wall at atan(1/2), rasterised with a cell a step: one wall now (it
+  // was a staircase of 8 runs), within half a cell of the true one.
   std::vector<std::string> rows(8, std::string(16, '.'));
   for (int c = 0; c < 16; ++c) rows[7 - c / 2][c] = '#';
   const Map map = WallsFromGrid(Grid(rows, 0.1), "g.pgm");
   const Segment truth{{0.05, 0.05}, {1.55, 0.75}};
+  ASSERT_EQ(map.segments().size(), 1u);
   for (const Segment& s : map.segments()) {
     for (const Eigen::Vector2d& p : {s.a, s.b}) {
-      EXPECT_LT((ClosestPointOnSegment(truth, p).point - p).norm(), 0.1);
+      EXPECT_LT((ClosestPointOnSegment(truth, p).point - p).norm(), 0.05);
     }
   }
-  EXPECT_EQ(map.segments().size(), 8u);
+}
+
+// How a wall becomes cells in a test grid.
+enum class Raster {
+  kRounded,  // one cell per column (or row, for a steep wall): Bresenham
+  kCovered,  // every cell the wall's line passes through
+};
+
+// A grid of 'resolution' cells, 'width' x 'height', with the wall a-b
+// rasterised into it, 'thickness_m' thick (0: a line).
+OccupancyGrid Rasterised(const std::vector<Segment>& truth, double resolution,
+                         int width, int height, Raster raster,
+                         double thickness_m = 0.0) {
+  OccupancyGrid grid;
+  grid.width = width;
+  grid.height = height;
+  grid.resolution_m = resolution;
+  grid.occupied.assign(static_cast<size_t>(width) * height, 0);
+  auto mark = [&](int c, int r) {
+    if (c >= 0 && c < width && r >= 0 && r < height) {
+      grid.occupied[static_cast<size_t>(r) * width + c] = 1;
+    }
+  };
+  for (const Segment& s : truth) {
+    const Eigen::Vector2d d = s.b - s.a;
+    if (thickness_m > 0.0) {
+      // Every cell whose centre is within half the thickness of the wall's
+      // line, between its square ends.
+      const Eigen::Vector2d along = d.normalized();
+      for (int r = 0; r < height; ++r) {
+        for (int c = 0; c < width; ++c) {
+          const Eigen::Vector2d p =
+              Eigen::Vector2d((c + 0.5) * resolution, (r + 0.5) * resolution) -
+              s.a;
+          const double t = along.dot(p);
+          if (t >= 0.0 && t <= d.norm() &&
+              std::abs(along.x() * p.y() - along.y() * p.x()) <=
+                  thickness_m / 2) {
+            mark(c, r);
+          }
+        }
+      }
+    } else if (raster == Raster::kRounded) {
+      const bool steep = std::abs(d.y()) > std::abs(d.x());
+      const double a0 = (steep ? s.a.y() : s.a.x()) / resolution;
+      const double a1 = (steep ? s.b.y() : s.b.x()) / resolution;
+      for (int k = static_cast<int>(std::floor(std::min(a0, a1)));
+           k <= static_cast<int>(std::floor(std::max(a0, a1))); ++k) {
+        const double t = (k + 0.5 - a0) / (a1 - a0);
+        const Eigen::Vector2d p = s.a + std::clamp(t, 0.0, 1.0) * d;
+        const int other =
+            static_cast<int>(std::floor((steep ? p.x() : p.y()) / resolution));
+        steep ? mark(other, k) : mark(k, other);
+      }
+    } else {
+      const int steps = static_cast<int>(std::ceil(d.norm() / resolution)) * 64;
+      for (int i = 0; i <= steps; ++i) {
+        const Eigen::Vector2d p = s.a + d * (static_cast<double>(i) / steps);
+        mark(static_cast<int>(std::floor(p.x() / resolution)),
+             static_cast<int>(std::floor(p.y() / resolution)));
+      }
+    }
+  }
+  return grid;
+}
+
+// The distance of p from the line through s.
+double FromLine(const Segment& s, const Eigen::Vector2d& p) {
+  const Eigen::Vector2d d = (s.b - s.a).normalized();
+  return std::abs(d.x() * (p - s.a).y() - d.y() * (p - s.a).x());
+}
+
+double Degrees(const Segment& s) {
+  return std::atan2(s.b.y() - s.a.y(), s.b.x() - s.a.x()) * 180.0 / M_PI;
+}
+
+// The angle between two directions, in [0, 90] degrees.
+double AngleBetween(double a_deg, double b_deg) {
+  const double d = std::fmod(std::abs(a_deg - b_deg), 180.0);
+  return std::min(d, 180.0 - d);
+}
+
+TEST(WallsFromGrid, WallsAtAnyAngleComeBackStraight) {
+  constexpr double kCell = 0.05;
+  for (const Raster raster : {Raster::kRounded, Raster::kCovered}) {
+    for (const double degrees : {10.0, 30.0, 60.0, 80.0, 135.0 + 17.0}) {
+      SCOPED_TRACE(::testing::Message()
+                   << degrees << " degrees, "
+                   << (raster == Raster::kRounded ? "rounded" : "covered"));
+      const double a = degrees * M_PI / 180.0;
+      const Eigen::Vector2d centre(2.51, 2.47);
+      const Eigen::Vector2d half =
+          1.8 * Eigen::Vector2d(std::cos(a), std::sin(a));
+      const Segment truth{centre - half, centre + half};
+      const Map map =
+          WallsFromGrid(Rasterised({truth}, kCell, 100, 100, raster), "g.pgm");
+      // One wall, or a few along the same line: each within half a cell of
+      // the true wall all along it (both ends are), so its direction is
+      // within atan(cell / length) of the true one.
+      for (const Segment& s : map.segments())
+        std::cerr << "DBG " << s.a.transpose() << " -> " << s.b.transpose()
+                  << " len " << s.Length() << " deg " << Degrees(s) << "\n";
+      ASSERT_LE(map.segments().size(), 3u);
+      double length = 0.0;
+      for (const Segment& s : map.segments()) {
+        for (const Eigen::Vector2d& p : {s.a, s.b}) {
+          EXPECT_LT(FromLine(truth, p), kCell / 2);
+          EXPECT_LT((ClosestPointOnSegment(truth, p).point - p).norm(), kCell);
+        }
+        EXPECT_LE(AngleBetween(Degrees(s), degrees),
+                  std::atan(kCell / s.Length()) * 180.0 / M_PI);
+        length += s.Length();
+      }
+      // All of it: its length but for the half cells at its ends.
+      EXPECT_GT(length, truth.Length() - 2 * kCell);
+    }
+  }
+}
+
+TEST(WallsFromGrid, AThickWallAtAnAngleGivesWallsAlongItOnly) {
+  constexpr double kCell = 0.05;
+  const double a = 30.0 * M_PI / 180.0;
+  const Eigen::Vector2d centre(2.5, 2.5);
+  const Eigen::Vector2d half = 1.8 * Eigen::Vector2d(std::cos(a), std::sin(a));
+  const Segment truth{centre - half, centre + half};
+  for (const double thickness : {0.1, 0.15, 0.25}) {
+    SCOPED_TRACE(::testing::Message() << thickness << " m thick");
+    const Map map = WallsFromGrid(
+        Rasterised({truth}, kCell, 100, 100, Raster::kRounded, thickness),
+        "g.pgm");
+    // Walls along it, within half a cell of its faces or between them;
+    // none across it but at its ends, which are as short as it is thick.
+    double along = 0.0;
+    for (const Segment& s : map.segments())
+      std::cerr << "DBG " << s.a.transpose() << " -> " << s.b.transpose()
+                << " len " << s.Length() << " deg " << Degrees(s) << "\n";
+    for (const Segment& s : map.segments()) {
+      for (const Eigen::Vector2d& p : {s.a, s.b}) {
+        EXPECT_LT((ClosestPointOnSegment(truth, p).point - p).norm(),
+                  thickness / 2 + kCell / 2);
+      }
+      if (s.Length() <= thickness + kCell) continue;
+      EXPECT_LE(AngleBetween(Degrees(s), 30.0),
+                std::atan(kCell / s.Length()) * 180.0 / M_PI);
+      along += s.Length();
+    }
+    // Its two faces; one when they are a cell apart (two cells thick),
+    // within the map's std of both.
+    const int faces = thickness > 2.5 * kCell ? 2 : 1;
+    EXPECT_GT(along, faces * (truth.Length() - thickness - 2 * kCell));
+  }
+}
+
+TEST(WallsFromGrid, APlanThroughCellCentresReadsBackExactly) {
+  // A room with a T, a thick wall, a corner and 45-degree walls, every
+  // wall through cell centres: the staircase fitting must leave them be.
+  constexpr double kCell = 0.05;
+  auto at = [](int c, int r) {
+    return Eigen::Vector2d((c + 0.5) * kCell, (r + 0.5) * kCell);
+  };
+  const std::vector<Segment> plan = {
+      {at(1, 1), at(60, 1)},    {at(60, 1), at(60, 40)},
+      {at(60, 40), at(1, 40)},  {at(1, 40), at(1, 1)},
+      {at(20, 1), at(20, 25)},  // a T on the bottom wall
+      {at(30, 10), at(45, 25)}, {at(40, 30), at(55, 15)},  // diagonals
+      {at(5, 30), at(15, 30)},  {at(15, 30), at(15, 36)},  // a corner
+  };
+  OccupancyGrid grid = Rasterised(plan, kCell, 64, 44, Raster::kRounded);
+  EXPECT_TRUE(SameWalls(Map(plan), WallsFromGrid(grid, "g.pgm"), 1e-12));
+  // Made two cells thick (the wall (1, 1)-(60, 1) and one beside it): a
+  // wall per row, as before.
+  std::vector<Segment> thick = plan;
+  thick.push_back({at(2, 2), at(59, 2)});
+  grid = Rasterised(thick, kCell, 64, 44, Raster::kRounded);
+  const Map map = WallsFromGrid(grid, "g.pgm");
+  for (const Segment& s : map.segments()) {
+    const double d = AngleBetween(Degrees(s), 0.0);
+    EXPECT_TRUE(d < 1e-9 || std::abs(d - 90.0) < 1e-9 ||
+                std::abs(d - 45.0) < 1e-9)
+        << Degrees(s);
+  }
 }
 
 TEST(WallsFromGrid, OriginPlacesAndTurnsTheGrid) {
