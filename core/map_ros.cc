@@ -193,19 +193,21 @@ std::string Folder(const std::string& path) {
 // starting just after the previous one ends (u0 = previous u1 + 1, the
 // cells the wall's centre line rounds to) or at its last cell (u0 =
 // previous u1, every cell the wall passes through): a staircase. The
-// chains are found among the boundary cells (occupied, with a free side),
-// so that a thick wall's two faces are staircases of their own, and cut
-// greedily into pieces whose cells a total least squares line fits within
-// kToleranceCells; a piece of three runs or more is one wall.
+// chains are found among the cells of one face (occupied cells whose
+// neighbour at v + 1, or at v - 1, is free), so that a thick wall's two
+// faces are staircases of their own and its rows across it are not, and
+// cut greedily into pieces whose run ends fit in a strip 2 kToleranceCells
+// wide (the convex hull's width); a piece of three runs or more is one
+// wall, the total least squares line through its cells.
 //
 // The tolerance: a cell that a straight line passes through has its centre
 // within (r/2)(|cos a| + |sin a|) of it (the half-width of the square seen
 // across a line at angle a), at most r/sqrt(2) at 45 degrees; a line
 // rounded to one cell per column (or row) is within r/2 of its cells'
 // centres. So every cell a straight wall covers, by either rasterisation,
-// is within r/sqrt(2) of it, and a fitted line with all its cells within
-// r/sqrt(2) could have produced them. Three runs at least: two runs in
-// neighbouring lines (a wall that steps by one cell, or an L corner
+// is within r/sqrt(2) of it, and cells whose centres all lie within
+// r/sqrt(2) of some line could be a straight wall's. Three runs at least:
+// two runs in neighbouring lines (a wall that steps by one cell, or an L corner
 // missing its corner cell) fit a line within r/sqrt(2) whatever they are,
 // and are left to the axis-aligned runs; with three, the middle run pins
 // the line (two long runs joined by a step fit no line within r/sqrt(2)).
@@ -627,7 +629,10 @@ Map WallsFromGrid(const OccupancyGrid& grid, const std::string& file_name,
   // A wall runs through the centres of its edge cells while its face, where
   // a beam ends, lies anywhere in the cell, half a cell nearer the sensor on
   // average: uniform over one cell about a point half a cell off, an RMS of
-  // sqrt(r^2/12 + r^2/4) = r/sqrt(3).
+  // sqrt(r^2/12 + r^2/4) = r/sqrt(3). A wall fitted through a staircase
+  // averages its cells' rounding along it, but where in its cells the face
+  // lies is the same unknown for all of them: the std stays r/sqrt(3), a
+  // little more than the r/2 of the offset alone.
   map.set_std_m(grid.resolution_m / std::sqrt(3.0));
   return map;
 }

@@ -26,13 +26,20 @@ struct OccupancyGrid {
   }
 };
 
-// The walls of 'grid': every maximal horizontal or vertical run of two or
-// more occupied cells becomes a wall through the centres of its end cells,
+// The walls of 'grid'. A wall at an angle other than 0, 45 or 90 degrees
+// is a staircase of cells: three or more runs in successive rows (or
+// columns) of one face of the cells, each starting where the one before
+// ends or just after, whose centres all lie within r/sqrt(2) of one line
+// (as every cell a straight line passes through does) become one wall, the
+// total least squares line through their cells, from its first cell to its
+// last; a wall one or two cells thick gives one such wall, a thicker one a
+// wall per face. Of the other cells, every maximal horizontal or vertical
+// run of two or more becomes a wall through the centres of its end cells,
 // kept when at least one of its cells has no longer run across it (so a
 // thick wall gives walls along it, not a wall per cell across it). Cells in
-// no such run are joined by 45-degree diagonal runs the same way. Walls at
-// other angles come out as a staircase of short runs, within a cell of the
-// true wall. Isolated occupied cells are skipped with one warning.
+// no such run are joined by 45-degree diagonal runs the same way. A plan
+// whose walls run through cell centres at 0, 45 or 90 degrees reads back
+// exactly. Isolated occupied cells are skipped with one warning.
 // 'file_name' names the image in warnings and errors.
 Map WallsFromGrid(const OccupancyGrid& grid, const std::string& file_name,
                   std::vector<std::string>* warnings = nullptr);
