@@ -568,14 +568,22 @@ Map WallsFromGrid(const OccupancyGrid& grid, const std::string& file_name,
     };
     return free(c - 1, r) || free(c + 1, r) || free(c, r - 1) || free(c, r + 1);
   };
-  // A run the staircases replace: all its cells taken, or its two ends
-  // taken and its cells between them taken or inside a thick wall (a run
-  // across a thick staircase wall, from one face to the other).
+  // A run the staircases replace: its end cells taken or beside a taken
+  // cell, and its cells between taken or inside a thick wall. So a run
+  // along a staircase (its cells seen from the other face) goes, and a run
+  // across a thick staircase wall, from one face to the other; a wall
+  // running into a staircase stays.
+  auto near_taken = [&](int c, int r) {
+    return taken[index(c, r)] || (c > 0 && taken[index(c - 1, r)]) ||
+           (c + 1 < w && taken[index(c + 1, r)]) ||
+           (r > 0 && taken[index(c, r - 1)]) ||
+           (r + 1 < h && taken[index(c, r + 1)]);
+  };
   auto replaced = [&](const Run& run, int dc, int dr) {
-    if (!taken[index(run.c0, run.r0)] || !taken[index(run.c1, run.r1)]) {
+    if (!near_taken(run.c0, run.r0) || !near_taken(run.c1, run.r1)) {
       return false;
     }
-    for (int c = run.c0, r = run.r0; c != run.c1 || r != run.r1;
+    for (int c = run.c0 + dc, r = run.r0 + dr; c != run.c1 || r != run.r1;
          c += dc, r += dr) {
       if (!taken[index(c, r)] && boundary(c, r)) return false;
     }

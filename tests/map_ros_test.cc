@@ -191,7 +191,8 @@ double AngleBetween(double a_deg, double b_deg) {
 TEST(WallsFromGrid, WallsAtAnyAngleComeBackStraight) {
   constexpr double kCell = 0.05;
   for (const Raster raster : {Raster::kRounded, Raster::kCovered}) {
-    for (const double degrees : {10.0, 30.0, 60.0, 80.0, 135.0 + 17.0}) {
+    for (double degrees = 1.0; degrees < 180.0; degrees += 1.0) {
+      if (std::fmod(degrees, 45.0) == 0.0) continue;
       SCOPED_TRACE(::testing::Message()
                    << degrees << " degrees, "
                    << (raster == Raster::kRounded ? "rounded" : "covered"));
@@ -204,19 +205,22 @@ TEST(WallsFromGrid, WallsAtAnyAngleComeBackStraight) {
           WallsFromGrid(Rasterised({truth}, kCell, 100, 100, raster), "g.pgm");
       // One wall, or a few along the same line: each within half a cell of
       // the true wall all along it (both ends are), so its direction is
-      // within atan(cell / length) of the true one.
-      for (const Segment& s : map.segments())
-        std::cerr << "DBG " << s.a.transpose() << " -> " << s.b.transpose()
-                  << " len " << s.Length() << " deg " << Degrees(s) << "\n";
+      // within atan(cell / length) of the true one. Half a cell: the
+      // rounded cells' centres are within it; the covered ones' within
+      // (r/2)(|cos a| + |sin a|), and no fit can tell lines apart by less.
+      const double near =
+          raster == Raster::kRounded
+              ? kCell / 2
+              : kCell / 2 * (std::abs(std::cos(a)) + std::abs(std::sin(a)));
       ASSERT_LE(map.segments().size(), 3u);
       double length = 0.0;
       for (const Segment& s : map.segments()) {
         for (const Eigen::Vector2d& p : {s.a, s.b}) {
-          EXPECT_LT(FromLine(truth, p), kCell / 2);
+          EXPECT_LT(FromLine(truth, p), near);
           EXPECT_LT((ClosestPointOnSegment(truth, p).point - p).norm(), kCell);
         }
         EXPECT_LE(AngleBetween(Degrees(s), degrees),
-                  std::atan(kCell / s.Length()) * 180.0 / M_PI);
+                  std::atan(2 * near / s.Length()) * 180.0 / M_PI);
         length += s.Length();
       }
       // All of it: its length but for the half cells at its ends.
@@ -239,9 +243,6 @@ TEST(WallsFromGrid, AThickWallAtAnAngleGivesWallsAlongItOnly) {
     // Walls along it, within half a cell of its faces or between them;
     // none across it but at its ends, which are as short as it is thick.
     double along = 0.0;
-    for (const Segment& s : map.segments())
-      std::cerr << "DBG " << s.a.transpose() << " -> " << s.b.transpose()
-                << " len " << s.Length() << " deg " << Degrees(s) << "\n";
     for (const Segment& s : map.segments()) {
       for (const Eigen::Vector2d& p : {s.a, s.b}) {
         EXPECT_LT((ClosestPointOnSegment(truth, p).point - p).norm(),
