@@ -594,13 +594,26 @@ Map WallsFromGrid(const OccupancyGrid& grid, const std::string& file_name,
   std::vector<Run> rows, columns;
   find_runs(1, 0, grid.occupied, &horizontal, &rows);
   find_runs(0, 1, grid.occupied, &vertical, &columns);
+  // A run of two cells, one of them in a run of three or more across it:
+  // a bump of one cell on a wall's face (a SLAM map's walls have many), not
+  // a wall across the face. As one, a wall a cell long at right angles to
+  // the face, it gave beams ending near the bump the wrong wall to match
+  // (grid_sweep on the depot: 90% within 3 stds, 95.5% without). The bump's
+  // cell is left out, a cell off the wall's line.
+  auto bump = [&](const Run& run, const std::vector<int>& across) {
+    return std::abs(run.c1 - run.c0) + std::abs(run.r1 - run.r0) == 1 &&
+           (across[index(run.c0, run.r0)] >= 3 ||
+            across[index(run.c1, run.r1)] >= 3);
+  };
   for (const Run& run : rows) {
-    if (keep(run, 1, 0, horizontal, vertical) && !replaced(run, 1, 0)) {
+    if (keep(run, 1, 0, horizontal, vertical) && !replaced(run, 1, 0) &&
+        !bump(run, vertical)) {
       add(run);
     }
   }
   for (const Run& run : columns) {
-    if (keep(run, 0, 1, vertical, horizontal) && !replaced(run, 0, 1)) {
+    if (keep(run, 0, 1, vertical, horizontal) && !replaced(run, 0, 1) &&
+        !bump(run, horizontal)) {
       add(run);
     }
   }

@@ -73,6 +73,24 @@ TEST(WallsFromGrid, AThickWallGivesWallsAlongItOnly) {
                         map, 1e-12));
 }
 
+TEST(WallsFromGrid, BumpsOfOneCellOnAWallAreNoWalls) {
+  // A wall with bumps of one cell on both faces and one of two cells: the
+  // one-cell bumps would be walls a cell long across the wall's face.
+  const OccupancyGrid grid = Grid({
+      "...#......",
+      "...#..#...",
+      "##########",
+      ".#......#.",
+  });
+  EXPECT_TRUE(
+      SameWalls(Walls({{{0.5, 1.5}, {9.5, 1.5}}, {{3.5, 1.5}, {3.5, 3.5}}}),
+                WallsFromGrid(grid, "g.pgm"), 1e-12));
+  // An L whose arms are two cells is a corner, not a bump.
+  EXPECT_TRUE(
+      SameWalls(Walls({{{0.5, 0.5}, {1.5, 0.5}}, {{0.5, 0.5}, {0.5, 1.5}}}),
+                WallsFromGrid(Grid({"#.", "##"}), "g.pgm"), 1e-12));
+}
+
 TEST(WallsFromGrid, DiagonalsAndIsolatedCells) {
   std::vector<std::string> warnings;
   const Map map = WallsFromGrid(Grid({
