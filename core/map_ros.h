@@ -37,9 +37,11 @@ struct OccupancyGrid {
 // run of two or more becomes a wall through the centres of its end cells,
 // kept when at least one of its cells has no longer run across it (so a
 // thick wall gives walls along it, not a wall per cell across it). Cells in
-// no such run are joined by 45-degree diagonal runs the same way. A plan
-// whose walls run through cell centres at 0, 45 or 90 degrees reads back
-// exactly. Isolated occupied cells are skipped with one warning.
+// no such run are joined by 45-degree diagonal runs the same way. A run of
+// two cells across a run of three or more is a bump of one cell on a
+// wall's face, and no wall. A plan whose walls, longer than a cell, run
+// through cell centres at 0, 45 or 90 degrees reads back exactly. Isolated
+// occupied cells are skipped with one warning.
 // 'file_name' names the image in warnings and errors.
 Map WallsFromGrid(const OccupancyGrid& grid, const std::string& file_name,
                   std::vector<std::string>* warnings = nullptr);
