@@ -712,15 +712,19 @@ ExperimentReport FieldStudyOfLogs(const ExperimentOptions& options,
   text += Format(
       "- **Rows**: **A**: the default pipeline with the full pose guessed, "
       "the reference moved %.1f-%.1f m (uniform) in a random direction and "
-      "turned %.0f-%.0f deg (uniform) either way (random sign). **A, plain "
-      "ICP**: from the same guess, `method = icp`, `verify_guess = false` "
-      "(no search around the guess, no fallback). **D**: the default "
-      "pipeline with no guess.\n",
-      kGuessMinM, kGuessMaxM, kGuessMinDeg, kGuessMaxDeg);
+      "turned %.0f-%.0f deg (uniform) either way (random sign), and told "
+      "so: the guess's std is the RMS of that draw (%.2f m a coordinate, "
+      "%.1f deg). **A, plain ICP**: from the same guess, `method = icp`, "
+      "`verify_guess = false` (no search around the guess, no fallback). "
+      "**D**: the default pipeline with no guess.\n",
+      kGuessMinM, kGuessMaxM, kGuessMinDeg, kGuessMaxDeg,
+      GuessWithItsStd(Pose2()).position_std_m,
+      RadToDeg(GuessWithItsStd(Pose2()).heading_std_rad));
   text += Format(
       "- **Judged**: *right* = within %.0f cm and %.0f deg of the "
-      "reference. *usable* = converged, not a bad fit, not ambiguous, not "
-      "degenerate (the result a user may take). *flagged* = not usable; "
+      "reference. *usable* = the verdict says so (CalibrationResult::"
+      "IsUsable(), status ok: what `lrfcal calibrate` exits 0 for). "
+      "*flagged* = not usable; "
       "*silent wrong* = usable but not right. *error / std* = the position "
       "error over the reported position std (sqrt(std_x^2 + std_y^2)), "
       "median over the usable runs with a valid covariance (their count in "
