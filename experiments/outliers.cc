@@ -683,9 +683,8 @@ ExperimentReport OutliersStudy(const ExperimentOptions& options) {
       "round's inliers), never growing), from a Cauchy fit, until pose and "
       "inlier set stop changing. right = within 20 mm and 0.2 deg; errors are "
       "percentiles "
-      "over trials; flagged = the result said bad fit or not converged "
-      "(the paper's e_pp > 10 sigma test, which counts the outlier beams "
-      "too).\n\n",
+      "over trials; flagged = the verdict says the pose is not to be used "
+      "(status other than ok: CalibrationResult::IsUsable).\n\n",
       trials, static_cast<unsigned long long>(options.seed));
 
   // Headline: 20% objects against clean, per pose set and sweeps.
@@ -738,12 +737,11 @@ ExperimentReport OutliersStudy(const ExperimentOptions& options) {
       }
     }
     text += Format(
-        "Of the %d right `%s` results at 20%%, %d (%.0f%%) said bad fit or "
-        "not converged: e_pp (the root of Eq. 1 over every beam) counts the "
-        "beams on the objects, which are metres from any wall, so the "
-        "paper's test (e_pp over 10 sigma) fires on a right pose; `lrfcal "
-        "calibrate` would exit 1 and auto would fall back to the searches "
-        "(which keep the right pose, at tens to hundreds of ms).\n\n",
+        "Of the %d right `%s` results at 20%%, %d (%.0f%%) were flagged "
+        "(not usable). The paper's bad-fit test (e_pp, the root of Eq. 1 "
+        "over every beam, over 10 sigma) counted the beams on the objects, "
+        "metres from any wall, and fired on 94%% of them before the noise "
+        "model's test replaced it (issue 13).\n\n",
         right, default_loss.c_str(), flagged,
         right > 0 ? 100.0 * flagged / right : 0.0);
   }
