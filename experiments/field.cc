@@ -100,10 +100,6 @@ std::string GuessText(const InitialGuess& g) {
   return "(" + part(g.x) + ", " + part(g.y) + ", " + heading + ")";
 }
 
-std::string Optional(const std::optional<double>& v, double scale) {
-  return v ? Format("%.4f", *v * scale) : std::string();
-}
-
 // A row of the study: a scenario as the dispatcher runs it, or the paper's
 // scenario A (ICP from the full guess alone).
 struct Variant {
@@ -142,23 +138,6 @@ std::string OutcomeCell(const Outcome& o) {
   if (o.result.bad_fit) cell += " bad";
   if (!o.result.converged) cell += " n.c.";
   return cell;
-}
-
-// The fraction of the valid beams of 'scan' that end within kExplainedM of
-// a wall of 'index' from 'pose'.
-double ExplainedFraction(const Scan& scan, const Pose2& pose,
-                         const MapIndex& index) {
-  int valid = 0, explained = 0;
-  for (size_t i = 0; i < scan.size(); ++i) {
-    const double r = scan.ranges_m[i];
-    if (!Scan::IsValidRange(r) || !std::isfinite(r)) continue;
-    ++valid;
-    const Eigen::Vector2d p =
-        pose * Eigen::Vector2d(r * std::cos(scan.angles_rad[i]),
-                               r * std::sin(scan.angles_rad[i]));
-    explained += index.NearestOnSegments(p).distance <= kExplainedM;
-  }
-  return valid > 0 ? static_cast<double>(explained) / valid : 0.0;
 }
 
 // What the outcomes say, counted: the well-mapped sweeps' failures one by
@@ -411,7 +390,7 @@ ExperimentReport FieldStudyOfSweeps(const ExperimentOptions& options,
     sweeps_of.push_back(map_sweeps);
     const MapIndex index(map, calibration[0].map_index);
     const double explained =
-        ExplainedFraction(log.scans[sweep], reference, index);
+        ExplainedFraction(log.scans[sweep], reference, index, kExplainedM);
     explained_of[k] = explained;
     // The raw odometry is a realistic guess; the reference itself when a
     // sweep has none before it (not so in this log).

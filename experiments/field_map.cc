@@ -11,6 +11,7 @@
 
 #include "core/error.h"
 #include "core/map_points.h"
+#include "experiments/experiment.h"
 
 namespace lrfcal {
 namespace {
@@ -342,6 +343,25 @@ std::vector<std::optional<Pose2>> OdometryBeforeSweeps(const std::string& path,
     last = Pose2(x, y, theta);
   }
   return guesses;
+}
+
+double ExplainedFraction(const Scan& scan, const Pose2& pose,
+                         const MapIndex& index, double within_m) {
+  int valid = 0, explained = 0;
+  for (size_t i = 0; i < scan.size(); ++i) {
+    const double r = scan.ranges_m[i];
+    if (!Scan::IsValidRange(r) || !std::isfinite(r)) continue;
+    ++valid;
+    const Eigen::Vector2d p =
+        pose * Eigen::Vector2d(r * std::cos(scan.angles_rad[i]),
+                               r * std::sin(scan.angles_rad[i]));
+    explained += index.NearestOnSegments(p).distance <= within_m;
+  }
+  return valid > 0 ? static_cast<double>(explained) / valid : 0.0;
+}
+
+std::string Optional(const std::optional<double>& v, double scale) {
+  return v ? Format("%.4f", *v * scale) : std::string();
 }
 
 std::string MapCsv(const Map& map, const std::string& comment) {

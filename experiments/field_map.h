@@ -18,6 +18,7 @@
 
 #include "core/carmen_log.h"
 #include "core/map.h"
+#include "core/map_index.h"
 #include "core/pose2.h"
 #include "core/scan.h"
 #include "features/features.h"
@@ -135,6 +136,14 @@ std::vector<bool> RevisitSweeps(const std::vector<double>& timestamps_s,
 // line of an ODOM line it cannot read.
 std::vector<std::optional<Pose2>> OdometryBeforeSweeps(const std::string& path,
                                                        const CarmenLog& log);
+
+// The fraction of the valid beams of 'scan' that end within 'within_m' of
+// a wall of 'index' from 'pose' (how well a map explains a sweep).
+double ExplainedFraction(const Scan& scan, const Pose2& pose,
+                         const MapIndex& index, double within_m);
+
+// A CSV cell: 'v' times 'scale', or empty when there is no value.
+std::string Optional(const std::optional<double>& v, double scale);
 
 // 'map' in the CSV that LoadMap reads ("x1,y1,x2,y2", millimetres), after
 // the lines of 'comment' as '#' lines.

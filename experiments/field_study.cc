@@ -169,23 +169,6 @@ Pose2 PerturbedGuess(const Pose2& reference, std::mt19937_64* rng) {
                reference.theta() + DegToRad(turn));
 }
 
-// The fraction of the valid beams of 'scan' that end within kExplainedM of
-// a wall of 'index' from 'pose'.
-double ExplainedFraction(const Scan& scan, const Pose2& pose,
-                         const MapIndex& index) {
-  int valid = 0, explained = 0;
-  for (size_t i = 0; i < scan.size(); ++i) {
-    const double r = scan.ranges_m[i];
-    if (!Scan::IsValidRange(r) || !std::isfinite(r)) continue;
-    ++valid;
-    const Eigen::Vector2d p =
-        pose * Eigen::Vector2d(r * std::cos(scan.angles_rad[i]),
-                               r * std::sin(scan.angles_rad[i]));
-    explained += index.NearestOnSegments(p).distance <= kExplainedM;
-  }
-  return valid > 0 ? static_cast<double>(explained) / valid : 0.0;
-}
-
 // The rows of the summary.
 enum Row { kA = 0, kAIcp = 1, kD = 2, kNumRows = 3 };
 const char* const kRowLabel[kNumRows] = {"A", "A, plain ICP", "D"};
@@ -277,10 +260,6 @@ std::string Flags(const CalibrationResult& r, const std::string& failure) {
   add(r.degenerate, "degenerate");
   // The verdict first, then the facts behind it.
   return std::string(StatusName(r.status)) + (flags.empty() ? "" : ":" + flags);
-}
-
-std::string Optional(const std::optional<double>& v, double scale) {
-  return v ? Format("%.4f", *v * scale) : std::string();
 }
 
 // "stage=seconds;..." of 'r', a stage that ran twice added up.
@@ -495,7 +474,7 @@ LogOutcome RunLog(const ExperimentOptions& options, const FieldLogSpec& spec,
     t.map_walls = static_cast<int>(map.segments().size());
     const MapIndex index(map, rows[kA].map_index);
     const Scan& scan = log.scans[t.sweep];
-    t.explained = ExplainedFraction(scan, t.reference, index);
+    t.explained = ExplainedFraction(scan, t.reference, index, kExplainedM);
     const InitialGuess a = GuessWithItsStd(t.guess);
     t.runs[kA] =
         CalibrateAndJudge(index, scan, model, a, rows[kA], t.reference);
