@@ -67,6 +67,15 @@ int BinomialQuantile99(int n, double p) {
   return k;
 }
 
+// The median of 'values' (the upper one of an even count); CHECKs that
+// there is one.
+double Median(std::vector<double> values) {
+  CHECK(!values.empty());
+  auto middle = values.begin() + values.size() / 2;
+  std::nth_element(values.begin(), middle, values.end());
+  return *middle;
+}
+
 // Sorted by score, best first; ties keep the order found.
 std::vector<RefinedCandidate> BestFirst(
     std::vector<RefinedCandidate> candidates) {
@@ -188,6 +197,7 @@ class Dispatcher {
         sigmas_(sigmas),
         result_(result),
         map_std_m_(options.map_std_m.value_or(index.map().std_m())),
+        median_beam_std_m_(Median(sigmas)),
         truncation_m_(options.truncation_sigmas *
                       std::hypot(model.std_m, map_std_m_)) {}
 
@@ -377,12 +387,7 @@ class Dispatcher {
   // options.icp with the beams' median range std as its trimming floor.
   IcpOptions FinalIcp() const {
     IcpOptions icp = options_.icp;
-    if (icp.sigma_m == 0.0) {
-      std::vector<double> sigmas = sigmas_;
-      auto middle = sigmas.begin() + sigmas.size() / 2;
-      std::nth_element(sigmas.begin(), middle, sigmas.end());
-      icp.sigma_m = *middle;
-    }
+    if (icp.sigma_m == 0.0) icp.sigma_m = median_beam_std_m_;
     return icp;
   }
 
@@ -393,12 +398,7 @@ class Dispatcher {
   double ExpectedNoiseM() const {
     return std::hypot(MedianBeamStdM(), map_std_m_);
   }
-  double MedianBeamStdM() const {
-    std::vector<double> sigmas = sigmas_;
-    auto middle = sigmas.begin() + sigmas.size() / 2;
-    std::nth_element(sigmas.begin(), middle, sigmas.end());
-    return *middle;
-  }
+  double MedianBeamStdM() const { return median_beam_std_m_; }
 
   // Replaces the paper's test (e_pp over all beams above 10 stds, which
   // every person and cupboard in view trips): the map does not match at
@@ -472,6 +472,7 @@ class Dispatcher {
   const std::vector<double>& sigmas_;
   CalibrationResult* result_;
   const double map_std_m_;
+  const double median_beam_std_m_;
   const double truncation_m_;
 };
 
