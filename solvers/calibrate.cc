@@ -305,13 +305,10 @@ class Dispatcher {
   }
 
   // ICP then the refiner from each of the best candidates; the refined ones
-  // not already known join result->candidates. Returns the best of those
-  // (score infinite when there were none).
-  RefinedCandidate Refine(const std::vector<Candidate>& candidates) {
+  // not already known join result->candidates (Choose picks among them).
+  void Refine(const std::vector<Candidate>& candidates) {
     const Clock::time_point start = Clock::now();
     const int n = std::min<int>(options_.refine_candidates, candidates.size());
-    RefinedCandidate best;
-    best.score = std::numeric_limits<double>::infinity();
     const double best_proposed = candidates.empty() ? 0.0 : candidates[0].score;
     RefinerOptions refiner = options_.refiner;
     // Averaging K sweeps shrinks each beam's jitter as it does its range
@@ -368,10 +365,8 @@ class Dispatcher {
                       });
       if (known) continue;
       result_->candidates.push_back(c);
-      if (c.score < best.score) best = c;
     }
     result_->timings.push_back({"refine", SecondsSince(start)});
-    return best;
   }
 
   GridSearchOptions GridOptions() const {
