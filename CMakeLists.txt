@@ -15,6 +15,12 @@ option(LRFCAL_BUILD_EXPERIMENTS "Build benchmarks and experiments" ON)
 option(LRFCAL_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 # make fuzz: the libFuzzer targets in fuzz/ (clang only), with the sanitizers.
 option(LRFCAL_FUZZ "Build the libFuzzer targets in fuzz/ (clang)" OFF)
+# The field study's "A, MRPT CICP" row (experiments/field_study.cc):
+# lrfcal_experiments links mrpt::slam when this is ON and CMake finds MRPT
+# (LRFCAL_WITH_MRPT=1 scripts/install_deps.sh installs it). Explicit opt-in:
+# OFF (CI, make test) builds the study without it even where MRPT is
+# installed. The peer benchmark uses MRPT whenever it is found, either way.
+option(LRFCAL_WITH_MRPT "Field study: add MRPT's CICP as a row (needs libmrpt-dev)" OFF)
 
 add_compile_options(-Wall -Wextra)
 if(LRFCAL_WERROR)

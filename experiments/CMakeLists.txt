@@ -15,6 +15,18 @@ add_library(lrfcal_experiments
 target_link_libraries(lrfcal_experiments PUBLIC lrfcal_solvers lrfcal_plot)
 # Where the shipped maps are: experiments run from a clone.
 target_compile_definitions(lrfcal_experiments PRIVATE LRFCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# -DLRFCAL_WITH_MRPT=ON (top CMakeLists.txt): the field study runs MRPT's
+# CICP from scenario A's guess too, when MRPT is found; OFF, nothing of MRPT.
+if(LRFCAL_WITH_MRPT)
+  find_package(mrpt-slam QUIET)
+  if(mrpt-slam_FOUND)
+    message(STATUS "lrfcal_experiments: field study with MRPT ${mrpt-slam_VERSION} (mrpt::slam::CICP)")
+    target_link_libraries(lrfcal_experiments PRIVATE mrpt::slam)
+    target_compile_definitions(lrfcal_experiments PRIVATE LRFCAL_WITH_MRPT)
+  else()
+    message(WARNING "LRFCAL_WITH_MRPT is ON but MRPT was not found: the field study is built without its MRPT CICP row (LRFCAL_WITH_MRPT=1 scripts/install_deps.sh installs it)")
+  endif()
+endif()
 
 if(NOT LRFCAL_BUILD_EXPERIMENTS)
   return()
