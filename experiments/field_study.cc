@@ -14,7 +14,17 @@
 // Rows: A (the full pose guessed, 0.3-0.8 m and 5-15 degrees off), A by
 // plain ICP from the same guess (no search around it), D (no guess), and
 // per sweep the "D ceiling": whether the sweep's best fit over the whole map
-// is unique at all (see UniqueBestFit).
+// is unique at all (see UniqueBestFit). Built with -DLRFCAL_WITH_MRPT=ON
+// (and MRPT found), also "A, MRPT CICP": mrpt::slam::CICP from the same
+// guess, as experiments/bench/peer_benchmark.cc runs it (see CicpAndJudge).
+
+// MRPT before anything that might include PCL (peer_benchmark.cc says why).
+#ifdef LRFCAL_WITH_MRPT
+#include <mrpt/maps/CSimplePointsMap.h>
+#include <mrpt/poses/CPose2D.h>
+#include <mrpt/poses/CPosePDFGaussian.h>
+#include <mrpt/slam/CICP.h>
+#endif
 
 #include <glog/logging.h>
 
@@ -169,10 +179,17 @@ Pose2 PerturbedGuess(const Pose2& reference, std::mt19937_64* rng) {
                reference.theta() + DegToRad(turn));
 }
 
-// The rows of the summary.
+// The rows of the summary, in its order.
+#ifdef LRFCAL_WITH_MRPT
+enum Row { kA = 0, kAIcp = 1, kAMrpt = 2, kD = 3, kNumRows = 4 };
+const char* const kRowLabel[kNumRows] = {"A", "A, plain ICP", "A, MRPT CICP",
+                                         "D"};
+const char* const kRowCsv[kNumRows] = {"A", "A_icp", "A_mrpt_cicp", "D"};
+#else
 enum Row { kA = 0, kAIcp = 1, kD = 2, kNumRows = 3 };
 const char* const kRowLabel[kNumRows] = {"A", "A, plain ICP", "D"};
 const char* const kRowCsv[kNumRows] = {"A", "A_icp", "D"};
+#endif
 
 struct Run {
   CalibrationResult result;
@@ -184,6 +201,8 @@ struct Run {
   // with a valid covariance.
   double error_over_std = std::numeric_limits<double>::quiet_NaN();
   std::string failure;  // an InputError's text, when Calibrate threw
+  // The CSV's flags when not Calibrate's (the MRPT row).
+  std::string peer_flags;
 };
 
 Run Judge(CalibrationResult result, const Pose2& reference) {
@@ -218,7 +237,99 @@ Run CalibrateAndJudge(const MapIndex& index, const Scan& scan,
   }
 }
 
-// One test sweep: its map, the three rows and the ceiling.
+#ifdef LRFCAL_WITH_MRPT
+// MRPT's classic ICP with peer_benchmark.cc's settings (MrptIcp there, which
+// says why): 200 iterations at most, our 1 mm / 1e-4 rad step tolerance,
+// thresholdDist 8 m, thresholdAng, ALFA and smallestThresholdDist at MRPT's
+// defaults (the last pass pairs within 0.125 m), every scan point matched,
+// no covariance.
+void SetCicpOptions(mrpt::slam::CICP* icp) {
+  const IcpOptions stopping;
+  icp->options.ICP_algorithm = mrpt::slam::icpClassic;
+  icp->options.maxIterations = stopping.max_iterations;
+  icp->options.minAbsStep_trans = stopping.min_step_m;
+  icp->options.minAbsStep_rot = stopping.min_step_rad;
+  icp->options.thresholdDist = 8.0;
+  icp->options.corresponding_points_decimation = 1;
+  icp->options.skip_cov_calculation = true;
+}
+
+// The "A, MRPT CICP" row: CICP aligns the sweep's beam end points (the
+// sweep preprocessed as Calibrate does, sensor frame) to the map's walls
+// sampled as the MapIndex samples them (index.sampled(): points_per_metre,
+// 50 per metre), from 'guess' as the mean of a CPosePDFGaussian; the pose
+// is the mean of the PDF it returns. Usable = converged as peer_benchmark
+// reads it: CICP stopped before its iteration cap (nIterations <
+// maxIterations); it has no other verdict. The map's point cloud and its
+// kd-tree are built untimed, as the MapIndex is for Calibrate; runtime_s
+// times the preprocessing, the scan's cloud and the alignment.
+Run CicpAndJudge(const MapIndex& index, const Scan& scan,
+                 const SensorModel& model, const PreprocessOptions& preprocess,
+                 const Pose2& guess, const Pose2& reference) {
+  mrpt::maps::CSimplePointsMap map;
+  map.reserve(index.sampled().points.size());
+  for (const Eigen::Vector2d& p : index.sampled().points) {
+    map.insertPoint(p.x(), p.y(), 0.0f);
+  }
+  float x, y, squared_distance;  // one query builds the 2D kd-tree
+  map.kdTreeClosestPoint2D(0.0f, 0.0f, x, y, squared_distance);
+
+  const auto start = std::chrono::steady_clock::now();
+  CalibrationResult r;
+  r.method = "mrpt_cicp";
+  r.preprocessed = Preprocess({scan}, model, preprocess);
+  const std::vector<Eigen::Vector2d> points = r.preprocessed.Points();
+  const double preprocess_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+          .count();
+  mrpt::slam::CICP icp;
+  SetCicpOptions(&icp);
+  mrpt::slam::CICP::TReturnInfo info;
+  if (!points.empty()) {
+    mrpt::maps::CSimplePointsMap cloud;
+    cloud.reserve(points.size());
+    for (const Eigen::Vector2d& p : points) {
+      cloud.insertPoint(p.x(), p.y(), 0.0f);
+    }
+    const mrpt::poses::CPosePDFGaussian initial(
+        mrpt::poses::CPose2D(guess.x(), guess.y(), guess.theta()));
+    const mrpt::poses::CPosePDF::Ptr pdf =
+        icp.AlignPDF(&map, &cloud, initial, info);
+    const mrpt::poses::CPose2D mean = pdf->getMeanVal();
+    r.pose = Pose2(mean.x(), mean.y(), mean.phi());
+    r.icp_iterations = static_cast<int>(info.nIterations);
+    r.converged =
+        r.icp_iterations < static_cast<int>(icp.options.maxIterations);
+  } else {
+    r.pose = guess;
+  }
+  r.beams_used = static_cast<int>(points.size());
+  r.runtime_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+          .count();
+  r.timings = {{"preprocess", preprocess_s},
+               {"cicp", r.runtime_s - preprocess_s}};
+  r.status = r.converged ? CalibrationStatus::kOk
+                         : (points.empty() ? CalibrationStatus::kNoWallsInView
+                                           : CalibrationStatus::kNotConverged);
+  r.reason = points.empty() ? "no beam end points"
+             : r.converged  ? "CICP converged"
+                            : "CICP stopped at its iteration cap";
+  Run run = Judge(std::move(r), reference);
+  if (points.empty()) {
+    run.right = false;  // no pose at all
+    run.peer_flags = "no_points";
+  } else {
+    run.peer_flags =
+        Format("%s:iterations=%u;goodness=%.4f",
+               run.usable ? "converged" : "iteration_cap", info.nIterations,
+               static_cast<double>(info.goodness));
+  }
+  return run;
+}
+#endif  // LRFCAL_WITH_MRPT
+
+// One test sweep: its map, the rows and the ceiling.
 struct SweepOutcome {
   int sweep = 0;
   Pose2 reference;
@@ -309,7 +420,7 @@ void AddCsvRow(const LogOutcome& log, const SweepOutcome& t,
        run.right ? "1" : "0",
        run.usable ? "1" : "0",
        run.ambiguous_with_truth ? "1" : "0",
-       Flags(r, run.failure),
+       run.peer_flags.empty() ? Flags(r, run.failure) : run.peer_flags,
        r.method,
        Format("%.4f", r.runtime_s),
        r.covariance_valid ? "1" : "0",
@@ -480,6 +591,10 @@ LogOutcome RunLog(const ExperimentOptions& options, const FieldLogSpec& spec,
         CalibrateAndJudge(index, scan, model, a, rows[kA], t.reference);
     t.runs[kAIcp] =
         CalibrateAndJudge(index, scan, model, a, rows[kAIcp], t.reference);
+#ifdef LRFCAL_WITH_MRPT
+    t.runs[kAMrpt] = CicpAndJudge(index, scan, model, rows[kA].preprocess,
+                                  t.guess, t.reference);
+#endif
     t.runs[kD] = CalibrateAndJudge(index, scan, model, InitialGuess(), rows[kD],
                                    t.reference);
     t.global = CalibrateAndJudge(index, scan, model, InitialGuess(), global,
@@ -580,10 +695,14 @@ ExperimentReport FieldStudyOfLogs(const ExperimentOptions& options,
                  "time p50 [s]", "error / std p50 (runs)",
                  "D ceiling: unique best",
                  "D right or ambiguous with truth, of unique best"});
-  Table breakdown({"log", "sweeps", "n", "A: right / flagged / silent wrong",
-                   "A, plain ICP: right / flagged / silent wrong",
-                   "D: right / flagged / silent wrong", "unique best",
-                   "D right or amb. with truth, of unique"});
+  std::vector<std::string> breakdown_columns = {"log", "sweeps", "n"};
+  for (int row = 0; row < kNumRows; ++row) {
+    breakdown_columns.push_back(std::string(kRowLabel[row]) +
+                                ": right / flagged / silent wrong");
+  }
+  breakdown_columns.push_back("unique best");
+  breakdown_columns.push_back("D right or amb. with truth, of unique");
+  Table breakdown(breakdown_columns);
   Tally combined[kNumRows];
   std::string what;
   for (const LogOutcome& log : logs) {
@@ -605,6 +724,10 @@ ExperimentReport FieldStudyOfLogs(const ExperimentOptions& options,
       AddCsvRow(log, t, "A", GuessWithItsStd(t.guess), t.runs[kA], &report.csv);
       AddCsvRow(log, t, "A_icp", GuessWithItsStd(t.guess), t.runs[kAIcp],
                 &report.csv);
+#ifdef LRFCAL_WITH_MRPT
+      AddCsvRow(log, t, kRowCsv[kAMrpt], GuessWithItsStd(t.guess),
+                t.runs[kAMrpt], &report.csv);
+#endif
       AddCsvRow(log, t, "D", InitialGuess(), t.runs[kD], &report.csv);
       AddCsvRow(log, t, "ceiling_bnb", InitialGuess(), t.global, &report.csv);
       AddCsvRow(log, t, "ceiling_truth", GuessFrom('A', t.reference),
@@ -699,6 +822,35 @@ ExperimentReport FieldStudyOfLogs(const ExperimentOptions& options,
       kGuessMinM, kGuessMaxM, kGuessMinDeg, kGuessMaxDeg,
       GuessWithItsStd(Pose2()).position_std_m,
       RadToDeg(GuessWithItsStd(Pose2()).heading_std_rad));
+#ifdef LRFCAL_WITH_MRPT
+  {
+    mrpt::slam::CICP icp;
+    SetCicpOptions(&icp);
+    text += Format(
+        "- **A, MRPT CICP** (built with `-DLRFCAL_WITH_MRPT=ON`): MRPT's "
+        "`mrpt::slam::CICP` (icpClassic) from the same guess, as "
+        "`experiments/bench/peer_benchmark.cc` runs it: the sweep "
+        "preprocessed as Calibrate does, its beam end points (sensor "
+        "frame) aligned to the walls of the test's map sampled at %.0f "
+        "points per metre (MapIndex::sampled(), the points lrfcal's "
+        "kd-tree holds), the guess as the initial pose, the mean of the "
+        "returned PDF as the answer. At most %u iterations, steps under "
+        "%.0f mm and %.0e rad stop a pass; pairing threshold %.1f m plus "
+        "%.2f deg times the range, multiplied by %.2f at each stop until "
+        "under %.2f m; every point matched; no covariance. *usable* for "
+        "it: converged, stopped before its iteration cap (it has no other "
+        "verdict); its time: the preprocessing, the scan's cloud and the "
+        "alignment (the map's cloud and kd-tree built beforehand, as the "
+        "MapIndex is for Calibrate). CSV flags: converged or "
+        "iteration_cap, its iterations and goodness (the fraction of "
+        "points paired in its last pass).\n",
+        CalibrationOptions().map_index.points_per_metre,
+        icp.options.maxIterations, icp.options.minAbsStep_trans * 1e3,
+        icp.options.minAbsStep_rot, icp.options.thresholdDist,
+        RadToDeg(icp.options.thresholdAng), icp.options.ALFA,
+        icp.options.smallestThresholdDist);
+  }
+#endif
   text += Format(
       "- **Judged**: *right* = within %.0f cm and %.0f deg of the "
       "reference. *usable* = the verdict says so (CalibrationResult::"
@@ -729,10 +881,17 @@ ExperimentReport FieldStudyOfLogs(const ExperimentOptions& options,
       "## By how well the map explains the sweep\n\n"
       "Each cell: right / flagged / silent wrong.\n\n" +
       breakdown.Markdown() + "\n";
+#ifdef LRFCAL_WITH_MRPT
+  text +=
+      "Every run is a row of field.csv (scenario A, A_icp, A_mrpt_cicp, D, "
+      "and the ceiling's ceiling_bnb and ceiling_truth; unique_best is the "
+      "sweep's ceiling verdict).\n";
+#else
   text +=
       "Every run is a row of field.csv (scenario A, A_icp, D, and the "
       "ceiling's ceiling_bnb and ceiling_truth; unique_best is the sweep's "
       "ceiling verdict).\n";
+#endif
   report.markdown = text;
   return report;
 }
