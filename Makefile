@@ -18,7 +18,8 @@ deps:
 	@bash scripts/install_deps.sh
 
 $(BUILD_DIR)/CMakeCache.txt:
-	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) -DLRFCAL_WERROR=$(WERROR)
+	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) -DLRFCAL_WERROR=$(WERROR) \
+	  -DLRFCAL_WITH_MRPT=$(if $(filter 1,$(LRFCAL_WITH_MRPT)),ON,OFF)
 
 configure: $(BUILD_DIR)/CMakeCache.txt
 

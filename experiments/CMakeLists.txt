@@ -56,14 +56,18 @@ target_compile_definitions(lrfcal_peer_bench PRIVATE LRFCAL_SOURCE_DIR="${PROJEC
 # instantiates (GCC bug 106247, Eigen issue 2506).
 target_compile_options(lrfcal_peer_bench PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-array-bounds>)
 # MRPT is big and optional (scripts/install_deps.sh installs it only with
-# LRFCAL_WITH_MRPT=1); MRPT 2 has one CMake package per module.
-find_package(mrpt-slam QUIET)
+# LRFCAL_WITH_MRPT=1); MRPT 2 has one CMake package per module. Opt-in with
+# -DLRFCAL_WITH_MRPT=ON, as for the field study: a machine where MRPT happens
+# to be installed builds what a fresh one does.
+if(LRFCAL_WITH_MRPT)
+  find_package(mrpt-slam QUIET)
+endif()
 if(mrpt-slam_FOUND)
   message(STATUS "lrfcal_peer_bench: with MRPT ${mrpt-slam_VERSION} (mrpt::slam::CICP)")
   target_link_libraries(lrfcal_peer_bench PRIVATE mrpt::slam)
   target_compile_definitions(lrfcal_peer_bench PRIVATE LRFCAL_WITH_MRPT)
 else()
-  message(STATUS "lrfcal_peer_bench: MRPT not found, built without mrpt::slam::CICP (LRFCAL_WITH_MRPT=1 scripts/install_deps.sh installs it)")
+  message(STATUS "lrfcal_peer_bench: built without mrpt::slam::CICP (cmake -DLRFCAL_WITH_MRPT=ON after LRFCAL_WITH_MRPT=1 scripts/install_deps.sh adds it)")
 endif()
 add_executable(lrfcal_field_map field_map_main.cc)
 target_link_libraries(lrfcal_field_map PRIVATE lrfcal_experiments gflags)
