@@ -151,6 +151,28 @@ TEST(LrfcalCli, BadFlagsExit2) {
       2);
 }
 
+TEST(LrfcalCli, AnAmbiguousPoseExits1SayingWhy) {
+  // A plain rectangle looks the same from a pose and its point mirror:
+  // scenario D finds both, and the pose is not one to use as it is.
+  const std::string map =
+      WriteTemp("rectangle.csv", "0,0,10,0\n10,0,10,6\n10,6,0,6\n0,6,0,0\n");
+  const std::string scans = TempDir() + "/rectangle_scans.csv";
+  ASSERT_EQ(Lrfcal("simulate --map=" + map + " --pose=3,2,30 --out=" + scans)
+                .exit_code,
+            0);
+  const std::string report = TempDir() + "/rectangle.json";
+  const CommandRun run = Lrfcal("calibrate --map=" + map + " --scans=" + scans +
+                                " --out=" + report);
+  EXPECT_EQ(run.exit_code, 1) << run.out << run.err;
+  EXPECT_EQ(Lines(run.err), 1) << run.err;
+  EXPECT_NE(run.err.find("ambiguous"), std::string::npos) << run.err;
+  EXPECT_NE(run.out.find("status ambiguous"), std::string::npos) << run.out;
+  const nlohmann::json j = nlohmann::json::parse(ReadAll(report));
+  EXPECT_EQ(j["status"], "ambiguous");
+  EXPECT_FALSE(j["usable"].get<bool>());
+  EXPECT_GE(j["candidates"].size(), 2u);
+}
+
 TEST(LrfcalCli, NoWallsInViewExit2) {
   const std::string room = WriteTemp("room.csv", kRoom);
   const std::string far = WriteTemp("far.csv", "500,500,501,500\n");
