@@ -438,23 +438,20 @@ class Dispatcher {
   bool BadFit(const RefinedCandidate& c) const {
     return !BadFitReason(c).empty();
   }
-  // Measurably worse than its noise: the fitted beams' mean square over the
-  // expected exceeds 1 by more than 2.33 of its standard errors (sqrt(2 /
-  // n), chi-square; one-sided 1%). Not bad, but a fit scenario D does not
-  // take without the global search.
-  // Or more beams unexplained (beyond 3 expected stds of a wall, or seen
+  // Measurably worse than its noise, though not bad: a fit scenario D does
+  // not take without the global search. Either the fitted beams are noisier
+  // than the model says (RefinerResult::noise_excess, a 1% test), or more
+  // beams are unexplained (beyond 3 expected stds of a wall, or seen
   // through one) than the noise model allows: at a right pose on a right
   // map a beam misses with probability 0.27%, so more misses than the 99%
   // point of that binomial say clutter, a map error or a wrong pose, and
   // only the global search tells which.
   bool MeasurablyWorse(const RefinedCandidate& c) const {
-    const int n = std::max(1, c.refinement.fitted);
     const int beams = static_cast<int>(points_.size());
     const double explained =
         std::max(0.0, c.inlier_fraction - c.through_wall_fraction);
     const int missed = static_cast<int>(std::lround((1.0 - explained) * beams));
-    return BadFit(c) ||
-           c.refinement.inlier_mean_z2 > 1.0 + 2.326 * std::sqrt(2.0 / n) ||
+    return BadFit(c) || c.refinement.noise_excess ||
            missed > BinomialQuantile99(beams, 0.0027);
   }
 

@@ -136,15 +136,17 @@ bool SameSurface(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
   return (a - b).norm() <= 5.0 * spacing;
 }
 
-// The covariance of the pose at 'pose' (RefinerResult::covariance), from the
-// last round's 'matches' of the beams 'active' (all when empty), with the
-// measured noise of those beams. False when the information is rank
-// deficient.
-bool PoseCovariance(const std::vector<Eigen::Vector2d>& points_sensor,
+// The measured noise of the beams 'active' (all when empty) at 'result'->
+// pose under the last round's 'matches' (RefinerResult's inlier_rms_m,
+// inlier_mean_z2, fitted and noise_excess), and the pose's covariance from
+// them (covariance, covariance_valid: false when the information is rank
+// deficient).
+void PoseCovariance(const std::vector<Eigen::Vector2d>& points_sensor,
                     const std::vector<Match>& matches,
-                    const std::vector<char>& active, const Pose2& pose,
-                    double map_std_m, Eigen::Matrix3d* covariance,
-                    double* inlier_rms_m, double* inlier_mean_z2, int* fitted) {
+                    const std::vector<char>& active, double map_std_m,
+                    RefinerResult* result) {
+  const Pose2& pose = result->pose;
+  result->covariance_valid = false;
   const Eigen::Matrix2d rotation = pose.rotation();
   const size_t n = points_sensor.size();
   // Per beam: the whitened Jacobian rows (one for a point-to-line match,
@@ -155,7 +157,7 @@ bool PoseCovariance(const std::vector<Eigen::Vector2d>& points_sensor,
   std::vector<Eigen::Vector3d> shared;  // per surface: sum of J / std
   double sum_d2 = 0.0, sum_z2 = 0.0, sum_std2 = 0.0;
   int count = 0;
-  int last = -1;
+  int last = -1;  // the last beam put on a surface
   for (size_t i = 0; i < n; ++i) {
     const Match& m = matches[i];
     if (!active.empty() && !active[i]) continue;
@@ -175,8 +177,7 @@ bool PoseCovariance(const std::vector<Eigen::Vector2d>& points_sensor,
       sum_d2 += r * r;
       sum_z2 += r * r * m.weight * m.weight;
       // A wall offset moves every residual of its surface alike.
-      if (last < 0 || shared.empty() ||
-          !SameSurface(points_sensor[last], points_sensor[i])) {
+      if (last < 0 || !SameSurface(points_sensor[last], points_sensor[i])) {
         shared.push_back(Eigen::Vector3d::Zero());
       }
       shared.back() += jw * m.weight;
@@ -195,28 +196,30 @@ bool PoseCovariance(const std::vector<Eigen::Vector2d>& points_sensor,
     sum_std2 += std * std;
     ++count;
   }
-  *fitted = count;
-  if (count == 0) return false;
-  *inlier_rms_m = std::sqrt(sum_d2 / count);
-  *inlier_mean_z2 = sum_z2 / count;
+  result->fitted = count;
+  if (count == 0) return;
+  result->inlier_rms_m = std::sqrt(sum_d2 / count);
+  result->inlier_mean_z2 = sum_z2 / count;
+  // The measured noise over the expected: its mean square has a standard
+  // error of sqrt(2 / count) (chi-square) when the model holds.
+  result->noise_excess =
+      result->inlier_mean_z2 > 1.0 + kExcessZ * std::sqrt(2.0 / count);
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(information);
   const Eigen::Vector3d values = eigen.eigenvalues();
-  if (!(values(0) > 1e-12 * values(2))) return false;
+  if (!(values(0) > 1e-12 * values(2))) return;
   const Eigen::Matrix3d inverse = eigen.eigenvectors() *
                                   values.cwiseInverse().asDiagonal() *
                                   eigen.eigenvectors().transpose();
-  // The measured noise over the expected: its mean square has a standard
-  // error of sqrt(2 / count) (chi-square) when the model holds. A
-  // significant excess is noise the model lacks: counted as shared by each
-  // surface's beams, the cautious choice (it does not average away).
+  // A significant excess is noise the model lacks: counted as shared by
+  // each surface's beams, the cautious choice (it does not average away).
   double shared_var = map_std_m * map_std_m;
-  if (*inlier_mean_z2 > 1.0 + kExcessZ * std::sqrt(2.0 / count)) {
-    shared_var += (*inlier_mean_z2 - 1.0) * sum_std2 / count;
+  if (result->noise_excess) {
+    shared_var += (result->inlier_mean_z2 - 1.0) * sum_std2 / count;
   }
   Eigen::Matrix3d surfaces = Eigen::Matrix3d::Zero();
   for (const Eigen::Vector3d& u : shared) surfaces += u * u.transpose();
-  *covariance = inverse * (own + shared_var * surfaces) * inverse;
-  return covariance->allFinite();
+  result->covariance = inverse * (own + shared_var * surfaces) * inverse;
+  result->covariance_valid = result->covariance.allFinite();
 }
 
 }  // namespace
@@ -407,10 +410,7 @@ RefinerResult Refine(const std::vector<Eigen::Vector2d>& points_sensor,
   if (!trimmed) {
     for (size_t i = 0; i < n; ++i) fit_set[i] = z[i] <= 3.0;
   }
-  result.covariance_valid = PoseCovariance(
-      points_sensor, matches, fit_set, result.pose, options.map_std_m,
-      &result.covariance, &result.inlier_rms_m, &result.inlier_mean_z2,
-      &result.fitted);
+  PoseCovariance(points_sensor, matches, fit_set, options.map_std_m, &result);
   // On a staircase of grid cells a beam's nearest wall can alternate
   // between two steps from round to round, and the pose with it, so the
   // round cap ends a fit that has settled for every purpose: a pose that

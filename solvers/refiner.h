@@ -97,6 +97,9 @@ struct RefinerResult {
   // The same over the expected stds, squared: 1 when the noise model holds.
   double inlier_mean_z2 = 0.0;
   int fitted = 0;  // beams behind inlier_rms_m
+  // inlier_mean_z2 exceeds 1 by more than 2.326 of its standard errors
+  // (sqrt(2 / fitted), chi-square; one-sided 1%): noise the model lacks.
+  bool noise_excess = false;
   // Covariance of (x, y, theta) at 'pose' from the last round's Jacobian:
   // the beams' own noise, plus 'map_std_m' as an offset shared by the beams
   // of one surface (consecutive beams whose end points lie within a few
