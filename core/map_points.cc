@@ -10,7 +10,11 @@
 #include <unordered_map>
 #include <utility>
 
+#include "core/internal/statistics.h"
+
 namespace lrfcal {
+
+using internal::UpperMedian;
 namespace {
 
 // Count, sum and sum of outer products of a set of points: the total least
@@ -230,13 +234,6 @@ LocalFit FitNeighbourhood(const PointIndex& index, int i, double spacing_m,
     }
   }
   return local;
-}
-
-double Median(std::vector<double> values) {
-  CHECK(!values.empty());
-  const size_t mid = values.size() / 2;
-  std::nth_element(values.begin(), values.begin() + mid, values.end());
-  return values[mid];
 }
 
 // Where the lines of 'p' and 'q' cross, as parameters along each (from a
@@ -515,7 +512,7 @@ std::vector<Segment> WallsFromPoints(const std::vector<Eigen::Vector2d>& points,
     if (nearest_of[i] > 0.0) nearest.push_back(nearest_of[i]);
   }
   if (nearest.empty()) return walls;  // every point at one place
-  s.spacing_m = Median(nearest);
+  s.spacing_m = UpperMedian(nearest);
   // The spacing near each point: the median nearest-neighbour distance of
   // its 8 nearest points, or the median of all if that is larger. A cloud of
   // many sweeps is dense where the robot went often and sparse on walls it saw
@@ -529,11 +526,11 @@ std::vector<Segment> WallsFromPoints(const std::vector<Eigen::Vector2d>& points,
     }
     // Never below the median: only sparse places need wider reaches, and
     // a dense place's own estimate would be noisy.
-    spacing[i] =
-        around.empty() ? s.spacing_m : std::max(s.spacing_m, Median(around));
+    spacing[i] = around.empty() ? s.spacing_m
+                                : std::max(s.spacing_m, UpperMedian(around));
     gap[i] = options.max_gap_m > 0.0 ? options.max_gap_m : 4.0 * spacing[i];
   }
-  s.max_gap_m = Median(gap);
+  s.max_gap_m = UpperMedian(gap);
 
   // Local fits of every point up to kMaxSeeds, then of every stride-th:
   // they seed the walls and measure the scatter, and a wall of a dense
@@ -550,7 +547,7 @@ std::vector<Segment> WallsFromPoints(const std::vector<Eigen::Vector2d>& points,
   if (scatter.empty()) return walls;  // no straight neighbourhood anywhere
   s.tolerance_m = options.tolerance_m > 0.0
                       ? options.tolerance_m
-                      : std::max(3.0 * Median(scatter), 0.1 * s.spacing_m);
+                      : std::max(3.0 * UpperMedian(scatter), 0.1 * s.spacing_m);
 
   // Seeds: the straightest neighbourhoods first, so that a wall starts in
   // its middle, not at a corner.
@@ -582,7 +579,7 @@ std::vector<Segment> WallsFromPoints(const std::vector<Eigen::Vector2d>& points,
     if (!(piece.t_max > piece.t_min)) continue;
     std::vector<double> gaps;
     for (int i : members) gaps.push_back(gap[i]);
-    piece.gap_m = Median(gaps);
+    piece.gap_m = UpperMedian(gaps);
     for (int i : members) wall_of[i] = static_cast<int>(pieces.size());
     explained += static_cast<int>(members.size());
     pieces.push_back(piece);

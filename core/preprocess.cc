@@ -6,7 +6,11 @@
 #include <cmath>
 #include <numeric>
 
+#include "core/internal/statistics.h"
+
 namespace lrfcal {
+
+using internal::Median;
 namespace {
 
 double Mean(const std::vector<double>& v) {
@@ -20,22 +24,15 @@ double SampleStd(const std::vector<double>& v, double mean) {
   return std::sqrt(sum / (v.size() - 1));
 }
 
-double MedianOf(std::vector<double> v) {
-  const size_t mid = v.size() / 2;
-  std::nth_element(v.begin(), v.begin() + mid, v.end());
-  if (v.size() % 2 == 1) return v[mid];
-  return 0.5 * (v[mid] + *std::max_element(v.begin(), v.begin() + mid));
-}
-
 // Leaves out the returns farther than 'sigmas' robust stds (1.4826 x the
 // MAD, at least 'min_std_m') from the median (PreprocessOptions).
 void RemoveStrays(std::vector<double>* returns, double sigmas,
                   double min_std_m) {
-  const double median = MedianOf(*returns);
+  const double median = Median(*returns);
   std::vector<double> deviations;
   deviations.reserve(returns->size());
   for (double r : *returns) deviations.push_back(std::abs(r - median));
-  const double scale = std::max(1.4826 * MedianOf(deviations), min_std_m);
+  const double scale = std::max(1.4826 * Median(deviations), min_std_m);
   returns->erase(std::remove_if(returns->begin(), returns->end(),
                                 [&](double r) {
                                   return std::abs(r - median) > sigmas * scale;

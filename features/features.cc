@@ -8,7 +8,11 @@
 #include <tuple>
 #include <utility>
 
+#include "core/internal/statistics.h"
+
 namespace lrfcal {
+
+using internal::Median;
 namespace {
 
 constexpr double kDegree = M_PI / 180.0;
@@ -60,16 +64,6 @@ Line FitWeighted(const Eigen::Vector2d* p, int n, const double* w) {
     line.offset = -line.offset;
   }
   return line;
-}
-
-double Median(std::vector<double> values) {
-  DCHECK(!values.empty());
-  const size_t mid = values.size() / 2;
-  std::nth_element(values.begin(), values.begin() + mid, values.end());
-  const double upper = values[mid];
-  if (values.size() % 2 == 1) return upper;
-  const double lower = *std::max_element(values.begin(), values.begin() + mid);
-  return 0.5 * (lower + upper);
 }
 
 // 1.4826 x the median absolute residual of 'line' over 'n' points.

@@ -8,6 +8,7 @@
 #include <cstdio>
 
 #include "core/error.h"
+#include "core/internal/statistics.h"
 
 namespace lrfcal {
 namespace {
@@ -65,15 +66,6 @@ int BinomialQuantile99(int n, double p) {
     ++k;
   }
   return k;
-}
-
-// The median of 'values' (the upper one of an even count); CHECKs that
-// there is one.
-double Median(std::vector<double> values) {
-  CHECK(!values.empty());
-  auto middle = values.begin() + values.size() / 2;
-  std::nth_element(values.begin(), middle, values.end());
-  return *middle;
 }
 
 // Sorted by score, best first; ties keep the order found.
@@ -197,7 +189,7 @@ class Dispatcher {
         sigmas_(sigmas),
         result_(result),
         map_std_m_(options.map_std_m.value_or(index.map().std_m())),
-        median_beam_std_m_(Median(sigmas)),
+        median_beam_std_m_(internal::UpperMedian(sigmas)),
         truncation_m_(options.truncation_sigmas *
                       std::hypot(model.std_m, map_std_m_)) {}
 
