@@ -33,14 +33,6 @@
 namespace lrfcal {
 namespace {
 
-constexpr double kRightPositionM = 0.10;
-constexpr double kRightHeadingDeg = 2.0;
-// A beam is explained by the map when it ends this close to a wall at the
-// recorded pose (the judging tolerance: the reference is no better).
-constexpr double kExplainedM = 0.10;
-// "Well mapped" sweeps: the map explains at least this fraction of beams.
-constexpr double kWellMapped = 0.8;
-
 // One row of the real half of the paper's Table 1 (Hokuyo URG-04LX, 100+
 // averaged sweeps, pose measured by hand).
 struct PaperFieldRow {

@@ -137,6 +137,16 @@ std::vector<bool> RevisitSweeps(const std::vector<double>& timestamps_s,
 std::vector<std::optional<Pose2>> OdometryBeforeSweeps(const std::string& path,
                                                        const CarmenLog& log);
 
+// How the field studies judge a pose against a sweep's recorded (SLAM)
+// pose, good to a few centimetres (experiments/data/README.md): right
+// within these; a beam explained by the map when it ends within
+// kExplainedM of a wall at the recorded pose (the reference is no better);
+// a sweep well mapped when its map explains kWellMapped of its beams.
+constexpr double kRightPositionM = 0.10;
+constexpr double kRightHeadingDeg = 2.0;
+constexpr double kExplainedM = 0.10;
+constexpr double kWellMapped = 0.8;
+
 // The fraction of the valid beams of 'scan' that end within 'within_m' of
 // a wall of 'index' from 'pose' (how well a map explains a sweep).
 double ExplainedFraction(const Scan& scan, const Pose2& pose,

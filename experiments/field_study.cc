@@ -52,13 +52,6 @@
 namespace lrfcal {
 namespace {
 
-constexpr double kRightPositionM = 0.10;
-constexpr double kRightHeadingDeg = 2.0;
-// A beam is explained by the map when it ends this close to a wall at the
-// recorded pose (the judging tolerance: the reference is no better).
-constexpr double kExplainedM = 0.10;
-// "Well mapped" sweeps: the map explains at least this fraction of beams.
-constexpr double kWellMapped = 0.8;
 // Scenario A's guess: the reference moved this far in a random direction
 // and turned by this much, either way (the measurement).
 constexpr double kGuessMinM = 0.3, kGuessMaxM = 0.8;
