@@ -17,6 +17,11 @@ target_link_libraries(lrfcal_experiments PUBLIC lrfcal_solvers lrfcal_plot)
 target_compile_definitions(lrfcal_experiments PRIVATE LRFCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # -DLRFCAL_WITH_MRPT=ON (top CMakeLists.txt): the field study runs MRPT's
 # CICP from scenario A's guess too, when MRPT is found; OFF, nothing of MRPT.
+# MRPT is big and optional (scripts/install_deps.sh installs it only with
+# LRFCAL_WITH_MRPT=1; MRPT 2 has one CMake package per module), looked for
+# only with -DLRFCAL_WITH_MRPT=ON, so that a machine where MRPT happens to be
+# installed builds what a fresh one does; the peer benchmark below uses it
+# too.
 if(LRFCAL_WITH_MRPT)
   find_package(mrpt-slam QUIET)
   if(mrpt-slam_FOUND)
@@ -55,13 +60,7 @@ target_compile_definitions(lrfcal_peer_bench PRIVATE LRFCAL_SOURCE_DIR="${PROJEC
 # GCC 12's false -Warray-bounds in Eigen's float umeyama, which PCL's ICP
 # instantiates (GCC bug 106247, Eigen issue 2506).
 target_compile_options(lrfcal_peer_bench PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-array-bounds>)
-# MRPT is big and optional (scripts/install_deps.sh installs it only with
-# LRFCAL_WITH_MRPT=1); MRPT 2 has one CMake package per module. Opt-in with
-# -DLRFCAL_WITH_MRPT=ON, as for the field study: a machine where MRPT happens
-# to be installed builds what a fresh one does.
-if(LRFCAL_WITH_MRPT)
-  find_package(mrpt-slam QUIET)
-endif()
+# MRPT's CICP beside them when it was found above.
 if(mrpt-slam_FOUND)
   message(STATUS "lrfcal_peer_bench: with MRPT ${mrpt-slam_VERSION} (mrpt::slam::CICP)")
   target_link_libraries(lrfcal_peer_bench PRIVATE mrpt::slam)
