@@ -714,14 +714,12 @@ ExperimentReport FieldStudyOfLogs(const ExperimentOptions& options,
         combined[row].Add(t.runs[row], t);
         by_mapping[is_well][row].Add(t.runs[row], t);
       }
-      AddCsvRow(log, t, "A", GuessWithItsStd(t.guess), t.runs[kA], &report.csv);
-      AddCsvRow(log, t, "A_icp", GuessWithItsStd(t.guess), t.runs[kAIcp],
-                &report.csv);
-#ifdef LRFCAL_WITH_MRPT
-      AddCsvRow(log, t, kRowCsv[kAMrpt], GuessWithItsStd(t.guess),
-                t.runs[kAMrpt], &report.csv);
-#endif
-      AddCsvRow(log, t, "D", InitialGuess(), t.runs[kD], &report.csv);
+      for (int row = 0; row < kNumRows; ++row) {
+        // Scenario D has no guess; every A row has the guess and its std.
+        const InitialGuess guess =
+            row == kD ? InitialGuess() : GuessWithItsStd(t.guess);
+        AddCsvRow(log, t, kRowCsv[row], guess, t.runs[row], &report.csv);
+      }
       AddCsvRow(log, t, "ceiling_bnb", InitialGuess(), t.global, &report.csv);
       AddCsvRow(log, t, "ceiling_truth", GuessFrom('A', t.reference),
                 t.from_truth, &report.csv);
