@@ -76,6 +76,10 @@ DEFINE_double(map_std_m, 0.0,
               "(m, one std). Default: a grid map's from its cell size, a map "
               "of points' from their scatter, a drawing (CSV, DXF) 0, taken "
               "as built.");
+DEFINE_bool(mirrored, false,
+            "calibrate: the sensor is mounted upside down (its beam angles "
+            "run clockwise in the map). A pose that fails gets a note when "
+            "the mirrored beams fit decisively better.");
 DEFINE_string(loss, "trimmed",
               "calibrate: robust loss: trimmed, huber, cauchy, or none (the "
               "paper's method end to end: plain ICP, plain least squares; "
@@ -290,6 +294,18 @@ int RunCalibrate() {
   if (FlagGiven("theta_deg"))
     context.guess.theta_rad = DegToRad(FLAGS_theta_deg);
   ParseGuessStd(FLAGS_guess_std, &context.guess);
+  // A guess that is no number (inf, nan, 1e308 deg) is bad input, named by
+  // its flag, before any search runs on it.
+  InitialGuess only_x, only_y, only_theta;
+  only_x.x = context.guess.x;
+  only_y.y = context.guess.y;
+  only_theta.theta_rad = context.guess.theta_rad;
+  const std::pair<const char*, InitialGuess> parts[] = {
+      {"x", only_x}, {"y", only_y}, {"theta_deg", only_theta}};
+  for (const auto& [flag, part] : parts) {
+    std::string error;
+    if (!part.IsValid(&error)) FlagError(flag, error);
+  }
   if (FLAGS_truth.size()) context.truth = ParsePoseFlag("truth", FLAGS_truth);
   // A plot format is checked before the calibration runs, not after.
   if (!FLAGS_plot.empty()) PlotFormatOf(FLAGS_plot);
@@ -337,6 +353,7 @@ int RunCalibrate() {
     }
     options.map_std_m = FLAGS_map_std_m;
   }
+  options.mirrored = FLAGS_mirrored;
   options.map_index.points_per_metre = FLAGS_points_per_metre;
   std::string error;
   if (!options.IsValid(&error)) FlagError("points_per_metre", error);
@@ -381,8 +398,11 @@ int RunCalibrate() {
     case CalibrationStatus::kOk:
       return kExitOk;
     case CalibrationStatus::kNoWallsInView:
-      // No walls in view is unusable input, not a pose.
-      throw InputError(context.scans_path, 0, result.reason);
+      // No walls in view is unusable input, not a pose: the scans' when
+      // they hold too few beams, else the map's (no wall near the guess).
+      throw InputError(
+          result.beams_used < kMinBeams ? context.scans_path : context.map_path,
+          0, result.reason);
     default:
       // A pose, but not one to use as it stands: the summary line and the
       // report say why (ambiguous, degenerate, bad fit, not converged).
@@ -746,9 +766,9 @@ const std::vector<Command>& Commands() {
   static const std::vector<Command> commands = {
       {"calibrate",
        "find a sensor's pose from its scans and the map",
-       {"map", "scans", "sensor", "x", "y", "theta_deg", "loss",
-        "correspondence", "points_per_metre", "method", "threads", "truth",
-        "out", "plot"},
+       {"map", "scans", "sensor", "x", "y", "theta_deg", "guess_std",
+        "map_std_m", "mirrored", "loss", "correspondence", "points_per_metre",
+        "method", "threads", "truth", "out", "plot"},
        RunCalibrate},
       {"crlb",
        "the Cramer-Rao bound of a sensor placement (Censi 2007)",

@@ -122,6 +122,7 @@ nlohmann::json CalibrationReport(const CalibrationResult& result,
        CorrespondenceName(context.options.icp.correspondence)},
       {"points_per_metre", context.options.map_index.points_per_metre},
       {"method", MethodName(context.options.method)},
+      {"mirrored", context.options.mirrored},
       {"threads", context.options.num_threads}};
   nlohmann::json path = nlohmann::json::array();
   for (const Pose2& p : result.icp_path) path.push_back(PoseJson(p));

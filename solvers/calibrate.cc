@@ -19,9 +19,6 @@ double SecondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-// The fewest beams that can fix three pose parameters.
-constexpr int kMinBeams = 3;
-
 // One stage of the dispatcher: an initialiser, and whether it may narrow
 // its search by the guess (a fallback that distrusts the guess may not).
 struct Step {
@@ -561,10 +558,26 @@ bool CalibrationOptions::IsValid(std::string* error) const {
 }
 
 bool InitialGuess::IsValid(std::string* error) const {
-  auto fail = [error](const char* text) {
+  auto fail = [error](const std::string& text) {
     if (error != nullptr) *error = text;
     return false;
   };
+  char text[160];
+  for (const auto& [name, value] : {std::pair{"x", x}, std::pair{"y", y}}) {
+    if (value && !std::isfinite(*value)) {
+      std::snprintf(text, sizeof(text), "the guess's %s = %g is not a number",
+                    name, *value);
+      return fail(text);
+    }
+  }
+  if (theta_rad && !(std::abs(*theta_rad) <= kMaxGuessHeadingRad)) {
+    std::snprintf(text, sizeof(text),
+                  "the guess's heading %g deg is not a heading (finite, "
+                  "within %g deg)",
+                  *theta_rad * 180.0 / M_PI,
+                  kMaxGuessHeadingRad * 180.0 / M_PI);
+    return fail(text);
+  }
   if (!(position_std_m > 0.0 && std::isfinite(position_std_m))) {
     return fail("the guess's position std must be a positive number");
   }
@@ -602,11 +615,6 @@ std::string GuessOutsideMap(const Map& map, const InitialGuess& guess) {
   const Eigen::Vector2d p(*guess.x, *guess.y);
   const Eigen::Vector2d outside = (b.min - p).cwiseMax(p - b.max).cwiseMax(0.0);
   char text[200];
-  if (!p.allFinite()) {
-    std::snprintf(text, sizeof(text), "x, y = (%g, %g) is not a position",
-                  p.x(), p.y());
-    return text;
-  }
   if (outside.norm() <= kGuessSearchSigmas * guess.position_std_m) return "";
   std::snprintf(text, sizeof(text),
                 "x, y = (%g, %g) lies %.1f m outside the map's bounds "
@@ -625,10 +633,14 @@ namespace {
 void Assess(const std::string& refiner_reason, const std::string& bad_fit,
             const std::string& far, CalibrationResult* result) {
   if (result->inliers < kMinBeams) {
+    // Walls were in view (or there would be no pose to judge): the search
+    // ended where the beams miss them, a failed fit, not bad input.
     result->converged = false;
-    result->status = CalibrationStatus::kNoWallsInView;
+    result->bad_fit = true;
+    result->status = CalibrationStatus::kBadFit;
     result->reason = "fewer than " + std::to_string(kMinBeams) +
-                     " beams end near a wall: are the walls in view mapped?";
+                     " beams end near a wall at the best pose found: are the "
+                     "walls in view mapped, and is the guess in their frame?";
     return;
   }
   if (!result->converged) {
@@ -669,9 +681,23 @@ void Assess(const std::string& refiner_reason, const std::string& bad_fit,
 
 }  // namespace
 
-CalibrationResult Calibrate(const MapIndex& index, const Scans& scans,
-                            const SensorModel& model, const InitialGuess& guess,
-                            const CalibrationOptions& options) {
+namespace {
+
+// The beams of an upside-down sensor: each angle negated, and the order
+// reversed so that angles still ascend (the features walk the scan in
+// order).
+void Mirror(PreprocessedScan* scan) {
+  for (double& angle : scan->angles_rad) angle = -angle;
+  std::reverse(scan->angles_rad.begin(), scan->angles_rad.end());
+  std::reverse(scan->ranges_m.begin(), scan->ranges_m.end());
+  std::reverse(scan->range_std_m.begin(), scan->range_std_m.end());
+  std::reverse(scan->num_returns.begin(), scan->num_returns.end());
+}
+
+CalibrationResult CalibrateOnce(const MapIndex& index, const Scans& scans,
+                                const SensorModel& model,
+                                const InitialGuess& guess,
+                                const CalibrationOptions& options) {
   std::string error;
   CHECK(options.IsValid(&error)) << error;
   CHECK(model.IsValid(&error)) << error;
@@ -689,6 +715,7 @@ CalibrationResult Calibrate(const MapIndex& index, const Scans& scans,
   const std::vector<Step> chain = options.method == Method::kAuto
                                       ? AutoChain(result.scenario)
                                       : std::vector<Step>{{options.method}};
+  if (!guess.IsValid(&error)) throw InputError("initial guess", 0, error);
   const std::string missing = MissingGuessFor(chain[0].method, guess);
   if (!missing.empty()) {
     throw InputError("initial guess", 0,
@@ -700,6 +727,7 @@ CalibrationResult Calibrate(const MapIndex& index, const Scans& scans,
 
   Clock::time_point stage = Clock::now();
   result.preprocessed = Preprocess(scans, model, options.preprocess);
+  if (options.mirrored) Mirror(&result.preprocessed);
   result.timings.push_back({"preprocess", SecondsSince(stage)});
   result.beams_used = static_cast<int>(result.preprocessed.size());
   if (guess.x && guess.y) {
@@ -713,6 +741,27 @@ CalibrationResult Calibrate(const MapIndex& index, const Scans& scans,
     result.status = CalibrationStatus::kNoWallsInView;
     result.runtime_s = SecondsSince(start);
     return result;
+  }
+  if (guess.x && guess.y) {
+    // The beams reach max range, the guess is off by up to
+    // kGuessSearchSigmas stds: past both, no wall of this map can be seen.
+    const double reach =
+        model.max_range_m + kGuessSearchSigmas * guess.position_std_m;
+    const ClosestPoint wall =
+        index.map().FindClosest(Eigen::Vector2d(*guess.x, *guess.y));
+    if (wall.segment < 0 || wall.distance > reach) {
+      char text[200];
+      std::snprintf(text, sizeof(text),
+                    "no mapped wall within %.1f m of the guessed position "
+                    "(the sensor's max range and %g stds of the guess): "
+                    "the nearest is %.1f m away",
+                    reach, kGuessSearchSigmas, wall.distance);
+      result.reason = text;
+      result.bad_fit = true;
+      result.status = CalibrationStatus::kNoWallsInView;
+      result.runtime_s = SecondsSince(start);
+      return result;
+    }
   }
   const std::vector<Eigen::Vector2d> points = result.preprocessed.Points();
   Dispatcher dispatcher(index, model, guess, options, points,
@@ -768,9 +817,12 @@ CalibrationResult Calibrate(const MapIndex& index, const Scans& scans,
   result.noise.model_m = dispatcher.MedianBeamStdM();
   result.noise.map_m = dispatcher.map_std_m();
   if (result.candidates.empty()) {
-    result.status = CalibrationStatus::kNoWallsInView;
+    // The map has walls in view, but no search found a place to start
+    // from (a map that encloses no position: a lone wall, open polylines).
+    result.status = CalibrationStatus::kBadFit;
     result.reason =
-        "no initial pose to refine (no grid position inside the walls?)";
+        "no pose found: no search found a position inside the walls to "
+        "start from (does the map enclose the sensor? give --x, --y)";
     result.bad_fit = true;
     result.runtime_s = SecondsSince(start);
     return result;
@@ -807,6 +859,46 @@ CalibrationResult Calibrate(const MapIndex& index, const Scans& scans,
   result.degenerate = result.observability.degenerate;
   Assess(refined.reason, bad_fit, far, &result);
   result.runtime_s = SecondsSince(start);
+  return result;
+}
+
+}  // namespace
+
+CalibrationResult Calibrate(const MapIndex& index, const Scans& scans,
+                            const SensorModel& model, const InitialGuess& guess,
+                            const CalibrationOptions& options) {
+  CalibrationResult result = CalibrateOnce(index, scans, model, guess, options);
+  if (result.IsUsable() || !options.suggest_mirrored ||
+      result.status == CalibrationStatus::kNoWallsInView ||
+      result.candidates.empty()) {
+    return result;
+  }
+  // A pose that is not to be used may be an upside-down sensor's, whose
+  // angles run the other way: when the mirrored beams give a usable pose
+  // that scores decisively better (as Choose weighs an outside candidate),
+  // say so. Costs a second calibration, on failures only.
+  CalibrationOptions mirrored_options = options;
+  mirrored_options.mirrored = !options.mirrored;
+  mirrored_options.suggest_mirrored = false;
+  mirrored_options.progress = nullptr;
+  const CalibrationResult mirrored =
+      CalibrateOnce(index, scans, model, guess, mirrored_options);
+  result.timings.push_back({"mirrored_check", mirrored.runtime_s});
+  result.runtime_s += mirrored.runtime_s;
+  if (!mirrored.IsUsable() || mirrored.candidates.empty()) return result;
+  const RefinedCandidate& ours = result.candidates[0];
+  const RefinedCandidate& theirs = mirrored.candidates[0];
+  const double margin = kDecisiveZ * std::hypot(ours.score_standard_error,
+                                                theirs.score_standard_error);
+  if (theirs.score + margin < ours.score) {
+    char note[300];
+    std::snprintf(note, sizeof(note),
+                  "the beams fit decisively better mirrored (%s at %s, e_pp "
+                  "%.1f mm): an upside-down sensor? Use --mirrored%s",
+                  StatusName(mirrored.status), mirrored.pose.ToString().c_str(),
+                  mirrored.rms_error_m * 1e3, options.mirrored ? "=false" : "");
+    result.notes.push_back(note);
+  }
   return result;
 }
 

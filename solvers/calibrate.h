@@ -39,9 +39,21 @@ struct InitialGuess {
   double position_std_m = 2.0;
   double heading_std_rad = 10.0 * M_PI / 180.0;
 
-  // Both stds positive and finite; false with the reason otherwise.
+  // The given parts finite (a heading within kMaxGuessHeadingRad) and both
+  // stds positive and finite; false with the reason otherwise. Calibrate
+  // refuses an invalid guess as bad input (InputError).
   bool IsValid(std::string* error) const;
 };
+
+// The largest heading a guess may give, in radians. A double near 1e6 rad
+// still resolves 1e-10 rad (its ulp), far below any sensor's angular
+// resolution; past about 1e15 rad the value holds no heading at all, and a
+// heading that many turns away is a unit or parsing mistake, not a guess.
+constexpr double kMaxGuessHeadingRad = 1e6;
+
+// The fewest beams that can fix three pose parameters; a scan with fewer
+// usable beams is CalibrationStatus::kNoWallsInView.
+constexpr int kMinBeams = 3;
 
 // How far around a given position scenario B (and A's verification) search:
 // 3 stds hold 98.9% of a two-dimensional normal position error.
@@ -115,6 +127,14 @@ struct CalibrationOptions {
   // refining all 8 that voting proposes recovered every such case (voting
   // study over 200 poses on the basement map).
   int refine_candidates = 8;
+  // The sensor is mounted upside down: its beam angles run clockwise in the
+  // map (CLI --mirrored, network YAML 'mirrored: true'). The pose is the
+  // sensor's x axis in the map either way.
+  bool mirrored = false;
+  // When the pose is not usable, also fit the beams mirrored, and add a
+  // note suggesting 'mirrored' when that fits decisively better (a second
+  // calibration, on failures only).
+  bool suggest_mirrored = true;
   // Threads for the initialisers (0: every core); results do not depend on
   // it. Sets the initialisers' num_threads.
   int num_threads = 0;
@@ -162,7 +182,8 @@ enum class CalibrationStatus {
   kDegenerate,     // some components cannot be known (a corridor)
   kBadFit,         // the beams do not fit the map at the best pose found
   kNotConverged,   // the refinement did not settle
-  kNoWallsInView,  // too few beams end on a wall to fix a pose
+  kNoWallsInView,  // nothing to fit: under 3 usable beams, or no mapped
+                   // wall within reach of the guessed position (bad input)
 };
 const char* StatusName(CalibrationStatus status);
 

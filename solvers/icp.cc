@@ -143,6 +143,12 @@ IcpResult AlignIcp(const std::vector<Eigen::Vector2d>& points_sensor,
     }
     result.inliers =
         trimmed ? TrimPairs(distances, options, &kept) : static_cast<int>(n);
+    if (result.inliers == 0) {
+      // Every distance was dropped (not a number: a pose or points off every
+      // scale); there is no transform to solve for.
+      result.stop_reason = "no pairs kept";
+      break;
+    }
     // A dropped pair is told apart from a kept one with the same map point.
     for (size_t i = 0; i < n; ++i) {
       if (!kept[i]) associations[i] = -2 - associations[i];

@@ -36,6 +36,10 @@ lrfcal_add_test(icp_test lrfcal_solvers)
 lrfcal_add_test(refiner_test lrfcal_solvers)
 lrfcal_add_test(calibrate_test lrfcal_solvers)
 target_compile_definitions(calibrate_test PRIVATE LRFCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Legal but hostile inputs: no-number guesses, another building, an
+# upside-down sensor, a glass wall's beam (issue 14).
+lrfcal_add_test(calibrate_hostile_test lrfcal_solvers)
+target_compile_definitions(calibrate_hostile_test PRIVATE LRFCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Scenario D on occupancy grids: point-symmetric rooms.
 lrfcal_add_test(calibrate_grid_test lrfcal_solvers)
 # Point maps: their walls, and calibration on them.

@@ -82,12 +82,13 @@ TEST(GuessOutsideMap, SaysWhyAGuessIsNoGuess) {
                 .find("x, y = (1e+07, 0) lies 9999988.0 m outside"),
             std::string::npos);
   EXPECT_EQ(GuessOutsideMap(map, Guess(NAN, 0, {})),
-            "x, y = (nan, 0) is not a position");
+            "the guess's x = nan is not a number");
 }
 
-TEST(Calibrate, NoWallsInViewIsNotConverged) {
+TEST(Calibrate, BeamsThatMissEveryWallAreABadFit) {
   // Scans taken in a room, calibrated against a map of a single wall, 3 m
-  // behind the guessed pose (a guess farther off is bad input).
+  // behind the guessed pose: a wall is in view, the fit fails (a guess
+  // farther off is bad input).
   const Map room = test::RoomMap();
   const Scans scans =
       Simulate(room, Pose2(3, 2, 0), SensorModel::Sim180(), SimulatorOptions());
@@ -100,7 +101,7 @@ TEST(Calibrate, NoWallsInViewIsNotConverged) {
   EXPECT_NE(result.reason.find("near a wall"), std::string::npos)
       << result.reason;
   EXPECT_TRUE(result.bad_fit);
-  EXPECT_EQ(result.status, CalibrationStatus::kNoWallsInView);
+  EXPECT_EQ(result.status, CalibrationStatus::kBadFit);
   EXPECT_FALSE(result.IsUsable());
 }
 

@@ -173,18 +173,100 @@ TEST(LrfcalCli, AnAmbiguousPoseExits1SayingWhy) {
   EXPECT_GE(j["candidates"].size(), 2u);
 }
 
-TEST(LrfcalCli, NoWallsInViewExit2) {
+TEST(LrfcalCli, AFitThatFailsExits1WithTheReasonAndNoWallsInReachExits2) {
   const std::string room = WriteTemp("room.csv", kRoom);
   const std::string far = WriteTemp("far.csv", "500,500,501,500\n");
   const std::string scans = TempDir() + "/room_scans.csv";
   ASSERT_EQ(Lrfcal("simulate --map=" + room + " --pose=4,3,30 --out=" + scans)
                 .exit_code,
             0);
-  // The guess 3 m in front of the wall, facing away from it.
+  // The guess 3 m in front of the wall, facing away from it: a wall is in
+  // view, the beams miss it. A failed fit, exit 1, the scans not blamed.
   CommandRun run = Lrfcal("calibrate --map=" + far + " --scans=" + scans +
                           " --x=500.5 --y=503 --theta_deg=90");
-  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(run.exit_code, 1) << run.err;
   EXPECT_NE(run.err.find("near a wall"), std::string::npos) << run.err;
+  EXPECT_EQ(run.err.find(scans), std::string::npos) << run.err;
+  // One wall and no guess: no search finds a place to start from. Exit 1.
+  run = Lrfcal("calibrate --map=" + far + " --scans=" + scans);
+  EXPECT_EQ(run.exit_code, 1) << run.err;
+  EXPECT_NE(run.err.find("no pose found"), std::string::npos) << run.err;
+  // Two walls 400 m apart, the guess between them: no wall is within the
+  // sensor's reach. The map is unusable here, exit 2 naming it.
+  const std::string apart = WriteTemp("apart.csv", "0,0,1,0\n400,0,401,0\n");
+  run = Lrfcal("calibrate --map=" + apart + " --scans=" + scans +
+               " --x=200 --y=0 --theta_deg=90");
+  EXPECT_EQ(run.exit_code, 2) << run.err;
+  EXPECT_NE(run.err.find(apart + ": no mapped wall within"), std::string::npos)
+      << run.err;
+}
+
+TEST(LrfcalCli, AGuessThatIsNoNumberIsBadInputNamedByItsFlag) {
+  const std::string room = WriteTemp("room.csv", kRoom);
+  const std::string scans = TempDir() + "/guess_scans.csv";
+  ASSERT_EQ(Lrfcal("simulate --map=" + room + " --pose=4,3,30 --out=" + scans)
+                .exit_code,
+            0);
+  for (const std::string theta : {"inf", "nan", "1e308", "-1e308"}) {
+    const CommandRun run =
+        Lrfcal("calibrate --map=" + room + " --scans=" + scans +
+               " --x=4 --y=3 --theta_deg=" + theta);
+    EXPECT_EQ(run.exit_code, 2) << theta << ": " << run.err;
+    EXPECT_NE(run.err.find("--theta_deg"), std::string::npos) << run.err;
+  }
+  const CommandRun run =
+      Lrfcal("calibrate --map=" + room + " --scans=" + scans +
+             " --x=nan --y=3 --theta_deg=30");
+  EXPECT_EQ(run.exit_code, 2) << run.err;
+  EXPECT_NE(run.err.find("--x"), std::string::npos) << run.err;
+}
+
+TEST(LrfcalCli, MirroredFlagFindsAnUpsideDownSensor) {
+  const std::string room = WriteTemp("room.csv", kRoom);
+  const std::string scans = TempDir() + "/upright_scans.csv";
+  ASSERT_EQ(Lrfcal("simulate --map=" + room +
+                   " --pose=4,3,30 --scans=5 --out=" + scans)
+                .exit_code,
+            0);
+  // Upside down: each sweep's ranges in the reverse order of its angles.
+  std::ifstream in(scans);
+  std::string header, line;
+  std::getline(in, header);
+  std::vector<std::string> scan_ids, angles, ranges;
+  while (std::getline(in, line)) {
+    std::stringstream fields(line);
+    std::string id, angle, range;
+    std::getline(fields, id, ',');
+    std::getline(fields, angle, ',');
+    std::getline(fields, range, ',');
+    scan_ids.push_back(id);
+    angles.push_back(angle);
+    ranges.push_back(range);
+  }
+  std::string mirrored = header + "\n";
+  for (size_t begin = 0; begin < scan_ids.size();) {
+    size_t end = begin;
+    while (end < scan_ids.size() && scan_ids[end] == scan_ids[begin]) ++end;
+    for (size_t i = begin; i < end; ++i) {
+      mirrored += scan_ids[i] + "," + angles[i] + "," +
+                  ranges[end - 1 - (i - begin)] + "\n";
+    }
+    begin = end;
+  }
+  const std::string upside_down = WriteTemp("upside_down.csv", mirrored);
+  CommandRun run =
+      Lrfcal("calibrate --map=" + room + " --scans=" + upside_down +
+             " --x=4 --y=3 --theta_deg=30 --truth=4,3,30");
+  EXPECT_EQ(run.exit_code, 1) << run.out;
+  EXPECT_NE(run.out.find("Use --mirrored"), std::string::npos) << run.out;
+  const std::string report = TempDir() + "/mirrored.json";
+  run = Lrfcal("calibrate --map=" + room + " --scans=" + upside_down +
+               " --x=4 --y=3 --theta_deg=30 --mirrored --out=" + report);
+  EXPECT_EQ(run.exit_code, 0) << run.out << run.err;
+  const nlohmann::json j = nlohmann::json::parse(ReadAll(report));
+  EXPECT_TRUE(j["settings"]["mirrored"].get<bool>());
+  EXPECT_NEAR(j["pose"]["x"].get<double>(), 4.0, 0.05) << j["pose"];
+  EXPECT_NEAR(j["pose"]["y"].get<double>(), 3.0, 0.05) << j["pose"];
 }
 
 TEST(LrfcalCli, FeaturesListsSegmentsAndCorners) {
@@ -1203,7 +1285,7 @@ INSTANTIATE_TEST_SUITE_P(
                  "calibrate --map={ROOM} --scans={SCANS} --x=nan --y=0",
                  "unused",
                  "",
-                 {"initial guess: x, y = (nan, 0) is not a position"}}),
+                 {"--x: the guess's x = nan is not a number"}}),
     [](const ::testing::TestParamInfo<BadInput>& info) {
       return std::string(info.param.name);
     });
