@@ -189,6 +189,42 @@ std::string RequiredFlag(const std::string& name, const std::string& value) {
   return value;
 }
 
+// A file a command reads, named as its error message names it.
+struct InputFile {
+  std::string what;  // "map file", "scans file of sensor 'a'"
+  std::string path;  // empty: none
+};
+
+// --sensor as an input: a model file, told from a built-in name as
+// LoadSensorModel tells it (by its extension); none for a built-in.
+InputFile SensorInput(const std::string& sensor) {
+  auto ends_with = [&sensor](const std::string& end) {
+    return sensor.size() >= end.size() &&
+           sensor.compare(sensor.size() - end.size(), end.size(), end) == 0;
+  };
+  const bool file = ends_with(".yaml") || ends_with(".yml");
+  return {"sensor model file", file ? sensor : std::string()};
+}
+
+// Refuses --'flag''s output 'path' (or, when 'what' is not empty, the
+// output 'what' that the flag makes) when it is one of 'inputs', by
+// identity: a hard link, a symlink or "./x" is the file 'x' too. Writing it
+// would destroy what the run reads, and what a rerun would need. Checked
+// before the run, not after minutes of it.
+void CheckOutput(const std::string& flag, const std::string& path,
+                 const std::vector<InputFile>& inputs,
+                 const std::string& what = "") {
+  if (path.empty()) return;
+  for (const InputFile& input : inputs) {
+    if (input.path.empty() || !SameFile(path, input.path)) continue;
+    FlagError(flag, (what.empty() ? "" : what + " ") + "'" + path +
+                        "' is the " + input.what +
+                        (path == input.path ? "" : " '" + input.path + "'") +
+                        ": writing it would destroy an input; give another "
+                        "name");
+  }
+}
+
 // LoadMap, with its warnings (walls skipped: zero length, duplicates) told
 // on stderr: a map that lost walls should not look whole.
 Map LoadMapWarning(const std::string& path) {
@@ -257,6 +293,8 @@ int RunSimulate() {
   options.wall_reflectivity = FLAGS_wall_reflectivity;
   std::string error;
   if (!options.IsValid(&error)) FlagError("wall_reflectivity", error);
+  CheckOutput("out", out_path,
+              {{"map file", map_path}, SensorInput(FLAGS_sensor)});
 
   const Map map = LoadMapWarning(map_path);
   const SensorModel model = LoadSensorModel(FLAGS_sensor);
@@ -340,6 +378,12 @@ int RunCalibrate() {
   options.map_index.points_per_metre = FLAGS_points_per_metre;
   std::string error;
   if (!options.IsValid(&error)) FlagError("points_per_metre", error);
+  std::vector<InputFile> inputs = {{"map file", context.map_path},
+                                   {"scans file", context.scans_path},
+                                   SensorInput(FLAGS_sensor)};
+  CheckOutput("out", FLAGS_out, inputs);
+  inputs.push_back({"report (--out)", FLAGS_out});
+  CheckOutput("plot", FLAGS_plot, inputs);
 
   const Map map = LoadMapWarning(context.map_path);
   const SensorModel model = LoadSensorModel(FLAGS_sensor);
@@ -420,6 +464,32 @@ int RunNetwork() {
   }
   if (FLAGS_resume && FLAGS_out.empty()) {
     FlagError("resume", "needs --out, the report to resume");
+  }
+  {
+    std::vector<InputFile> inputs = {{"network config", config.path},
+                                     {"map file", config.map_path}};
+    for (const NetworkSensor& sensor : config.sensors) {
+      inputs.push_back(
+          {"scans file of sensor '" + sensor.name + "'", sensor.scans_path});
+      InputFile model = SensorInput(sensor.model_name);
+      model.what += " of sensor '" + sensor.name + "'";
+      inputs.push_back(model);
+    }
+    CheckOutput("out", FLAGS_out, inputs);
+    if (!FLAGS_out.empty()) {
+      CheckOutput("out", ProgressPath(FLAGS_out), inputs, "its progress file");
+      inputs.push_back({"report (--out)", FLAGS_out});
+      inputs.push_back({"progress file", ProgressPath(FLAGS_out)});
+    }
+    if (!FLAGS_plot_dir.empty()) {
+      for (const NetworkSensor& sensor : config.sensors) {
+        CheckOutput("plot_dir", (plot_dir / (sensor.name + ".png")).string(),
+                    inputs, "the plot");
+      }
+      CheckOutput("plot_dir",
+                  (plot_dir / (std::string(kOverview) + ".png")).string(),
+                  inputs, "the overview");
+    }
   }
   const Map map = LoadMap(config.map_path);
   // A guess in another frame or unit is the config's mistake, found before
@@ -644,6 +714,8 @@ int RunFeatures() {
   if (FLAGS_proximity_m > 0.0) options.merge_proximity_m = FLAGS_proximity_m;
   std::string error;
   if (!options.IsValid(&error)) FlagError("preset", error);
+  CheckOutput("out", FLAGS_out,
+              {{"scans file", scans_path}, SensorInput(FLAGS_sensor)});
 
   const Scans scans = LoadScans(scans_path);
   CheckScansAgainstModel(scans, model, scans_path);

@@ -11,6 +11,7 @@
 #include <map>
 
 #include "core/error.h"
+#include "core/file_io.h"
 #include "core/observability.h"
 #include "core/preprocess.h"
 #include "core/scan.h"
@@ -40,13 +41,6 @@ PoseStd StdOf(const nlohmann::json& std) {
   if (!std.is_object()) return PoseStd();
   return {Number(std.at("x_mm")) * 1e-3, Number(std.at("y_mm")) * 1e-3,
           DegToRad(Number(std.at("theta_deg")))};
-}
-
-bool SameFile(const std::string& a, const std::string& b) {
-  if (a == b) return true;
-  std::error_code error;
-  return std::filesystem::weakly_canonical(a, error) ==
-         std::filesystem::weakly_canonical(b, error);
 }
 
 // Throws unless 'header' (a report, or a progress file's first line) is of
@@ -99,8 +93,13 @@ Scenario ScenarioNamed(const std::string& name) {
 }  // namespace
 
 std::string FileDigest(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in || std::filesystem::is_directory(path)) return "absent";
+  std::ifstream in;
+  try {
+    // Not std::ifstream alone: a FIFO's open() waits for a writer.
+    OpenForReading(path, "file", &in);
+  } catch (const InputError&) {
+    return "absent";
+  }
   uint64_t hash = 14695981039346656037ULL;  // FNV-1a 64 offset basis
   uint64_t size = 0;
   char buffer[1 << 16];

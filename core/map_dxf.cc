@@ -97,8 +97,6 @@ class GroupReader {
                        "file?");
     }
     if (line_ == 1) {
-      // Some writers start with a UTF-8 byte order mark; it is no group.
-      if (text->rfind("\xEF\xBB\xBF", 0) == 0) text->erase(0, 3);
       if (text->rfind("AutoCAD Binary DXF", 0) == 0) {
         throw InputError(
             file_, 1, "binary DXF is not read: save the drawing as ASCII DXF");

@@ -136,11 +136,17 @@ Pgm ReadPgm(const std::string& path) {
   pgm.max_value = static_cast<int>(max_value);
   const size_t cells = static_cast<size_t>(pgm.width) * pgm.height;
   if (magic[1] == '5') {
-    // One whitespace byte, then a byte per pixel, read as the data holds
-    // them: the header alone (19 bytes claiming 1e8 cells) must not make
-    // the reader allocate what the data cannot fill. Bytes after the
-    // pixels are not read.
-    in.get();
+    // One whitespace byte, as the format has it (so a header ending in CRLF
+    // leaves its LF as the first pixel, found below by the byte left
+    // over), then a byte per pixel, read as the data holds them: the header
+    // alone (19 bytes claiming 1e8 cells) must not make the reader allocate
+    // what the data cannot fill.
+    const int separator = in.get();
+    if (separator == std::char_traits<char>::eof() ||
+        !std::isspace(separator)) {
+      tokens.Fail("the maximum grey value " + max_token +
+                  " must be followed by one whitespace byte (a newline)");
+    }
     constexpr size_t kChunk = 1 << 20;
     while (pgm.pixels.size() < cells && in) {
       const size_t have = pgm.pixels.size();
@@ -156,6 +162,25 @@ Pgm ReadPgm(const std::string& path) {
                            " bytes, " + std::to_string(pgm.width) + " x " +
                            std::to_string(pgm.height) + " needs " +
                            std::to_string(cells) + ": truncated?");
+    }
+    // More bytes than pixels is a size that does not match the data: the
+    // image would be read shifted, or another image's first pixels as this
+    // one's. Counted, not held.
+    in.ignore(std::numeric_limits<std::streamsize>::max());
+    const std::streamsize extra = in.gcount();
+    if (extra > 0) {
+      const bool crlf =
+          separator == '\r' && pgm.pixels[0] == '\n' && extra == 1;
+      throw InputError(
+          path, 0,
+          std::to_string(extra) + (extra == 1 ? " byte" : " bytes") +
+              " after the " + std::to_string(pgm.width) + " x " +
+              std::to_string(pgm.height) + " pixels: " +
+              (crlf ? "the header ends in CRLF, and a PGM has one "
+                      "whitespace byte after the maximum grey value, so its "
+                      "LF would be the first pixel: save the image with LF "
+                      "line ends"
+                    : "wrong width or height, or more than one image?"));
     }
     for (size_t i = 0; i < cells; ++i) {
       if (pgm.pixels[i] > pgm.max_value) {

@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
@@ -1209,15 +1210,23 @@ INSTANTIATE_TEST_SUITE_P(
     });
 
 // Scans are read twice (the first line tells the format): from a pipe the
-// second read would start mid-file, so a pipe is refused, not misread.
+// second read would start mid-file, so a pipe is refused, not misread, and
+// before it is opened (an open() that would wait for the writer).
 TEST(LrfcalCliBadInput, ScansFromAPipeAreRefused) {
   const std::string fifo = TempDir() + "/scans_fifo.csv";
   ASSERT_EQ(mkfifo(fifo.c_str(), 0644), 0);
   const std::string text = ReadAll(GoodScans());
   signal(SIGPIPE, SIG_IGN);  // lrfcal may stop reading before the end
+  std::atomic<bool> done{false};
   std::thread writer([&] {
-    const int fd = open(fifo.c_str(), O_WRONLY);
+    // Until a reader comes, or lrfcal ended without one.
+    int fd = -1;
+    while (fd < 0 && !done) {
+      fd = open(fifo.c_str(), O_WRONLY | O_NONBLOCK);
+      if (fd < 0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
     if (fd < 0) return;
+    fcntl(fd, F_SETFL, 0);
     if (write(fd, text.data(), text.size()) < 0) {
       // lrfcal closed the pipe early: what the test expects.
     }
@@ -1226,10 +1235,11 @@ TEST(LrfcalCliBadInput, ScansFromAPipeAreRefused) {
   const CommandRun run =
       Lrfcal("calibrate --map=" + TempDir() + "/good_room.csv --scans=" + fifo +
              " --x=4.5 --y=2.6");
+  done = true;
   writer.join();
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_EQ(Lines(run.err), 1) << run.err;
-  EXPECT_NE(run.err.find(fifo + ": cannot read the scans twice (a pipe?)"),
+  EXPECT_NE(run.err.find(fifo + ": scans file is a pipe, not a file"),
             std::string::npos)
       << run.err;
   unlink(fifo.c_str());

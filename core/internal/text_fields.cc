@@ -54,6 +54,10 @@ bool ReadTextLine(std::istream& in, const std::string& file, int line_number,
   if (buffer == nullptr || !in.good()) return false;
   using Traits = std::char_traits<char>;
   bool any = false;
+  // A UTF-8 byte-order mark, which some editors (Windows' Notepad, Excel's
+  // "CSV UTF-8") put first, is no text of the file: dropped from the start
+  // of its first line, for every text format at once.
+  bool at_start = line_number == 1;
   for (;;) {
     const Traits::int_type c = buffer->sbumpc();
     if (Traits::eq_int_type(c, Traits::eof())) {
@@ -76,6 +80,10 @@ bool ReadTextLine(std::istream& in, const std::string& file, int line_number,
                            " MiB: is this a text file?");
     }
     line->push_back(static_cast<char>(byte));
+    if (at_start && line->size() == 3) {
+      if (*line == "\xEF\xBB\xBF") line->clear();
+      at_start = false;
+    }
   }
 }
 

@@ -45,7 +45,7 @@ class FieldReader {
 // byte that cannot be text (a control byte other than tab and CR; also
 // Ctrl-Z when 'allow_ctrl_z'), throwing InputError for 'file' at
 // 'line_number': a binary file or a 1 GB file without newlines fails at once,
-// in bounded memory.
+// in bounded memory. Line 1 loses a UTF-8 byte-order mark it starts with.
 bool ReadTextLine(std::istream& in, const std::string& file, int line_number,
                   std::string* line, bool allow_ctrl_z = false);
 
