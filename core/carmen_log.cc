@@ -24,9 +24,12 @@ constexpr int kMaxReadings = internal::kMaxBeamsPerSweep;
 int Count(const internal::FieldReader& reader, size_t i,
           const std::string& what, int min, int max) {
   const double v = reader.Finite(i, what);
-  if (v != std::floor(v) || v < min || v > max) {
-    reader.Fail(what + " '" + reader.fields()[i] + "' is not a whole number " +
-                std::to_string(min) + "-" + std::to_string(max));
+  if (v != std::floor(v)) {
+    reader.Fail(what + " '" + reader.fields()[i] + "' is not a whole number");
+  }
+  if (v < min || v > max) {
+    reader.Fail(what + " " + reader.fields()[i] + " is outside [" +
+                std::to_string(min) + ", " + std::to_string(max) + "]");
   }
   return static_cast<int>(v);
 }

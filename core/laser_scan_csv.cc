@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "core/error.h"
 #include "core/internal/limits.h"
@@ -23,6 +24,44 @@ int Column(const std::vector<std::string>& names, const std::string& name) {
   return it == names.end() ? -1 : static_cast<int>(it - names.begin());
 }
 
+// The columns 'prefix'0, 'prefix'1, ... (rostopic's ranges0, ...) of the
+// header with 'columns' (name -> index, each name once), in index order;
+// empty when there are none. Fails unless they are side by side with every
+// index from 0 to the highest: a column left out would make every later
+// beam another's.
+std::vector<int> NumberedColumns(const std::map<std::string, int>& columns,
+                                 const std::string& prefix,
+                                 const internal::FieldReader& reader) {
+  std::map<int, int> by_index;  // index -> column
+  for (const auto& [name, col] : columns) {
+    if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix))
+      continue;
+    const std::string index = name.substr(prefix.size());
+    if (index.find_first_not_of("0123456789") != std::string::npos) continue;
+    if (index.size() > 9 || (index.size() > 1 && index[0] == '0')) {
+      reader.Fail("column '" + name + "' is not one of " + prefix + "0, " +
+                  prefix + "1, ...");
+    }
+    by_index[std::stoi(index)] = col;
+  }
+  std::vector<int> cols;
+  for (const auto& [index, col] : by_index) {
+    const int expected = static_cast<int>(cols.size());
+    if (index != expected) {
+      reader.Fail("column '" + prefix + std::to_string(expected) +
+                  "' is missing: " + prefix + "0 to " + prefix +
+                  std::to_string(by_index.rbegin()->first) +
+                  " must all be there");
+    }
+    if (!cols.empty() && col != cols.back() + 1) {
+      reader.Fail("columns " + prefix + "0, " + prefix +
+                  "1, ... must be side by side");
+    }
+    cols.push_back(col);
+  }
+  return cols;
+}
+
 }  // namespace
 
 bool IsLaserScanCsvHeader(const std::vector<std::string>& fields) {
@@ -37,6 +76,16 @@ Scans ParseLaserScanCsv(std::istream& in, const std::string& file_name) {
   if (!reader.Next()) throw InputError(file_name, 0, "empty LaserScan CSV");
   std::vector<std::string> names;
   for (const std::string& f : reader.fields()) names.push_back(ColumnName(f));
+  // A column twice would leave which one is meant to a guess.
+  std::map<std::string, int> columns;
+  for (size_t i = 0; i < names.size(); ++i) {
+    const auto [it, added] = columns.emplace(names[i], static_cast<int>(i));
+    if (!added) {
+      reader.Fail("column '" + names[i] + "' appears twice (columns " +
+                  std::to_string(it->second + 1) + " and " +
+                  std::to_string(i + 1) + ")");
+    }
+  }
   const int angle_min_col = Column(names, "angle_min");
   const int increment_col = Column(names, "angle_increment");
   const int range_min_col = Column(names, "range_min");
@@ -50,23 +99,18 @@ Scans ParseLaserScanCsv(std::istream& in, const std::string& file_name) {
   // The ranges: one "ranges" column that the rest of each row fills, or
   // rostopic's ranges0, ranges1, ... in order.
   const int ranges_col = Column(names, "ranges");
-  std::vector<int> range_cols;
+  std::vector<int> range_cols = NumberedColumns(columns, "ranges", reader);
+  // Not read, but a gap in them is a header damaged as the ranges' would be.
+  NumberedColumns(columns, "intensities", reader);
   if (ranges_col >= 0) {
+    if (!range_cols.empty()) {
+      reader.Fail("both a column 'ranges' and ranges0, ...: name one");
+    }
     if (ranges_col != static_cast<int>(names.size()) - 1) {
       reader.Fail("column 'ranges' must be the last: the rest of each row");
     }
-  } else {
-    for (int i = 0;; ++i) {
-      const int col = Column(names, "ranges" + std::to_string(i));
-      if (col < 0) break;
-      if (!range_cols.empty() && col != range_cols.back() + 1) {
-        reader.Fail("columns ranges0, ranges1, ... must be side by side");
-      }
-      range_cols.push_back(col);
-    }
-    if (range_cols.empty()) {
-      reader.Fail("no ranges: name a last column 'ranges', or ranges0, ...");
-    }
+  } else if (range_cols.empty()) {
+    reader.Fail("no ranges: name a last column 'ranges', or ranges0, ...");
   }
   const std::string header_line = std::to_string(reader.line_number());
 

@@ -18,9 +18,10 @@ namespace lrfcal {
 //   angle_min,angle_increment,range_min,range_max,ranges
 //   -1.5708,0.0174533,0.02,30,2.51,2.50,nan,...
 // Other columns (time, header.*, angle_max, scan_time, intensities*) are
-// ignored. A range that is not finite, empty, or outside [range_min,
-// range_max] is NaN, as ROS defines. Every row must have the same beams;
-// a negative increment is read as beams in reverse order. Throws
+// ignored, but a column named twice, or a gap in ranges0..N (or
+// intensities0..N), is an error. A range that is not finite, empty, or outside
+// [range_min, range_max] is NaN, as ROS defines. Every row must have the same
+// beams; a negative increment is read as beams in reverse order. Throws
 // InputError naming the file, the line and the problem.
 Scans ParseLaserScanCsv(std::istream& in, const std::string& file_name);
 

@@ -79,16 +79,15 @@ class PgmTokens {
   int Integer(const std::string& what, int min, int max) {
     const std::string token = Next();
     if (token.empty()) Fail("ends before the " + what + ": truncated?");
-    if (token.size() > 9 ||
-        token.find_first_not_of("0123456789") != std::string::npos) {
+    if (token.find_first_not_of("0123456789") != std::string::npos) {
       Fail(what + " '" + token.substr(0, 20) + "' is not a whole number");
     }
-    const int value = std::stoi(token);
-    if (value < min || value > max) {
+    // Past 9 digits it is beyond every limit (and an int's).
+    if (token.size() > 9 || std::stoi(token) < min || std::stoi(token) > max) {
       Fail(what + " " + token + " is outside [" + std::to_string(min) + ", " +
            std::to_string(max) + "]");
     }
-    return value;
+    return std::stoi(token);
   }
 
   [[noreturn]] void Fail(const std::string& problem) const {
@@ -122,17 +121,19 @@ Pgm ReadPgm(const std::string& path) {
   const std::string max_token = tokens.Next();
   double max_value = 0.0;
   if (max_token.empty() ||
-      max_token.find_first_not_of("0123456789") != std::string::npos ||
-      max_token.size() > 9) {
+      max_token.find_first_not_of("0123456789") != std::string::npos) {
     tokens.Fail("maximum grey value '" + max_token.substr(0, 20) +
                 "' is not a whole number");
   }
-  max_value = std::stod(max_token);
-  if (max_value > 255) {
+  // Past 9 digits it is beyond 16 bits too.
+  max_value = max_token.size() > 9 ? 1e9 : std::stod(max_token);
+  if (max_value > 255 && max_value <= 65535) {
     tokens.Fail("maximum grey value " + max_token +
                 " needs 16 bits; only 8-bit PGM is read");
   }
-  if (max_value < 1) tokens.Fail("maximum grey value must be 1-255");
+  if (max_value < 1 || max_value > 255) {
+    tokens.Fail("maximum grey value " + max_token + " is outside [1, 255]");
+  }
   pgm.max_value = static_cast<int>(max_value);
   const size_t cells = static_cast<size_t>(pgm.width) * pgm.height;
   if (magic[1] == '5') {

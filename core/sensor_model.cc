@@ -154,7 +154,10 @@ SensorModel ParseSensorModel(std::istream& in, const std::string& file_name) {
   SensorModel m;
   m.name = yaml.Has("name") ? yaml.Text("name") : Stem(file_name);
   if (m.name.empty()) yaml.Fail("name", "is empty");
-  const double fov_deg = number("fov_deg", 0.0, true, 360.0);
+  // The field of view holds at least one step of the finest resolution
+  // read below (0.001 deg), or that resolution's range would be empty.
+  constexpr double kFinestResolutionDeg = 0.001;
+  const double fov_deg = number("fov_deg", kFinestResolutionDeg, false, 360.0);
   m.fov_rad = DegToRad(fov_deg);
   m.std_m = number("std_m", 0.0, true, 10.0);
   m.max_range_m = number("max_range_m", 0.0, true, 1e5);
@@ -163,8 +166,8 @@ SensorModel ParseSensorModel(std::istream& in, const std::string& file_name) {
     yaml.Fail("min_range_m", "must be below max_range_m");
   }
   m.linear_resolution_m = number("linear_resolution_m", 0.0, false, 1.0);
-  m.angular_resolution_rad =
-      DegToRad(number("angular_resolution_deg", 0.001, false, fov_deg));
+  m.angular_resolution_rad = DegToRad(
+      number("angular_resolution_deg", kFinestResolutionDeg, false, fov_deg));
   if (yaml.Has("angular_std_deg")) {
     m.angular_std_rad = DegToRad(number("angular_std_deg", 0.0, false, 10.0));
   }

@@ -47,7 +47,7 @@ SensorModel SensorModelByName(const std::string& name);
 
 // Reads a sensor model file (YAML, one "key: value" a line):
 //   name: urg04lx                 # optional; default: the file name's stem
-//   fov_deg: 240                  # (0, 360]
+//   fov_deg: 240                  # [0.001, 360]
 //   std_m: 0.05                   # range noise, (0, 10]
 //   max_range_m: 4                # (min_range_m, 1e5]
 //   min_range_m: 0.02             # [0, max_range_m)

@@ -459,6 +459,11 @@ INSTANTIATE_TEST_SUITE_P(
                   "width 'four' is not a whole number"},
         BadRosMap{"ZeroHeight", "", "P2\n4 0 255\n", "image", 2,
                   "height 0 is outside [1, 100000]"},
+        // A whole number beyond the limit (and an int): the limit is said.
+        BadRosMap{"WidthBeyondAnInt", "", "P2\n2147483647 2 255\n", "image", 2,
+                  "width 2147483647 is outside [1, 100000]"},
+        BadRosMap{"MaxValueBeyond16Bits", "", "P2\n4 2 99999999999\n", "image",
+                  2, "maximum grey value 99999999999 is outside [1, 255]"},
         BadRosMap{"HugeImage", "", "P5 100000 100000 255\n", "image", 1,
                   "is more than 1e8"},
         BadRosMap{"NonNumericPixel", "", "P2 2 1 255\n0\nx\n", "image", 3,

@@ -1,5 +1,6 @@
 #include "core/internal/text_fields.h"
 
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -93,8 +94,46 @@ void FieldReader::Fail(const std::string& problem) const {
   throw InputError(file_name_, line_number_, problem);
 }
 
+namespace {
+
+// True when 'text' is a decimal number as the readers' formats write one:
+// an optional sign, digits with an optional point (at least one digit), and
+// an optional exponent; or, signed or not, "inf", "infinity" or "nan" in any
+// case. strtod alone also takes hex floats ("0x1p3" is 8), "nan(...)" and
+// leading blanks: no file or flag of lrfcal writes those, so one is a
+// mistake to report, not a number to guess at.
+bool IsDecimalNumber(const std::string& text) {
+  size_t i = 0;
+  if (i < text.size() && (text[i] == '+' || text[i] == '-')) ++i;
+  if (i < text.size() && std::isalpha(static_cast<unsigned char>(text[i]))) {
+    std::string word = text.substr(i);
+    for (char& c : word) c = static_cast<char>(std::tolower(c));
+    return word == "inf" || word == "infinity" || word == "nan";
+  }
+  auto digits = [&text, &i] {
+    const size_t start = i;
+    while (i < text.size() && std::isdigit(static_cast<unsigned char>(text[i])))
+      ++i;
+    return i - start;
+  };
+  size_t mantissa = digits();
+  if (i < text.size() && text[i] == '.') {
+    ++i;
+    mantissa += digits();
+  }
+  if (mantissa == 0) return false;
+  if (i < text.size() && (text[i] == 'e' || text[i] == 'E')) {
+    ++i;
+    if (i < text.size() && (text[i] == '+' || text[i] == '-')) ++i;
+    if (digits() == 0) return false;
+  }
+  return i == text.size();
+}
+
+}  // namespace
+
 bool ParseDouble(const std::string& text, double* value) {
-  if (text.empty()) return false;
+  if (!IsDecimalNumber(text)) return false;
   errno = 0;
   char* end = nullptr;
   const double v = std::strtod(text.c_str(), &end);

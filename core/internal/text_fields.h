@@ -49,8 +49,10 @@ class FieldReader {
 bool ReadTextLine(std::istream& in, const std::string& file, int line_number,
                   std::string* line, bool allow_ctrl_z = false);
 
-// Parses 'text' as a double (accepting "nan", "inf"). Returns false when the
-// whole text is not a number.
+// Parses 'text' as a decimal double: [+-]digits[.digits][e[+-]digits], or
+// [+-]inf, infinity or nan (any case). Returns false when the whole text is
+// not one: hex floats ("0x1p3"), "nan(...)", blanks around it, and a
+// finite number too large for a double are refused.
 bool ParseDouble(const std::string& text, double* value);
 
 }  // namespace internal
