@@ -159,7 +159,16 @@ PreprocessedScan Preprocess(const Scans& scans, const SensorModel& model,
   for (size_t i = 0; i < num_beams; ++i) {
     returns.clear();
     for (const Scan& s : scans) {
-      if (Scan::IsValidRange(s.ranges_m[i])) returns.push_back(s.ranges_m[i]);
+      const double r = s.ranges_m[i];
+      if (!Scan::IsValidRange(r)) continue;
+      // Below the model's min range a sensor reports no distance (the
+      // URG-04LX's 0-19 mm are error codes; others see their own window):
+      // no return, as NaN is.
+      if (r < model.min_range_m) {
+        ++out.returns_below_min_range;
+        continue;
+      }
+      returns.push_back(r);
     }
     if (returns.empty()) continue;  // no echo: not a beam to use or count
     if (static_cast<int>(returns.size()) < min_returns) {

@@ -66,6 +66,9 @@ struct PreprocessedScan {
   int beams_dropped_few_returns = 0;
   int beams_dropped_non_normal = 0;
   int returns_dropped_stray = 0;  // over all beams
+  // Returns below the model's min_range_m, taken as no return (over all
+  // beams; ScanModelWarnings tells the user).
+  int returns_below_min_range = 0;
   // Pooled sample standard deviation of one return, from beams with enough
   // returns (0 when there were none): to compare with the model's std_m.
   double sigma_one_return_m = 0.0;
@@ -79,7 +82,8 @@ struct PreprocessedScan {
 // Paper §3.1 over the K sweeps of 'scans': per beam, the valid returns
 // (strays left out, see PreprocessOptions::stray_sigmas) are tested for
 // normality, then averaged by SigmaWindowMean (window from the options). With K
-// = 1 the valid beams pass through with the model's std. Beams are dropped (and
+// = 1 the valid beams pass through with the model's std. A return below the
+// model's min_range_m is no return. Beams are dropped (and
 // counted) for too few returns or a failed normality test.
 PreprocessedScan Preprocess(const Scans& scans, const SensorModel& model,
                             const PreprocessOptions& options);

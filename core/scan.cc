@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "core/file_io.h"
 #include "core/internal/limits.h"
+#include "core/internal/statistics.h"
 #include "core/internal/text_fields.h"
 #include "core/laser_scan_csv.h"
 #include "core/pose2.h"
@@ -180,13 +181,57 @@ void CheckScansAgainstModel(const Scans& scans, const SensorModel& model,
                            " deg is outside the field of view of sensor '" +
                            model.name + "' (+-" +
                            std::to_string(RadToDeg(0.5 * model.fov_rad)) +
-                           " deg)");
+                           " deg): the scans of another sensor model?");
     }
   }
   int valid = 0;
   for (const Scan& s : scans) valid += s.NumValid();
   if (valid == 0)
     throw InputError(file_name, 0, "no valid returns in any sweep");
+}
+
+namespace {
+
+// The share of returns a sensor gives beyond its max range: spurious far
+// echoes (multipath off a shiny surface, a reflector's flare) that a
+// driver passes on. 1%, generous: a real sensor clips at its max range and
+// gives almost none, so many more are the scans of a longer-ranged sensor.
+constexpr double kSpuriousFarReturnRate = 0.01;
+
+}  // namespace
+
+std::vector<std::string> ScanModelWarnings(const Scans& scans,
+                                           const SensorModel& model) {
+  int valid = 0, below = 0, beyond = 0;
+  for (const Scan& s : scans) {
+    for (double r : s.ranges_m) {
+      if (!Scan::IsValidRange(r)) continue;
+      ++valid;
+      below += r < model.min_range_m;
+      // One linear resolution of slack: a reading at max range rounded up.
+      beyond += r > model.max_range_m + model.linear_resolution_m;
+    }
+  }
+  std::vector<std::string> warnings;
+  char text[400];
+  if (below > 0) {
+    std::snprintf(text, sizeof(text),
+                  "%d of %d returns lie below the min range %g m of sensor "
+                  "model '%s': taken as no return",
+                  below, valid, model.min_range_m, model.name.c_str());
+    warnings.push_back(text);
+  }
+  if (beyond > internal::BinomialQuantile99(valid, kSpuriousFarReturnRate)) {
+    std::snprintf(text, sizeof(text),
+                  "%d of %d returns (%.1f%%) lie beyond the max range %g m of "
+                  "sensor model '%s', more than the %g%% of spurious far "
+                  "returns such a sensor gives: the scans of another sensor "
+                  "model?",
+                  beyond, valid, 100.0 * beyond / valid, model.max_range_m,
+                  model.name.c_str(), 100.0 * kSpuriousFarReturnRate);
+    warnings.push_back(text);
+  }
+  return warnings;
 }
 
 }  // namespace lrfcal

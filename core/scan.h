@@ -48,6 +48,16 @@ void WriteScans(const Scans& scans, std::ostream& out);
 void CheckScansAgainstModel(const Scans& scans, const SensorModel& model,
                             const std::string& file_name);
 
+// What in 'scans' 'model' does not describe, one line each for the user
+// (none when all is well): returns below the model's min range (which
+// Preprocess takes as no return), and more returns beyond its max range than
+// the 99% point of Binomial(returns, 1%), 1% a generous rate of spurious far
+// returns: a sign of the wrong model (sim180's 100 m scans read as an
+// urg04lx's 4 m ones lose their far beams' information and look
+// degenerate). Calibrate adds them to its notes.
+std::vector<std::string> ScanModelWarnings(const Scans& scans,
+                                           const SensorModel& model);
+
 }  // namespace lrfcal
 
 #endif  // LRFCAL_CORE_SCAN_H_

@@ -14,6 +14,7 @@ namespace lrfcal {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+using internal::BinomialQuantile99;
 
 double SecondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
@@ -47,25 +48,6 @@ std::vector<Step> AutoChain(Scenario scenario) {
       return {vertex, global};
   }
   return {vertex, global};
-}
-
-// The smallest k with P(X <= k) >= 0.99 for X ~ Binomial(n, p): summed
-// term by term while the variance is small (P(X = 0) stays far from
-// underflow), else the normal approximation's 99% point (z = 2.326).
-int BinomialQuantile99(int n, double p) {
-  const double variance = n * p * (1.0 - p);
-  if (variance > 25.0) {
-    return static_cast<int>(std::ceil(n * p + 2.326 * std::sqrt(variance)));
-  }
-  double term = std::pow(1.0 - p, n);  // P(X = 0)
-  double sum = term;
-  int k = 0;
-  while (sum < 0.99 && k < n) {
-    term *= (n - k) / (k + 1.0) * p / (1.0 - p);
-    sum += term;
-    ++k;
-  }
-  return k;
 }
 
 // Sorted by score, best first; ties keep the order found.
@@ -191,7 +173,12 @@ class Dispatcher {
         map_std_m_(options.map_std_m.value_or(index.map().std_m())),
         median_beam_std_m_(internal::UpperMedian(sigmas)),
         truncation_m_(options.truncation_sigmas *
-                      std::hypot(model.std_m, map_std_m_)) {}
+                      std::hypot(model.std_m, map_std_m_)) {
+    // The refiner's inlier test (3 expected stds of the beam and the map).
+    for (double sigma : sigmas) {
+      explained_radius_m_.push_back(3.0 * std::hypot(sigma, map_std_m_));
+    }
+  }
 
   // Initial candidates of 'step', scored, best first.
   std::vector<Candidate> Propose(const Step& step) {
@@ -333,14 +320,17 @@ class Dispatcher {
       RefinedCandidate c;
       c.pose = refined.pose;
       c.rms_error_m = std::sqrt(refined.mean_squared_error);
-      const TruncatedError stats = TruncatedErrorStats(
-          points_, refined.pose, index_, truncation_m_, /*free_space=*/true);
+      const TruncatedError stats =
+          TruncatedErrorStats(points_, refined.pose, index_, truncation_m_,
+                              /*free_space=*/true, &explained_radius_m_);
       c.score = stats.mean;
       c.score_standard_error = stats.standard_error;
       c.through_wall_fraction =
           static_cast<double>(stats.through_walls) / points_.size();
       c.method = candidates[i].method;
       c.inlier_fraction = static_cast<double>(refined.inliers) / points_.size();
+      c.explained_fraction =
+          static_cast<double>(stats.explained) / points_.size();
       int dof = 0;
       c.guess_distance2 = GuessDistance2(guess_, c.pose, &dof);
       c.inside_guess = dof == 0 || c.guess_distance2 <= kChiSquare99[dof - 1];
@@ -440,9 +430,8 @@ class Dispatcher {
   // only the global search tells which.
   bool MeasurablyWorse(const RefinedCandidate& c) const {
     const int beams = static_cast<int>(points_.size());
-    const double explained =
-        std::max(0.0, c.inlier_fraction - c.through_wall_fraction);
-    const int missed = static_cast<int>(std::lround((1.0 - explained) * beams));
+    const int missed =
+        static_cast<int>(std::lround((1.0 - c.explained_fraction) * beams));
     return BadFit(c) || c.refinement.noise_excess ||
            missed > BinomialQuantile99(beams, 0.0027);
   }
@@ -458,6 +447,7 @@ class Dispatcher {
   const double map_std_m_;
   const double median_beam_std_m_;
   const double truncation_m_;
+  std::vector<double> explained_radius_m_;  // a beam's 3 expected stds
 };
 
 }  // namespace
@@ -701,6 +691,11 @@ CalibrationResult Calibrate(const MapIndex& index, const Scans& scans,
   Clock::time_point stage = Clock::now();
   result.preprocessed = Preprocess(scans, model, options.preprocess);
   result.timings.push_back({"preprocess", SecondsSince(stage)});
+  // A wrong sensor model shows as a wrong status (degenerate, bad fit):
+  // the report says why.
+  for (const std::string& warning : ScanModelWarnings(scans, model)) {
+    result.notes.push_back(warning);
+  }
   result.beams_used = static_cast<int>(result.preprocessed.size());
   if (guess.x && guess.y) {
     result.pose = Pose2(*guess.x, *guess.y, guess.theta_rad.value_or(0.0));

@@ -140,6 +140,10 @@ struct RefinedCandidate {
   std::string method;                  // the initialiser that proposed it
   double inlier_fraction = 0.0;        // beams within 3 stds of a wall
   double through_wall_fraction = 0.0;  // beams that would cross a wall
+  // Beams within 3 stds of a wall that cross none: not inlier_fraction -
+  // through_wall_fraction, which counts a beam that does both twice (and
+  // went negative, "-86% of the beams on walls").
+  double explained_fraction = 0.0;
   // Squared distance from the guess in its stds, over the parts given (0
   // in scenario D), and whether that is inside the guess's 99% region.
   double guess_distance2 = 0.0;

@@ -50,17 +50,22 @@ std::vector<Eigen::Vector2d> Subsample(
 TruncatedError TruncatedErrorStats(
     const std::vector<Eigen::Vector2d>& points_sensor,
     const Pose2& T_map_sensor, const MapIndex& index, double truncation_m,
-    bool free_space) {
+    bool free_space, const std::vector<double>* explained_radius_m) {
   CHECK_GT(truncation_m, 0.0);
+  CHECK(explained_radius_m == nullptr ||
+        explained_radius_m->size() == points_sensor.size());
   TruncatedError result;
   const size_t n = points_sensor.size();
   if (n == 0) return result;
   const Eigen::Matrix2d rotation = T_map_sensor.rotation();
   const double cap = truncation_m * truncation_m;
   double sum = 0.0, sum_squares = 0.0;
-  for (const Eigen::Vector2d& p : points_sensor) {
+  for (size_t i = 0; i < n; ++i) {
+    const Eigen::Vector2d& p = points_sensor[i];
     const Eigen::Vector2d q = rotation * p + T_map_sensor.translation();
-    double e = std::min(cap, std::pow(index.NearestOnSegments(q).distance, 2));
+    const double distance = index.NearestOnSegments(q).distance;
+    double e = std::min(cap, distance * distance);
+    bool through = false;
     if (free_space) {
       const double range = p.norm();
       const RayHit hit =
@@ -69,7 +74,12 @@ TruncatedError TruncatedErrorStats(
       if (hit.segment >= 0 && hit.range_m < range - truncation_m) {
         e = cap;
         ++result.through_walls;
+        through = true;
       }
+    }
+    if (explained_radius_m != nullptr && !through &&
+        distance <= (*explained_radius_m)[i]) {
+      ++result.explained;
     }
     sum += e;
     sum_squares += e * e;

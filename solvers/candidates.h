@@ -51,15 +51,21 @@ std::vector<Eigen::Vector2d> Subsample(
 // end point costs the cap too: light does not pass through walls, so a pose
 // from which the sensor would see through walls is not explained by them,
 // however close its end points come to some wall.
+// With 'explained_radius_m' (a radius a beam), 'explained' counts the beams
+// that end within their radius of a wall and do not cross one: the two
+// tests of one beam, which a difference of the two counts is not (a beam
+// can end near a wall beyond the one it crosses).
 struct TruncatedError {
   double mean = 0.0;  // m^2
   double standard_error = 0.0;
   int through_walls = 0;  // beams crossing a wall (with 'free_space' only)
+  int explained = 0;      // with 'explained_radius_m' only
 };
 TruncatedError TruncatedErrorStats(
     const std::vector<Eigen::Vector2d>& points_sensor,
     const Pose2& T_map_sensor, const MapIndex& index, double truncation_m,
-    bool free_space = false);
+    bool free_space = false,
+    const std::vector<double>* explained_radius_m = nullptr);
 
 }  // namespace lrfcal
 

@@ -4,6 +4,7 @@
 #include <glog/logging.h>
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 namespace lrfcal {
@@ -28,6 +29,25 @@ inline double UpperMedian(std::vector<double> values) {
   const size_t mid = values.size() / 2;
   std::nth_element(values.begin(), values.begin() + mid, values.end());
   return values[mid];
+}
+
+// The smallest k with P(X <= k) >= 0.99 for X ~ Binomial(n, p): summed
+// term by term while the variance is small (P(X = 0) stays far from
+// underflow), else the normal approximation's 99% point (z = 2.326).
+inline int BinomialQuantile99(int n, double p) {
+  const double variance = n * p * (1.0 - p);
+  if (variance > 25.0) {
+    return static_cast<int>(std::ceil(n * p + 2.326 * std::sqrt(variance)));
+  }
+  double term = std::pow(1.0 - p, n);  // P(X = 0)
+  double sum = term;
+  int k = 0;
+  while (sum < 0.99 && k < n) {
+    term *= (n - k) / (k + 1.0) * p / (1.0 - p);
+    sum += term;
+    ++k;
+  }
+  return k;
 }
 
 }  // namespace internal
