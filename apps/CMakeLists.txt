@@ -12,3 +12,11 @@ add_library(lrfcal_report report.cc network_report.cc network_resume.cc)
 target_link_libraries(lrfcal_report PUBLIC lrfcal_network_config nlohmann_json::nlohmann_json)
 target_compile_definitions(lrfcal_report PRIVATE LRFCAL_VERSION="${PROJECT_VERSION}")
 target_link_libraries(lrfcal PRIVATE lrfcal_report)
+# The command line's parsers of flags and their values: a library so that
+# fuzz/cli_args_fuzzer.cc fuzzes what the command runs.
+add_library(lrfcal_cli_args cli_args.cc)
+target_link_libraries(lrfcal_cli_args PUBLIC lrfcal_core)
+if(LRFCAL_FUZZ)
+  target_compile_options(lrfcal_cli_args PRIVATE -fsanitize=fuzzer-no-link)
+endif()
+target_link_libraries(lrfcal PRIVATE lrfcal_cli_args)

@@ -20,13 +20,13 @@
 #include <string>
 #include <vector>
 
+#include "apps/cli_args.h"
 #include "apps/network_config.h"
 #include "apps/network_report.h"
 #include "apps/network_resume.h"
 #include "apps/report.h"
 #include "core/error.h"
 #include "core/file_io.h"
-#include "core/internal/text_fields.h"
 #include "core/map.h"
 #include "core/map_index.h"
 #include "core/observability.h"
@@ -200,59 +200,39 @@ Map LoadMapWarning(const std::string& path) {
   return map;
 }
 
-// "X,Y,THETA_DEG" -> Pose2.
-Pose2 ParsePoseFlag(const std::string& name, const std::string& text) {
-  std::stringstream in(text);
-  std::vector<double> v;
-  std::string part;
-  while (std::getline(in, part, ',')) {
-    double value;
-    if (!internal::ParseDouble(part, &value) || !std::isfinite(value)) {
-      FlagError(name,
-                "'" + part + "' is not a finite number (want X,Y,THETA_DEG)");
-    }
-    v.push_back(value);
+// CheckScansAgainstModel, and ScanModelWarnings on stderr: where either
+// suspects the sensor model ("another sensor model?"), the line names the
+// flag that chose it.
+void CheckScansWithModel(const Scans& scans, const SensorModel& model,
+                         const std::string& path) {
+  const std::string suspect = "another sensor model?";
+  const std::string flag = " (--sensor=" + FLAGS_sensor + ")";
+  auto ends_suspecting = [&suspect](const std::string& text) {
+    return text.size() >= suspect.size() &&
+           text.compare(text.size() - suspect.size(), suspect.size(),
+                        suspect) == 0;
+  };
+  try {
+    CheckScansAgainstModel(scans, model, path);
+  } catch (const InputError& e) {
+    if (!ends_suspecting(e.problem())) throw;
+    throw InputError(e.file(), e.line(), e.problem() + flag);
   }
-  if (v.size() != 3) FlagError(name, "want X,Y,THETA_DEG, got '" + text + "'");
-  return Pose2(v[0], v[1], DegToRad(v[2]));
-}
-
-// --guess_std's "POS_M,THETA_DEG" into 'guess'.
-void ParseGuessStd(const std::string& text, InitialGuess* guess) {
-  std::stringstream in(text);
-  std::vector<double> v;
-  std::string part;
-  while (std::getline(in, part, ',')) {
-    double value;
-    if (!internal::ParseDouble(part, &value) || !std::isfinite(value) ||
-        !(value > 0.0)) {
-      FlagError("guess_std", "'" + part +
-                                 "' is not a positive number (want "
-                                 "POS_M,THETA_DEG)");
-    }
-    v.push_back(value);
+  for (const std::string& w : ScanModelWarnings(scans, model)) {
+    std::fprintf(stderr, "lrfcal: warning: %s: %s%s\n", path.c_str(), w.c_str(),
+                 ends_suspecting(w) ? flag.c_str() : "");
   }
-  if (v.size() != 2) {
-    FlagError("guess_std",
-              "want two positive numbers POS_M,THETA_DEG, got '" + text + "'");
-  }
-  guess->position_std_m = v[0];
-  guess->heading_std_rad = DegToRad(v[1]);
 }
 
 int RunSimulate() {
   const std::string map_path = RequiredFlag("map", FLAGS_map);
   const std::string out_path = RequiredFlag("out", FLAGS_out);
-  const Pose2 pose = ParsePoseFlag("pose", RequiredFlag("pose", FLAGS_pose));
+  const Pose2 pose = cli::ParsePose("pose", RequiredFlag("pose", FLAGS_pose));
   SimulatorOptions options;
-  double num_scans = 1;
-  if (!FLAGS_scans.empty() &&
-      (!internal::ParseDouble(FLAGS_scans, &num_scans) || num_scans < 1 ||
-       num_scans != std::floor(num_scans) || num_scans > 1e6)) {
-    FlagError("scans", "simulate wants a number of sweeps >= 1, got '" +
-                           FLAGS_scans + "'");
-  }
-  options.num_scans = static_cast<int>(num_scans);
+  options.num_scans =
+      FLAGS_scans.empty()
+          ? 1
+          : cli::ParseSweepCount("scans", FLAGS_scans, "simulate");
   options.seed = FLAGS_seed;
   options.wall_reflectivity = FLAGS_wall_reflectivity;
   std::string error;
@@ -288,9 +268,11 @@ int RunCalibrate() {
   if (FlagGiven("x")) context.guess.x = FLAGS_x;
   if (FlagGiven("y")) context.guess.y = FLAGS_y;
   if (FlagGiven("theta_deg"))
-    context.guess.theta_rad = DegToRad(FLAGS_theta_deg);
-  ParseGuessStd(FLAGS_guess_std, &context.guess);
-  if (FLAGS_truth.size()) context.truth = ParsePoseFlag("truth", FLAGS_truth);
+    context.guess.theta_rad = cli::HeadingRad("theta_deg", FLAGS_theta_deg);
+  const cli::GuessStd guess_std = cli::ParseGuessStd(FLAGS_guess_std);
+  context.guess.position_std_m = guess_std.position_m;
+  context.guess.heading_std_rad = guess_std.heading_rad;
+  if (FLAGS_truth.size()) context.truth = cli::ParsePose("truth", FLAGS_truth);
   // A plot format is checked before the calibration runs, not after.
   if (!FLAGS_plot.empty()) PlotFormatOf(FLAGS_plot);
 
@@ -344,7 +326,7 @@ int RunCalibrate() {
   const Map map = LoadMapWarning(context.map_path);
   const SensorModel model = LoadSensorModel(FLAGS_sensor);
   const Scans scans = LoadScans(context.scans_path);
-  CheckScansAgainstModel(scans, model, context.scans_path);
+  CheckScansWithModel(scans, model, context.scans_path);
   const MapIndex index(map, options.map_index);
   const CalibrationResult result =
       Calibrate(index, scans, model, context.guess, options);
@@ -582,17 +564,12 @@ int RunNetwork() {
 // The Cramer-Rao bound for a sensor placement, before installing it.
 int RunCrlb() {
   const Map map = LoadMapWarning(RequiredFlag("map", FLAGS_map));
-  const Pose2 pose = ParsePoseFlag("pose", RequiredFlag("pose", FLAGS_pose));
+  const Pose2 pose = cli::ParsePose("pose", RequiredFlag("pose", FLAGS_pose));
   const SensorModel model = LoadSensorModel(FLAGS_sensor);
-  double sweeps = 1;
-  if (!FLAGS_scans.empty() &&
-      (!internal::ParseDouble(FLAGS_scans, &sweeps) || sweeps < 1 ||
-       sweeps != std::floor(sweeps) || sweeps > 1e6)) {
-    FlagError("scans",
-              "crlb wants a number of sweeps >= 1, got '" + FLAGS_scans + "'");
-  }
-  const Observability o =
-      ObservabilityAt(map, pose, model, static_cast<int>(sweeps));
+  const int sweeps = FLAGS_scans.empty()
+                         ? 1
+                         : cli::ParseSweepCount("scans", FLAGS_scans, "crlb");
+  const Observability o = ObservabilityAt(map, pose, model, sweeps);
   if (o.beams_on_walls == 0) {
     throw InputError(FLAGS_map, 0,
                      "no wall in view of the sensor at " + pose.ToString());
@@ -609,9 +586,8 @@ int RunCrlb() {
   std::printf(
       "crlb at %s, %s, %d sweeps, %d of %d beams on walls: x %s, y %s, theta "
       "%s\n",
-      pose.ToString().c_str(), model.name.c_str(), static_cast<int>(sweeps),
-      o.beams_on_walls, model.NumBeams(),
-      show(o.bound_std.x_m, 1e3, "mm").c_str(),
+      pose.ToString().c_str(), model.name.c_str(), sweeps, o.beams_on_walls,
+      model.NumBeams(), show(o.bound_std.x_m, 1e3, "mm").c_str(),
       show(o.bound_std.y_m, 1e3, "mm").c_str(),
       show(o.bound_std.theta_rad, 180.0 / M_PI, "deg", 4).c_str());
   if (o.degenerate) {
@@ -637,16 +613,35 @@ int RunFeatures() {
     FlagError("preset",
               "'" + FLAGS_preset + "' is not one of sensor, simulation, field");
   }
-  if (FLAGS_cluster_m > 0.0) options.cluster_threshold_m = FLAGS_cluster_m;
-  if (FLAGS_split_m > 0.0) options.split_threshold_m = FLAGS_split_m;
-  if (FLAGS_slope_deg > 0.0)
-    options.merge_slope_rad = DegToRad(FLAGS_slope_deg);
-  if (FLAGS_proximity_m > 0.0) options.merge_proximity_m = FLAGS_proximity_m;
+  // Each override checked as it is set, so that an error names the flag
+  // given; the presets' own thresholds are valid.
+  const struct {
+    const char* flag;
+    double value;
+    double max;  // the merge slope: at most a right angle
+    double* field;
+    double scale;
+  } overrides[] = {
+      {"cluster_m", FLAGS_cluster_m, HUGE_VAL, &options.cluster_threshold_m, 1},
+      {"split_m", FLAGS_split_m, HUGE_VAL, &options.split_threshold_m, 1},
+      {"slope_deg", FLAGS_slope_deg, 90, &options.merge_slope_rad, M_PI / 180},
+      {"proximity_m", FLAGS_proximity_m, HUGE_VAL, &options.merge_proximity_m,
+       1},
+  };
   std::string error;
-  if (!options.IsValid(&error)) FlagError("preset", error);
+  for (const auto& o : overrides) {
+    if (o.value == 0.0) continue;  // the preset's
+    if (!(o.value > 0.0 && o.value <= o.max)) {
+      FlagError(o.flag, o.max == HUGE_VAL
+                            ? "must be > 0 (0 keeps the preset's)"
+                            : "must be in (0, 90] (0 keeps the preset's)");
+    }
+    *o.field = o.value * o.scale;
+    if (!options.IsValid(&error)) FlagError(o.flag, error);
+  }
 
   const Scans scans = LoadScans(scans_path);
-  CheckScansAgainstModel(scans, model, scans_path);
+  CheckScansWithModel(scans, model, scans_path);
   const PreprocessedScan scan = Preprocess(scans, model, PreprocessOptions());
   const ScanFeatures features = ExtractFeatures(scan.Points(), options);
 
@@ -830,36 +825,39 @@ int Main(int argc, char** argv) {
   }
   // Flags are set one by one, rather than by gflags' parser, so that an
   // unknown flag or a bad value is bad input (exit 2) like any other.
-  for (int i = 2; i < argc; ++i) {
-    std::string arg = argv[i];
-    // A bool flag alone is true: --resume is --resume=true.
-    gflags::CommandLineFlagInfo bool_info;
-    if (arg.rfind("--", 0) == 0 && arg.find('=') == std::string::npos &&
-        gflags::GetCommandLineFlagInfo(arg.substr(2).c_str(), &bool_info) &&
-        bool_info.type == "bool") {
-      arg += "=true";
-    }
-    if (arg.rfind("--", 0) != 0 || arg.find('=') == std::string::npos) {
-      std::fprintf(stderr,
-                   "lrfcal: error: unexpected argument '%s' (flags are "
-                   "--name=value)\n",
-                   arg.c_str());
-      return kExitBadInput;
-    }
-    const std::string flag = arg.substr(2, arg.find('=') - 2);
-    const std::string value = arg.substr(arg.find('=') + 1);
+  const cli::ParsedFlags parsed = cli::ParseFlagArgs(
+      std::vector<std::string>(argv + 2, argv + argc),
+      [](const std::string& flag) {
+        gflags::CommandLineFlagInfo info;
+        return gflags::GetCommandLineFlagInfo(flag.c_str(), &info) &&
+               info.type == "bool";
+      });
+  if (!parsed.error.empty()) {
+    std::fprintf(stderr, "lrfcal: error: %s\n", parsed.error.c_str());
+    return kExitBadInput;
+  }
+  for (const cli::FlagArg& f : parsed.flags) {
+    const char* flag = f.name.c_str();
     gflags::CommandLineFlagInfo info;
-    if (!gflags::GetCommandLineFlagInfo(flag.c_str(), &info)) {
+    if (!gflags::GetCommandLineFlagInfo(flag, &info)) {
       std::fprintf(stderr,
                    "lrfcal: error: unknown flag --%s (try lrfcal %s --help)\n",
-                   flag.c_str(), command->name);
+                   flag, command->name);
       return kExitBadInput;
     }
-    if (gflags::SetCommandLineOption(flag.c_str(), value.c_str()).empty()) {
+    const std::string problem = cli::FlagValueProblem(info.type, f.value);
+    if (!problem.empty()) {
+      std::fprintf(stderr, "lrfcal: error: --%s: %s\n", flag, problem.c_str());
+      return kExitBadInput;
+    }
+    if (gflags::SetCommandLineOption(flag, f.value.c_str()).empty()) {
       std::fprintf(stderr, "lrfcal: error: --%s: '%s' is not a valid %s\n",
-                   flag.c_str(), value.c_str(), info.type.c_str());
+                   flag, f.value.c_str(), info.type.c_str());
       return kExitBadInput;
     }
+  }
+  for (const std::string& w : parsed.warnings) {
+    std::fprintf(stderr, "lrfcal: warning: %s\n", w.c_str());
   }
   // A flag that another command owns is a mistake worth saying.
   for (const Command& other : Commands()) {

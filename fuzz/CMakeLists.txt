@@ -1,5 +1,6 @@
-# Fuzz targets, one per reader: <name>_fuzzer.cc defines
-# LLVMFuzzerTestOneInput and checks the reader's contract (fuzz_checks.h).
+# Fuzz targets, one per reader (and one for the command line's parsers):
+# <name>_fuzzer.cc defines LLVMFuzzerTestOneInput and checks the contract
+# (fuzz_checks.h).
 #
 # With LRFCAL_FUZZ (clang, with the sanitizers, in build-asan: make fuzz,
 # make test-asan) each target links libFuzzer, and seeds/<name>/ in the
@@ -13,7 +14,11 @@
 
 set(LRFCAL_FUZZERS
   map_csv map_dxf map_ros_yaml map_ros_pgm
-  scans_csv laser_scan_csv carmen_log sensor_model)
+  scans_csv laser_scan_csv carmen_log sensor_model cli_args)
+
+# The library each target fuzzes: the readers', or the command line's
+# parsers (apps/cli_args.h) for cli_args.
+set(library_cli_args lrfcal_cli_args)
 
 # Example files, by target (relative to the source tree).
 set(examples_map_csv experiments/maps/asymmetric.csv
@@ -26,16 +31,21 @@ set(examples_laser_scan_csv)
 set(examples_carmen_log experiments/data/intel_excerpt.log)
 set(examples_sensor_model experiments/sensors/sim180.yaml
   experiments/sensors/urg04lx.yaml)
+set(examples_cli_args)
 
 if(LRFCAL_FUZZ)
   add_custom_target(lrfcal_fuzzers)
 endif()
 foreach(name IN LISTS LRFCAL_FUZZERS)
   set(examples ${examples_${name}})
+  set(library lrfcal_core)
+  if(library_${name})
+    set(library ${library_${name}})
+  endif()
   list(TRANSFORM examples PREPEND ${PROJECT_SOURCE_DIR}/)
   if(LRFCAL_FUZZ)
     add_executable(${name}_fuzzer ${name}_fuzzer.cc)
-    target_link_libraries(${name}_fuzzer PRIVATE lrfcal_core)
+    target_link_libraries(${name}_fuzzer PRIVATE ${library})
     target_link_options(${name}_fuzzer PRIVATE -fsanitize=fuzzer)
     add_dependencies(lrfcal_fuzzers ${name}_fuzzer)
     file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/seeds/${name})
@@ -51,7 +61,7 @@ foreach(name IN LISTS LRFCAL_FUZZERS)
     endif()
   elseif(LRFCAL_BUILD_TESTS)
     add_executable(${name}_fuzzer_replay ${name}_fuzzer.cc fuzz_replay_main.cc)
-    target_link_libraries(${name}_fuzzer_replay PRIVATE lrfcal_core)
+    target_link_libraries(${name}_fuzzer_replay PRIVATE ${library})
     add_test(NAME ${name}_fuzzer_seeds
       COMMAND ${name}_fuzzer_replay ${examples}
         ${CMAKE_CURRENT_SOURCE_DIR}/seeds/${name})

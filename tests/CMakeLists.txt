@@ -60,6 +60,11 @@ lrfcal_add_test(network_test lrfcal_solvers)
 lrfcal_add_test(network_config_test lrfcal_network_config)
 # Every reader against core/internal/limits.h, on endless streams.
 lrfcal_add_test(reader_limits_test lrfcal_network_config)
+# Input that was dropped or guessed at silently; the command line's parsers.
+lrfcal_add_test(strict_input_test lrfcal_solvers lrfcal_cli_args)
+lrfcal_add_test(strict_cli_test nlohmann_json::nlohmann_json)
+target_compile_definitions(strict_cli_test PRIVATE LRFCAL_BINARY="$<TARGET_FILE:lrfcal>")
+add_dependencies(strict_cli_test lrfcal)
 
 # Plots: read back with cairo to check sizes and colours.
 lrfcal_add_test(plot_test lrfcal_plot PkgConfig::CAIRO)
