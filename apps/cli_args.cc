@@ -139,6 +139,22 @@ GuessStd ParseGuessStd(const std::string& text) {
                                  "POS_M,THETA_DEG)");
     }
   }
+  // Below a micrometre or a millionth of a degree a std claims a guess a
+  // thousand times finer than any LRF measures, and its inverse square
+  // overflows (1e-300 m was "inf stds from the guess", 1e-320 deg a zero
+  // std in radians); beyond the maps' extent, or kMaxHeadingDeg, it says no
+  // more than leaving the guess out (1e308 deg overflowed to an infinite
+  // std).
+  constexpr double kMinStd = 1e-6;
+  if (!(v[0] >= kMinStd && v[0] <= internal::kMaxCoordinateM &&
+        v[1] >= kMinStd && v[1] <= kMaxHeadingDeg)) {
+    char problem[200];
+    std::snprintf(problem, sizeof(problem),
+                  "'%s' is outside [%g, %.0f] m, [%g, %.0f] deg",
+                  Shown(text).c_str(), kMinStd, internal::kMaxCoordinateM,
+                  kMinStd, kMaxHeadingDeg);
+    FlagError("guess_std", problem);
+  }
   return {v[0], DegToRad(v[1])};
 }
 

@@ -62,7 +62,8 @@ Pose2 ParsePose(const std::string& flag, const std::string& text);
 // checked as ParsePose checks one; returned in radians.
 double HeadingRad(const std::string& flag, double degrees);
 
-// --guess_std's "POS_M,THETA_DEG": two positive finite numbers.
+// --guess_std's "POS_M,THETA_DEG": two positive numbers, within [1e-6 m,
+// the maps' coordinate limit] and [1e-6 deg, kMaxHeadingDeg].
 struct GuessStd {
   double position_m = 0.0;
   double heading_rad = 0.0;

@@ -360,6 +360,15 @@ TEST(CliArgs, GuessStdAndSweepCounts) {
   EXPECT_NEAR(std.heading_rad, DegToRad(4), 1e-15);
   EXPECT_TRUE(ThrowsInputError([] { cli::ParseGuessStd("2,10,"); },
                                {"--guess_std: want two positive numbers"}));
+  // fuzz/cli_args_fuzzer: 1e308 deg made an infinite heading std, 1e-320
+  // deg a zero one in radians; 1e-300 m made the guess infinitely sure.
+  EXPECT_TRUE(ThrowsInputError([] { cli::ParseGuessStd("77,1e308"); },
+                               {"--guess_std: '77,1e308' is outside [1e-06, "
+                                "1000000] m, [1e-06, 10000] deg"}));
+  EXPECT_TRUE(ThrowsInputError([] { cli::ParseGuessStd("2,1e-320"); },
+                               {"--guess_std: '2,1e-320' is outside"}));
+  EXPECT_TRUE(ThrowsInputError([] { cli::ParseGuessStd("1e-300,10"); },
+                               {"--guess_std: '1e-300,10' is outside"}));
   EXPECT_EQ(cli::ParseSweepCount("scans", "100", "simulate"), 100);
   // The message gave only the lower bound; 2e6 is a whole number >= 1.
   EXPECT_TRUE(ThrowsInputError(
