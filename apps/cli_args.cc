@@ -79,7 +79,8 @@ std::string FlagValueProblem(const std::string& type,
     }
   } else if (type == "int32" || type == "int64" || type == "uint32" ||
              type == "uint64") {
-    const size_t digits = value.rfind('-', 0) == 0 ? 1 : 0;
+    const bool is_signed = type[0] == 'i';
+    const size_t digits = is_signed && value.rfind('-', 0) == 0 ? 1 : 0;
     if (value.size() == digits ||
         value.find_first_not_of("0123456789", digits) != std::string::npos) {
       return "'" + Shown(value) + "' is not a whole number";

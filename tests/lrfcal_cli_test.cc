@@ -1203,7 +1203,8 @@ INSTANTIATE_TEST_SUITE_P(
                  "calibrate --map={ROOM} --scans={SCANS} --x=nan --y=0",
                  "unused",
                  "",
-                 {"initial guess: x, y = (nan, 0) is not a position"}}),
+                 // Refused as it is read, naming the flag.
+                 {"--x: 'nan' is not a finite decimal number"}}),
     [](const ::testing::TestParamInfo<BadInput>& info) {
       return std::string(info.param.name);
     });

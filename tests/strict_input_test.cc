@@ -328,6 +328,7 @@ TEST(CliArgs, NumbersOfGflagsFlagsAreDecimalAndFinite) {
   }
   EXPECT_EQ(cli::FlagValueProblem("double", "-2.5e-3"), "");
   EXPECT_EQ(cli::FlagValueProblem("int32", "-4"), "");
+  EXPECT_FALSE(cli::FlagValueProblem("uint64", "-4").empty());
   EXPECT_EQ(cli::FlagValueProblem("string", "0x1p3"), "");
 }
 
