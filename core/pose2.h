@@ -12,6 +12,13 @@ double NormalizeAngle(double radians);
 double DegToRad(double degrees);
 double RadToDeg(double radians);
 
+// The largest heading an input pose may give (a guess, --pose, a network
+// sensor's theta_deg), in degrees: 10,000 (28 turns). Nobody means more;
+// 1e308 degrees overflowed to an infinite angle and printed "-nan deg".
+// Below it a double still holds the heading to 1e-12 rad, far finer than
+// any sensor's beams (1e-3 rad).
+constexpr double kMaxHeadingDeg = 1e4;
+
 // A rigid transform of the plane, SE(2): rotation by 'theta' radians, then
 // translation by (x, y). As a sensor pose it is T_map_sensor: it maps points
 // from the sensor frame into the map frame. Theta is kept normalised.

@@ -39,17 +39,11 @@ struct InitialGuess {
   double position_std_m = 2.0;
   double heading_std_rad = 10.0 * M_PI / 180.0;
 
-  // The given parts finite (a heading within kMaxGuessHeadingRad) and both
+  // The given parts finite (a heading within kMaxHeadingDeg) and both
   // stds positive and finite; false with the reason otherwise. Calibrate
   // refuses an invalid guess as bad input (InputError).
   bool IsValid(std::string* error) const;
 };
-
-// The largest heading a guess may give, in radians. A double near 1e6 rad
-// still resolves 1e-10 rad (its ulp), far below any sensor's angular
-// resolution; past about 1e15 rad the value holds no heading at all, and a
-// heading that many turns away is a unit or parsing mistake, not a guess.
-constexpr double kMaxGuessHeadingRad = 1e6;
 
 // The fewest beams that can fix three pose parameters; a scan with fewer
 // usable beams is CalibrationStatus::kNoWallsInView.
@@ -160,6 +154,10 @@ struct RefinedCandidate {
   std::string method;                  // the initialiser that proposed it
   double inlier_fraction = 0.0;        // beams within 3 stds of a wall
   double through_wall_fraction = 0.0;  // beams that would cross a wall
+  // Beams within 3 stds of a wall that cross none: not inlier_fraction -
+  // through_wall_fraction, which counts a beam that does both twice (and
+  // went negative, "-86% of the beams on walls").
+  double explained_fraction = 0.0;
   // Squared distance from the guess in its stds, over the parts given (0
   // in scenario D), and whether that is inside the guess's 99% region.
   double guess_distance2 = 0.0;

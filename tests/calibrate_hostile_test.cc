@@ -76,9 +76,9 @@ TEST(Calibrate, AGuessThatIsNoNumberIsBadInput) {
         {"initial guess", "x = ", "is not a number"}))
         << x;
   }
-  // Many turns is still a heading while the double resolves it.
+  // Twenty turns is still a heading (within kMaxHeadingDeg).
   InitialGuess turns = GuessAt(Pose2(3, 2, 0.5));
-  turns.theta_rad = 0.5 + 2.0 * M_PI * 1000.0;
+  turns.theta_rad = 0.5 + 2.0 * M_PI * 20.0;
   const CalibrationResult r = Calibrate(index, scans, SensorModel::Sim180(),
                                         turns, CalibrationOptions());
   EXPECT_TRUE(test::PosesNear(Pose2(3, 2, 0.5), r.pose, 0.05, 0.01));

@@ -1286,7 +1286,8 @@ INSTANTIATE_TEST_SUITE_P(
                  "calibrate --map={ROOM} --scans={SCANS} --x=nan --y=0",
                  "unused",
                  "",
-                 {"--x: the guess's x = nan is not a number"}}),
+                 // Refused as it is read, naming the flag.
+                 {"--x: 'nan' is not a finite decimal number"}}),
     [](const ::testing::TestParamInfo<BadInput>& info) {
       return std::string(info.param.name);
     });
