@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <set>
+#include <vector>
 
 #include "core/error.h"
 #include "core/internal/limits.h"
@@ -14,6 +15,23 @@ namespace {
 // yaml-cpp's marks are 0-based, and -1 for nodes it made up (a null value).
 int LineOf(const YAML::Mark& mark) {
   return mark.line >= 0 ? mark.line + 1 : 0;
+}
+
+// The line of the '---' that opens the second document of 'text': the last
+// one at or before where yaml-cpp marks that document's node (an empty
+// document's mark is the next token, or the end of the file).
+int SecondDocumentLine(const std::string& text, const YAML::Node& second) {
+  const int mark = LineOf(second.Mark());
+  int number = 0, marker = 0;
+  size_t start = 0;
+  while (start < text.size() && (mark == 0 || number < mark)) {
+    ++number;
+    if (text.compare(start, 3, "---") == 0) marker = number;
+    const size_t end = text.find('\n', start);
+    if (end == std::string::npos) break;
+    start = end + 1;
+  }
+  return marker > 0 ? marker : mark;
 }
 
 }  // namespace
@@ -36,12 +54,21 @@ YamlMap::YamlMap(std::istream& in, std::string file_name)
     text += line;
     text += '\n';
   }
+  std::vector<YAML::Node> documents;
   try {
-    root_ = YAML::Load(text);
+    documents = YAML::LoadAll(text);
   } catch (const YAML::Exception& e) {
     // e.msg is the problem without yaml-cpp's own "yaml-cpp: error at ...".
     throw InputError(file_name_, LineOf(e.mark), "YAML: " + e.msg);
   }
+  // YAML::Load reads the first document and drops the rest unseen: a second
+  // one after '---' (two configs pasted together, say) would be ignored.
+  if (documents.size() > 1) {
+    throw InputError(file_name_, SecondDocumentLine(text, documents[1]),
+                     "a second YAML document ('---'): the file must hold "
+                     "one");
+  }
+  if (!documents.empty()) root_ = documents[0];
   if (!root_.IsDefined() || root_.IsNull()) {
     throw InputError(file_name_, 0, "empty YAML file");
   }

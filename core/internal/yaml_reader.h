@@ -18,7 +18,8 @@ namespace internal {
 class YamlMap {
  public:
   // Parses 'in'; throws InputError for a syntax error (with its line), an
-  // empty document or a top level that is not a mapping.
+  // empty document, a second document (after '---') or a top level that is
+  // not a mapping.
   YamlMap(std::istream& in, std::string file_name);
 
   const std::string& file_name() const { return file_name_; }
