@@ -295,12 +295,9 @@ int RunCalibrate() {
   if (!FLAGS_plot.empty()) PlotFormatOf(FLAGS_plot);
 
   CalibrationOptions& options = context.options;
-  LossType loss;
-  if (!ParseLoss(FLAGS_loss, &loss)) {
-    FlagError("loss", "'" + FLAGS_loss +
-                          "' is not one of trimmed, huber, cauchy, none");
+  if (!UseLossNamed(FLAGS_loss, &options)) {
+    FlagError("loss", "'" + FLAGS_loss + "' is not one of " + kLossNames);
   }
-  UseLoss(loss, &options);
   if (FLAGS_correspondence == "segment") {
     options.icp.correspondence = options.refiner.residual =
         Correspondence::kSegment;
@@ -421,7 +418,14 @@ int RunNetwork() {
   if (FLAGS_resume && FLAGS_out.empty()) {
     FlagError("resume", "needs --out, the report to resume");
   }
+  // The map's digest both sides of its read: every fingerprint holds it, so
+  // it must be of the bytes read.
+  const std::string map_digest = FileDigest(config.map_path);
   const Map map = LoadMap(config.map_path);
+  if (FileDigest(config.map_path) != map_digest) {
+    throw InputError(config.map_path, 0,
+                     "the map changed while it was read: run again");
+  }
   // A guess in another frame or unit is the config's mistake, found before
   // any sensor runs.
   for (size_t i = 0; i < config.sensors.size(); ++i) {
@@ -437,13 +441,15 @@ int RunNetwork() {
   options.num_threads = FLAGS_threads;
   const int n = static_cast<int>(config.sensors.size());
   // What each sensor's result depends on, kept in the report for --resume.
+  // Taken before any sensor reads its files; 'recorded' is what the report
+  // says of each, FingerprintAsRead once it ran.
   std::vector<nlohmann::json> fingerprints;
   if (!FLAGS_out.empty()) {
-    const std::string map_digest = FileDigest(config.map_path);
     for (int i = 0; i < n; ++i) {
       fingerprints.push_back(SensorFingerprint(config, i, map_digest));
     }
   }
+  std::vector<nlohmann::json> recorded = fingerprints;
   ResumeState resume;
   resume.kept.assign(n, nullptr);
   if (FLAGS_resume) {
@@ -481,9 +487,11 @@ int RunNetwork() {
       }
     }
     options.finished = [&](int i, const NetworkSensorResult& s) {
+      recorded[i] =
+          FingerprintAsRead(config, i, map_digest, fingerprints[i], s);
       nlohmann::json entry =
           NetworkSensorReport(config, i, s, threads_per_sensor);
-      entry["fingerprint"] = fingerprints[i];
+      entry["fingerprint"] = recorded[i];
       progress->Append({{"name", s.name}, {"entry", entry}});
     };
   }
@@ -513,7 +521,7 @@ int RunNetwork() {
     // Kept entries as they were: the report an uninterrupted run writes.
     WriteFileAtomically(
         FLAGS_out,
-        ResumedNetworkReport(config, result, resume, fingerprints).dump(2) +
+        DumpJson(ResumedNetworkReport(config, result, resume, recorded), 2) +
             "\n");
     progress->Remove();  // the report holds all it held
   }

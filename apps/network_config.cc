@@ -8,10 +8,10 @@
 
 #include "core/error.h"
 #include "core/file_io.h"
+#include "core/internal/wall_builder.h"
 #include "core/internal/yaml_reader.h"
 #include "core/pose2.h"
 #include "core/sensor_model.h"
-#include "solvers/refiner.h"
 
 namespace lrfcal {
 namespace {
@@ -46,13 +46,29 @@ bool IsValidName(const std::string& name) {
   return true;
 }
 
+// A guessed coordinate: finite (the reader's Number), and within the
+// coordinates any map may have (internal::kMaxCoordinateM): beyond them it
+// is in no map's frame, whatever the map.
+double Coordinate(const internal::YamlMap& guess, const char* key) {
+  const double value = guess.Number(key);
+  if (!(std::abs(value) <= internal::kMaxCoordinateM)) {
+    guess.Fail(key,
+               "must be a position within +-1e6 m, as every map's "
+               "walls are");
+  }
+  return value;
+}
+
 InitialGuess ParseGuess(const internal::YamlMap& guess) {
   guess.CheckKeys({"x", "y", "theta_deg"});
   InitialGuess g;
-  if (guess.Has("x")) g.x = guess.Number("x");
-  if (guess.Has("y")) g.y = guess.Number("y");
+  if (guess.Has("x")) g.x = Coordinate(guess, "x");
+  if (guess.Has("y")) g.y = Coordinate(guess, "y");
   if (guess.Has("theta_deg")) {
-    g.theta_rad = DegToRad(guess.Number("theta_deg"));
+    // Any finite number of degrees names one heading: taken modulo 360
+    // (std::remainder is exact), so that 450 is 90 and 1e308 is the heading
+    // it names, not 1.7e306 radians handed to the searches.
+    g.theta_rad = DegToRad(std::remainder(guess.Number("theta_deg"), 360.0));
   }
   return g;
 }
@@ -69,14 +85,11 @@ NetworkConfig ParseNetworkConfig(std::istream& in,
   config.path = file_name;
   config.map_path = PathValue(yaml, "map", dir);
   if (yaml.Has("loss")) {
-    const std::string loss = yaml.Text("loss");
-    LossType type;
-    if (!ParseLoss(loss, &type)) {
-      yaml.Fail("loss",
-                "'" + loss + "' is not one of trimmed, huber, cauchy, none");
-    }
     // As calibrate --loss does: 'none' is the paper's method end to end.
-    UseLoss(type, &config.options);
+    const std::string loss = yaml.Text("loss");
+    if (!UseLossNamed(loss, &config.options)) {
+      yaml.Fail("loss", "'" + loss + "' is not one of " + kLossNames);
+    }
   }
   if (yaml.Has("map_std_m")) {
     const double map_std_m = yaml.Number("map_std_m");

@@ -9,8 +9,10 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <stdexcept>
 
 #include "core/error.h"
+#include "core/internal/wall_builder.h"
 #include "core/observability.h"
 #include "core/preprocess.h"
 #include "core/scan.h"
@@ -25,28 +27,100 @@ namespace {
 
 constexpr const char* kProgressKey = "lrfcal_network_progress";
 
-double Number(const nlohmann::json& value) {
-  // The report writes an infinite or unknown value as null.
-  return value.is_number() ? value.get<double>()
-                           : std::numeric_limits<double>::infinity();
+// An entry the report or the progress file holds is not as lrfcal wrote it
+// (edited, or cut): its sensor is rerun, never a crash.
+class DamagedEntry : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// 'object[key]', null when absent (const json's operator[] would be
+// undefined behaviour); throws DamagedEntry unless 'object' is an object.
+const nlohmann::json& Field(const nlohmann::json& object, const char* key) {
+  static const nlohmann::json kNull;
+  if (!object.is_object()) {
+    throw DamagedEntry(std::string("not an object where '") + key +
+                       "' should be");
+  }
+  const auto it = object.find(key);
+  return it == object.end() ? kNull : *it;
 }
 
+// A list, empty when absent or null.
+const nlohmann::json& List(const nlohmann::json& object, const char* key) {
+  static const nlohmann::json kEmpty = nlohmann::json::array();
+  const nlohmann::json& value = Field(object, key);
+  if (value.is_null()) return kEmpty;
+  if (!value.is_array()) {
+    throw DamagedEntry(std::string("'") + key + "' is not a list");
+  }
+  return value;
+}
+
+// The element 'i' of a list, which must have it.
+const nlohmann::json& Element(const nlohmann::json& list, size_t i) {
+  if (!list.is_array() || i >= list.size()) {
+    throw DamagedEntry("a list too short, or not a list");
+  }
+  return list[i];
+}
+
+double Number(const nlohmann::json& value) {
+  // The report writes an infinite or unknown value as null.
+  if (value.is_null()) return std::numeric_limits<double>::infinity();
+  if (!value.is_number()) throw DamagedEntry("a number that is not one");
+  return value.get<double>();
+}
+
+std::string Text(const nlohmann::json& value) {
+  if (value.is_null()) return "";
+  if (!value.is_string()) throw DamagedEntry("a text that is not one");
+  return value.get<std::string>();
+}
+
+bool Flag(const nlohmann::json& value) {
+  if (value.is_null()) return false;
+  if (!value.is_boolean()) throw DamagedEntry("a flag that is not one");
+  return value.get<bool>();
+}
+
+int Count(const nlohmann::json& value) {
+  if (value.is_null()) return 0;
+  // A double outside int's range would be undefined behaviour to convert.
+  if (!value.is_number() ||
+      !(value.get<double>() >= 0.0 && value.get<double>() <= 2147483647.0)) {
+    throw DamagedEntry("a count that is not one");
+  }
+  return static_cast<int>(value.get<double>());
+}
+
+// A pose as the report writes it, within the coordinates of any map
+// (internal::kMaxCoordinateM), as the plots and the bound need.
 Pose2 PoseOf(const nlohmann::json& pose) {
-  return Pose2(pose.at("x").get<double>(), pose.at("y").get<double>(),
-               DegToRad(pose.at("theta_deg").get<double>()));
+  const double x = Number(Field(pose, "x")), y = Number(Field(pose, "y")),
+               theta_deg = Number(Field(pose, "theta_deg"));
+  if (!(std::abs(x) <= internal::kMaxCoordinateM &&
+        std::abs(y) <= internal::kMaxCoordinateM && std::isfinite(theta_deg))) {
+    throw DamagedEntry("a pose that is not one");
+  }
+  return Pose2(x, y, DegToRad(theta_deg));
 }
 
 PoseStd StdOf(const nlohmann::json& std) {
-  if (!std.is_object()) return PoseStd();
-  return {Number(std.at("x_mm")) * 1e-3, Number(std.at("y_mm")) * 1e-3,
-          DegToRad(Number(std.at("theta_deg")))};
+  if (std.is_null()) return PoseStd();
+  return {Number(Field(std, "x_mm")) * 1e-3, Number(Field(std, "y_mm")) * 1e-3,
+          DegToRad(Number(Field(std, "theta_deg")))};
 }
 
 bool SameFile(const std::string& a, const std::string& b) {
   if (a == b) return true;
-  std::error_code error;
-  return std::filesystem::weakly_canonical(a, error) ==
-         std::filesystem::weakly_canonical(b, error);
+  // Either unresolvable (an empty path, say): not known to be the same.
+  std::error_code error_a, error_b;
+  const std::filesystem::path canonical_a =
+      std::filesystem::weakly_canonical(a, error_a);
+  const std::filesystem::path canonical_b =
+      std::filesystem::weakly_canonical(b, error_b);
+  return !error_a && !error_b && canonical_a == canonical_b;
 }
 
 // Throws unless 'header' (a report, or a progress file's first line) is of
@@ -96,11 +170,100 @@ Scenario ScenarioNamed(const std::string& name) {
   return Scenario::kD;
 }
 
+// What ResultFromEntry makes of 'entry' but for the model and the plots'
+// beams; throws DamagedEntry (or a json exception) for an entry that is not
+// as NetworkSensorReport writes it, or not of 'sensor'.
+NetworkSensorResult ReadEntry(const nlohmann::json& entry,
+                              const NetworkSensor& sensor) {
+  if (Text(Field(entry, "name")) != sensor.name) {
+    throw DamagedEntry("the entry is of another sensor, '" +
+                       Text(Field(entry, "name")) + "'");
+  }
+  NetworkSensorResult out;
+  out.name = sensor.name;
+  out.scans_path = sensor.scans_path;
+  out.guess = sensor.guess;
+  out.status = StatusNamed(Text(Field(entry, "status")));
+  if (out.status == SensorStatus::kFailed) {
+    out.reason = Text(Field(entry, "reason"));
+  }
+  out.runtime_s = Number(Field(entry, "runtime_s"));
+  if (!std::isfinite(out.runtime_s)) out.runtime_s = 0.0;
+  if (!entry.contains("candidates")) return out;  // no fit ran
+  CalibrationResult r;
+  r.scenario = ScenarioNamed(Text(Field(entry, "scenario")));
+  if (Field(entry, "method").is_string()) {
+    r.method = Text(Field(entry, "method"));
+    r.pose = PoseOf(Field(entry, "pose"));
+  }
+  r.rms_error_m = Number(Field(entry, "e_pp_mm")) * 1e-3;
+  r.converged = Flag(Field(entry, "converged"));
+  r.reason = Text(Field(entry, "reason"));
+  r.bad_fit = Flag(Field(entry, "bad_fit"));
+  r.ambiguous = Flag(Field(entry, "ambiguous"));
+  r.degenerate = Flag(Field(entry, "degenerate"));
+  const std::string status = Text(Field(entry, "calibration_status"));
+  for (CalibrationStatus c :
+       {CalibrationStatus::kOk, CalibrationStatus::kAmbiguous,
+        CalibrationStatus::kDegenerate, CalibrationStatus::kBadFit,
+        CalibrationStatus::kNotConverged, CalibrationStatus::kNoWallsInView}) {
+    if (status == StatusName(c)) r.status = c;
+  }
+  const nlohmann::json& noise = Field(entry, "noise");
+  if (!noise.is_null()) {
+    r.noise.model_m = Number(Field(noise, "model_m"));
+    r.noise.map_m = Number(Field(noise, "map_m"));
+    r.noise.estimated_m = Number(Field(noise, "estimated_m"));
+  }
+  const nlohmann::json& covariance = Field(entry, "covariance");
+  r.covariance_valid = covariance.is_object();
+  if (r.covariance_valid) {
+    const nlohmann::json& rows = Field(covariance, "matrix");
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) {
+        r.covariance(i, j) = Number(Element(Element(rows, i), j));
+      }
+    }
+    r.std = StdOf(Field(entry, "std"));
+  }
+  r.observability.bound_std = StdOf(Field(entry, "crlb"));
+  const nlohmann::json& unobservable = Field(entry, "unobservable");
+  if (!unobservable.is_null()) {
+    for (int i = 0; i < 3; ++i) {
+      r.observability.weakest(i) = Number(Element(unobservable, i));
+    }
+    r.observability.length_m =
+        Number(Field(entry, "unobservable_theta_scale_m"));
+  }
+  const nlohmann::json& beams = Field(entry, "beams");
+  if (!beams.is_null()) {
+    r.beams_used = Count(Field(beams, "used"));
+    r.inliers = Count(Field(beams, "inliers"));
+  }
+  for (const nlohmann::json& c : List(entry, "candidates")) {
+    RefinedCandidate candidate;
+    candidate.pose = PoseOf(Field(c, "pose"));
+    candidate.rms_error_m = Number(Field(c, "e_pp_mm")) * 1e-3;
+    candidate.method = Text(Field(c, "method"));
+    r.candidates.push_back(candidate);
+  }
+  for (const nlohmann::json& p : List(entry, "icp_path")) {
+    r.icp_path.push_back(PoseOf(p));
+  }
+  for (const nlohmann::json& note : List(entry, "notes")) {
+    if (note.is_string()) r.notes.push_back(note);
+  }
+  r.runtime_s = out.runtime_s;
+  out.calibration = r;
+  return out;
+}
+
 }  // namespace
 
 std::string FileDigest(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in || std::filesystem::is_directory(path)) return "absent";
+  std::error_code error;  // a name too long, say: no digest, not a throw
+  if (!in || std::filesystem::is_directory(path, error)) return "absent";
   uint64_t hash = 14695981039346656037ULL;  // FNV-1a 64 offset basis
   uint64_t size = 0;
   char buffer[1 << 16];
@@ -113,6 +276,8 @@ std::string FileDigest(const std::string& path) {
     }
     size += static_cast<uint64_t>(n);
   }
+  // A read error midway: the bytes hashed are not the file's.
+  if (in.bad()) return "unreadable";
   char text[80];
   std::snprintf(text, sizeof(text), "size %" PRIu64 " fnv1a64 %016" PRIx64,
                 size, hash);
@@ -127,9 +292,11 @@ nlohmann::json SensorFingerprint(const NetworkConfig& config, int index,
     return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
   };
   // A model file by its bytes; a built-in by its name (and the version).
-  const std::string model = std::filesystem::is_regular_file(sensor.model_name)
-                                ? FileDigest(sensor.model_name)
-                                : "built-in";
+  std::error_code error;
+  const std::string model =
+      std::filesystem::is_regular_file(sensor.model_name, error)
+          ? FileDigest(sensor.model_name)
+          : "built-in";
   return {{"scans", FileDigest(sensor.scans_path)},
           {"model", {{"name", sensor.model_name}, {"digest", model}}},
           {"map", map_digest},
@@ -142,63 +309,116 @@ nlohmann::json SensorFingerprint(const NetworkConfig& config, int index,
           {"version", LRFCAL_VERSION}};
 }
 
+std::string DumpJson(const nlohmann::json& json, int indent) {
+  return json.dump(indent, ' ', false,
+                   nlohmann::json::error_handler_t::replace);
+}
+
 std::string ProgressPath(const std::string& out) { return out + ".partial"; }
 
 ResumeState LoadResume(const NetworkConfig& config,
                        const std::vector<nlohmann::json>& fingerprints,
                        const std::string& out) {
+  std::error_code error;
+  const bool has_report = std::filesystem::exists(out, error);
+  std::ifstream report, progress;
+  if (has_report) report.open(out);
+  const std::string progress_path = ProgressPath(out);
+  progress.open(progress_path);
+  return ReadResume(config, fingerprints, has_report ? &report : nullptr, out,
+                    progress ? &progress : nullptr, progress_path);
+}
+
+ResumeState ReadResume(const NetworkConfig& config,
+                       const std::vector<nlohmann::json>& fingerprints,
+                       std::istream* report, const std::string& report_path,
+                       std::istream* progress,
+                       const std::string& progress_path) {
   CHECK_EQ(fingerprints.size(), config.sensors.size());
   ResumeState state;
+  // By name: the earlier entry, or null when the one found was damaged.
   std::map<std::string, nlohmann::json> earlier;
-  if (std::filesystem::exists(out)) {
-    std::ifstream in(out);
-    const nlohmann::json report = nlohmann::json::parse(in, nullptr, false);
-    CheckSameNetwork(report, config, out);
-    if (report.contains("sensors") && report["sensors"].is_array()) {
-      for (const nlohmann::json& entry : report["sensors"]) {
+  std::map<std::string, std::string> damaged;
+  if (report != nullptr) {
+    const nlohmann::json parsed =
+        nlohmann::json::parse(*report, nullptr, false);
+    CheckSameNetwork(parsed, config, report_path);
+    if (parsed.contains("sensors") && parsed["sensors"].is_array()) {
+      for (const nlohmann::json& entry : parsed["sensors"]) {
         if (entry.is_object() && entry.contains("name") &&
             entry["name"].is_string()) {
-          earlier[entry["name"]] = entry;
+          earlier[entry["name"].get<std::string>()] = entry;
         }
       }
     }
     state.found = true;
   }
-  const std::string progress = ProgressPath(out);
-  std::ifstream in(progress);
   std::string line;
-  if (in && std::getline(in, line)) {
+  if (progress != nullptr && std::getline(*progress, line)) {
     const nlohmann::json header = nlohmann::json::parse(line, nullptr, false);
     if (!header.is_object() || !header.contains(kProgressKey)) {
-      throw InputError(progress, 1, "is not a network progress file");
+      throw InputError(progress_path, 1, "is not a network progress file");
     }
-    CheckSameNetwork(header, config, progress);
+    CheckSameNetwork(header, config, progress_path);
     state.found = true;
-    // A run killed outright may have left its last line half written.
-    while (std::getline(in, line)) {
+    // A run killed outright may have left its last line half written, and
+    // any line may have been damaged since: each line is read on its own,
+    // so that one bad line loses none after it.
+    while (std::getline(*progress, line)) {
       const nlohmann::json row = nlohmann::json::parse(line, nullptr, false);
-      if (!row.is_object() || !row.contains("name") || !row.contains("entry") ||
+      if (!row.is_object() || !row.contains("name") ||
           !row["name"].is_string()) {
-        break;
+        continue;  // whose it was is unknown: nothing to rerun for it
       }
-      earlier[row["name"]] = row["entry"];
+      const std::string name = row["name"];
+      const nlohmann::json* entry =
+          row.contains("entry") ? &row["entry"] : nullptr;
+      // The line's name is whose entry it is: an entry naming another
+      // sensor would stand for that one twice.
+      if (entry == nullptr || !entry->is_object() || !entry->contains("name") ||
+          (*entry)["name"] != name) {
+        damaged[name] = "its progress line is damaged";
+        continue;
+      }
+      damaged.erase(name);
+      earlier[name] = *entry;
     }
   }
   for (size_t i = 0; i < config.sensors.size(); ++i) {
-    const auto it = earlier.find(config.sensors[i].name);
+    const NetworkSensor& sensor = config.sensors[i];
+    const auto it = earlier.find(sensor.name);
     std::string why;
-    if (it == earlier.end()) {
+    if (damaged.count(sensor.name)) {
+      why = damaged[sensor.name];
+    } else if (it == earlier.end()) {
       why = "not in the earlier run";
     } else if (!IsFinal(it->second)) {
       why = "did not finish";
-    } else if (!it->second.contains("fingerprint") ||
-               it->second["fingerprint"] != fingerprints[i]) {
+    } else if (it->second.value("fingerprint", nlohmann::json()).is_null()) {
+      why = "its files could not be read, or changed while it ran";
+    } else if (it->second["fingerprint"] != fingerprints[i]) {
       why = "its inputs changed";
+    } else {
+      try {
+        ReadEntry(it->second, sensor);
+      } catch (const std::exception& e) {
+        // DamagedEntry, or a json exception the checks above let through.
+        why = std::string("its entry is damaged (") + e.what() + ")";
+      }
     }
     state.kept.push_back(why.empty() ? it->second : nlohmann::json(nullptr));
     state.why_rerun.push_back(why);
   }
   return state;
+}
+
+nlohmann::json FingerprintAsRead(const NetworkConfig& config, int index,
+                                 const std::string& map_digest,
+                                 const nlohmann::json& before,
+                                 const NetworkSensorResult& result) {
+  if (result.unreadable) return nullptr;
+  const nlohmann::json after = SensorFingerprint(config, index, map_digest);
+  return after == before ? before : nlohmann::json(nullptr);
 }
 
 nlohmann::json ResumedNetworkReport(
@@ -221,79 +441,16 @@ NetworkSensorResult ResultFromEntry(const nlohmann::json& entry,
                                     const NetworkSensor& sensor, const Map& map,
                                     const CalibrationOptions& options,
                                     bool for_plot) {
-  NetworkSensorResult out;
-  out.name = sensor.name;
-  out.scans_path = sensor.scans_path;
-  out.guess = sensor.guess;
-  out.status = StatusNamed(entry.value("status", ""));
-  if (out.status == SensorStatus::kFailed)
-    out.reason = entry.value("reason", "");
-  out.runtime_s = entry.value("runtime_s", 0.0);
+  NetworkSensorResult out = ReadEntry(entry, sensor);
   try {
     out.model =
         sensor.model ? *sensor.model : LoadSensorModel(sensor.model_name);
   } catch (const InputError&) {
     // As in the run that made the entry: the model could not be read.
   }
-  if (!entry.contains("candidates")) return out;  // no fit ran
-  CalibrationResult r;
-  r.scenario = ScenarioNamed(entry.value("scenario", ""));
-  if (entry["method"].is_string()) {
-    r.method = entry["method"];
-    r.pose = PoseOf(entry["pose"]);
-  }
-  r.rms_error_m = Number(entry["e_pp_mm"]) * 1e-3;
-  r.converged = entry.value("converged", false);
-  r.reason = entry["reason"].is_string() ? entry["reason"].get<std::string>()
-                                         : std::string();
-  r.bad_fit = entry.value("bad_fit", false);
-  r.ambiguous = entry.value("ambiguous", false);
-  r.degenerate = entry.value("degenerate", false);
-  const std::string status = entry.value("calibration_status", "");
-  for (CalibrationStatus c :
-       {CalibrationStatus::kOk, CalibrationStatus::kAmbiguous,
-        CalibrationStatus::kDegenerate, CalibrationStatus::kBadFit,
-        CalibrationStatus::kNotConverged, CalibrationStatus::kNoWallsInView}) {
-    if (status == StatusName(c)) r.status = c;
-  }
-  if (entry.contains("noise")) {
-    r.noise.model_m = Number(entry["noise"]["model_m"]);
-    r.noise.map_m = Number(entry["noise"]["map_m"]);
-    r.noise.estimated_m = Number(entry["noise"]["estimated_m"]);
-  }
-  r.covariance_valid = entry["covariance"].is_object();
-  if (r.covariance_valid) {
-    const nlohmann::json& rows = entry["covariance"]["matrix"];
-    for (int i = 0; i < 3; ++i) {
-      for (int j = 0; j < 3; ++j) r.covariance(i, j) = Number(rows[i][j]);
-    }
-    r.std = StdOf(entry["std"]);
-  }
-  r.observability.bound_std = StdOf(entry["crlb"]);
-  if (entry.contains("unobservable")) {
-    for (int i = 0; i < 3; ++i) {
-      r.observability.weakest(i) = Number(entry["unobservable"][i]);
-    }
-    r.observability.length_m = Number(entry["unobservable_theta_scale_m"]);
-  }
-  r.beams_used = entry["beams"].value("used", 0);
-  r.inliers = entry["beams"].value("inliers", 0);
-  for (const nlohmann::json& c : entry["candidates"]) {
-    RefinedCandidate candidate;
-    candidate.pose = PoseOf(c["pose"]);
-    candidate.rms_error_m = Number(c["e_pp_mm"]) * 1e-3;
-    candidate.method = c.value("method", "");
-    r.candidates.push_back(candidate);
-  }
-  for (const nlohmann::json& p : entry["icp_path"]) {
-    r.icp_path.push_back(PoseOf(p));
-  }
-  for (const nlohmann::json& note : entry["notes"]) {
-    if (note.is_string()) r.notes.push_back(note);
-  }
-  r.runtime_s = out.runtime_s;
-  if (for_plot && out.model) {
+  if (for_plot && out.model && out.calibration) {
     // The beams and the bound the plots draw, as the fit had them.
+    CalibrationResult& r = *out.calibration;
     try {
       const Scans scans =
           sensor.scans ? *sensor.scans : LoadScans(sensor.scans_path);
@@ -305,7 +462,6 @@ NetworkSensorResult ResultFromEntry(const nlohmann::json& entry,
       // Unchanged since the fit, by its fingerprint; plotted without beams.
     }
   }
-  out.calibration = r;
   return out;
 }
 
@@ -325,7 +481,7 @@ ProgressFile::~ProgressFile() {
 
 void ProgressFile::Append(const nlohmann::json& row) {
   if (file_ == nullptr) return;
-  const std::string line = row.dump() + "\n";
+  const std::string line = DumpJson(row, -1) + "\n";
   std::fwrite(line.data(), 1, line.size(), file_);
   std::fflush(file_);
   // A sensor took seconds to compute; a sync is cheap next to it.

@@ -2,6 +2,7 @@
 #define LRFCAL_APPS_NETWORK_RESUME_H_
 
 #include <cstdio>
+#include <istream>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -14,7 +15,8 @@
 namespace lrfcal {
 
 // "size N fnv1a64 H" of the bytes of the file 'path' (FNV-1a, 64 bits: a
-// change detector, not a secure hash), or "absent" when it cannot be read.
+// change detector, not a secure hash), "absent" when it cannot be opened,
+// or "unreadable" when a read fails midway.
 std::string FileDigest(const std::string& path);
 
 // What sensor 'index' of 'config' depends on, as the report stores it in
@@ -39,12 +41,38 @@ std::string ProgressPath(const std::string& out);
 
 // Reads the report 'out' and its progress file (either may be missing;
 // the progress file's entries are the newer) and keeps each sensor whose
-// entry has a final status (ok, ambiguous, degenerate, failed) and the
-// fingerprint 'fingerprints[i]'. Throws InputError when either file is of
-// another config or map, or is not a network report.
+// entry has a final status (ok, ambiguous, degenerate, failed), the
+// fingerprint 'fingerprints[i]' (not null: see FingerprintAsRead) and reads
+// back as ResultFromEntry reads it. An entry that does not (a value of the
+// wrong type, a key missing, a progress line whose entry names another
+// sensor) reruns its sensor; a progress line that is not JSON is skipped,
+// and the lines after it are read. Throws InputError when either file is
+// of another config or map, or is not a network report.
 ResumeState LoadResume(const NetworkConfig& config,
                        const std::vector<nlohmann::json>& fingerprints,
                        const std::string& out);
+// LoadResume of the report 'report' and the progress file 'progress'
+// (either null when absent), named 'report_path' and 'progress_path'.
+ResumeState ReadResume(const NetworkConfig& config,
+                       const std::vector<nlohmann::json>& fingerprints,
+                       std::istream* report, const std::string& report_path,
+                       std::istream* progress,
+                       const std::string& progress_path);
+
+// The fingerprint to record for sensor 'index', which ran to 'result':
+// 'before', taken before its files were read, when SensorFingerprint is the
+// same after its run; null, which --resume never keeps, when a file changed
+// meanwhile (what was read is unknown) or could not be opened
+// (result.unreadable: maybe for a moment, never a final failure).
+nlohmann::json FingerprintAsRead(const NetworkConfig& config, int index,
+                                 const std::string& map_digest,
+                                 const nlohmann::json& before,
+                                 const NetworkSensorResult& result);
+
+// 'json' as text (json.dump with 'indent'), any invalid UTF-8 in its texts
+// (a path, or bytes of a file quoted in a reason) replaced by U+FFFD rather
+// than thrown on.
+std::string DumpJson(const nlohmann::json& json, int indent);
 
 // NetworkReport of 'result', each entry with its 'fingerprints[i]', and
 // each sensor 'resume' kept its entry as it was: the report a run of them

@@ -24,6 +24,14 @@ class InputError : public std::runtime_error {
   std::string problem_;
 };
 
+// A file could not be opened (missing, not permitted, a mount gone): a
+// state of the file system, maybe for a moment, not a verdict on the file's
+// contents. lrfcal network never keeps such a failure for --resume.
+class CannotOpenError : public InputError {
+ public:
+  using InputError::InputError;
+};
+
 }  // namespace lrfcal
 
 #endif  // LRFCAL_CORE_ERROR_H_

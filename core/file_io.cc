@@ -15,7 +15,7 @@ void OpenForReading(const std::string& path, const std::string& what,
     throw InputError(path, 0, what + " is a folder, not a file");
   }
   in->open(path, std::ios::binary);
-  if (!*in) throw InputError(path, 0, "cannot open " + what);
+  if (!*in) throw CannotOpenError(path, 0, "cannot open " + what);
 }
 
 void WriteFileAtomically(const std::string& path, const std::string& bytes) {

@@ -13,8 +13,9 @@ namespace lrfcal {
 void WriteFileAtomically(const std::string& path, const std::string& bytes);
 
 // Opens 'path' for reading into 'in' (binary). Throws InputError naming
-// 'path': "cannot open 'what'" when it cannot, "... is a folder, not a file"
-// for a folder (which would otherwise read as an empty file).
+// 'path': "cannot open 'what'" (a CannotOpenError) when it cannot, "... is a
+// folder, not a file" for a folder (which would otherwise read as an empty
+// file).
 void OpenForReading(const std::string& path, const std::string& what,
                     std::ifstream* in);
 

@@ -536,6 +536,13 @@ void UseLoss(LossType loss, CalibrationOptions* options) {
       loss == LossType::kNone ? 0.0 : IcpOptions().trim_sigmas;
 }
 
+bool UseLossNamed(const std::string& name, CalibrationOptions* options) {
+  LossType loss;
+  if (!ParseLoss(name, &loss)) return false;
+  UseLoss(loss, options);
+  return true;
+}
+
 bool CalibrationOptions::IsValid(std::string* error) const {
   if (!preprocess.IsValid(error) || !map_index.IsValid(error) ||
       !icp.IsValid(error) || !refiner.IsValid(error) || !sweep.IsValid(error) ||

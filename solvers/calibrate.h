@@ -128,6 +128,12 @@ struct CalibrationOptions {
 // paper's method end to end (plain ICP, plain least squares); every robust
 // loss gets trimmed ICP, which hands it a start the clutter did not pull.
 void UseLoss(LossType loss, CalibrationOptions* options);
+// UseLoss of the loss named 'name' (LossName), as calibrate --loss and a
+// network config's 'loss' both apply it; false, 'options' untouched, for a
+// name that is none of kLossNames.
+bool UseLossNamed(const std::string& name, CalibrationOptions* options);
+// The names UseLossNamed takes, for messages.
+constexpr const char* kLossNames = "trimmed, huber, cauchy, none";
 
 // A refined candidate, as the report lists it.
 struct RefinedCandidate {

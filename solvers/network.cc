@@ -40,6 +40,10 @@ NetworkSensorResult CalibrateOne(const MapIndex& index,
     out.calibration =
         Calibrate(index, scans, *out.model, sensor.guess, options);
     out.status = StatusOf(*out.calibration, &out.reason);
+  } catch (const CannotOpenError& e) {
+    out.status = SensorStatus::kFailed;
+    out.reason = e.what();
+    out.unreadable = true;
   } catch (const InputError& e) {
     out.status = SensorStatus::kFailed;
     out.reason = e.what();
@@ -47,6 +51,9 @@ NetworkSensorResult CalibrateOne(const MapIndex& index,
     // Out of memory on a huge file, say: still this sensor's alone.
     out.status = SensorStatus::kFailed;
     out.reason = std::string("error: ") + e.what();
+  } catch (...) {
+    out.status = SensorStatus::kFailed;
+    out.reason = "error: an exception that is no std::exception";
   }
   out.runtime_s = SecondsSince(start);
   return out;

@@ -84,6 +84,9 @@ struct NetworkSensorResult {
   // absent when the sensor failed before it (its scans or model unusable).
   std::optional<CalibrationResult> calibration;
   double runtime_s = 0.0;  // reading and calibrating this sensor
+  // kFailed because its scans or model file could not be opened
+  // (CannotOpenError): maybe for a moment, so not a verdict to keep.
+  bool unreadable = false;
 };
 
 struct NetworkResult {
@@ -109,8 +112,9 @@ SensorStatus StatusOf(const CalibrationResult& result, std::string* reason);
 // Calibrates every sensor of 'sensors' on the map of 'index' (shared by
 // all), several at once. Each sensor's scans and model are read (when not
 // given) and checked (CheckScansAgainstModel) in its own task; one
-// sensor's failure, an unreadable or malformed file or a fit that fails, is
-// its status and reason, and never stops the others. Sensors start in the
+// sensor's failure, an unreadable or malformed file, a fit that fails or
+// any exception its calibration throws (std::bad_alloc too), is its status
+// and reason, and never stops the others. Sensors start in the
 // order given; once 'options.cancelled' says so, the rest are kNotRun.
 // CHECKs that 'options' are valid, 'skip' sized, and the names unique.
 NetworkResult CalibrateNetwork(const MapIndex& index,

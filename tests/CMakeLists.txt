@@ -84,6 +84,11 @@ set_tests_properties(install_test PROPERTIES LABELS install TIMEOUT 300)
 # The reports and a network run's resume, as the command builds them.
 lrfcal_add_test(report_test lrfcal_report)
 lrfcal_add_test(network_resume_test lrfcal_report)
+# Issue 14's hostile inputs to `lrfcal network`, the library's and the
+# command's (the built binary).
+lrfcal_add_test(network_reliability_test lrfcal_report nlohmann_json::nlohmann_json)
+target_compile_definitions(network_reliability_test PRIVATE LRFCAL_BINARY="$<TARGET_FILE:lrfcal>")
+add_dependencies(network_reliability_test lrfcal)
 
 # Label heavy: tests that take half a minute or more under ASan (10-15 times
 # their Release time) and run no code that lighter tests do not also run
