@@ -13,7 +13,15 @@
 
 set(LRFCAL_FUZZERS
   map_csv map_dxf map_ros_yaml map_ros_pgm
-  scans_csv laser_scan_csv carmen_log sensor_model)
+  scans_csv laser_scan_csv carmen_log sensor_model network_config)
+
+# The library each target links: the readers', but for the network config
+# and its resume files (apps/), whose libraries get libFuzzer's coverage too.
+set(library_network_config lrfcal_report)
+if(LRFCAL_FUZZ)
+  target_compile_options(lrfcal_network_config PRIVATE -fsanitize=fuzzer-no-link)
+  target_compile_options(lrfcal_report PRIVATE -fsanitize=fuzzer-no-link)
+endif()
 
 # Example files, by target (relative to the source tree).
 set(examples_map_csv experiments/maps/asymmetric.csv
@@ -26,16 +34,21 @@ set(examples_laser_scan_csv)
 set(examples_carmen_log experiments/data/intel_excerpt.log)
 set(examples_sensor_model experiments/sensors/sim180.yaml
   experiments/sensors/urg04lx.yaml)
+set(examples_network_config experiments/network/network.yaml)
 
 if(LRFCAL_FUZZ)
   add_custom_target(lrfcal_fuzzers)
 endif()
 foreach(name IN LISTS LRFCAL_FUZZERS)
   set(examples ${examples_${name}})
+  set(library ${library_${name}})
+  if(NOT library)
+    set(library lrfcal_core)
+  endif()
   list(TRANSFORM examples PREPEND ${PROJECT_SOURCE_DIR}/)
   if(LRFCAL_FUZZ)
     add_executable(${name}_fuzzer ${name}_fuzzer.cc)
-    target_link_libraries(${name}_fuzzer PRIVATE lrfcal_core)
+    target_link_libraries(${name}_fuzzer PRIVATE ${library})
     target_link_options(${name}_fuzzer PRIVATE -fsanitize=fuzzer)
     add_dependencies(lrfcal_fuzzers ${name}_fuzzer)
     file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/seeds/${name})
@@ -51,7 +64,7 @@ foreach(name IN LISTS LRFCAL_FUZZERS)
     endif()
   elseif(LRFCAL_BUILD_TESTS)
     add_executable(${name}_fuzzer_replay ${name}_fuzzer.cc fuzz_replay_main.cc)
-    target_link_libraries(${name}_fuzzer_replay PRIVATE lrfcal_core)
+    target_link_libraries(${name}_fuzzer_replay PRIVATE ${library})
     add_test(NAME ${name}_fuzzer_seeds
       COMMAND ${name}_fuzzer_replay ${examples}
         ${CMAKE_CURRENT_SOURCE_DIR}/seeds/${name})

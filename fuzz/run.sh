@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Runs every libFuzzer target built in BUILD_DIR (make fuzz) for SECONDS each,
 # JOBS at a time (default: the cores; each target is one process, so CI's
-# 8 targets x 30 s take 2 minutes on 2 cores rather than 4). Each grows its
+# 9 targets x 30 s take 2.5 minutes on 2 cores rather than 4.5). Each grows its
 # corpus in BUILD_DIR/fuzz/corpus/<name>/
 # (kept between runs, never committed) from the example files CMake copied to
 # BUILD_DIR/fuzz/seeds/<name>/ and from fuzz/seeds/<name>/; a crash leaves its
