@@ -403,6 +403,23 @@ TEST_F(NetworkReliabilityTest, TheCommandWritesItsReportWhateverOneSensor) {
   EXPECT_TRUE(report["sensors"][0]["beams"].is_object());
 }
 
+TEST_F(NetworkReliabilityTest, TheCommandTakesAnyFiniteHeading) {
+  // Before: 1e308 degrees reached ICP as 1.7e306 rad, a glog CHECK.
+  std::ofstream(dir_ + "/net.yaml", std::ios::trunc)
+      << "map: room.csv\nsensors:\n"
+         "  - name: a\n    scans: a.csv\n    model: sim180\n"
+         "    guess: {x: 4.4, y: 2.7, theta_deg: 1e308}\n"
+         "  - name: b\n    scans: b.csv\n    model: sim180\n"
+         "    guess: {x: 8, y: 3, theta_deg: 135}\n";
+  const CommandRun run = Lrfcal(
+      "network --threads=1 --config=" + dir_ + "/net.yaml --out=" + out_, dir_);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json report = nlohmann::json::parse(ReadAll(out_));
+  EXPECT_EQ(report["sensors"][1]["status"], "ok");
+  EXPECT_LE(std::abs(report["sensors"][0]["guess"]["theta_deg"].get<double>()),
+            180.0);
+}
+
 TEST_F(NetworkReliabilityTest, TheCommandRefusesASecondDocument) {
   std::ofstream(dir_ + "/net.yaml", std::ios::app) << "---\nmap: other.csv\n";
   const CommandRun run = Lrfcal("network --config=" + dir_ + "/net.yaml", dir_);
