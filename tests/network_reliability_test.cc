@@ -334,7 +334,9 @@ TEST_F(NetworkReliabilityTest, DamagedProgressLinesLoseNothingElse) {
     ProgressFile progress(out_, config_);
     // Line 2: 'b' holds a's entry: before, a's result stood for b too, and
     // the report had two sensors named a.
-    progress.Append({{"name", "b"}, {"entry", whole["sensors"][0]}});
+    nlohmann::json a_as_b = whole["sensors"][0];
+    a_as_b["fingerprint"] = whole["sensors"][1]["fingerprint"];
+    progress.Append({{"name", "b"}, {"entry", a_as_b}});
     progress.Append({{"name", "a"}, {"entry", whole["sensors"][0]}});
   }
   {
