@@ -18,11 +18,11 @@ namespace lrfcal {
 void WriteFileAtomically(const std::string& path, const std::string& bytes);
 
 // Opens 'path' for reading into 'in' (binary). Throws InputError naming
-// 'path': "cannot open 'what'" when it cannot; "'what' is a folder, not a
-// file" for a folder (which would otherwise read as an empty file); "... is
-// a pipe, not a file" for a FIFO (whose open() would wait for a writer,
-// forever if none comes), and so for a socket or a device: every input is
-// read from a regular file.
+// 'path': "cannot open 'what'" (a CannotOpenError) when it cannot; "'what'
+// is a folder, not a file" for a folder (which would otherwise read as an
+// empty file); "... is a pipe, not a file" for a FIFO (whose open() would
+// wait for a writer, forever if none comes), and so for a socket or a
+// device: every input is read from a regular file.
 void OpenForReading(const std::string& path, const std::string& what,
                     std::ifstream* in);
 

@@ -14,11 +14,17 @@
 
 set(LRFCAL_FUZZERS
   map_csv map_dxf map_ros_yaml map_ros_pgm
-  scans_csv laser_scan_csv carmen_log sensor_model cli_args)
+  scans_csv laser_scan_csv carmen_log sensor_model cli_args network_config)
 
-# The library each target fuzzes: the readers', or the command line's
-# parsers (apps/cli_args.h) for cli_args.
+# The library each target fuzzes: the readers', the command line's parsers
+# (apps/cli_args.h) for cli_args, and for the network config and its resume
+# files (apps/) lrfcal_report, whose libraries get libFuzzer's coverage too.
 set(library_cli_args lrfcal_cli_args)
+set(library_network_config lrfcal_report)
+if(LRFCAL_FUZZ)
+  target_compile_options(lrfcal_network_config PRIVATE -fsanitize=fuzzer-no-link)
+  target_compile_options(lrfcal_report PRIVATE -fsanitize=fuzzer-no-link)
+endif()
 
 # Example files, by target (relative to the source tree).
 set(examples_map_csv experiments/maps/asymmetric.csv
@@ -32,6 +38,7 @@ set(examples_carmen_log experiments/data/intel_excerpt.log)
 set(examples_sensor_model experiments/sensors/sim180.yaml
   experiments/sensors/urg04lx.yaml)
 set(examples_cli_args)
+set(examples_network_config experiments/network/network.yaml)
 
 if(LRFCAL_FUZZ)
   add_custom_target(lrfcal_fuzzers)
