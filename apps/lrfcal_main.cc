@@ -338,6 +338,7 @@ int RunCalibrate() {
     options.map_std_m = FLAGS_map_std_m;
   }
   options.map_index.points_per_metre = FLAGS_points_per_metre;
+  options.map_index.map_name = context.map_path;
   std::string error;
   if (!options.IsValid(&error)) FlagError("points_per_metre", error);
 
@@ -495,6 +496,7 @@ int RunNetwork() {
   }
   interrupt_requested = false;
   options.cancelled = [] { return interrupt_requested.load(); };
+  options.calibration.map_index.map_name = config.map_path;
   const MapIndex index(map, options.calibration.map_index);
   NetworkResult result;
   {

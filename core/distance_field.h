@@ -16,8 +16,18 @@ namespace lrfcal {
 class DistanceField {
  public:
   // The raster covers the map's bounds plus 'truncation_m' on every side.
+  // No memory cap here: MapIndex::Field checks the raster's size first.
   // CHECKs a non-empty map and positive sizes.
   DistanceField(const Map& map, double resolution_m, double truncation_m);
+  // The same raster's cells inside 'box' only (the same cells, bit for bit:
+  // on the same lattice), for a search that needs the distances near where
+  // the sensor can be, not over a map of 900 km.
+  DistanceField(const Map& map, double resolution_m, double truncation_m,
+                const Bounds& box);
+  // What that raster covers: 'box' within the map's bounds plus
+  // 'truncation_m', snapped outward to the cells.
+  static Bounds Extent(const Map& map, double resolution_m,
+                       double truncation_m, const Bounds& box);
 
   double resolution_m() const { return resolution_m_; }
   double truncation_m() const { return truncation_m_; }

@@ -9,7 +9,11 @@
 #include <cstdio>
 #include <limits>
 #include <mutex>
+#include <unordered_map>
 #include <utility>
+
+#include "core/error.h"
+#include "core/internal/limits.h"
 
 namespace lrfcal {
 
@@ -26,8 +30,13 @@ struct MapIndex::RasterCache {
 };
 
 bool MapIndexOptions::IsValid(std::string* error) const {
-  if (!(points_per_metre > 0.0)) {
-    if (error != nullptr) *error = "points_per_metre must be positive";
+  if (!(points_per_metre > 0.0 &&
+        points_per_metre <= internal::kMaxPointsPerMetre)) {
+    if (error != nullptr) {
+      *error = "points_per_metre must be in (0, " +
+               std::to_string(static_cast<int>(internal::kMaxPointsPerMetre)) +
+               "] (1000: a point a millimetre)";
+    }
     return false;
   }
   if (!(cell_size_m >= 0.0)) {
@@ -48,10 +57,32 @@ const char* CorrespondenceName(Correspondence correspondence) {
 }
 
 MapIndex::MapIndex(const Map& map, const MapIndexOptions& options)
-    : map_(map), sampled_(map.Sample(options.points_per_metre)) {
+    : map_name_(options.map_name), map_(map) {
   std::string error;
   CHECK(options.IsValid(&error)) << error;
   CHECK(!map.empty()) << "MapIndex of an empty map";
+  // Counted before a point is made: Map::Sample's intervals, and its end
+  // points.
+  double points = 0.0;
+  for (const Segment& s : map.segments()) {
+    points += std::max(1.0, std::ceil(s.Length() * options.points_per_metre)) +
+              1.0;
+  }
+  if (points > internal::kMaxSampledPoints) {
+    char text[400];
+    std::snprintf(text, sizeof(text),
+                  "%.0f km of walls sampled at %g points per metre make %.3g "
+                  "points, over the %.0f million the map index holds: a map "
+                  "in the wrong unit (millimetres?), a huge arc or circle, or "
+                  "lower --points_per_metre",
+                  map.TotalLength() / 1e3, options.points_per_metre, points,
+                  internal::kMaxSampledPoints / 1e6);
+    throw InputError(map_name_, 0, text);
+  }
+  sampled_ = map.Sample(options.points_per_metre);
+  // Map::Sample's spacing on a wall is at most 1 / points_per_metre, so
+  // every point of a wall lies within half that of a sample.
+  sample_spacing_m_ = 0.5 / options.points_per_metre;
 
   pcl::PointCloud<pcl::PointXY>::Ptr cloud(new pcl::PointCloud<pcl::PointXY>);
   cloud->points.reserve(sampled_.points.size());
@@ -88,8 +119,127 @@ std::shared_ptr<const DistanceField> MapIndex::Field(
   std::snprintf(key, sizeof(key), "DistanceField %.17g %.17g", resolution_m,
                 truncation_m);
   return Cached<DistanceField>(key, [&] {
+    const Bounds b = map_.bounds();
+    CheckRaster({b.min - Eigen::Vector2d::Constant(truncation_m),
+                 b.max + Eigen::Vector2d::Constant(truncation_m)},
+                resolution_m, sizeof(float), "distance field");
     return std::make_shared<const DistanceField>(map_, resolution_m,
                                                  truncation_m);
+  });
+}
+
+std::shared_ptr<const DistanceField> MapIndex::Field(double resolution_m,
+                                                     double truncation_m,
+                                                     const Bounds& box) const {
+  char key[200];
+  std::snprintf(key, sizeof(key),
+                "DistanceField %.17g %.17g box %.17g %.17g %.17g %.17g",
+                resolution_m, truncation_m, box.min.x(), box.min.y(),
+                box.max.x(), box.max.y());
+  return Cached<DistanceField>(key, [&] {
+    CheckRaster(DistanceField::Extent(map_, resolution_m, truncation_m, box),
+                resolution_m, sizeof(float), "distance field");
+    return std::make_shared<const DistanceField>(map_, resolution_m,
+                                                 truncation_m, box);
+  });
+}
+
+void MapIndex::CheckRaster(const Bounds& box, double resolution_m,
+                           double bytes_per_cell,
+                           const std::string& what) const {
+  const Eigen::Vector2d size = (box.max - box.min) / resolution_m;
+  const double cells = (std::ceil(std::max(0.0, size.x())) + 1) *
+                       (std::ceil(std::max(0.0, size.y())) + 1);
+  if (cells * bytes_per_cell <= internal::kMaxRasterBytes) return;
+  const Bounds b = map_.bounds();
+  char text[500];
+  std::snprintf(
+      text, sizeof(text),
+      "the %s over %.3g m x %.3g m (where the sensor can be and what its "
+      "beams reach, in a map of %.3g m x %.3g m) at %g m cells is %.3g "
+      "cells, %.0f MiB, over the %.0f MiB a raster may take: is the map in "
+      "the wrong unit (millimetres as metres, a ROS map's resolution)? Give "
+      "a guess (--x, --y) to search near it only",
+      what.c_str(), box.max.x() - box.min.x(), box.max.y() - box.min.y(),
+      b.max.x() - b.min.x(), b.max.y() - b.min.y(), resolution_m, cells,
+      cells * bytes_per_cell / (1 << 20), internal::kMaxRasterBytes / (1 << 20));
+  throw InputError(map_name_, 0, text);
+}
+
+std::shared_ptr<const std::vector<Bounds>> MapIndex::SearchRegions(
+    double reach_m) const {
+  CHECK_GT(reach_m, 0.0);
+  char key[96];
+  std::snprintf(key, sizeof(key), "SearchRegions %.17g", reach_m);
+  return Cached<std::vector<Bounds>>(key, [&] {
+    // Cells of side 2 reach, each holding the walls that cross it: walls
+    // less than 2 reach apart lie in the same or neighbouring cells, so the
+    // groups are the 8-connected groups of occupied cells (joining a few
+    // walls up to 4.2 reach apart too, which only merges boxes). Sparse, so
+    // that memory follows the walls, not the extent.
+    const double cell = 2.0 * reach_m;
+    const Eigen::Vector2d origin = map_.bounds().min;
+    auto key_of = [](int64_t x, int64_t y) { return (x << 32) ^ (y & 0xffffffff); };
+    std::unordered_map<int64_t, int> group_of;  // occupied cell -> group
+    std::vector<std::pair<int64_t, int64_t>> cells;
+    const auto& segments = map_.segments();
+    std::vector<std::vector<int>> walls_of_cell;
+    for (size_t s = 0; s < segments.size(); ++s) {
+      const int steps =
+          static_cast<int>(std::ceil(2.0 * segments[s].Length() / cell)) + 1;
+      for (int k = 0; k <= steps; ++k) {
+        const Eigen::Vector2d p =
+            (segments[s].a + (segments[s].b - segments[s].a) *
+                                 (static_cast<double>(k) / steps) -
+             origin) /
+            cell;
+        const int64_t x = static_cast<int64_t>(std::floor(p.x()));
+        const int64_t y = static_cast<int64_t>(std::floor(p.y()));
+        const auto inserted =
+            group_of.emplace(key_of(x, y), static_cast<int>(cells.size()));
+        if (inserted.second) {
+          cells.emplace_back(x, y);
+          walls_of_cell.emplace_back();
+        }
+        std::vector<int>& walls = walls_of_cell[inserted.first->second];
+        if (walls.empty() || walls.back() != static_cast<int>(s))
+          walls.push_back(static_cast<int>(s));
+      }
+    }
+    // Flood fill over the occupied cells.
+    std::vector<int> group(cells.size(), -1);
+    std::vector<Bounds> regions;
+    std::vector<int> stack;
+    for (size_t start = 0; start < cells.size(); ++start) {
+      if (group[start] >= 0) continue;
+      const int g = static_cast<int>(regions.size());
+      Bounds box;
+      bool first = true;
+      group[start] = g;
+      stack.assign(1, static_cast<int>(start));
+      while (!stack.empty()) {
+        const int c = stack.back();
+        stack.pop_back();
+        for (int s : walls_of_cell[c]) {
+          const Eigen::Vector2d lo = segments[s].a.cwiseMin(segments[s].b);
+          const Eigen::Vector2d hi = segments[s].a.cwiseMax(segments[s].b);
+          box.min = first ? lo : box.min.cwiseMin(lo);
+          box.max = first ? hi : box.max.cwiseMax(hi);
+          first = false;
+        }
+        for (int dy = -1; dy <= 1; ++dy) {
+          for (int dx = -1; dx <= 1; ++dx) {
+            const auto it = group_of.find(
+                key_of(cells[c].first + dx, cells[c].second + dy));
+            if (it == group_of.end() || group[it->second] >= 0) continue;
+            group[it->second] = g;
+            stack.push_back(it->second);
+          }
+        }
+      }
+      regions.push_back(box);
+    }
+    return std::make_shared<const std::vector<Bounds>>(std::move(regions));
   });
 }
 
@@ -240,8 +390,8 @@ bool MapIndex::NearestNeighbor(const Eigen::Vector2d& query, int* index,
 
 ClosestPoint MapIndex::NearestOnSegments(const Eigen::Vector2d& query) const {
   int cx, cy;
-  // Outside the grid no wall is near; brute force is simple and rare.
-  if (!CellOf(query, &cx, &cy)) return map_.FindClosest(query);
+  // Outside the grid no wall is near.
+  if (!CellOf(query, &cx, &cy)) return NearestBeyondRings(query);
 
   const auto& segments = map_.segments();
   ClosestPoint best;
@@ -260,12 +410,15 @@ ClosestPoint MapIndex::NearestOnSegments(const Eigen::Vector2d& query) const {
       }
     }
   };
-  // Far from every wall the rings grow (8 r cells in ring r) until brute
-  // force over the walls is cheaper; a wrong pose in a search puts many
-  // points there.
+  // Far from every wall the rings grow (8 r cells in ring r), and a wrong
+  // pose in a search puts many points there: past a few rings (at most
+  // (2 kMaxRing + 1)^2 cells) a few walls are checked by brute force, and
+  // many by the kd-tree, in logarithmic time. (Brute force over a million
+  // walls, a query at a time, took a search over 20 minutes.)
+  constexpr int kMaxRing = 8;
   const int max_ring =
-      std::max(2, std::min(std::max(grid_width_, grid_height_),
-                           static_cast<int>(segments.size() / 8)));
+      std::max(2, std::min({std::max(grid_width_, grid_height_),
+                            static_cast<int>(segments.size() / 8), kMaxRing}));
   for (int ring = 0; ring <= max_ring; ++ring) {
     // Every point of a cell in ring r is at least (r - 1) cells from the
     // query (it lies somewhere inside its own cell): once the best wall is
@@ -285,8 +438,56 @@ ClosestPoint MapIndex::NearestOnSegments(const Eigen::Vector2d& query) const {
   }
   // Rings ran out before they proved the best one closest.
   if (best_squared > std::pow(max_ring * cell_size_m_, 2)) {
-    return map_.FindClosest(query);
+    return NearestBeyondRings(query);
   }
+  best.distance = std::sqrt(best_squared);
+  return best;
+}
+
+ClosestPoint MapIndex::NearestBeyondRings(const Eigen::Vector2d& query) const {
+  // As many walls as the rings' cells cost about what the kd-tree does.
+  constexpr size_t kBruteForceWalls = 256;
+  if (map_.segments().size() <= kBruteForceWalls) return map_.FindClosest(query);
+  return NearestByKdTree(query);
+}
+
+ClosestPoint MapIndex::NearestByKdTree(const Eigen::Vector2d& query) const {
+  // The nearest sample's wall is at some distance d0 >= the nearest wall's
+  // d; the nearest wall has a sample within d + h <= d0 + h (h: half the
+  // sample spacing), so the walls of the samples within that radius (twice
+  // h here, for margin) hold it. They lie in a thin shell about d: a
+  // handful. The tree works in float:
+  // the radius is widened by its rounding, a few ulps of the coordinates.
+  const auto& segments = map_.segments();
+  int nearest = 0;
+  double unused = 0.0;
+  CHECK(NearestNeighbor(query, &nearest, &unused));
+  ClosestPoint best;
+  double best_squared = std::numeric_limits<double>::infinity();
+  auto consider = [&](int s) {
+    const SegmentPoint p = ClosestPointOnSegment(segments[s], query);
+    const double d2 = (p.point - query).squaredNorm();
+    if (d2 < best_squared || (d2 == best_squared && s < best.segment)) {
+      best_squared = d2;
+      best.point = p.point;
+      best.segment = s;
+      best.interior = p.t > 0.0 && p.t < 1.0;
+    }
+  };
+  consider(sampled_.segment[nearest]);
+  const Bounds b = map_.bounds();
+  const double magnitude =
+      std::max({b.min.cwiseAbs().maxCoeff(), b.max.cwiseAbs().maxCoeff(),
+                query.cwiseAbs().maxCoeff()});
+  const double radius = std::sqrt(best_squared) + 2.0 * sample_spacing_m_ +
+                        8.0 * magnitude * std::numeric_limits<float>::epsilon();
+  pcl::PointXY q;
+  q.x = static_cast<float>(query.x());
+  q.y = static_cast<float>(query.y());
+  std::vector<int> indices;
+  std::vector<float> distances;
+  kdtree_->tree.radiusSearch(q, radius, indices, distances);
+  for (int i : indices) consider(sampled_.segment[i]);
   best.distance = std::sqrt(best_squared);
   return best;
 }

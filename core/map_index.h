@@ -14,10 +14,13 @@
 namespace lrfcal {
 
 struct MapIndexOptions {
-  // Density of the sampled map points (the paper's default: 50 per metre).
+  // Density of the sampled map points (the paper's default: 50 per metre),
+  // at most internal::kMaxPointsPerMetre.
   double points_per_metre = 50.0;
   // Side of the cells of the segment grid; 0 picks it from the map.
   double cell_size_m = 0.0;
+  // The map as its errors name it (its file, on the command line).
+  std::string map_name = "map";
 
   bool IsValid(std::string* error) const;
 };
@@ -39,6 +42,8 @@ const char* CorrespondenceName(Correspondence correspondence);
 // - distance fields, one per resolution and cap asked for.
 class MapIndex {
  public:
+  // Throws InputError naming options.map_name when sampling the walls would
+  // make over internal::kMaxSampledPoints points.
   MapIndex(const Map& map, const MapIndexOptions& options);
   ~MapIndex();
   MapIndex(const MapIndex&) = delete;
@@ -53,7 +58,10 @@ class MapIndex {
   bool NearestNeighbor(const Eigen::Vector2d& query, int* index,
                        double* squared_distance) const;
 
-  // Exact closest point on any wall. Same answer as Map::FindClosest.
+  // Exact closest point on any wall. Same answer as Map::FindClosest, in
+  // bounded work: rings of grid cells near the walls, and far from them
+  // (or outside the grid) the kd-tree's nearest sample, then the walls of
+  // the samples in the thin shell where a closer wall could still lie.
   ClosestPoint NearestOnSegments(const Eigen::Vector2d& query) const;
   // The first wall the ray from 'origin' along unit 'direction' meets, by
   // walking the segment grid's cells along it (Amanatides and Woo 1987)
@@ -69,6 +77,26 @@ class MapIndex {
   // scenarios one calibration tries) pay for it once. Thread-safe.
   std::shared_ptr<const DistanceField> Field(double resolution_m,
                                              double truncation_m) const;
+  // The same over 'box' only (DistanceField's constructor), cached by box.
+  std::shared_ptr<const DistanceField> Field(double resolution_m,
+                                             double truncation_m,
+                                             const Bounds& box) const;
+
+  // Throws InputError naming the map when a raster of 'what' over 'box' at
+  // 'resolution_m', 'bytes_per_cell' a cell, would exceed
+  // internal::kMaxRasterBytes; every raster over the map checks this before
+  // it allocates.
+  void CheckRaster(const Bounds& box, double resolution_m,
+                   double bytes_per_cell, const std::string& what) const;
+
+  // Where a sensor whose beams reach at most 'reach_m' can be: the bounding
+  // boxes of the groups of walls, walls less than 2 'reach_m' apart in one
+  // group (two walls one sensor sees are). A search scans these boxes, and
+  // rasters them grown by 'reach_m', rather than the map's whole extent: a
+  // stray wall 900 km away is a box of its own, and adds nothing but itself.
+  // Cached per 'reach_m'.
+  std::shared_ptr<const std::vector<Bounds>> SearchRegions(
+      double reach_m) const;
 
   // Any other raster a search derives from the map alone, by the same
   // rule: 'make()' runs on the first call with 'key' (which must name the
@@ -94,8 +122,13 @@ class MapIndex {
       const std::function<std::shared_ptr<const void>()>& make) const;
   bool CellOf(const Eigen::Vector2d& p, int* ix, int* iy) const;
 
+  ClosestPoint NearestBeyondRings(const Eigen::Vector2d& query) const;
+  ClosestPoint NearestByKdTree(const Eigen::Vector2d& query) const;
+
+  std::string map_name_;
   Map map_;
   SampledMap sampled_;
+  double sample_spacing_m_ = 0.0;  // no wall point farther from a sample
   std::unique_ptr<KdTree> kdtree_;
   std::unique_ptr<RasterCache> rasters_;
 

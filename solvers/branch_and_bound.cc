@@ -18,19 +18,21 @@ namespace {
 // the edge still bounds every pose in it.
 class ScoreGrids {
  public:
-  ScoreGrids(const MapIndex& index, double resolution, double blur_cells) {
+  // Over 'raster' (within the map's bounds plus the blur). Throws
+  // InputError (MapIndex::CheckRaster) before it allocates when the pyramid
+  // would be too big.
+  ScoreGrids(const MapIndex& index, double resolution, double blur_cells,
+             const Bounds& raster) {
     resolution_ = resolution;
     const double blur = blur_cells * resolution_;
+    CheckSize(index, resolution, blur_cells, raster);
     const std::shared_ptr<const DistanceField> field_ptr =
-        index.Field(resolution_, blur);
+        index.Field(resolution_, blur, raster);
     const DistanceField& field = *field_ptr;
     origin_ = field.origin();
     width_ = field.width();
     height_ = field.height();
-    // Depth: the coarsest squares a quarter of the map's extent.
-    depth_ = std::clamp(
-        static_cast<int>(std::ceil(std::log2(std::max(width_, height_) / 4.0))),
-        1, 10);
+    depth_ = Depth(width_, height_);
     pad_ = (1 << depth_) - 1;
     padded_width_ = width_ + pad_;
     padded_height_ = height_ + pad_;
@@ -57,6 +59,28 @@ class ScoreGrids {
         }
       }
     }
+  }
+
+  // Depth: the coarsest squares a quarter of the raster's extent.
+  static int Depth(int width, int height) {
+    return std::clamp(
+        static_cast<int>(std::ceil(std::log2(std::max(width, height) / 4.0))),
+        1, 10);
+  }
+
+  // The pyramid's levels, padded, with the field they come from.
+  static void CheckSize(const MapIndex& index, double resolution,
+                        double blur_cells, const Bounds& raster) {
+    const Bounds b = DistanceField::Extent(index.map(), resolution,
+                                           blur_cells * resolution, raster);
+    const Eigen::Vector2d cells = (b.max - b.min) / resolution;
+    const int depth = Depth(static_cast<int>(std::min(cells.x() + 1, 1e9)),
+                            static_cast<int>(std::min(cells.y() + 1, 1e9)));
+    const Eigen::Vector2d pad = Eigen::Vector2d::Constant(
+        resolution * ((1 << depth) - 1));
+    index.CheckRaster({b.min, b.max + pad}, resolution,
+                      sizeof(float) * (depth + 2),
+                      "branch and bound's score pyramid");
   }
 
   float At(int level, int x, int y) const {
@@ -95,31 +119,37 @@ double Resolution(const MapIndex& index, const BranchAndBoundOptions& options) {
   return std::clamp(std::max(size.x(), size.y()) / 400.0, 0.05, 0.25);
 }
 
-// The grids depend on the map and two options only: made once per map.
+// The grids depend on the map, two options and the box only: made once per
+// map and box.
 std::shared_ptr<const ScoreGrids> Grids(const MapIndex& index,
-                                        const BranchAndBoundOptions& options) {
+                                        const BranchAndBoundOptions& options,
+                                        const Bounds& raster) {
   const double resolution = Resolution(index, options);
-  char key[96];
-  std::snprintf(key, sizeof(key), "bnb::ScoreGrids %.17g %.17g", resolution,
-                options.blur_cells);
+  char key[200];
+  std::snprintf(key, sizeof(key),
+                "bnb::ScoreGrids %.17g %.17g box %.17g %.17g %.17g %.17g",
+                resolution, options.blur_cells, raster.min.x(),
+                raster.min.y(), raster.max.x(), raster.max.y());
   return index.Cached<ScoreGrids>(key, [&] {
     return std::make_shared<const ScoreGrids>(index, resolution,
-                                              options.blur_cells);
+                                              options.blur_cells, raster);
   });
 }
 
-// 1 m cells inside the walls (InsideWalls), to skip positions outside.
+// 1 m cells of 'b' inside the walls (InsideWalls), to skip positions
+// outside.
 struct InsideMask {
-  explicit InsideMask(const MapIndex& index) {
-    const Bounds b = index.map().bounds();
+  InsideMask(const MapIndex& index, const Bounds& b) {
     origin = b.min.array().floor();
     width = static_cast<int>(std::ceil(b.max.x() - origin.x())) + 1;
     height = static_cast<int>(std::ceil(b.max.y() - origin.y())) + 1;
     inside.resize(static_cast<size_t>(width) * height);
     for (int y = 0; y < height; ++y) {
       for (int x = 0; x < width; ++x) {
-        inside[static_cast<size_t>(y) * width + x] =
+        const bool in =
             InsideWalls(index, origin + Eigen::Vector2d(x + 0.5, y + 0.5));
+        inside[static_cast<size_t>(y) * width + x] = in;
+        any = any || in;
       }
     }
   }
@@ -134,30 +164,39 @@ struct InsideMask {
   std::vector<char> inside;
   Eigen::Vector2d origin;
   int width = 0, height = 0;
+  bool any = false;
 };
 
-// The beams searched and the headings, shared by the exhaustive oracle.
-struct SearchSetup {
-  std::vector<Eigen::Vector2d> beams;
-  std::vector<double> headings;
-  // Position cells searched: [x0, x1) x [y0, y1) of the finest grid.
+// One box of SearchBoxes: its grids, the position cells searched there,
+// [x0, x1) x [y0, y1) of its finest grid, and where inside the walls.
+struct RegionSetup {
+  std::shared_ptr<const ScoreGrids> grids;
   int x0, x1, y0, y1;
   std::shared_ptr<const InsideMask> inside;
 
   bool Inside(const Eigen::Vector2d& p) const { return inside->Inside(p); }
 };
 
+// The beams searched, the headings and the regions, shared by the
+// exhaustive oracle.
+struct SearchSetup {
+  std::vector<Eigen::Vector2d> beams;
+  std::vector<double> headings;
+  double resolution = 0.0;
+  std::vector<RegionSetup> regions;
+};
+
 SearchSetup Setup(const std::vector<Eigen::Vector2d>& points,
-                  const MapIndex& index, const ScoreGrids& grids,
-                  const BranchAndBoundOptions& options) {
+                  const MapIndex& index, const BranchAndBoundOptions& options) {
   SearchSetup setup;
   setup.beams = Subsample(points, options.max_beams);
+  setup.resolution = Resolution(index, options);
   double farthest = 0.0;
   for (const Eigen::Vector2d& p : setup.beams)
     farthest = std::max(farthest, p.norm());
   // A heading step that moves the farthest searched beam by one cell.
   const double step =
-      grids.resolution() / std::max(farthest, grids.resolution());
+      setup.resolution / std::max(farthest, setup.resolution);
   if (options.window.heading_rad) {
     const int half =
         static_cast<int>(std::ceil(options.window.heading_window_rad / step));
@@ -168,34 +207,59 @@ SearchSetup Setup(const std::vector<Eigen::Vector2d>& points,
     const int n = static_cast<int>(std::ceil(2.0 * M_PI / step));
     for (int k = 0; k < n; ++k) setup.headings.push_back(2.0 * M_PI * k / n);
   }
-  setup.x0 = 0;
-  setup.y0 = 0;
-  setup.x1 = grids.width();
-  setup.y1 = grids.height();
-  if (options.window.center) {
-    const Eigen::Vector2d r =
-        Eigen::Vector2d::Constant(options.window.radius_m);
-    const Eigen::Vector2i lo = grids.CellOf(*options.window.center - r);
-    const Eigen::Vector2i hi = grids.CellOf(*options.window.center + r);
-    setup.x0 = std::max(0, lo.x());
-    setup.y0 = std::max(0, lo.y());
-    setup.x1 = std::min(grids.width(), hi.x() + 1);
-    setup.y1 = std::min(grids.height(), hi.y() + 1);
+  // Only where the sensor can be: each box's raster reaches as far as the
+  // beams from it (and a region with no position inside its walls, a stray
+  // wall, needs none).
+  const double reach = BeamReach(points);
+  const double blur = options.blur_cells * setup.resolution;
+  SearchWindow where = options.window;
+  where.heading_rad.reset();
+  for (const Bounds& box : SearchBoxes(index, reach, where)) {
+    const Eigen::Vector2d grow = Eigen::Vector2d::Constant(reach + blur);
+    const Bounds raster{box.min - grow, box.max + grow};
+    ScoreGrids::CheckSize(index, setup.resolution, options.blur_cells,
+                          raster);
+    RegionSetup region;
+    char key[200];
+    std::snprintf(key, sizeof(key), "bnb::InsideMask %.17g %.17g %.17g %.17g",
+                  box.min.x(), box.min.y(), box.max.x(), box.max.y());
+    region.inside = index.Cached<InsideMask>(
+        key, [&] { return std::make_shared<const InsideMask>(index, box); });
+    if (!region.inside->any) continue;
+    region.grids = Grids(index, options, raster);
+    const ScoreGrids& grids = *region.grids;
+    // The cells of the box grown by the blur (the whole raster of a map of
+    // one region), and of the window.
+    const Eigen::Vector2d margin = Eigen::Vector2d::Constant(blur);
+    const Eigen::Vector2i lo = grids.CellOf(box.min - margin);
+    const Eigen::Vector2i hi = grids.CellOf(box.max + margin);
+    region.x0 = std::max(0, lo.x());
+    region.y0 = std::max(0, lo.y());
+    region.x1 = std::min(grids.width(), hi.x() + 1);
+    region.y1 = std::min(grids.height(), hi.y() + 1);
+    if (options.window.center) {
+      const Eigen::Vector2d r =
+          Eigen::Vector2d::Constant(options.window.radius_m);
+      const Eigen::Vector2i wlo = grids.CellOf(*options.window.center - r);
+      const Eigen::Vector2i whi = grids.CellOf(*options.window.center + r);
+      region.x0 = std::max(region.x0, wlo.x());
+      region.y0 = std::max(region.y0, wlo.y());
+      region.x1 = std::min(region.x1, whi.x() + 1);
+      region.y1 = std::min(region.y1, whi.y() + 1);
+    }
+    if (region.x0 >= region.x1 || region.y0 >= region.y1) continue;
+    setup.regions.push_back(std::move(region));
   }
-  setup.inside = index.Cached<InsideMask>("bnb::InsideMask 1", [&] {
-    return std::make_shared<const InsideMask>(index);
-  });
   return setup;
 }
 
 // Beam offsets, in cells, of every heading.
-std::vector<std::vector<Eigen::Vector2i>> Offsets(const SearchSetup& setup,
-                                                  const ScoreGrids& grids) {
+std::vector<std::vector<Eigen::Vector2i>> Offsets(const SearchSetup& setup) {
   std::vector<std::vector<Eigen::Vector2i>> offsets(setup.headings.size());
   for (size_t h = 0; h < setup.headings.size(); ++h) {
     const Eigen::Matrix2d r = Pose2(0, 0, setup.headings[h]).rotation();
     for (const Eigen::Vector2d& v : setup.beams) {
-      const Eigen::Vector2d c = r * v / grids.resolution();
+      const Eigen::Vector2d c = r * v / setup.resolution;
       offsets[h].emplace_back(static_cast<int>(std::floor(c.x() + 0.5)),
                               static_cast<int>(std::floor(c.y() + 0.5)));
     }
@@ -234,10 +298,8 @@ std::vector<GridPeak> BranchAndBoundPeaks(
   std::string error;
   CHECK(options.IsValid(&error)) << error;
   if (points_sensor.empty()) return {};
-  const std::shared_ptr<const ScoreGrids> shared_grids = Grids(index, options);
-  const ScoreGrids& grids = *shared_grids;
-  const SearchSetup setup = Setup(points_sensor, index, grids, options);
-  const auto offsets = Offsets(setup, grids);
+  const SearchSetup setup = Setup(points_sensor, index, options);
+  const auto offsets = Offsets(setup);
 
   // The best distinct leaves so far; a leaf near a kept one replaces it
   // only when better, so the list holds separate peaks.
@@ -277,18 +339,20 @@ std::vector<GridPeak> BranchAndBoundPeaks(
   };
 
   struct Node {
-    int heading, level, x, y;
+    int region, heading, level, x, y;
     float bound;
   };
   std::function<void(const Node&)> search = [&](const Node& node) {
     if (node.bound <= threshold()) return;
+    const RegionSetup& region = setup.regions[node.region];
+    const ScoreGrids& grids = *region.grids;
     if (node.level == 0) {
-      if (node.x < setup.x0 || node.y < setup.y0 || node.x >= setup.x1 ||
-          node.y >= setup.y1) {
+      if (node.x < region.x0 || node.y < region.y0 || node.x >= region.x1 ||
+          node.y >= region.y1) {
         return;
       }
       const Eigen::Vector2d p = grids.CellCentre(node.x, node.y);
-      if (!setup.Inside(p)) return;
+      if (!region.Inside(p)) return;
       insert({Pose2(p, setup.headings[node.heading]), node.bound});
       return;
     }
@@ -299,12 +363,12 @@ std::vector<GridPeak> BranchAndBoundPeaks(
       for (int dx : {0, half}) {
         const int x = node.x + dx, y = node.y + dy;
         // Squares wholly outside the searched positions hold nothing.
-        if (x >= setup.x1 || y >= setup.y1 || x + half <= setup.x0 ||
-            y + half <= setup.y0) {
+        if (x >= region.x1 || y >= region.y1 || x + half <= region.x0 ||
+            y + half <= region.y0) {
           continue;
         }
         children.push_back(
-            {node.heading, node.level - 1, x, y,
+            {node.region, node.heading, node.level - 1, x, y,
              Bound(grids, node.level - 1, x, y, offsets[node.heading])});
       }
     }
@@ -315,18 +379,25 @@ std::vector<GridPeak> BranchAndBoundPeaks(
 
   // The roots: every heading's coarsest squares, best bound first, so that
   // good peaks are found early and prune the rest.
-  const int top = grids.depth(), size = 1 << top;
   std::vector<Node> roots;
-  for (size_t h = 0; h < setup.headings.size(); ++h) {
-    for (int y = setup.y0; y < setup.y1; y += size) {
-      for (int x = setup.x0; x < setup.x1; x += size) {
-        roots.push_back({static_cast<int>(h), top, x, y,
-                         Bound(grids, top, x, y, offsets[h])});
+  for (size_t r = 0; r < setup.regions.size(); ++r) {
+    const RegionSetup& region = setup.regions[r];
+    const ScoreGrids& grids = *region.grids;
+    const int top = grids.depth(), size = 1 << top;
+    for (size_t h = 0; h < setup.headings.size(); ++h) {
+      for (int y = region.y0; y < region.y1; y += size) {
+        for (int x = region.x0; x < region.x1; x += size) {
+          roots.push_back({static_cast<int>(r), static_cast<int>(h), top, x, y,
+                           Bound(grids, top, x, y, offsets[h])});
+        }
       }
     }
   }
   std::sort(roots.begin(), roots.end(), [](const Node& a, const Node& b) {
-    return a.bound > b.bound || (a.bound == b.bound && a.heading < b.heading);
+    return a.bound > b.bound ||
+           (a.bound == b.bound &&
+            (a.heading < b.heading ||
+             (a.heading == b.heading && a.region < b.region)));
   });
   for (const Node& root : roots) search(root);
   // Peaks kept before the best was found may lie below the final margin.
@@ -352,20 +423,21 @@ double ExhaustiveBestScore(const std::vector<Eigen::Vector2d>& points_sensor,
                            const MapIndex& index,
                            const BranchAndBoundOptions& options,
                            Pose2* best_pose) {
-  const std::shared_ptr<const ScoreGrids> shared_grids = Grids(index, options);
-  const ScoreGrids& grids = *shared_grids;
-  const SearchSetup setup = Setup(points_sensor, index, grids, options);
-  const auto offsets = Offsets(setup, grids);
+  const SearchSetup setup = Setup(points_sensor, index, options);
+  const auto offsets = Offsets(setup);
   double best = -1.0;
-  for (size_t h = 0; h < setup.headings.size(); ++h) {
-    for (int y = setup.y0; y < setup.y1; ++y) {
-      for (int x = setup.x0; x < setup.x1; ++x) {
-        const Eigen::Vector2d p = grids.CellCentre(x, y);
-        if (!setup.Inside(p)) continue;
-        const double score = Bound(grids, 0, x, y, offsets[h]);
-        if (score > best) {
-          best = score;
-          if (best_pose != nullptr) *best_pose = Pose2(p, setup.headings[h]);
+  for (const RegionSetup& region : setup.regions) {
+    const ScoreGrids& grids = *region.grids;
+    for (size_t h = 0; h < setup.headings.size(); ++h) {
+      for (int y = region.y0; y < region.y1; ++y) {
+        for (int x = region.x0; x < region.x1; ++x) {
+          const Eigen::Vector2d p = grids.CellCentre(x, y);
+          if (!region.Inside(p)) continue;
+          const double score = Bound(grids, 0, x, y, offsets[h]);
+          if (score > best) {
+            best = score;
+            if (best_pose != nullptr) *best_pose = Pose2(p, setup.headings[h]);
+          }
         }
       }
     }

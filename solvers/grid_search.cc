@@ -62,8 +62,37 @@ bool InsideWalls(const MapIndex& index, const Eigen::Vector2d& point) {
 std::vector<Eigen::Vector2d> GridStartPositions(const MapIndex& index,
                                                 double spacing_m,
                                                 const SearchWindow& window) {
+  return GridStartPositions(index, spacing_m, window, index.map().bounds());
+}
+
+std::vector<Bounds> SearchBoxes(const MapIndex& index, double reach_m,
+                                const SearchWindow& window) {
+  std::vector<Bounds> boxes;
+  for (Bounds b : *index.SearchRegions(reach_m)) {
+    if (window.center) {
+      const Eigen::Vector2d r = Eigen::Vector2d::Constant(window.radius_m);
+      b.min = b.min.cwiseMax(*window.center - r);
+      b.max = b.max.cwiseMin(*window.center + r);
+      if (b.max.x() < b.min.x() || b.max.y() < b.min.y()) continue;
+    }
+    boxes.push_back(b);
+  }
+  return boxes;
+}
+
+double BeamReach(const std::vector<Eigen::Vector2d>& points_sensor) {
+  double farthest = 0.01;
+  for (const Eigen::Vector2d& p : points_sensor)
+    farthest = std::max(farthest, p.norm());
+  return farthest;
+}
+
+std::vector<Eigen::Vector2d> GridStartPositions(const MapIndex& index,
+                                                double spacing_m,
+                                                const SearchWindow& window,
+                                                const Bounds& box) {
   CHECK_GT(spacing_m, 0.0);
-  Bounds b = index.map().bounds();
+  Bounds b = box;
   if (window.center) {
     const Eigen::Vector2d r = Eigen::Vector2d::Constant(window.radius_m);
     b.min = b.min.cwiseMax(*window.center - r);
@@ -95,9 +124,58 @@ std::vector<Candidate> GridIcpSearch(
     const GridSearchOptions& options) {
   std::string error;
   CHECK(options.IsValid(&error)) << error;
-  const std::vector<Eigen::Vector2d> positions =
-      GridStartPositions(index, options.spacing_m, options.window);
-  if (positions.empty() || points_sensor.empty()) return {};
+  if (points_sensor.empty()) return {};
+  // Positions in each box where the sensor can be, each box with its own
+  // field over what the beams reach from it: the rasters follow the walls
+  // the sensor may see, not the map's extent.
+  const double reach = BeamReach(points_sensor);
+  struct Block {
+    std::shared_ptr<const DistanceField> field;
+    std::vector<float> cell_score;  // per cell, precomputed
+    size_t begin = 0, end = 0;      // its positions
+  };
+  std::vector<Block> blocks;
+  std::vector<Eigen::Vector2d> positions;
+  // Each position as an integer cell of its block's field; a beam then only
+  // adds its rotated, discretised offset (Cartographer's DiscretizeScans).
+  std::vector<Eigen::Vector2i> position_cells;
+  for (const Bounds& box : SearchBoxes(index, reach, options.window)) {
+    const Eigen::Vector2d grow =
+        Eigen::Vector2d::Constant(reach + options.blur_m);
+    const Bounds raster{box.min - grow, box.max + grow};
+    // Before a position is tried: a box too big to raster is too big to
+    // scan (four positions a cell at the defaults).
+    index.CheckRaster(DistanceField::Extent(index.map(),
+                                            options.field_resolution_m,
+                                            options.blur_m, raster),
+                      options.field_resolution_m, 2 * sizeof(float),
+                      "grid search's distance field and scores");
+    const std::vector<Eigen::Vector2d> in_box =
+        GridStartPositions(index, options.spacing_m, options.window, box);
+    if (in_box.empty()) continue;
+    Block block;
+    block.field =
+        index.Field(options.field_resolution_m, options.blur_m, raster);
+    const DistanceField& field = *block.field;
+    block.cell_score.resize(static_cast<size_t>(field.width()) * field.height());
+    for (int iy = 0; iy < field.height(); ++iy) {
+      for (int ix = 0; ix < field.width(); ++ix) {
+        const double d = field.Cell(ix, iy) / options.blur_m;
+        block.cell_score[static_cast<size_t>(iy) * field.width() + ix] =
+            static_cast<float>(std::max(0.0, 1.0 - d * d));
+      }
+    }
+    block.begin = positions.size();
+    for (const Eigen::Vector2d& p : in_box) {
+      positions.push_back(p);
+      const Eigen::Vector2d g = (p - field.origin()) / field.resolution_m();
+      position_cells.emplace_back(static_cast<int>(std::floor(g.x())),
+                                  static_cast<int>(std::floor(g.y())));
+    }
+    block.end = positions.size();
+    blocks.push_back(std::move(block));
+  }
+  if (positions.empty()) return {};
 
   std::vector<double> headings;
   if (options.window.heading_rad) {
@@ -112,30 +190,10 @@ std::vector<Candidate> GridIcpSearch(
         1, static_cast<int>(std::round(2 * M_PI / options.heading_step_rad)));
     for (int k = 0; k < n; ++k) headings.push_back(2.0 * M_PI * k / n);
   }
-
-  // Stage 1 in the distance field, scores precomputed per cell.
-  const std::shared_ptr<const DistanceField> shared_field =
-      index.Field(options.field_resolution_m, options.blur_m);
-  const DistanceField& field = *shared_field;
-  std::vector<float> cell_score(static_cast<size_t>(field.width()) *
-                                field.height());
-  for (int iy = 0; iy < field.height(); ++iy) {
-    for (int ix = 0; ix < field.width(); ++ix) {
-      const double d = field.Cell(ix, iy) / options.blur_m;
-      cell_score[static_cast<size_t>(iy) * field.width() + ix] =
-          static_cast<float>(std::max(0.0, 1.0 - d * d));
-    }
-  }
   const std::vector<Eigen::Vector2d> beams =
       Subsample(points_sensor, options.score_beams);
-  // Each position as an integer cell of the field; a beam then only adds its
-  // rotated, discretised offset (Cartographer's DiscretizeScans).
-  std::vector<Eigen::Vector2i> position_cells;
-  for (const Eigen::Vector2d& p : positions) {
-    const Eigen::Vector2d g = (p - field.origin()) / field.resolution_m();
-    position_cells.emplace_back(static_cast<int>(std::floor(g.x())),
-                                static_cast<int>(std::floor(g.y())));
-  }
+  // Every block's field has the same cells.
+  const double resolution = options.field_resolution_m;
 
   const int keep = options.icp_starts;
   std::vector<std::vector<GridPose>> best_per_heading(headings.size());
@@ -144,7 +202,7 @@ std::vector<Candidate> GridIcpSearch(
         const Eigen::Matrix2d rotation = Pose2(0, 0, headings[h]).rotation();
         std::vector<Eigen::Vector2i> offsets;
         for (const Eigen::Vector2d& v : beams) {
-          const Eigen::Vector2d r = rotation * v / field.resolution_m();
+          const Eigen::Vector2d r = rotation * v / resolution;
           // Offsets from the position's cell; the half cell is where in its
           // cell a position sits on average.
           offsets.emplace_back(static_cast<int>(std::floor(r.x() + 0.5)),
@@ -152,16 +210,21 @@ std::vector<Candidate> GridIcpSearch(
         }
         std::vector<GridPose> scored;
         scored.reserve(positions.size());
-        for (size_t p = 0; p < positions.size(); ++p) {
-          float sum = 0.0f;
-          for (const Eigen::Vector2i& o : offsets) {
-            const int x = position_cells[p].x() + o.x(),
-                      y = position_cells[p].y() + o.y();
-            if (x >= 0 && y >= 0 && x < field.width() && y < field.height()) {
-              sum += cell_score[static_cast<size_t>(y) * field.width() + x];
+        for (const Block& block : blocks) {
+          const DistanceField& field = *block.field;
+          for (size_t p = block.begin; p < block.end; ++p) {
+            float sum = 0.0f;
+            for (const Eigen::Vector2i& o : offsets) {
+              const int x = position_cells[p].x() + o.x(),
+                        y = position_cells[p].y() + o.y();
+              if (x >= 0 && y >= 0 && x < field.width() &&
+                  y < field.height()) {
+                sum += block.cell_score[static_cast<size_t>(y) * field.width() +
+                                        x];
+              }
             }
+            scored.push_back({sum, static_cast<int>(p), h});
           }
-          scored.push_back({sum, static_cast<int>(p), h});
         }
         const size_t n = std::min<size_t>(keep, scored.size());
         std::partial_sort(

@@ -61,6 +61,21 @@ bool InsideWalls(const MapIndex& index, const Eigen::Vector2d& point);
 std::vector<Eigen::Vector2d> GridStartPositions(const MapIndex& index,
                                                 double spacing_m,
                                                 const SearchWindow& window);
+// The same within 'box' instead of the map's bounds.
+std::vector<Eigen::Vector2d> GridStartPositions(const MapIndex& index,
+                                                double spacing_m,
+                                                const SearchWindow& window,
+                                                const Bounds& box);
+
+// The boxes a search scans for positions of a sensor whose beams reach at
+// most 'reach_m': MapIndex::SearchRegions, cut to the window's square when
+// it has a centre. Each box's rasters span it grown by 'reach_m' only.
+std::vector<Bounds> SearchBoxes(const MapIndex& index, double reach_m,
+                                const SearchWindow& window);
+
+// The farthest beam of 'points_sensor' (at least a centimetre): how far
+// from its position a search's rasters are read.
+double BeamReach(const std::vector<Eigen::Vector2d>& points_sensor);
 
 // Scenario D by brute force (paper §6, Figure 10), made fast: every grid
 // pose scored in a distance field (stage 1), then ICP on every beam from

@@ -48,6 +48,26 @@ constexpr size_t kMaxYamlBytes = 4u << 20;
 // drawing is mostly annotation, to purge or leave on layers not exported.
 constexpr size_t kMaxDxfGroups = 2000000;
 
+// The most points a map index samples its walls to (points_per_metre times
+// their length): 5 million, about 300 MB with the kd-tree over them (60
+// bytes a point), 100 km of walls at the paper's 50 per metre. More is a
+// unit mistake (a drawing in millimetres, a circle of 900 km) or a density
+// no sensor's noise can use.
+constexpr double kMaxSampledPoints = 5e6;
+
+// The densest sampling a map index accepts: 1000 points per metre, a point
+// a millimetre, ten times finer than the best LRF's noise.
+constexpr double kMaxPointsPerMetre = 1000.0;
+
+// The most memory one raster a search derives from the map may take (a
+// distance field, a score grid, a pyramid of them counted together): 512
+// MiB, 134 million floats, a 2.9 km square at 0.25 m for one field (the
+// branch and bound's pyramid of up to 11 levels: an 880 m square). Rasters
+// span only where the sensor can be and what its beams reach, so a bigger
+// one is a map in the wrong unit (millimetres as metres, a ROS map of 100 m
+// cells) rather than a site.
+constexpr double kMaxRasterBytes = 512.0 * (1 << 20);
+
 }  // namespace internal
 }  // namespace lrfcal
 
