@@ -3,6 +3,7 @@
 #include <glog/logging.h>
 
 #include <algorithm>
+#include <unordered_map>
 #include <cmath>
 #include <limits>
 #include <tuple>
@@ -573,11 +574,56 @@ std::vector<Vertex> MapVertices(const Map& map, double min_angle_rad) {
   // T-junctions: a wall ending on the inside of another makes a corner on
   // each side of it (an interior wall meeting an outline wall drawn as one
   // segment). Without them half the corners of a building are missing.
+  // Walls are bucketed in cells (sparse: memory follows the walls), so that
+  // each end meets only the walls near it: over every wall, a million walls
+  // took hours. A wall passing within the tolerance of an end has a point
+  // listed in the end's cell or a neighbour (cells at least twice the
+  // tolerance, listed points at most half a cell apart).
+  const Bounds bounds = map.bounds();
+  const double area = (bounds.max.x() - bounds.min.x() + 1.0) *
+                      (bounds.max.y() - bounds.min.y() + 1.0);
+  const double cell = std::max(
+      2.0 * kMapVertexToleranceM,
+      std::sqrt(area / std::max<size_t>(1, walls.size())));
+  auto cell_key = [&](const Eigen::Vector2d& p) {
+    const int64_t x =
+        static_cast<int64_t>(std::floor((p.x() - bounds.min.x()) / cell));
+    const int64_t y =
+        static_cast<int64_t>(std::floor((p.y() - bounds.min.y()) / cell));
+    return std::make_pair(x, y);
+  };
+  auto pack = [](int64_t x, int64_t y) { return (x << 32) ^ (y & 0xffffffff); };
+  std::unordered_map<int64_t, std::vector<int>> walls_in;
+  for (size_t j = 0; j < walls.size(); ++j) {
+    const int steps =
+        static_cast<int>(std::ceil(2.0 * walls[j].Length() / cell)) + 1;
+    for (int k = 0; k <= steps; ++k) {
+      const auto c = cell_key(walls[j].a + (walls[j].b - walls[j].a) *
+                                               (static_cast<double>(k) / steps));
+      std::vector<int>& list = walls_in[pack(c.first, c.second)];
+      if (list.empty() || list.back() != static_cast<int>(j))
+        list.push_back(static_cast<int>(j));
+    }
+  }
+  std::vector<int> near;
   for (size_t i = 0; i < walls.size(); ++i) {
     for (int end = 0; end < 2; ++end) {
       const Eigen::Vector2d corner = end == 0 ? walls[i].a : walls[i].b;
       const Eigen::Vector2d far = end == 0 ? walls[i].b : walls[i].a;
-      for (size_t j = 0; j < walls.size(); ++j) {
+      near.clear();
+      const auto c = cell_key(corner);
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const auto it = walls_in.find(pack(c.first + dx, c.second + dy));
+          if (it != walls_in.end())
+            near.insert(near.end(), it->second.begin(), it->second.end());
+        }
+      }
+      // In wall order, as the scan over every wall had them.
+      std::sort(near.begin(), near.end());
+      near.erase(std::unique(near.begin(), near.end()), near.end());
+      for (const int near_wall : near) {
+        const size_t j = static_cast<size_t>(near_wall);
         if (j == i) continue;
         const SegmentPoint on = ClosestPointOnSegment(walls[j], corner);
         const double length = walls[j].Length();
