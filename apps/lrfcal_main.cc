@@ -84,7 +84,8 @@ DEFINE_string(correspondence, "segment",
               "calibrate: match beams to the exact wall ('segment') or to the "
               "nearest sampled map point ('sampled_point', the paper).");
 DEFINE_double(points_per_metre, 50.0,
-              "calibrate: density of the sampled map points (the paper: 50).");
+              "calibrate: density of the sampled map points (the paper: 50; "
+              "at most 1000).");
 DEFINE_string(
     method, "auto",
     "calibrate: initialiser: auto (by the guess: icp, sweep, voting or "

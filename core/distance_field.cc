@@ -27,8 +27,7 @@ Bounds DistanceField::Extent(const Map& map, double resolution_m,
   Bounds b{box.min.cwiseMax(all.min), box.max.cwiseMin(all.max)};
   b.max = b.max.cwiseMax(b.min);
   // On the whole map's lattice: cell k's corner at all.min + k resolution.
-  const Eigen::Vector2d lo =
-      ((b.min - all.min) / resolution_m).array().floor();
+  const Eigen::Vector2d lo = ((b.min - all.min) / resolution_m).array().floor();
   const Eigen::Vector2d hi = ((b.max - all.min) / resolution_m).array().ceil();
   return {all.min + resolution_m * lo, all.min + resolution_m * hi};
 }
@@ -41,8 +40,8 @@ DistanceField::DistanceField(const Map& map, double resolution_m,
   CHECK_GT(truncation_m, 0.0);
   const Bounds b = Extent(map, resolution_m, truncation_m, box);
   origin_ = b.min;
-  width_ = static_cast<int>(std::lround((b.max.x() - b.min.x()) / resolution_m)) +
-           1;
+  width_ =
+      static_cast<int>(std::lround((b.max.x() - b.min.x()) / resolution_m)) + 1;
   height_ =
       static_cast<int>(std::lround((b.max.y() - b.min.y()) / resolution_m)) + 1;
   // One cell past the box's snapped corner, as the whole map's raster has.
@@ -55,8 +54,8 @@ DistanceField::DistanceField(const Map& map, double resolution_m,
         s.a.cwiseMin(s.b) - Eigen::Vector2d::Constant(truncation_m);
     const Eigen::Vector2d hi =
         s.a.cwiseMax(s.b) + Eigen::Vector2d::Constant(truncation_m);
-    if ((lo.array() > (origin_.array() + resolution_m * Eigen::Array2d(
-                                               width_, height_)))
+    if ((lo.array() >
+         (origin_.array() + resolution_m * Eigen::Array2d(width_, height_)))
             .any() ||
         (hi.array() < origin_.array()).any()) {
       continue;

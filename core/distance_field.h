@@ -26,8 +26,8 @@ class DistanceField {
                 const Bounds& box);
   // What that raster covers: 'box' within the map's bounds plus
   // 'truncation_m', snapped outward to the cells.
-  static Bounds Extent(const Map& map, double resolution_m,
-                       double truncation_m, const Bounds& box);
+  static Bounds Extent(const Map& map, double resolution_m, double truncation_m,
+                       const Bounds& box);
 
   double resolution_m() const { return resolution_m_; }
   double truncation_m() const { return truncation_m_; }

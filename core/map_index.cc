@@ -65,8 +65,8 @@ MapIndex::MapIndex(const Map& map, const MapIndexOptions& options)
   // points.
   double points = 0.0;
   for (const Segment& s : map.segments()) {
-    points += std::max(1.0, std::ceil(s.Length() * options.points_per_metre)) +
-              1.0;
+    points +=
+        std::max(1.0, std::ceil(s.Length() * options.points_per_metre)) + 1.0;
   }
   if (points > internal::kMaxSampledPoints) {
     char text[400];
@@ -157,12 +157,13 @@ void MapIndex::CheckRaster(const Bounds& box, double resolution_m,
       text, sizeof(text),
       "the %s over %.3g m x %.3g m (where the sensor can be and what its "
       "beams reach, in a map of %.3g m x %.3g m) at %g m cells is %.3g "
-      "cells, %.0f MiB, over the %.0f MiB a raster may take: is the map in "
-      "the wrong unit (millimetres as metres, a ROS map's resolution)? Give "
-      "a guess (--x, --y) to search near it only",
+      "cells, %.0f MiB, over the %.0f MiB a raster may take: a map in the "
+      "wrong unit (millimetres as metres, a ROS map's resolution), or a "
+      "site too big to search whole (a guessed x and y narrow the search)",
       what.c_str(), box.max.x() - box.min.x(), box.max.y() - box.min.y(),
       b.max.x() - b.min.x(), b.max.y() - b.min.y(), resolution_m, cells,
-      cells * bytes_per_cell / (1 << 20), internal::kMaxRasterBytes / (1 << 20));
+      cells * bytes_per_cell / (1 << 20),
+      internal::kMaxRasterBytes / (1 << 20));
   throw InputError(map_name_, 0, text);
 }
 
@@ -179,7 +180,9 @@ std::shared_ptr<const std::vector<Bounds>> MapIndex::SearchRegions(
     // that memory follows the walls, not the extent.
     const double cell = 2.0 * reach_m;
     const Eigen::Vector2d origin = map_.bounds().min;
-    auto key_of = [](int64_t x, int64_t y) { return (x << 32) ^ (y & 0xffffffff); };
+    auto key_of = [](int64_t x, int64_t y) {
+      return (x << 32) ^ (y & 0xffffffff);
+    };
     std::unordered_map<int64_t, int> group_of;  // occupied cell -> group
     std::vector<std::pair<int64_t, int64_t>> cells;
     const auto& segments = map_.segments();
@@ -188,11 +191,11 @@ std::shared_ptr<const std::vector<Bounds>> MapIndex::SearchRegions(
       const int steps =
           static_cast<int>(std::ceil(2.0 * segments[s].Length() / cell)) + 1;
       for (int k = 0; k <= steps; ++k) {
-        const Eigen::Vector2d p =
-            (segments[s].a + (segments[s].b - segments[s].a) *
-                                 (static_cast<double>(k) / steps) -
-             origin) /
-            cell;
+        const Eigen::Vector2d p = (segments[s].a +
+                                   (segments[s].b - segments[s].a) *
+                                       (static_cast<double>(k) / steps) -
+                                   origin) /
+                                  cell;
         const int64_t x = static_cast<int64_t>(std::floor(p.x()));
         const int64_t y = static_cast<int64_t>(std::floor(p.y()));
         const auto inserted =
@@ -447,7 +450,8 @@ ClosestPoint MapIndex::NearestOnSegments(const Eigen::Vector2d& query) const {
 ClosestPoint MapIndex::NearestBeyondRings(const Eigen::Vector2d& query) const {
   // As many walls as the rings' cells cost about what the kd-tree does.
   constexpr size_t kBruteForceWalls = 256;
-  if (map_.segments().size() <= kBruteForceWalls) return map_.FindClosest(query);
+  if (map_.segments().size() <= kBruteForceWalls)
+    return map_.FindClosest(query);
   return NearestByKdTree(query);
 }
 

@@ -3,10 +3,10 @@
 #include <glog/logging.h>
 
 #include <algorithm>
-#include <unordered_map>
 #include <cmath>
 #include <limits>
 #include <tuple>
+#include <unordered_map>
 #include <utility>
 
 #include "core/internal/statistics.h"
@@ -582,9 +582,9 @@ std::vector<Vertex> MapVertices(const Map& map, double min_angle_rad) {
   const Bounds bounds = map.bounds();
   const double area = (bounds.max.x() - bounds.min.x() + 1.0) *
                       (bounds.max.y() - bounds.min.y() + 1.0);
-  const double cell = std::max(
-      2.0 * kMapVertexToleranceM,
-      std::sqrt(area / std::max<size_t>(1, walls.size())));
+  const double cell =
+      std::max(2.0 * kMapVertexToleranceM,
+               std::sqrt(area / std::max<size_t>(1, walls.size())));
   auto cell_key = [&](const Eigen::Vector2d& p) {
     const int64_t x =
         static_cast<int64_t>(std::floor((p.x() - bounds.min.x()) / cell));
@@ -598,8 +598,9 @@ std::vector<Vertex> MapVertices(const Map& map, double min_angle_rad) {
     const int steps =
         static_cast<int>(std::ceil(2.0 * walls[j].Length() / cell)) + 1;
     for (int k = 0; k <= steps; ++k) {
-      const auto c = cell_key(walls[j].a + (walls[j].b - walls[j].a) *
-                                               (static_cast<double>(k) / steps));
+      const auto c =
+          cell_key(walls[j].a + (walls[j].b - walls[j].a) *
+                                    (static_cast<double>(k) / steps));
       std::vector<int>& list = walls_in[pack(c.first, c.second)];
       if (list.empty() || list.back() != static_cast<int>(j))
         list.push_back(static_cast<int>(j));

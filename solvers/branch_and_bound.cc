@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <functional>
 #include <memory>
@@ -76,8 +77,8 @@ class ScoreGrids {
     const Eigen::Vector2d cells = (b.max - b.min) / resolution;
     const int depth = Depth(static_cast<int>(std::min(cells.x() + 1, 1e9)),
                             static_cast<int>(std::min(cells.y() + 1, 1e9)));
-    const Eigen::Vector2d pad = Eigen::Vector2d::Constant(
-        resolution * ((1 << depth) - 1));
+    const Eigen::Vector2d pad =
+        Eigen::Vector2d::Constant(resolution * ((1 << depth) - 1));
     index.CheckRaster({b.min, b.max + pad}, resolution,
                       sizeof(float) * (depth + 2),
                       "branch and bound's score pyramid");
@@ -128,8 +129,8 @@ std::shared_ptr<const ScoreGrids> Grids(const MapIndex& index,
   char key[200];
   std::snprintf(key, sizeof(key),
                 "bnb::ScoreGrids %.17g %.17g box %.17g %.17g %.17g %.17g",
-                resolution, options.blur_cells, raster.min.x(),
-                raster.min.y(), raster.max.x(), raster.max.y());
+                resolution, options.blur_cells, raster.min.x(), raster.min.y(),
+                raster.max.x(), raster.max.y());
   return index.Cached<ScoreGrids>(key, [&] {
     return std::make_shared<const ScoreGrids>(index, resolution,
                                               options.blur_cells, raster);
@@ -195,8 +196,7 @@ SearchSetup Setup(const std::vector<Eigen::Vector2d>& points,
   for (const Eigen::Vector2d& p : setup.beams)
     farthest = std::max(farthest, p.norm());
   // A heading step that moves the farthest searched beam by one cell.
-  const double step =
-      setup.resolution / std::max(farthest, setup.resolution);
+  const double step = setup.resolution / std::max(farthest, setup.resolution);
   if (options.window.heading_rad) {
     const int half =
         static_cast<int>(std::ceil(options.window.heading_window_rad / step));
@@ -217,8 +217,7 @@ SearchSetup Setup(const std::vector<Eigen::Vector2d>& points,
   for (const Bounds& box : SearchBoxes(index, reach, where)) {
     const Eigen::Vector2d grow = Eigen::Vector2d::Constant(reach + blur);
     const Bounds raster{box.min - grow, box.max + grow};
-    ScoreGrids::CheckSize(index, setup.resolution, options.blur_cells,
-                          raster);
+    ScoreGrids::CheckSize(index, setup.resolution, options.blur_cells, raster);
     RegionSetup region;
     char key[200];
     std::snprintf(key, sizeof(key), "bnb::InsideMask %.17g %.17g %.17g %.17g",
@@ -289,6 +288,7 @@ bool BranchAndBoundOptions::IsValid(std::string* error) const {
   if (max_candidates < 1) return fail("max_candidates must be >= 1");
   if (!(truncation_m > 0.0)) return fail("truncation_m must be positive");
   if (num_threads < 0) return fail("num_threads must be >= 0");
+  if (max_nodes < 1) return fail("max_nodes must be >= 1");
   return icp.IsValid(error);
 }
 
@@ -342,8 +342,12 @@ std::vector<GridPeak> BranchAndBoundPeaks(
     int region, heading, level, x, y;
     float bound;
   };
+  // Bounds evaluated: past the budget the search stops, its peaks the best
+  // of what it visited (best bound first, so the likeliest places).
+  int64_t nodes = 0;
+  bool stopped = false;
   std::function<void(const Node&)> search = [&](const Node& node) {
-    if (node.bound <= threshold()) return;
+    if (node.bound <= threshold() || stopped) return;
     const RegionSetup& region = setup.regions[node.region];
     const ScoreGrids& grids = *region.grids;
     if (node.level == 0) {
@@ -366,6 +370,10 @@ std::vector<GridPeak> BranchAndBoundPeaks(
         if (x >= region.x1 || y >= region.y1 || x + half <= region.x0 ||
             y + half <= region.y0) {
           continue;
+        }
+        if (++nodes > options.max_nodes) {
+          stopped = true;
+          return;
         }
         children.push_back(
             {node.region, node.heading, node.level - 1, x, y,
@@ -400,6 +408,13 @@ std::vector<GridPeak> BranchAndBoundPeaks(
              (a.heading == b.heading && a.region < b.region)));
   });
   for (const Node& root : roots) search(root);
+  if (stopped) {
+    LOG(WARNING) << "branch and bound stopped after " << options.max_nodes
+                 << " squares (BranchAndBoundOptions::max_nodes): the map's "
+                    "clutter left its bound nothing to prune; its peaks are "
+                    "the best of the squares it visited";
+  }
+  VLOG(1) << "branch and bound: " << nodes << " squares";
   // Peaks kept before the best was found may lie below the final margin.
   while (!peaks.empty() && peaks.back().score < threshold()) peaks.pop_back();
   return peaks;

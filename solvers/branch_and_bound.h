@@ -2,6 +2,7 @@
 #define LRFCAL_SOLVERS_BRANCH_AND_BOUND_H_
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,13 @@ struct BranchAndBoundOptions {
   double truncation_m = 0.25;  // score cap of the ICP'd candidates
   int num_threads = 0;         // for the ICP; the search itself is serial
   SearchWindow window;         // a partial guess restricts the search
+  // The most squares whose bound is evaluated (a few hundred ns each) before
+  // the search stops with the peaks it has: on a map of clutter (a million
+  // walls of a centimetre) the bound prunes nothing and the search would
+  // visit every pose of the grid. 5 million: 8.5 times the 584,000 of a
+  // global search on the ITER basement, 72 times the asymmetric hall's
+  // 69,000.
+  int64_t max_nodes = 5000000;
 
   bool IsValid(std::string* error) const;
 };

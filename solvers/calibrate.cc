@@ -720,7 +720,20 @@ CalibrationResult Calibrate(const MapIndex& index, const Scans& scans,
 
   std::string far;
   for (size_t i = 0; i < chain.size(); ++i) {
-    const std::vector<Candidate> proposed = dispatcher.Propose(chain[i]);
+    std::vector<Candidate> proposed;
+    try {
+      proposed = dispatcher.Propose(chain[i]);
+    } catch (const InputError& e) {
+      // With a guessed position, a fallback too big to run (a raster over
+      // MapIndex::CheckRaster's cap: the global search of a huge site)
+      // leaves the guessed searches' answer, assessed as any other. Without
+      // one the global search is the scenario's answer, and its error the
+      // calibration's.
+      if (i == 0 || !(guess.x && guess.y)) throw;
+      result.notes.push_back(std::string(MethodName(chain[i].method)) +
+                             " skipped: " + e.problem());
+      break;
+    }
     if (!proposed.empty()) dispatcher.Refine(proposed);
     if (i + 1 == chain.size()) break;
     const std::vector<RefinedCandidate> ranked =

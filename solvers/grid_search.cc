@@ -145,11 +145,11 @@ std::vector<Candidate> GridIcpSearch(
     const Bounds raster{box.min - grow, box.max + grow};
     // Before a position is tried: a box too big to raster is too big to
     // scan (four positions a cell at the defaults).
-    index.CheckRaster(DistanceField::Extent(index.map(),
-                                            options.field_resolution_m,
-                                            options.blur_m, raster),
-                      options.field_resolution_m, 2 * sizeof(float),
-                      "grid search's distance field and scores");
+    index.CheckRaster(
+        DistanceField::Extent(index.map(), options.field_resolution_m,
+                              options.blur_m, raster),
+        options.field_resolution_m, 2 * sizeof(float),
+        "grid search's distance field and scores");
     const std::vector<Eigen::Vector2d> in_box =
         GridStartPositions(index, options.spacing_m, options.window, box);
     if (in_box.empty()) continue;
@@ -157,7 +157,8 @@ std::vector<Candidate> GridIcpSearch(
     block.field =
         index.Field(options.field_resolution_m, options.blur_m, raster);
     const DistanceField& field = *block.field;
-    block.cell_score.resize(static_cast<size_t>(field.width()) * field.height());
+    block.cell_score.resize(static_cast<size_t>(field.width()) *
+                            field.height());
     for (int iy = 0; iy < field.height(); ++iy) {
       for (int ix = 0; ix < field.width(); ++ix) {
         const double d = field.Cell(ix, iy) / options.blur_m;
@@ -217,10 +218,10 @@ std::vector<Candidate> GridIcpSearch(
             for (const Eigen::Vector2i& o : offsets) {
               const int x = position_cells[p].x() + o.x(),
                         y = position_cells[p].y() + o.y();
-              if (x >= 0 && y >= 0 && x < field.width() &&
-                  y < field.height()) {
-                sum += block.cell_score[static_cast<size_t>(y) * field.width() +
-                                        x];
+              if (x >= 0 && y >= 0 && x < field.width() && y < field.height()) {
+                sum +=
+                    block
+                        .cell_score[static_cast<size_t>(y) * field.width() + x];
               }
             }
             scored.push_back({sum, static_cast<int>(p), h});

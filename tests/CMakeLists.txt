@@ -102,6 +102,8 @@ lrfcal_add_test(network_resume_test lrfcal_report)
 #   MonteCarloStudy runs;
 # - the default loss against an unmapped box (53 s): the losses
 #   RefinerTest runs on the same box, and the dispatcher's fallbacks.
+# - 160,000 walls of a centimetre and another room's scans (35 s): the
+#   global search's whole grid, which clutter leaves nothing to prune.
 # The label is set once gtest_discover_tests has defined the tests: an
 # include file ctest reads after theirs. ctest ignores a name there that
 # matches no test, so heavy_labels_test checks that every name labels one.
@@ -111,7 +113,8 @@ set(LRFCAL_HEAVY_TESTS
   Maps/ShippedMapTest.GuessesOffByPaperMagnitudesConvergeOrSayTheyDidNot/asymmetric
   Maps/ShippedMapTest.GuessesOffByPaperMagnitudesConvergeOrSayTheyDidNot/iter_basement
   Uncertainty.ReportedStdMatchesMonteCarloAndTheBound
-  Calibrate.DefaultLossIgnoresAThirdOfTheBeamsOnAnUnmappedBox)
+  Calibrate.DefaultLossIgnoresAThirdOfTheBeamsOnAnUnmappedBox
+  BoundsCli.ManyTinyWallsWithAnotherRoomsScansFinish)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/heavy_labels.cmake
   "set_tests_properties(${LRFCAL_HEAVY_TESTS} PROPERTIES LABELS heavy)\n")
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
@@ -122,3 +125,6 @@ add_test(NAME heavy_labels_test
   WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
 set_tests_properties(heavy_labels_test PROPERTIES
   PASS_REGULAR_EXPRESSION "Total Tests: ${LRFCAL_NUM_HEAVY_TESTS}\n")
+lrfcal_add_test(bounds_reliability_test lrfcal_core)
+target_compile_definitions(bounds_reliability_test PRIVATE LRFCAL_BINARY="$<TARGET_FILE:lrfcal>")
+add_dependencies(bounds_reliability_test lrfcal)
