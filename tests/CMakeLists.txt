@@ -44,6 +44,9 @@ target_compile_definitions(map_points_test PRIVATE LRFCAL_SOURCE_DIR="${PROJECT_
 lrfcal_add_test(lrfcal_cli_test nlohmann_json::nlohmann_json)
 target_compile_definitions(lrfcal_cli_test PRIVATE LRFCAL_BINARY="$<TARGET_FILE:lrfcal>")
 add_dependencies(lrfcal_cli_test lrfcal)
+lrfcal_add_test(bounds_reliability_test lrfcal_core)
+target_compile_definitions(bounds_reliability_test PRIVATE LRFCAL_BINARY="$<TARGET_FILE:lrfcal>")
+add_dependencies(bounds_reliability_test lrfcal)
 lrfcal_add_test(voting_test lrfcal_solvers)
 target_compile_definitions(voting_test PRIVATE LRFCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 lrfcal_add_test(parallel_test lrfcal_solvers)
@@ -125,6 +128,3 @@ add_test(NAME heavy_labels_test
   WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
 set_tests_properties(heavy_labels_test PROPERTIES
   PASS_REGULAR_EXPRESSION "Total Tests: ${LRFCAL_NUM_HEAVY_TESTS}\n")
-lrfcal_add_test(bounds_reliability_test lrfcal_core)
-target_compile_definitions(bounds_reliability_test PRIVATE LRFCAL_BINARY="$<TARGET_FILE:lrfcal>")
-add_dependencies(bounds_reliability_test lrfcal)
