@@ -88,7 +88,8 @@ DEFINE_string(correspondence, "segment",
               "calibrate: match beams to the exact wall ('segment') or to the "
               "nearest sampled map point ('sampled_point', the paper).");
 DEFINE_double(points_per_metre, 50.0,
-              "calibrate: density of the sampled map points (the paper: 50).");
+              "calibrate: density of the sampled map points (the paper: 50; "
+              "at most 1000).");
 DEFINE_string(
     method, "auto",
     "calibrate: initialiser: auto (by the guess: icp, sweep, voting or "
@@ -360,6 +361,7 @@ int RunCalibrate() {
   }
   options.mirrored = FLAGS_mirrored;
   options.map_index.points_per_metre = FLAGS_points_per_metre;
+  options.map_index.map_name = context.map_path;
   std::string error;
   if (!options.IsValid(&error)) FlagError("points_per_metre", error);
   std::vector<InputFile> inputs = {{"map file", context.map_path},
@@ -563,6 +565,7 @@ int RunNetwork() {
   }
   interrupt_requested = false;
   options.cancelled = [] { return interrupt_requested.load(); };
+  options.calibration.map_index.map_name = config.map_path;
   const MapIndex index(map, options.calibration.map_index);
   NetworkResult result;
   {

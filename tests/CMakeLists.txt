@@ -53,6 +53,9 @@ add_dependencies(lrfcal_cli_test lrfcal)
 lrfcal_add_test(io_cli_reliability_test)
 target_compile_definitions(io_cli_reliability_test PRIVATE LRFCAL_BINARY="$<TARGET_FILE:lrfcal>")
 add_dependencies(io_cli_reliability_test lrfcal)
+lrfcal_add_test(bounds_reliability_test lrfcal_core)
+target_compile_definitions(bounds_reliability_test PRIVATE LRFCAL_BINARY="$<TARGET_FILE:lrfcal>")
+add_dependencies(bounds_reliability_test lrfcal)
 lrfcal_add_test(voting_test lrfcal_solvers)
 target_compile_definitions(voting_test PRIVATE LRFCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 lrfcal_add_test(parallel_test lrfcal_solvers)
@@ -121,6 +124,11 @@ add_dependencies(network_reliability_test lrfcal)
 #   MonteCarloStudy runs;
 # - the default loss against an unmapped box (53 s): the losses
 #   RefinerTest runs on the same box, and the dispatcher's fallbacks.
+# - 160,000 walls of a centimetre and another room's scans (35 s): the
+#   global search's whole grid, which clutter leaves nothing to prune.
+# - scans of another building on each shipped map (about 15 s in Release):
+#   every fallback and the mirrored check, which the upside-down sensor and
+#   the dispatcher tests run.
 # The label is set once gtest_discover_tests has defined the tests: an
 # include file ctest reads after theirs. ctest ignores a name there that
 # matches no test, so heavy_labels_test checks that every name labels one.
@@ -130,7 +138,9 @@ set(LRFCAL_HEAVY_TESTS
   Maps/ShippedMapTest.GuessesOffByPaperMagnitudesConvergeOrSayTheyDidNot/asymmetric
   Maps/ShippedMapTest.GuessesOffByPaperMagnitudesConvergeOrSayTheyDidNot/iter_basement
   Uncertainty.ReportedStdMatchesMonteCarloAndTheBound
-  Calibrate.DefaultLossIgnoresAThirdOfTheBeamsOnAnUnmappedBox)
+  Calibrate.DefaultLossIgnoresAThirdOfTheBeamsOnAnUnmappedBox
+  BoundsCli.ManyTinyWallsWithAnotherRoomsScansFinish
+  Calibrate.ScansOfAnotherBuildingAreNeverUsable)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/heavy_labels.cmake
   "set_tests_properties(${LRFCAL_HEAVY_TESTS} PROPERTIES LABELS heavy)\n")
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
