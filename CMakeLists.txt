@@ -53,6 +53,11 @@ find_package(PCL REQUIRED COMPONENTS common kdtree)
 find_package(nlohmann_json 3 REQUIRED)
 # Sensor model files and ROS map_server maps are YAML.
 find_package(yaml-cpp REQUIRED)
+# ROS map images in PNG: libpng gives the samples exactly (16 bits, alpha
+# unpremultiplied); cairo's PNG reader, though linked for the plots, gives
+# premultiplied 8-bit ARGB, losing a transparent pixel's colour and 16-bit
+# precision, both of which map_server's threshold reads.
+find_package(PNG REQUIRED)
 find_package(Threads REQUIRED)
 # Plots (lrfcal calibrate --plot): cairo draws PNG, SVG and PDF alike.
 find_package(PkgConfig REQUIRED)

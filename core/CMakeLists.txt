@@ -27,4 +27,4 @@ target_include_directories(lrfcal_core PUBLIC
 target_include_directories(lrfcal_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(lrfcal_core
   PUBLIC Eigen3::Eigen glog::glog
-  PRIVATE ${PCL_LIBRARIES} yaml-cpp)
+  PRIVATE ${PCL_LIBRARIES} yaml-cpp PNG::PNG)

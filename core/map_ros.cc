@@ -1,12 +1,14 @@
 #include "core/map_ros.h"
 
 #include <glog/logging.h>
+#include <png.h>
 
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <new>
 #include <utility>
 
 #include "core/error.h"
@@ -18,17 +20,63 @@
 namespace lrfcal {
 namespace {
 
+// How map_server turns a pixel into a cell: which cells are walls. nav2's
+// map_io (and ROS1's image_loader for 8-bit images) compute the pixel's
+// shade, the mean of its colour channels each over its maximum (a grey
+// pixel is three equal channels), in trinary mode with the alpha channel
+// averaged in as a fourth; the occupancy is 1 - shade, or the shade with
+// negate. Only the cells map_server marks occupied (100) are walls: free and
+// unknown cells, and scale mode's in-between values, are not.
+struct CellRule {
+  enum class Mode { kTrinary, kScale, kRaw };
+  Mode mode = Mode::kTrinary;
+  bool negate = false;
+  double occupied_thresh = 0.65;
+
+  // 'colour' is 1 (grey) or 3 (red, green, blue) samples, 'alpha' the
+  // opacity (max: opaque), all in [0, max].
+  bool Wall(const uint32_t* colour, int colours, uint32_t alpha, bool has_alpha,
+            uint32_t max) const {
+    double sum = colours == 1 ? 3.0 * colour[0]
+                              : double(colour[0]) + colour[1] + colour[2];
+    double full = 3.0 * max;
+    if (mode == Mode::kTrinary && has_alpha) {
+      sum += alpha;
+      full += max;
+    }
+    if (mode == Mode::kRaw) {
+      // The shade in 0-255 is the cell's occupancy in percent; above 100 it
+      // is unknown (nav2 ignores negate here). A wall when the occupancy is
+      // above occupied_thresh, as a consumer (costmap_2d) reads it.
+      const double value = std::round(sum / full * 255.0);
+      return value <= 100.0 && value / 100.0 > occupied_thresh;
+    }
+    // Scale mode: a pixel not fully opaque is unknown (nav2; ROS1 made it
+    // unknown only between the thresholds, so a transparent black pixel was
+    // a wall, though a transparent pixel's colour means nothing).
+    if (mode == Mode::kScale && has_alpha && alpha != max) return false;
+    // As (255 - mean) / 255 (ROS1): the same rational, so the same double.
+    const double occupancy = negate ? sum / full : (full - sum) / full;
+    return occupancy > occupied_thresh;
+  }
+};
+
 // 10^8 cells (a 10 km square at 1 m, 500 m at 5 cm) is beyond any building
 // map; a header claiming more is corrupt, and must not allocate it.
 constexpr double kMaxCells = 1e8;
+// The widest and tallest image: 100,000 cells (5 km at 5 cm).
+constexpr int kMaxSide = 100000;
 
-// An 8-bit grey image, top row first.
-struct Pgm {
-  int width = 0;
-  int height = 0;
-  int max_value = 0;
-  std::vector<uint8_t> pixels;
-};
+// The image's cells, read into 'grid' (width, height and occupied): rows
+// are appended as the image has them, top first, then put bottom first.
+void FlipRows(OccupancyGrid* grid) {
+  const size_t w = static_cast<size_t>(grid->width);
+  for (int r = 0, s = grid->height - 1; r < s; ++r, --s) {
+    std::swap_ranges(grid->occupied.begin() + r * w,
+                     grid->occupied.begin() + (r + 1) * w,
+                     grid->occupied.begin() + s * w);
+  }
+}
 
 // Reads the text tokens of a PGM header and of a P2 body from the stream,
 // keeping the line for error messages; never more than a token (or a
@@ -101,67 +149,88 @@ class PgmTokens {
   int line_ = 1;
 };
 
-Pgm ReadPgm(const std::string& path) {
-  std::ifstream in;
-  OpenForReading(path, "map image", &in);
-  char magic[2] = {0, 0};
-  in.read(magic, 2);
-  if (!in || magic[0] != 'P' || (magic[1] != '5' && magic[1] != '2')) {
-    throw InputError(path, 1,
-                     "not a PGM image (P5 or P2): convert the map image to "
-                     "8-bit PGM");
-  }
+// A PGM (P5 binary or P2 text, 'format' the magic's digit) after its magic:
+// 8-bit (maximum grey value up to 255) or 16-bit (up to 65535, two bytes a
+// sample, the most significant first, as the format has it). 16-bit grey
+// is read at full precision, as nav2's map_server (GraphicsMagick) reads
+// it: the shade is value / maximum. (ROS1's SDL_image refuses 16-bit PGM,
+// and scales a maximum below 255 to 8 bits by value * 255 / max, in
+// integers: a pixel within 1/255 of a threshold may read differently.)
+void ReadPgmCells(const std::string& path, char format, std::istream& in,
+                  const CellRule& rule, OccupancyGrid* grid) {
   PgmTokens tokens(in, path);
-  Pgm pgm;
-  pgm.width = tokens.Integer("width", 1, 100000);
-  pgm.height = tokens.Integer("height", 1, 100000);
-  if (static_cast<double>(pgm.width) * pgm.height > kMaxCells) {
-    tokens.Fail(std::to_string(pgm.width) + " x " + std::to_string(pgm.height) +
+  const int width = tokens.Integer("width", 1, kMaxSide);
+  const int height = tokens.Integer("height", 1, kMaxSide);
+  if (static_cast<double>(width) * height > kMaxCells) {
+    tokens.Fail(std::to_string(width) + " x " + std::to_string(height) +
                 " cells is more than 1e8");
   }
   const std::string max_token = tokens.Next();
-  double max_value = 0.0;
   if (max_token.empty() ||
       max_token.find_first_not_of("0123456789") != std::string::npos ||
       max_token.size() > 9) {
     tokens.Fail("maximum grey value '" + max_token.substr(0, 20) +
                 "' is not a whole number");
   }
-  max_value = std::stod(max_token);
-  if (max_value > 255) {
+  const long max_value = std::stol(max_token);
+  if (max_value < 1 || max_value > 65535) {
     tokens.Fail("maximum grey value " + max_token +
-                " needs 16 bits; only 8-bit PGM is read");
+                " is outside [1, 65535] (8 or 16 bits)");
   }
-  if (max_value < 1) tokens.Fail("maximum grey value must be 1-255");
-  pgm.max_value = static_cast<int>(max_value);
-  const size_t cells = static_cast<size_t>(pgm.width) * pgm.height;
-  if (magic[1] == '5') {
+  const uint32_t max = static_cast<uint32_t>(max_value);
+  grid->width = width;
+  grid->height = height;
+  const size_t cells = static_cast<size_t>(width) * height;
+  grid->occupied.clear();
+  // Filled a row at a time as the data comes: the header alone (19 bytes
+  // claiming 1e8 cells) must not make the reader allocate what the data
+  // cannot fill.
+  auto add = [&](uint32_t value) {
+    grid->occupied.push_back(rule.Wall(&value, 1, max, false, max) ? 1 : 0);
+  };
+  if (format == '5') {
     // One whitespace byte, as the format has it (so a header ending in CRLF
     // leaves its LF as the first pixel, found below by the byte left
-    // over), then a byte per pixel, read as the data holds them: the header
-    // alone (19 bytes claiming 1e8 cells) must not make the reader allocate
-    // what the data cannot fill.
+    // over), then a sample per pixel.
     const int separator = in.get();
     if (separator == std::char_traits<char>::eof() ||
         !std::isspace(separator)) {
       tokens.Fail("the maximum grey value " + max_token +
                   " must be followed by one whitespace byte (a newline)");
     }
-    constexpr size_t kChunk = 1 << 20;
-    while (pgm.pixels.size() < cells && in) {
-      const size_t have = pgm.pixels.size();
-      const size_t want = std::min(kChunk, cells - have);
-      pgm.pixels.resize(have + want);
-      in.read(reinterpret_cast<char*>(pgm.pixels.data() + have),
-              static_cast<std::streamsize>(want));
-      pgm.pixels.resize(have + static_cast<size_t>(in.gcount()));
-    }
-    if (pgm.pixels.size() < cells) {
-      throw InputError(path, 0,
-                       "image data has " + std::to_string(pgm.pixels.size()) +
-                           " bytes, " + std::to_string(pgm.width) + " x " +
-                           std::to_string(pgm.height) + " needs " +
-                           std::to_string(cells) + ": truncated?");
+    const size_t bytes_per_sample = max > 255 ? 2 : 1;
+    const size_t row_bytes = bytes_per_sample * width;
+    std::vector<unsigned char> row(row_bytes);
+    int first_byte = -1;
+    for (int r = 0; r < height; ++r) {
+      in.read(reinterpret_cast<char*>(row.data()),
+              static_cast<std::streamsize>(row_bytes));
+      const size_t got = static_cast<size_t>(in.gcount());
+      if (r == 0 && got > 0) first_byte = row[0];
+      if (got < row_bytes) {
+        throw InputError(
+            path, 0,
+            "image data has " + std::to_string(r * row_bytes + got) +
+                " bytes, " + std::to_string(width) + " x " +
+                std::to_string(height) + " needs " +
+                std::to_string(cells * bytes_per_sample) +
+                (bytes_per_sample == 2 ? " (2 bytes a pixel)" : "") +
+                ": truncated?");
+      }
+      for (int c = 0; c < width; ++c) {
+        const uint32_t value =
+            bytes_per_sample == 1
+                ? row[c]
+                : (uint32_t{row[2 * c]} << 8) | row[2 * c + 1];
+        if (value > max) {
+          throw InputError(
+              path, 0,
+              "pixel " + std::to_string(static_cast<size_t>(r) * width + c) +
+                  " is " + std::to_string(value) + ", above the maximum " +
+                  std::to_string(max));
+        }
+        add(value);
+      }
     }
     // More bytes than pixels is a size that does not match the data: the
     // image would be read shifted, or another image's first pixels as this
@@ -169,39 +238,201 @@ Pgm ReadPgm(const std::string& path) {
     in.ignore(std::numeric_limits<std::streamsize>::max());
     const std::streamsize extra = in.gcount();
     if (extra > 0) {
-      const bool crlf =
-          separator == '\r' && pgm.pixels[0] == '\n' && extra == 1;
+      const bool crlf = separator == '\r' && first_byte == '\n' &&
+                        extra == static_cast<std::streamsize>(bytes_per_sample);
       throw InputError(
           path, 0,
           std::to_string(extra) + (extra == 1 ? " byte" : " bytes") +
-              " after the " + std::to_string(pgm.width) + " x " +
-              std::to_string(pgm.height) + " pixels: " +
+              " after the " + std::to_string(width) + " x " +
+              std::to_string(height) + " pixels: " +
               (crlf ? "the header ends in CRLF, and a PGM has one "
                       "whitespace byte after the maximum grey value, so its "
                       "LF would be the first pixel: save the image with LF "
                       "line ends"
                     : "wrong width or height, or more than one image?"));
     }
+  } else {
     for (size_t i = 0; i < cells; ++i) {
-      if (pgm.pixels[i] > pgm.max_value) {
-        throw InputError(path, 0,
-                         "pixel " + std::to_string(i) + " is " +
-                             std::to_string(pgm.pixels[i]) +
-                             ", above the maximum " +
-                             std::to_string(pgm.max_value));
+      add(static_cast<uint32_t>(tokens.Integer("pixel " + std::to_string(i), 0,
+                                               static_cast<int>(max))));
+    }
+    if (!tokens.Next().empty()) {
+      tokens.Fail("more pixels than " + std::to_string(width) + " x " +
+                  std::to_string(height));
+    }
+  }
+  FlipRows(grid);
+}
+
+// A PNG read with libpng, whose errors come back by longjmp: the state the
+// callbacks and the decoder share lives here, outside the frame that calls
+// setjmp, so that no object with a destructor is skipped or left
+// indeterminate by the jump.
+struct PngDecoder {
+  std::istream* in = nullptr;
+  png_structp png = nullptr;
+  png_infop info = nullptr;
+  std::vector<png_byte> row;
+  std::string problem;  // why decoding stopped
+  std::string warning;  // libpng's last warning
+
+  ~PngDecoder() {
+    if (png != nullptr) png_destroy_read_struct(&png, &info, nullptr);
+  }
+};
+
+void PngFail(png_structp png, png_const_charp message) {
+  PngDecoder* d = static_cast<PngDecoder*>(png_get_error_ptr(png));
+  d->problem = message;
+  // libpng says what is wrong in the warning before a general error
+  // ("Image width exceeds user limit in IHDR", then "Invalid IHDR data").
+  if (!d->warning.empty()) d->problem += " (" + d->warning + ")";
+  png_longjmp(png, 1);
+}
+
+// libpng's warnings (an ancillary chunk's bad CRC, a known-incorrect sRGB
+// profile) say nothing of the pixels, which errors would; the last is kept
+// for the error that may follow.
+void PngWarn(png_structp png, png_const_charp message) {
+  static_cast<PngDecoder*>(png_get_error_ptr(png))->warning = message;
+}
+
+void PngRead(png_structp png, png_bytep data, size_t length) {
+  std::istream* in = static_cast<PngDecoder*>(png_get_io_ptr(png))->in;
+  in->read(reinterpret_cast<char*>(data), static_cast<std::streamsize>(length));
+  if (static_cast<size_t>(in->gcount()) != length) {
+    png_error(png, "the file ends inside the image: truncated?");
+  }
+}
+
+// Decodes the PNG 'd->in' holds into 'grid'; false with d->problem set when
+// it cannot. Any PNG: grey, grey and alpha, RGB, RGBA or palette (whose
+// colours are read, as nav2 reads them; ROS1's SDL_image gave the palette
+// index as grey), 1 to 16 bits a sample, a tRNS chunk as alpha, interlaced
+// or not. 16-bit samples keep their precision (shade = value / 65535), as
+// nav2 reads them.
+bool DecodePng(PngDecoder* d, const CellRule& rule, OccupancyGrid* grid) {
+  d->png = png_create_read_struct(PNG_LIBPNG_VER_STRING, d, PngFail, PngWarn);
+  if (d->png == nullptr) throw std::bad_alloc();
+  d->info = png_create_info_struct(d->png);
+  if (d->info == nullptr) throw std::bad_alloc();
+  if (setjmp(png_jmpbuf(d->png))) return false;
+  png_structp png = d->png;
+  png_infop info = d->info;
+  png_set_user_limits(png, kMaxSide, kMaxSide);
+  png_set_read_fn(png, d, PngRead);
+  png_read_info(png, info);
+  const png_uint_32 width = png_get_image_width(png, info);
+  const png_uint_32 height = png_get_image_height(png, info);
+  if (static_cast<double>(width) * height > kMaxCells) {
+    d->problem = std::to_string(width) + " x " + std::to_string(height) +
+                 " cells is more than 1e8";
+    return false;
+  }
+  const int colour_type = png_get_color_type(png, info);
+  if (colour_type == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(png);
+  if (colour_type == PNG_COLOR_TYPE_GRAY && png_get_bit_depth(png, info) < 8) {
+    png_set_expand_gray_1_2_4_to_8(png);
+  }
+  if (png_get_valid(png, info, PNG_INFO_tRNS)) png_set_tRNS_to_alpha(png);
+  // No png_set_interlace_handling: an interlaced image's passes come as
+  // rows of their own, each pixel put where Adam7 has it, so that no more
+  // than a row of samples is held.
+  const bool interlaced =
+      png_get_interlace_type(png, info) != PNG_INTERLACE_NONE;
+  png_read_update_info(png, info);
+  const int channels = png_get_channels(png, info);
+  const bool wide = png_get_bit_depth(png, info) == 16;
+  const bool has_alpha = channels == 2 || channels == 4;
+  const int colours = channels <= 2 ? 1 : 3;
+  const uint32_t max = wide ? 65535 : 255;
+  d->row.resize(png_get_rowbytes(png, info));
+  grid->width = static_cast<int>(width);
+  grid->height = static_cast<int>(height);
+  auto wall = [&](png_uint_32 x) {
+    uint32_t s[4];
+    for (int k = 0; k < channels; ++k) {
+      const size_t i = static_cast<size_t>(x) * channels + k;
+      s[k] =
+          wide ? (uint32_t{d->row[2 * i]} << 8) | d->row[2 * i + 1] : d->row[i];
+    }
+    return rule.Wall(s, colours, has_alpha ? s[channels - 1] : max, has_alpha,
+                     max)
+               ? 1
+               : 0;
+  };
+  grid->occupied.clear();
+  if (!interlaced) {
+    // A row at a time, as the data comes: a short file fails before the
+    // grid its header claims is allocated.
+    for (png_uint_32 y = 0; y < height; ++y) {
+      png_read_row(png, d->row.data(), nullptr);
+      for (png_uint_32 x = 0; x < width; ++x) {
+        grid->occupied.push_back(static_cast<uint8_t>(wall(x)));
       }
     }
   } else {
-    for (size_t i = 0; i < cells; ++i) {
-      pgm.pixels.push_back(static_cast<uint8_t>(
-          tokens.Integer("pixel " + std::to_string(i), 0, pgm.max_value)));
-    }
-    if (!tokens.Next().empty()) {
-      tokens.Fail("more pixels than " + std::to_string(pgm.width) + " x " +
-                  std::to_string(pgm.height));
+    // The first pass holds every eighth row: the grid is needed whole.
+    grid->occupied.assign(static_cast<size_t>(width) * height, 0);
+    for (int pass = 0; pass < 7; ++pass) {
+      const png_uint_32 columns = PNG_PASS_COLS(width, pass);
+      const png_uint_32 rows = PNG_PASS_ROWS(height, pass);
+      if (columns == 0 || rows == 0) continue;  // libpng skips it too
+      for (png_uint_32 y = 0; y < rows; ++y) {
+        png_read_row(png, d->row.data(), nullptr);
+        const size_t r = PNG_ROW_FROM_PASS_ROW(y, pass);
+        for (png_uint_32 x = 0; x < columns; ++x) {
+          grid->occupied[r * width + PNG_COL_FROM_PASS_COL(x, pass)] =
+              static_cast<uint8_t>(wall(x));
+        }
+      }
     }
   }
-  return pgm;
+  // The chunks after the image data, to IEND, with their CRCs.
+  png_read_end(png, nullptr);
+  return true;
+}
+
+// The map image's cells: PGM or PNG, told by their first bytes, as
+// map_server does (a PNG named .pgm is a PNG).
+OccupancyGrid ReadImageCells(const std::string& path, const CellRule& rule) {
+  std::ifstream in;
+  OpenForReading(path, "map image", &in);
+  static constexpr unsigned char kPngSignature[8] = {0x89, 'P',  'N',  'G',
+                                                     '\r', '\n', 0x1a, '\n'};
+  char magic[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  in.read(magic, 8);
+  const std::streamsize got = in.gcount();
+  in.clear();
+  in.seekg(0);
+  OccupancyGrid grid;
+  if (got == 8 &&
+      std::equal(magic, magic + 8, kPngSignature, [](char a, unsigned char b) {
+        return static_cast<unsigned char>(a) == b;
+      })) {
+    PngDecoder decoder;
+    decoder.in = &in;
+    if (!DecodePng(&decoder, rule, &grid)) {
+      throw InputError(path, 0, "bad PNG image: " + decoder.problem);
+    }
+    FlipRows(&grid);
+    return grid;
+  }
+  if (got >= 2 && magic[0] == 'P' && (magic[1] == '5' || magic[1] == '2')) {
+    in.seekg(2);
+    ReadPgmCells(path, magic[1], in, rule, &grid);
+    return grid;
+  }
+  std::string extension = path.substr(std::min(path.size(), path.rfind('.')));
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
+  throw InputError(
+      path, 1,
+      extension == ".png"
+          ? "not a PNG image: its first bytes are not the PNG signature "
+            "(another format renamed?)"
+          : "not a PGM (P5 or P2) or PNG image: convert the map image to "
+            "PGM or PNG");
 }
 
 std::string Folder(const std::string& path) {
@@ -723,27 +954,18 @@ Map ParseRosMap(std::istream& yaml_in, const std::string& yaml_path,
 
   const std::string image_path =
       image[0] == '/' ? image : Folder(yaml_path) + image;
-  const Pgm pgm = ReadPgm(image_path);
-  OccupancyGrid grid;
-  grid.width = pgm.width;
-  grid.height = pgm.height;
+  CellRule rule;
+  rule.mode = mode == "raw"     ? CellRule::Mode::kRaw
+              : mode == "scale" ? CellRule::Mode::kScale
+                                : CellRule::Mode::kTrinary;
+  rule.negate = negate;
+  rule.occupied_thresh = occupied_thresh;
+  OccupancyGrid grid = ReadImageCells(image_path, rule);
   grid.resolution_m = resolution;
+  // Cell (i, j) (column i, row j from the bottom) has its centre at
+  // origin.xy + R(yaw) ((i + 0.5) r, (j + 0.5) r): the origin is the pose
+  // of the grid's bottom-left corner, as nav_msgs/MapMetaData has it.
   grid.origin = Pose2(origin[0], origin[1], origin[2]);
-  grid.occupied.assign(pgm.pixels.size(), 0);
-  for (int r = 0; r < pgm.height; ++r) {
-    for (int c = 0; c < pgm.width; ++c) {
-      // The image's top row is the grid's last.
-      const double v = pgm.pixels[static_cast<size_t>(r) * pgm.width + c];
-      double p;  // occupancy probability, as map_server computes it
-      if (mode == "raw") {
-        p = v <= 100 ? v / 100.0 : 0.0;  // above 100: unknown
-      } else {
-        p = negate ? v / pgm.max_value : (pgm.max_value - v) / pgm.max_value;
-      }
-      grid.occupied[static_cast<size_t>(pgm.height - 1 - r) * pgm.width + c] =
-          p > occupied_thresh ? 1 : 0;
-    }
-  }
   return WallsFromGrid(grid, image_path, warnings);
 }
 

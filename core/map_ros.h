@@ -51,11 +51,21 @@ Map WallsFromGrid(const OccupancyGrid& grid, const std::string& file_name,
 //   resolution: 0.05         # metres per cell
 //   origin: [x, y, yaw]      # of the bottom-left corner (yaw in radians)
 //   negate: 0                # 0: black is occupied; 1: white is
-//   occupied_thresh: 0.65    # occupied when p > occupied_thresh, where
-//   free_thresh: 0.196       #   p = (255 - value) / 255 (negate 0)
-//   mode: trinary            # optional: trinary, scale or raw (p = value/100)
-// and the image is an 8-bit PGM, binary (P5) or text (P2). The occupied
-// cells become walls by WallsFromGrid. Errors name the file and the line.
+//   occupied_thresh: 0.65    # occupied when p > occupied_thresh
+//   free_thresh: 0.196       # (free below it: no wall either way)
+//   mode: trinary            # optional: trinary, scale or raw
+// and the image, told by its first bytes, is a PGM (P5 or P2, 8 or 16
+// bits) or a PNG (grey, grey and alpha, RGB, RGBA or palette, 1 to 16
+// bits, interlaced or not). As nav2's map_server reads them (and ROS1's
+// for 8-bit images): the shade s is the mean of the colour channels, each
+// over its maximum, in trinary mode with alpha averaged in as one more;
+// p = 1 - s (s with negate). Trinary and scale: a wall where p >
+// occupied_thresh (scale: and the pixel fully opaque, else unknown). Raw:
+// the value round(255 s) is the occupancy in percent (above 100 unknown),
+// a wall where value / 100 > occupied_thresh. The walled cells become walls
+// by WallsFromGrid; cell (i, j) (column i, row j from the image's bottom)
+// has its centre at origin.xy + R(yaw) ((i + 0.5) r, (j + 0.5) r). Errors
+// name the file and the line.
 Map ParseRosMap(std::istream& yaml, const std::string& yaml_path,
                 std::vector<std::string>* warnings = nullptr);
 

@@ -13,6 +13,7 @@ packages=(
   libcairo2-dev pkg-config  # plots (calibrate --plot): PNG, SVG and PDF from one
                             # drawing API; CMake finds cairo with pkg-config
   libyaml-cpp-dev     # sensor model files and ROS map_server maps are YAML
+  libpng-dev          # ROS map images in PNG, read exactly (16 bits, alpha)
 )
 if [ "${LRFCAL_WITH_MRPT:-0}" = "1" ]; then
   packages+=(libmrpt-dev)
