@@ -19,8 +19,10 @@ set(LRFCAL_FUZZERS
 set(examples_map_csv experiments/maps/asymmetric.csv
   experiments/maps/iter_basement.csv tests/data/plan.csv)
 set(examples_map_dxf tests/data/plan.dxf tests/data/plan_dxflib.dxf)
-set(examples_map_ros_yaml tests/data/plan.yaml)
-set(examples_map_ros_pgm tests/data/plan.pgm)
+set(examples_map_ros_yaml tests/data/plan.yaml
+  tests/data/realfiles/ros/testmap2.yaml tests/data/realfiles/ros/depot.yaml)
+set(examples_map_ros_pgm tests/data/plan.pgm
+  tests/data/realfiles/ros/testmap.png tests/data/realfiles/ros/testmap2.png)
 set(examples_scans_csv)
 set(examples_laser_scan_csv)
 set(examples_carmen_log experiments/data/intel_excerpt.log)

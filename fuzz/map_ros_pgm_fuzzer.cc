@@ -1,5 +1,6 @@
 // Fuzzes the ROS map image reader and WallsFromGrid (core/map_ros.h): the
-// bytes are the PGM image of a fixed map_server YAML. The reader has no
+// bytes are the image (PGM or PNG, told by its first bytes) of a fixed
+// map_server YAML. The reader has no
 // parse-from-memory entry point for the image, so the bytes go through a
 // scratch file.
 
