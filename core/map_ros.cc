@@ -431,7 +431,7 @@ OccupancyGrid ReadImageCells(const std::string& path, const CellRule& rule) {
       extension == ".png"
           ? "not a PNG image: its first bytes are not the PNG signature "
             "(another format renamed?)"
-          : "not a PGM (P5 or P2) or PNG image: convert the map image to "
+          : "not a PGM image (P5 or P2) nor a PNG: convert the map image to "
             "PGM or PNG");
 }
 

@@ -467,7 +467,7 @@ INSTANTIATE_TEST_SUITE_P(
                   std::string("P5 2 1 1000\n\0\0\x03\xe9", 16), "image", 0,
                   "pixel 1 is 1001, above the maximum 1000"},
         BadRosMap{"NeitherPgmNorPng", "", "\xff\xd8\xff\xe0 a JPEG", "image", 1,
-                  "not a PGM (P5 or P2) or PNG image"},
+                  "not a PGM image (P5 or P2) nor a PNG"},
         BadRosMap{"NonNumericWidth", "", "P2\nfour 2 255\n", "image", 2,
                   "width 'four' is not a whole number"},
         BadRosMap{"ZeroHeight", "", "P2\n4 0 255\n", "image", 2,
