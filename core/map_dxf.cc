@@ -2,12 +2,13 @@
 // reads "1.5abc" as 1.5 and "abc" as 0, turns a line longer than 1024 bytes
 // into a silently shifted stream of groups, and allocates whatever vertex
 // count a file claims (an abort under fuzzing). The subset walls need is
-// small: group-code pairs, three sections, five entity types.
+// small: group-code pairs, four sections, six entity types.
 
 #include "core/map_dxf.h"
 
 #include <glog/logging.h>
 
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -26,6 +27,19 @@ namespace {
 // One chord per this many radians at most, whatever the tolerance: a curve
 // needing more is a unit mistake or a corrupt radius.
 constexpr int kMaxChordsPerCurve = 100000;
+
+// Blocks nest a few levels in a plan (a door in a wall type in a storey);
+// a self-insert is caught by name before this, so the cap only meets a
+// hostile file, and bounds the recursion's stack (a few hundred bytes a
+// level).
+constexpr int kMaxBlockDepth = 64;
+
+// Entities drawn through INSERTs, every copy counted (and every MINSERT
+// cell, even of an empty block): each is at most one wall's worth of work
+// or more, so beyond the map's wall cap (kMaxWalls) the map could not be
+// held anyway; it stops a few nested arrays (10 inserts of 10 inserts, 10
+// levels deep: 1e10) from running for hours.
+constexpr size_t kMaxExpandedEntities = internal::kMaxWalls;
 
 // A group: the code line and the value line after it.
 struct Group {
@@ -138,6 +152,34 @@ struct Entity {
   }
 };
 
+// A block of the BLOCKS section: drawn where an INSERT places it.
+struct Block {
+  std::string name;                                // as written
+  int line = 0;                                    // of its BLOCK
+  Eigen::Vector2d base = Eigen::Vector2d::Zero();  // drawing units
+  bool external = false;  // an xref: its entities are in another file
+  std::vector<Entity> entities;
+};
+
+// Where the entities being read land: map metres = linear * p + offset for
+// a point p in their drawing units (the units' scale, then every enclosing
+// INSERT's).
+struct Placement {
+  Eigen::Matrix2d linear = Eigen::Matrix2d::Identity();
+  Eigen::Vector2d offset = Eigen::Vector2d::Zero();
+  // The most 'linear' stretches a length (its largest singular value): a
+  // chord's stray from a curve grows by at most this.
+  double stretch = 1.0;
+  // The INSERT's layer, which its block's entities on layer "0" take (as
+  // CAD programs draw them); empty outside blocks.
+  std::string layer;
+  std::vector<std::string> chain;  // blocks being drawn, outermost first
+
+  Eigen::Vector2d Apply(const Eigen::Vector2d& p) const {
+    return linear * p + offset;
+  }
+};
+
 class DxfReader {
  public:
   DxfReader(const std::string& file, const DxfOptions& options,
@@ -160,8 +202,18 @@ class DxfReader {
   // Adds a group of the ENTITIES section: a 0 starts an entity, the others
   // belong to the last one.
   void AddToEntities(Group&& g, std::vector<Entity>* entities) const;
+  // The blocks of the BLOCKS section's entities (BLOCK ... ENDBLK each).
+  void ReadBlocks(std::vector<Entity>&& entities);
+  // Reads 'entities' placed by place_ (model space, or a block's).
   void ReadEntities(const std::vector<Entity>& entities);
+  // Draws the block that the INSERT (or MINSERT) at entities[i] names; returns
+  // the index of its last entity (a SEQEND after ATTRIBs, or i).
+  size_t ReadInsert(const std::vector<Entity>& entities, size_t i);
 
+  // The layer 'e' is drawn on: its own, or its INSERT's when it is "0".
+  const std::string& LayerOf(const Entity& e) const {
+    return e.layer == "0" && !place_.layer.empty() ? place_.layer : e.layer;
+  }
   bool Selected(const Entity& e) const;
   // The one group 'code' of 'e' (an error if repeated), or null.
   const Group* Find(const Entity& e, int code) const;
@@ -175,8 +227,9 @@ class DxfReader {
   double OcsSign(const Entity& e) const;
 
   // Map coordinates of a drawing point, checked against kMaxCoordinateM.
-  Eigen::Vector2d Point(const Entity& e, int line, double x, double y) const {
-    return Checked(e, line, Eigen::Vector2d(x, y) * unit_m_);
+  Eigen::Vector2d Point(const Entity& e, int line,
+                        const Eigen::Vector2d& p) const {
+    return Checked(e, line, place_.Apply(p));
   }
   // 'p_m' (map metres) if within kMaxCoordinateM.
   Eigen::Vector2d Checked(const Entity& e, int line,
@@ -188,12 +241,16 @@ class DxfReader {
   }
   int Chords(const Entity& e, int line, double radius_m,
              double sweep_rad) const;
-  // Adds chords of the arc about 'center' (map metres), radius 'radius_m',
-  // from 'start_rad' through 'sweep_rad' (signed, counter-clockwise).
+  // Adds chords of the arc about 'center', radius 'radius' (drawing
+  // units), from 'start_rad' through 'sweep_rad' (signed, counter-
+  // clockwise). The chords are placed, not the arc: under a mirrored or
+  // non-uniformly scaled INSERT the arc is an ellipse's, its chords the
+  // placed ones (their stray grows by at most place_.stretch, which the
+  // chord count allows for).
   void AddArc(const Entity& e, int line, const Eigen::Vector2d& center,
-              double radius_m, double start_rad, double sweep_rad);
-  // Adds the edge p -> q of a polyline with 'bulge' (tan of a quarter of
-  // the included angle, positive counter-clockwise).
+              double radius, double start_rad, double sweep_rad);
+  // Adds the edge p -> q (drawing units) of a polyline with 'bulge' (tan of
+  // a quarter of the included angle, positive counter-clockwise).
   void AddEdge(const Entity& e, int line, const Eigen::Vector2d& p,
                const Eigen::Vector2d& q, double bulge);
   void AddWall(const Entity& e, int line, const Eigen::Vector2d& a,
@@ -218,6 +275,9 @@ class DxfReader {
   const DxfOptions& options_;
   internal::WallBuilder walls_;
   double unit_m_ = 1.0;
+  Placement place_;
+  std::map<std::string, Block> blocks_;  // by upper-case name
+  size_t expanded_ = 0;                  // entities drawn through INSERTs
   std::set<std::string> layers_;  // upper case, from the table and entities
   std::set<std::string> selected_;
   std::map<std::string, int> skipped_;  // annotation type -> count
@@ -229,6 +289,7 @@ Map DxfReader::Read(std::istream& in) {
     selected_.insert(Upper(layer));
   }
   std::vector<Entity> entities;
+  std::vector<Entity> block_entities;
   bool have_entities = false;
   bool have_eof = false;
   bool any = false;
@@ -262,10 +323,10 @@ Map DxfReader::Read(std::istream& in) {
       if (have_entities) Fail(section_line, "a second ENTITIES section");
       have_entities = true;
     }
-    // CLASSES, BLOCKS (drawn only through INSERT, which is refused),
-    // OBJECTS, THUMBNAILIMAGE: nothing for walls, skipped as they stream.
-    const bool keep =
-        name == "HEADER" || name == "TABLES" || name == "ENTITIES";
+    // CLASSES, OBJECTS, THUMBNAILIMAGE: nothing for walls, skipped as they
+    // stream.
+    const bool keep = name == "HEADER" || name == "TABLES" ||
+                      name == "BLOCKS" || name == "ENTITIES";
     std::vector<Group> body;
     bool ended = false;
     while (reader.Next(&g)) {
@@ -276,13 +337,16 @@ Map DxfReader::Read(std::istream& in) {
       }
       if (!keep) continue;
       if (++held > internal::kMaxDxfGroups) {
-        Fail(g.line, "more than " + std::to_string(internal::kMaxDxfGroups) +
-                         " groups in the HEADER, TABLES and ENTITIES "
-                         "sections: a drawing too large to read (split it, "
-                         "or purge what is not walls)");
+        Fail(g.line,
+             "more than " + std::to_string(internal::kMaxDxfGroups) +
+                 " groups in the HEADER, TABLES, BLOCKS and "
+                 "ENTITIES sections: a drawing too large to read (split it, "
+                 "or purge what is not walls)");
       }
       if (name == "ENTITIES") {
         AddToEntities(std::move(g), &entities);
+      } else if (name == "BLOCKS") {
+        AddToEntities(std::move(g), &block_entities);
       } else {
         body.push_back(std::move(g));
       }
@@ -298,6 +362,8 @@ Map DxfReader::Read(std::istream& in) {
   if (!have_eof) Fail(last_line, "no 0/EOF at the end: truncated file?");
   if (!have_entities) Fail(0, "no ENTITIES section");
   for (const Entity& e : entities) layers_.insert(Upper(e.layer));
+  for (const Entity& e : block_entities) layers_.insert(Upper(e.layer));
+  ReadBlocks(std::move(block_entities));
   for (const std::string& layer : options_.layers) {
     if (!layers_.count(Upper(layer))) {
       std::string known;
@@ -308,6 +374,10 @@ Map DxfReader::Read(std::istream& in) {
                   ")");
     }
   }
+  // The options' units win over $INSUNITS, also in a file without a HEADER.
+  if (options_.unit_m > 0.0) unit_m_ = options_.unit_m;
+  place_.linear = unit_m_ * Eigen::Matrix2d::Identity();
+  place_.stretch = unit_m_;
   ReadEntities(entities);
   for (const auto& [type, count] : skipped_) {
     walls_.Warn(file_, "skipped " + std::to_string(count) + " " + type +
@@ -316,7 +386,8 @@ Map DxfReader::Read(std::istream& in) {
   }
   return walls_.Finish(options_.layers.empty()
                            ? std::string(" (no LINE, LWPOLYLINE, POLYLINE, "
-                                         "ARC or CIRCLE in model space)")
+                                         "ARC, CIRCLE or INSERT of them in "
+                                         "model space)")
                            : std::string(" on the selected layers"));
 }
 
@@ -359,7 +430,6 @@ void DxfReader::ReadHeader(const std::vector<Group>& groups) {
     }
     unit_m_ = kMetres[static_cast<int>(units)];
   }
-  if (options_.unit_m > 0.0) unit_m_ = options_.unit_m;
 }
 
 void DxfReader::ReadLayerTable(const std::vector<Group>& groups) {
@@ -398,7 +468,158 @@ void DxfReader::AddToEntities(Group&& g, std::vector<Entity>* entities) const {
 }
 
 bool DxfReader::Selected(const Entity& e) const {
-  return selected_.empty() || selected_.count(Upper(e.layer)) > 0;
+  return selected_.empty() || selected_.count(Upper(LayerOf(e))) > 0;
+}
+
+void DxfReader::ReadBlocks(std::vector<Entity>&& entities) {
+  Block* block = nullptr;  // the one open
+  for (Entity& e : entities) {
+    if (e.type == "BLOCK") {
+      if (block != nullptr) {
+        Fail(e, e.line,
+             "inside block '" + block->name + "' (line " +
+                 std::to_string(block->line) + "), which has no ENDBLK");
+      }
+      const Group* name = Find(e, 2);
+      if (name == nullptr || name->value.empty()) {
+        Fail(e, e.line, "block without a name (group 2)");
+      }
+      const std::string key = Upper(name->value);
+      if (blocks_.count(key)) {
+        Fail(e, name->line,
+             "block '" + name->value + "' defined twice (first at line " +
+                 std::to_string(blocks_[key].line) + ")");
+      }
+      block = &blocks_[key];
+      block->name = name->value;
+      block->line = e.line;
+      block->base = {Optional(e, 10, "base x", 0.0),
+                     Optional(e, 20, "base y", 0.0)};
+      // Flags 4 and 8: an external reference, attached or overlaid.
+      block->external = (Flags(e, 70) & (4 | 8)) != 0;
+    } else if (e.type == "ENDBLK") {
+      if (block == nullptr) Fail(e, e.line, "without a BLOCK before it");
+      block = nullptr;
+    } else {
+      if (block == nullptr) {
+        Fail(e, e.line, "in the BLOCKS section outside a BLOCK ... ENDBLK");
+      }
+      block->entities.push_back(std::move(e));
+    }
+  }
+  if (block != nullptr) {
+    Fail(block->line, "block '" + block->name + "' has no ENDBLK");
+  }
+}
+
+size_t DxfReader::ReadInsert(const std::vector<Entity>& entities, size_t i) {
+  const Entity& e = entities[i];
+  // Attributes (text) follow an INSERT with group 66 set, up to a SEQEND.
+  size_t last = i;
+  if (Flags(e, 66) & 1) {
+    while (last + 1 < entities.size() && entities[last + 1].type == "ATTRIB") {
+      ++last;
+      ++skipped_["ATTRIB"];
+    }
+    if (last + 1 >= entities.size() || entities[last + 1].type != "SEQEND") {
+      Fail(e, e.line,
+           "attributes follow (group 66) but no SEQEND after them: "
+           "truncated?");
+    }
+    ++last;
+  }
+  if (e.paper_space) {
+    ++skipped_["paper-space"];
+    return last;
+  }
+  const Group* name = Find(e, 2);
+  if (name == nullptr) Fail(e, e.line, "missing block name (group 2)");
+  const auto found = blocks_.find(Upper(name->value));
+  if (found == blocks_.end()) {
+    Fail(e, name->line,
+         "block '" + name->value + "' is not in the BLOCKS section");
+  }
+  const Block& block = found->second;
+  std::string chain;
+  bool cycle = false;
+  for (const std::string& b : place_.chain) {
+    if (Upper(b) == Upper(block.name)) cycle = true;
+    if (cycle) chain += b + " -> ";
+  }
+  if (cycle) {
+    Fail(e, name->line,
+         "block '" + block.name + "' inserts itself (" + chain + block.name +
+             ")");
+  }
+  if (place_.chain.size() >= static_cast<size_t>(kMaxBlockDepth)) {
+    Fail(e, name->line,
+         "blocks nested more than " + std::to_string(kMaxBlockDepth) +
+             " deep: a corrupt drawing?");
+  }
+  if (block.external) {
+    Fail(e, name->line,
+         "block '" + block.name +
+             "' is an external reference (xref), drawn from another file: "
+             "bind it in the CAD program");
+  }
+  // In the order of the file, so that the first bad group is reported.
+  const double x = Optional(e, 10, "insertion x", 0.0);
+  const double y = Optional(e, 20, "insertion y", 0.0);
+  const double sx = Optional(e, 41, "x scale", 1.0);
+  const double sy = Optional(e, 42, "y scale", 1.0);
+  const double rotation_deg = Optional(e, 50, "rotation", 0.0);
+  const int columns = Find(e, 70) != nullptr ? Flags(e, 70) : 1;
+  const int rows = Find(e, 71) != nullptr ? Flags(e, 71) : 1;
+  const double column_step = Optional(e, 44, "column spacing", 0.0);
+  const double row_step = Optional(e, 45, "row spacing", 0.0);
+  if (sx == 0.0 || sy == 0.0) {
+    Fail(e, LineOf(e, sx == 0.0 ? 41 : 42),
+         "scale 0 (group 41 or 42) draws the block as nothing");
+  }
+  if (std::abs(sx) > 1e9 || std::abs(sy) > 1e9 ||
+      std::abs(rotation_deg) > 1e6) {
+    Fail(e, e.line, "scale beyond 1e9 or rotation beyond 1e6 degrees");
+  }
+  if (columns < 1 || rows < 1) {
+    Fail(e, LineOf(e, columns < 1 ? 70 : 71),
+         "column and row counts (groups 70, 71) must be at least 1");
+  }
+  const double sign = OcsSign(e);
+  const double a = rotation_deg * M_PI / 180.0;
+  Eigen::Matrix2d rotate;
+  rotate << std::cos(a), -std::sin(a), std::sin(a), std::cos(a);
+  // The INSERT's object coordinates (mirrored in x for extrusion -z) hold
+  // the insertion point and the rotation; a block point p lands at
+  // insertion + rotate * (cell + scale * (p - base)).
+  const Eigen::Matrix2d ocs = Eigen::Vector2d(sign, 1.0).asDiagonal();
+  const Eigen::Matrix2d local =
+      ocs * rotate * Eigen::Vector2d(sx, sy).asDiagonal();
+  const Placement outer = place_;
+  Placement inner;
+  inner.linear = outer.linear * local;
+  inner.stretch =
+      Eigen::JacobiSVD<Eigen::Matrix2d>(inner.linear).singularValues()(0);
+  inner.layer = LayerOf(e);
+  inner.chain = outer.chain;
+  inner.chain.push_back(block.name);
+  for (int c = 0; c < columns; ++c) {
+    for (int r = 0; r < rows; ++r) {
+      if (++expanded_ > kMaxExpandedEntities) {
+        Fail(e, e.line,
+             "more than " + std::to_string(kMaxExpandedEntities) +
+                 " entities drawn through INSERTs (the map's wall cap): "
+                 "a corrupt or runaway block nesting?");
+      }
+      const Eigen::Vector2d origin =
+          Eigen::Vector2d(x, y) +
+          rotate * Eigen::Vector2d(c * column_step, r * row_step);
+      inner.offset = outer.Apply(ocs * origin) - inner.linear * block.base;
+      place_ = inner;
+      ReadEntities(block.entities);
+    }
+  }
+  place_ = outer;
+  return last;
 }
 
 const Group* DxfReader::Find(const Entity& e, int code) const {
@@ -500,27 +721,27 @@ void DxfReader::AddWall(const Entity& e, int line, const Eigen::Vector2d& a,
 }
 
 void DxfReader::AddArc(const Entity& e, int line, const Eigen::Vector2d& center,
-                       double radius_m, double start_rad, double sweep_rad) {
+                       double radius, double start_rad, double sweep_rad) {
   const int n = std::max(std::abs(sweep_rad) >= 2.0 * M_PI ? 3 : 1,
-                         Chords(e, line, radius_m, sweep_rad));
+                         Chords(e, line, radius * place_.stretch, sweep_rad));
   Eigen::Vector2d previous;
   for (int k = 0; k <= n; ++k) {
     const double a = start_rad + sweep_rad * k / n;
-    const Eigen::Vector2d p =
-        center + radius_m * Eigen::Vector2d(std::cos(a), std::sin(a));
-    if (k > 0) {
-      // Checked like a drawn point: a huge radius must not slip through.
-      AddWall(e, line, previous, Checked(e, line, p));
-    }
+    // Checked like a drawn point: a huge radius must not slip through.
+    const Eigen::Vector2d p = Point(
+        e, line, center + radius * Eigen::Vector2d(std::cos(a), std::sin(a)));
+    if (k > 0) AddWall(e, line, previous, p);
     previous = p;
   }
 }
 
 void DxfReader::AddEdge(const Entity& e, int line, const Eigen::Vector2d& p,
                         const Eigen::Vector2d& q, double bulge) {
+  const Eigen::Vector2d p_m = Point(e, line, p);
+  const Eigen::Vector2d q_m = Point(e, line, q);
   const double chord = (q - p).norm();
   if (std::abs(bulge) < 1e-12 || chord == 0.0) {
-    AddWall(e, line, p, q);
+    AddWall(e, line, p_m, q_m);
     return;
   }
   // The arc's centre lies on the chord's perpendicular bisector, left of
@@ -532,20 +753,21 @@ void DxfReader::AddEdge(const Entity& e, int line, const Eigen::Vector2d& p,
       0.5 * (p + q) + left * (chord * (1.0 - bulge * bulge) / (4.0 * bulge));
   const double radius = (p - center).norm();
   const double start = std::atan2(p.y() - center.y(), p.x() - center.x());
-  if (!center.allFinite() || !(radius <= 2.0 * internal::kMaxCoordinateM)) {
+  if (!center.allFinite() ||
+      !(radius * place_.stretch <= 2.0 * internal::kMaxCoordinateM)) {
     Fail(e, line,
          "bulge " + std::to_string(bulge) + " makes an arc beyond 1e6 m");
   }
-  const int n = Chords(e, line, radius, sweep);
-  Eigen::Vector2d previous = p;
+  const int n = Chords(e, line, radius * place_.stretch, sweep);
+  Eigen::Vector2d previous = p_m;
   for (int k = 1; k <= n; ++k) {
     const double a = start + sweep * k / n;
     // The last point is q itself, not its recomputation.
     const Eigen::Vector2d point =
-        k == n ? q
-               : Checked(e, line,
-                         center + radius * Eigen::Vector2d(std::cos(a),
-                                                           std::sin(a)));
+        k == n ? q_m
+               : Point(e, line,
+                       center +
+                           radius * Eigen::Vector2d(std::cos(a), std::sin(a)));
     AddWall(e, line, previous, point);
     previous = point;
   }
@@ -573,25 +795,25 @@ void DxfReader::ReadLine(const Entity& e) {
   const double y1 = Required(e, 20, "y1");
   const double x2 = Required(e, 11, "x2");
   const double y2 = Required(e, 21, "y2");
-  const Eigen::Vector2d a = Point(e, LineOf(e, 10), x1, y1);
-  const Eigen::Vector2d b = Point(e, LineOf(e, 11), x2, y2);
+  const Eigen::Vector2d a = Point(e, LineOf(e, 10), {x1, y1});
+  const Eigen::Vector2d b = Point(e, LineOf(e, 11), {x2, y2});
   AddWall(e, e.line, a, b);
 }
 
 void DxfReader::ReadCircle(const Entity& e) {
   const double cx = Required(e, 10, "center x");
   const double cy = Required(e, 20, "center y");
-  const double radius = Required(e, 40, "radius") * unit_m_;
+  const double radius = Required(e, 40, "radius");
   if (!(radius > 0.0)) Fail(e, LineOf(e, 40), "radius must be positive");
   const double sign = OcsSign(e);
-  const Eigen::Vector2d center = Point(e, LineOf(e, 10), sign * cx, cy);
+  const Eigen::Vector2d center(sign * cx, cy);
   AddArc(e, e.line, center, radius, 0.0, 2.0 * M_PI);
 }
 
 void DxfReader::ReadArc(const Entity& e) {
   const double cx = Required(e, 10, "center x");
   const double cy = Required(e, 20, "center y");
-  const double radius = Required(e, 40, "radius") * unit_m_;
+  const double radius = Required(e, 40, "radius");
   if (!(radius > 0.0)) Fail(e, LineOf(e, 40), "radius must be positive");
   const double start_deg = Required(e, 50, "start angle");
   const double end_deg = Required(e, 51, "end angle");
@@ -600,7 +822,7 @@ void DxfReader::ReadArc(const Entity& e) {
          "angle beyond 1e6 degrees");
   }
   const double sign = OcsSign(e);
-  const Eigen::Vector2d center = Point(e, LineOf(e, 10), sign * cx, cy);
+  const Eigen::Vector2d center(sign * cx, cy);
   // Counter-clockwise from start to end in the object's coordinates; equal
   // angles are a full turn.
   double sweep_deg = std::fmod(end_deg - start_deg, 360.0);
@@ -648,11 +870,8 @@ void DxfReader::ReadLwPolyline(const Entity& e) {
          "says " + count_group->value.substr(0, 40) +
              " vertices (group 90), has " + std::to_string(vertices.size()));
   }
-  for (Vertex& v : vertices) {
-    v.point = Point(e, v.line, v.point.x(), v.point.y());
-    // Mirroring x reverses the turn of every bulge.
-    v.bulge *= sign;
-  }
+  // Mirroring x reverses the turn of every bulge.
+  for (Vertex& v : vertices) v.bulge *= sign;
   AddPolyline(e, vertices, (flags & 1) != 0);
 }
 
@@ -677,7 +896,7 @@ size_t DxfReader::ReadPolyline(const std::vector<Entity>& entities, size_t i) {
     const double x = sign * Required(v, 10, "x");
     const double y = Required(v, 20, "y");
     const double bulge = sign * Optional(v, 42, "bulge", 0.0);
-    vertices.push_back({Point(v, LineOf(v, 10), x, y), bulge, LineOf(v, 10)});
+    vertices.push_back({{x, y}, bulge, LineOf(v, 10)});
   }
   if (j >= entities.size() || entities[j].type != "SEQEND") {
     Fail(e, e.line, "POLYLINE without SEQEND after its vertices: truncated?");
@@ -695,6 +914,16 @@ void DxfReader::ReadEntities(const std::vector<Entity>& entities) {
       "OLEFRAME",      "OLE2FRAME", "ACAD_TABLE", "SHAPE"};
   for (size_t i = 0; i < entities.size(); ++i) {
     const Entity& e = entities[i];
+    if (!place_.chain.empty() && ++expanded_ > kMaxExpandedEntities) {
+      Fail(e, e.line,
+           "more than " + std::to_string(kMaxExpandedEntities) +
+               " entities drawn through INSERTs (the map's wall cap): a "
+               "corrupt or runaway block nesting?");
+    }
+    if (e.type == "INSERT" || e.type == "MINSERT") {
+      i = ReadInsert(entities, i);
+      continue;
+    }
     if (e.type == "POLYLINE") {
       i = ReadPolyline(entities, i);
       continue;
@@ -719,11 +948,10 @@ void DxfReader::ReadEntities(const std::vector<Entity>& entities) {
       ++skipped_[e.type];
     } else {
       Fail(e, e.line,
-           "on layer '" + e.layer +
-               "' cannot be read as walls (LINE, "
-               "LWPOLYLINE, POLYLINE, ARC and CIRCLE can): explode it into "
-               "lines in the CAD program, or leave its layer out of "
-               "DxfOptions::layers");
+           "on layer '" + LayerOf(e) +
+               "' cannot be read as walls (LINE, LWPOLYLINE, POLYLINE, ARC, "
+               "CIRCLE and INSERT of them can): explode it into lines in the "
+               "CAD program, or leave its layer out of the layers read");
     }
   }
 }

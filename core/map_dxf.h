@@ -10,14 +10,26 @@
 namespace lrfcal {
 
 // Reads the walls of an ASCII DXF drawing (any AutoCAD version's group-code
-// pairs; binary DXF is refused). Only the ENTITIES section's model space is
+// pairs; binary DXF is refused). The ENTITIES section's model space is
 // read, projected onto the plan (z ignored):
 //   LINE                      one wall;
 //   LWPOLYLINE, POLYLINE      a wall per edge, closing edge when flag 1 is
 //                             set; bulges (arc edges) become chords;
-//   ARC, CIRCLE               chords within options.chord_tolerance_m.
-// Annotation (TEXT, MTEXT, DIMENSION, HATCH, POINT, ...) is skipped with one
-// warning per type. Any other entity on a selected layer (INSERT, SPLINE,
+//   ARC, CIRCLE               chords within options.chord_tolerance_m;
+//   INSERT (and MINSERT)      its block's entities, placed by the insertion
+//                             point, x/y scale (negative: mirrored),
+//                             rotation, rows and columns, less the block's
+//                             base point; nested to kMaxBlockDepth (64)
+//                             levels and 1e6 entities drawn in all. Arcs
+//                             under a mirrored or non-uniform scale are
+//                             ellipse arcs: their chords are placed.
+// A block's entities on layer "0" are on their INSERT's layer (as CAD
+// programs draw them); options.layers selects the entities drawn, whatever
+// the layer of the INSERTs that reach them. A block that inserts itself,
+// directly or through others, or an INSERT of a block not in the BLOCKS
+// section, or of an xref, is an InputError.
+// Annotation (TEXT, MTEXT, DIMENSION, HATCH, POINT, ATTRIB ...) is skipped
+// with one warning per type. Any other entity on a selected layer (SPLINE,
 // ELLIPSE, meshes, ...) is an InputError: a wall left out silently would
 // be a wrong map. Coordinates are scaled by options.unit_m or $INSUNITS.
 // Errors name the file, the line and the entity (type and handle).

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -279,6 +280,259 @@ TEST(ParseDxfMap, SkipsOtherSectionsAndTheirEntities) {
   EXPECT_TRUE(SameWalls(Walls({{{0, 0}, {1, 0}}}), Parse(text), 0));
 }
 
+// A drawing with 'blocks' (BLOCK ... ENDBLK each) in its BLOCKS section.
+std::string DxfWithBlocks(const std::string& blocks,
+                          const std::string& entities,
+                          const std::string& header = "") {
+  return "0\nSECTION\n2\nHEADER\n" + header +
+         "0\nENDSEC\n0\nSECTION\n2\nBLOCKS\n" + blocks +
+         "0\nENDSEC\n0\nSECTION\n2\nENTITIES\n" + entities +
+         "0\nENDSEC\n0\nEOF\n";
+}
+
+std::string Block(const std::string& name, const std::string& body,
+                  double base_x = 0, double base_y = 0) {
+  std::ostringstream out;
+  out << "0\nBLOCK\n8\n0\n2\n"
+      << name << "\n70\n0\n10\n"
+      << base_x << "\n20\n"
+      << base_y << "\n"
+      << body << "0\nENDBLK\n";
+  return out.str();
+}
+
+// An INSERT of 'name' at (x, y); 'more' adds groups (scale, rotation, ...).
+std::string Insert(const std::string& handle, const std::string& name, double x,
+                   double y, const std::string& more = "",
+                   const std::string& layer = "0") {
+  std::ostringstream out;
+  out << "0\nINSERT\n5\n"
+      << handle << "\n8\n"
+      << layer << "\n2\n"
+      << name << "\n10\n"
+      << x << "\n20\n"
+      << y << "\n"
+      << more;
+  return out.str();
+}
+
+TEST(ParseDxfMapInsert, PlacesTheBlockScaledAndRotatedAboutItsBase) {
+  // Block point p lands at insertion + R(90) * diag(2, 3) * (p - base).
+  const std::string blocks =
+      Block("Door", Line("B1", 1, 1, 2, 1) + Line("B2", 1, 1, 1, 2), 1, 1);
+  const Map map = Parse(
+      DxfWithBlocks(blocks, Insert("I1", "DOOR", 10, 20,
+                                   "41\n2\n42\n3\n50\n90\n")));  // any case
+  EXPECT_TRUE(SameWalls(Walls({{{10, 20}, {10, 22}}, {{10, 20}, {7, 20}}}), map,
+                        1e-12));
+}
+
+TEST(ParseDxfMapInsert, MirroringByScaleOrExtrusion) {
+  const std::string blocks = Block("B", Line("B1", 1, 0, 2, 1));
+  // x scale -1, y scale -1, and extrusion -z (the insert's x mirrored,
+  // insertion point included).
+  const Map map =
+      Parse(DxfWithBlocks(blocks, Insert("I1", "B", 0, 0, "41\n-1\n") +
+                                      Insert("I2", "B", 10, 0, "42\n-1\n") +
+                                      Insert("I3", "B", 20, 0, "230\n-1\n")));
+  EXPECT_TRUE(SameWalls(
+      Walls({{{-1, 0}, {-2, 1}}, {{11, 0}, {12, -1}}, {{-21, 0}, {-22, 1}}}),
+      map, 1e-12));
+}
+
+TEST(ParseDxfMapInsert, ArcUnderNonUniformScaleBecomesAnEllipsesChords) {
+  // A unit circle inserted with x scale 2 is the ellipse (x/2)^2 + y^2 = 1,
+  // perimeter 9.688448 (Ramanujan's formula, exact to 1e-5 at this ratio).
+  const std::string blocks =
+      Block("C", "0\nCIRCLE\n5\nC1\n10\n0\n20\n0\n40\n1\n");
+  DxfOptions options;
+  options.chord_tolerance_m = 0.001;
+  const Map map =
+      Parse(DxfWithBlocks(blocks, Insert("I1", "C", 5, 0, "41\n2\n")), options);
+  for (const Segment& s : map.segments()) {
+    for (const Eigen::Vector2d& p : {s.a, s.b}) {
+      EXPECT_NEAR(std::pow((p.x() - 5) / 2, 2) + p.y() * p.y(), 1.0, 1e-12);
+    }
+    // The chord's midpoint strays at most the tolerance inside the curve:
+    // there the ellipse's "radius" (x/2)^2 + y^2 is at least (1 - tol/1)^2
+    // in the tightest direction (curvature radius 0.5 at x = +-2 is
+    // smaller, but the stray is measured in the stretched frame).
+    const Eigen::Vector2d m = 0.5 * (s.a + s.b);
+    EXPECT_GE(std::pow((m.x() - 5) / 2, 2) + m.y() * m.y(),
+              std::pow(1 - 0.001, 2));
+  }
+  EXPECT_NEAR(map.TotalLength(), 9.688448, 0.002);
+  EXPECT_NEAR(map.bounds().min.x(), 3, 1e-12);
+  EXPECT_NEAR(map.bounds().max.x(), 7, 1e-12);
+
+  // Mirrored: the arc 0..90 degrees runs from (-1, 0) to (0, 1).
+  const std::string arc =
+      Block("A", "0\nARC\n5\nA1\n10\n0\n20\n0\n40\n1\n50\n0\n51\n90\n");
+  const Map mirrored =
+      Parse(DxfWithBlocks(arc, Insert("I1", "A", 0, 0, "41\n-1\n")));
+  EXPECT_NEAR(mirrored.bounds().min.x(), -1, 1e-12);
+  EXPECT_NEAR(mirrored.bounds().max.x(), 0, 1e-12);
+  EXPECT_NEAR(mirrored.bounds().min.y(), 0, 1e-12);
+  EXPECT_NEAR(mirrored.bounds().max.y(), 1, 1e-12);
+}
+
+TEST(ParseDxfMapInsert, MinsertDrawsRowsAndColumnsInTheRotatedFrame) {
+  const std::string blocks = Block("P", Line("P1", 0, 0, 1, 0));
+  // 3 columns 5 apart, 2 rows 4 apart, rotated 90 degrees: column c, row r
+  // lands at R(90) * (5c, 4r) = (-4r, 5c).
+  const Map map = Parse(DxfWithBlocks(
+      blocks, Insert("M1", "P", 0, 0, "50\n90\n70\n3\n71\n2\n44\n5\n45\n4\n")));
+  std::vector<Segment> expected;
+  for (int c = 0; c < 3; ++c) {
+    for (int r = 0; r < 2; ++r) {
+      expected.push_back({{-4.0 * r, 5.0 * c}, {-4.0 * r, 5.0 * c + 1}});
+    }
+  }
+  EXPECT_TRUE(SameWalls(Walls(expected), map, 1e-12));
+}
+
+TEST(ParseDxfMapInsert, NestedInsertsComposeAndLayer0TakesTheInsertsLayer) {
+  // INNER's line is on layer 0, so it is drawn on its INSERT's layer: OUTER's
+  // insert of INNER is on layer 0 too, so both take WALLS from the model
+  // space INSERT. Units (mm) apply to the whole.
+  const std::string blocks =
+      Block("INNER", Line("L1", 0, 0, 1, 0)) +
+      Block("OUTER", Insert("I2", "INNER", 1, 0, "50\n90\n") +
+                         Line("L2", 0, 0, 0, 1, "DOORS"));
+  const std::string text = DxfWithBlocks(
+      blocks, Insert("I1", "OUTER", 1000, 0, "41\n2\n42\n2\n", "WALLS"),
+      "9\n$INSUNITS\n70\n4\n");
+  // INNER (0,0)-(1,0) -> R(90) + (1,0): (1,0)-(1,1) -> *2 + 1000 -> mm.
+  EXPECT_TRUE(
+      SameWalls(Walls({{{1.002, 0}, {1.002, 0.002}}, {{1.0, 0}, {1.0, 0.002}}}),
+                Parse(text), 1e-12));
+  DxfOptions walls;
+  walls.layers = {"walls"};
+  EXPECT_TRUE(SameWalls(Walls({{{1.002, 0}, {1.002, 0.002}}}),
+                        Parse(text, walls), 1e-12));
+  DxfOptions doors;
+  doors.layers = {"DOORS"};
+  EXPECT_TRUE(
+      SameWalls(Walls({{{1.0, 0}, {1.0, 0.002}}}), Parse(text, doors), 1e-12));
+}
+
+TEST(ParseDxfMapInsert, SkipsAttributesAndPaperSpaceInserts) {
+  std::vector<std::string> warnings;
+  const std::string blocks = Block("B", Line("B1", 0, 0, 1, 0));
+  const Map map = Parse(
+      DxfWithBlocks(blocks, Insert("I1", "B", 0, 0, "66\n1\n") +
+                                "0\nATTRIB\n5\nA1\n1\nROOM 1\n0\nSEQEND\n" +
+                                Insert("I2", "B", 5, 0, "67\n1\n")),
+      DxfOptions(), &warnings);
+  EXPECT_TRUE(SameWalls(Walls({{{0, 0}, {1, 0}}}), map, 1e-12));
+  EXPECT_EQ(warnings.size(), 2u);  // 1 ATTRIB, 1 paper-space
+}
+
+TEST(ParseDxfMapInsert, NestingIsCappedAt64Levels) {
+  // N0 inserts N1 ... inserts N<levels - 1>, which holds a line.
+  auto nested = [](int levels) {
+    std::string blocks;
+    for (int k = 0; k < levels; ++k) {
+      const std::string body = k + 1 < levels
+                                   ? Insert("I" + std::to_string(k),
+                                            "N" + std::to_string(k + 1), 0, 0)
+                                   : Line("L", 0, 0, 1, 0);
+      blocks += Block("N" + std::to_string(k), body);
+    }
+    return DxfWithBlocks(blocks, Insert("I", "N0", 0, 0));
+  };
+  EXPECT_EQ(Parse(nested(64)).segments().size(), 1u);
+  const std::string deep = nested(65);
+  EXPECT_TRUE(
+      ThrowsInputError([&] { Parse(deep); }, {At(deep, "N64"),
+                                              "INSERT I63: blocks nested "
+                                              "more than 64 deep"}));
+}
+
+// The expected figures of the real files below were computed by a separate
+// Python script (no ezdxf was installed) that reads the file's group pairs,
+// composes each INSERT's 3x3 matrix as
+// diag(ocs_sign,1) * T(insertion) * R(rotation) * S(41, 42) * T(-base)
+// by hand, flattens ARC/CIRCLE with the documented chord rule (n = ceil(
+// sweep / (2 acos(1 - tol / (r * stretch))))), and drops zero-length and
+// duplicate walls.
+Map ReadRealFile(const std::string& name,
+                 std::vector<std::string>* warnings = nullptr,
+                 const DxfOptions& options = DxfOptions()) {
+  const std::string path =
+      std::string(LRFCAL_SOURCE_DIR) + "/tests/data/realfiles/" + name;
+  std::ifstream in(path, std::ios::binary);
+  EXPECT_TRUE(in.good()) << path;
+  return ParseDxfMap(in, name, options, warnings);
+}
+
+// Whether 'map' has the wall a-b (either direction) within 'tol'.
+bool HasWall(const Map& map, const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+             double tol = 1e-9) {
+  for (const Segment& s : map.segments()) {
+    if (((s.a - a).norm() < tol && (s.b - b).norm() < tol) ||
+        ((s.a - b).norm() < tol && (s.b - a).norm() < tol)) {
+      return true;
+    }
+  }
+  return false;
+}
+
+void ExpectExtent(const Map& map, double x0, double y0, double x1, double y1) {
+  EXPECT_NEAR(map.bounds().min.x(), x0, 1e-8);
+  EXPECT_NEAR(map.bounds().min.y(), y0, 1e-8);
+  EXPECT_NEAR(map.bounds().max.x(), x1, 1e-8);
+  EXPECT_NEAR(map.bounds().max.y(), y1, 1e-8);
+}
+
+TEST(ParseDxfMapRealFiles, BricscadNestedMirroredAndRotatedInserts) {
+  // 6 model-space INSERTs of arrows_lv1, which inserts arrows (6 LINE) 9
+  // times, mirrored (41 or 42 = -1) and rotated 45 and 90 degrees: 324
+  // walls, and 6 closed LWPOLYLINEs of 4 edges; $INSUNITS 6 (m).
+  const Map map = ReadRealFile("ezdxf__insert_bricscad_level_1.dxf");
+  EXPECT_EQ(map.segments().size(), 348u);
+  EXPECT_NEAR(map.TotalLength(), 258.989856783, 1e-6);
+  ExpectExtent(map, -1.864662309, 7.044442958, 15.703369897, 18.456152920);
+  EXPECT_TRUE(HasWall(map, {-0.481055199758, 7.861085190823},
+                      {0.518944800242, 7.861085190823}));
+}
+
+TEST(ParseDxfMapRealFiles, OpenscadMirroredInsertsRotated360) {
+  // 18 LINE and 6 INSERTs of 7 LINEs each; 42 = -1 and rotation 360; 0.5
+  // scale at 45 and -135 degrees; $INSUNITS 4: millimetres.
+  const Map map = ReadRealFile("openscad__transform-insert.dxf");
+  EXPECT_EQ(map.segments().size(), 60u);
+  EXPECT_NEAR(map.TotalLength(), 0.28, 1e-9);
+  ExpectExtent(map, -0.01, -0.014, 0.067071068, 0.014);
+  EXPECT_TRUE(HasWall(map, {0.06388908729652601, -0.004596194077712559},
+                      {0.06318198051533946, -0.0038890872965260115}));
+}
+
+TEST(ParseDxfMapRealFiles, WipeoutDoorInInches) {
+  // 136 LINE, 2 ARC, 2 CIRCLE, 2 LWPOLYLINE and 2 INSERTs of a door block
+  // (66 LINE, an ARC and a CIRCLE); $INSUNITS 1 (inch). Of the 420 walls
+  // drawn, 48 repeat others exactly and are skipped with a warning.
+  std::vector<std::string> warnings;
+  const Map map = ReadRealFile("ezdxf__wipeout_door.dxf", &warnings);
+  EXPECT_EQ(map.segments().size(), 372u);
+  EXPECT_NEAR(map.TotalLength(), 939.521666708, 1e-6);
+  ExpectExtent(map, 238.344615956, 94.534661205, 331.025981907, 172.212454156);
+  EXPECT_TRUE(HasWall(map, {331.0259819073775, 118.5056378663278},
+                      {240.01743010040965, 118.5056378663278}));
+}
+
+TEST(ParseDxfMapRealFiles, AsciiR12InsertOfTextOnAnEscapedLayer) {
+  // The INSERT (on a layer named in \U+XXXX escapes and cp1252 bytes) draws
+  // a block of one TEXT: the walls are the 2 LINEs.
+  std::vector<std::string> warnings;
+  const Map map = ReadRealFile("ezdxf__ASCII_R12.dxf", &warnings);
+  EXPECT_EQ(map.segments().size(), 2u);
+  EXPECT_NEAR(map.TotalLength(), 14.926864205, 1e-8);
+  ExpectExtent(map, 10.510590032, 12.758489402, 17.428608003, 19.616495596);
+  EXPECT_TRUE(HasWall(map, {10.51059003162321, 14.9994153561635},
+                      {17.11942286894863, 19.6164955962701}));
+}
+
 // A drawing and what the error must say about it. 'where' is the line the
 // error names, given by its text (the first line equal to it).
 struct BadDxf {
@@ -335,8 +589,47 @@ INSTANTIATE_TEST_SUITE_P(
                "2e9", "point (2e+06, 0.001) m is beyond 1e6 m"},
         BadDxf{"UnknownEntity", Dxf("0\nFOO\n5\n9\n10\n0\n"), "FOO",
                "FOO 9: on layer '0' cannot be read as walls"},
-        BadDxf{"Insert", Dxf("0\nINSERT\n5\n2B\n2\nDOOR\n10\n0\n20\n0\n"),
-               "INSERT", "INSERT 2B: on layer '0' cannot be read as walls"},
+        BadDxf{"InsertOfNoBlock",
+               Dxf("0\nINSERT\n5\n2B\n2\nDOOR\n10\n0\n20\n0\n"), "DOOR",
+               "INSERT 2B: block 'DOOR' is not in the BLOCKS section"},
+        BadDxf{"SelfInsert",
+               DxfWithBlocks(Block("Loop", Insert("3A", "LOOP", 1, 0)),
+                             Insert("3B", "Loop", 0, 0)),
+               "LOOP", "INSERT 3A: block 'Loop' inserts itself (Loop -> Loop)"},
+        BadDxf{"InsertCycle",
+               DxfWithBlocks(Block("a", Line("L", 0, 0, 1, 0) +
+                                            Insert("3C", "B", 1, 0)) +
+                                 Block("b", Insert("3D", "A", 1, 0)),
+                             Insert("3E", "a", 0, 0)),
+               "A", "INSERT 3D: block 'a' inserts itself (a -> b -> a)"},
+        BadDxf{"InsertScale0",
+               DxfWithBlocks(Block("B", Line("L", 0, 0, 1, 0)),
+                             Insert("3F", "B", 0, 0, "41\n1\n42\n0.0\n")),
+               "0.0", "INSERT 3F: scale 0"},
+        BadDxf{"MinsertOf0Rows",
+               DxfWithBlocks(Block("B", Line("L", 0, 0, 1, 0)),
+                             Insert("40", "B", 0, 0, "71\n00\n")),
+               "00", "INSERT 40: column and row counts"},
+        BadDxf{"RunawayMinsert",
+               DxfWithBlocks(Block("B", ""),
+                             Insert("41", "B", 0, 0, "70\n1001\n71\n1000\n")),
+               "INSERT",
+               "INSERT 41: more than 1000000 entities drawn through "
+               "INSERTs"},
+        BadDxf{"AttribsWithoutSeqend",
+               DxfWithBlocks(Block("B", Line("L", 0, 0, 1, 0)),
+                             Insert("42", "B", 0, 0, "66\n1\n") +
+                                 "0\nATTRIB\n1\nX\n"),
+               "INSERT",
+               "INSERT 42: attributes follow (group 66) but no SEQEND"},
+        BadDxf{"Xref",
+               DxfWithBlocks("0\nBLOCK\n2\nPLAN\n70\n4\n0\nENDBLK\n",
+                             Insert("43", "plan", 0, 0)),
+               "plan", "INSERT 43: block 'PLAN' is an external reference"},
+        BadDxf{"BlockWithoutEndblk",
+               "0\nSECTION\n2\nBLOCKS\n0\nBLOCK\n2\nB\n0\nENDSEC\n"
+               "0\nSECTION\n2\nENTITIES\n0\nENDSEC\n0\nEOF\n",
+               "BLOCK", "block 'B' has no ENDBLK"},
         BadDxf{"Ellipse", Dxf("0\nELLIPSE\n5\n2C\n8\nWALLS\n"), "ELLIPSE",
                "explode it into lines"},
         BadDxf{"NoEof",
