@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -45,6 +46,12 @@
 DEFINE_string(map, "",
               "Map file: .csv/.txt (x1,y1,x2,y2 in metres a line), .dxf (CAD) "
               "or .yaml (ROS map_server).");
+DEFINE_string(map_units, "",
+              "DXF map: its units, m, mm, cm, in or ft, over the drawing's "
+              "$INSUNITS. Default: $INSUNITS, metres without it.");
+DEFINE_string(dxf_layers, "",
+              "DXF map: the layers whose entities are walls, A,B,... (case "
+              "ignored). Default: every layer.");
 DEFINE_string(scans, "",
               "calibrate, features: scans CSV (scan,angle_deg,range_m), "
               "CARMEN .log or ROS LaserScan CSV. simulate, crlb: the number "
@@ -229,11 +236,41 @@ void CheckOutput(const std::string& flag, const std::string& path,
   }
 }
 
+// How --map_units and --dxf_layers read the map at 'path'; they apply to a
+// DXF drawing only, and given for another map are a mistake worth saying.
+MapLoadOptions MapOptionsFromFlags(const std::string& path) {
+  MapLoadOptions options;
+  std::string ext = path.size() >= 4 ? path.substr(path.size() - 4) : "";
+  for (char& c : ext) c = static_cast<char>(std::tolower(c));
+  for (const char* flag : {"map_units", "dxf_layers"}) {
+    if (FlagGiven(flag) && ext != ".dxf") {
+      FlagError(flag, "applies to a .dxf map only, not '" + path + "'");
+    }
+  }
+  if (!FLAGS_map_units.empty() &&
+      !ParseUnitName(FLAGS_map_units, &options.dxf.unit_m)) {
+    FlagError("map_units",
+              "'" + FLAGS_map_units + "' is not m, mm, cm, in or ft");
+  }
+  if (FlagGiven("dxf_layers")) {
+    std::stringstream in(FLAGS_dxf_layers);
+    std::string layer;
+    while (std::getline(in, layer, ',')) {
+      if (layer.empty()) FlagError("dxf_layers", "an empty layer name");
+      options.dxf.layers.push_back(layer);
+    }
+    if (options.dxf.layers.empty()) {
+      FlagError("dxf_layers", "no layer named (want A,B,...)");
+    }
+  }
+  return options;
+}
+
 // LoadMap, with its warnings (walls skipped: zero length, duplicates) told
 // on stderr: a map that lost walls should not look whole.
 Map LoadMapWarning(const std::string& path) {
   std::vector<std::string> warnings;
-  Map map = LoadMap(path, &warnings);
+  Map map = LoadMap(path, MapOptionsFromFlags(path), &warnings);
   for (const std::string& w : warnings) {
     std::fprintf(stderr, "lrfcal: warning: %s\n", w.c_str());
   }
@@ -838,13 +875,14 @@ const std::vector<Command>& Commands() {
   static const std::vector<Command> commands = {
       {"calibrate",
        "find a sensor's pose from its scans and the map",
-       {"map", "scans", "sensor", "x", "y", "theta_deg", "guess_std",
-        "map_std_m", "mirrored", "loss", "correspondence", "points_per_metre",
-        "method", "threads", "truth", "out", "plot"},
+       {"map", "map_units", "dxf_layers", "scans", "sensor", "x", "y",
+        "theta_deg", "guess_std", "map_std_m", "mirrored", "loss",
+        "correspondence", "points_per_metre", "method", "threads", "truth",
+        "out", "plot"},
        RunCalibrate},
       {"crlb",
        "the Cramer-Rao bound of a sensor placement (Censi 2007)",
-       {"map", "pose", "sensor", "scans"},
+       {"map", "map_units", "dxf_layers", "pose", "sensor", "scans"},
        RunCrlb},
       {"experiment",
        "run a study of the paper's and ours (--name=list lists them)",
@@ -861,7 +899,8 @@ const std::vector<Command>& Commands() {
        RunNetwork},
       {"simulate",
        "simulate sweeps of a sensor at a pose (paper section 4.1)",
-       {"map", "pose", "sensor", "scans", "seed", "wall_reflectivity", "out"},
+       {"map", "map_units", "dxf_layers", "pose", "sensor", "scans", "seed",
+        "wall_reflectivity", "out"},
        RunSimulate},
   };
   return commands;

@@ -103,6 +103,10 @@ struct DxfOptions {
   bool IsValid(std::string* error) const;
 };
 
+// The metres of a unit named "m", "mm", "cm", "in" or "ft" (how a user
+// gives DxfOptions::unit_m); false for any other name.
+bool ParseUnitName(const std::string& name, double* metres);
+
 struct MapLoadOptions {
   DxfOptions dxf;
   bool IsValid(std::string* error) const { return dxf.IsValid(error); }

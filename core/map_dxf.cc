@@ -41,6 +41,32 @@ constexpr int kMaxBlockDepth = 64;
 // levels deep: 1e10) from running for hours.
 constexpr size_t kMaxExpandedEntities = internal::kMaxWalls;
 
+// What a map's walls span (the larger side of their extent) in a building
+// plan: from a room (1 m) to a campus (10 km). The unit mix-ups of CAD
+// files (m for mm 1000x, m for inch 39x, cm 100x, mm for inch 25.4x) move
+// a plan of 10-500 m out of it; a span outside is a warning, not an error:
+// a test rig may be small.
+constexpr double kMinPlausibleSpanM = 1.0;
+constexpr double kMaxPlausibleSpanM = 1e4;
+
+// The units a user can name, and what they are in metres.
+struct NamedUnit {
+  const char* name;
+  double metres;
+};
+constexpr NamedUnit kNamedUnits[] = {
+    {"m", 1.0}, {"mm", 1e-3}, {"cm", 1e-2}, {"in", 0.0254}, {"ft", 0.3048}};
+
+std::string UnitText(double metres);
+
+// "mm" for 1e-3, or "" for a unit without a short name.
+std::string UnitName(double metres) {
+  for (const NamedUnit& u : kNamedUnits) {
+    if (u.metres == metres) return u.name;
+  }
+  return "";
+}
+
 // A group: the code line and the value line after it.
 struct Group {
   int code = 0;
@@ -198,6 +224,9 @@ class DxfReader {
   }
 
   void ReadHeader(const std::vector<Group>& groups);
+  // The warning when the walls' span is implausible for a building plan in
+  // the units used.
+  void CheckUnits(const Map& map);
   void ReadLayerTable(const std::vector<Group>& groups);
   // Adds a group of the ENTITIES section: a 0 starts an entity, the others
   // belong to the last one.
@@ -275,6 +304,9 @@ class DxfReader {
   const DxfOptions& options_;
   internal::WallBuilder walls_;
   double unit_m_ = 1.0;
+  // Where unit_m_ came from, for the messages: "$INSUNITS 4", or "".
+  std::string unit_source_;
+  bool insunits_set_ = false;  // to a unit, not 0 (unitless)
   Placement place_;
   std::map<std::string, Block> blocks_;  // by upper-case name
   size_t expanded_ = 0;                  // entities drawn through INSERTs
@@ -375,7 +407,15 @@ Map DxfReader::Read(std::istream& in) {
     }
   }
   // The options' units win over $INSUNITS, also in a file without a HEADER.
-  if (options_.unit_m > 0.0) unit_m_ = options_.unit_m;
+  if (options_.unit_m > 0.0) {
+    if (insunits_set_ && unit_m_ != options_.unit_m) {
+      walls_.Warn(file_, "the units given (" + UnitText(options_.unit_m) +
+                             ") override " + unit_source_ + " (" +
+                             UnitText(unit_m_) + ")");
+    }
+    unit_m_ = options_.unit_m;
+    unit_source_ = "the units given";
+  }
   place_.linear = unit_m_ * Eigen::Matrix2d::Identity();
   place_.stretch = unit_m_;
   ReadEntities(entities);
@@ -384,11 +424,49 @@ Map DxfReader::Read(std::istream& in) {
                            (count == 1 ? " entity" : " entities") +
                            " (not walls)");
   }
-  return walls_.Finish(options_.layers.empty()
-                           ? std::string(" (no LINE, LWPOLYLINE, POLYLINE, "
-                                         "ARC, CIRCLE or INSERT of them in "
-                                         "model space)")
-                           : std::string(" on the selected layers"));
+  Map map = walls_.Finish(options_.layers.empty()
+                              ? std::string(" (no LINE, LWPOLYLINE, POLYLINE, "
+                                            "ARC, CIRCLE or INSERT of them in "
+                                            "model space)")
+                              : std::string(" on the selected layers"));
+  CheckUnits(map);
+  return map;
+}
+
+std::string UnitText(double metres) {
+  const std::string name = UnitName(metres);
+  if (!name.empty()) return name;
+  char text[64];
+  std::snprintf(text, sizeof(text), "%g m a unit", metres);
+  return text;
+}
+
+void DxfReader::CheckUnits(const Map& map) {
+  const Eigen::Vector2d size = map.bounds().max - map.bounds().min;
+  const double span = size.maxCoeff();
+  if (span >= kMinPlausibleSpanM && span <= kMaxPlausibleSpanM) return;
+  // The named units in which it would be a plan, with what it would span.
+  std::string fits;
+  for (const NamedUnit& u : kNamedUnits) {
+    const double s = span / unit_m_ * u.metres;
+    if (s >= kMinPlausibleSpanM && s <= kMaxPlausibleSpanM) {
+      char one[64];
+      std::snprintf(one, sizeof(one), "%s%s %.3g m", fits.empty() ? "" : ", ",
+                    u.name, s);
+      fits += one;
+    }
+  }
+  char text[500];
+  std::snprintf(
+      text, sizeof(text),
+      "the walls span %.3g m by %.3g m, outside the 1 m to 10 km of a "
+      "building plan, in %s units (%s): wrong units?%s%s%s Set them with "
+      "--map_units=m|mm|cm|in|ft (DxfOptions::unit_m)",
+      size.x(), size.y(), UnitText(unit_m_).c_str(),
+      unit_source_.empty() ? "no $INSUNITS, so metres" : unit_source_.c_str(),
+      fits.empty() ? "" : " It would span (in): ", fits.c_str(),
+      fits.empty() ? "" : ".");
+  walls_.Warn(file_, text);
 }
 
 void DxfReader::ReadHeader(const std::vector<Group>& groups) {
@@ -429,6 +507,9 @@ void DxfReader::ReadHeader(const std::vector<Group>& groups) {
       Fail(g.line, "$INSUNITS " + g.value + " is not a unit code 0-21");
     }
     unit_m_ = kMetres[static_cast<int>(units)];
+    unit_source_ = "$INSUNITS " + g.value;
+    insunits_set_ = units != 0;
+    if (!insunits_set_) unit_source_ += ", unitless, taken for metres";
   }
 }
 
@@ -691,9 +772,11 @@ Eigen::Vector2d DxfReader::Checked(const Entity& e, int line,
   if (!p.allFinite() || p.cwiseAbs().maxCoeff() > internal::kMaxCoordinateM) {
     char text[160];
     std::snprintf(text, sizeof(text),
-                  "point (%g, %g) m is beyond 1e6 m: wrong units ($INSUNITS, "
-                  "DxfOptions::unit_m)?",
-                  p.x(), p.y());
+                  "point (%g, %g) m is beyond 1e6 m: wrong units (%s)? Set "
+                  "them with --map_units=m|mm|cm|in|ft (DxfOptions::unit_m)",
+                  p.x(), p.y(),
+                  unit_source_.empty() ? "no $INSUNITS, so metres"
+                                       : unit_source_.c_str());
     Fail(e, line, text);
   }
   return p;
@@ -973,6 +1056,16 @@ bool DxfOptions::IsValid(std::string* error) const {
     if (layer.empty()) return fail("empty layer name");
   }
   return true;
+}
+
+bool ParseUnitName(const std::string& name, double* metres) {
+  for (const NamedUnit& u : kNamedUnits) {
+    if (name == u.name) {
+      *metres = u.metres;
+      return true;
+    }
+  }
+  return false;
 }
 
 Map ParseDxfMap(std::istream& in, const std::string& file_name,

@@ -444,6 +444,59 @@ TEST(LrfcalCli, ReadsDxfMapsAndYamlSensorModels) {
       << run.err;
 }
 
+// A drawing in millimetres whose $INSUNITS says metres (a CAD template's
+// default): the span warning names --map_units, which then reads it right;
+// --dxf_layers selects layers; both are bad input when wrong.
+TEST(LrfcalCli, MapUnitsOverridesInsunitsAndDxfLayersSelects) {
+  std::string dxf =
+      "0\nSECTION\n2\nHEADER\n9\n$INSUNITS\n70\n6\n0\nENDSEC\n"
+      "0\nSECTION\n2\nENTITIES\n";
+  for (const char* wall : {"0 0 12000 0", "12000 0 12000 8000",
+                           "12000 8000 0 8000", "0 8000 0 0"}) {
+    double v[4];
+    std::istringstream(wall) >> v[0] >> v[1] >> v[2] >> v[3];
+    dxf += "0\nLINE\n8\nWalls\n10\n" + std::to_string(v[0]) + "\n20\n" +
+           std::to_string(v[1]) + "\n11\n" + std::to_string(v[2]) + "\n21\n" +
+           std::to_string(v[3]) + "\n";
+  }
+  dxf += "0\nENDSEC\n0\nEOF\n";
+  const std::string map = WriteTemp("mm_as_m.dxf", dxf);
+  const std::string out = TempDir() + "/mm_scans.csv";
+  CommandRun run = Lrfcal("simulate --map=" + map +
+                          " --pose=4000,3000,30 --scans=1 --out=" + out);
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.err.find("the walls span 1.2e+04 m by 8e+03 m"),
+            std::string::npos)
+      << run.err;
+  EXPECT_NE(run.err.find("It would span (in): mm 12 m, cm 120 m, in 305 m, ft "
+                         "3.66e+03 m. Set them with --map_units"),
+            std::string::npos)
+      << run.err;
+
+  run = Lrfcal("simulate --map=" + map +
+               " --map_units=mm --dxf_layers=WALLS --pose=4,3,30 --scans=1 "
+               "--out=" +
+               out);
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_EQ(run.err, "lrfcal: warning: " + map +
+                         ": the units given (mm) override $INSUNITS 6 (m)\n");
+
+  for (const std::string& bad :
+       {std::string("--map_units=yd"), std::string("--dxf_layers=DOORS"),
+        std::string("--dxf_layers=,")}) {
+    run = Lrfcal("simulate --map=" + map + " " + bad +
+                 " --pose=4,3,30 --scans=1 --out=" + out);
+    EXPECT_EQ(run.exit_code, 2) << bad;
+    EXPECT_EQ(Lines(run.err), 1) << run.err;
+  }
+  run = Lrfcal("simulate --map=" + WriteTemp("room.csv", kRoom) +
+               " --map_units=mm --pose=4,3,30 --scans=1 --out=" + out);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("--map_units: applies to a .dxf map only"),
+            std::string::npos)
+      << run.err;
+}
+
 // A network of two sensors and a dead one: the run completes (exit 0), the
 // dead sensor's status says it failed and why, and every sensor is in the
 // report and has a plot. A config that cannot be used exits 2.

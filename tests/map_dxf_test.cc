@@ -215,6 +215,62 @@ TEST(ParseDxfMap, UnitsFromInsunitsOrTheOptions) {
   ExpectChordsOfCircle(circle, {0, 0}, 0.5, 0.01);
 }
 
+TEST(ParseDxfMap, ImplausibleSpanWarnsNamingTheUnitsOverride) {
+  // 50 m of walls drawn in metres, but $INSUNITS says mm: 5 cm.
+  const std::string line = Line("1", 0, 0, 50, 0) + Line("2", 0, 0, 0, 20);
+  std::vector<std::string> warnings;
+  EXPECT_DOUBLE_EQ(
+      Parse(Dxf(line, "9\n$INSUNITS\n70\n4\n"), DxfOptions(), &warnings)
+          .TotalLength(),
+      0.07);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("span 0.05 m by 0.02 m, outside the 1 m to 10 km"),
+            std::string::npos)
+      << warnings[0];
+  EXPECT_NE(warnings[0].find("in mm units ($INSUNITS 4)"), std::string::npos);
+  EXPECT_NE(
+      warnings[0].find("It would span (in): m 50 m, in 1.27 m, ft 15.2 m."),
+      std::string::npos)
+      << warnings[0];
+  EXPECT_NE(warnings[0].find("--map_units=m|mm|cm|in|ft"), std::string::npos);
+
+  // 50,000 units without $INSUNITS (metres): 50 km, a plan in mm.
+  warnings.clear();
+  Parse(Dxf(Line("1", 0, 0, 50000, 0)), DxfOptions(), &warnings);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("no $INSUNITS, so metres"), std::string::npos);
+  EXPECT_NE(
+      warnings[0].find("It would span (in): mm 50 m, cm 500 m, in 1.27e+03 m."),
+      std::string::npos)
+      << warnings[0];
+
+  // The override: said, once, and then plausible.
+  warnings.clear();
+  DxfOptions metres;
+  ASSERT_TRUE(ParseUnitName("m", &metres.unit_m));
+  EXPECT_DOUBLE_EQ(Parse(Dxf(line, "9\n$INSUNITS\n70\n4\n"), metres, &warnings)
+                       .TotalLength(),
+                   70.0);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("the units given (m) override $INSUNITS 4 (mm)"),
+            std::string::npos)
+      << warnings[0];
+}
+
+TEST(ParseUnitName, NamesTheUnitsAUserGives) {
+  double m = 0.0;
+  EXPECT_TRUE(ParseUnitName("mm", &m));
+  EXPECT_EQ(m, 1e-3);
+  EXPECT_TRUE(ParseUnitName("cm", &m));
+  EXPECT_EQ(m, 1e-2);
+  EXPECT_TRUE(ParseUnitName("in", &m));
+  EXPECT_EQ(m, 0.0254);
+  EXPECT_TRUE(ParseUnitName("ft", &m));
+  EXPECT_EQ(m, 0.3048);
+  EXPECT_FALSE(ParseUnitName("MM", &m));
+  EXPECT_FALSE(ParseUnitName("inch", &m));
+}
+
 TEST(ParseDxfMap, LayersFilterIgnoringCase) {
   const std::string text =
       Dxf(Line("1", 0, 0, 1, 0, "Walls") + Line("2", 0, 1, 1, 1, "FURNITURE") +
@@ -500,7 +556,12 @@ TEST(ParseDxfMapRealFiles, BricscadNestedMirroredAndRotatedInserts) {
 TEST(ParseDxfMapRealFiles, OpenscadMirroredInsertsRotated360) {
   // 18 LINE and 6 INSERTs of 7 LINEs each; 42 = -1 and rotation 360; 0.5
   // scale at 45 and -135 degrees; $INSUNITS 4: millimetres.
-  const Map map = ReadRealFile("openscad__transform-insert.dxf");
+  std::vector<std::string> warnings;
+  const Map map = ReadRealFile("openscad__transform-insert.dxf", &warnings);
+  // A test part 7.7 cm across, not a plan: the units warning says so.
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("span 0.0771 m by 0.028 m"), std::string::npos)
+      << warnings[0];
   EXPECT_EQ(map.segments().size(), 60u);
   EXPECT_NEAR(map.TotalLength(), 0.28, 1e-9);
   ExpectExtent(map, -0.01, -0.014, 0.067071068, 0.014);

@@ -41,11 +41,12 @@ constexpr size_t kMaxMapPoints = 2000000;
 // a tree of many times its size.
 constexpr size_t kMaxYamlBytes = 4u << 20;
 
-// The most DXF groups (code and value line pairs) of the HEADER, TABLES and
-// ENTITIES sections held while a drawing is read: 2 million, about 150 MB
-// held (75 bytes a group with its entity's share), a plan of 150,000 LINEs.
-// Other sections (BLOCKS, OBJECTS) are skipped as they stream by; a bigger
-// drawing is mostly annotation, to purge or leave on layers not exported.
+// The most DXF groups (code and value line pairs) of the HEADER, TABLES,
+// BLOCKS and ENTITIES sections held while a drawing is read: 2 million,
+// about 150 MB held (75 bytes a group with its entity's share), a plan of
+// 150,000 LINEs. Other sections (CLASSES, OBJECTS) are skipped as they
+// stream by; a bigger drawing is mostly annotation, to purge or leave on
+// layers not exported.
 constexpr size_t kMaxDxfGroups = 2000000;
 
 }  // namespace internal
