@@ -12,8 +12,12 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
+#include <limits>
 #include <map>
+#include <memory>
 #include <set>
 
 #include "core/error.h"
@@ -86,15 +90,23 @@ std::string Upper(std::string text) {
   return text;
 }
 
-// Streams the groups of a DXF file, a code line and a value line at a time
-// (each bounded by ReadTextLine), never holding the whole file.
-class GroupReader {
+// The groups of a DXF file, ASCII or binary, one at a time: the reader above
+// them is the same for both.
+class GroupSource {
  public:
-  GroupReader(std::istream& in, const std::string& file)
+  virtual ~GroupSource() = default;
+  // The next group into 'g'; false at the end of the file.
+  virtual bool Next(Group* g) = 0;
+};
+
+// Streams the groups of an ASCII DXF file, a code line and a value line at a
+// time (each bounded by ReadTextLine), never holding the whole file.
+class AsciiGroupReader : public GroupSource {
+ public:
+  AsciiGroupReader(std::istream& in, const std::string& file)
       : in_(in), file_(file) {}
 
-  // The next group into 'g'; false at the end of the file.
-  bool Next(Group* g) {
+  bool Next(Group* g) override {
     std::string code_text;
     if (!Line(&code_text)) return false;
     const int line = line_;
@@ -136,12 +148,6 @@ class GroupReader {
                        "not a text line (control byte 26): is this a binary "
                        "file?");
     }
-    if (line_ == 1) {
-      if (text->rfind("AutoCAD Binary DXF", 0) == 0) {
-        throw InputError(
-            file_, 1, "binary DXF is not read: save the drawing as ASCII DXF");
-      }
-    }
     const size_t z = text->find('\x1a');
     if (z != std::string::npos) {
       if (text->find_first_not_of('\x1a', z) != std::string::npos) {
@@ -161,6 +167,130 @@ class GroupReader {
   const std::string& file_;
   int line_ = 0;
   int ctrl_z_line_ = 0;  // the line of a closing Ctrl-Z
+};
+
+// What a binary DXF starts with: AutoCAD's "AutoCAD Binary DXF\r\n\x1a\0",
+// or with "\n" for "\r\n" (as dxf-rs writes it).
+constexpr char kBinarySentinel[] = "AutoCAD Binary DXF";
+
+// Streams the groups of a binary DXF file (the sentinel read already). Group
+// codes are 1 byte in R12 files (255: a 2-byte code follows) and 2 bytes
+// from R13 on, little-endian; each value is typed by its code as the DXF
+// reference's group code ranges say. A group's 'line' is its byte offset,
+// which the errors name.
+class BinaryGroupReader : public GroupSource {
+ public:
+  BinaryGroupReader(std::istream& in, const std::string& file, long offset)
+      : in_(in), file_(file), offset_(offset) {
+    // The first group is 0/SECTION: its code's second byte is 0 in 2-byte
+    // codes, 'S' in 1-byte ones.
+    const int first = in_.get();
+    const int second = in_.peek();
+    if (first != std::char_traits<char>::eof()) in_.unget();
+    wide_ = second == 0;
+  }
+
+  bool Next(Group* g) override {
+    if (ended_) return false;
+    const long start = offset_;
+    int b = Byte(false);
+    if (b < 0) return false;
+    int code = 0;
+    if (wide_) {
+      code = static_cast<int16_t>(b | (Byte(true) << 8));
+    } else if (b == 255) {
+      const int low = Byte(true);
+      code = static_cast<int16_t>(low | (Byte(true) << 8));
+    } else {
+      code = b;
+    }
+    if (code < -5 || code > 1071) {
+      Fail(start, "group code " + std::to_string(code) +
+                      " is not a DXF group code (-5 to 1071): a corrupt "
+                      "binary DXF file");
+    }
+    g->code = code;
+    g->line = Line(start);
+    g->value = Value(code, start);
+    if (code == 0 && g->value == "EOF") ended_ = true;
+    return true;
+  }
+
+ private:
+  [[noreturn]] void Fail(long offset, const std::string& problem) const {
+    throw InputError(file_, 0,
+                     "byte " + std::to_string(offset) + ": " + problem);
+  }
+  // Offsets beyond int are a file beyond 2 GB: the group cap stops a
+  // drawing long before.
+  int Line(long offset) const {
+    if (offset > std::numeric_limits<int>::max()) {
+      Fail(offset, "binary DXF beyond 2 GB");
+    }
+    return static_cast<int>(offset);
+  }
+  // The next byte; -1 at the end, an error there when 'needed'.
+  int Byte(bool needed) {
+    const int c = in_.get();
+    if (c == std::char_traits<char>::eof()) {
+      if (needed) Fail(offset_, "the file ends inside a group: truncated?");
+      return -1;
+    }
+    ++offset_;
+    return c;
+  }
+  uint64_t Little(int bytes) {
+    uint64_t v = 0;
+    for (int i = 0; i < bytes; ++i) {
+      v |= static_cast<uint64_t>(Byte(true)) << (8 * i);
+    }
+    return v;
+  }
+  std::string Value(int code, long start) {
+    auto in = [code](int lo, int hi) { return code >= lo && code <= hi; };
+    char text[32];
+    if (in(10, 59) || in(110, 149) || in(210, 239) || in(460, 469) ||
+        in(1010, 1059)) {
+      const uint64_t bits = Little(8);
+      double v;
+      std::memcpy(&v, &bits, sizeof(v));
+      std::snprintf(text, sizeof(text), "%.17g", v);
+      return text;
+    }
+    if (in(60, 79) || in(170, 179) || in(270, 289) || in(370, 389) ||
+        in(400, 409) || in(1060, 1070)) {
+      return std::to_string(static_cast<int16_t>(Little(2)));
+    }
+    if (in(90, 99) || in(420, 429) || in(440, 459) || code == 1071) {
+      return std::to_string(static_cast<int32_t>(Little(4)));
+    }
+    if (in(160, 169)) return std::to_string(static_cast<int64_t>(Little(8)));
+    if (in(290, 299)) return std::to_string(Byte(true));
+    if (in(310, 319) || code == 1004) {
+      // A chunk of bytes (thumbnails, proxy graphics): nothing for walls.
+      const int length = Byte(true);
+      for (int i = 0; i < length; ++i) Byte(true);
+      return "";
+    }
+    // Every other code is a string, NUL-terminated.
+    std::string value;
+    for (int c = Byte(true); c != 0; c = Byte(true)) {
+      if (value.size() >= internal::kMaxLineBytes) {
+        Fail(start, "a string of group " + std::to_string(code) +
+                        " longer than " +
+                        std::to_string(internal::kMaxLineBytes) +
+                        " bytes: a corrupt binary DXF file");
+      }
+      value.push_back(static_cast<char>(c));
+    }
+    return Trim(value);
+  }
+
+  std::istream& in_;
+  const std::string& file_;
+  long offset_;
+  bool wide_ = false;
+  bool ended_ = false;  // after 0/EOF: what follows is not read
 };
 
 // An entity of the ENTITIES section: its type and the groups after it.
@@ -215,12 +345,24 @@ class DxfReader {
   Map Read(std::istream& in);
 
  private:
+  // The ASCII or binary groups of 'in', by its first bytes.
+  std::unique_ptr<GroupSource> OpenGroups(std::istream& in);
+
+  // A binary file's "line" is a byte offset, said as one.
   [[noreturn]] void Fail(int line, const std::string& problem) const {
+    if (binary_ && line > 0) {
+      throw InputError(file_, 0,
+                       "byte " + std::to_string(line) + ": " + problem);
+    }
     throw InputError(file_, line, problem);
   }
   [[noreturn]] void Fail(const Entity& e, int line,
                          const std::string& problem) const {
-    throw InputError(file_, line, e.Name() + ": " + problem);
+    Fail(line, e.Name() + ": " + problem);
+  }
+  // "plan.dxf:12" (or "plan.dxf: byte 12"), for warnings.
+  std::string Where(int line) const {
+    return file_ + (binary_ ? ": byte " : ":") + std::to_string(line);
   }
 
   void ReadHeader(const std::vector<Group>& groups);
@@ -303,6 +445,7 @@ class DxfReader {
   const std::string& file_;
   const DxfOptions& options_;
   internal::WallBuilder walls_;
+  bool binary_ = false;
   double unit_m_ = 1.0;
   // Where unit_m_ came from, for the messages: "$INSUNITS 4", or "".
   std::string unit_source_;
@@ -315,8 +458,42 @@ class DxfReader {
   std::map<std::string, int> skipped_;  // annotation type -> count
 };
 
+std::unique_ptr<GroupSource> DxfReader::OpenGroups(std::istream& in) {
+  // An ASCII DXF starts with a group code (digits, blanks, a BOM, '-'),
+  // never 'A'.
+  if (in.peek() == 'A') {
+    const size_t n = sizeof(kBinarySentinel) - 1;
+    std::string head(n, '\0');
+    in.read(&head[0], n);
+    if (static_cast<size_t>(in.gcount()) == n && head == kBinarySentinel) {
+      // "\r\n\x1a" or "\n\x1a", then NUL.
+      std::string tail;
+      int c = in.get();
+      while (c != std::char_traits<char>::eof() && c != 0 && tail.size() < 3) {
+        tail.push_back(static_cast<char>(c));
+        c = in.get();
+      }
+      if (c != 0 || (tail != "\r\n\x1a" && tail != "\n\x1a")) {
+        Fail(1,
+             "starts as binary DXF, but not with its sentinel ('AutoCAD "
+             "Binary DXF', CR LF, Ctrl-Z, NUL): a truncated or corrupt binary "
+             "DXF");
+      }
+      binary_ = true;
+      return std::make_unique<BinaryGroupReader>(
+          in, file_, static_cast<long>(n + tail.size() + 1));
+    }
+    // Not binary: read again from the start as text, for its error.
+    in.clear();
+    in.seekg(0);
+    if (!in) Fail(1, "not a DXF file (neither a group code nor binary DXF)");
+  }
+  return std::make_unique<AsciiGroupReader>(in, file_);
+}
+
 Map DxfReader::Read(std::istream& in) {
-  GroupReader reader(in, file_);
+  std::unique_ptr<GroupSource> source = OpenGroups(in);
+  GroupSource& reader = *source;
   for (const std::string& layer : options_.layers) {
     selected_.insert(Upper(layer));
   }
@@ -800,7 +977,7 @@ int DxfReader::Chords(const Entity& e, int line, double radius_m,
 
 void DxfReader::AddWall(const Entity& e, int line, const Eigen::Vector2d& a,
                         const Eigen::Vector2d& b) {
-  walls_.Add(a, b, file_ + ":" + std::to_string(line) + ": " + e.Name());
+  walls_.Add(a, b, Where(line) + ": " + e.Name());
 }
 
 void DxfReader::AddArc(const Entity& e, int line, const Eigen::Vector2d& center,
@@ -859,7 +1036,7 @@ void DxfReader::AddEdge(const Entity& e, int line, const Eigen::Vector2d& p,
 void DxfReader::AddPolyline(const Entity& e,
                             const std::vector<Vertex>& vertices, bool closed) {
   if (vertices.size() < 2) {
-    walls_.Warn(file_ + ":" + std::to_string(e.line) + ": " + e.Name(),
+    walls_.Warn(Where(e.line) + ": " + e.Name(),
                 "polyline with fewer than 2 vertices skipped");
     return;
   }

@@ -9,9 +9,10 @@
 
 namespace lrfcal {
 
-// Reads the walls of an ASCII DXF drawing (any AutoCAD version's group-code
-// pairs; binary DXF is refused). The ENTITIES section's model space is
-// read, projected onto the plan (z ignored):
+// Reads the walls of a DXF drawing: ASCII (any AutoCAD version's group-code
+// pairs) or binary (R12's 1-byte and R13+'s 2-byte group codes, after the
+// "AutoCAD Binary DXF" sentinel with CR LF or LF). The ENTITIES section's
+// model space is read, projected onto the plan (z ignored):
 //   LINE                      one wall;
 //   LWPOLYLINE, POLYLINE      a wall per edge, closing edge when flag 1 is
 //                             set; bulges (arc edges) become chords;
@@ -32,7 +33,8 @@ namespace lrfcal {
 // with one warning per type. Any other entity on a selected layer (SPLINE,
 // ELLIPSE, meshes, ...) is an InputError: a wall left out silently would
 // be a wrong map. Coordinates are scaled by options.unit_m or $INSUNITS.
-// Errors name the file, the line and the entity (type and handle).
+// Errors name the file, the line (a binary file's byte offset) and the
+// entity (type and handle).
 Map ParseDxfMap(std::istream& in, const std::string& file_name,
                 const DxfOptions& options,
                 std::vector<std::string>* warnings = nullptr);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -594,6 +595,79 @@ TEST(ParseDxfMapRealFiles, AsciiR12InsertOfTextOnAnEscapedLayer) {
                       {17.11942286894863, 19.6164955962701}));
 }
 
+// Binary DXF: the same Python script decodes the groups by the DXF
+// reference's code ranges (its own decoder) before the same expansion.
+TEST(ParseDxfMapRealFiles, BinaryR12AndR14AreTheSameDrawing) {
+  // 1-byte group codes (R12) and 2-byte ones (R14, with CLASSES and
+  // OBJECTS); CR LF sentinel; 3 LINE, no $INSUNITS.
+  for (const char* name :
+       {"ezdxf__bin_dxf_r12.dxf", "ezdxf__bin_dxf_r14.dxf"}) {
+    SCOPED_TRACE(name);
+    std::vector<std::string> warnings;
+    const Map map = ReadRealFile(name, &warnings);
+    EXPECT_EQ(map.segments().size(), 3u);
+    EXPECT_NEAR(map.TotalLength(), 619.150554353, 1e-8);
+    ExpectExtent(map, 335.717551222, 304.270352047, 595.878080283,
+                 439.770627600);
+    EXPECT_TRUE(HasWall(map, {335.7175512218761, 383.1616235910567},
+                        {533.2468418052385, 304.2703520470918}));
+    EXPECT_TRUE(warnings.empty()) << warnings[0];
+  }
+}
+
+TEST(ParseDxfMapRealFiles, BinaryWithTheLfSentinelOfDxfRs) {
+  // 21-byte sentinel (LF), 1-byte codes, no HEADER: 12 LINE of a 90 x 90
+  // diamond-in-a-square, of which 3 repeat others (warned and skipped).
+  std::vector<std::string> warnings;
+  const Map map = ReadRealFile("dxf-rs__diamond-bin.dxf", &warnings);
+  EXPECT_EQ(map.segments().size(), 9u);
+  EXPECT_NEAR(map.TotalLength(), 741.837661841, 1e-8);
+  ExpectExtent(map, -45, -45, 45, 45);
+  EXPECT_TRUE(HasWall(map, {45, 45}, {45, -45}));
+  ASSERT_FALSE(warnings.empty());
+  // Warnings name the byte offset in a binary file.
+  EXPECT_NE(warnings[0].find("dxf-rs__diamond-bin.dxf: byte "),
+            std::string::npos)
+      << warnings[0];
+}
+
+TEST(ParseDxfMap, BinaryErrorsNameTheByte) {
+  // A 2-byte-code file whose LINE lacks its y2: the error names the byte
+  // of the LINE's type group.
+  std::string bin("AutoCAD Binary DXF\r\n\x1a\0", 22);
+  auto group = [&bin](int code, const std::string& text) {
+    bin += static_cast<char>(code & 0xff);
+    bin += static_cast<char>(code >> 8);
+    bin += text;
+    bin += '\0';
+  };
+  auto number = [&bin](int code, double v) {
+    bin += static_cast<char>(code & 0xff);
+    bin += static_cast<char>(code >> 8);
+    char bytes[8];
+    std::memcpy(bytes, &v, 8);
+    bin.append(bytes, 8);
+  };
+  group(0, "SECTION");
+  group(2, "ENTITIES");
+  const size_t line_at = bin.size();
+  group(0, "LINE");
+  group(5, "2F");
+  number(10, 1.0);
+  number(20, 2.0);
+  number(11, 3.0);
+  group(0, "ENDSEC");
+  group(0, "EOF");
+  EXPECT_TRUE(ThrowsInputError(
+      [&] { Parse(bin); },
+      {std::string(kFile) + ": byte " + std::to_string(line_at) +
+       ": LINE 2F: missing y2 (group 21)"}));
+  // Cut inside the double: truncated.
+  const std::string cut = bin.substr(0, line_at + 20);
+  EXPECT_TRUE(ThrowsInputError([&] { Parse(cut); },
+                               {"the file ends inside a group: truncated?"}));
+}
+
 // A drawing and what the error must say about it. 'where' is the line the
 // error names, given by its text (the first line equal to it).
 struct BadDxf {
@@ -707,7 +781,10 @@ INSTANTIATE_TEST_SUITE_P(
                "expected 0 and SECTION or EOF"},
         BadDxf{"GroupBeforeFirstEntity", Dxf("8\nWALLS\n"), "WALLS",
                "expected 0 and an entity type"},
-        BadDxf{"Binary", "AutoCAD Binary DXF\r\n\x1a", "", "binary DXF"},
+        BadDxf{"BinarySentinelCut", "AutoCAD Binary DXF\r\n\x1a", "",
+               "starts as binary DXF, but not with its sentinel"},
+        BadDxf{"BinaryEmpty", std::string("AutoCAD Binary DXF\r\n\x1a\0", 22),
+               "", "empty DXF file"},
         BadDxf{"ControlBytes", Dxf(kLine + "10\n0\x01\n"), "", "binary file"},
         BadDxf{"VertexWithoutPolyline", Dxf("0\nVERTEX\n10\n0\n20\n0\n"),
                "VERTEX", "VERTEX: without a POLYLINE"},
