@@ -2,7 +2,7 @@
 // reads "1.5abc" as 1.5 and "abc" as 0, turns a line longer than 1024 bytes
 // into a silently shifted stream of groups, and allocates whatever vertex
 // count a file claims (an abort under fuzzing). The subset walls need is
-// small: group-code pairs, four sections, six entity types.
+// small: group-code pairs, four sections, seven entity types.
 
 #include "core/map_dxf.h"
 
@@ -412,14 +412,15 @@ class DxfReader {
   }
   int Chords(const Entity& e, int line, double radius_m,
              double sweep_rad) const;
-  // Adds chords of the arc about 'center', radius 'radius' (drawing
-  // units), from 'start_rad' through 'sweep_rad' (signed, counter-
-  // clockwise). The chords are placed, not the arc: under a mirrored or
-  // non-uniformly scaled INSERT the arc is an ellipse's, its chords the
-  // placed ones (their stray grows by at most place_.stretch, which the
-  // chord count allows for).
+  // Adds chords of the arc center + axes * (cos a, sin a), drawing units,
+  // for a from 'start_rad' through 'sweep_rad' (signed, counter-clockwise):
+  // a circle's axes are radius * I, an ellipse's its major and minor axes.
+  // The chords are placed, not the arc: under a mirrored or non-uniformly
+  // scaled INSERT a circle's arc is an ellipse's, its chords the placed
+  // ones, their stray grown by at most the placed axes' largest stretch,
+  // which the chord count allows for.
   void AddArc(const Entity& e, int line, const Eigen::Vector2d& center,
-              double radius, double start_rad, double sweep_rad);
+              const Eigen::Matrix2d& axes, double start_rad, double sweep_rad);
   // Adds the edge p -> q (drawing units) of a polyline with 'bulge' (tan of
   // a quarter of the included angle, positive counter-clockwise).
   void AddEdge(const Entity& e, int line, const Eigen::Vector2d& p,
@@ -437,6 +438,7 @@ class DxfReader {
   void ReadLine(const Entity& e);
   void ReadCircle(const Entity& e);
   void ReadArc(const Entity& e);
+  void ReadEllipse(const Entity& e);
   void ReadLwPolyline(const Entity& e);
   // Reads the POLYLINE at entities[i] with its VERTEX entities and SEQEND;
   // returns the index of the SEQEND.
@@ -981,15 +983,21 @@ void DxfReader::AddWall(const Entity& e, int line, const Eigen::Vector2d& a,
 }
 
 void DxfReader::AddArc(const Entity& e, int line, const Eigen::Vector2d& center,
-                       double radius, double start_rad, double sweep_rad) {
+                       const Eigen::Matrix2d& axes, double start_rad,
+                       double sweep_rad) {
+  // The chords of a unit circle stray at most 1 - cos(step / 2) from it;
+  // mapped, at most that times the map's largest stretch.
+  const double radius_m =
+      Eigen::JacobiSVD<Eigen::Matrix2d>(place_.linear * axes)
+          .singularValues()(0);
   const int n = std::max(std::abs(sweep_rad) >= 2.0 * M_PI ? 3 : 1,
-                         Chords(e, line, radius * place_.stretch, sweep_rad));
+                         Chords(e, line, radius_m, sweep_rad));
   Eigen::Vector2d previous;
   for (int k = 0; k <= n; ++k) {
     const double a = start_rad + sweep_rad * k / n;
     // Checked like a drawn point: a huge radius must not slip through.
     const Eigen::Vector2d p = Point(
-        e, line, center + radius * Eigen::Vector2d(std::cos(a), std::sin(a)));
+        e, line, center + axes * Eigen::Vector2d(std::cos(a), std::sin(a)));
     if (k > 0) AddWall(e, line, previous, p);
     previous = p;
   }
@@ -1067,7 +1075,8 @@ void DxfReader::ReadCircle(const Entity& e) {
   if (!(radius > 0.0)) Fail(e, LineOf(e, 40), "radius must be positive");
   const double sign = OcsSign(e);
   const Eigen::Vector2d center(sign * cx, cy);
-  AddArc(e, e.line, center, radius, 0.0, 2.0 * M_PI);
+  AddArc(e, e.line, center, radius * Eigen::Matrix2d::Identity(), 0.0,
+         2.0 * M_PI);
 }
 
 void DxfReader::ReadArc(const Entity& e) {
@@ -1094,7 +1103,35 @@ void DxfReader::ReadArc(const Entity& e) {
     start = M_PI - start;
     sweep = -sweep;
   }
-  AddArc(e, e.line, center, radius, start, sweep);
+  AddArc(e, e.line, center, radius * Eigen::Matrix2d::Identity(), start, sweep);
+}
+
+void DxfReader::ReadEllipse(const Entity& e) {
+  const double cx = Required(e, 10, "center x");
+  const double cy = Required(e, 20, "center y");
+  const double mx = Required(e, 11, "major axis x");
+  const double my = Required(e, 21, "major axis y");
+  const double ratio = Required(e, 40, "axis ratio");
+  const double start = Optional(e, 41, "start parameter", 0.0);
+  const double end = Optional(e, 42, "end parameter", 2.0 * M_PI);
+  if (!(ratio > 0.0 && ratio <= 1.0)) {
+    Fail(e, LineOf(e, 40), "axis ratio (group 40) must be in (0, 1]");
+  }
+  if (mx == 0.0 && my == 0.0) Fail(e, LineOf(e, 11), "major axis of length 0");
+  if (std::abs(start) > 1e6 || std::abs(end) > 1e6) {
+    Fail(e, LineOf(e, std::abs(start) > 1e6 ? 41 : 42),
+         "parameter beyond 1e6 radians");
+  }
+  const double sign = OcsSign(e);
+  // The centre and the major axis are world coordinates; the minor axis is
+  // the extrusion crossed with the major: to its left seen from +z, to its
+  // right from -z.
+  Eigen::Matrix2d axes;
+  axes << mx, -sign * ratio * my, my, sign * ratio * mx;
+  // Counter-clockwise in the parameter; equal parameters are a full turn.
+  double sweep = std::fmod(end - start, 2.0 * M_PI);
+  if (sweep <= 0.0) sweep += 2.0 * M_PI;
+  AddArc(e, e.line, {cx, cy}, axes, start, sweep);
 }
 
 void DxfReader::ReadLwPolyline(const Entity& e) {
@@ -1204,13 +1241,16 @@ void DxfReader::ReadEntities(const std::vector<Entity>& entities) {
       ReadArc(e);
     } else if (e.type == "CIRCLE") {
       ReadCircle(e);
+    } else if (e.type == "ELLIPSE") {
+      ReadEllipse(e);
     } else if (kAnnotation.count(e.type)) {
       ++skipped_[e.type];
     } else {
       Fail(e, e.line,
            "on layer '" + LayerOf(e) +
                "' cannot be read as walls (LINE, LWPOLYLINE, POLYLINE, ARC, "
-               "CIRCLE and INSERT of them can): explode it into lines in the "
+               "CIRCLE, ELLIPSE and INSERT of them can): explode it into lines "
+               "in the "
                "CAD program, or leave its layer out of the layers read");
     }
   }

@@ -17,6 +17,7 @@ namespace lrfcal {
 //   LWPOLYLINE, POLYLINE      a wall per edge, closing edge when flag 1 is
 //                             set; bulges (arc edges) become chords;
 //   ARC, CIRCLE               chords within options.chord_tolerance_m;
+//   ELLIPSE                   chords likewise (arcs of it too);
 //   INSERT (and MINSERT)      its block's entities, placed by the insertion
 //                             point, x/y scale (negative: mirrored),
 //                             rotation, rows and columns, less the block's
@@ -31,7 +32,7 @@ namespace lrfcal {
 // section, or of an xref, is an InputError.
 // Annotation (TEXT, MTEXT, DIMENSION, HATCH, POINT, ATTRIB ...) is skipped
 // with one warning per type. Any other entity on a selected layer (SPLINE,
-// ELLIPSE, meshes, ...) is an InputError: a wall left out silently would
+// 3DFACE, meshes, ...) is an InputError: a wall left out silently would
 // be a wrong map. Coordinates are scaled by options.unit_m or $INSUNITS.
 // Errors name the file, the line (a binary file's byte offset) and the
 // entity (type and handle).

@@ -181,6 +181,40 @@ TEST(ParseDxfMap, BulgedEdgeIsAnArc) {
   for (const Segment& s : above.segments()) EXPECT_GE(s.b.y(), -1e-12);
 }
 
+TEST(ParseDxfMap, EllipseIsChordsOnTheCurve) {
+  // Centre (1, 2), major axis (3, 0), ratio 0.5: x = 1 + 3 cos t,
+  // y = 2 + 1.5 sin t; perimeter 14.53261 (Ramanujan's formula, exact to
+  // 1e-5 at this ratio).
+  const std::string full =
+      "0\nELLIPSE\n5\nE1\n10\n1\n20\n2\n11\n3\n21\n0\n40\n0.5\n";
+  DxfOptions options;
+  options.chord_tolerance_m = 0.001;
+  const Map map = Parse(Dxf(full), options);
+  for (const Segment& s : map.segments()) {
+    for (const Eigen::Vector2d& p : {s.a, s.b}) {
+      EXPECT_NEAR(std::pow((p.x() - 1) / 3, 2) + std::pow((p.y() - 2) / 1.5, 2),
+                  1.0, 1e-12);
+    }
+  }
+  EXPECT_NEAR(map.TotalLength(), 14.53261, 0.003);
+  EXPECT_NEAR(map.bounds().min.x(), -2, 1e-12);
+  EXPECT_NEAR(map.bounds().max.x(), 4, 1e-12);
+  EXPECT_NEAR(map.bounds().min.y(), 0.5, 0.001);  // the chord tolerance
+  EXPECT_NEAR(map.bounds().max.y(), 3.5, 0.001);
+
+  // Half of it, parameters 0 to pi: above the centre seen from +z, below
+  // it from -z (the minor axis is the extrusion cross the major).
+  const std::string half =
+      "0\nELLIPSE\n5\nE2\n10\n1\n20\n2\n11\n3\n21\n0\n"
+      "40\n0.5\n41\n0\n42\n3.14159265358979\n";
+  const Map up = Parse(Dxf(half));
+  EXPECT_NEAR(up.bounds().min.y(), 2, 1e-9);
+  EXPECT_NEAR(up.bounds().max.y(), 3.5, 0.01);
+  const Map down = Parse(Dxf(half + "230\n-1\n"));
+  EXPECT_NEAR(down.bounds().min.y(), 0.5, 0.01);
+  EXPECT_NEAR(down.bounds().max.y(), 2, 1e-9);
+}
+
 TEST(ParseDxfMap, MirroredExtrusionFlipsX) {
   // Extrusion (0, 0, -1): object x is world -x. The arc about object (1, 0)
   // from 0 to 90 degrees runs in the world from (-2, 0) to (-1, 1).
@@ -765,7 +799,10 @@ INSTANTIATE_TEST_SUITE_P(
                "0\nSECTION\n2\nBLOCKS\n0\nBLOCK\n2\nB\n0\nENDSEC\n"
                "0\nSECTION\n2\nENTITIES\n0\nENDSEC\n0\nEOF\n",
                "BLOCK", "block 'B' has no ENDBLK"},
-        BadDxf{"Ellipse", Dxf("0\nELLIPSE\n5\n2C\n8\nWALLS\n"), "ELLIPSE",
+        BadDxf{"EllipseRatio",
+               Dxf("0\nELLIPSE\n5\n2D\n10\n0\n20\n0\n11\n1\n21\n0\n40\n1.5\n"),
+               "1.5", "ELLIPSE 2D: axis ratio (group 40) must be in (0, 1]"},
+        BadDxf{"Spline", Dxf("0\nSPLINE\n5\n2C\n8\nWALLS\n"), "SPLINE",
                "explode it into lines"},
         BadDxf{"NoEof",
                Dxf(Line("1", 0, 0, 1, 0))
