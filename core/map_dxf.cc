@@ -1249,9 +1249,9 @@ void DxfReader::ReadEntities(const std::vector<Entity>& entities) {
       Fail(e, e.line,
            "on layer '" + LayerOf(e) +
                "' cannot be read as walls (LINE, LWPOLYLINE, POLYLINE, ARC, "
-               "CIRCLE, ELLIPSE and INSERT of them can): explode it into lines "
-               "in the "
-               "CAD program, or leave its layer out of the layers read");
+               "CIRCLE, ELLIPSE and INSERT of them can): explode it into "
+               "lines in the CAD program, or leave its layer out of the "
+               "layers read");
     }
   }
 }
