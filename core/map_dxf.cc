@@ -458,6 +458,9 @@ class DxfReader {
   std::set<std::string> layers_;  // upper case, from the table and entities
   std::set<std::string> selected_;
   std::map<std::string, int> skipped_;  // annotation type -> count
+  // Model-space entities (drawn through INSERTs too) by the layer they are
+  // drawn on, as written.
+  std::map<std::string, size_t> layer_entities_;
 };
 
 std::unique_ptr<GroupSource> DxfReader::OpenGroups(std::istream& in) {
@@ -609,6 +612,18 @@ Map DxfReader::Read(std::istream& in) {
                                             "model space)")
                               : std::string(" on the selected layers"));
   CheckUnits(map);
+  if (options_.layers.empty() && layer_entities_.size() > 1) {
+    // Furniture, text and grid layers read as walls are a likely mistake:
+    // the layers say which to choose.
+    std::string list;
+    for (const auto& [layer, count] : layer_entities_) {
+      list += (list.empty() ? "" : ", ") + layer + " (" +
+              std::to_string(count) + ")";
+    }
+    walls_.Warn(file_, "every layer was read; the layers (entities): " + list +
+                           ". Choose the walls' with --dxf_layers=A,B "
+                           "(DxfOptions::layers)");
+  }
   return map;
 }
 
@@ -1221,6 +1236,7 @@ void DxfReader::ReadEntities(const std::vector<Entity>& entities) {
       i = ReadInsert(entities, i);
       continue;
     }
+    if (!e.paper_space) ++layer_entities_[LayerOf(e)];
     if (e.type == "POLYLINE") {
       i = ReadPolyline(entities, i);
       continue;

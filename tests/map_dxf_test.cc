@@ -63,6 +63,42 @@ std::string At(const std::string& text, const std::string& wanted) {
 
 Map Walls(std::vector<Segment> segments) { return Map(std::move(segments)); }
 
+// A drawing with 'blocks' (BLOCK ... ENDBLK each) in its BLOCKS section.
+std::string DxfWithBlocks(const std::string& blocks,
+                          const std::string& entities,
+                          const std::string& header = "") {
+  return "0\nSECTION\n2\nHEADER\n" + header +
+         "0\nENDSEC\n0\nSECTION\n2\nBLOCKS\n" + blocks +
+         "0\nENDSEC\n0\nSECTION\n2\nENTITIES\n" + entities +
+         "0\nENDSEC\n0\nEOF\n";
+}
+
+std::string Block(const std::string& name, const std::string& body,
+                  double base_x = 0, double base_y = 0) {
+  std::ostringstream out;
+  out << "0\nBLOCK\n8\n0\n2\n"
+      << name << "\n70\n0\n10\n"
+      << base_x << "\n20\n"
+      << base_y << "\n"
+      << body << "0\nENDBLK\n";
+  return out.str();
+}
+
+// An INSERT of 'name' at (x, y); 'more' adds groups (scale, rotation, ...).
+std::string Insert(const std::string& handle, const std::string& name, double x,
+                   double y, const std::string& more = "",
+                   const std::string& layer = "0") {
+  std::ostringstream out;
+  out << "0\nINSERT\n5\n"
+      << handle << "\n8\n"
+      << layer << "\n2\n"
+      << name << "\n10\n"
+      << x << "\n20\n"
+      << y << "\n"
+      << more;
+  return out.str();
+}
+
 TEST(ParseDxfMap, ReadsLinesWithTheirHandles) {
   std::vector<std::string> warnings;
   const Map map = Parse(Dxf(Line("1A", 0, 0, 4, 0) + Line("1B", 4, 0, 4, 3)),
@@ -331,6 +367,29 @@ TEST(ParseDxfMap, LayersFilterIgnoringCase) {
                                {"map has no walls on the selected layers"}));
 }
 
+TEST(ParseDxfMap, ListsTheLayersWithTheirEntitiesWhenNoneIsChosen) {
+  // Two LINEs on WALLS, a TEXT on NOTES, and a block of one LINE on layer 0
+  // inserted twice on DOORS: drawn on DOORS.
+  const std::string text = DxfWithBlocks(
+      Block("D", Line("B1", 0, 0, 1, 0)),
+      Line("1", 0, 0, 5, 0, "WALLS") + Line("2", 5, 0, 5, 4, "WALLS") +
+          "0\nTEXT\n8\nNOTES\n1\nroom\n" +
+          Insert("I1", "D", 1, 1, "", "DOORS") +
+          Insert("I2", "D", 3, 1, "", "DOORS"));
+  std::vector<std::string> warnings;
+  Parse(text, DxfOptions(), &warnings);
+  ASSERT_EQ(warnings.size(), 2u);  // the TEXT skipped, and the layers
+  EXPECT_EQ(warnings[1],
+            "plan.dxf: every layer was read; the layers (entities): DOORS "
+            "(2), NOTES (1), WALLS (2). Choose the walls' with "
+            "--dxf_layers=A,B (DxfOptions::layers)");
+  DxfOptions walls;
+  walls.layers = {"WALLS"};
+  warnings.clear();
+  Parse(text, walls, &warnings);
+  EXPECT_TRUE(warnings.empty()) << warnings[0];
+}
+
 TEST(ParseDxfMap, SkipsAnnotationAndPaperSpaceWithWarnings) {
   std::vector<std::string> warnings;
   const Map map =
@@ -369,42 +428,6 @@ TEST(ParseDxfMap, SkipsOtherSectionsAndTheirEntities) {
       Line("1", 0, 0, 1, 0) +
       "0\nENDSEC\n0\nSECTION\n2\nOBJECTS\n0\nDICTIONARY\n0\nENDSEC\n0\nEOF\n";
   EXPECT_TRUE(SameWalls(Walls({{{0, 0}, {1, 0}}}), Parse(text), 0));
-}
-
-// A drawing with 'blocks' (BLOCK ... ENDBLK each) in its BLOCKS section.
-std::string DxfWithBlocks(const std::string& blocks,
-                          const std::string& entities,
-                          const std::string& header = "") {
-  return "0\nSECTION\n2\nHEADER\n" + header +
-         "0\nENDSEC\n0\nSECTION\n2\nBLOCKS\n" + blocks +
-         "0\nENDSEC\n0\nSECTION\n2\nENTITIES\n" + entities +
-         "0\nENDSEC\n0\nEOF\n";
-}
-
-std::string Block(const std::string& name, const std::string& body,
-                  double base_x = 0, double base_y = 0) {
-  std::ostringstream out;
-  out << "0\nBLOCK\n8\n0\n2\n"
-      << name << "\n70\n0\n10\n"
-      << base_x << "\n20\n"
-      << base_y << "\n"
-      << body << "0\nENDBLK\n";
-  return out.str();
-}
-
-// An INSERT of 'name' at (x, y); 'more' adds groups (scale, rotation, ...).
-std::string Insert(const std::string& handle, const std::string& name, double x,
-                   double y, const std::string& more = "",
-                   const std::string& layer = "0") {
-  std::ostringstream out;
-  out << "0\nINSERT\n5\n"
-      << handle << "\n8\n"
-      << layer << "\n2\n"
-      << name << "\n10\n"
-      << x << "\n20\n"
-      << y << "\n"
-      << more;
-  return out.str();
 }
 
 TEST(ParseDxfMapInsert, PlacesTheBlockScaledAndRotatedAboutItsBase) {
