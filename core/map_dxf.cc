@@ -2,7 +2,7 @@
 // reads "1.5abc" as 1.5 and "abc" as 0, turns a line longer than 1024 bytes
 // into a silently shifted stream of groups, and allocates whatever vertex
 // count a file claims (an abort under fuzzing). The subset walls need is
-// small: group-code pairs, four sections, seven entity types.
+// small: group-code pairs, four sections, eight entity types.
 
 #include "core/map_dxf.h"
 
@@ -37,6 +37,30 @@ constexpr int kMaxChordsPerCurve = 100000;
 // hostile file, and bounds the recursion's stack (a few hundred bytes a
 // level).
 constexpr int kMaxBlockDepth = 64;
+
+// A SPLINE's degree: CAD programs draw degree 3 (rarely more); de Boor's
+// evaluation costs degree^2 a point, so a degree beyond this is taken for
+// a corrupt file.
+constexpr int kMaxSplineDegree = 25;
+
+// The point at 't' of the NURBS of 'degree', 'knots' and homogeneous control
+// points 'cw' (w x, w y, w), 't' in knot span [knots[span], knots[span+1]]
+// (de Boor's algorithm).
+Eigen::Vector2d SplinePoint(const std::vector<double>& knots,
+                            const std::vector<Eigen::Vector3d>& cw, int degree,
+                            int span, double t) {
+  Eigen::Vector3d d[kMaxSplineDegree + 1];
+  for (int j = 0; j <= degree; ++j) d[j] = cw[span - degree + j];
+  for (int r = 1; r <= degree; ++r) {
+    for (int j = degree; j >= r; --j) {
+      const int i = span - degree + j;
+      const double den = knots[i + degree - r + 1] - knots[i];
+      const double a = den > 0.0 ? (t - knots[i]) / den : 0.0;
+      d[j] = (1.0 - a) * d[j - 1] + a * d[j];
+    }
+  }
+  return d[degree].head<2>() / d[degree].z();
+}
 
 // Entities drawn through INSERTs, every copy counted (and every MINSERT
 // cell, even of an empty block): each is at most one wall's worth of work
@@ -439,6 +463,7 @@ class DxfReader {
   void ReadCircle(const Entity& e);
   void ReadArc(const Entity& e);
   void ReadEllipse(const Entity& e);
+  void ReadSpline(const Entity& e);
   void ReadLwPolyline(const Entity& e);
   // Reads the POLYLINE at entities[i] with its VERTEX entities and SEQEND;
   // returns the index of the SEQEND.
@@ -1187,6 +1212,138 @@ void DxfReader::ReadLwPolyline(const Entity& e) {
   AddPolyline(e, vertices, (flags & 1) != 0);
 }
 
+void DxfReader::ReadSpline(const Entity& e) {
+  OcsSign(e);  // its control points are world coordinates, but in the plan
+  const int degree = Flags(e, 71);
+  std::vector<double> knots;
+  std::vector<double> weights;
+  std::vector<Eigen::Vector3d> cw;  // x, y, line
+  bool have_y = true;
+  size_t fit_points = 0;
+  for (const Group& g : e.groups) {
+    if (g.code == 40) knots.push_back(Number(e, g, "knot"));
+    if (g.code == 41) weights.push_back(Number(e, g, "weight"));
+    if (g.code == 11) ++fit_points;
+    if (g.code == 10) {
+      if (!have_y) Fail(e, g.line, "control point without a y (group 20)");
+      cw.push_back({Number(e, g, "x"), 0.0, static_cast<double>(g.line)});
+      have_y = false;
+    } else if (g.code == 20) {
+      if (cw.empty() || have_y) {
+        Fail(e, g.line, "y (group 20) without an x (group 10) before it");
+      }
+      cw.back().y() = Number(e, g, "y");
+      have_y = true;
+    }
+  }
+  if (!have_y) Fail(e, e.line, "control point without a y (group 20)");
+  if (cw.empty()) {
+    Fail(e, e.line,
+         fit_points > 0 ? "fit points without control points: save the "
+                          "drawing with the spline's control points (or "
+                          "explode it into lines)"
+                        : "no control points (group 10)");
+  }
+  const size_t n = cw.size();
+  if (degree < 1 || degree > kMaxSplineDegree) {
+    Fail(e, LineOf(e, 71),
+         "degree (group 71) must be 1 to " + std::to_string(kMaxSplineDegree));
+  }
+  if (n < static_cast<size_t>(degree) + 1 || knots.size() != n + degree + 1) {
+    Fail(e, e.line,
+         std::to_string(n) + " control points of degree " +
+             std::to_string(degree) + " need " +
+             std::to_string(n + degree + 1) +
+             " knots (group 40), and at least " + std::to_string(degree + 1) +
+             " points; it has " + std::to_string(knots.size()) + " knots");
+  }
+  // The counts written, when written, must be the counts listed.
+  for (const auto& [code, listed] :
+       {std::pair<int, size_t>{72, knots.size()}, {73, n}}) {
+    if (Find(e, code) != nullptr &&
+        Flags(e, code) != static_cast<int>(listed)) {
+      Fail(e, LineOf(e, code),
+           "says " + Find(e, code)->value + " (group " + std::to_string(code) +
+               "), has " + std::to_string(listed));
+    }
+  }
+  if (!weights.empty() && weights.size() != n) {
+    Fail(e, LineOf(e, 10),
+         std::to_string(weights.size()) + " weights (group 41) for " +
+             std::to_string(n) + " control points");
+  }
+  for (size_t i = 0; i + 1 < knots.size(); ++i) {
+    if (knots[i + 1] < knots[i]) {
+      Fail(e, e.line, "knots (group 40) must not decrease");
+    }
+  }
+  if (!(knots[degree] < knots[n])) {
+    Fail(e, e.line, "knots (group 40) leave the curve no length");
+  }
+  std::vector<int> lines(n);
+  for (size_t i = 0; i < n; ++i) {
+    const double w = weights.empty() ? 1.0 : weights[i];
+    if (!(w > 0.0)) Fail(e, e.line, "weights (group 41) must be positive");
+    lines[i] = static_cast<int>(cw[i].z());
+    // Checked like any drawn point: the curve lies in their hull.
+    Point(e, lines[i], cw[i].head<2>());
+    cw[i] = Eigen::Vector3d(w * cw[i].x(), w * cw[i].y(), w);
+  }
+  // Each knot span is halved until the middle of each piece lies within
+  // the tolerance of its chord, measured in the map (so under any INSERT),
+  // starting from 4 pieces a span: a cubic's S-bend can put a midpoint on
+  // the chord.
+  int chords = 0;
+  Eigen::Vector2d previous;
+  bool first = true;
+  struct Piece {
+    double t0, t1;
+    Eigen::Vector2d p0, p1;
+    int depth;
+  };
+  std::vector<Piece> stack;
+  for (int span = degree; span < static_cast<int>(n); ++span) {
+    const double a = knots[span];
+    const double b = knots[span + 1];
+    if (!(a < b)) continue;
+    auto at = [&](double t) {
+      return Point(e, e.line, SplinePoint(knots, cw, degree, span, t));
+    };
+    for (int q = 3; q >= 0; --q) {
+      const double t0 = a + (b - a) * q / 4.0;
+      const double t1 = q == 3 ? b : a + (b - a) * (q + 1) / 4.0;
+      stack.push_back({t0, t1, at(t0), at(t1), 0});
+    }
+    while (!stack.empty()) {
+      const Piece piece = stack.back();
+      stack.pop_back();
+      const double tm = 0.5 * (piece.t0 + piece.t1);
+      const Eigen::Vector2d pm = at(tm);
+      const Eigen::Vector2d chord = piece.p1 - piece.p0;
+      const double length = chord.norm();
+      const double stray = length > 0.0
+                               ? std::abs(chord.x() * (pm - piece.p0).y() -
+                                          chord.y() * (pm - piece.p0).x()) /
+                                     length
+                               : (pm - piece.p0).norm();
+      if (stray > options_.chord_tolerance_m && piece.depth < 30) {
+        stack.push_back({tm, piece.t1, pm, piece.p1, piece.depth + 1});
+        stack.push_back({piece.t0, tm, piece.p0, pm, piece.depth + 1});
+        continue;
+      }
+      if (++chords > kMaxChordsPerCurve) {
+        Fail(e, e.line,
+             "needs more than " + std::to_string(kMaxChordsPerCurve) +
+                 " chords: wrong units, or a corrupt spline?");
+      }
+      if (first) previous = piece.p0;
+      first = false;
+      AddWall(e, e.line, previous, piece.p1);
+      previous = piece.p1;
+    }
+  }
+}
+
 size_t DxfReader::ReadPolyline(const std::vector<Entity>& entities, size_t i) {
   const Entity& e = entities[i];
   const int flags = Flags(e, 70);
@@ -1259,13 +1416,16 @@ void DxfReader::ReadEntities(const std::vector<Entity>& entities) {
       ReadCircle(e);
     } else if (e.type == "ELLIPSE") {
       ReadEllipse(e);
+    } else if (e.type == "SPLINE") {
+      ReadSpline(e);
     } else if (kAnnotation.count(e.type)) {
       ++skipped_[e.type];
     } else {
       Fail(e, e.line,
            "on layer '" + LayerOf(e) +
                "' cannot be read as walls (LINE, LWPOLYLINE, POLYLINE, ARC, "
-               "CIRCLE, ELLIPSE and INSERT of them can): explode it into "
+               "CIRCLE, ELLIPSE, SPLINE and INSERT of them can): explode it "
+               "into "
                "lines in the CAD program, or leave its layer out of the "
                "layers read");
     }

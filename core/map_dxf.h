@@ -18,6 +18,9 @@ namespace lrfcal {
 //                             set; bulges (arc edges) become chords;
 //   ARC, CIRCLE               chords within options.chord_tolerance_m;
 //   ELLIPSE                   chords likewise (arcs of it too);
+//   SPLINE                    (NURBS, by its control points, knots and
+//                             weights) chords likewise, each knot span
+//                             halved until they are within the tolerance;
 //   INSERT (and MINSERT)      its block's entities, placed by the insertion
 //                             point, x/y scale (negative: mirrored),
 //                             rotation, rows and columns, less the block's
@@ -31,8 +34,8 @@ namespace lrfcal {
 // directly or through others, or an INSERT of a block not in the BLOCKS
 // section, or of an xref, is an InputError.
 // Annotation (TEXT, MTEXT, DIMENSION, HATCH, POINT, ATTRIB ...) is skipped
-// with one warning per type. Any other entity on a selected layer (SPLINE,
-// 3DFACE, meshes, ...) is an InputError: a wall left out silently would
+// with one warning per type. Any other entity on a selected layer (3DFACE,
+// meshes, a SPLINE of fit points only, ...) is an InputError: a wall left out silently would
 // be a wrong map. Coordinates are scaled by options.unit_m or $INSUNITS.
 // Errors name the file, the line (a binary file's byte offset) and the
 // entity (type and handle).

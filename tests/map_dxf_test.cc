@@ -251,6 +251,37 @@ TEST(ParseDxfMap, EllipseIsChordsOnTheCurve) {
   EXPECT_NEAR(down.bounds().max.y(), 2, 1e-9);
 }
 
+TEST(ParseDxfMap, SplineIsChordsOnTheCurve) {
+  // The rational quadratic with control points (1, 0), (1, 1), (0, 1) and
+  // weights 1, sqrt(2)/2, 1 is exactly the quarter of the unit circle.
+  const std::string quarter =
+      "0\nSPLINE\n5\nS1\n70\n12\n71\n2\n72\n6\n73\n3\n"
+      "40\n0\n40\n0\n40\n0\n40\n1\n40\n1\n40\n1\n"
+      "41\n1\n41\n0.70710678118654752\n41\n1\n"
+      "10\n1\n20\n0\n30\n0\n10\n1\n20\n1\n30\n0\n10\n0\n20\n1\n30\n0\n";
+  DxfOptions options;
+  options.chord_tolerance_m = 0.001;
+  const Map map = Parse(Dxf(quarter), options);
+  EXPECT_GE(map.segments().size(), 8u);
+  for (const Segment& s : map.segments()) {
+    EXPECT_NEAR(s.a.norm(), 1.0, 1e-12);
+    EXPECT_NEAR(s.b.norm(), 1.0, 1e-12);
+    EXPECT_GE((0.5 * (s.a + s.b)).norm(), 1.0 - 0.001);
+  }
+  EXPECT_NEAR(map.TotalLength(), M_PI / 2, 0.001);
+  EXPECT_NEAR(map.bounds().min.x(), 0, 1e-12);
+  EXPECT_NEAR(map.bounds().max.y(), 1, 1e-12);
+
+  // Degree 1: the control polygon itself, in order, end to end.
+  const std::string polygon =
+      "0\nSPLINE\n5\nS2\n71\n1\n40\n0\n40\n0\n40\n1\n40\n2\n40\n2\n"
+      "10\n0\n20\n0\n10\n1\n20\n1\n10\n2\n20\n0\n";
+  const Map line = Parse(Dxf(polygon));
+  EXPECT_NEAR(line.TotalLength(), 2 * std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(line.bounds().max.y(), 1, 1e-12);
+  EXPECT_NEAR(line.bounds().max.x(), 2, 1e-12);
+}
+
 TEST(ParseDxfMap, MirroredExtrusionFlipsX) {
   // Extrusion (0, 0, -1): object x is world -x. The arc about object (1, 0)
   // from 0 to 90 degrees runs in the world from (-2, 0) to (-1, 1).
@@ -345,13 +376,13 @@ TEST(ParseUnitName, NamesTheUnitsAUserGives) {
 TEST(ParseDxfMap, LayersFilterIgnoringCase) {
   const std::string text =
       Dxf(Line("1", 0, 0, 1, 0, "Walls") + Line("2", 0, 1, 1, 1, "FURNITURE") +
-          "0\nSPLINE\n5\n3\n8\nfurniture\n");
+          "0\nMESH\n5\n3\n8\nfurniture\n");
   DxfOptions options;
   options.layers = {"WALLS"};
   EXPECT_TRUE(SameWalls(Walls({{{0, 0}, {1, 0}}}), Parse(text, options), 0));
-  // Without the filter the SPLINE on FURNITURE is in the way.
-  EXPECT_TRUE(ThrowsInputError([&] { Parse(text); }, {At(text, "SPLINE"),
-                                                      "SPLINE 3: on layer "
+  // Without the filter the MESH on FURNITURE is in the way.
+  EXPECT_TRUE(ThrowsInputError([&] { Parse(text); }, {At(text, "MESH"),
+                                                      "MESH 3: on layer "
                                                       "'furniture' cannot be "
                                                       "read as walls"}));
   options.layers = {"walls", "doors"};
@@ -825,7 +856,17 @@ INSTANTIATE_TEST_SUITE_P(
         BadDxf{"EllipseRatio",
                Dxf("0\nELLIPSE\n5\n2D\n10\n0\n20\n0\n11\n1\n21\n0\n40\n1.5\n"),
                "1.5", "ELLIPSE 2D: axis ratio (group 40) must be in (0, 1]"},
-        BadDxf{"Spline", Dxf("0\nSPLINE\n5\n2C\n8\nWALLS\n"), "SPLINE",
+        BadDxf{"SplineWithoutPoints", Dxf("0\nSPLINE\n5\n2C\n8\nWALLS\n"),
+               "SPLINE", "SPLINE 2C: no control points (group 10)"},
+        BadDxf{"SplineOfFitPointsOnly",
+               Dxf("0\nSPLINE\n5\n2E\n71\n3\n11\n0\n21\n0\n"), "SPLINE",
+               "SPLINE 2E: fit points without control points"},
+        BadDxf{"SplineKnots",
+               Dxf("0\nSPLINE\n5\n2F\n71\n1\n40\n0\n40\n1\n10\n0\n20\n0\n"
+                   "10\n1\n20\n1\n"),
+               "SPLINE",
+               "SPLINE 2F: 2 control points of degree 1 need 4 knots"},
+        BadDxf{"Face", Dxf("0\n3DFACE\n5\n30\n8\nWALLS\n"), "3DFACE",
                "explode it into lines"},
         BadDxf{"NoEof",
                Dxf(Line("1", 0, 0, 1, 0))
