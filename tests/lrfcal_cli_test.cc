@@ -966,11 +966,13 @@ INSTANTIATE_TEST_SUITE_P(
                  "m.dxf",
                  "0\nSECTION\n" + kBinary,
                  {"{F}:3: not a text line", "binary file"}},
-        BadInput{"DxfBinaryDxf",
-                 kMapCommand,
-                 "m.dxf",
-                 std::string("AutoCAD Binary DXF\r\n\x1a\0", 22),
-                 {"{F}:1: binary DXF is not read"}},
+        // A binary DXF cut inside its second group (R12: 1-byte codes).
+        BadInput{
+            "DxfBinaryDxf",
+            kMapCommand,
+            "m.dxf",
+            std::string("AutoCAD Binary DXF\r\n\x1a\0\0SECTION\0\x02ENT", 35),
+            {"{F}: byte 35: the file ends inside a group: truncated?"}},
         BadInput{"DxfNoWalls",
                  kMapCommand,
                  "m.dxf",

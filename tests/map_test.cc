@@ -219,9 +219,14 @@ TEST(LoadMap, EveryFormatOfOnePlanGivesTheSameWalls) {
   std::vector<std::string> warnings;
   EXPECT_TRUE(
       test::SameWalls(csv, LoadMap(DataFile("plan.dxf"), &warnings), 1e-12));
+  // The label is skipped, and with no layers chosen the layers are listed.
   EXPECT_EQ(warnings,
-            (std::vector<std::string>{DataFile("plan.dxf") +
-                                      ": skipped 1 TEXT entity (not walls)"}));
+            (std::vector<std::string>{
+                DataFile("plan.dxf") + ": skipped 1 TEXT entity (not walls)",
+                DataFile("plan.dxf") +
+                    ": every layer was read; the layers (entities): TEXT (1), "
+                    "WALLS (2). Choose the walls' with --dxf_layers=A,B "
+                    "(DxfOptions::layers)"}));
   // Millimetres ($INSUNITS 4), as dxflib's writer wrote it.
   EXPECT_TRUE(
       test::SameWalls(csv, LoadMap(DataFile("plan_dxflib.dxf")), 1e-12));
