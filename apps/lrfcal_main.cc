@@ -252,16 +252,10 @@ MapLoadOptions MapOptionsFromFlags(const std::string& path) {
     FlagError("map_units",
               "'" + FLAGS_map_units + "' is not m, mm, cm, in or ft");
   }
-  if (FlagGiven("dxf_layers")) {
-    std::stringstream in(FLAGS_dxf_layers);
-    std::string layer;
-    while (std::getline(in, layer, ',')) {
-      if (layer.empty()) FlagError("dxf_layers", "an empty layer name");
-      options.dxf.layers.push_back(layer);
-    }
-    if (options.dxf.layers.empty()) {
-      FlagError("dxf_layers", "no layer named (want A,B,...)");
-    }
+  if (FlagGiven("dxf_layers") &&
+      !ParseLayerNames(FLAGS_dxf_layers, &options.dxf.layers)) {
+    FlagError("dxf_layers", "'" + FLAGS_dxf_layers +
+                                "' has an empty layer name (want A,B,...)");
   }
   return options;
 }
@@ -548,7 +542,7 @@ int RunNetwork() {
                   inputs, "the overview");
     }
   }
-  const Map map = LoadMap(config.map_path);
+  const Map map = LoadMap(config.map_path, config.map_options);
   // A guess in another frame or unit is the config's mistake, found before
   // any sensor runs.
   for (size_t i = 0; i < config.sensors.size(); ++i) {

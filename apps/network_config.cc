@@ -62,12 +62,33 @@ InitialGuess ParseGuess(const internal::YamlMap& guess) {
 NetworkConfig ParseNetworkConfig(std::istream& in,
                                  const std::string& file_name) {
   const internal::YamlMap yaml(in, file_name);
-  yaml.CheckKeys({"map", "sensors", "loss", "method", "map_std_m"});
+  yaml.CheckKeys({"map", "sensors", "loss", "method", "map_std_m", "map_units",
+                  "dxf_layers"});
   const std::filesystem::path dir =
       std::filesystem::path(file_name).parent_path();
   NetworkConfig config;
   config.path = file_name;
   config.map_path = PathValue(yaml, "map", dir);
+  std::string ext = std::filesystem::path(config.map_path).extension();
+  for (char& c : ext) c = static_cast<char>(std::tolower(c));
+  for (const char* key : {"map_units", "dxf_layers"}) {
+    if (yaml.Has(key) && ext != ".dxf") {
+      yaml.Fail(key, "applies to a .dxf map only");
+    }
+  }
+  if (yaml.Has("map_units")) {
+    const std::string units = yaml.Text("map_units");
+    if (!ParseUnitName(units, &config.map_options.dxf.unit_m)) {
+      yaml.Fail("map_units", "'" + units + "' is not m, mm, cm, in or ft");
+    }
+  }
+  if (yaml.Has("dxf_layers")) {
+    const std::string layers = yaml.Text("dxf_layers");
+    if (!ParseLayerNames(layers, &config.map_options.dxf.layers)) {
+      yaml.Fail("dxf_layers",
+                "'" + layers + "' has an empty layer name (want A,B,...)");
+    }
+  }
   if (yaml.Has("loss")) {
     const std::string loss = yaml.Text("loss");
     LossType type;

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "core/map.h"
 #include "solvers/calibrate.h"
 #include "solvers/network.h"
 
@@ -12,8 +13,9 @@ namespace lrfcal {
 
 // A sensor network as `lrfcal network --config` describes it.
 struct NetworkConfig {
-  std::string path;      // the YAML file
-  std::string map_path;  // relative to the working folder
+  std::string path;            // the YAML file
+  std::string map_path;        // relative to the working folder
+  MapLoadOptions map_options;  // a DXF map's units and layers
   // Paths relative to the working folder; 'model_name' a built-in name or
   // a YAML path.
   std::vector<NetworkSensor> sensors;
@@ -27,6 +29,8 @@ struct NetworkConfig {
 //   loss: huber                     # optional: trimmed, huber, cauchy, none
 //   method: auto                    # optional: as calibrate's --method
 //   map_std_m: 0.02                 # optional: as calibrate's --map_std_m
+//   map_units: mm                   # optional, a .dxf map: as --map_units
+//   dxf_layers: WALLS,DOORS         # optional, a .dxf map: as --dxf_layers
 //   sensors:
 //     - name: north                 # unique; letters, digits, _ - .
 //       scans: north.csv            # relative to the YAML file's folder

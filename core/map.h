@@ -107,6 +107,10 @@ struct DxfOptions {
 // gives DxfOptions::unit_m); false for any other name.
 bool ParseUnitName(const std::string& name, double* metres);
 
+// "WALLS,Doors" -> {"WALLS", "Doors"} (how a user gives DxfOptions::layers);
+// false for an empty list or an empty name.
+bool ParseLayerNames(const std::string& text, std::vector<std::string>* layers);
+
 struct MapLoadOptions {
   DxfOptions dxf;
   bool IsValid(std::string* error) const { return dxf.IsValid(error); }

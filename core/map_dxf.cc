@@ -1461,6 +1461,21 @@ bool ParseUnitName(const std::string& name, double* metres) {
   return false;
 }
 
+bool ParseLayerNames(const std::string& text,
+                     std::vector<std::string>* layers) {
+  layers->clear();
+  size_t start = 0;
+  while (true) {
+    const size_t comma = text.find(',', start);
+    const std::string name = text.substr(
+        start, comma == std::string::npos ? std::string::npos : comma - start);
+    if (name.empty()) return false;
+    layers->push_back(name);
+    if (comma == std::string::npos) return true;
+    start = comma + 1;
+  }
+}
+
 Map ParseDxfMap(std::istream& in, const std::string& file_name,
                 const DxfOptions& options, std::vector<std::string>* warnings) {
   std::string error;

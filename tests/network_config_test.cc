@@ -116,6 +116,27 @@ TEST(NetworkConfig, BadNumberNamesItsLine) {
                 {"site/net.yaml:6:", "theta_deg '.inf' is not a number"}));
 }
 
+TEST(NetworkConfig, DxfMapUnitsAndLayers) {
+  const std::string one = "  - name: a\n    scans: a.csv\n    model: sim180\n";
+  const NetworkConfig c = Parse(
+      "map: plan.DXF\nmap_units: mm\ndxf_layers: WALLS,Doors\nsensors:\n" +
+      one);
+  EXPECT_EQ(c.map_options.dxf.unit_m, 1e-3);
+  EXPECT_EQ(c.map_options.dxf.layers,
+            (std::vector<std::string>{"WALLS", "Doors"}));
+  // Not given: $INSUNITS and every layer.
+  const NetworkConfig plain = Parse("map: plan.dxf\nsensors:\n" + one);
+  EXPECT_EQ(plain.map_options.dxf.unit_m, 0.0);
+  EXPECT_TRUE(plain.map_options.dxf.layers.empty());
+  EXPECT_TRUE(FailsWith("map: m.csv\nmap_units: mm\nsensors:\n" + one,
+                        {"site/net.yaml:2:", "applies to a .dxf map only"}));
+  EXPECT_TRUE(FailsWith("map: m.dxf\nmap_units: yard\nsensors:\n" + one,
+                        {"site/net.yaml:2:", "'yard' is not m, mm, cm, in"}));
+  EXPECT_TRUE(
+      FailsWith("map: m.dxf\ndxf_layers: A,,B\nsensors:\n" + one,
+                {"site/net.yaml:2:", "'A,,B' has an empty layer name"}));
+}
+
 TEST(NetworkConfig, BadValuesNameTheirLine) {
   const std::string one = "  - name: a\n    scans: a.csv\n    model: sim180\n";
   EXPECT_TRUE(
