@@ -2,17 +2,22 @@
 // reads "1.5abc" as 1.5 and "abc" as 0, turns a line longer than 1024 bytes
 // into a silently shifted stream of groups, and allocates whatever vertex
 // count a file claims (an abort under fuzzing). The subset walls need is
-// small: group-code pairs, three sections, five entity types.
+// small: group-code pairs, four sections, eight entity types.
 
 #include "core/map_dxf.h"
 
 #include <glog/logging.h>
 
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
+#include <limits>
 #include <map>
+#include <memory>
 #include <set>
 
 #include "core/error.h"
@@ -26,6 +31,69 @@ namespace {
 // One chord per this many radians at most, whatever the tolerance: a curve
 // needing more is a unit mistake or a corrupt radius.
 constexpr int kMaxChordsPerCurve = 100000;
+
+// Blocks nest a few levels in a plan (a door in a wall type in a storey);
+// a self-insert is caught by name before this, so the cap only meets a
+// hostile file, and bounds the recursion's stack (a few hundred bytes a
+// level).
+constexpr int kMaxBlockDepth = 64;
+
+// A SPLINE's degree: CAD programs draw degree 3 (rarely more); de Boor's
+// evaluation costs degree^2 a point, so a degree beyond this is taken for
+// a corrupt file.
+constexpr int kMaxSplineDegree = 25;
+
+// The point at 't' of the NURBS of 'degree', 'knots' and homogeneous control
+// points 'cw' (w x, w y, w), 't' in knot span [knots[span], knots[span+1]]
+// (de Boor's algorithm).
+Eigen::Vector2d SplinePoint(const std::vector<double>& knots,
+                            const std::vector<Eigen::Vector3d>& cw, int degree,
+                            int span, double t) {
+  Eigen::Vector3d d[kMaxSplineDegree + 1];
+  for (int j = 0; j <= degree; ++j) d[j] = cw[span - degree + j];
+  for (int r = 1; r <= degree; ++r) {
+    for (int j = degree; j >= r; --j) {
+      const int i = span - degree + j;
+      const double den = knots[i + degree - r + 1] - knots[i];
+      const double a = den > 0.0 ? (t - knots[i]) / den : 0.0;
+      d[j] = (1.0 - a) * d[j - 1] + a * d[j];
+    }
+  }
+  return d[degree].head<2>() / d[degree].z();
+}
+
+// Entities drawn through INSERTs, every copy counted (and every MINSERT
+// cell, even of an empty block): each is at most one wall's worth of work
+// or more, so beyond the map's wall cap (kMaxWalls) the map could not be
+// held anyway; it stops a few nested arrays (10 inserts of 10 inserts, 10
+// levels deep: 1e10) from running for hours.
+constexpr size_t kMaxExpandedEntities = internal::kMaxWalls;
+
+// What a map's walls span (the larger side of their extent) in a building
+// plan: from a room (1 m) to a campus (10 km). The unit mix-ups of CAD
+// files (m for mm 1000x, m for inch 39x, cm 100x, mm for inch 25.4x) move
+// a plan of 10-500 m out of it; a span outside is a warning, not an error:
+// a test rig may be small.
+constexpr double kMinPlausibleSpanM = 1.0;
+constexpr double kMaxPlausibleSpanM = 1e4;
+
+// The units a user can name, and what they are in metres.
+struct NamedUnit {
+  const char* name;
+  double metres;
+};
+constexpr NamedUnit kNamedUnits[] = {
+    {"m", 1.0}, {"mm", 1e-3}, {"cm", 1e-2}, {"in", 0.0254}, {"ft", 0.3048}};
+
+std::string UnitText(double metres);
+
+// "mm" for 1e-3, or "" for a unit without a short name.
+std::string UnitName(double metres) {
+  for (const NamedUnit& u : kNamedUnits) {
+    if (u.metres == metres) return u.name;
+  }
+  return "";
+}
 
 // A group: the code line and the value line after it.
 struct Group {
@@ -46,15 +114,23 @@ std::string Upper(std::string text) {
   return text;
 }
 
-// Streams the groups of a DXF file, a code line and a value line at a time
-// (each bounded by ReadTextLine), never holding the whole file.
-class GroupReader {
+// The groups of a DXF file, ASCII or binary, one at a time: the reader above
+// them is the same for both.
+class GroupSource {
  public:
-  GroupReader(std::istream& in, const std::string& file)
+  virtual ~GroupSource() = default;
+  // The next group into 'g'; false at the end of the file.
+  virtual bool Next(Group* g) = 0;
+};
+
+// Streams the groups of an ASCII DXF file, a code line and a value line at a
+// time (each bounded by ReadTextLine), never holding the whole file.
+class AsciiGroupReader : public GroupSource {
+ public:
+  AsciiGroupReader(std::istream& in, const std::string& file)
       : in_(in), file_(file) {}
 
-  // The next group into 'g'; false at the end of the file.
-  bool Next(Group* g) {
+  bool Next(Group* g) override {
     std::string code_text;
     if (!Line(&code_text)) return false;
     const int line = line_;
@@ -96,12 +172,6 @@ class GroupReader {
                        "not a text line (control byte 26): is this a binary "
                        "file?");
     }
-    if (line_ == 1) {
-      if (text->rfind("AutoCAD Binary DXF", 0) == 0) {
-        throw InputError(
-            file_, 1, "binary DXF is not read: save the drawing as ASCII DXF");
-      }
-    }
     const size_t z = text->find('\x1a');
     if (z != std::string::npos) {
       if (text->find_first_not_of('\x1a', z) != std::string::npos) {
@@ -123,6 +193,130 @@ class GroupReader {
   int ctrl_z_line_ = 0;  // the line of a closing Ctrl-Z
 };
 
+// What a binary DXF starts with: AutoCAD's "AutoCAD Binary DXF\r\n\x1a\0",
+// or with "\n" for "\r\n" (as dxf-rs writes it).
+constexpr char kBinarySentinel[] = "AutoCAD Binary DXF";
+
+// Streams the groups of a binary DXF file (the sentinel read already). Group
+// codes are 1 byte in R12 files (255: a 2-byte code follows) and 2 bytes
+// from R13 on, little-endian; each value is typed by its code as the DXF
+// reference's group code ranges say. A group's 'line' is its byte offset,
+// which the errors name.
+class BinaryGroupReader : public GroupSource {
+ public:
+  BinaryGroupReader(std::istream& in, const std::string& file, long offset)
+      : in_(in), file_(file), offset_(offset) {
+    // The first group is 0/SECTION: its code's second byte is 0 in 2-byte
+    // codes, 'S' in 1-byte ones.
+    const int first = in_.get();
+    const int second = in_.peek();
+    if (first != std::char_traits<char>::eof()) in_.unget();
+    wide_ = second == 0;
+  }
+
+  bool Next(Group* g) override {
+    if (ended_) return false;
+    const long start = offset_;
+    int b = Byte(false);
+    if (b < 0) return false;
+    int code = 0;
+    if (wide_) {
+      code = static_cast<int16_t>(b | (Byte(true) << 8));
+    } else if (b == 255) {
+      const int low = Byte(true);
+      code = static_cast<int16_t>(low | (Byte(true) << 8));
+    } else {
+      code = b;
+    }
+    if (code < -5 || code > 1071) {
+      Fail(start, "group code " + std::to_string(code) +
+                      " is not a DXF group code (-5 to 1071): a corrupt "
+                      "binary DXF file");
+    }
+    g->code = code;
+    g->line = Line(start);
+    g->value = Value(code, start);
+    if (code == 0 && g->value == "EOF") ended_ = true;
+    return true;
+  }
+
+ private:
+  [[noreturn]] void Fail(long offset, const std::string& problem) const {
+    throw InputError(file_, 0,
+                     "byte " + std::to_string(offset) + ": " + problem);
+  }
+  // Offsets beyond int are a file beyond 2 GB: the group cap stops a
+  // drawing long before.
+  int Line(long offset) const {
+    if (offset > std::numeric_limits<int>::max()) {
+      Fail(offset, "binary DXF beyond 2 GB");
+    }
+    return static_cast<int>(offset);
+  }
+  // The next byte; -1 at the end, an error there when 'needed'.
+  int Byte(bool needed) {
+    const int c = in_.get();
+    if (c == std::char_traits<char>::eof()) {
+      if (needed) Fail(offset_, "the file ends inside a group: truncated?");
+      return -1;
+    }
+    ++offset_;
+    return c;
+  }
+  uint64_t Little(int bytes) {
+    uint64_t v = 0;
+    for (int i = 0; i < bytes; ++i) {
+      v |= static_cast<uint64_t>(Byte(true)) << (8 * i);
+    }
+    return v;
+  }
+  std::string Value(int code, long start) {
+    auto in = [code](int lo, int hi) { return code >= lo && code <= hi; };
+    char text[32];
+    if (in(10, 59) || in(110, 149) || in(210, 239) || in(460, 469) ||
+        in(1010, 1059)) {
+      const uint64_t bits = Little(8);
+      double v;
+      std::memcpy(&v, &bits, sizeof(v));
+      std::snprintf(text, sizeof(text), "%.17g", v);
+      return text;
+    }
+    if (in(60, 79) || in(170, 179) || in(270, 289) || in(370, 389) ||
+        in(400, 409) || in(1060, 1070)) {
+      return std::to_string(static_cast<int16_t>(Little(2)));
+    }
+    if (in(90, 99) || in(420, 429) || in(440, 459) || code == 1071) {
+      return std::to_string(static_cast<int32_t>(Little(4)));
+    }
+    if (in(160, 169)) return std::to_string(static_cast<int64_t>(Little(8)));
+    if (in(290, 299)) return std::to_string(Byte(true));
+    if (in(310, 319) || code == 1004) {
+      // A chunk of bytes (thumbnails, proxy graphics): nothing for walls.
+      const int length = Byte(true);
+      for (int i = 0; i < length; ++i) Byte(true);
+      return "";
+    }
+    // Every other code is a string, NUL-terminated.
+    std::string value;
+    for (int c = Byte(true); c != 0; c = Byte(true)) {
+      if (value.size() >= internal::kMaxLineBytes) {
+        Fail(start, "a string of group " + std::to_string(code) +
+                        " longer than " +
+                        std::to_string(internal::kMaxLineBytes) +
+                        " bytes: a corrupt binary DXF file");
+      }
+      value.push_back(static_cast<char>(c));
+    }
+    return Trim(value);
+  }
+
+  std::istream& in_;
+  const std::string& file_;
+  long offset_;
+  bool wide_ = false;
+  bool ended_ = false;  // after 0/EOF: what follows is not read
+};
+
 // An entity of the ENTITIES section: its type and the groups after it.
 struct Entity {
   std::string type;
@@ -138,6 +332,34 @@ struct Entity {
   }
 };
 
+// A block of the BLOCKS section: drawn where an INSERT places it.
+struct Block {
+  std::string name;                                // as written
+  int line = 0;                                    // of its BLOCK
+  Eigen::Vector2d base = Eigen::Vector2d::Zero();  // drawing units
+  bool external = false;  // an xref: its entities are in another file
+  std::vector<Entity> entities;
+};
+
+// Where the entities being read land: map metres = linear * p + offset for
+// a point p in their drawing units (the units' scale, then every enclosing
+// INSERT's).
+struct Placement {
+  Eigen::Matrix2d linear = Eigen::Matrix2d::Identity();
+  Eigen::Vector2d offset = Eigen::Vector2d::Zero();
+  // The most 'linear' stretches a length (its largest singular value): a
+  // chord's stray from a curve grows by at most this.
+  double stretch = 1.0;
+  // The INSERT's layer, which its block's entities on layer "0" take (as
+  // CAD programs draw them); empty outside blocks.
+  std::string layer;
+  std::vector<std::string> chain;  // blocks being drawn, outermost first
+
+  Eigen::Vector2d Apply(const Eigen::Vector2d& p) const {
+    return linear * p + offset;
+  }
+};
+
 class DxfReader {
  public:
   DxfReader(const std::string& file, const DxfOptions& options,
@@ -147,21 +369,46 @@ class DxfReader {
   Map Read(std::istream& in);
 
  private:
+  // The ASCII or binary groups of 'in', by its first bytes.
+  std::unique_ptr<GroupSource> OpenGroups(std::istream& in);
+
+  // A binary file's "line" is a byte offset, said as one.
   [[noreturn]] void Fail(int line, const std::string& problem) const {
+    if (binary_ && line > 0) {
+      throw InputError(file_, 0,
+                       "byte " + std::to_string(line) + ": " + problem);
+    }
     throw InputError(file_, line, problem);
   }
   [[noreturn]] void Fail(const Entity& e, int line,
                          const std::string& problem) const {
-    throw InputError(file_, line, e.Name() + ": " + problem);
+    Fail(line, e.Name() + ": " + problem);
+  }
+  // "plan.dxf:12" (or "plan.dxf: byte 12"), for warnings.
+  std::string Where(int line) const {
+    return file_ + (binary_ ? ": byte " : ":") + std::to_string(line);
   }
 
   void ReadHeader(const std::vector<Group>& groups);
+  // The warning when the walls' span is implausible for a building plan in
+  // the units used.
+  void CheckUnits(const Map& map);
   void ReadLayerTable(const std::vector<Group>& groups);
   // Adds a group of the ENTITIES section: a 0 starts an entity, the others
   // belong to the last one.
   void AddToEntities(Group&& g, std::vector<Entity>* entities) const;
+  // The blocks of the BLOCKS section's entities (BLOCK ... ENDBLK each).
+  void ReadBlocks(std::vector<Entity>&& entities);
+  // Reads 'entities' placed by place_ (model space, or a block's).
   void ReadEntities(const std::vector<Entity>& entities);
+  // Draws the block that the INSERT (or MINSERT) at entities[i] names; returns
+  // the index of its last entity (a SEQEND after ATTRIBs, or i).
+  size_t ReadInsert(const std::vector<Entity>& entities, size_t i);
 
+  // The layer 'e' is drawn on: its own, or its INSERT's when it is "0".
+  const std::string& LayerOf(const Entity& e) const {
+    return e.layer == "0" && !place_.layer.empty() ? place_.layer : e.layer;
+  }
   bool Selected(const Entity& e) const;
   // The one group 'code' of 'e' (an error if repeated), or null.
   const Group* Find(const Entity& e, int code) const;
@@ -175,8 +422,9 @@ class DxfReader {
   double OcsSign(const Entity& e) const;
 
   // Map coordinates of a drawing point, checked against kMaxCoordinateM.
-  Eigen::Vector2d Point(const Entity& e, int line, double x, double y) const {
-    return Checked(e, line, Eigen::Vector2d(x, y) * unit_m_);
+  Eigen::Vector2d Point(const Entity& e, int line,
+                        const Eigen::Vector2d& p) const {
+    return Checked(e, line, place_.Apply(p));
   }
   // 'p_m' (map metres) if within kMaxCoordinateM.
   Eigen::Vector2d Checked(const Entity& e, int line,
@@ -188,12 +436,17 @@ class DxfReader {
   }
   int Chords(const Entity& e, int line, double radius_m,
              double sweep_rad) const;
-  // Adds chords of the arc about 'center' (map metres), radius 'radius_m',
-  // from 'start_rad' through 'sweep_rad' (signed, counter-clockwise).
+  // Adds chords of the arc center + axes * (cos a, sin a), drawing units,
+  // for a from 'start_rad' through 'sweep_rad' (signed, counter-clockwise):
+  // a circle's axes are radius * I, an ellipse's its major and minor axes.
+  // The chords are placed, not the arc: under a mirrored or non-uniformly
+  // scaled INSERT a circle's arc is an ellipse's, its chords the placed
+  // ones, their stray grown by at most the placed axes' largest stretch,
+  // which the chord count allows for.
   void AddArc(const Entity& e, int line, const Eigen::Vector2d& center,
-              double radius_m, double start_rad, double sweep_rad);
-  // Adds the edge p -> q of a polyline with 'bulge' (tan of a quarter of
-  // the included angle, positive counter-clockwise).
+              const Eigen::Matrix2d& axes, double start_rad, double sweep_rad);
+  // Adds the edge p -> q (drawing units) of a polyline with 'bulge' (tan of
+  // a quarter of the included angle, positive counter-clockwise).
   void AddEdge(const Entity& e, int line, const Eigen::Vector2d& p,
                const Eigen::Vector2d& q, double bulge);
   void AddWall(const Entity& e, int line, const Eigen::Vector2d& a,
@@ -209,6 +462,8 @@ class DxfReader {
   void ReadLine(const Entity& e);
   void ReadCircle(const Entity& e);
   void ReadArc(const Entity& e);
+  void ReadEllipse(const Entity& e);
+  void ReadSpline(const Entity& e);
   void ReadLwPolyline(const Entity& e);
   // Reads the POLYLINE at entities[i] with its VERTEX entities and SEQEND;
   // returns the index of the SEQEND.
@@ -217,18 +472,63 @@ class DxfReader {
   const std::string& file_;
   const DxfOptions& options_;
   internal::WallBuilder walls_;
+  bool binary_ = false;
   double unit_m_ = 1.0;
+  // Where unit_m_ came from, for the messages: "$INSUNITS 4", or "".
+  std::string unit_source_;
+  bool insunits_set_ = false;  // to a unit, not 0 (unitless)
+  Placement place_;
+  std::map<std::string, Block> blocks_;  // by upper-case name
+  size_t expanded_ = 0;                  // entities drawn through INSERTs
   std::set<std::string> layers_;  // upper case, from the table and entities
   std::set<std::string> selected_;
   std::map<std::string, int> skipped_;  // annotation type -> count
+  // Model-space entities (drawn through INSERTs too) by the layer they are
+  // drawn on, as written.
+  std::map<std::string, size_t> layer_entities_;
 };
 
+std::unique_ptr<GroupSource> DxfReader::OpenGroups(std::istream& in) {
+  // An ASCII DXF starts with a group code (digits, blanks, a BOM, '-'),
+  // never 'A'.
+  if (in.peek() == 'A') {
+    const size_t n = sizeof(kBinarySentinel) - 1;
+    std::string head(n, '\0');
+    in.read(&head[0], n);
+    if (static_cast<size_t>(in.gcount()) == n && head == kBinarySentinel) {
+      // "\r\n\x1a" or "\n\x1a", then NUL.
+      std::string tail;
+      int c = in.get();
+      while (c != std::char_traits<char>::eof() && c != 0 && tail.size() < 3) {
+        tail.push_back(static_cast<char>(c));
+        c = in.get();
+      }
+      if (c != 0 || (tail != "\r\n\x1a" && tail != "\n\x1a")) {
+        Fail(1,
+             "starts as binary DXF, but not with its sentinel ('AutoCAD "
+             "Binary DXF', CR LF, Ctrl-Z, NUL): a truncated or corrupt binary "
+             "DXF");
+      }
+      binary_ = true;
+      return std::make_unique<BinaryGroupReader>(
+          in, file_, static_cast<long>(n + tail.size() + 1));
+    }
+    // Not binary: read again from the start as text, for its error.
+    in.clear();
+    in.seekg(0);
+    if (!in) Fail(1, "not a DXF file (neither a group code nor binary DXF)");
+  }
+  return std::make_unique<AsciiGroupReader>(in, file_);
+}
+
 Map DxfReader::Read(std::istream& in) {
-  GroupReader reader(in, file_);
+  std::unique_ptr<GroupSource> source = OpenGroups(in);
+  GroupSource& reader = *source;
   for (const std::string& layer : options_.layers) {
     selected_.insert(Upper(layer));
   }
   std::vector<Entity> entities;
+  std::vector<Entity> block_entities;
   bool have_entities = false;
   bool have_eof = false;
   bool any = false;
@@ -262,10 +562,10 @@ Map DxfReader::Read(std::istream& in) {
       if (have_entities) Fail(section_line, "a second ENTITIES section");
       have_entities = true;
     }
-    // CLASSES, BLOCKS (drawn only through INSERT, which is refused),
-    // OBJECTS, THUMBNAILIMAGE: nothing for walls, skipped as they stream.
-    const bool keep =
-        name == "HEADER" || name == "TABLES" || name == "ENTITIES";
+    // CLASSES, OBJECTS, THUMBNAILIMAGE: nothing for walls, skipped as they
+    // stream.
+    const bool keep = name == "HEADER" || name == "TABLES" ||
+                      name == "BLOCKS" || name == "ENTITIES";
     std::vector<Group> body;
     bool ended = false;
     while (reader.Next(&g)) {
@@ -276,13 +576,16 @@ Map DxfReader::Read(std::istream& in) {
       }
       if (!keep) continue;
       if (++held > internal::kMaxDxfGroups) {
-        Fail(g.line, "more than " + std::to_string(internal::kMaxDxfGroups) +
-                         " groups in the HEADER, TABLES and ENTITIES "
-                         "sections: a drawing too large to read (split it, "
-                         "or purge what is not walls)");
+        Fail(g.line,
+             "more than " + std::to_string(internal::kMaxDxfGroups) +
+                 " groups in the HEADER, TABLES, BLOCKS and "
+                 "ENTITIES sections: a drawing too large to read (split it, "
+                 "or purge what is not walls)");
       }
       if (name == "ENTITIES") {
         AddToEntities(std::move(g), &entities);
+      } else if (name == "BLOCKS") {
+        AddToEntities(std::move(g), &block_entities);
       } else {
         body.push_back(std::move(g));
       }
@@ -298,6 +601,8 @@ Map DxfReader::Read(std::istream& in) {
   if (!have_eof) Fail(last_line, "no 0/EOF at the end: truncated file?");
   if (!have_entities) Fail(0, "no ENTITIES section");
   for (const Entity& e : entities) layers_.insert(Upper(e.layer));
+  for (const Entity& e : block_entities) layers_.insert(Upper(e.layer));
+  ReadBlocks(std::move(block_entities));
   for (const std::string& layer : options_.layers) {
     if (!layers_.count(Upper(layer))) {
       std::string known;
@@ -308,16 +613,79 @@ Map DxfReader::Read(std::istream& in) {
                   ")");
     }
   }
+  // The options' units win over $INSUNITS, also in a file without a HEADER.
+  if (options_.unit_m > 0.0) {
+    if (insunits_set_ && unit_m_ != options_.unit_m) {
+      walls_.Warn(file_, "the units given (" + UnitText(options_.unit_m) +
+                             ") override " + unit_source_ + " (" +
+                             UnitText(unit_m_) + ")");
+    }
+    unit_m_ = options_.unit_m;
+    unit_source_ = "the units given";
+  }
+  place_.linear = unit_m_ * Eigen::Matrix2d::Identity();
+  place_.stretch = unit_m_;
   ReadEntities(entities);
   for (const auto& [type, count] : skipped_) {
     walls_.Warn(file_, "skipped " + std::to_string(count) + " " + type +
                            (count == 1 ? " entity" : " entities") +
                            " (not walls)");
   }
-  return walls_.Finish(options_.layers.empty()
-                           ? std::string(" (no LINE, LWPOLYLINE, POLYLINE, "
-                                         "ARC or CIRCLE in model space)")
-                           : std::string(" on the selected layers"));
+  Map map = walls_.Finish(options_.layers.empty()
+                              ? std::string(" (no LINE, LWPOLYLINE, POLYLINE, "
+                                            "ARC, CIRCLE or INSERT of them in "
+                                            "model space)")
+                              : std::string(" on the selected layers"));
+  CheckUnits(map);
+  if (options_.layers.empty() && layer_entities_.size() > 1) {
+    // Furniture, text and grid layers read as walls are a likely mistake:
+    // the layers say which to choose.
+    std::string list;
+    for (const auto& [layer, count] : layer_entities_) {
+      list += (list.empty() ? "" : ", ") + layer + " (" +
+              std::to_string(count) + ")";
+    }
+    walls_.Warn(file_, "every layer was read; the layers (entities): " + list +
+                           ". Choose the walls' with --dxf_layers=A,B "
+                           "(DxfOptions::layers)");
+  }
+  return map;
+}
+
+std::string UnitText(double metres) {
+  const std::string name = UnitName(metres);
+  if (!name.empty()) return name;
+  char text[64];
+  std::snprintf(text, sizeof(text), "%g m a unit", metres);
+  return text;
+}
+
+void DxfReader::CheckUnits(const Map& map) {
+  const Eigen::Vector2d size = map.bounds().max - map.bounds().min;
+  const double span = size.maxCoeff();
+  if (span >= kMinPlausibleSpanM && span <= kMaxPlausibleSpanM) return;
+  // The named units in which it would be a plan, with what it would span.
+  std::string fits;
+  for (const NamedUnit& u : kNamedUnits) {
+    const double s = span / unit_m_ * u.metres;
+    if (s >= kMinPlausibleSpanM && s <= kMaxPlausibleSpanM) {
+      char one[64];
+      std::snprintf(one, sizeof(one), "%s%s %.3g m", fits.empty() ? "" : ", ",
+                    u.name, s);
+      fits += one;
+    }
+  }
+  char text[500];
+  std::snprintf(
+      text, sizeof(text),
+      "the walls span %.3g m by %.3g m, outside the 1 m to 10 km of a "
+      "building plan, in %s units (%s): wrong units?%s%s%s Set them with "
+      "--map_units=m|mm|cm|in|ft (DxfOptions::unit_m)",
+      size.x(), size.y(), UnitText(unit_m_).c_str(),
+      unit_source_.empty() ? "no $INSUNITS, so metres" : unit_source_.c_str(),
+      fits.empty() ? "" : " It would span (in): ", fits.c_str(),
+      fits.empty() ? "" : ".");
+  walls_.Warn(file_, text);
 }
 
 void DxfReader::ReadHeader(const std::vector<Group>& groups) {
@@ -358,8 +726,10 @@ void DxfReader::ReadHeader(const std::vector<Group>& groups) {
       Fail(g.line, "$INSUNITS " + g.value + " is not a unit code 0-21");
     }
     unit_m_ = kMetres[static_cast<int>(units)];
+    unit_source_ = "$INSUNITS " + g.value;
+    insunits_set_ = units != 0;
+    if (!insunits_set_) unit_source_ += ", unitless, taken for metres";
   }
-  if (options_.unit_m > 0.0) unit_m_ = options_.unit_m;
 }
 
 void DxfReader::ReadLayerTable(const std::vector<Group>& groups) {
@@ -398,7 +768,158 @@ void DxfReader::AddToEntities(Group&& g, std::vector<Entity>* entities) const {
 }
 
 bool DxfReader::Selected(const Entity& e) const {
-  return selected_.empty() || selected_.count(Upper(e.layer)) > 0;
+  return selected_.empty() || selected_.count(Upper(LayerOf(e))) > 0;
+}
+
+void DxfReader::ReadBlocks(std::vector<Entity>&& entities) {
+  Block* block = nullptr;  // the one open
+  for (Entity& e : entities) {
+    if (e.type == "BLOCK") {
+      if (block != nullptr) {
+        Fail(e, e.line,
+             "inside block '" + block->name + "' (line " +
+                 std::to_string(block->line) + "), which has no ENDBLK");
+      }
+      const Group* name = Find(e, 2);
+      if (name == nullptr || name->value.empty()) {
+        Fail(e, e.line, "block without a name (group 2)");
+      }
+      const std::string key = Upper(name->value);
+      if (blocks_.count(key)) {
+        Fail(e, name->line,
+             "block '" + name->value + "' defined twice (first at line " +
+                 std::to_string(blocks_[key].line) + ")");
+      }
+      block = &blocks_[key];
+      block->name = name->value;
+      block->line = e.line;
+      block->base = {Optional(e, 10, "base x", 0.0),
+                     Optional(e, 20, "base y", 0.0)};
+      // Flags 4 and 8: an external reference, attached or overlaid.
+      block->external = (Flags(e, 70) & (4 | 8)) != 0;
+    } else if (e.type == "ENDBLK") {
+      if (block == nullptr) Fail(e, e.line, "without a BLOCK before it");
+      block = nullptr;
+    } else {
+      if (block == nullptr) {
+        Fail(e, e.line, "in the BLOCKS section outside a BLOCK ... ENDBLK");
+      }
+      block->entities.push_back(std::move(e));
+    }
+  }
+  if (block != nullptr) {
+    Fail(block->line, "block '" + block->name + "' has no ENDBLK");
+  }
+}
+
+size_t DxfReader::ReadInsert(const std::vector<Entity>& entities, size_t i) {
+  const Entity& e = entities[i];
+  // Attributes (text) follow an INSERT with group 66 set, up to a SEQEND.
+  size_t last = i;
+  if (Flags(e, 66) & 1) {
+    while (last + 1 < entities.size() && entities[last + 1].type == "ATTRIB") {
+      ++last;
+      ++skipped_["ATTRIB"];
+    }
+    if (last + 1 >= entities.size() || entities[last + 1].type != "SEQEND") {
+      Fail(e, e.line,
+           "attributes follow (group 66) but no SEQEND after them: "
+           "truncated?");
+    }
+    ++last;
+  }
+  if (e.paper_space) {
+    ++skipped_["paper-space"];
+    return last;
+  }
+  const Group* name = Find(e, 2);
+  if (name == nullptr) Fail(e, e.line, "missing block name (group 2)");
+  const auto found = blocks_.find(Upper(name->value));
+  if (found == blocks_.end()) {
+    Fail(e, name->line,
+         "block '" + name->value + "' is not in the BLOCKS section");
+  }
+  const Block& block = found->second;
+  std::string chain;
+  bool cycle = false;
+  for (const std::string& b : place_.chain) {
+    if (Upper(b) == Upper(block.name)) cycle = true;
+    if (cycle) chain += b + " -> ";
+  }
+  if (cycle) {
+    Fail(e, name->line,
+         "block '" + block.name + "' inserts itself (" + chain + block.name +
+             ")");
+  }
+  if (place_.chain.size() >= static_cast<size_t>(kMaxBlockDepth)) {
+    Fail(e, name->line,
+         "blocks nested more than " + std::to_string(kMaxBlockDepth) +
+             " deep: a corrupt drawing?");
+  }
+  if (block.external) {
+    Fail(e, name->line,
+         "block '" + block.name +
+             "' is an external reference (xref), drawn from another file: "
+             "bind it in the CAD program");
+  }
+  // In the order of the file, so that the first bad group is reported.
+  const double x = Optional(e, 10, "insertion x", 0.0);
+  const double y = Optional(e, 20, "insertion y", 0.0);
+  const double sx = Optional(e, 41, "x scale", 1.0);
+  const double sy = Optional(e, 42, "y scale", 1.0);
+  const double rotation_deg = Optional(e, 50, "rotation", 0.0);
+  const int columns = Find(e, 70) != nullptr ? Flags(e, 70) : 1;
+  const int rows = Find(e, 71) != nullptr ? Flags(e, 71) : 1;
+  const double column_step = Optional(e, 44, "column spacing", 0.0);
+  const double row_step = Optional(e, 45, "row spacing", 0.0);
+  if (sx == 0.0 || sy == 0.0) {
+    Fail(e, LineOf(e, sx == 0.0 ? 41 : 42),
+         "scale 0 (group 41 or 42) draws the block as nothing");
+  }
+  if (std::abs(sx) > 1e9 || std::abs(sy) > 1e9 ||
+      std::abs(rotation_deg) > 1e6) {
+    Fail(e, e.line, "scale beyond 1e9 or rotation beyond 1e6 degrees");
+  }
+  if (columns < 1 || rows < 1) {
+    Fail(e, LineOf(e, columns < 1 ? 70 : 71),
+         "column and row counts (groups 70, 71) must be at least 1");
+  }
+  const double sign = OcsSign(e);
+  const double a = rotation_deg * M_PI / 180.0;
+  Eigen::Matrix2d rotate;
+  rotate << std::cos(a), -std::sin(a), std::sin(a), std::cos(a);
+  // The INSERT's object coordinates (mirrored in x for extrusion -z) hold
+  // the insertion point and the rotation; a block point p lands at
+  // insertion + rotate * (cell + scale * (p - base)).
+  const Eigen::Matrix2d ocs = Eigen::Vector2d(sign, 1.0).asDiagonal();
+  const Eigen::Matrix2d local =
+      ocs * rotate * Eigen::Vector2d(sx, sy).asDiagonal();
+  const Placement outer = place_;
+  Placement inner;
+  inner.linear = outer.linear * local;
+  inner.stretch =
+      Eigen::JacobiSVD<Eigen::Matrix2d>(inner.linear).singularValues()(0);
+  inner.layer = LayerOf(e);
+  inner.chain = outer.chain;
+  inner.chain.push_back(block.name);
+  for (int c = 0; c < columns; ++c) {
+    for (int r = 0; r < rows; ++r) {
+      if (++expanded_ > kMaxExpandedEntities) {
+        Fail(e, e.line,
+             "more than " + std::to_string(kMaxExpandedEntities) +
+                 " entities drawn through INSERTs (the map's wall cap): "
+                 "a corrupt or runaway block nesting?");
+      }
+      const Eigen::Vector2d origin =
+          Eigen::Vector2d(x, y) +
+          rotate * Eigen::Vector2d(c * column_step, r * row_step);
+      inner.offset = outer.Apply(ocs * origin) - inner.linear * block.base;
+      place_ = inner;
+      ReadEntities(block.entities);
+    }
+  }
+  place_ = outer;
+  return last;
 }
 
 const Group* DxfReader::Find(const Entity& e, int code) const {
@@ -470,9 +991,11 @@ Eigen::Vector2d DxfReader::Checked(const Entity& e, int line,
   if (!p.allFinite() || p.cwiseAbs().maxCoeff() > internal::kMaxCoordinateM) {
     char text[160];
     std::snprintf(text, sizeof(text),
-                  "point (%g, %g) m is beyond 1e6 m: wrong units ($INSUNITS, "
-                  "DxfOptions::unit_m)?",
-                  p.x(), p.y());
+                  "point (%g, %g) m is beyond 1e6 m: wrong units (%s)? Set "
+                  "them with --map_units=m|mm|cm|in|ft (DxfOptions::unit_m)",
+                  p.x(), p.y(),
+                  unit_source_.empty() ? "no $INSUNITS, so metres"
+                                       : unit_source_.c_str());
     Fail(e, line, text);
   }
   return p;
@@ -496,31 +1019,37 @@ int DxfReader::Chords(const Entity& e, int line, double radius_m,
 
 void DxfReader::AddWall(const Entity& e, int line, const Eigen::Vector2d& a,
                         const Eigen::Vector2d& b) {
-  walls_.Add(a, b, file_ + ":" + std::to_string(line) + ": " + e.Name());
+  walls_.Add(a, b, Where(line) + ": " + e.Name());
 }
 
 void DxfReader::AddArc(const Entity& e, int line, const Eigen::Vector2d& center,
-                       double radius_m, double start_rad, double sweep_rad) {
+                       const Eigen::Matrix2d& axes, double start_rad,
+                       double sweep_rad) {
+  // The chords of a unit circle stray at most 1 - cos(step / 2) from it;
+  // mapped, at most that times the map's largest stretch.
+  const double radius_m =
+      Eigen::JacobiSVD<Eigen::Matrix2d>(place_.linear * axes)
+          .singularValues()(0);
   const int n = std::max(std::abs(sweep_rad) >= 2.0 * M_PI ? 3 : 1,
                          Chords(e, line, radius_m, sweep_rad));
   Eigen::Vector2d previous;
   for (int k = 0; k <= n; ++k) {
     const double a = start_rad + sweep_rad * k / n;
-    const Eigen::Vector2d p =
-        center + radius_m * Eigen::Vector2d(std::cos(a), std::sin(a));
-    if (k > 0) {
-      // Checked like a drawn point: a huge radius must not slip through.
-      AddWall(e, line, previous, Checked(e, line, p));
-    }
+    // Checked like a drawn point: a huge radius must not slip through.
+    const Eigen::Vector2d p = Point(
+        e, line, center + axes * Eigen::Vector2d(std::cos(a), std::sin(a)));
+    if (k > 0) AddWall(e, line, previous, p);
     previous = p;
   }
 }
 
 void DxfReader::AddEdge(const Entity& e, int line, const Eigen::Vector2d& p,
                         const Eigen::Vector2d& q, double bulge) {
+  const Eigen::Vector2d p_m = Point(e, line, p);
+  const Eigen::Vector2d q_m = Point(e, line, q);
   const double chord = (q - p).norm();
   if (std::abs(bulge) < 1e-12 || chord == 0.0) {
-    AddWall(e, line, p, q);
+    AddWall(e, line, p_m, q_m);
     return;
   }
   // The arc's centre lies on the chord's perpendicular bisector, left of
@@ -532,20 +1061,21 @@ void DxfReader::AddEdge(const Entity& e, int line, const Eigen::Vector2d& p,
       0.5 * (p + q) + left * (chord * (1.0 - bulge * bulge) / (4.0 * bulge));
   const double radius = (p - center).norm();
   const double start = std::atan2(p.y() - center.y(), p.x() - center.x());
-  if (!center.allFinite() || !(radius <= 2.0 * internal::kMaxCoordinateM)) {
+  if (!center.allFinite() ||
+      !(radius * place_.stretch <= 2.0 * internal::kMaxCoordinateM)) {
     Fail(e, line,
          "bulge " + std::to_string(bulge) + " makes an arc beyond 1e6 m");
   }
-  const int n = Chords(e, line, radius, sweep);
-  Eigen::Vector2d previous = p;
+  const int n = Chords(e, line, radius * place_.stretch, sweep);
+  Eigen::Vector2d previous = p_m;
   for (int k = 1; k <= n; ++k) {
     const double a = start + sweep * k / n;
     // The last point is q itself, not its recomputation.
     const Eigen::Vector2d point =
-        k == n ? q
-               : Checked(e, line,
-                         center + radius * Eigen::Vector2d(std::cos(a),
-                                                           std::sin(a)));
+        k == n ? q_m
+               : Point(e, line,
+                       center +
+                           radius * Eigen::Vector2d(std::cos(a), std::sin(a)));
     AddWall(e, line, previous, point);
     previous = point;
   }
@@ -554,7 +1084,7 @@ void DxfReader::AddEdge(const Entity& e, int line, const Eigen::Vector2d& p,
 void DxfReader::AddPolyline(const Entity& e,
                             const std::vector<Vertex>& vertices, bool closed) {
   if (vertices.size() < 2) {
-    walls_.Warn(file_ + ":" + std::to_string(e.line) + ": " + e.Name(),
+    walls_.Warn(Where(e.line) + ": " + e.Name(),
                 "polyline with fewer than 2 vertices skipped");
     return;
   }
@@ -573,25 +1103,26 @@ void DxfReader::ReadLine(const Entity& e) {
   const double y1 = Required(e, 20, "y1");
   const double x2 = Required(e, 11, "x2");
   const double y2 = Required(e, 21, "y2");
-  const Eigen::Vector2d a = Point(e, LineOf(e, 10), x1, y1);
-  const Eigen::Vector2d b = Point(e, LineOf(e, 11), x2, y2);
+  const Eigen::Vector2d a = Point(e, LineOf(e, 10), {x1, y1});
+  const Eigen::Vector2d b = Point(e, LineOf(e, 11), {x2, y2});
   AddWall(e, e.line, a, b);
 }
 
 void DxfReader::ReadCircle(const Entity& e) {
   const double cx = Required(e, 10, "center x");
   const double cy = Required(e, 20, "center y");
-  const double radius = Required(e, 40, "radius") * unit_m_;
+  const double radius = Required(e, 40, "radius");
   if (!(radius > 0.0)) Fail(e, LineOf(e, 40), "radius must be positive");
   const double sign = OcsSign(e);
-  const Eigen::Vector2d center = Point(e, LineOf(e, 10), sign * cx, cy);
-  AddArc(e, e.line, center, radius, 0.0, 2.0 * M_PI);
+  const Eigen::Vector2d center(sign * cx, cy);
+  AddArc(e, e.line, center, radius * Eigen::Matrix2d::Identity(), 0.0,
+         2.0 * M_PI);
 }
 
 void DxfReader::ReadArc(const Entity& e) {
   const double cx = Required(e, 10, "center x");
   const double cy = Required(e, 20, "center y");
-  const double radius = Required(e, 40, "radius") * unit_m_;
+  const double radius = Required(e, 40, "radius");
   if (!(radius > 0.0)) Fail(e, LineOf(e, 40), "radius must be positive");
   const double start_deg = Required(e, 50, "start angle");
   const double end_deg = Required(e, 51, "end angle");
@@ -600,7 +1131,7 @@ void DxfReader::ReadArc(const Entity& e) {
          "angle beyond 1e6 degrees");
   }
   const double sign = OcsSign(e);
-  const Eigen::Vector2d center = Point(e, LineOf(e, 10), sign * cx, cy);
+  const Eigen::Vector2d center(sign * cx, cy);
   // Counter-clockwise from start to end in the object's coordinates; equal
   // angles are a full turn.
   double sweep_deg = std::fmod(end_deg - start_deg, 360.0);
@@ -612,7 +1143,35 @@ void DxfReader::ReadArc(const Entity& e) {
     start = M_PI - start;
     sweep = -sweep;
   }
-  AddArc(e, e.line, center, radius, start, sweep);
+  AddArc(e, e.line, center, radius * Eigen::Matrix2d::Identity(), start, sweep);
+}
+
+void DxfReader::ReadEllipse(const Entity& e) {
+  const double cx = Required(e, 10, "center x");
+  const double cy = Required(e, 20, "center y");
+  const double mx = Required(e, 11, "major axis x");
+  const double my = Required(e, 21, "major axis y");
+  const double ratio = Required(e, 40, "axis ratio");
+  const double start = Optional(e, 41, "start parameter", 0.0);
+  const double end = Optional(e, 42, "end parameter", 2.0 * M_PI);
+  if (!(ratio > 0.0 && ratio <= 1.0)) {
+    Fail(e, LineOf(e, 40), "axis ratio (group 40) must be in (0, 1]");
+  }
+  if (mx == 0.0 && my == 0.0) Fail(e, LineOf(e, 11), "major axis of length 0");
+  if (std::abs(start) > 1e6 || std::abs(end) > 1e6) {
+    Fail(e, LineOf(e, std::abs(start) > 1e6 ? 41 : 42),
+         "parameter beyond 1e6 radians");
+  }
+  const double sign = OcsSign(e);
+  // The centre and the major axis are world coordinates; the minor axis is
+  // the extrusion crossed with the major: to its left seen from +z, to its
+  // right from -z.
+  Eigen::Matrix2d axes;
+  axes << mx, -sign * ratio * my, my, sign * ratio * mx;
+  // Counter-clockwise in the parameter; equal parameters are a full turn.
+  double sweep = std::fmod(end - start, 2.0 * M_PI);
+  if (sweep <= 0.0) sweep += 2.0 * M_PI;
+  AddArc(e, e.line, {cx, cy}, axes, start, sweep);
 }
 
 void DxfReader::ReadLwPolyline(const Entity& e) {
@@ -648,12 +1207,141 @@ void DxfReader::ReadLwPolyline(const Entity& e) {
          "says " + count_group->value.substr(0, 40) +
              " vertices (group 90), has " + std::to_string(vertices.size()));
   }
-  for (Vertex& v : vertices) {
-    v.point = Point(e, v.line, v.point.x(), v.point.y());
-    // Mirroring x reverses the turn of every bulge.
-    v.bulge *= sign;
-  }
+  // Mirroring x reverses the turn of every bulge.
+  for (Vertex& v : vertices) v.bulge *= sign;
   AddPolyline(e, vertices, (flags & 1) != 0);
+}
+
+void DxfReader::ReadSpline(const Entity& e) {
+  OcsSign(e);  // its control points are world coordinates, but in the plan
+  const int degree = Flags(e, 71);
+  std::vector<double> knots;
+  std::vector<double> weights;
+  std::vector<Eigen::Vector3d> cw;  // x, y, line
+  bool have_y = true;
+  size_t fit_points = 0;
+  for (const Group& g : e.groups) {
+    if (g.code == 40) knots.push_back(Number(e, g, "knot"));
+    if (g.code == 41) weights.push_back(Number(e, g, "weight"));
+    if (g.code == 11) ++fit_points;
+    if (g.code == 10) {
+      if (!have_y) Fail(e, g.line, "control point without a y (group 20)");
+      cw.push_back({Number(e, g, "x"), 0.0, static_cast<double>(g.line)});
+      have_y = false;
+    } else if (g.code == 20) {
+      if (cw.empty() || have_y) {
+        Fail(e, g.line, "y (group 20) without an x (group 10) before it");
+      }
+      cw.back().y() = Number(e, g, "y");
+      have_y = true;
+    }
+  }
+  if (!have_y) Fail(e, e.line, "control point without a y (group 20)");
+  if (cw.empty()) {
+    Fail(e, e.line,
+         fit_points > 0 ? "fit points without control points: save the "
+                          "drawing with the spline's control points (or "
+                          "explode it into lines)"
+                        : "no control points (group 10)");
+  }
+  const size_t n = cw.size();
+  if (degree < 1 || degree > kMaxSplineDegree) {
+    Fail(e, LineOf(e, 71),
+         "degree (group 71) must be 1 to " + std::to_string(kMaxSplineDegree));
+  }
+  if (n < static_cast<size_t>(degree) + 1 || knots.size() != n + degree + 1) {
+    Fail(e, e.line,
+         std::to_string(n) + " control points of degree " +
+             std::to_string(degree) + " need " +
+             std::to_string(n + degree + 1) +
+             " knots (group 40), and at least " + std::to_string(degree + 1) +
+             " points; it has " + std::to_string(knots.size()) + " knots");
+  }
+  // The counts written, when written, must be the counts listed.
+  for (const auto& [code, listed] :
+       {std::pair<int, size_t>{72, knots.size()}, {73, n}}) {
+    if (Find(e, code) != nullptr &&
+        Flags(e, code) != static_cast<int>(listed)) {
+      Fail(e, LineOf(e, code),
+           "says " + Find(e, code)->value + " (group " + std::to_string(code) +
+               "), has " + std::to_string(listed));
+    }
+  }
+  if (!weights.empty() && weights.size() != n) {
+    Fail(e, LineOf(e, 10),
+         std::to_string(weights.size()) + " weights (group 41) for " +
+             std::to_string(n) + " control points");
+  }
+  for (size_t i = 0; i + 1 < knots.size(); ++i) {
+    if (knots[i + 1] < knots[i]) {
+      Fail(e, e.line, "knots (group 40) must not decrease");
+    }
+  }
+  if (!(knots[degree] < knots[n])) {
+    Fail(e, e.line, "knots (group 40) leave the curve no length");
+  }
+  std::vector<int> lines(n);
+  for (size_t i = 0; i < n; ++i) {
+    const double w = weights.empty() ? 1.0 : weights[i];
+    if (!(w > 0.0)) Fail(e, e.line, "weights (group 41) must be positive");
+    lines[i] = static_cast<int>(cw[i].z());
+    // Checked like any drawn point: the curve lies in their hull.
+    Point(e, lines[i], cw[i].head<2>());
+    cw[i] = Eigen::Vector3d(w * cw[i].x(), w * cw[i].y(), w);
+  }
+  // Each knot span is halved until the middle of each piece lies within
+  // the tolerance of its chord, measured in the map (so under any INSERT),
+  // starting from 4 pieces a span: a cubic's S-bend can put a midpoint on
+  // the chord.
+  int chords = 0;
+  Eigen::Vector2d previous;
+  bool first = true;
+  struct Piece {
+    double t0, t1;
+    Eigen::Vector2d p0, p1;
+    int depth;
+  };
+  std::vector<Piece> stack;
+  for (int span = degree; span < static_cast<int>(n); ++span) {
+    const double a = knots[span];
+    const double b = knots[span + 1];
+    if (!(a < b)) continue;
+    auto at = [&](double t) {
+      return Point(e, e.line, SplinePoint(knots, cw, degree, span, t));
+    };
+    for (int q = 3; q >= 0; --q) {
+      const double t0 = a + (b - a) * q / 4.0;
+      const double t1 = q == 3 ? b : a + (b - a) * (q + 1) / 4.0;
+      stack.push_back({t0, t1, at(t0), at(t1), 0});
+    }
+    while (!stack.empty()) {
+      const Piece piece = stack.back();
+      stack.pop_back();
+      const double tm = 0.5 * (piece.t0 + piece.t1);
+      const Eigen::Vector2d pm = at(tm);
+      const Eigen::Vector2d chord = piece.p1 - piece.p0;
+      const double length = chord.norm();
+      const double stray = length > 0.0
+                               ? std::abs(chord.x() * (pm - piece.p0).y() -
+                                          chord.y() * (pm - piece.p0).x()) /
+                                     length
+                               : (pm - piece.p0).norm();
+      if (stray > options_.chord_tolerance_m && piece.depth < 30) {
+        stack.push_back({tm, piece.t1, pm, piece.p1, piece.depth + 1});
+        stack.push_back({piece.t0, tm, piece.p0, pm, piece.depth + 1});
+        continue;
+      }
+      if (++chords > kMaxChordsPerCurve) {
+        Fail(e, e.line,
+             "needs more than " + std::to_string(kMaxChordsPerCurve) +
+                 " chords: wrong units, or a corrupt spline?");
+      }
+      if (first) previous = piece.p0;
+      first = false;
+      AddWall(e, e.line, previous, piece.p1);
+      previous = piece.p1;
+    }
+  }
 }
 
 size_t DxfReader::ReadPolyline(const std::vector<Entity>& entities, size_t i) {
@@ -677,7 +1365,7 @@ size_t DxfReader::ReadPolyline(const std::vector<Entity>& entities, size_t i) {
     const double x = sign * Required(v, 10, "x");
     const double y = Required(v, 20, "y");
     const double bulge = sign * Optional(v, 42, "bulge", 0.0);
-    vertices.push_back({Point(v, LineOf(v, 10), x, y), bulge, LineOf(v, 10)});
+    vertices.push_back({{x, y}, bulge, LineOf(v, 10)});
   }
   if (j >= entities.size() || entities[j].type != "SEQEND") {
     Fail(e, e.line, "POLYLINE without SEQEND after its vertices: truncated?");
@@ -695,6 +1383,17 @@ void DxfReader::ReadEntities(const std::vector<Entity>& entities) {
       "OLEFRAME",      "OLE2FRAME", "ACAD_TABLE", "SHAPE"};
   for (size_t i = 0; i < entities.size(); ++i) {
     const Entity& e = entities[i];
+    if (!place_.chain.empty() && ++expanded_ > kMaxExpandedEntities) {
+      Fail(e, e.line,
+           "more than " + std::to_string(kMaxExpandedEntities) +
+               " entities drawn through INSERTs (the map's wall cap): a "
+               "corrupt or runaway block nesting?");
+    }
+    if (e.type == "INSERT" || e.type == "MINSERT") {
+      i = ReadInsert(entities, i);
+      continue;
+    }
+    if (!e.paper_space) ++layer_entities_[LayerOf(e)];
     if (e.type == "POLYLINE") {
       i = ReadPolyline(entities, i);
       continue;
@@ -715,15 +1414,20 @@ void DxfReader::ReadEntities(const std::vector<Entity>& entities) {
       ReadArc(e);
     } else if (e.type == "CIRCLE") {
       ReadCircle(e);
+    } else if (e.type == "ELLIPSE") {
+      ReadEllipse(e);
+    } else if (e.type == "SPLINE") {
+      ReadSpline(e);
     } else if (kAnnotation.count(e.type)) {
       ++skipped_[e.type];
     } else {
       Fail(e, e.line,
-           "on layer '" + e.layer +
-               "' cannot be read as walls (LINE, "
-               "LWPOLYLINE, POLYLINE, ARC and CIRCLE can): explode it into "
-               "lines in the CAD program, or leave its layer out of "
-               "DxfOptions::layers");
+           "on layer '" + LayerOf(e) +
+               "' cannot be read as walls (LINE, LWPOLYLINE, POLYLINE, ARC, "
+               "CIRCLE, ELLIPSE, SPLINE and INSERT of them can): explode it "
+               "into "
+               "lines in the CAD program, or leave its layer out of the "
+               "layers read");
     }
   }
 }
@@ -745,6 +1449,31 @@ bool DxfOptions::IsValid(std::string* error) const {
     if (layer.empty()) return fail("empty layer name");
   }
   return true;
+}
+
+bool ParseUnitName(const std::string& name, double* metres) {
+  for (const NamedUnit& u : kNamedUnits) {
+    if (name == u.name) {
+      *metres = u.metres;
+      return true;
+    }
+  }
+  return false;
+}
+
+bool ParseLayerNames(const std::string& text,
+                     std::vector<std::string>* layers) {
+  layers->clear();
+  size_t start = 0;
+  while (true) {
+    const size_t comma = text.find(',', start);
+    const std::string name = text.substr(
+        start, comma == std::string::npos ? std::string::npos : comma - start);
+    if (name.empty()) return false;
+    layers->push_back(name);
+    if (comma == std::string::npos) return true;
+    start = comma + 1;
+  }
 }
 
 Map ParseDxfMap(std::istream& in, const std::string& file_name,

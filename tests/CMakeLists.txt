@@ -21,6 +21,7 @@ lrfcal_add_test(file_io_reliability_test lrfcal_core)
 lrfcal_add_test(map_test lrfcal_core)
 target_compile_definitions(map_test PRIVATE LRFCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 lrfcal_add_test(map_dxf_test lrfcal_core)
+target_compile_definitions(map_dxf_test PRIVATE LRFCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # PNG::PNG writes the PNGs the tests read.
 lrfcal_add_test(map_ros_test lrfcal_core PNG::PNG)
 target_compile_definitions(map_ros_test PRIVATE LRFCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
