@@ -575,3 +575,32 @@ INSTANTIATE_TEST_SUITE_P(
 
 }  // namespace
 }  // namespace lrfcal
+
+namespace lrfcal {
+namespace {
+
+TEST(Calibrate, ARealDrawingOfNestedMirroredBlocksInScenarioD) {
+  // BricsCAD's nested, mirrored and rotated INSERTs (ezdxf's example file,
+  // tests/data/realfiles/README.md): simulate on the walls read, calibrate
+  // with no guess, and recover the pose within 4 stds of the averaged fit.
+  const Map map = LoadMap(std::string(LRFCAL_SOURCE_DIR) +
+                          "/tests/data/realfiles/"
+                          "ezdxf__insert_bricscad_level_1.dxf");
+  const MapIndex index(map, MapIndexOptions());
+  const SensorModel model = SensorModel::Sim180();
+  const Pose2 truth(5.0, 5.0, DegToRad(30.0));
+  SimulatorOptions sim;
+  sim.num_scans = 10;
+  sim.seed = 4;
+  const Scans scans = Simulate(map, truth, model, sim);
+  const CalibrationResult r =
+      Calibrate(index, scans, model, InitialGuess(), CalibrationOptions());
+  ASSERT_TRUE(r.IsUsable()) << r.reason;
+  const test::PredictedStd limit = test::PredictPoseStd(map, truth, model);
+  EXPECT_TRUE(test::PosesNear(truth, r.pose,
+                              4 * limit.position_m / std::sqrt(10.0),
+                              4 * limit.heading_rad / std::sqrt(10.0)));
+}
+
+}  // namespace
+}  // namespace lrfcal
