@@ -263,13 +263,19 @@ MapLoadOptions MapOptionsFromFlags(const std::string& path) {
 
 // LoadMap, with its warnings (walls skipped: zero length, duplicates) told
 // on stderr: a map that lost walls should not look whole.
-Map LoadMapWarning(const std::string& path) {
+Map LoadMapWarning(const std::string& path, const MapLoadOptions& options) {
   std::vector<std::string> warnings;
-  Map map = LoadMap(path, MapOptionsFromFlags(path), &warnings);
+  Map map = LoadMap(path, options, &warnings);
   for (const std::string& w : warnings) {
     std::fprintf(stderr, "lrfcal: warning: %s\n", w.c_str());
   }
   return map;
+}
+
+// The map of the command line's --map, with its --map_units and
+// --dxf_layers.
+Map LoadMapWarning(const std::string& path) {
+  return LoadMapWarning(path, MapOptionsFromFlags(path));
 }
 
 // CheckScansAgainstModel, and ScanModelWarnings on stderr: where either
@@ -514,7 +520,9 @@ int RunNetwork() {
   // The map's digest both sides of its read: every fingerprint holds it, so
   // it must be of the bytes read.
   const std::string map_digest = FileDigest(config.map_path);
-  const Map map = LoadMap(config.map_path, config.map_options);
+  // The reader's warnings (units, layers, skipped entities) as calibrate
+  // prints them.
+  const Map map = LoadMapWarning(config.map_path, config.map_options);
   if (FileDigest(config.map_path) != map_digest) {
     throw InputError(config.map_path, 0,
                      "the map changed while it was read: run again");
