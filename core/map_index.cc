@@ -13,6 +13,7 @@
 #include <utility>
 
 #include "core/error.h"
+#include "core/internal/cell_key.h"
 #include "core/internal/limits.h"
 
 namespace lrfcal {
@@ -180,10 +181,8 @@ std::shared_ptr<const std::vector<Bounds>> MapIndex::SearchRegions(
     // that memory follows the walls, not the extent.
     const double cell = 2.0 * reach_m;
     const Eigen::Vector2d origin = map_.bounds().min;
-    auto key_of = [](int64_t x, int64_t y) {
-      return (x << 32) ^ (y & 0xffffffff);
-    };
-    std::unordered_map<int64_t, int> group_of;  // occupied cell -> group
+    const auto key_of = internal::CellKey;
+    std::unordered_map<uint64_t, int> group_of;  // occupied cell -> group
     std::vector<std::pair<int64_t, int64_t>> cells;
     const auto& segments = map_.segments();
     std::vector<std::vector<int>> walls_of_cell;

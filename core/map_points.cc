@@ -10,6 +10,7 @@
 #include <unordered_map>
 #include <utility>
 
+#include "core/internal/cell_key.h"
 #include "core/internal/statistics.h"
 
 namespace lrfcal {
@@ -159,14 +160,8 @@ class PointIndex {
   int64_t CellIndex(double v) const {
     return static_cast<int64_t>(std::floor(v / cell_));
   }
-  // Both indices in one key; unsigned, as shifting a negative index is
-  // undefined (UBSan caught it).
-  static uint64_t Key(int64_t ix, int64_t iy) {
-    return (static_cast<uint64_t>(ix) << 32) ^
-           static_cast<uint32_t>(static_cast<uint64_t>(iy));
-  }
   uint64_t KeyOf(const Eigen::Vector2d& p) const {
-    return Key(CellIndex(p.x()), CellIndex(p.y()));
+    return internal::CellKey(CellIndex(p.x()), CellIndex(p.y()));
   }
 
   // Calls 'f' with every point in the cells the square of half side
@@ -184,7 +179,7 @@ class PointIndex {
     }
     for (int64_t ix = x0; ix <= x1; ++ix) {
       for (int64_t iy = y0; iy <= y1; ++iy) {
-        const auto cell = cells_.find(Key(ix, iy));
+        const auto cell = cells_.find(internal::CellKey(ix, iy));
         if (cell == cells_.end()) continue;
         for (int k = cell->second.first; k < cell->second.second; ++k) {
           f(order_[k]);

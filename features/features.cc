@@ -9,6 +9,7 @@
 #include <unordered_map>
 #include <utility>
 
+#include "core/internal/cell_key.h"
 #include "core/internal/statistics.h"
 
 namespace lrfcal {
@@ -592,8 +593,8 @@ std::vector<Vertex> MapVertices(const Map& map, double min_angle_rad) {
         static_cast<int64_t>(std::floor((p.y() - bounds.min.y()) / cell));
     return std::make_pair(x, y);
   };
-  auto pack = [](int64_t x, int64_t y) { return (x << 32) ^ (y & 0xffffffff); };
-  std::unordered_map<int64_t, std::vector<int>> walls_in;
+  const auto pack = internal::CellKey;
+  std::unordered_map<uint64_t, std::vector<int>> walls_in;
   for (size_t j = 0; j < walls.size(); ++j) {
     const int steps =
         static_cast<int>(std::ceil(2.0 * walls[j].Length() / cell)) + 1;
