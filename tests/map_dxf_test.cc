@@ -719,6 +719,135 @@ TEST(ParseDxfMapRealFiles, BinaryWithTheLfSentinelOfDxfRs) {
       << warnings[0];
 }
 
+// Warnings that contain 'text'.
+int CountWarnings(const std::vector<std::string>& warnings,
+                  const std::string& text) {
+  int n = 0;
+  for (const std::string& w : warnings) n += w.find(text) != std::string::npos;
+  return n;
+}
+
+TEST(ParseDxfMapRealFiles, QcadExtendedDataAndUninitialisedExtents) {
+  // 8 LINE, each carrying QCAD's XDATA (a 1001 appid and 1000 strings after
+  // the line's groups), and a VIEWPORT; $EXTMIN 1e20 > $EXTMAX -1e20 (never
+  // set), not used; $INSUNITS 4: millimetres. The drawing is a 20 mm
+  // square with its diagonals and a roof, drawn in one stroke.
+  std::vector<std::string> warnings;
+  const Map map = ReadRealFile("dxf-parser__extendeddata.dxf", &warnings);
+  EXPECT_EQ(map.segments().size(), 8u);
+  EXPECT_NEAR(map.TotalLength(), 0.164852814, 1e-9);
+  ExpectExtent(map, -0.01, -0.01, 0.01, 0.02);
+  EXPECT_TRUE(HasWall(map, {-0.01, -0.01}, {-0.01, 0.01}));
+  // The VIEWPORT is paper space's; the 2 cm span is warned as unlikely
+  // units, the extents playing no part in it.
+  ASSERT_EQ(warnings.size(), 2u) << ::testing::PrintToString(warnings);
+  EXPECT_EQ(CountWarnings(warnings, "skipped 1 paper-space entity"), 1);
+  EXPECT_EQ(CountWarnings(warnings, "span 0.02 m by 0.03 m"), 1);
+}
+
+TEST(ParseDxfMapRealFiles, HeavyPolylinesWithoutAHeader) {
+  // No HEADER (so no $INSUNITS: metres), an ENTITIES section only: 12 open
+  // 3D POLYLINE (flag 8) of 316 VERTEX in all, so 304 edges.
+  std::vector<std::string> warnings;
+  const Map map = ReadRealFile("dxf-parser__polylines.dxf", &warnings);
+  EXPECT_EQ(map.segments().size(), 304u);
+  EXPECT_NEAR(map.TotalLength(), 2132.771690564, 1e-6);
+  ExpectExtent(map, 0.0, -0.982264666, 442.673942701, 60.0);
+  EXPECT_TRUE(
+      HasWall(map, {-4.22994972382185e-14, 60.0}, {18.5402455661664, 60.0}));
+  for (const std::string& w : warnings) ADD_FAILURE() << w;
+}
+
+TEST(ParseDxfMapRealFiles, Ac1003GroupsOutOfOrderAndIndented) {
+  // AutoCAD 2.x era: LINE groups in the order 10 11 20 21 30 31, codes
+  // with and without leading spaces, values "-0.0000"; 13 LINE and 9 ARC,
+  // no $INSUNITS (metres). The arcs (radii 0.05 to 0.5) become 32 chords
+  // by the chord rule, 0.048 m shorter in all than the arcs.
+  std::vector<std::string> warnings;
+  const Map map = ReadRealFile("ezdxf__AC1003_LINE_Example.dxf", &warnings);
+  EXPECT_EQ(map.segments().size(), 45u);
+  EXPECT_NEAR(map.TotalLength(), 13.458051541, 1e-8);
+  ExpectExtent(map, 0.0, 0.0, 3.625, 1.625);
+  // 10 1.5, 11 2.0, 20 -0.0000, 21 -0.0000: not (1.5, 2.0) - (-0, -0).
+  EXPECT_TRUE(HasWall(map, {1.5, 0.0}, {2.0, 0.0}));
+  for (const std::string& w : warnings) ADD_FAILURE() << w;
+}
+
+TEST(ParseDxfMapRealFiles, LeicaDistoLaserMeterWithSubclassMarkers) {
+  // A Leica DISTO S910 export: R12 entities carrying group 100 subclass
+  // markers, 3D points (z ignored); 10 LINE are the walls, the 11 POINT and
+  // 11 TEXT are annotation.
+  std::vector<std::string> warnings;
+  const Map map = ReadRealFile("ezdxf__Leica_Disto_S910.dxf", &warnings);
+  EXPECT_EQ(map.segments().size(), 10u);
+  EXPECT_NEAR(map.TotalLength(), 2.200069552, 1e-9);
+  ExpectExtent(map, -0.116359, -0.827625, 1.080163, 0.066894);
+  EXPECT_TRUE(HasWall(map, {0.0, 0.0}, {-0.028899, 0.001331}));
+  EXPECT_EQ(CountWarnings(warnings, "skipped 11 POINT entities"), 1)
+      << ::testing::PrintToString(warnings);
+  EXPECT_EQ(CountWarnings(warnings, "skipped 11 TEXT entities"), 1)
+      << ::testing::PrintToString(warnings);
+}
+
+TEST(ParseDxfMapRealFiles, CloudCompare3dPolylineAfterComments) {
+  // CloudCompare through dxflib: three 999 comments open the file; one 3D
+  // POLYLINE of 5 VERTEX (z non-zero, ignored) whose last is its first.
+  std::vector<std::string> warnings;
+  const Map map = ReadRealFile("ezdxf__cc_dxflib.dxf", &warnings);
+  EXPECT_EQ(map.segments().size(), 4u);
+  EXPECT_NEAR(map.TotalLength(), 3.906058995, 1e-8);
+  ExpectExtent(map, 0.102193356, -1.579475760, 1.250792861, -0.361930072);
+  EXPECT_TRUE(HasWall(map, {0.9176285266876221, -0.3619300723075867},
+                      {0.1021933555603027, -0.5972375273704529}));
+  for (const std::string& w : warnings) ADD_FAILURE() << w;
+}
+
+TEST(ParseDxfMapRealFiles, R13WithAShiftJisCodePage) {
+  // $DWGCODEPAGE dos932 (names are not walls); 16 POLYLINE of 43 VERTEX,
+  // 3 closed: 30 edges, of which 5 join a vertex to its repeat (skipped
+  // with a warning each).
+  std::vector<std::string> warnings;
+  const Map map = ReadRealFile("ezdxf__small_r13.dxf", &warnings);
+  EXPECT_EQ(map.segments().size(), 25u);
+  EXPECT_NEAR(map.TotalLength(), 15.0790402, 1e-8);
+  ExpectExtent(map, -0.1749972, -0.010833, 1.4249996, 2.5891618);
+  EXPECT_TRUE(HasWall(map, {-0.1749972, 0.8891652}, {1.4249996, 0.8891652}));
+  EXPECT_EQ(CountWarnings(warnings, "zero-length wall skipped"), 5)
+      << ::testing::PrintToString(warnings);
+}
+
+TEST(ParseDxfMapRealFiles, OpenscadFanOfLinesCirclesArcsOnSixLayers) {
+  // QCAD: 26 LINE, 12 CIRCLE, 24 ARC, 4 DIMENSION on 6 layers; $INSUNITS 4
+  // (mm). At the 1 cm chord tolerance the small circles are triangles; the
+  // body's 4 screw circles repeat the plate's: 12 duplicate chords.
+  std::vector<std::string> warnings;
+  const Map map = ReadRealFile("openscad__example009.dxf", &warnings);
+  EXPECT_EQ(map.segments().size(), 74u);
+  EXPECT_NEAR(map.TotalLength(), 0.906704639, 1e-9);
+  ExpectExtent(map, -0.02, -0.05, 0.02, 0.02);
+  EXPECT_TRUE(HasWall(map, {-0.02, 0.02}, {0.02, 0.02}));
+  EXPECT_EQ(CountWarnings(warnings, "duplicate wall skipped"), 12)
+      << ::testing::PrintToString(warnings);
+  EXPECT_EQ(CountWarnings(warnings, "DIMENSION"), 1)
+      << ::testing::PrintToString(warnings);
+
+  // One layer, finer chords: fan_top's 8 LINE, 8 ARC and a CIRCLE. A chord
+  // whose sagitta is at most tol is shorter than its arc by at most
+  // sweep * tol / 3 (arc - chord = 2r(phi - sin phi) <= r phi^3 / 3, with
+  // phi^2 <= 2 tol / r): the 10.962 rad swept bound the shortfall.
+  DxfOptions fine;
+  fine.layers = {"fan_top"};
+  fine.chord_tolerance_m = 1e-4;
+  const Map top = ReadRealFile("openscad__example009.dxf", nullptr, fine);
+  const double exact = 0.136759029;  // lines + r * sweep of each curve
+  EXPECT_EQ(top.segments().size(), 37u);
+  EXPECT_LE(top.TotalLength(), exact);
+  EXPECT_GE(top.TotalLength(), exact - 10.962 * 1e-4 / 3);
+  EXPECT_NEAR(top.TotalLength(), 0.136462680, 1e-9);
+  ExpectExtent(top, -0.017117243, -0.017117243, 0.017117243, 0.017117243);
+  EXPECT_TRUE(HasWall(top, {0.002, 0.017}, {0.002, 0.0060827625302982185}));
+}
+
 TEST(ParseDxfMap, BinaryErrorsNameTheByte) {
   // A 2-byte-code file whose LINE lacks its y2: the error names the byte
   // of the LINE's type group.
