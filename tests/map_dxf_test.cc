@@ -719,6 +719,12 @@ TEST(ParseDxfMapRealFiles, BinaryWithTheLfSentinelOfDxfRs) {
       << warnings[0];
 }
 
+// A chord of half-angle phi is shorter than its arc by 2r(phi - sin phi) <=
+// r phi^3 / 3, i.e. r phi^2 / 6 per radian; the chord rule keeps
+// r (1 - cos phi) <= tol, so phi^2 <= 2 (tol / r) / (1 - phi^2 / 12): at
+// most (tol / 3) * 1.04 per radian for any radius >= 5 tol. In units of tol.
+constexpr double kChordShortfall = 1.04 / 3;
+
 // Warnings that contain 'text'.
 int CountWarnings(const std::vector<std::string>& warnings,
                   const std::string& text) {
@@ -756,6 +762,21 @@ TEST(ParseDxfMapRealFiles, HeavyPolylinesWithoutAHeader) {
   EXPECT_TRUE(
       HasWall(map, {-4.22994972382185e-14, 60.0}, {18.5402455661664, 60.0}));
   for (const std::string& w : warnings) ADD_FAILURE() << w;
+
+  // The POLYLINEs are on layer LaserWeb, their VERTEXes on MY3DLAYER: a
+  // polyline is one entity, on its POLYLINE's layer (as CAD programs show
+  // it), so selecting LaserWeb reads every edge and MY3DLAYER none.
+  DxfOptions laserweb;
+  laserweb.layers = {"LaserWeb"};
+  EXPECT_EQ(ReadRealFile("dxf-parser__polylines.dxf", nullptr, laserweb)
+                .segments()
+                .size(),
+            304u);
+  DxfOptions vertices;
+  vertices.layers = {"MY3DLAYER"};
+  EXPECT_TRUE(ThrowsInputError(
+      [&] { ReadRealFile("dxf-parser__polylines.dxf", nullptr, vertices); },
+      {"dxf-parser__polylines.dxf", "map has no walls"}));
 }
 
 TEST(ParseDxfMapRealFiles, Ac1003GroupsOutOfOrderAndIndented) {
@@ -771,6 +792,12 @@ TEST(ParseDxfMapRealFiles, Ac1003GroupsOutOfOrderAndIndented) {
   // 10 1.5, 11 2.0, 20 -0.0000, 21 -0.0000: not (1.5, 2.0) - (-0, -0).
   EXPECT_TRUE(HasWall(map, {1.5, 0.0}, {2.0, 0.0}));
   for (const std::string& w : warnings) ADD_FAILURE() << w;
+  // The chords fall short of the exact length (lines + r * sweep of the
+  // arcs) by at most kChordShortfall per radian (radii >= 5 tol): the 9
+  // arcs sweep 17.279 rad.
+  const double exact = 13.505939467;
+  EXPECT_LE(map.TotalLength(), exact);
+  EXPECT_GE(map.TotalLength(), exact - 17.279 * kChordShortfall * 0.01);
 }
 
 TEST(ParseDxfMapRealFiles, LeicaDistoLaserMeterWithSubclassMarkers) {
@@ -787,6 +814,17 @@ TEST(ParseDxfMapRealFiles, LeicaDistoLaserMeterWithSubclassMarkers) {
       << ::testing::PrintToString(warnings);
   EXPECT_EQ(CountWarnings(warnings, "skipped 11 TEXT entities"), 1)
       << ::testing::PrintToString(warnings);
+
+  // Its layers are named for what they hold: the lines are LEICA_DISTO_3D,
+  // the one layer a user would choose, and the same 10 walls.
+  DxfOptions lines;
+  lines.layers = {"leica_disto_3d"};
+  warnings.clear();
+  const Map chosen =
+      ReadRealFile("ezdxf__Leica_Disto_S910.dxf", &warnings, lines);
+  EXPECT_EQ(chosen.segments().size(), 10u);
+  EXPECT_NEAR(chosen.TotalLength(), 2.200069552, 1e-9);
+  EXPECT_TRUE(warnings.empty()) << ::testing::PrintToString(warnings);
 }
 
 TEST(ParseDxfMapRealFiles, CloudCompare3dPolylineAfterComments) {
@@ -831,10 +869,8 @@ TEST(ParseDxfMapRealFiles, OpenscadFanOfLinesCirclesArcsOnSixLayers) {
   EXPECT_EQ(CountWarnings(warnings, "DIMENSION"), 1)
       << ::testing::PrintToString(warnings);
 
-  // One layer, finer chords: fan_top's 8 LINE, 8 ARC and a CIRCLE. A chord
-  // whose sagitta is at most tol is shorter than its arc by at most
-  // sweep * tol / 3 (arc - chord = 2r(phi - sin phi) <= r phi^3 / 3, with
-  // phi^2 <= 2 tol / r): the 10.962 rad swept bound the shortfall.
+  // One layer, finer chords: fan_top's 8 LINE, 8 ARC and a CIRCLE (radii
+  // >= 15 tol), sweeping 10.962 rad.
   DxfOptions fine;
   fine.layers = {"fan_top"};
   fine.chord_tolerance_m = 1e-4;
@@ -842,7 +878,7 @@ TEST(ParseDxfMapRealFiles, OpenscadFanOfLinesCirclesArcsOnSixLayers) {
   const double exact = 0.136759029;  // lines + r * sweep of each curve
   EXPECT_EQ(top.segments().size(), 37u);
   EXPECT_LE(top.TotalLength(), exact);
-  EXPECT_GE(top.TotalLength(), exact - 10.962 * 1e-4 / 3);
+  EXPECT_GE(top.TotalLength(), exact - 10.962 * kChordShortfall * 1e-4);
   EXPECT_NEAR(top.TotalLength(), 0.136462680, 1e-9);
   ExpectExtent(top, -0.017117243, -0.017117243, 0.017117243, 0.017117243);
   EXPECT_TRUE(HasWall(top, {0.002, 0.017}, {0.002, 0.0060827625302982185}));
