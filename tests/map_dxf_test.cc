@@ -753,7 +753,8 @@ TEST(ParseDxfMapRealFiles, QcadExtendedDataAndUninitialisedExtents) {
 
 TEST(ParseDxfMapRealFiles, HeavyPolylinesWithoutAHeader) {
   // No HEADER (so no $INSUNITS: metres), an ENTITIES section only: 12 open
-  // 3D POLYLINE (flag 8) of 316 VERTEX in all, so 304 edges.
+  // 3D POLYLINE (flag 8) of 316 VERTEX in all, so 304 edges; MSVC-style
+  // three-digit exponents ("-4.22994972382185e-014").
   std::vector<std::string> warnings;
   const Map map = ReadRealFile("dxf-parser__polylines.dxf", &warnings);
   EXPECT_EQ(map.segments().size(), 304u);
@@ -841,7 +842,8 @@ TEST(ParseDxfMapRealFiles, CloudCompare3dPolylineAfterComments) {
 }
 
 TEST(ParseDxfMapRealFiles, R13WithAShiftJisCodePage) {
-  // $DWGCODEPAGE dos932 (names are not walls); 16 POLYLINE of 43 VERTEX,
+  // $DWGCODEPAGE dos932, though every byte is ASCII (so no name needs
+  // decoding); 16 2D POLYLINE of 43 VERTEX,
   // 3 closed: 30 edges, of which 5 join a vertex to its repeat (skipped
   // with a warning each).
   std::vector<std::string> warnings;
@@ -856,8 +858,9 @@ TEST(ParseDxfMapRealFiles, R13WithAShiftJisCodePage) {
 
 TEST(ParseDxfMapRealFiles, OpenscadFanOfLinesCirclesArcsOnSixLayers) {
   // QCAD: 26 LINE, 12 CIRCLE, 24 ARC, 4 DIMENSION on 6 layers; $INSUNITS 4
-  // (mm). At the 1 cm chord tolerance the small circles are triangles; the
-  // body's 4 screw circles repeat the plate's: 12 duplicate chords.
+  // (mm). At the 1 cm chord tolerance the circles of radius under 1 cm are
+  // triangles (the fewest chords of a ring); the body's 4 screw circles
+  // repeat the plate's: 12 duplicate chords.
   std::vector<std::string> warnings;
   const Map map = ReadRealFile("openscad__example009.dxf", &warnings);
   EXPECT_EQ(map.segments().size(), 74u);
