@@ -53,13 +53,30 @@ std::string WriteTemp(const std::string& name, const std::string& text) {
   return path;
 }
 
-// Runs lrfcal with 'args' under 'ulimit -v' of 1 GB (40 times what the
-// room's calibration takes) and a timeout of 'seconds'; 124 is a timeout.
+// The address-space limit the commands run under: 1 GB, 40 times what the
+// room's calibration takes. AddressSanitizer reserves terabytes of shadow
+// address space at start, so under it there is none, and the caps alone
+// bound the memory.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr const char* kAddressSpaceLimit = "";
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr const char* kAddressSpaceLimit = "";
+#else
+constexpr const char* kAddressSpaceLimit = "ulimit -v 1000000; ";
+#endif
+#else
+constexpr const char* kAddressSpaceLimit = "ulimit -v 1000000; ";
+#endif
+
+// Runs lrfcal with 'args' under kAddressSpaceLimit and a timeout of
+// 'seconds'; 124 is a timeout.
 CommandRun Lrfcal(const std::string& args, int seconds = 60) {
   const std::string out = TempDir() + "/stdout", err = TempDir() + "/stderr";
-  const std::string command = "ulimit -v 1000000; exec timeout " +
-                              std::to_string(seconds) + " " LRFCAL_BINARY " " +
-                              args + " >" + out + " 2>" + err;
+  const std::string command = std::string(kAddressSpaceLimit) +
+                              "exec timeout " + std::to_string(seconds) +
+                              " " LRFCAL_BINARY " " + args + " >" + out +
+                              " 2>" + err;
   CommandRun run;
   const int status = std::system(command.c_str());
   run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
