@@ -1,5 +1,6 @@
 #include "core/internal/yaml_reader.h"
 
+#include <cctype>
 #include <cmath>
 #include <set>
 #include <vector>
@@ -17,21 +18,32 @@ int LineOf(const YAML::Mark& mark) {
   return mark.line >= 0 ? mark.line + 1 : 0;
 }
 
-// The line of the '---' that opens the second document of 'text': the last
-// one at or before where yaml-cpp marks that document's node (an empty
-// document's mark is the next token, or the end of the file).
-int SecondDocumentLine(const std::string& text, const YAML::Node& second) {
-  const int mark = LineOf(second.Mark());
-  int number = 0, marker = 0;
+// The line of a second document's '---' marker: one after any content
+// (a line neither blank, a comment nor a directive). yaml-cpp's LoadAll
+// would find it too, but loops forever on some malformed text (the
+// fuzzers' 30 bytes '!fov_de.inf60, s04LX-UG{ful0}'), so Load reads the
+// first document and this text scan finds a second; 0 if none.
+int SecondDocumentLine(const std::string& text) {
+  bool content = false;
+  int number = 0;
   size_t start = 0;
-  while (start < text.size() && (mark == 0 || number < mark)) {
+  while (start < text.size()) {
     ++number;
-    if (text.compare(start, 3, "---") == 0) marker = number;
-    const size_t end = text.find('\n', start);
-    if (end == std::string::npos) break;
+    size_t end = text.find('\n', start);
+    if (end == std::string::npos) end = text.size();
+    const std::string line = text.substr(start, end - start);
+    const bool marker =
+        line.compare(0, 3, "---") == 0 &&
+        (line.size() == 3 || std::isspace(static_cast<unsigned char>(line[3])));
+    if (marker && content) return number;
+    const size_t first = line.find_first_not_of(" \t\r");
+    if (!marker && first != std::string::npos && line[first] != '#' &&
+        line[first] != '%') {
+      content = true;
+    }
     start = end + 1;
   }
-  return marker > 0 ? marker : mark;
+  return 0;
 }
 
 }  // namespace
@@ -54,21 +66,20 @@ YamlMap::YamlMap(std::istream& in, std::string file_name)
     text += line;
     text += '\n';
   }
-  std::vector<YAML::Node> documents;
   try {
-    documents = YAML::LoadAll(text);
+    root_ = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     // e.msg is the problem without yaml-cpp's own "yaml-cpp: error at ...".
     throw InputError(file_name_, LineOf(e.mark), "YAML: " + e.msg);
   }
   // YAML::Load reads the first document and drops the rest unseen: a second
   // one after '---' (two configs pasted together, say) would be ignored.
-  if (documents.size() > 1) {
-    throw InputError(file_name_, SecondDocumentLine(text, documents[1]),
+  const int second = SecondDocumentLine(text);
+  if (second > 0) {
+    throw InputError(file_name_, second,
                      "a second YAML document ('---'): the file must hold "
                      "one");
   }
-  if (!documents.empty()) root_ = documents[0];
   if (!root_.IsDefined() || root_.IsNull()) {
     throw InputError(file_name_, 0, "empty YAML file");
   }
