@@ -35,10 +35,10 @@ namespace lrfcal {
 // section, or of an xref, is an InputError.
 // Annotation (TEXT, MTEXT, DIMENSION, HATCH, POINT, ATTRIB ...) is skipped
 // with one warning per type. Any other entity on a selected layer (3DFACE,
-// meshes, a SPLINE of fit points only, ...) is an InputError: a wall left out silently would
-// be a wrong map. Coordinates are scaled by options.unit_m or $INSUNITS.
-// Errors name the file, the line (a binary file's byte offset) and the
-// entity (type and handle).
+// meshes, a SPLINE of fit points only, ...) is an InputError: a wall left out
+// silently would be a wrong map. Coordinates are scaled by options.unit_m or
+// $INSUNITS. Errors name the file, the line (a binary file's byte offset) and
+// the entity (type and handle).
 Map ParseDxfMap(std::istream& in, const std::string& file_name,
                 const DxfOptions& options,
                 std::vector<std::string>* warnings = nullptr);
