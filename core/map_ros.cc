@@ -601,34 +601,44 @@ std::vector<StairWall> FindStairWalls(const OccupancyGrid& grid) {
         }
       }
       line_begin[nv] = runs.size();
-      // The run of line v starting at u0, or -1.
-      auto starting_at = [&](int v, int u0) -> long {
-        if (v < 0 || v >= nv) return -1;
-        const auto first = runs.begin() + line_begin[v];
-        const auto last = runs.begin() + line_begin[v + 1];
-        const auto it = std::lower_bound(
-            first, last, u0,
-            [](const LineRun& run, int value) { return run.u0 < value; });
-        return it != last && it->u0 == u0 ? it - runs.begin() : -1;
-      };
       next.resize(runs.size());
       has_previous.resize(runs.size());
       for (const int step : {1, -1}) {
         std::fill(has_previous.begin(), has_previous.end(), 0);
-        for (size_t i = 0; i < runs.size(); ++i) {
-          const LineRun& run = runs[i];
-          // Just after its end; or at its last cell, for a run of two or
-          // more (a run of one so continued would be a line along v).
-          long j = starting_at(run.v + step, run.u1 + 1);
-          if (j < 0 && run.u1 > run.u0) j = starting_at(run.v + step, run.u1);
-          next[i] = j;
-          if (j >= 0) has_previous[j] = 1;
+        std::fill(next.begin(), next.end(), -1);
+        for (int v = std::max(0, -step); v < nv - std::max(0, step); ++v) {
+          // Each run's successor in line v + step: the run starting just
+          // after its end, or, for a run of two or more, at its last cell
+          // (a run of one so continued would be a line along v). The runs
+          // of a line are in order and apart, so one cursor walks both
+          // lines once (a binary search a run made a checkerboard's 30
+          // million cells take seconds).
+          size_t j = line_begin[v + step];
+          const size_t end = line_begin[v + step + 1];
+          for (size_t i = line_begin[v]; i < line_begin[v + 1]; ++i) {
+            const LineRun& run = runs[i];
+            while (j < end && runs[j].u0 < run.u1) ++j;
+            if (j == end) break;
+            if (runs[j].u0 == run.u1 + 1 ||
+                (runs[j].u0 == run.u1 && run.u1 > run.u0)) {
+              next[i] = static_cast<long>(j);
+              has_previous[j] = 1;
+            }
+          }
         }
         for (size_t first = 0; first < runs.size(); ++first) {
           if (has_previous[first] || next[first] < 0) continue;
           chain.clear();
           for (long i = first; i >= 0; i = next[i]) chain.push_back(i);
           if (chain.size() < 3) continue;
+          // Runs of one cell each, each just after the one before: a
+          // 45-degree diagonal, which the diagonal runs give exactly (as
+          // emit below would find, at a hull test a run: a checkerboard's
+          // millions of them took seconds).
+          if (std::all_of(chain.begin(), chain.end(),
+                          [&](size_t k) { return runs[k].u0 == runs[k].u1; })) {
+            continue;
+          }
           const int u_ref = runs[chain[0]].u0, v_ref = runs[chain[0]].v;
           // Run ends relative to the chain's first cell, v along the steps
           // (so that the ends come in increasing (u, v) order).
@@ -739,7 +749,9 @@ Map WallsFromGrid(const OccupancyGrid& grid, const std::string& file_name,
         }
         for (int k = 0; k < n; ++k)
           (*length)[index(c + k * dc, r + k * dr)] = n;
-        runs->push_back({c, r, c + (n - 1) * dc, r + (n - 1) * dr});
+        // A run of one cell is never a wall (see keep): not held, so that
+        // a grid of lone cells (a checkerboard, noise) costs no run a cell.
+        if (n >= 2) runs->push_back({c, r, c + (n - 1) * dc, r + (n - 1) * dr});
       }
     }
   };
