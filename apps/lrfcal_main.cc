@@ -412,6 +412,12 @@ int RunCalibrate() {
   const SensorModel model = LoadSensorModel(FLAGS_sensor);
   const Scans scans = LoadScans(context.scans_path);
   CheckScansWithModel(scans, model, context.scans_path);
+  // Before Calibrate, whose global search over a map in the wrong units
+  // may stop at its raster cap.
+  for (const std::string& w : MapScaleWarnings(scans, map.bounds())) {
+    std::fprintf(stderr, "lrfcal: warning: %s: %s\n", context.map_path.c_str(),
+                 w.c_str());
+  }
   const MapIndex index(map, options.map_index);
   const CalibrationResult result =
       Calibrate(index, scans, model, context.guess, options);

@@ -234,4 +234,29 @@ std::vector<std::string> ScanModelWarnings(const Scans& scans,
   return warnings;
 }
 
+std::vector<std::string> MapScaleWarnings(const Scans& scans,
+                                          const Bounds& map_bounds) {
+  // See the header: a thousand times (the mm-for-m factor) too wide, or a
+  // tenth too narrow.
+  constexpr double kTooWide = 1000.0, kTooNarrow = 0.1;
+  std::vector<double> ranges;
+  for (const Scan& s : scans) {
+    for (double r : s.ranges_m) {
+      if (Scan::IsValidRange(r)) ranges.push_back(r);
+    }
+  }
+  if (ranges.empty()) return {};
+  const double median = internal::Median(std::move(ranges));
+  const double span = (map_bounds.max - map_bounds.min).maxCoeff();
+  if (span <= kTooWide * median && span >= kTooNarrow * median) return {};
+  char text[400];
+  std::snprintf(text, sizeof(text),
+                "the map spans %.3g m, %.3g times the scans' median return "
+                "of %.3g m: wrong map units? (a DXF: set them with "
+                "--map_units=m|mm|cm|in|ft; a CSV is read in metres; a ROS "
+                "map: its resolution)",
+                span, span / median, median);
+  return {text};
+}
+
 }  // namespace lrfcal

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/map.h"
 #include "core/sensor_model.h"
 
 namespace lrfcal {
@@ -57,6 +58,22 @@ void CheckScansAgainstModel(const Scans& scans, const SensorModel& model,
 // degenerate). Calibrate adds them to its notes.
 std::vector<std::string> ScanModelWarnings(const Scans& scans,
                                            const SensorModel& model);
+
+// Whether the map's size agrees with the distances 'scans' measure, one
+// line for the user when it does not by orders of magnitude (none when it
+// does): a map in the wrong units (a drawing in millimetres read as metres,
+// a ROS map with a wrong resolution). The median return r of the scans is a
+// typical distance from the sensor to what it sees, and a sensor in the map
+// sees its walls:
+// - the map is wider than 1000 r: the factor of the mm-for-m mistake (a
+//   5 m room in millimetres read as metres spans 5 km; a site that big
+//   seen by a sensor whose returns are metres long is a map to crop);
+// - the map is narrower than r / 10: the sensor's typical return reaches
+//   ten times past the whole map (metres read as centimetres or smaller).
+// The line names --map_units (a DXF), the CSV's metres and the ROS
+// resolution. Calibrate adds it to its notes.
+std::vector<std::string> MapScaleWarnings(const Scans& scans,
+                                          const Bounds& map_bounds);
 
 }  // namespace lrfcal
 

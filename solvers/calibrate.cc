@@ -730,6 +730,10 @@ CalibrationResult CalibrateOnce(const MapIndex& index, const Scans& scans,
   for (const std::string& warning : ScanModelWarnings(scans, model)) {
     result.notes.push_back(warning);
   }
+  for (const std::string& warning :
+       MapScaleWarnings(scans, index.map().bounds())) {
+    result.notes.push_back(warning);
+  }
   result.beams_used = static_cast<int>(result.preprocessed.size());
   if (guess.x && guess.y) {
     result.pose = Pose2(*guess.x, *guess.y, guess.theta_rad.value_or(0.0));

@@ -249,6 +249,64 @@ TEST(StrictSensorModel, CalibrateNotesAWrongModel) {
   EXPECT_TRUE(noted);
 }
 
+// The room's walls (about 10 m across) as if drawn in other units and read
+// as metres: scaled by 'factor'.
+Map ScaledRoom(double factor) {
+  std::vector<Segment> walls = test::RoomMap().segments();
+  for (Segment& w : walls) {
+    w.a *= factor;
+    w.b *= factor;
+  }
+  return Map(walls);
+}
+
+// Issue 15: a map whose size disagrees with the scans' ranges by orders of
+// magnitude is told, naming the override.
+TEST(MapScale, AMapInTheWrongUnitsIsToldFromTheScans) {
+  const Scans scans = RoomScans(SensorModel::Sim180(), 2);
+  // In metres, and a site of walls 100 times the room: nothing to say.
+  EXPECT_TRUE(MapScaleWarnings(scans, test::RoomMap().bounds()).empty());
+  EXPECT_TRUE(MapScaleWarnings(scans, ScaledRoom(100.0).bounds()).empty());
+  // Millimetres read as metres: 1000 times too wide.
+  const std::vector<std::string> wide =
+      MapScaleWarnings(scans, ScaledRoom(1000.0).bounds());
+  ASSERT_EQ(wide.size(), 1u);
+  EXPECT_TRUE(Contains(wide[0], "wrong map units?")) << wide[0];
+  EXPECT_TRUE(Contains(wide[0], "--map_units=m|mm|cm|in|ft")) << wide[0];
+  // Metres read as centimetres: a map a hundredth of the returns.
+  const std::vector<std::string> narrow =
+      MapScaleWarnings(scans, ScaledRoom(0.01).bounds());
+  ASSERT_EQ(narrow.size(), 1u);
+  EXPECT_TRUE(Contains(narrow[0], "times the scans' median return"))
+      << narrow[0];
+  // No return, nothing to compare.
+  Scans none = scans;
+  for (Scan& s : none) {
+    for (double& r : s.ranges_m) r = std::nan("");
+  }
+  EXPECT_TRUE(MapScaleWarnings(none, ScaledRoom(1000.0).bounds()).empty());
+}
+
+TEST(MapScale, CalibrateNotesAMapInTheWrongUnits) {
+  const Scans scans = RoomScans(SensorModel::Sim180(), 2);
+  // The pose guessed in the map's units (without a guess the global search
+  // over 12 km refuses its raster: an InputError, which the CLI prints after
+  // this warning).
+  InitialGuess guess;
+  guess.x = 4000.0;
+  guess.y = 3000.0;
+  guess.theta_rad = DegToRad(30);
+  const CalibrationResult result =
+      Calibrate(ScaledRoom(1000.0), scans, SensorModel::Sim180(), guess,
+                CalibrationOptions());
+  EXPECT_FALSE(result.IsUsable());
+  bool noted = false;
+  for (const std::string& note : result.notes) {
+    noted = noted || Contains(note, "wrong map units?");
+  }
+  EXPECT_TRUE(noted);
+}
+
 // The fall-back note once printed "-86% of the beams on walls": inliers
 // minus beams through walls, which counts a beam that is both twice. Each
 // beam is now tested for both at once.
