@@ -32,8 +32,8 @@ void WallBuilder::Add(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
     return;
   }
   // The same wall twice (either direction) would count double in e_pp.
-  const auto key = std::make_tuple(a.x(), a.y(), b.x(), b.y());
-  const auto reversed = std::make_tuple(b.x(), b.y(), a.x(), a.y());
+  const Key key = {a.x(), a.y(), b.x(), b.y()};
+  const Key reversed = {b.x(), b.y(), a.x(), a.y()};
   if (seen_.count(key) || seen_.count(reversed)) {
     Warn(where, "duplicate wall skipped");
     return;

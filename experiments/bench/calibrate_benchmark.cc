@@ -5,17 +5,20 @@
 // and once with the default search around the guess. Each iteration calibrates
 // the next of kDatasets simulated data sets (different seeds); the counters
 // give the errors over those data sets. Also the cost of one nearest-wall
-// query, and of reading a map of points.
+// query, of reading a map of points, and of reading a 10 MB DXF drawing.
 //
 //   make bench   (or build/experiments/lrfcal_bench --benchmark_filter=...)
 
 #include <benchmark/benchmark.h>
 
+#include <cstdio>
 #include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "core/map.h"
+#include "core/map_dxf.h"
 #include "core/map_index.h"
 #include "core/map_points.h"
 #include "experiments/bench/bench_cases.h"
@@ -100,7 +103,41 @@ void BM_WallsFromPoints(benchmark::State& state, const std::string& map_name,
   state.counters["walls"] = stats.walls;
 }
 
+// Reading a DXF drawing of 'lines' LINEs as AutoCAD writes them (handle,
+// subclass markers, layer, 3D points; 12 bytes a coordinate), 10 MB at the
+// default 121,612: issue 15's target is under 1 s. The text is parsed from
+// memory, so the figure is the reader's, not the disk's.
+void BM_ReadDxf(benchmark::State& state) {
+  const int lines = static_cast<int>(state.range(0));
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> at(0.0, 500.0), step(-2.0, 2.0);
+  std::string text =
+      "0\nSECTION\n2\nHEADER\n9\n$ACADVER\n1\nAC1015\n9\n$INSUNITS\n70\n6\n"
+      "0\nENDSEC\n0\nSECTION\n2\nENTITIES\n";
+  char entity[400];
+  for (int i = 0; i < lines; ++i) {
+    const double x = at(rng), y = at(rng);
+    std::snprintf(entity, sizeof(entity),
+                  "0\nLINE\n5\n%X\n100\nAcDbEntity\n8\nWALLS\n100\nAcDbLine\n"
+                  "10\n%.6f\n20\n%.6f\n30\n0.0\n11\n%.6f\n21\n%.6f\n31\n0.0\n",
+                  i + 256, x, y, x + step(rng), y + step(rng));
+    text += entity;
+  }
+  text += "0\nENDSEC\n0\nEOF\n";
+  size_t walls = 0;
+  for (auto _ : state) {
+    std::istringstream in(text);
+    walls =
+        ParseDxfMap(in, "bench.dxf", DxfOptions(), nullptr).segments().size();
+  }
+  state.counters["MB"] = text.size() / 1e6;
+  state.counters["walls"] = static_cast<double>(walls);
+}
+
 void RegisterAll() {
+  benchmark::RegisterBenchmark("ReadDxf/lines:121612", BM_ReadDxf)
+      ->Arg(121612)
+      ->Unit(benchmark::kMillisecond);
   for (double per_metre : {50.0, 500.0}) {
     const std::string name = "WallsFromPoints/iter_basement/per_metre:" +
                              std::to_string(static_cast<int>(per_metre));
