@@ -334,16 +334,26 @@ class Dispatcher {
       c.refinement = refined;
       // An initialiser that refines onto a pose an earlier one found adds
       // nothing: the first keeps the credit (scenario A's ICP, not the
-      // search that verified it).
-      const bool known =
-          std::any_of(result_->candidates.begin(), result_->candidates.end(),
-                      [&](const RefinedCandidate& k) {
-                        const PoseError e = ComparePoses(k.pose, c.pose);
-                        return e.position_m < Separation().position_m &&
-                               e.heading_rad < Separation().heading_rad;
-                      });
-      if (known) continue;
-      result_->candidates.push_back(c);
+      // search that verified it). But a pose within the separation that
+      // scores better by more than the known one's standard error is
+      // another optimum, not the same one found again (two refinements of
+      // one optimum differ by numerical noise, far below it): it replaces
+      // the known one. Kept first, a local minimum of ICP 28 cm from the
+      // truth (half its beams through walls) hid the truth that the
+      // searches then found, and scenario A fell back to a place 17 m away
+      // (field study, Intel sweep 145).
+      const auto known =
+          std::find_if(result_->candidates.begin(), result_->candidates.end(),
+                       [&](const RefinedCandidate& k) {
+                         const PoseError e = ComparePoses(k.pose, c.pose);
+                         return e.position_m < Separation().position_m &&
+                                e.heading_rad < Separation().heading_rad;
+                       });
+      if (known == result_->candidates.end()) {
+        result_->candidates.push_back(c);
+      } else if (c.score < known->score - known->score_standard_error) {
+        *known = c;
+      }
     }
     result_->timings.push_back({"refine", SecondsSince(start)});
   }

@@ -7,6 +7,8 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/scan.h"
+#include "core/sensor_model.h"
 #include "core/simulator.h"
 #include "solver_test_helpers.h"
 #include "test_helpers.h"
@@ -600,6 +602,43 @@ TEST(Calibrate, ARealDrawingOfNestedMirroredBlocksInScenarioD) {
   EXPECT_TRUE(test::PosesNear(truth, r.pose,
                               4 * limit.position_m / std::sqrt(10.0),
                               4 * limit.heading_rad / std::sqrt(10.0)));
+}
+
+// A real sweep (Intel Research Lab, sweep 145 of the field study at seed 13,
+// tests/data/field/) whose guess, 0.3 m and 10 degrees off, leads ICP into
+// a local minimum 28 cm from the recorded pose, with 43% of the beams
+// through walls. The search around the guess then finds the true optimum
+// within 0.5 m of it; kept as "the same pose found again", the worse one hid
+// it, and scenario A fell back to the global search and a place 17 m away.
+// The pose must be the recorded one within the field study's "right" (10 cm,
+// 2 degrees: the reference is SLAM-corrected, good to a few cm).
+TEST(Calibrate, ABetterFitNearAnIcpLocalMinimumReplacesIt) {
+  const std::string dir = std::string(LRFCAL_SOURCE_DIR) + "/tests/data/field/";
+  const Map map = LoadMap(dir + "intel_145_map.csv");
+  const MapIndex index(map, MapIndexOptions());
+  const Scans scans = LoadScans(dir + "intel_145_scan.csv");
+  const SensorModel model = LoadSensorModel(
+      std::string(LRFCAL_SOURCE_DIR) + "/experiments/sensors/sick_lms200.yaml");
+  const Pose2 recorded(5.48857, -19.2185, DegToRad(-178.79866));
+  InitialGuess guess;
+  guess.x = 5.212393332;
+  guess.y = -19.33646236;
+  guess.theta_rad = DegToRad(-168.5783577);
+  guess.position_std_m = 0.40;
+  guess.heading_std_rad = DegToRad(10.4);
+  // The local minimum is there: ICP alone stops in it.
+  CalibrationOptions icp_only;
+  icp_only.method = Method::kIcp;
+  icp_only.verify_guess = false;
+  const CalibrationResult stuck =
+      Calibrate(index, scans, model, guess, icp_only);
+  EXPECT_GT(ComparePoses(stuck.pose, recorded).position_m, 0.2);
+  const CalibrationResult r =
+      Calibrate(index, scans, model, guess, CalibrationOptions());
+  ASSERT_TRUE(r.IsUsable()) << r.reason;
+  const PoseError e = ComparePoses(r.pose, recorded);
+  EXPECT_LT(e.position_m, 0.10);
+  EXPECT_LT(e.heading_rad, DegToRad(2.0));
 }
 
 }  // namespace
