@@ -173,6 +173,15 @@ TEST(StrictLimits, ASensorModelsFovBelowTheFinestResolutionNamesTheFov) {
 }
 
 // Scans of 'model' at 'pose' in the room (test::RoomMap), 'sweeps' of them.
+// Scenario A's guess of (x, y, theta).
+InitialGuess FullGuess(double x, double y, double theta_deg) {
+  InitialGuess guess;
+  guess.x = x;
+  guess.y = y;
+  guess.theta_rad = DegToRad(theta_deg);
+  return guess;
+}
+
 Scans RoomScans(const SensorModel& model, int sweeps) {
   SimulatorOptions options;
   options.num_scans = sweeps;
@@ -233,13 +242,9 @@ TEST(StrictSensorModel, FarReturnsBeyondTheModelsMaxRangeAreTold) {
 
 TEST(StrictSensorModel, CalibrateNotesAWrongModel) {
   const Scans scans = RoomScans(SensorModel::Sim180(), 5);
-  InitialGuess guess;
-  guess.x = 4.2;
-  guess.y = 2.8;
-  guess.theta_rad = DegToRad(28);
   const CalibrationResult result =
-      Calibrate(test::RoomMap(), scans, SensorModel::Urg04lx(), guess,
-                CalibrationOptions());
+      Calibrate(test::RoomMap(), scans, SensorModel::Urg04lx(),
+                FullGuess(4.2, 2.8, 28.0), CalibrationOptions());
   bool noted = false;
   for (const std::string& note : result.notes) {
     noted = noted || Contains(note, "beyond the max range 4 m");
@@ -292,13 +297,9 @@ TEST(MapScale, CalibrateNotesAMapInTheWrongUnits) {
   // The pose guessed in the map's units (without a guess the global search
   // over 12 km refuses its raster: an InputError, which the CLI prints after
   // this warning).
-  InitialGuess guess;
-  guess.x = 4000.0;
-  guess.y = 3000.0;
-  guess.theta_rad = DegToRad(30);
   const CalibrationResult result =
-      Calibrate(ScaledRoom(1000.0), scans, SensorModel::Sim180(), guess,
-                CalibrationOptions());
+      Calibrate(ScaledRoom(1000.0), scans, SensorModel::Sim180(),
+                FullGuess(4000.0, 3000.0, 30.0), CalibrationOptions());
   EXPECT_FALSE(result.IsUsable());
   bool noted = false;
   for (const std::string& note : result.notes) {
