@@ -77,6 +77,10 @@ def _layer_hidden(doc, name, cache):
 
 def _explode(entity, depth, out, reading):
     t = entity.dxftype()
+    if entity.dxf.get("invisible", 0) == 1:  # not drawn, nor what it inserts
+        key = "hidden (invisible flag, layer off/frozen)"
+        reading.skipped[key] = reading.skipped.get(key, 0) + 1
+        return
     if t == "INSERT":
         if depth >= MAX_INSERT_DEPTH:
             reading.skipped["INSERT nested over 64 deep"] = \
@@ -108,7 +112,21 @@ def read_dxf(path):
             r.error = "ezdxf cannot read it: %s" % e2
             return r
     r.acadver = doc.dxfversion
-    r.insunits = doc.header.get("$INSUNITS", None)
+    # ezdxf gives a file without $INSUNITS a default header value; read the
+    # file's own variable (absent: unitless, metres).
+    with open(path, "rb") as f:
+        has_insunits = b"$INSUNITS" in f.read()
+    r.insunits = doc.header.get("$INSUNITS", None) if has_insunits else None
+    # An MLINE style may name a linetype the drawing's table lacks (ezdxf's
+    # MLINE.virtual_entities() then refuses); add it, as a CAD program shows
+    # it continuous. Only the in-memory document changes.
+    for item in doc.mline_styles:
+        style = item[1] if isinstance(item, tuple) else item
+        for el in style.elements:
+            lt = el.linetype
+            if lt and lt.upper() not in ("BYLAYER", "BYBLOCK") and lt not in doc.linetypes:
+                doc.linetypes.new(lt)
+                r.skipped["linetype added for MLINE: " + lt] = 1
     r.unit_m = UNIT_M.get(int(r.insunits or 0), 1.0)
     tol = FLATTEN_TOL_M / r.unit_m
     msp = doc.modelspace()
