@@ -45,6 +45,7 @@ import independent_walls as iw  # noqa: E402
 ROOT = os.path.abspath(os.path.join(HERE, "..", ".."))
 DATA = os.path.join(ROOT, "experiments", "data", "heldout")
 RESULTS = os.path.join(ROOT, "experiments", "results")
+RESULTS_NAME = "heldout"
 
 K = 5
 SEED = 2026
@@ -262,9 +263,14 @@ def main():
     lrfcal = os.path.abspath(sys.argv[1])
     dump_walls = os.path.abspath(sys.argv[2])
     work = "/tmp/heldout_work"
+    global DATA, RESULTS_NAME
     for a in sys.argv[3:]:
         if a.startswith("--work="):
             work = a[len("--work="):]
+        elif a.startswith("--data="):      # another folder of maps (a self-check)
+            DATA = os.path.abspath(a[len("--data="):])
+        elif a.startswith("--results="):   # results file stem under experiments/results
+            RESULTS_NAME = a[len("--results="):]
     os.makedirs(work, exist_ok=True)
     sensor = os.path.join(work, "heldout_sim361.yaml")
     with open(sensor, "w") as f:
@@ -514,9 +520,9 @@ def write_results(file_rows, run_rows, lrfcal):
                   ", ".join("`%s` pose %d (%.2f against %.2f)" % (
                       r["file"], r["k"], r["fit_est"], r["fit_truth"])
                       for r in fl if r not in alike) or "none"))
-    with open(os.path.join(RESULTS, "heldout.md"), "w") as f:
+    with open(os.path.join(RESULTS, RESULTS_NAME + ".md"), "w") as f:
         f.write("\n".join(md) + "\n")
-    with open(os.path.join(RESULTS, "heldout.csv"), "w") as f:
+    with open(os.path.join(RESULTS, RESULTS_NAME + ".csv"), "w") as f:
         f.write("file,pose,truth_x,truth_y,truth_theta_deg,returns,exit,status,method,"
                 "x,y,theta_deg,err_mm,err_deg,candidates,fit_truth,fit_lrfcal,verdict,wall_s\n")
         for r in run_rows:

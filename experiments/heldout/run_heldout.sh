@@ -16,4 +16,5 @@ mkdir -p "$WORK"
 g++ -std=c++17 -O1 -I"$SRC" -I"$SRC/include" -I/usr/include/eigen3 \
   "$HERE/dump_walls.cc" "$BUILD/core/liblrfcal_core.a" -lglog -lyaml-cpp -lpng \
   -o "$WORK/dump_walls"
-exec /usr/bin/python3 "$HERE/run_heldout.py" "$LRFCAL" "$WORK/dump_walls" --work="$WORK"
+shift; shift || true
+exec /usr/bin/python3 "$HERE/run_heldout.py" "$LRFCAL" "$WORK/dump_walls" --work="$WORK" "$@"
