@@ -463,7 +463,7 @@ def write_results(file_rows, run_rows, lrfcal):
     reasons = [(r["file"], r["k"], r["reason"]) for r in run_rows
                if r["verdict"] not in ("right",) and r["reason"]]
     if reasons:
-        md.append("lrfcal's reasons for the flagged runs:\n")
+        md.append("lrfcal's reason, for every run it did not return as ok:\n")
         for f, k, why in reasons:
             md.append("- `%s` pose %d: %s" % (f, k, why))
         md.append("")
@@ -475,12 +475,19 @@ def write_results(file_rows, run_rows, lrfcal):
               "(`experiments/data/heldout/README.md`). The ROS path of the scripts (map_server's "
               "rules, Amanatides-Woo ray casting against occupied cells) ran on no held-out "
               "file.\n")
-    refused = [fr for fr in file_rows if fr["lrf_error"] and fr["ez_n"] and not fr["skip"]]
+    refused = []
+    for fr in file_rows:
+        errs = [r["error"] for r in run_rows if r["file"] == fr["file"] and r["rc"] == 2]
+        if errs:
+            refused.append(fr)
+            if len(refused) == 1:
+                md.append("lrfcal refuses (exit 2) files in which ezdxf reads walls (when its own "
+                          "map reader read the file, the refusal came later, from calibrate):\n")
+            md.append("- `%s` (ezdxf: %d segments, %.2f m; lrfcal's reader: %s): `%s`" % (
+                fr["file"], fr["ez_n"], fr["ez_len"],
+                "refused" if fr["lrf_error"] else "%d segments, %.2f m" % (fr["lrf_n"], fr["lrf_len"]),
+                errs[0].split("heldout/")[-1]))
     if refused:
-        md.append("lrfcal refuses (exit 2) files in which ezdxf reads walls:\n")
-        for fr in refused:
-            md.append("- `%s` (ezdxf: %d segments, %.2f m): `%s`" % (
-                fr["file"], fr["ez_n"], fr["ez_len"], fr["lrf_error"].split("heldout/")[-1]))
         md.append("")
     other = [fr for fr in file_rows if fr["lrf_error"] and fr not in refused]
     if other:
