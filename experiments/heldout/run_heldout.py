@@ -380,6 +380,31 @@ def main():
     return 0
 
 
+# The writer of each held-out file, as its contents tell it (README.md there).
+WRITERS = {
+    "gdal__3d.dxf": "AutoCAD 2018 entities on GDAL's hand-made tables",
+    "gdal__3dface.dxf": "hand-written",
+    "gdal__LWPOLYLINE-OCS.dxf": "AutoCAD-family entities on GDAL's tables (CRLF)",
+    "gdal__additional-entities.dxf": "AutoCAD-family entities on GDAL's tables",
+    "gdal__attrib-nested.dxf": "R12 export (unknown program)",
+    "gdal__attrib.dxf": "hand-reduced AutoCAD-family",
+    "gdal__block-hidden-entities.dxf": "R12 export (unknown program)",
+    "gdal__byblock-bylayer-new.dxf": "AutoCAD Map 3D / Civil 3D, saved as R12",
+    "gdal__closed_polyline_with_bulge.dxf": "hand-extracted ENTITIES",
+    "gdal__frozen-off.dxf": "R12 export (unknown program)",
+    "gdal__header_extended.dxf": "AutoCAD 2004-format header, truncated by hand",
+    "gdal__insert_only_col_count_zero.dxf": "hand-written",
+    "ixmilia__bare.dxf": "hand-written",
+    "ixmilia__i.r10.dxf": "a library writer (handles 0)",
+    "ixmilia__i.r11.dxf": "a library writer (handles 0)",
+    "estateconnect__floorplan.dxf": "ezdxf 1.4.0",
+    "olymp__floorplan.dxf": "LibreCAD (dxfrw 0.5.11)",
+    "pointcloud2cad__floor_plan.dxf": "dxfwrite",
+    "fakebuilding__floor_plan.dxf": "ezdxf 1.4.3",
+    "roboutils__map.dxf": "LibreCAD (dxfrw 0.6.3)",
+}
+
+
 def fmt(v, f="%.3f"):
     return "-" if v is None else f % v
 
@@ -407,9 +432,9 @@ def write_results(file_rows, run_rows, lrfcal):
                   _ezdxf_version(), iw.FLATTEN_TOL_M, N_BEAMS, FOV_DEG, MAX_RANGE,
                   SIGMA * 1000, SWEEPS, K, SEED, CLEARANCE, MAX_DRAWS, TOL_POS * 100, TOL_DEG))
     md.append("## Files: what each reader reads\n")
-    md.append("| file | $ACADVER | $INSUNITS | model space entities | ezdxf walls (segments, m) | "
+    md.append("| file | writer | $ACADVER | $INSUNITS | model space entities | ezdxf walls (segments, m) | "
               "extent (m) | lrfcal walls (segments, m) | lrfcal's reading | study |")
-    md.append("|---|---|---|---|---|---|---|---|---|")
+    md.append("|---|---|---|---|---|---|---|---|---|---|")
     for fr in file_rows:
         ents = ", ".join("%s %d" % kv for kv in sorted(fr.get("msp", {}).items()))
         if fr.get("ezdxf_error"):
@@ -422,8 +447,8 @@ def write_results(file_rows, run_rows, lrfcal):
             fr.get("poses", 0), fr.get("draws", 0))
         if fr["skip"] and fr.get("poses"):
             study += "; %d run" % fr["poses"]
-        md.append("| `%s` | %s | %s | %s | %s | %.3g x %.3g | %s | %s | %s |" % (
-            fr["file"], fr.get("acadver") or "-",
+        md.append("| `%s` | %s | %s | %s | %s | %s | %.3g x %.3g | %s | %s | %s |" % (
+            fr["file"], WRITERS.get(fr["file"], "-"), fr.get("acadver") or "-",
             "-" if fr.get("insunits") is None else fr["insunits"], ents or "-", ez,
             fr["extent"][0], fr["extent"][1], lr, lread, study))
     md.append("")
