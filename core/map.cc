@@ -147,7 +147,8 @@ Map ParseMap(std::istream& in, const std::string& file_name,
       v[i] = reader.Finite(i, name);
       if (std::abs(v[i]) > internal::kMaxCoordinateM) {
         reader.Fail(std::string(name) + " = " + fields[i] +
-                    " m is beyond 1e6 m: wrong units?");
+                    " m is beyond 1e6 m: wrong units? (or survey "
+                    "coordinates: move the map near its origin)");
       }
     }
     if (columns == 2) {

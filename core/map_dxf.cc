@@ -325,6 +325,7 @@ struct Entity {
   std::string handle;
   std::string layer = "0";
   bool paper_space = false;
+  bool invisible = false;  // group 60 set: not shown
 
   // "LINE 1F", or "LINE" when the file has no handles.
   std::string Name() const {
@@ -410,6 +411,22 @@ class DxfReader {
     return e.layer == "0" && !place_.layer.empty() ? place_.layer : e.layer;
   }
   bool Selected(const Entity& e) const;
+  // Whether a CAD program shows 'e' (on the layer LayerOf gives): not when
+  // it is invisible (group 60 set) or its layer is frozen or off in the
+  // LAYER table, unless the options name that layer. A wall left out of a
+  // plan's view (construction lines, an old layout on a frozen layer) is
+  // not a wall the plan shows; read, it moved poses (GDAL's frozen-off
+  // test file: 1,466 m of walls where the drawing shows 240 m). Counts
+  // what it hides, for the warnings.
+  bool Shown(const Entity& e);
+  // The same for an INSERT, which hides its whole block when invisible or
+  // on a frozen layer; on a layer that is off, only the block's entities
+  // on layer 0 (which take the INSERT's layer) are hidden, by Shown.
+  bool InsertShown(const Entity& e);
+  // The options name 'layer' (any case).
+  bool Named(const std::string& layer) const {
+    return selected_.count(Upper(layer)) > 0;
+  }
   // The one group 'code' of 'e' (an error if repeated), or null.
   const Group* Find(const Entity& e, int code) const;
   double Number(const Entity& e, const Group& g, const std::string& what) const;
@@ -483,6 +500,11 @@ class DxfReader {
   std::set<std::string> layers_;  // upper case, from the table and entities
   std::set<std::string> selected_;
   std::map<std::string, int> skipped_;  // annotation type -> count
+  // Layers the LAYER table freezes or turns off (upper case -> "frozen" or
+  // "off"), and the entities Shown hid by their layer as written ("" for
+  // the invisible ones).
+  std::map<std::string, std::string> hidden_layers_;
+  std::map<std::string, int> hidden_;
   // Model-space entities (drawn through INSERTs too) by the layer they are
   // drawn on, as written.
   std::map<std::string, size_t> layer_entities_;
@@ -631,11 +653,27 @@ Map DxfReader::Read(std::istream& in) {
                            (count == 1 ? " entity" : " entities") +
                            " (not walls)");
   }
-  Map map = walls_.Finish(options_.layers.empty()
-                              ? std::string(" (no LINE, LWPOLYLINE, POLYLINE, "
-                                            "ARC, CIRCLE or INSERT of them in "
-                                            "model space)")
-                              : std::string(" on the selected layers"));
+  for (const auto& [layer, count] : hidden_) {
+    const std::string n =
+        std::to_string(count) + (count == 1 ? " entity" : " entities");
+    walls_.Warn(file_, layer.empty()
+                           ? "skipped " + n +
+                                 " marked invisible (group 60), which a CAD "
+                                 "program does not show"
+                           : "skipped " + n + " on layer '" + layer +
+                                 "', which the drawing has " +
+                                 hidden_layers_[Upper(layer)] +
+                                 ": a CAD program does not show them. Name "
+                                 "it in --dxf_layers to read it");
+  }
+  Map map = walls_.Finish(
+      !hidden_.empty()
+          ? std::string(" shown: what it draws is invisible or on frozen or "
+                        "off layers (name them in --dxf_layers to read them)")
+      : options_.layers.empty()
+          ? std::string(" (no LINE, LWPOLYLINE, POLYLINE, ARC, CIRCLE or "
+                        "INSERT of them in model space)")
+          : std::string(" on the selected layers"));
   CheckUnits(map);
   if (options_.layers.empty() && layer_entities_.size() > 1) {
     // Furniture, text and grid layers read as walls are a likely mistake:
@@ -645,7 +683,10 @@ Map DxfReader::Read(std::istream& in) {
       list += (list.empty() ? "" : ", ") + layer + " (" +
               std::to_string(count) + ")";
     }
-    walls_.Warn(file_, "every layer was read; the layers (entities): " + list +
+    walls_.Warn(file_, std::string(hidden_.empty() ? "every layer was read"
+                                                   : "every layer shown was "
+                                                     "read") +
+                           "; the layers (entities): " + list +
                            ". Choose the walls' with --dxf_layers=A,B "
                            "(DxfOptions::layers)");
   }
@@ -733,17 +774,42 @@ void DxfReader::ReadHeader(const std::vector<Group>& groups) {
 }
 
 void DxfReader::ReadLayerTable(const std::vector<Group>& groups) {
-  // Table entries start with "0 LAYER"; the entry's name is its group 2.
-  // ("0 TABLE / 2 LAYER" opens the table itself, hence the entry type.)
-  std::string entry;
+  // Table entries start with "0 LAYER"; the entry's name is its group 2,
+  // its flags group 70 (1: frozen) and its colour group 62 (negative: the
+  // layer is off). ("0 TABLE / 2 LAYER" opens the table itself, hence the
+  // entry type.)
+  std::string entry, name;
+  double flags = 0.0, colour = 0.0;
+  auto finish = [&] {
+    if (entry != "LAYER" || name.empty()) return;
+    layers_.insert(Upper(name));
+    if (static_cast<int>(flags) & 1) {
+      hidden_layers_[Upper(name)] = "frozen";
+    } else if (colour < 0.0) {
+      hidden_layers_[Upper(name)] = "off";
+    }
+  };
+  auto number = [this](const Group& g, const char* what) {
+    double v = 0.0;
+    if (!internal::ParseDouble(g.value, &v) || v != std::floor(v)) {
+      Fail(g.line, std::string("LAYER ") + what + " '" + g.value +
+                       "' is not an integer");
+    }
+    return v;
+  };
   for (const Group& g : groups) {
     if (g.code == 0) {
+      finish();
       entry = g.value;
-    } else if (g.code == 2 && entry == "LAYER") {
-      layers_.insert(Upper(g.value));
-      entry.clear();
+      name.clear();
+      flags = colour = 0.0;
+    } else if (entry == "LAYER") {
+      if (g.code == 2) name = g.value;
+      if (g.code == 70) flags = number(g, "flags (group 70)");
+      if (g.code == 62) colour = number(g, "colour (group 62)");
     }
   }
+  finish();
 }
 
 void DxfReader::AddToEntities(Group&& g, std::vector<Entity>* entities) const {
@@ -764,11 +830,30 @@ void DxfReader::AddToEntities(Group&& g, std::vector<Entity>* entities) const {
   if (g.code == 5) e.handle = g.value;
   if (g.code == 8) e.layer = g.value;
   if (g.code == 67) e.paper_space = g.value == "1";
+  if (g.code == 60) e.invisible = g.value == "1";
   e.groups.push_back(std::move(g));
 }
 
 bool DxfReader::Selected(const Entity& e) const {
-  return selected_.empty() || selected_.count(Upper(LayerOf(e))) > 0;
+  return selected_.empty() || Named(LayerOf(e));
+}
+
+bool DxfReader::Shown(const Entity& e) {
+  if (e.invisible) {
+    ++hidden_[""];
+    return false;
+  }
+  const std::string layer = LayerOf(e);
+  if (!hidden_layers_.count(Upper(layer)) || Named(layer)) return true;
+  ++hidden_[layer];
+  return false;
+}
+
+bool DxfReader::InsertShown(const Entity& e) {
+  const auto h = hidden_layers_.find(Upper(LayerOf(e)));
+  const bool frozen =
+      h != hidden_layers_.end() && h->second == "frozen" && !Named(LayerOf(e));
+  return e.invisible || frozen ? Shown(e) : true;
 }
 
 void DxfReader::ReadBlocks(std::vector<Entity>&& entities) {
@@ -832,6 +917,7 @@ size_t DxfReader::ReadInsert(const std::vector<Entity>& entities, size_t i) {
     ++skipped_["paper-space"];
     return last;
   }
+  if (!InsertShown(e)) return last;
   const Group* name = Find(e, 2);
   if (name == nullptr) Fail(e, e.line, "missing block name (group 2)");
   const auto found = blocks_.find(Upper(name->value));
@@ -989,10 +1075,13 @@ double DxfReader::OcsSign(const Entity& e) const {
 Eigen::Vector2d DxfReader::Checked(const Entity& e, int line,
                                    const Eigen::Vector2d& p) const {
   if (!p.allFinite() || p.cwiseAbs().maxCoeff() > internal::kMaxCoordinateM) {
-    char text[160];
+    char text[320];
     std::snprintf(text, sizeof(text),
                   "point (%g, %g) m is beyond 1e6 m: wrong units (%s)? Set "
-                  "them with --map_units=m|mm|cm|in|ft (DxfOptions::unit_m)",
+                  "them with --map_units=m|mm|cm|in|ft (DxfOptions::unit_m). "
+                  "Or survey coordinates (a national grid's millions of "
+                  "metres): move the drawing near its origin in the CAD "
+                  "program",
                   p.x(), p.y(),
                   unit_source_.empty() ? "no $INSUNITS, so metres"
                                        : unit_source_.c_str());
@@ -1347,7 +1436,7 @@ void DxfReader::ReadSpline(const Entity& e) {
 size_t DxfReader::ReadPolyline(const std::vector<Entity>& entities, size_t i) {
   const Entity& e = entities[i];
   const int flags = Flags(e, 70);
-  const bool selected = Selected(e) && !e.paper_space;
+  const bool selected = Selected(e) && !e.paper_space && Shown(e);
   if (selected && (flags & (16 | 64))) {
     Fail(e, e.line, "polygon and polyface meshes (flags 16, 64) are not walls");
   }
@@ -1406,6 +1495,7 @@ void DxfReader::ReadEntities(const std::vector<Entity>& entities) {
       ++skipped_["paper-space"];
       continue;
     }
+    if (!Shown(e)) continue;
     if (e.type == "LINE") {
       ReadLine(e);
     } else if (e.type == "LWPOLYLINE") {

@@ -561,6 +561,75 @@ TEST(ParseDxfMapInsert, NestedInsertsComposeAndLayer0TakesTheInsertsLayer) {
       SameWalls(Walls({{{1.0, 0}, {1.0, 0.002}}}), Parse(text, doors), 1e-12));
 }
 
+// A LAYER table entry: 'flags' its group 70 (1: frozen), 'colour' its group
+// 62 (negative: the layer is off).
+std::string LayerEntry(const std::string& name, int flags, int colour) {
+  return "0\nLAYER\n2\n" + name + "\n70\n" + std::to_string(flags) + "\n62\n" +
+         std::to_string(colour) + "\n";
+}
+
+std::string DxfWithLayers(const std::string& layers, const std::string& blocks,
+                          const std::string& entities) {
+  return "0\nSECTION\n2\nTABLES\n0\nTABLE\n2\nLAYER\n" + layers +
+         "0\nENDTAB\n0\nENDSEC\n0\nSECTION\n2\nBLOCKS\n" + blocks +
+         "0\nENDSEC\n0\nSECTION\n2\nENTITIES\n" + entities +
+         "0\nENDSEC\n0\nEOF\n";
+}
+
+// What a CAD program does not show is not a wall the plan shows (issue 15's
+// held-out files: GDAL's frozen-off test drawing read 1,466 m of walls where
+// it shows 240 m): invisible entities (group 60), layers frozen (flag 1) or
+// off (negative colour). An INSERT on a frozen layer hides its whole block;
+// on a layer that is off, only the block's entities on layer 0, which take
+// its layer. Naming a hidden layer in the options reads it.
+TEST(ParseDxfMap, SkipsInvisibleEntitiesAndFrozenOrOffLayers) {
+  const std::string layers = LayerEntry("WALLS", 0, 7) +
+                             LayerEntry("OLD", 1, 7) +
+                             LayerEntry("DRAFT", 0, -7);
+  const std::string blocks =
+      Block("B", Line("B1", 0, 0, 1, 0) + Line("B2", 0, 0, 0, 1, "WALLS"));
+  const std::string entities =
+      Line("W1", 0, 0, 5, 0, "WALLS") + Line("W2", 0, 1, 5, 1, "WALLS") +
+      "60\n1\n" + Line("O1", 0, 2, 5, 2, "OLD") +
+      Line("D1", 0, 3, 5, 3, "DRAFT") + Insert("I1", "B", 10, 0, "", "OLD") +
+      Insert("I2", "B", 20, 0, "", "DRAFT");
+  const std::string text = DxfWithLayers(layers, blocks, entities);
+  std::vector<std::string> warnings;
+  EXPECT_TRUE(SameWalls(Walls({{{0, 0}, {5, 0}}, {{20, 0}, {20, 1}}}),
+                        Parse(text, DxfOptions(), &warnings), 1e-12));
+  auto warned = [&](const std::string& part) {
+    for (const std::string& w : warnings) {
+      if (w.find(part) != std::string::npos) return true;
+    }
+    return false;
+  };
+  EXPECT_TRUE(warned("skipped 1 entity marked invisible (group 60)"));
+  // O1 and I1 (the INSERT counts for its block).
+  EXPECT_TRUE(
+      warned("skipped 2 entities on layer 'OLD', which the drawing "
+             "has frozen"));
+  // D1, and B1 drawn on DRAFT through I2.
+  EXPECT_TRUE(
+      warned("skipped 2 entities on layer 'DRAFT', which the drawing "
+             "has off"));
+  EXPECT_TRUE(warned("Name it in --dxf_layers to read it"));
+  EXPECT_TRUE(warned("every layer shown was read"));
+  // Named, the frozen layer is read, its INSERT's block whole.
+  DxfOptions old;
+  old.layers = {"walls", "old"};
+  EXPECT_TRUE(SameWalls(Walls({{{0, 0}, {5, 0}},
+                               {{0, 2}, {5, 2}},
+                               {{10, 0}, {11, 0}},
+                               {{10, 0}, {10, 1}},
+                               {{20, 0}, {20, 1}}}),
+                        Parse(text, old), 1e-12));
+  // Nothing shown: the error says why.
+  const std::string hidden =
+      DxfWithLayers(layers, "", Line("O1", 0, 2, 5, 2, "OLD"));
+  EXPECT_TRUE(ThrowsInputError([&] { Parse(hidden); },
+                               {"no walls shown", "frozen or off layers"}));
+}
+
 TEST(ParseDxfMapInsert, SkipsAttributesAndPaperSpaceInserts) {
   std::vector<std::string> warnings;
   const std::string blocks = Block("B", Line("B1", 0, 0, 1, 0));
