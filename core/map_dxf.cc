@@ -437,6 +437,12 @@ class DxfReader {
   // +1, or -1 when the entity's extrusion is (0, 0, -1): its object
   // coordinate system then has x mirrored.
   double OcsSign(const Entity& e) const;
+  // Whether 'e' lies in a plane tilted from the plan (its extrusion neither
+  // +z nor -z): a 3D element (a ramp, a roof, a cut face), whose outline in
+  // the plan is no wall. Such entities are skipped with a warning, not
+  // refused: a drawing of walls with one of them (ezdxf's POLI-ALL210) is
+  // still a plan.
+  bool Tilted(const Entity& e) const;
 
   // Map coordinates of a drawing point, checked against kMaxCoordinateM.
   Eigen::Vector2d Point(const Entity& e, int line,
@@ -477,6 +483,12 @@ class DxfReader {
   void AddPolyline(const Entity& e, const std::vector<Vertex>& vertices,
                    bool closed);
   void ReadLine(const Entity& e);
+  // A 3DFACE as a plan view draws it: its visible edges (group 70 bits 1,
+  // 2, 4, 8 hide edges 1-4), projected to the plan. A vertical face (a
+  // wall's face in a 3D model) is then one segment; an edge seen end on
+  // (vertical) or drawn twice is not a wall of its own, and is dropped
+  // without the zero-length and duplicate warnings.
+  void Read3dFace(const Entity& e);
   void ReadCircle(const Entity& e);
   void ReadArc(const Entity& e);
   void ReadEllipse(const Entity& e);
@@ -918,6 +930,10 @@ size_t DxfReader::ReadInsert(const std::vector<Entity>& entities, size_t i) {
     return last;
   }
   if (!InsertShown(e)) return last;
+  if (Tilted(e)) {
+    ++skipped_["out-of-plan (tilted)"];
+    return last;
+  }
   const Group* name = Find(e, 2);
   if (name == nullptr) Fail(e, e.line, "missing block name (group 2)");
   const auto found = blocks_.find(Upper(name->value));
@@ -1056,20 +1072,35 @@ int DxfReader::Flags(const Entity& e, int code) const {
   return static_cast<int>(v);
 }
 
-double DxfReader::OcsSign(const Entity& e) const {
-  const double nx = Optional(e, 210, "extrusion x", 0.0);
-  const double ny = Optional(e, 220, "extrusion y", 0.0);
-  const double nz = Optional(e, 230, "extrusion z", 1.0);
-  const double norm = std::sqrt(nx * nx + ny * ny + nz * nz);
+// The extrusion's direction: +1 or -1 along z for an entity in the plan, 0
+// for a tilted one; 'normal' gets the groups as read.
+double ExtrusionSign(const Eigen::Vector3d& n) {
+  const double norm = n.norm();
   // Drawn in the plan, seen from above or (mirrored) from below.
-  if (norm > 0.0 && std::abs(nx) < 1e-6 * norm && std::abs(ny) < 1e-6 * norm) {
-    return nz > 0.0 ? 1.0 : -1.0;
+  if (norm > 0.0 && std::abs(n.x()) < 1e-6 * norm &&
+      std::abs(n.y()) < 1e-6 * norm) {
+    return n.z() > 0.0 ? 1.0 : -1.0;
   }
+  return 0.0;
+}
+
+double DxfReader::OcsSign(const Entity& e) const {
+  const Eigen::Vector3d n(Optional(e, 210, "extrusion x", 0.0),
+                          Optional(e, 220, "extrusion y", 0.0),
+                          Optional(e, 230, "extrusion z", 1.0));
+  const double sign = ExtrusionSign(n);
+  if (sign != 0.0) return sign;
   char text[128];
   std::snprintf(text, sizeof(text),
-                "drawn outside the plan (extrusion %g, %g, %g): not a wall", nx,
-                ny, nz);
+                "drawn outside the plan (extrusion %g, %g, %g): not a wall",
+                n.x(), n.y(), n.z());
   Fail(e, e.line, text);
+}
+
+bool DxfReader::Tilted(const Entity& e) const {
+  return ExtrusionSign({Optional(e, 210, "extrusion x", 0.0),
+                        Optional(e, 220, "extrusion y", 0.0),
+                        Optional(e, 230, "extrusion z", 1.0)}) == 0.0;
 }
 
 Eigen::Vector2d DxfReader::Checked(const Entity& e, int line,
@@ -1195,6 +1226,39 @@ void DxfReader::ReadLine(const Entity& e) {
   const Eigen::Vector2d a = Point(e, LineOf(e, 10), {x1, y1});
   const Eigen::Vector2d b = Point(e, LineOf(e, 11), {x2, y2});
   AddWall(e, e.line, a, b);
+}
+
+void DxfReader::Read3dFace(const Entity& e) {
+  // World coordinates (a 3DFACE has no object coordinate system); the
+  // fourth corner is the third again for a triangle.
+  static const char* kNames[4][2] = {{"corner 1 x", "corner 1 y"},
+                                     {"corner 2 x", "corner 2 y"},
+                                     {"corner 3 x", "corner 3 y"},
+                                     {"corner 4 x", "corner 4 y"}};
+  Eigen::Vector2d corner[4];
+  for (int k = 0; k < 4; ++k) {
+    const double x = Required(e, 10 + k, kNames[k][0]);
+    const double y = Required(e, 20 + k, kNames[k][1]);
+    corner[k] = Point(e, LineOf(e, 10 + k), {x, y});
+  }
+  const int hidden = Flags(e, 70);
+  std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> drawn;
+  for (int k = 0; k < 4; ++k) {
+    if (hidden & (1 << k)) continue;
+    const Eigen::Vector2d a = corner[k], b = corner[(k + 1) % 4];
+    // Equal up to rounding (the corners' coordinates as written).
+    auto same = [](const Eigen::Vector2d& p, const Eigen::Vector2d& q) {
+      return (p - q).norm() <= 1e-9 * std::max(1.0, p.norm());
+    };
+    if (same(a, b)) continue;  // seen end on, or a triangle's closing corner
+    const bool again = std::any_of(drawn.begin(), drawn.end(), [&](auto& d) {
+      return (same(d.first, a) && same(d.second, b)) ||
+             (same(d.first, b) && same(d.second, a));
+    });
+    if (again) continue;
+    drawn.push_back({a, b});
+    AddWall(e, LineOf(e, 10 + k), a, b);
+  }
 }
 
 void DxfReader::ReadCircle(const Entity& e) {
@@ -1442,11 +1506,13 @@ size_t DxfReader::ReadPolyline(const std::vector<Entity>& entities, size_t i) {
   }
   // A 3D polyline's (flag 8) vertices are world coordinates; a 2D one's are
   // in its object coordinate system.
-  const double sign = (flags & 8) ? 1.0 : (selected ? OcsSign(e) : 1.0);
+  const bool tilted = selected && !(flags & 8) && Tilted(e);
+  if (tilted) ++skipped_["out-of-plan (tilted)"];
+  const double sign = (flags & 8) || !selected || tilted ? 1.0 : OcsSign(e);
   std::vector<Vertex> vertices;
   size_t j = i + 1;
   for (; j < entities.size() && entities[j].type == "VERTEX"; ++j) {
-    if (!selected) continue;
+    if (!selected || tilted) continue;
     const Entity& v = entities[j];
     // A spline-fit polyline lists its control points too (flag 16); the
     // fitted vertices are the curve.
@@ -1459,7 +1525,7 @@ size_t DxfReader::ReadPolyline(const std::vector<Entity>& entities, size_t i) {
   if (j >= entities.size() || entities[j].type != "SEQEND") {
     Fail(e, e.line, "POLYLINE without SEQEND after its vertices: truncated?");
   }
-  if (selected) AddPolyline(e, vertices, (flags & 1) != 0);
+  if (selected && !tilted) AddPolyline(e, vertices, (flags & 1) != 0);
   return j;
 }
 
@@ -1496,8 +1562,18 @@ void DxfReader::ReadEntities(const std::vector<Entity>& entities) {
       continue;
     }
     if (!Shown(e)) continue;
+    // A LINE's points are world coordinates whatever its extrusion; these
+    // are drawn in their object coordinate system's plane.
+    static const std::set<std::string> kInOwnPlane = {
+        "LWPOLYLINE", "ARC", "CIRCLE", "ELLIPSE", "SPLINE"};
+    if (kInOwnPlane.count(e.type) && Tilted(e)) {
+      ++skipped_["out-of-plan (tilted)"];
+      continue;
+    }
     if (e.type == "LINE") {
       ReadLine(e);
+    } else if (e.type == "3DFACE") {
+      Read3dFace(e);
     } else if (e.type == "LWPOLYLINE") {
       ReadLwPolyline(e);
     } else if (e.type == "ARC") {
@@ -1514,10 +1590,9 @@ void DxfReader::ReadEntities(const std::vector<Entity>& entities) {
       Fail(e, e.line,
            "on layer '" + LayerOf(e) +
                "' cannot be read as walls (LINE, LWPOLYLINE, POLYLINE, ARC, "
-               "CIRCLE, ELLIPSE, SPLINE and INSERT of them can): explode it "
-               "into "
-               "lines in the CAD program, or leave its layer out of the "
-               "layers read");
+               "CIRCLE, ELLIPSE, SPLINE, 3DFACE and INSERT of them can): "
+               "explode it into lines in the CAD program, or leave its layer "
+               "out of the layers read");
     }
   }
 }

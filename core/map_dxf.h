@@ -33,8 +33,13 @@ namespace lrfcal {
 // the layer of the INSERTs that reach them. A block that inserts itself,
 // directly or through others, or an INSERT of a block not in the BLOCKS
 // section, or of an xref, is an InputError.
+// A 3DFACE is its visible edges (group 70's flags hide edges), projected to
+// the plan: a vertical face is one wall. Entities in planes tilted from the
+// plan (extrusion neither +z nor -z), those marked invisible (group 60) and
+// those on layers the LAYER table freezes or turns off (unless
+// options.layers names them) are skipped, with a warning each.
 // Annotation (TEXT, MTEXT, DIMENSION, HATCH, POINT, ATTRIB ...) is skipped
-// with one warning per type. Any other entity on a selected layer (3DFACE,
+// with one warning per type. Any other entity on a selected layer (3DSOLID,
 // meshes, a SPLINE of fit points only, ...) is an InputError: a wall left out
 // silently would be a wrong map. Coordinates are scaled by options.unit_m or
 // $INSUNITS. Errors name the file, the line (a binary file's byte offset) and

@@ -436,6 +436,60 @@ TEST(ParseDxfMap, SkipsAnnotationAndPaperSpaceWithWarnings) {
                       }));
 }
 
+// An entity drawn in a plane tilted from the plan (a ramp, a roof: its
+// extrusion neither +z nor -z) outlines no wall: skipped with a warning, and
+// the plan's walls are read (ezdxf's POLI-ALL210 was refused whole for one).
+TEST(ParseDxfMap, SkipsEntitiesInTiltedPlanesWithAWarning) {
+  const std::string tilted =
+      "0\nCIRCLE\n10\n0\n20\n0\n40\n1\n210\n1\n230\n0\n"
+      "0\nPOLYLINE\n66\n1\n70\n0\n210\n0\n220\n0.6\n230\n0.8\n"
+      "0\nVERTEX\n10\n0\n20\n0\n0\nVERTEX\n10\n1\n20\n0\n0\nSEQEND\n";
+  std::vector<std::string> warnings;
+  EXPECT_TRUE(SameWalls(
+      Walls({{{0, 0}, {4, 0}}}),
+      Parse(Dxf(Line("L1", 0, 0, 4, 0) + tilted), DxfOptions(), &warnings),
+      1e-12));
+  bool warned = false;
+  for (const std::string& w : warnings) {
+    warned = warned || w.find("skipped 2 out-of-plan (tilted) entities") !=
+                           std::string::npos;
+  }
+  EXPECT_TRUE(warned);
+  // Nothing in the plan: no walls, said as such.
+  EXPECT_TRUE(ThrowsInputError([&] { Parse(Dxf(tilted)); }, {"no walls"}));
+}
+
+// A 3DFACE as a plan view draws it: its visible edges projected to the
+// plan. A vertical face (a wall's face in a 3D model) is one wall; the
+// edges a flag hides (group 70 bit k-1 hides edge k) are not drawn.
+TEST(ParseDxfMap, ThreeDFaceIsItsVisibleEdgesInThePlan) {
+  auto face = [](const std::string& handle, const std::string& corners,
+                 int hidden) {
+    return "0\n3DFACE\n5\n" + handle + "\n8\nWALLS\n" + corners + "70\n" +
+           std::to_string(hidden) + "\n";
+  };
+  // From (0,0) to (4,0), 0 to 3 m high: its four edges project onto one
+  // segment, and two are seen end on.
+  const std::string vertical = face(
+      "F1",
+      "10\n0\n20\n0\n30\n0\n11\n4\n21\n0\n31\n0\n12\n4\n22\n0\n32\n3\n13\n0\n"
+      "23\n0\n33\n3\n",
+      0);
+  std::vector<std::string> warnings;
+  EXPECT_TRUE(SameWalls(Walls({{{0, 0}, {4, 0}}}),
+                        Parse(Dxf(vertical), DxfOptions(), &warnings), 1e-12));
+  EXPECT_TRUE(warnings.empty()) << warnings[0];
+  // A horizontal square with edge 2 hidden (flag 2): three walls.
+  const std::string flat = face(
+      "F2",
+      "10\n0\n20\n0\n30\n0\n11\n2\n21\n0\n31\n0\n12\n2\n22\n2\n32\n0\n13\n0\n"
+      "23\n2\n33\n0\n",
+      2);
+  EXPECT_TRUE(
+      SameWalls(Walls({{{0, 0}, {2, 0}}, {{2, 2}, {0, 2}}, {{0, 2}, {0, 0}}}),
+                Parse(Dxf(flat)), 1e-12));
+}
+
 TEST(ParseDxfMap, ZeroLengthAndDuplicateWallsAreWarnedByEntity) {
   const std::string text = Dxf(Line("1A", 0, 0, 1, 0) + Line("1B", 2, 2, 2, 2) +
                                Line("1C", 1, 0, 0, 0));
@@ -697,6 +751,24 @@ void ExpectExtent(const Map& map, double x0, double y0, double x1, double y1) {
   EXPECT_NEAR(map.bounds().min.y(), y0, 1e-8);
   EXPECT_NEAR(map.bounds().max.x(), x1, 1e-8);
   EXPECT_NEAR(map.bounds().max.y(), y1, 1e-8);
+}
+
+// ezdxf's R12 polyline test drawing: its 30 POLYLINEs all lie in tilted
+// planes (extrusion about (0.02, 0.32, 0.95)), skipped with one warning; its
+// one 3DFACE, a 24 m square at z = 0, is the walls read.
+TEST(ParseDxfMapRealFiles, PolylinesInTiltedPlanesSkippedAndA3dFaceRead) {
+  std::vector<std::string> warnings;
+  const Map map = ReadRealFile("ezdxf__POLI-ALL210_12.DXF", &warnings);
+  EXPECT_EQ(map.segments().size(), 4u);
+  EXPECT_NEAR(map.TotalLength(), 96.0, 1e-9);
+  ExpectExtent(map, -6.0, -11.0, 18.0, 13.0);
+  EXPECT_TRUE(HasWall(map, {-6.0, 13.0}, {18.0, 13.0}));
+  bool warned = false;
+  for (const std::string& w : warnings) {
+    warned = warned || w.find("skipped 30 out-of-plan (tilted) entities") !=
+                           std::string::npos;
+  }
+  EXPECT_TRUE(warned);
 }
 
 TEST(ParseDxfMapRealFiles, BricscadNestedMirroredAndRotatedInserts) {
@@ -1103,8 +1175,12 @@ INSTANTIATE_TEST_SUITE_P(
                    "10\n1\n20\n1\n"),
                "SPLINE",
                "SPLINE 2F: 2 control points of degree 1 need 4 knots"},
-        BadDxf{"Face", Dxf("0\n3DFACE\n5\n30\n8\nWALLS\n"), "3DFACE",
+        BadDxf{"Solid", Dxf("0\n3DSOLID\n5\n30\n8\nWALLS\n"), "3DSOLID",
                "explode it into lines"},
+        BadDxf{"FaceWithoutCorner",
+               Dxf("0\n3DFACE\n5\n30\n8\nWALLS\n10\n0\n20\n0\n11\n1\n21\n0\n"
+                   "12\n1\n22\n1\n"),
+               "3DFACE", "corner 4 x"},
         BadDxf{"NoEof",
                Dxf(Line("1", 0, 0, 1, 0))
                    .substr(0, Dxf(Line("1", 0, 0, 1, 0)).size() - 6),
@@ -1156,9 +1232,6 @@ INSTANTIATE_TEST_SUITE_P(
         BadDxf{"ArcAngleNaN",
                Dxf("0\nARC\n10\n0\n20\n0\n40\n1\n50\nnan\n51\n0\n"), "nan",
                "start angle is nan"},
-        BadDxf{"TiltedExtrusion",
-               Dxf("0\nCIRCLE\n10\n0\n20\n0\n40\n1\n210\n1\n230\n0\n"),
-               "CIRCLE", "drawn outside the plan"},
         BadDxf{"BadInsunits",
                Dxf(Line("1", 0, 0, 1, 0), "9\n$INSUNITS\n70\n99\n"), "99",
                "$INSUNITS 99 is not a unit code"},
