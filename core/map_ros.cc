@@ -320,6 +320,20 @@ bool DecodePng(PngDecoder* d, const CellRule& rule, OccupancyGrid* grid) {
   png_structp png = d->png;
   png_infop info = d->info;
   png_set_user_limits(png, kMaxSide, kMaxSide);
+  // The chunks no map needs, with data of any length: text, the ICC
+  // profile, suggested palettes, Exif, and every chunk libpng does not
+  // know. Read, libpng allocates a chunk whole before reading it (a tEXt
+  // chunk claiming 2 GB in a 188-byte file took 2 GB and 5 s; CI's
+  // fuzzer), and inflates the compressed ones; ignored, it skips them a
+  // kilobyte at a time, so a short file fails at its end. The pixels need
+  // PLTE, tRNS and the image data only.
+  static const png_byte kIgnored[] = {
+      't', 'E', 'X', 't', '\0', 'z', 'T', 'X', 't', '\0',
+      'i', 'T', 'X', 't', '\0', 'i', 'C', 'C', 'P', '\0',
+      's', 'P', 'L', 'T', '\0', 'e', 'X', 'I', 'f', '\0'};
+  png_set_keep_unknown_chunks(png, PNG_HANDLE_CHUNK_NEVER, nullptr, 0);
+  png_set_keep_unknown_chunks(png, PNG_HANDLE_CHUNK_NEVER, kIgnored,
+                              sizeof(kIgnored) / 5);
   png_set_read_fn(png, d, PngRead);
   png_read_info(png, info);
   const png_uint_32 width = png_get_image_width(png, info);
