@@ -801,11 +801,18 @@ void DxfReader::ReadLayerTable(const std::vector<Group>& groups) {
       hidden_layers_[Upper(name)] = "off";
     }
   };
-  auto number = [this](const Group& g, const char* what) {
+  // Both are 16-bit integers in the format: flags 0-65535 (as Flags reads
+  // an entity's), a colour -32768-32767 (ACI numbers are at most 257).
+  auto number = [this](const Group& g, const char* what, double low,
+                       double high) {
     double v = 0.0;
-    if (!internal::ParseDouble(g.value, &v) || v != std::floor(v)) {
-      Fail(g.line, std::string("LAYER ") + what + " '" + g.value +
-                       "' is not an integer");
+    if (!internal::ParseDouble(g.value, &v) || v != std::floor(v) || v < low ||
+        v > high) {
+      char text[200];
+      std::snprintf(text, sizeof(text),
+                    "LAYER %s '%.40s' is not an integer %.0f to %.0f", what,
+                    g.value.c_str(), low, high);
+      Fail(g.line, text);
     }
     return v;
   };
@@ -817,8 +824,10 @@ void DxfReader::ReadLayerTable(const std::vector<Group>& groups) {
       flags = colour = 0.0;
     } else if (entry == "LAYER") {
       if (g.code == 2) name = g.value;
-      if (g.code == 70) flags = number(g, "flags (group 70)");
-      if (g.code == 62) colour = number(g, "colour (group 62)");
+      if (g.code == 70) flags = number(g, "flags (group 70)", 0, 65535);
+      if (g.code == 62) {
+        colour = number(g, "colour (group 62)", -32768, 32767);
+      }
     }
   }
   finish();

@@ -1175,6 +1175,13 @@ INSTANTIATE_TEST_SUITE_P(
                    "10\n1\n20\n1\n"),
                "SPLINE",
                "SPLINE 2F: 2 control points of degree 1 need 4 knots"},
+        BadDxf{
+            "LayerFlagsHuge",
+            "0\nSECTION\n2\nTABLES\n0\nTABLE\n2\nLAYER\n0\nLAYER\n2\nA\n70\n"
+            "1e123\n0\nENDTAB\n0\nENDSEC\n0\nSECTION\n2\nENTITIES\n0\nENDSEC\n"
+            "0\nEOF\n",
+            "1e123",
+            "LAYER flags (group 70) '1e123' is not an integer 0 to 65535"},
         BadDxf{"Solid", Dxf("0\n3DSOLID\n5\n30\n8\nWALLS\n"), "3DSOLID",
                "explode it into lines"},
         BadDxf{"FaceWithoutCorner",
