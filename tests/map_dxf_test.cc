@@ -63,6 +63,14 @@ std::string At(const std::string& text, const std::string& wanted) {
 
 Map Walls(std::vector<Segment> segments) { return Map(std::move(segments)); }
 
+// How many of 'warnings' contain 'text'.
+int CountWarnings(const std::vector<std::string>& warnings,
+                  const std::string& text) {
+  int n = 0;
+  for (const std::string& w : warnings) n += w.find(text) != std::string::npos;
+  return n;
+}
+
 // A drawing with 'blocks' (BLOCK ... ENDBLK each) in its BLOCKS section.
 std::string DxfWithBlocks(const std::string& blocks,
                           const std::string& entities,
@@ -449,12 +457,8 @@ TEST(ParseDxfMap, SkipsEntitiesInTiltedPlanesWithAWarning) {
       Walls({{{0, 0}, {4, 0}}}),
       Parse(Dxf(Line("L1", 0, 0, 4, 0) + tilted), DxfOptions(), &warnings),
       1e-12));
-  bool warned = false;
-  for (const std::string& w : warnings) {
-    warned = warned || w.find("skipped 2 out-of-plan (tilted) entities") !=
-                           std::string::npos;
-  }
-  EXPECT_TRUE(warned);
+  EXPECT_EQ(CountWarnings(warnings, "skipped 2 out-of-plan (tilted) entities"),
+            1);
   // Nothing in the plan: no walls, said as such.
   EXPECT_TRUE(ThrowsInputError([&] { Parse(Dxf(tilted)); }, {"no walls"}));
 }
@@ -652,10 +656,7 @@ TEST(ParseDxfMap, SkipsInvisibleEntitiesAndFrozenOrOffLayers) {
   EXPECT_TRUE(SameWalls(Walls({{{0, 0}, {5, 0}}, {{20, 0}, {20, 1}}}),
                         Parse(text, DxfOptions(), &warnings), 1e-12));
   auto warned = [&](const std::string& part) {
-    for (const std::string& w : warnings) {
-      if (w.find(part) != std::string::npos) return true;
-    }
-    return false;
+    return CountWarnings(warnings, part) > 0;
   };
   EXPECT_TRUE(warned("skipped 1 entity marked invisible (group 60)"));
   // O1 and I1 (the INSERT counts for its block).
@@ -763,12 +764,8 @@ TEST(ParseDxfMapRealFiles, PolylinesInTiltedPlanesSkippedAndA3dFaceRead) {
   EXPECT_NEAR(map.TotalLength(), 96.0, 1e-9);
   ExpectExtent(map, -6.0, -11.0, 18.0, 13.0);
   EXPECT_TRUE(HasWall(map, {-6.0, 13.0}, {18.0, 13.0}));
-  bool warned = false;
-  for (const std::string& w : warnings) {
-    warned = warned || w.find("skipped 30 out-of-plan (tilted) entities") !=
-                           std::string::npos;
-  }
-  EXPECT_TRUE(warned);
+  EXPECT_EQ(CountWarnings(warnings, "skipped 30 out-of-plan (tilted) entities"),
+            1);
 }
 
 TEST(ParseDxfMapRealFiles, BricscadNestedMirroredAndRotatedInserts) {
@@ -865,14 +862,6 @@ TEST(ParseDxfMapRealFiles, BinaryWithTheLfSentinelOfDxfRs) {
 // r (1 - cos phi) <= tol, so phi^2 <= 2 (tol / r) / (1 - phi^2 / 12): at
 // most (tol / 3) * 1.04 per radian for any radius >= 5 tol. In units of tol.
 constexpr double kChordShortfall = 1.04 / 3;
-
-// Warnings that contain 'text'.
-int CountWarnings(const std::vector<std::string>& warnings,
-                  const std::string& text) {
-  int n = 0;
-  for (const std::string& w : warnings) n += w.find(text) != std::string::npos;
-  return n;
-}
 
 TEST(ParseDxfMapRealFiles, QcadExtendedDataAndUninitialisedExtents) {
   // 8 LINE, each carrying QCAD's XDATA (a 1001 appid and 1000 strings after

@@ -21,7 +21,8 @@ int main(int argc, char** argv) {
     for (const lrfcal::Segment& s : map.segments()) {
       std::printf("%.9g,%.9g,%.9g,%.9g\n", s.a.x(), s.a.y(), s.b.x(), s.b.y());
     }
-    for (const std::string& w : warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    for (const std::string& w : warnings)
+      std::fprintf(stderr, "warning: %s\n", w.c_str());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;
