@@ -317,6 +317,9 @@ class BinaryGroupReader : public GroupSource {
   bool ended_ = false;  // after 0/EOF: what follows is not read
 };
 
+// The skipped_ key of entities in planes tilted from the plan.
+constexpr char kOutOfPlan[] = "out-of-plan (tilted)";
+
 // An entity of the ENTITIES section: its type and the groups after it.
 struct Entity {
   std::string type;
@@ -443,6 +446,8 @@ class DxfReader {
   // refused: a drawing of walls with one of them (ezdxf's POLI-ALL210) is
   // still a plan.
   bool Tilted(const Entity& e) const;
+  // The extrusion (groups 210, 220, 230; +z when absent).
+  Eigen::Vector3d Extrusion(const Entity& e) const;
 
   // Map coordinates of a drawing point, checked against kMaxCoordinateM.
   Eigen::Vector2d Point(const Entity& e, int line,
@@ -940,7 +945,7 @@ size_t DxfReader::ReadInsert(const std::vector<Entity>& entities, size_t i) {
   }
   if (!InsertShown(e)) return last;
   if (Tilted(e)) {
-    ++skipped_["out-of-plan (tilted)"];
+    ++skipped_[kOutOfPlan];
     return last;
   }
   const Group* name = Find(e, 2);
@@ -1082,7 +1087,7 @@ int DxfReader::Flags(const Entity& e, int code) const {
 }
 
 // The extrusion's direction: +1 or -1 along z for an entity in the plan, 0
-// for a tilted one; 'normal' gets the groups as read.
+// for a tilted one.
 double ExtrusionSign(const Eigen::Vector3d& n) {
   const double norm = n.norm();
   // Drawn in the plan, seen from above or (mirrored) from below.
@@ -1093,10 +1098,14 @@ double ExtrusionSign(const Eigen::Vector3d& n) {
   return 0.0;
 }
 
+Eigen::Vector3d DxfReader::Extrusion(const Entity& e) const {
+  return {Optional(e, 210, "extrusion x", 0.0),
+          Optional(e, 220, "extrusion y", 0.0),
+          Optional(e, 230, "extrusion z", 1.0)};
+}
+
 double DxfReader::OcsSign(const Entity& e) const {
-  const Eigen::Vector3d n(Optional(e, 210, "extrusion x", 0.0),
-                          Optional(e, 220, "extrusion y", 0.0),
-                          Optional(e, 230, "extrusion z", 1.0));
+  const Eigen::Vector3d n = Extrusion(e);
   const double sign = ExtrusionSign(n);
   if (sign != 0.0) return sign;
   char text[128];
@@ -1107,9 +1116,7 @@ double DxfReader::OcsSign(const Entity& e) const {
 }
 
 bool DxfReader::Tilted(const Entity& e) const {
-  return ExtrusionSign({Optional(e, 210, "extrusion x", 0.0),
-                        Optional(e, 220, "extrusion y", 0.0),
-                        Optional(e, 230, "extrusion z", 1.0)}) == 0.0;
+  return ExtrusionSign(Extrusion(e)) == 0.0;
 }
 
 Eigen::Vector2d DxfReader::Checked(const Entity& e, int line,
@@ -1251,14 +1258,14 @@ void DxfReader::Read3dFace(const Entity& e) {
     corner[k] = Point(e, LineOf(e, 10 + k), {x, y});
   }
   const int hidden = Flags(e, 70);
+  // Equal up to rounding (the corners' coordinates as written).
+  auto same = [](const Eigen::Vector2d& p, const Eigen::Vector2d& q) {
+    return (p - q).norm() <= 1e-9 * std::max(1.0, p.norm());
+  };
   std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> drawn;
   for (int k = 0; k < 4; ++k) {
     if (hidden & (1 << k)) continue;
     const Eigen::Vector2d a = corner[k], b = corner[(k + 1) % 4];
-    // Equal up to rounding (the corners' coordinates as written).
-    auto same = [](const Eigen::Vector2d& p, const Eigen::Vector2d& q) {
-      return (p - q).norm() <= 1e-9 * std::max(1.0, p.norm());
-    };
     if (same(a, b)) continue;  // seen end on, or a triangle's closing corner
     const bool again = std::any_of(drawn.begin(), drawn.end(), [&](auto& d) {
       return (same(d.first, a) && same(d.second, b)) ||
@@ -1516,7 +1523,7 @@ size_t DxfReader::ReadPolyline(const std::vector<Entity>& entities, size_t i) {
   // A 3D polyline's (flag 8) vertices are world coordinates; a 2D one's are
   // in its object coordinate system.
   const bool tilted = selected && !(flags & 8) && Tilted(e);
-  if (tilted) ++skipped_["out-of-plan (tilted)"];
+  if (tilted) ++skipped_[kOutOfPlan];
   const double sign = (flags & 8) || !selected || tilted ? 1.0 : OcsSign(e);
   std::vector<Vertex> vertices;
   size_t j = i + 1;
@@ -1576,7 +1583,7 @@ void DxfReader::ReadEntities(const std::vector<Entity>& entities) {
     static const std::set<std::string> kInOwnPlane = {
         "LWPOLYLINE", "ARC", "CIRCLE", "ELLIPSE", "SPLINE"};
     if (kInOwnPlane.count(e.type) && Tilted(e)) {
-      ++skipped_["out-of-plan (tilted)"];
+      ++skipped_[kOutOfPlan];
       continue;
     }
     if (e.type == "LINE") {
