@@ -147,13 +147,13 @@ GuessStd ParseGuessStd(const std::string& text) {
   // more than leaving the guess out (1e308 deg overflowed to an infinite
   // std).
   constexpr double kMinStd = 1e-6;
-  if (!(v[0] >= kMinStd && v[0] <= internal::kMaxCoordinateM &&
-        v[1] >= kMinStd && v[1] <= kMaxHeadingDeg)) {
+  if (!(v[0] >= kMinStd && v[0] <= internal::kMaxExtentM && v[1] >= kMinStd &&
+        v[1] <= kMaxHeadingDeg)) {
     char problem[200];
     std::snprintf(problem, sizeof(problem),
                   "'%s' is outside [%g, %.0f] m, [%g, %.0f] deg",
-                  Shown(text).c_str(), kMinStd, internal::kMaxCoordinateM,
-                  kMinStd, kMaxHeadingDeg);
+                  Shown(text).c_str(), kMinStd, internal::kMaxExtentM, kMinStd,
+                  kMaxHeadingDeg);
     FlagError("guess_std", problem);
   }
   return {v[0], DegToRad(v[1])};

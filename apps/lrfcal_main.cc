@@ -432,8 +432,7 @@ int RunCalibrate() {
     plot_context.truth = context.truth;
     plot_context.title = "lrfcal calibrate: " + context.scans_path + " (" +
                          model.name + ") on " + context.map_path;
-    PlotCalibration(index.map(), result, plot_context, PlotOptions())
-        .Write(FLAGS_plot);
+    PlotCalibration(map, result, plot_context, PlotOptions()).Write(FLAGS_plot);
   }
   std::printf("lrfcal: %s\n", SummaryLine(result).c_str());
   for (const std::string& note : result.notes) {

@@ -54,7 +54,7 @@ double Coordinate(const internal::YamlMap& guess, const char* key) {
   const double value = guess.Number(key);
   if (!(std::abs(value) <= internal::kMaxCoordinateM)) {
     guess.Fail(key,
-               "must be a position within +-1e6 m, as every map's "
+               "must be a position within +-1e8 m, as every map's "
                "walls are");
   }
   return value;

@@ -54,7 +54,7 @@ Pose2 LaserPose(const internal::FieldReader& reader, size_t i) {
   const double theta = reader.Finite(i + 2, "laser theta");
   if (std::abs(x) > internal::kMaxCoordinateM ||
       std::abs(y) > internal::kMaxCoordinateM) {
-    reader.Fail("laser pose beyond 1e6 m");
+    reader.Fail("laser pose beyond 1e8 m");
   }
   if (std::abs(theta) > 1e3) reader.Fail("laser theta beyond 1000 rad");
   return Pose2(x, y, theta);  // Pose2 normalises theta

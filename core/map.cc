@@ -62,6 +62,17 @@ void Map::set_std_m(double std_m) {
   std_m_ = std_m;
 }
 
+Map Map::Translated(const Eigen::Vector2d& offset) const {
+  std::vector<Segment> moved = segments_;
+  for (Segment& s : moved) {
+    s.a += offset;
+    s.b += offset;
+  }
+  Map map(std::move(moved));
+  map.std_m_ = std_m_;
+  return map;
+}
+
 double Map::TotalLength() const {
   double total = 0.0;
   for (const Segment& s : segments_) total += s.Length();
@@ -147,8 +158,7 @@ Map ParseMap(std::istream& in, const std::string& file_name,
       v[i] = reader.Finite(i, name);
       if (std::abs(v[i]) > internal::kMaxCoordinateM) {
         reader.Fail(std::string(name) + " = " + fields[i] +
-                    " m is beyond 1e6 m: wrong units? (or survey "
-                    "coordinates: move the map near its origin)");
+                    " m is beyond 1e8 m: wrong units?");
       }
     }
     if (columns == 2) {

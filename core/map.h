@@ -73,6 +73,8 @@ class Map {
   // drawing), and the calibration's MapStd option decides.
   double std_m() const { return std_m_; }
   void set_std_m(double std_m);
+  // The same walls moved by 'offset' (and the same std_m).
+  Map Translated(const Eigen::Vector2d& offset) const;
 
   // Points along every wall, end points included, at most 1/'points_per_metre'
   // apart (the paper converts its maps at 50 points per metre).

@@ -84,6 +84,9 @@ struct NamedUnit {
 };
 constexpr NamedUnit kNamedUnits[] = {
     {"m", 1.0}, {"mm", 1e-3}, {"cm", 1e-2}, {"in", 0.0254}, {"ft", 0.3048}};
+// How every message that doubts the units ends.
+constexpr const char* kSetUnits =
+    " Set them with --map_units=m|mm|cm|in|ft (DxfOptions::unit_m)";
 
 std::string UnitText(double metres);
 
@@ -498,6 +501,7 @@ class DxfReader {
   void ReadArc(const Entity& e);
   void ReadEllipse(const Entity& e);
   void ReadSpline(const Entity& e);
+  void ReadHelix(const Entity& e);
   void ReadLwPolyline(const Entity& e);
   // Reads the POLYLINE at entities[i] with its VERTEX entities and SEQEND;
   // returns the index of the SEQEND.
@@ -510,6 +514,9 @@ class DxfReader {
   double unit_m_ = 1.0;
   // Where unit_m_ came from, for the messages: "$INSUNITS 4", or "".
   std::string unit_source_;
+  std::string UnitSource() const {
+    return unit_source_.empty() ? "no $INSUNITS, so metres" : unit_source_;
+  }
   bool insunits_set_ = false;  // to a unit, not 0 (unitless)
   Placement place_;
   std::map<std::string, Block> blocks_;  // by upper-case name
@@ -690,7 +697,8 @@ Map DxfReader::Read(std::istream& in) {
       : options_.layers.empty()
           ? std::string(" (no LINE, LWPOLYLINE, POLYLINE, ARC, CIRCLE or "
                         "INSERT of them in model space)")
-          : std::string(" on the selected layers"));
+          : std::string(" on the selected layers"),
+      " (" + UnitSource() + ")" + kSetUnits);
   CheckUnits(map);
   if (options_.layers.empty() && layer_entities_.size() > 1) {
     // Furniture, text and grid layers read as walls are a likely mistake:
@@ -737,12 +745,10 @@ void DxfReader::CheckUnits(const Map& map) {
   std::snprintf(
       text, sizeof(text),
       "the walls span %.3g m by %.3g m, outside the 1 m to 10 km of a "
-      "building plan, in %s units (%s): wrong units?%s%s%s Set them with "
-      "--map_units=m|mm|cm|in|ft (DxfOptions::unit_m)",
-      size.x(), size.y(), UnitText(unit_m_).c_str(),
-      unit_source_.empty() ? "no $INSUNITS, so metres" : unit_source_.c_str(),
+      "building plan, in %s units (%s): wrong units?%s%s%s%s",
+      size.x(), size.y(), UnitText(unit_m_).c_str(), UnitSource().c_str(),
       fits.empty() ? "" : " It would span (in): ", fits.c_str(),
-      fits.empty() ? "" : ".");
+      fits.empty() ? "" : ".", kSetUnits);
   walls_.Warn(file_, text);
 }
 
@@ -1124,14 +1130,8 @@ Eigen::Vector2d DxfReader::Checked(const Entity& e, int line,
   if (!p.allFinite() || p.cwiseAbs().maxCoeff() > internal::kMaxCoordinateM) {
     char text[320];
     std::snprintf(text, sizeof(text),
-                  "point (%g, %g) m is beyond 1e6 m: wrong units (%s)? Set "
-                  "them with --map_units=m|mm|cm|in|ft (DxfOptions::unit_m). "
-                  "Or survey coordinates (a national grid's millions of "
-                  "metres): move the drawing near its origin in the CAD "
-                  "program",
-                  p.x(), p.y(),
-                  unit_source_.empty() ? "no $INSUNITS, so metres"
-                                       : unit_source_.c_str());
+                  "point (%g, %g) m is beyond 1e8 m: wrong units (%s)?%s",
+                  p.x(), p.y(), UnitSource().c_str(), kSetUnits);
     Fail(e, line, text);
   }
   return p;
@@ -1381,6 +1381,21 @@ void DxfReader::ReadLwPolyline(const Entity& e) {
   AddPolyline(e, vertices, (flags & 1) != 0);
 }
 
+// A HELIX is a SPLINE (its AcDbSpline groups: the curve, as AutoCAD draws
+// it) followed by the AcDbHelix groups that made it (axis, radius, turns),
+// whose 10, 40 and 41 are not the spline's. Projected to the plan it is the
+// spline of its projected control points (a projection is affine): a
+// vertical helix's plan is its circle, a spiral stair's outline.
+void DxfReader::ReadHelix(const Entity& e) {
+  Entity spline = e;
+  const auto helix = std::find_if(
+      spline.groups.begin(), spline.groups.end(), [](const Group& g) {
+        return g.code == 100 && Upper(g.value) == "ACDBHELIX";
+      });
+  spline.groups.erase(helix, spline.groups.end());
+  ReadSpline(spline);
+}
+
 void DxfReader::ReadSpline(const Entity& e) {
   OcsSign(e);  // its control points are world coordinates, but in the plan
   const int degree = Flags(e, 71);
@@ -1600,13 +1615,16 @@ void DxfReader::ReadEntities(const std::vector<Entity>& entities) {
       ReadEllipse(e);
     } else if (e.type == "SPLINE") {
       ReadSpline(e);
+    } else if (e.type == "HELIX") {
+      ReadHelix(e);
     } else if (kAnnotation.count(e.type)) {
       ++skipped_[e.type];
     } else {
       Fail(e, e.line,
            "on layer '" + LayerOf(e) +
                "' cannot be read as walls (LINE, LWPOLYLINE, POLYLINE, ARC, "
-               "CIRCLE, ELLIPSE, SPLINE, 3DFACE and INSERT of them can): "
+               "CIRCLE, ELLIPSE, SPLINE, HELIX, 3DFACE and INSERT of them "
+               "can): "
                "explode it into lines in the CAD program, or leave its layer "
                "out of the layers read");
     }

@@ -21,6 +21,8 @@ namespace lrfcal {
 //   SPLINE                    (NURBS, by its control points, knots and
 //                             weights) chords likewise, each knot span
 //                             halved until they are within the tolerance;
+//   HELIX                     its spline (the AcDbSpline groups), projected:
+//                             a vertical helix's plan is its circle;
 //   INSERT (and MINSERT)      its block's entities, placed by the insertion
 //                             point, x/y scale (negative: mirrored),
 //                             rotation, rows and columns, less the block's

@@ -57,11 +57,39 @@ const char* CorrespondenceName(Correspondence correspondence) {
   return "?";
 }
 
-MapIndex::MapIndex(const Map& map, const MapIndexOptions& options)
-    : map_name_(options.map_name), map_(map) {
+namespace {
+
+// The index's origin for 'map' (MapIndex's frame): the walls' median
+// midpoint (each coordinate's), to the kilometre, when it lies beyond
+// kLocalFrameM, else zero. The median, not the bounds' centre: one stray
+// wall 900 km off must not move the frame away from the building.
+Eigen::Vector2d LocalOrigin(const Map& map) {
+  std::vector<double> xs, ys;
+  for (const Segment& s : map.segments()) {
+    xs.push_back(0.5 * (s.a.x() + s.b.x()));
+    ys.push_back(0.5 * (s.a.y() + s.b.y()));
+  }
+  const size_t mid = xs.size() / 2;
+  std::nth_element(xs.begin(), xs.begin() + mid, xs.end());
+  std::nth_element(ys.begin(), ys.begin() + mid, ys.end());
+  const Eigen::Vector2d median(xs[mid], ys[mid]);
+  if (median.cwiseAbs().maxCoeff() <= MapIndex::kLocalFrameM) {
+    return Eigen::Vector2d::Zero();
+  }
+  return (median / 1e3).array().round().matrix() * 1e3;
+}
+
+}  // namespace
+
+MapIndex::MapIndex(const Map& map_given, const MapIndexOptions& options)
+    : map_name_(options.map_name),
+      origin_(map_given.empty() ? Eigen::Vector2d::Zero()
+                                : LocalOrigin(map_given)),
+      map_(origin_.isZero() ? map_given : map_given.Translated(-origin_)) {
   std::string error;
   CHECK(options.IsValid(&error)) << error;
-  CHECK(!map.empty()) << "MapIndex of an empty map";
+  CHECK(!map_given.empty()) << "MapIndex of an empty map";
+  const Map& map = map_;
   // Counted before a point is made: Map::Sample's intervals, and its end
   // points.
   double points = 0.0;
@@ -113,6 +141,14 @@ MapIndex::MapIndex(const Map& map, const MapIndexOptions& options)
 }
 
 MapIndex::~MapIndex() = default;
+
+Pose2 MapIndex::ToLocal(const Pose2& pose) const {
+  return Pose2(pose.translation() - origin_, pose.theta());
+}
+
+Pose2 MapIndex::ToMap(const Pose2& local) const {
+  return Pose2(local.translation() + origin_, local.theta());
+}
 
 std::shared_ptr<const DistanceField> MapIndex::Field(
     double resolution_m, double truncation_m) const {

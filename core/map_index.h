@@ -40,8 +40,23 @@ const char* CorrespondenceName(Correspondence correspondence);
 //   scans rings of cells outward until no closer wall can exist, and returns
 //   the exact closest point on a wall;
 // - distance fields, one per resolution and cap asked for.
+//
+// The index works in its own frame: map coordinates minus origin(). The
+// origin is zero unless the map lies beyond kLocalFrameM of the map's own
+// origin (a drawing in a national grid's survey coordinates, millions of
+// metres out): then it is the walls' median midpoint to a kilometre, and
+// map(), every query and every solver given the index (Icp, Refine, the
+// searches) are in that frame. Calibrate takes and returns map
+// coordinates, and converts.
 class MapIndex {
  public:
+  // Beyond this distance from the origin the kd-tree's float coordinates
+  // are a millimetre apart (float's 2^-24 relative spacing x 1.6e4 m), a
+  // tenth of a typical LRF's range std, and Ceres's parameter tolerance
+  // (1e-8 relative to |x|) passes steps of 0.2 mm: closer in, both are
+  // negligible and the index keeps map coordinates.
+  static constexpr double kLocalFrameM = 1.6e4;
+
   // Throws InputError naming options.map_name when sampling the walls would
   // make over internal::kMaxSampledPoints points.
   MapIndex(const Map& map, const MapIndexOptions& options);
@@ -49,7 +64,13 @@ class MapIndex {
   MapIndex(const MapIndex&) = delete;
   MapIndex& operator=(const MapIndex&) = delete;
 
+  // The map in the index's frame.
   const Map& map() const { return map_; }
+  // Where the index's frame's origin lies in map coordinates.
+  const Eigen::Vector2d& origin() const { return origin_; }
+  // A pose between map coordinates and the index's frame.
+  Pose2 ToLocal(const Pose2& pose) const;
+  Pose2 ToMap(const Pose2& local) const;
   const SampledMap& sampled() const { return sampled_; }
   double cell_size_m() const { return cell_size_m_; }
 
@@ -126,6 +147,7 @@ class MapIndex {
   ClosestPoint NearestByKdTree(const Eigen::Vector2d& query) const;
 
   std::string map_name_;
+  Eigen::Vector2d origin_ = Eigen::Vector2d::Zero();
   Map map_;
   SampledMap sampled_;
   double sample_spacing_m_ = 0.0;  // no wall point farther from a sample

@@ -790,7 +790,7 @@ Map WallsFromGrid(const OccupancyGrid& grid, const std::string& file_name,
           Eigen::Vector2d(cx * grid.resolution_m, cy * grid.resolution_m);
       if (!(p.cwiseAbs().maxCoeff() <= internal::kMaxCoordinateM)) {
         throw InputError(file_name, 0,
-                         "the grid reaches beyond 1e6 m: wrong resolution or "
+                         "the grid reaches beyond 1e8 m: wrong resolution or "
                          "origin?");
       }
     }
@@ -928,7 +928,8 @@ Map WallsFromGrid(const OccupancyGrid& grid, const std::string& file_name,
                               " isolated occupied cells skipped (no occupied "
                               "neighbour to make a wall with)");
   }
-  Map map = walls.Finish(" (no two neighbouring occupied cells)");
+  Map map = walls.Finish(" (no two neighbouring occupied cells)",
+                         " Is the resolution in metres per cell?");
   // A wall runs through the centres of its edge cells while its face, where
   // a beam ends, lies anywhere in the cell, half a cell nearer the sensor on
   // average: uniform over one cell about a point half a cell off, an RMS of
@@ -954,7 +955,7 @@ Map ParseRosMap(std::istream& yaml_in, const std::string& yaml_path,
   const std::vector<double> origin = yaml.Numbers("origin", 3);
   if (std::abs(origin[0]) > internal::kMaxCoordinateM ||
       std::abs(origin[1]) > internal::kMaxCoordinateM) {
-    yaml.Fail("origin", "is beyond 1e6 m");
+    yaml.Fail("origin", "is beyond 1e8 m");
   }
   if (std::abs(origin[2]) > 100.0) {
     yaml.Fail("origin", "yaw beyond 100 rad: degrees instead of radians?");

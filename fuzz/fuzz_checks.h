@@ -59,8 +59,8 @@ int RunReader(Read&& read) {
 }
 
 // What every map reader promises (core/map.h): walls with finite end points
-// within internal::kMaxCoordinateM, of positive length, none twice (in either
-// direction), and at least one.
+// within internal::kMaxCoordinateM and spanning at most kMaxExtentM, of
+// positive length, none twice (in either direction), and at least one.
 inline void ExpectValidMap(const Map& map) {
   LRFCAL_FUZZ_EXPECT(!map.empty(), "a map with no walls was returned");
   std::set<std::tuple<double, double, double, double>> seen;
@@ -69,7 +69,7 @@ inline void ExpectValidMap(const Map& map) {
     LRFCAL_FUZZ_EXPECT(
         s.a.cwiseAbs().maxCoeff() <= internal::kMaxCoordinateM &&
             s.b.cwiseAbs().maxCoeff() <= internal::kMaxCoordinateM,
-        "wall beyond 1e6 m");
+        "wall beyond 1e8 m");
     LRFCAL_FUZZ_EXPECT(s.Length() > 0.0, "zero-length wall");
     LRFCAL_FUZZ_EXPECT(
         seen.insert({s.a.x(), s.a.y(), s.b.x(), s.b.y()}).second &&
@@ -77,6 +77,9 @@ inline void ExpectValidMap(const Map& map) {
         "duplicate wall");
   }
   const Bounds bounds = map.bounds();
+  LRFCAL_FUZZ_EXPECT(
+      (bounds.max - bounds.min).maxCoeff() <= internal::kMaxExtentM,
+      "walls spanning over 1e6 m");
   LRFCAL_FUZZ_EXPECT(bounds.min.allFinite() && bounds.max.allFinite(),
                      "non-finite bounds");
 }

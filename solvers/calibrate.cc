@@ -611,7 +611,8 @@ const char* StatusName(CalibrationStatus status) {
   return "?";
 }
 
-std::string GuessOutsideMap(const Map& map, const InitialGuess& guess) {
+std::string GuessOutsideMap(const Map& map, const InitialGuess& guess,
+                            const Eigen::Vector2d& origin) {
   std::string error;
   if (!guess.IsValid(&error)) return error;
   if (!guess.x || !guess.y) return "";
@@ -626,8 +627,10 @@ std::string GuessOutsideMap(const Map& map, const InitialGuess& guess) {
                 "x, y = (%g, %g) lies %.1f m outside the map's bounds "
                 "(%g..%g, %g..%g), over %g stds of the guess: another frame "
                 "or unit?",
-                p.x(), p.y(), outside.norm(), b.min.x(), b.max.x(), b.min.y(),
-                b.max.y(), kGuessSearchSigmas);
+                p.x() + origin.x(), p.y() + origin.y(), outside.norm(),
+                b.min.x() + origin.x(), b.max.x() + origin.x(),
+                b.min.y() + origin.y(), b.max.y() + origin.y(),
+                kGuessSearchSigmas);
   return text;
 }
 
@@ -728,7 +731,8 @@ CalibrationResult CalibrateOnce(const MapIndex& index, const Scans& scans,
                      std::string("method '") + MethodName(chain[0].method) +
                          "' needs " + missing + " in the guess");
   }
-  const std::string outside = GuessOutsideMap(index.map(), guess);
+  const std::string outside =
+      GuessOutsideMap(index.map(), guess, index.origin());
   if (!outside.empty()) throw InputError("initial guess", 0, outside);
 
   Clock::time_point stage = Clock::now();
@@ -890,11 +894,12 @@ CalibrationResult CalibrateOnce(const MapIndex& index, const Scans& scans,
   return result;
 }
 
-}  // namespace
-
-CalibrationResult Calibrate(const MapIndex& index, const Scans& scans,
-                            const SensorModel& model, const InitialGuess& guess,
-                            const CalibrationOptions& options) {
+// Calibrate in the index's frame (MapIndex::origin), with the mirrored
+// check.
+CalibrationResult CalibrateInFrame(const MapIndex& index, const Scans& scans,
+                                   const SensorModel& model,
+                                   const InitialGuess& guess,
+                                   const CalibrationOptions& options) {
   CalibrationResult result = CalibrateOnce(index, scans, model, guess, options);
   if (result.IsUsable() || !options.suggest_mirrored ||
       result.status == CalibrationStatus::kNoWallsInView ||
@@ -923,10 +928,35 @@ CalibrationResult Calibrate(const MapIndex& index, const Scans& scans,
     std::snprintf(note, sizeof(note),
                   "the beams fit decisively better mirrored (%s at %s, e_pp "
                   "%.1f mm): an upside-down sensor? Use --mirrored%s",
-                  StatusName(mirrored.status), mirrored.pose.ToString().c_str(),
+                  StatusName(mirrored.status),
+                  index.ToMap(mirrored.pose).ToString().c_str(),
                   mirrored.rms_error_m * 1e3, options.mirrored ? "=false" : "");
     result.notes.push_back(note);
   }
+  return result;
+}
+
+}  // namespace
+
+CalibrationResult Calibrate(const MapIndex& index, const Scans& scans,
+                            const SensorModel& model, const InitialGuess& guess,
+                            const CalibrationOptions& options) {
+  if (index.origin().isZero()) {
+    return CalibrateInFrame(index, scans, model, guess, options);
+  }
+  InitialGuess local = guess;
+  if (local.x) *local.x -= index.origin().x();
+  if (local.y) *local.y -= index.origin().y();
+  CalibrationResult result =
+      CalibrateInFrame(index, scans, model, local, options);
+  // Every pose the result holds; the rest (covariance, stds, the bound and
+  // its weakest direction, scores) does not depend on where the origin is.
+  result.pose = index.ToMap(result.pose);
+  for (RefinedCandidate& c : result.candidates) {
+    c.pose = index.ToMap(c.pose);
+    c.refinement.pose = index.ToMap(c.refinement.pose);
+  }
+  for (Pose2& p : result.icp_path) p = index.ToMap(p);
   return result;
 }
 

@@ -278,8 +278,12 @@ CalibrationResult Calibrate(const MapIndex& index, const Scans& scans,
 // position (when it has x and y) is not finite or lies farther outside the
 // map's bounds than kGuessSearchSigmas position stds (another frame or
 // unit); empty when it is fine. Calibrate throws it as an InputError; a
-// network checks every sensor's before any runs.
-std::string GuessOutsideMap(const Map& map, const InitialGuess& guess);
+// network checks every sensor's before any runs. 'map' and 'guess' may be in
+// a frame whose origin lies at 'origin' in map coordinates (MapIndex's):
+// the text gives map coordinates.
+std::string GuessOutsideMap(
+    const Map& map, const InitialGuess& guess,
+    const Eigen::Vector2d& origin = Eigen::Vector2d::Zero());
 
 // The same, building the map index first (once per call: reuse a MapIndex
 // for many sensors on one map).

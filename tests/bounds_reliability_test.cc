@@ -221,14 +221,22 @@ TEST(BoundsCli, ARosMapOf100MetreCellsIsAClearError) {
 }
 
 TEST(BoundsCli, AHugeCircleAndAHugeDensityAreClearErrors) {
-  // Before: 6.5 GB in 15 s, and 7.5 GB.
-  const std::string circle = WriteTemp(
-      "circle.dxf",
-      "0\nSECTION\n2\nENTITIES\n0\nCIRCLE\n5\n1\n8\n0\n10\n0\n20\n0\n40\n"
-      "900000\n0\nENDSEC\n0\nEOF\n");
+  // Before: 6.5 GB in 15 s (radius 900 km), and 7.5 GB. Now a radius of
+  // 900 km spans more than any one site, and one of 400 km, within that,
+  // samples to more points than the index holds.
+  auto circle = [](const std::string& radius) {
+    return WriteTemp(
+        "circle.dxf",
+        "0\nSECTION\n2\nENTITIES\n0\nCIRCLE\n5\n1\n8\n0\n10\n0\n20\n"
+        "0\n40\n" +
+            radius + "\n0\nENDSEC\n0\nEOF\n");
+  };
   ExpectMapError(
-      Lrfcal("calibrate --map=" + circle + " --scans=" + RoomScans()), circle,
-      "points");
+      Lrfcal("calibrate --map=" + circle("900000") + " --scans=" + RoomScans()),
+      circle("900000"), "over the 1000 km of any one site");
+  ExpectMapError(
+      Lrfcal("calibrate --map=" + circle("400000") + " --scans=" + RoomScans()),
+      circle("400000"), "points");
   const CommandRun dense =
       Lrfcal("calibrate --map=" + WriteTemp("room.csv", RoomScaled(1.0)) +
              " --scans=" + RoomScans() + " --points_per_metre=1e9");
@@ -275,6 +283,8 @@ TEST(MapIndexBounds, SearchRegionsKeepAStrayWallApart) {
   const MapIndex index{Map(walls), MapIndexOptions()};
   const auto regions = index.SearchRegions(30.0);
   ASSERT_EQ(regions->size(), 2u);
+  // The building's frame, not the stray wall's (MapIndex::origin).
+  EXPECT_TRUE(index.origin().isZero());
   EXPECT_EQ((*regions)[0].max.x(), 12.0);
   EXPECT_EQ((*regions)[1].min.x(), 900000.0);
   // Walls within twice the reach are one region.

@@ -57,6 +57,71 @@ TEST(Calibrate, ForcedMethodNeedsItsPartOfTheGuess) {
       {"'voting' needs theta"}));
 }
 
+// A drawing in a national grid's coordinates (this offset is a
+// Gauss-Krueger easting with its zone prefix, as in GDAL's test file
+// closed_polyline_with_bulge.dxf): the same scans give the pose of the same
+// map near its origin, moved by the offset. In map coordinates the
+// kd-tree's floats would be 4 m apart there: the paper's sampled-point
+// matching then found no usable pose.
+TEST(Calibrate, SurveyCoordinatesGiveThePoseOfTheSameMapNearItsOrigin) {
+  const Eigen::Vector2d offset(40585286.3, 3434013.3);
+  const Map local = test::RoomMap();
+  const Map survey = local.Translated(offset);
+  const MapIndex local_index(local, MapIndexOptions());
+  const MapIndex survey_index(survey, MapIndexOptions());
+  EXPECT_TRUE(local_index.origin().isZero());
+  // The walls' median midpoint to the kilometre.
+  EXPECT_EQ(survey_index.origin(), Eigen::Vector2d(40585000, 3434000));
+
+  const SensorModel model = SensorModel::Sim180();
+  const Pose2 truth(3, 2, 0.5);
+  SimulatorOptions sim;
+  sim.num_scans = 5;
+  const Scans scans = Simulate(local, truth, model, sim);
+  CalibrationOptions paper;
+  paper.icp.correspondence = Correspondence::kSampledPoint;
+  paper.refiner.residual = Correspondence::kSampledPoint;
+  for (const CalibrationOptions& options : {CalibrationOptions(), paper}) {
+    // Exact wall points make the two frames' fits equal to rounding; the
+    // samples of the two maps round differently, and so may match other
+    // samples: within a std then.
+    const double tolerance =
+        options.icp.correspondence == Correspondence::kSegment ? 0.01 : 1.0;
+    for (const InitialGuess& guess :
+         {Guess(3.4, 1.7, RadToDeg(0.5) + 8), Guess({}, {}, {})}) {
+      InitialGuess moved = guess;
+      if (moved.x) *moved.x += offset.x();
+      if (moved.y) *moved.y += offset.y();
+      const CalibrationResult near =
+          Calibrate(local_index, scans, model, guess, options);
+      const CalibrationResult far =
+          Calibrate(survey_index, scans, model, moved, options);
+      ASSERT_TRUE(near.IsUsable()) << near.reason;
+      ASSERT_TRUE(far.IsUsable()) << far.reason;
+      ASSERT_TRUE(near.covariance_valid);
+      EXPECT_TRUE(test::PosesNear(truth, near.pose, 4 * near.std.x_m,
+                                  4 * near.std.theta_rad));
+      EXPECT_NEAR(far.pose.x() - offset.x(), near.pose.x(),
+                  tolerance * near.std.x_m);
+      EXPECT_NEAR(far.pose.y() - offset.y(), near.pose.y(),
+                  tolerance * near.std.y_m);
+      EXPECT_NEAR(far.pose.theta(), near.pose.theta(),
+                  tolerance * near.std.theta_rad);
+      EXPECT_NEAR(far.std.x_m, near.std.x_m, 0.1 * near.std.x_m);
+      // The candidates are in map coordinates too.
+      ASSERT_FALSE(far.candidates.empty());
+      EXPECT_NEAR(far.candidates[0].pose.x(), far.pose.x(), 1e-6);
+    }
+  }
+  // A guess off the map is told in map coordinates, not the index's.
+  EXPECT_TRUE(test::ThrowsInputError(
+      [&] {
+        Calibrate(survey_index, scans, model,
+                  Guess(offset.x() + 3000, offset.y(), 0), paper);
+      },
+      {"x, y = (4.05883e+07, 3.43401e+06)", "(4.05853e+07..4.05853e+07"}));
+}
+
 TEST(Calibrate, AGuessFarOutsideTheMapIsBadInput) {
   const Map map = test::RoomMap();
   const MapIndex index(map, MapIndexOptions());

@@ -192,8 +192,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadLog{"HugeRange", Flaser({"1", "2", "1e6"}), "beyond 100 km"},
         BadLog{"NaNPose", Flaser({"1", "2", "3"}).replace(15, 1, "nan"),
                "laser x is nan"},
-        BadLog{"HugePose", Flaser({"1", "2", "3"}, 1, 2e7),
-               "laser pose beyond 1e6 m"},
+        BadLog{"HugePose", Flaser({"1", "2", "3"}, 1, 2e8),
+               "laser pose beyond 1e8 m"},
         BadLog{"Binary", "FLASER \x01\x02\n", "binary"}),
     [](const ::testing::TestParamInfo<BadLog>& info) {
       return std::string(info.param.name);

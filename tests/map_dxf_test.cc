@@ -290,6 +290,31 @@ TEST(ParseDxfMap, SplineIsChordsOnTheCurve) {
   EXPECT_NEAR(line.bounds().max.x(), 2, 1e-12);
 }
 
+TEST(ParseDxfMap, HelixIsItsSplineProjectedToThePlan) {
+  // The quarter circle above as a helix's curve, rising (z 0, 0.5, 1), and
+  // the AcDbHelix groups after it (axis base point, start point, axis,
+  // radius, turns, turn height), whose 10, 20, 40 and 41 must not be taken
+  // for control points, knots or weights.
+  const std::string helix =
+      "0\nHELIX\n5\nH1\n100\nAcDbEntity\n8\n0\n100\nAcDbSpline\n"
+      "70\n12\n71\n2\n72\n6\n73\n3\n"
+      "40\n0\n40\n0\n40\n0\n40\n1\n40\n1\n40\n1\n"
+      "41\n1\n41\n0.70710678118654752\n41\n1\n"
+      "10\n1\n20\n0\n30\n0\n10\n1\n20\n1\n30\n0.5\n10\n0\n20\n1\n30\n1\n"
+      "100\nAcDbHelix\n90\n31\n91\n105\n10\n5\n20\n5\n30\n0\n11\n6\n21\n5\n"
+      "31\n0\n12\n0\n22\n0\n32\n1\n40\n99\n41\n7\n42\n0.5\n290\n1\n280\n1\n";
+  DxfOptions options;
+  options.chord_tolerance_m = 0.001;
+  const Map map = Parse(Dxf(helix), options);
+  for (const Segment& s : map.segments()) {
+    EXPECT_NEAR(s.a.norm(), 1.0, 1e-12);
+    EXPECT_NEAR(s.b.norm(), 1.0, 1e-12);
+  }
+  EXPECT_NEAR(map.TotalLength(), M_PI / 2, 0.001);
+  EXPECT_NEAR(map.bounds().max.x(), 1, 1e-12);
+  EXPECT_NEAR(map.bounds().max.y(), 1, 1e-12);
+}
+
 TEST(ParseDxfMap, MirroredExtrusionFlipsX) {
   // Extrusion (0, 0, -1): object x is world -x. The arc about object (1, 0)
   // from 0 to 90 degrees runs in the world from (-2, 0) to (-1, 1).
@@ -1102,12 +1127,12 @@ INSTANTIATE_TEST_SUITE_P(
         BadDxf{"RepeatedCoordinate",
                Dxf(kLine + "10\n0\n20\n0\n11\n1\n21\n1\n21\n7\n"), "7",
                "LINE 1A: group 21 given twice"},
-        BadDxf{"HugeCoordinate", Dxf(kLine + "10\n0\n20\n0\n11\n2e6\n21\n1\n"),
-               "2e6", "beyond 1e6 m: wrong units"},
+        BadDxf{"HugeCoordinate", Dxf(kLine + "10\n0\n20\n0\n11\n2e8\n21\n1\n"),
+               "2e8", "beyond 1e8 m: wrong units"},
         BadDxf{"HugeInMillimetres",
-               Dxf(kLine + "10\n0\n20\n0\n11\n2e9\n21\n1\n",
+               Dxf(kLine + "10\n0\n20\n0\n11\n2e11\n21\n1\n",
                    "9\n$INSUNITS\n70\n4\n"),
-               "2e9", "point (2e+06, 0.001) m is beyond 1e6 m"},
+               "2e11", "point (2e+08, 0.001) m is beyond 1e8 m"},
         BadDxf{"UnknownEntity", Dxf("0\nFOO\n5\n9\n10\n0\n"), "FOO",
                "FOO 9: on layer '0' cannot be read as walls"},
         BadDxf{"InsertOfNoBlock",

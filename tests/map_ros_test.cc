@@ -489,9 +489,9 @@ INSTANTIATE_TEST_SUITE_P(
                   "more pixels than 2 x 1"},
         BadRosMap{"BeyondTheLimit",
                   "image: lrfcal_ros_bad.pgm\nresolution: 100\norigin: "
-                  "[999999, 0, 0]\nnegate: 0\noccupied_thresh: "
+                  "[99999999, 0, 0]\nnegate: 0\noccupied_thresh: "
                   "0.65\nfree_thresh: 0.2\n",
-                  "P2 2 1 255 0 0\n", "image", 0, "beyond 1e6 m"}),
+                  "P2 2 1 255 0 0\n", "image", 0, "beyond 1e8 m"}),
     [](const ::testing::TestParamInfo<BadRosMap>& info) {
       return std::string(info.param.name);
     });

@@ -105,8 +105,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadMapLine{"NaN", "0,nan,1,1", "y1 is nan"},
         BadMapLine{"Inf", "inf,0,1,1", "x1 is inf"},
         BadMapLine{"MinusInf", "0,0,1,-inf", "y2 is -inf"},
-        BadMapLine{"HugeCoordinate", "0,0,1e7,1", "beyond 1e6 m"},
-        BadMapLine{"HugeNegative", "-2e6,0,1,1", "beyond 1e6 m"},
+        BadMapLine{"HugeCoordinate", "0,0,1e9,1", "beyond 1e8 m"},
+        BadMapLine{"HugeNegative", "-2e8,0,1,1", "beyond 1e8 m"},
         BadMapLine{"ControlBytes",
                    std::string("\x7f"
                                "ELF\x02\x01",

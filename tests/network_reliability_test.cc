@@ -63,13 +63,13 @@ TEST(NetworkConfigGuess, HeadingsAndPositionsAreBounded) {
         {"site/net.yaml:6: theta_deg: must be a heading within +-10000"}))
         << value;
   }
-  for (const char* value : {"1e7", "-2e6", "1e308"}) {
+  for (const char* value : {"1e9", "-2e8", "1e308"}) {
     EXPECT_TRUE(test::ThrowsInputError(
         [&] {
           ParseText(std::string(kOneSensor) + "    guess: {x: " + value +
                     ", y: 0}\n");
         },
-        {"site/net.yaml:6: x: must be a position within +-1e6 m"}))
+        {"site/net.yaml:6: x: must be a position within +-1e8 m"}))
         << value;
   }
   // Not finite: refused by the reader, at the line.

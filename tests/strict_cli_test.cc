@@ -76,9 +76,9 @@ TEST(StrictCli, AHeadingNoDoubleHoldsIsBadInput) {
                        "+-10000 deg"))
       << run.err;
   EXPECT_FALSE(Contains(run.out + run.err, "nan")) << run.out << run.err;
-  const CommandRun crlb = Lrfcal("crlb --map=" + map + " --pose=3e6,0,0");
+  const CommandRun crlb = Lrfcal("crlb --map=" + map + " --pose=3e8,0,0");
   EXPECT_EQ(crlb.exit_code, 2);
-  EXPECT_TRUE(Contains(crlb.err, "--pose: X = 3e+06 m is beyond")) << crlb.err;
+  EXPECT_TRUE(Contains(crlb.err, "--pose: X = 3e+08 m is beyond")) << crlb.err;
 }
 
 TEST(StrictCli, AFlagGivenTwiceWarnsAndTheLastIsUsed) {

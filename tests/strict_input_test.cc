@@ -401,8 +401,8 @@ TEST(CliArgs, APoseIsFiniteAndWithinTheLimits) {
       ThrowsInputError([] { cli::ParsePose("pose", "0,0,1e308"); },
                        {"--pose: heading 1e+308 deg is beyond +-10000 deg"}));
   EXPECT_TRUE(ThrowsInputError(
-      [] { cli::ParsePose("pose", "2e6,0,0"); },
-      {"--pose: X = 2e+06 m is beyond the maps' +-1000000 m"}));
+      [] { cli::ParsePose("pose", "2e8,0,0"); },
+      {"--pose: X = 2e+08 m is beyond the maps' +-100000000 m"}));
   EXPECT_TRUE(ThrowsInputError([] { cli::ParsePose("truth", "0,0,nan"); },
                                {"--truth: 'nan' is not a finite number"}));
   // getline dropped the empty last part: "1,2,3," was a pose.

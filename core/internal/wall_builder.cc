@@ -2,6 +2,8 @@
 
 #include <glog/logging.h>
 
+#include <cstdio>
+
 #include "core/error.h"
 #include "core/internal/limits.h"
 
@@ -47,7 +49,8 @@ void WallBuilder::Add(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
   segments_.push_back(s);
 }
 
-Map WallBuilder::Finish(const std::string& hint) {
+Map WallBuilder::Finish(const std::string& hint,
+                        const std::string& units_hint) {
   if (suppressed_ > 0) {
     warnings_->push_back(file_name_ + ": " + std::to_string(suppressed_) +
                          " more warnings like these (not listed)");
@@ -55,7 +58,17 @@ Map WallBuilder::Finish(const std::string& hint) {
   if (segments_.empty()) {
     throw InputError(file_name_, 0, "map has no walls" + hint);
   }
-  return Map(std::move(segments_));
+  Map map(std::move(segments_));
+  const Eigen::Vector2d span = map.bounds().max - map.bounds().min;
+  if (span.maxCoeff() > kMaxExtentM) {
+    char text[200];
+    std::snprintf(text, sizeof(text),
+                  "the walls span %.3g m by %.3g m, over the %.0f km of any "
+                  "one site: wrong units?",
+                  span.x(), span.y(), kMaxExtentM / 1e3);
+    throw InputError(file_name_, 0, text + units_hint);
+  }
+  return map;
 }
 
 }  // namespace internal

@@ -14,9 +14,16 @@
 namespace lrfcal {
 namespace internal {
 
-// Coordinates beyond this are taken for a unit mistake (millimetres, or a
-// corrupt file), not a building: 1000 km. Every map reader checks it.
-constexpr double kMaxCoordinateM = 1e6;
+// Coordinates beyond this are a corrupt file or a unit mistake, not a
+// place: 100,000 km. A national grid's survey coordinates lie within it
+// (UTM northings reach 1e7 m, Gauss-Krueger eastings with their zone
+// prefix 6e7 m); MapIndex works near them in a local frame. Every map
+// reader checks it, and so does every guess.
+constexpr double kMaxCoordinateM = 1e8;
+// Walls spanning more than this are a unit mistake (a plan drawn in
+// millimetres and read as metres), not one site: 1000 km. Every map
+// reader's WallBuilder::Finish checks it.
+constexpr double kMaxExtentM = 1e6;
 
 // Collects the walls a map reader finds, so that every format skips
 // zero-length and duplicate walls the same way, with the same warnings.
@@ -40,8 +47,10 @@ class WallBuilder {
 
   size_t size() const { return segments_.size(); }
 
-  // The map; throws InputError "map has no walls" (+ 'hint') when empty.
-  Map Finish(const std::string& hint = "");
+  // The map; throws InputError "map has no walls" (+ 'hint') when empty,
+  // and "the walls span ... wrong units?" (+ 'units_hint', what the
+  // reader knows of them) beyond kMaxExtentM.
+  Map Finish(const std::string& hint = "", const std::string& units_hint = "");
 
  private:
   std::string file_name_;
