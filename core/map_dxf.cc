@@ -497,6 +497,11 @@ class DxfReader {
   // (vertical) or drawn twice is not a wall of its own, and is dropped
   // without the zero-length and duplicate warnings.
   void Read3dFace(const Entity& e);
+  void ReadSolid(const Entity& e);
+  // The edges corner[k] -> corner[k + 1] (cyclic) not hidden by bit k of
+  // 'hidden', each once, none of zero length, as walls; 'lines' name them.
+  void AddOutline(const Entity& e, const Eigen::Vector2d (&corner)[4],
+                  const int (&lines)[4], int hidden);
   void ReadCircle(const Entity& e);
   void ReadArc(const Entity& e);
   void ReadEllipse(const Entity& e);
@@ -1252,12 +1257,48 @@ void DxfReader::Read3dFace(const Entity& e) {
                                      {"corner 3 x", "corner 3 y"},
                                      {"corner 4 x", "corner 4 y"}};
   Eigen::Vector2d corner[4];
+  int lines[4];
   for (int k = 0; k < 4; ++k) {
     const double x = Required(e, 10 + k, kNames[k][0]);
     const double y = Required(e, 20 + k, kNames[k][1]);
-    corner[k] = Point(e, LineOf(e, 10 + k), {x, y});
+    lines[k] = LineOf(e, 10 + k);
+    corner[k] = Point(e, lines[k], {x, y});
   }
-  const int hidden = Flags(e, 70);
+  AddOutline(e, corner, lines, Flags(e, 70));
+}
+
+// A SOLID or TRACE: a filled triangle or quadrilateral in its object
+// coordinate system's plane, its corners listed 1, 2, 3, 4 but drawn
+// 1, 2, 4, 3 (DXF's order); the fourth may be left out (a triangle). Its
+// outline is the walls (a thick wall drawn filled).
+void DxfReader::ReadSolid(const Entity& e) {
+  static const char* kNames[4][2] = {{"corner 1 x", "corner 1 y"},
+                                     {"corner 2 x", "corner 2 y"},
+                                     {"corner 3 x", "corner 3 y"},
+                                     {"corner 4 x", "corner 4 y"}};
+  const double sign = OcsSign(e);
+  Eigen::Vector2d listed[4];
+  int listed_lines[4];
+  for (int k = 0; k < 4; ++k) {
+    if (k == 3 && Find(e, 13) == nullptr && Find(e, 23) == nullptr) {
+      listed[3] = listed[2];
+      listed_lines[3] = listed_lines[2];
+      continue;
+    }
+    const double x = Required(e, 10 + k, kNames[k][0]);
+    const double y = Required(e, 20 + k, kNames[k][1]);
+    listed_lines[k] = LineOf(e, 10 + k);
+    listed[k] = Point(e, listed_lines[k], {sign * x, y});
+  }
+  const Eigen::Vector2d corner[4] = {listed[0], listed[1], listed[3],
+                                     listed[2]};
+  const int lines[4] = {listed_lines[0], listed_lines[1], listed_lines[3],
+                        listed_lines[2]};
+  AddOutline(e, corner, lines, 0);
+}
+
+void DxfReader::AddOutline(const Entity& e, const Eigen::Vector2d (&corner)[4],
+                           const int (&lines)[4], int hidden) {
   // Equal up to rounding (the corners' coordinates as written).
   auto same = [](const Eigen::Vector2d& p, const Eigen::Vector2d& q) {
     return (p - q).norm() <= 1e-9 * std::max(1.0, p.norm());
@@ -1273,7 +1314,7 @@ void DxfReader::Read3dFace(const Entity& e) {
     });
     if (again) continue;
     drawn.push_back({a, b});
-    AddWall(e, LineOf(e, 10 + k), a, b);
+    AddWall(e, lines[k], a, b);
   }
 }
 
@@ -1596,7 +1637,7 @@ void DxfReader::ReadEntities(const std::vector<Entity>& entities) {
     // A LINE's points are world coordinates whatever its extrusion; these
     // are drawn in their object coordinate system's plane.
     static const std::set<std::string> kInOwnPlane = {
-        "LWPOLYLINE", "ARC", "CIRCLE", "ELLIPSE", "SPLINE"};
+        "LWPOLYLINE", "ARC", "CIRCLE", "ELLIPSE", "SPLINE", "SOLID", "TRACE"};
     if (kInOwnPlane.count(e.type) && Tilted(e)) {
       ++skipped_[kOutOfPlan];
       continue;
@@ -1605,6 +1646,8 @@ void DxfReader::ReadEntities(const std::vector<Entity>& entities) {
       ReadLine(e);
     } else if (e.type == "3DFACE") {
       Read3dFace(e);
+    } else if (e.type == "SOLID" || e.type == "TRACE") {
+      ReadSolid(e);
     } else if (e.type == "LWPOLYLINE") {
       ReadLwPolyline(e);
     } else if (e.type == "ARC") {
@@ -1623,8 +1666,8 @@ void DxfReader::ReadEntities(const std::vector<Entity>& entities) {
       Fail(e, e.line,
            "on layer '" + LayerOf(e) +
                "' cannot be read as walls (LINE, LWPOLYLINE, POLYLINE, ARC, "
-               "CIRCLE, ELLIPSE, SPLINE, HELIX, 3DFACE and INSERT of them "
-               "can): "
+               "CIRCLE, ELLIPSE, SPLINE, HELIX, SOLID, TRACE, 3DFACE and "
+               "INSERT of them can): "
                "explode it into lines in the CAD program, or leave its layer "
                "out of the layers read");
     }

@@ -23,6 +23,7 @@ namespace lrfcal {
 //                             halved until they are within the tolerance;
 //   HELIX                     its spline (the AcDbSpline groups), projected:
 //                             a vertical helix's plan is its circle;
+//   SOLID, TRACE              its outline (corners drawn 1, 2, 4, 3);
 //   INSERT (and MINSERT)      its block's entities, placed by the insertion
 //                             point, x/y scale (negative: mirrored),
 //                             rotation, rows and columns, less the block's

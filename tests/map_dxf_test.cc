@@ -519,6 +519,36 @@ TEST(ParseDxfMap, ThreeDFaceIsItsVisibleEdgesInThePlan) {
                 Parse(Dxf(flat)), 1e-12));
 }
 
+// A SOLID or TRACE (a wall drawn filled) is its outline. Its corners are
+// listed 1, 2, 3, 4 but drawn 1, 2, 4, 3: the square below is listed in a
+// "Z", and read in the "Z" order it would be a bow tie. Without a fourth
+// corner it is a triangle; mirrored by its extrusion, x is -x.
+TEST(ParseDxfMap, SolidAndTraceAreTheirOutline) {
+  const Map square = Walls(
+      {{{0, 0}, {2, 0}}, {{2, 0}, {2, 1}}, {{2, 1}, {0, 1}}, {{0, 1}, {0, 0}}});
+  for (const std::string type : {"SOLID", "TRACE"}) {
+    EXPECT_TRUE(SameWalls(
+        square,
+        Parse(Dxf("0\n" + type +
+                  "\n5\nS1\n10\n0\n20\n0\n11\n2\n21\n0\n12\n0\n22\n1\n13\n2\n"
+                  "23\n1\n")),
+        1e-12))
+        << type;
+  }
+  EXPECT_TRUE(SameWalls(
+      Walls({{{0, 0}, {2, 0}}, {{2, 0}, {0, 1}}, {{0, 1}, {0, 0}}}),
+      Parse(Dxf("0\nSOLID\n10\n0\n20\n0\n11\n2\n21\n0\n12\n0\n22\n1\n")),
+      1e-12));
+  EXPECT_TRUE(
+      SameWalls(Walls({{{0, 0}, {-2, 0}}, {{-2, 0}, {0, 1}}, {{0, 1}, {0, 0}}}),
+                Parse(Dxf("0\nSOLID\n10\n0\n20\n0\n11\n2\n21\n0\n12\n0\n22\n1\n"
+                          "210\n0\n220\n0\n230\n-1\n")),
+                1e-12));
+  EXPECT_TRUE(ThrowsInputError(
+      [&] { Parse(Dxf("0\nTRACE\n5\nT9\n10\n0\n20\n0\n11\n2\n")); },
+      {"TRACE T9: missing corner 2 y (group 21)"}));
+}
+
 TEST(ParseDxfMap, ZeroLengthAndDuplicateWallsAreWarnedByEntity) {
   const std::string text = Dxf(Line("1A", 0, 0, 1, 0) + Line("1B", 2, 2, 2, 2) +
                                Line("1C", 1, 0, 0, 0));
