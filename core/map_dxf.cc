@@ -507,6 +507,7 @@ class DxfReader {
   void ReadEllipse(const Entity& e);
   void ReadSpline(const Entity& e);
   void ReadHelix(const Entity& e);
+  void ReadMline(const Entity& e);
   void ReadLwPolyline(const Entity& e);
   // Reads the POLYLINE at entities[i] with its VERTEX entities and SEQEND;
   // returns the index of the SEQEND.
@@ -1267,6 +1268,128 @@ void DxfReader::Read3dFace(const Entity& e) {
   AddOutline(e, corner, lines, Flags(e, 70));
 }
 
+// An MLINE (AutoCAD's multiline, how many plans draw walls: two or more
+// parallel lines) as its elements' lines, with the style's scale and
+// justification already applied in its geometry. Per vertex (11/21): the
+// segment's direction (12/22), the miter's (13/23), and per element of the
+// style (group 73 of them) its parameters: 74 says how many 41 follow, the
+// first the element's offset along the miter, the rest where its dashes
+// start and end along the segment, from the element's start (a cut that
+// MLEDIT made for a door: the wall has a gap there; an odd count leaves
+// the last dash open to the segment's end); 75 and 42 are area fill. The
+// end caps and the miter lines, which the MLINESTYLE object defines, are
+// not read: a wall's ends are its lines' ends.
+void DxfReader::ReadMline(const Entity& e) {
+  // AutoCAD's MLINESTYLE holds at most 16 elements.
+  constexpr int kMaxElements = 16;
+  struct Vertex {
+    Eigen::Vector2d p = Eigen::Vector2d::Zero();
+    Eigen::Vector2d miter = Eigen::Vector2d::Zero();
+    int line = 0;
+    std::vector<std::vector<double>> params;  // per element
+  };
+  const int elements = Flags(e, 73);
+  if (elements < 1 || elements > kMaxElements) {
+    Fail(e, LineOf(e, 73),
+         "element count (group 73) must be 1 to " +
+             std::to_string(kMaxElements));
+  }
+  std::vector<Vertex> vertices;
+  size_t pending = 0;  // 41s still owed to the last 74
+  // With subclass markers, the AcDbMline groups only.
+  const bool marked = std::any_of(e.groups.begin(), e.groups.end(),
+                                  [](const Group& g) { return g.code == 100; });
+  bool in_mline = !marked;
+  for (const Group& g : e.groups) {
+    if (g.code == 100) in_mline = Upper(g.value) == "ACDBMLINE";
+    if (!in_mline) continue;
+    if (g.code == 11) {
+      if (pending > 0) Fail(e, g.line, "vertex before its element parameters");
+      vertices.emplace_back();
+      vertices.back().line = g.line;
+      vertices.back().p.x() = Number(e, g, "vertex x");
+      continue;
+    }
+    const bool per_vertex = g.code == 21 || g.code == 13 || g.code == 23 ||
+                            g.code == 74 || g.code == 41;
+    if (!per_vertex) continue;
+    if (vertices.empty()) {
+      Fail(e, g.line,
+           "group " + std::to_string(g.code) + " before the first vertex");
+    }
+    Vertex& v = vertices.back();
+    if (g.code == 21) v.p.y() = Number(e, g, "vertex y");
+    if (g.code == 13) v.miter.x() = Number(e, g, "miter x");
+    if (g.code == 23) v.miter.y() = Number(e, g, "miter y");
+    if (g.code == 74) {
+      const double n = Number(e, g, "parameter count");
+      if (pending > 0 || n != std::floor(n) || n < 0 || n > 1e4 ||
+          static_cast<int>(v.params.size()) == elements) {
+        Fail(e, g.line,
+             "parameter count (group 74) out of place: each vertex lists " +
+                 std::to_string(elements) +
+                 " elements (group 73), each its count of parameters (41)");
+      }
+      v.params.emplace_back();
+      pending = static_cast<size_t>(n);
+    }
+    if (g.code == 41) {
+      if (pending == 0) {
+        Fail(e, g.line, "element parameter (41) beyond its count (74)");
+      }
+      v.params.back().push_back(Number(e, g, "element parameter"));
+      --pending;
+    }
+  }
+  if (pending > 0) Fail(e, e.line, "element parameters (41) missing");
+  if (Find(e, 72) != nullptr &&
+      Flags(e, 72) != static_cast<int>(vertices.size())) {
+    Fail(e, LineOf(e, 72),
+         "says " + Find(e, 72)->value + " vertices (group 72), has " +
+             std::to_string(vertices.size()));
+  }
+  for (const Vertex& v : vertices) {
+    if (static_cast<int>(v.params.size()) != elements) {
+      Fail(e, v.line,
+           "vertex with " + std::to_string(v.params.size()) +
+               " element parameter lists, not the style's " +
+               std::to_string(elements) + " (group 73)");
+    }
+  }
+  const size_t n = vertices.size();
+  const bool closed = (Flags(e, 71) & 2) != 0;
+  const size_t segments = n < 2 ? 0 : (closed ? n : n - 1);
+  for (size_t i = 0; i < segments; ++i) {
+    const Vertex& from = vertices[i];
+    const Vertex& to = vertices[(i + 1) % n];
+    for (int j = 0; j < elements; ++j) {
+      auto at = [&](const Vertex& v) {
+        const std::vector<double>& p = v.params[j];
+        return Eigen::Vector2d(v.p + v.miter * (p.empty() ? 0.0 : p[0]));
+      };
+      const Eigen::Vector2d a = at(from), b = at(to);
+      const double length = (b - a).norm();
+      if (!(length > 0.0)) continue;
+      const Eigen::Vector2d u = (b - a) / length;
+      // The dashes: [t1, t2], [t3, t4], ..., the last open when odd; one
+      // whole dash without any.
+      std::vector<double> t(
+          from.params[j].begin() + (from.params[j].empty() ? 0 : 1),
+          from.params[j].end());
+      if (t.empty()) t.push_back(0.0);
+      if (t.size() % 2 == 1) t.push_back(length);
+      for (size_t k = 0; k + 1 < t.size(); k += 2) {
+        const double t0 = std::clamp(t[k], 0.0, length);
+        const double t1 = std::clamp(t[k + 1], 0.0, length);
+        if (!(t1 > t0)) continue;
+        AddWall(e, from.line, Point(e, from.line, a + t0 * u),
+                Point(e, from.line, a + t1 * u));
+      }
+    }
+  }
+  if (segments == 0) Fail(e, e.line, "fewer than 2 vertices");
+}
+
 // A SOLID or TRACE: a filled triangle or quadrilateral in its object
 // coordinate system's plane, its corners listed 1, 2, 3, 4 but drawn
 // 1, 2, 4, 3 (DXF's order); the fourth may be left out (a triangle). Its
@@ -1660,14 +1783,16 @@ void DxfReader::ReadEntities(const std::vector<Entity>& entities) {
       ReadSpline(e);
     } else if (e.type == "HELIX") {
       ReadHelix(e);
+    } else if (e.type == "MLINE") {
+      ReadMline(e);
     } else if (kAnnotation.count(e.type)) {
       ++skipped_[e.type];
     } else {
       Fail(e, e.line,
            "on layer '" + LayerOf(e) +
                "' cannot be read as walls (LINE, LWPOLYLINE, POLYLINE, ARC, "
-               "CIRCLE, ELLIPSE, SPLINE, HELIX, SOLID, TRACE, 3DFACE and "
-               "INSERT of them can): "
+               "CIRCLE, ELLIPSE, SPLINE, HELIX, MLINE, SOLID, TRACE, 3DFACE "
+               "and INSERT of them can): "
                "explode it into lines in the CAD program, or leave its layer "
                "out of the layers read");
     }

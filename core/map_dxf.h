@@ -24,6 +24,9 @@ namespace lrfcal {
 //   HELIX                     its spline (the AcDbSpline groups), projected:
 //                             a vertical helix's plan is its circle;
 //   SOLID, TRACE              its outline (corners drawn 1, 2, 4, 3);
+//   MLINE                     each element's line through its vertices'
+//                             miters, drawn in its dashes (MLEDIT's cuts,
+//                             doors, left open); caps (MLINESTYLE) not read;
 //   INSERT (and MINSERT)      its block's entities, placed by the insertion
 //                             point, x/y scale (negative: mirrored),
 //                             rotation, rows and columns, less the block's

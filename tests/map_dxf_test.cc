@@ -519,6 +519,51 @@ TEST(ParseDxfMap, ThreeDFaceIsItsVisibleEdgesInThePlan) {
                 Parse(Dxf(flat)), 1e-12));
 }
 
+// An MLINE is its elements' lines, each offset along its vertices' miters;
+// the dashes its parameters list are drawn, the cuts between them (a door
+// MLEDIT cut into a wall) are not. Here a wall 1 m thick turning a corner,
+// its outer line cut from 4 to 5 m.
+TEST(ParseDxfMap, MlineIsItsElementsLinesWithTheirCuts) {
+  auto vertex = [](const std::string& xy, const std::string& miter,
+                   const std::string& outer, const std::string& inner) {
+    return "11\n" + xy + "\n12\n1\n22\n0\n32\n0\n13\n" + miter + "\n" + outer +
+           "75\n0\n" + inner + "75\n0\n";
+  };
+  // Parameters: "74\nN\n" and N 41s.
+  auto params = [](std::initializer_list<const char*> values) {
+    std::string text = "74\n" + std::to_string(values.size()) + "\n";
+    for (const char* v : values) text += std::string("41\n") + v + "\n";
+    return text;
+  };
+  const std::string mline =
+      "0\nMLINE\n5\nM1\n100\nAcDbEntity\n8\nWALLS\n100\nAcDbMline\n2\nSTANDARD"
+      "\n"
+      "40\n1\n70\n0\n71\n1\n72\n3\n73\n2\n10\n0\n20\n0\n30\n0\n" +
+      vertex("0\n21\n0\n31\n0", "0\n23\n1\n33\n0", params({"0", "0", "4", "5"}),
+             params({"1", "0"})) +
+      vertex("10\n21\n0\n31\n0",
+             "-0.70710678118654752\n23\n0.70710678118654752\n33\n0",
+             params({"0", "0"}), params({"1.4142135623730951", "0"})) +
+      vertex("10\n21\n10\n31\n0", "-1\n23\n0\n33\n0", params({"0", "0"}),
+             params({"1", "0"}));
+  EXPECT_TRUE(SameWalls(Walls({{{0, 0}, {4, 0}},
+                               {{5, 0}, {10, 0}},
+                               {{0, 1}, {9, 1}},
+                               {{10, 0}, {10, 10}},
+                               {{9, 1}, {9, 10}}}),
+                        Parse(Dxf(mline)), 1e-9));
+  // A vertex that lists fewer elements than the style has.
+  const std::string short_vertex =
+      "0\nMLINE\n5\nM2\n100\nAcDbMline\n71\n1\n72\n2\n73\n2\n" +
+      vertex("0\n21\n0\n31\n0", "0\n23\n1\n33\n0", params({"0"}),
+             params({"1"})) +
+      "11\n5\n21\n0\n13\n0\n23\n1\n" + params({"0"}) + "75\n0\n";
+  EXPECT_TRUE(ThrowsInputError(
+      [&] { Parse(Dxf(short_vertex)); },
+      {"MLINE M2: vertex with 1 element parameter lists, not the style's 2 "
+       "(group 73)"}));
+}
+
 // A SOLID or TRACE (a wall drawn filled) is its outline. Its corners are
 // listed 1, 2, 3, 4 but drawn 1, 2, 4, 3: the square below is listed in a
 // "Z", and read in the "Z" order it would be a bow tie. Without a fourth
