@@ -268,6 +268,8 @@ class Dispatcher {
           bnb.window.heading_rad = *guess_.theta_rad;
           bnb.window.heading_window_rad = options_.voting.heading_window_rad;
         }
+        bnb.peaks *= widen_;
+        bnb.max_candidates *= widen_;
         candidates = BranchAndBoundSearch(points_, index_, bnb);
         break;
       }
@@ -284,7 +286,8 @@ class Dispatcher {
   // not already known join result->candidates (Choose picks among them).
   void Refine(const std::vector<Candidate>& candidates) {
     const Clock::time_point start = Clock::now();
-    const int n = std::min<int>(options_.refine_candidates, candidates.size());
+    const int n =
+        std::min<int>(options_.refine_candidates * widen_, candidates.size());
     const double best_proposed = candidates.empty() ? 0.0 : candidates[0].score;
     RefinerOptions refiner = options_.refiner;
     // Averaging K sweeps shrinks each beam's jitter as it does its range
@@ -377,6 +380,9 @@ class Dispatcher {
 
   double map_std_m() const { return map_std_m_; }
 
+  // The global search keeps and refines 'factor' times its candidates.
+  void Widen(int factor) { widen_ *= factor; }
+
   // What a right fit's residuals show (NoiseModel::ExpectedM) for the
   // beams as averaged: their median range std and the map's.
   double ExpectedNoiseM() const {
@@ -455,7 +461,32 @@ class Dispatcher {
   const double median_beam_std_m_;
   const double truncation_m_;
   std::vector<double> explained_radius_m_;  // a beam's 3 expected stds
+  int widen_ = 1;
 };
+
+// How many of 'ranked' (best first) fit as well as the best: within 3 of
+// its score's standard errors (HasRival's test), the best included. They
+// are distinct poses: Refine merges those within the separation.
+int TiesWithBest(const std::vector<RefinedCandidate>& ranked) {
+  if (ranked.empty()) return 0;
+  const RefinedCandidate& best = ranked[0];
+  return static_cast<int>(
+      std::count_if(ranked.begin(), ranked.end(), [&](const auto& c) {
+        return c.score <= best.score + 3.0 * best.score_standard_error;
+      }));
+}
+
+// Whether 'stage' ran (result.timings names it).
+bool HasTimed(const CalibrationResult& result, const std::string& stage) {
+  return std::any_of(result.timings.begin(), result.timings.end(),
+                     [&](const StageTime& t) { return t.stage == stage; });
+}
+
+// How much the global search widens, once, when ties fill its list: from 8
+// candidates to 32, a row of 8 identical rooms seen 4 ways. Each widening
+// costs about a global search more (seconds on a 300 m site), paid only on
+// such maps.
+constexpr int kWiden = 4;
 
 }  // namespace
 
@@ -703,10 +734,13 @@ void Mirror(PreprocessedScan* scan) {
   std::reverse(scan->num_returns.begin(), scan->num_returns.end());
 }
 
+// 'complete_ties': widen the global search when ties fill its list (the
+// mirrored check, which only asks whether the mirror fits better, does not).
 CalibrationResult CalibrateOnce(const MapIndex& index, const Scans& scans,
                                 const SensorModel& model,
                                 const InitialGuess& guess,
-                                const CalibrationOptions& options) {
+                                const CalibrationOptions& options,
+                                bool complete_ties = true) {
   std::string error;
   CHECK(options.IsValid(&error)) << error;
   CHECK(model.IsValid(&error)) << error;
@@ -845,6 +879,27 @@ CalibrationResult CalibrateOnce(const MapIndex& index, const Scans& scans,
     result.notes.push_back(note);
   }
 
+  // A map of many look-alike places (repeated bays, rows of identical
+  // rooms) fills the global search's list with poses that fit as well as
+  // the best: the truth may be one it did not keep, and an ambiguous
+  // verdict would then list look-alikes without it. While the ties fill the
+  // list, the search keeps and refines four times as many.
+  if (complete_ties && chain.back().method == Method::kBnb &&
+      !chain.back().use_guess && HasTimed(result, "bnb_global") &&
+      TiesWithBest(BestFirst(result.candidates)) >=
+          options.bnb.max_candidates) {
+    dispatcher.Widen(kWiden);
+    const std::vector<Candidate> more = dispatcher.Propose(chain.back());
+    if (!more.empty()) dispatcher.Refine(more);
+    const int ties = TiesWithBest(BestFirst(result.candidates));
+    const int kept = options.bnb.max_candidates * kWiden;
+    result.notes.push_back("look-alike places filled the global search's " +
+                           std::to_string(options.bnb.max_candidates) +
+                           " candidates: it kept " + std::to_string(kept) +
+                           ", and " + std::to_string(ties) +
+                           " fit as well as the best" +
+                           (ties >= kept ? " (there may be more)" : ""));
+  }
   result.candidates = WinnerFirst(std::move(result.candidates), &far);
   result.noise.model_m = dispatcher.MedianBeamStdM();
   result.noise.map_m = dispatcher.map_std_m();
@@ -915,7 +970,8 @@ CalibrationResult CalibrateInFrame(const MapIndex& index, const Scans& scans,
   mirrored_options.suggest_mirrored = false;
   mirrored_options.progress = nullptr;
   const CalibrationResult mirrored =
-      CalibrateOnce(index, scans, model, guess, mirrored_options);
+      CalibrateOnce(index, scans, model, guess, mirrored_options,
+                    /*complete_ties=*/false);
   result.timings.push_back({"mirrored_check", mirrored.runtime_s});
   result.runtime_s += mirrored.runtime_s;
   if (!mirrored.IsUsable() || mirrored.candidates.empty()) return result;

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <string>
@@ -120,6 +121,42 @@ TEST(Calibrate, SurveyCoordinatesGiveThePoseOfTheSameMapNearItsOrigin) {
                   Guess(offset.x() + 3000, offset.y(), 0), paper);
       },
       {"x, y = (4.05883e+07, 3.43401e+06)", "(4.05853e+07..4.05853e+07"}));
+}
+
+// A row of 20 identical rooms (repeated bays): scenario D cannot tell them
+// apart, and its list must hold every room's pose, the truth's among them,
+// though the global search keeps 8 candidates at first.
+TEST(Calibrate, EveryOneOfManyIdenticalRoomsIsListed) {
+  constexpr int kRooms = 20;
+  const Map room = test::RoomMap();
+  std::vector<Segment> walls;
+  for (int k = 0; k < kRooms; ++k) {
+    const Map moved = room.Translated(Eigen::Vector2d(20.0 * k, 0.0));
+    walls.insert(walls.end(), moved.segments().begin(), moved.segments().end());
+  }
+  const Map row(walls);
+  const MapIndex index(row, MapIndexOptions());
+  const SensorModel model = SensorModel::Sim180();
+  const Pose2 in_room(3, 2, 0.5);
+  const int truth_room = 13;
+  SimulatorOptions sim;
+  sim.num_scans = 3;
+  const Scans scans = Simulate(
+      row, Pose2(in_room.x() + 20.0 * truth_room, in_room.y(), in_room.theta()),
+      model, sim);
+  CalibrationOptions options;
+  options.num_threads = 2;
+  const CalibrationResult r =
+      Calibrate(index, scans, model, Guess({}, {}, {}), options);
+  EXPECT_EQ(r.status, CalibrationStatus::kAmbiguous) << r.reason;
+  for (int k = 0; k < kRooms; ++k) {
+    const Pose2 there(in_room.x() + 20.0 * k, in_room.y(), in_room.theta());
+    EXPECT_TRUE(std::any_of(r.candidates.begin(), r.candidates.end(),
+                            [&](const RefinedCandidate& c) {
+                              return test::PosesNear(there, c.pose, 0.05, 0.01);
+                            }))
+        << "room " << k;
+  }
 }
 
 TEST(Calibrate, AGuessFarOutsideTheMapIsBadInput) {
