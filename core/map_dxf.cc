@@ -84,6 +84,10 @@ struct NamedUnit {
 };
 constexpr NamedUnit kNamedUnits[] = {
     {"m", 1.0}, {"mm", 1e-3}, {"cm", 1e-2}, {"in", 0.0254}, {"ft", 0.3048}};
+// The entities read as walls, as the messages list them.
+constexpr const char* kWallEntities =
+    "LINE, LWPOLYLINE, POLYLINE, ARC, CIRCLE, ELLIPSE, SPLINE, HELIX, MLINE, "
+    "SOLID, TRACE, 3DFACE and INSERT of them";
 // How every message that doubts the units ends.
 constexpr const char* kSetUnits =
     " Set them with --map_units=m|mm|cm|in|ft (DxfOptions::unit_m)";
@@ -701,8 +705,7 @@ Map DxfReader::Read(std::istream& in) {
           ? std::string(" shown: what it draws is invisible or on frozen or "
                         "off layers (name them in --dxf_layers to read them)")
       : options_.layers.empty()
-          ? std::string(" (no LINE, LWPOLYLINE, POLYLINE, ARC, CIRCLE or "
-                        "INSERT of them in model space)")
+          ? std::string(" (none of ") + kWallEntities + " in model space)"
           : std::string(" on the selected layers"),
       " (" + UnitSource() + ")" + kSetUnits);
   CheckUnits(map);
@@ -1789,10 +1792,9 @@ void DxfReader::ReadEntities(const std::vector<Entity>& entities) {
       ++skipped_[e.type];
     } else {
       Fail(e, e.line,
-           "on layer '" + LayerOf(e) +
-               "' cannot be read as walls (LINE, LWPOLYLINE, POLYLINE, ARC, "
-               "CIRCLE, ELLIPSE, SPLINE, HELIX, MLINE, SOLID, TRACE, 3DFACE "
-               "and INSERT of them can): "
+           "on layer '" + LayerOf(e) + "' cannot be read as walls (" +
+               kWallEntities +
+               " can): "
                "explode it into lines in the CAD program, or leave its layer "
                "out of the layers read");
     }
