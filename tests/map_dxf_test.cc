@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -259,26 +260,39 @@ TEST(ParseDxfMap, EllipseIsChordsOnTheCurve) {
   EXPECT_NEAR(down.bounds().max.y(), 2, 1e-9);
 }
 
-TEST(ParseDxfMap, SplineIsChordsOnTheCurve) {
-  // The rational quadratic with control points (1, 0), (1, 1), (0, 1) and
-  // weights 1, sqrt(2)/2, 1 is exactly the quarter of the unit circle.
-  const std::string quarter =
-      "0\nSPLINE\n5\nS1\n70\n12\n71\n2\n72\n6\n73\n3\n"
-      "40\n0\n40\n0\n40\n0\n40\n1\n40\n1\n40\n1\n"
-      "41\n1\n41\n0.70710678118654752\n41\n1\n"
-      "10\n1\n20\n0\n30\n0\n10\n1\n20\n1\n30\n0\n10\n0\n20\n1\n30\n0\n";
-  DxfOptions options;
-  options.chord_tolerance_m = 0.001;
-  const Map map = Parse(Dxf(quarter), options);
+// The rational quadratic with control points (1, 0), (1, 1), (0, 1) and
+// weights 1, sqrt(2)/2, 1 is exactly the quarter of the unit circle: a
+// SPLINE's groups after its type and handle, the control points at heights
+// 'z'.
+std::string QuarterCircleSplineGroups(const std::array<const char*, 3>& z) {
+  return std::string("70\n12\n71\n2\n72\n6\n73\n3\n") +
+         "40\n0\n40\n0\n40\n0\n40\n1\n40\n1\n40\n1\n" +
+         "41\n1\n41\n0.70710678118654752\n41\n1\n" + "10\n1\n20\n0\n30\n" +
+         z[0] + "\n10\n1\n20\n1\n30\n" + z[1] + "\n10\n0\n20\n1\n30\n" + z[2] +
+         "\n";
+}
+
+// Chords of that quarter within 'tolerance' (DxfOptions::chord_tolerance_m).
+void ExpectQuarterOfUnitCircle(const Map& map, double tolerance) {
   EXPECT_GE(map.segments().size(), 8u);
   for (const Segment& s : map.segments()) {
     EXPECT_NEAR(s.a.norm(), 1.0, 1e-12);
     EXPECT_NEAR(s.b.norm(), 1.0, 1e-12);
-    EXPECT_GE((0.5 * (s.a + s.b)).norm(), 1.0 - 0.001);
+    EXPECT_GE((0.5 * (s.a + s.b)).norm(), 1.0 - tolerance);
   }
-  EXPECT_NEAR(map.TotalLength(), M_PI / 2, 0.001);
+  EXPECT_NEAR(map.TotalLength(), M_PI / 2, tolerance);
   EXPECT_NEAR(map.bounds().min.x(), 0, 1e-12);
   EXPECT_NEAR(map.bounds().max.y(), 1, 1e-12);
+}
+
+TEST(ParseDxfMap, SplineIsChordsOnTheCurve) {
+  DxfOptions options;
+  options.chord_tolerance_m = 0.001;
+  ExpectQuarterOfUnitCircle(
+      Parse(Dxf("0\nSPLINE\n5\nS1\n" +
+                QuarterCircleSplineGroups({"0", "0", "0"})),
+            options),
+      0.001);
 
   // Degree 1: the control polygon itself, in order, end to end.
   const std::string polygon =
@@ -291,28 +305,18 @@ TEST(ParseDxfMap, SplineIsChordsOnTheCurve) {
 }
 
 TEST(ParseDxfMap, HelixIsItsSplineProjectedToThePlan) {
-  // The quarter circle above as a helix's curve, rising (z 0, 0.5, 1), and
-  // the AcDbHelix groups after it (axis base point, start point, axis,
-  // radius, turns, turn height), whose 10, 20, 40 and 41 must not be taken
-  // for control points, knots or weights.
+  // The quarter circle as a helix's curve, rising (z 0, 0.5, 1), and the
+  // AcDbHelix groups after it (axis base point, start point, axis, radius,
+  // turns, turn height), whose 10, 20, 40 and 41 must not be taken for
+  // control points, knots or weights.
   const std::string helix =
-      "0\nHELIX\n5\nH1\n100\nAcDbEntity\n8\n0\n100\nAcDbSpline\n"
-      "70\n12\n71\n2\n72\n6\n73\n3\n"
-      "40\n0\n40\n0\n40\n0\n40\n1\n40\n1\n40\n1\n"
-      "41\n1\n41\n0.70710678118654752\n41\n1\n"
-      "10\n1\n20\n0\n30\n0\n10\n1\n20\n1\n30\n0.5\n10\n0\n20\n1\n30\n1\n"
+      "0\nHELIX\n5\nH1\n100\nAcDbEntity\n8\n0\n100\nAcDbSpline\n" +
+      QuarterCircleSplineGroups({"0", "0.5", "1"}) +
       "100\nAcDbHelix\n90\n31\n91\n105\n10\n5\n20\n5\n30\n0\n11\n6\n21\n5\n"
       "31\n0\n12\n0\n22\n0\n32\n1\n40\n99\n41\n7\n42\n0.5\n290\n1\n280\n1\n";
   DxfOptions options;
   options.chord_tolerance_m = 0.001;
-  const Map map = Parse(Dxf(helix), options);
-  for (const Segment& s : map.segments()) {
-    EXPECT_NEAR(s.a.norm(), 1.0, 1e-12);
-    EXPECT_NEAR(s.b.norm(), 1.0, 1e-12);
-  }
-  EXPECT_NEAR(map.TotalLength(), M_PI / 2, 0.001);
-  EXPECT_NEAR(map.bounds().max.x(), 1, 1e-12);
-  EXPECT_NEAR(map.bounds().max.y(), 1, 1e-12);
+  ExpectQuarterOfUnitCircle(Parse(Dxf(helix), options), 0.001);
 }
 
 TEST(ParseDxfMap, MirroredExtrusionFlipsX) {
