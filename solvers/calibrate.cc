@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <limits>
 
 #include "core/error.h"
 #include "core/internal/statistics.h"
@@ -268,8 +270,8 @@ class Dispatcher {
           bnb.window.heading_rad = *guess_.theta_rad;
           bnb.window.heading_window_rad = options_.voting.heading_window_rad;
         }
-        bnb.peaks *= widen_;
-        bnb.max_candidates *= widen_;
+        bnb.peaks = Widened(bnb.peaks);
+        bnb.max_candidates = Widened(bnb.max_candidates);
         candidates = BranchAndBoundSearch(points_, index_, bnb);
         break;
       }
@@ -287,7 +289,7 @@ class Dispatcher {
   void Refine(const std::vector<Candidate>& candidates) {
     const Clock::time_point start = Clock::now();
     const int n =
-        std::min<int>(options_.refine_candidates * widen_, candidates.size());
+        std::min<int>(Widened(options_.refine_candidates), candidates.size());
     const double best_proposed = candidates.empty() ? 0.0 : candidates[0].score;
     RefinerOptions refiner = options_.refiner;
     // Averaging K sweeps shrinks each beam's jitter as it does its range
@@ -382,6 +384,11 @@ class Dispatcher {
 
   // The global search keeps and refines 'factor' times its candidates.
   void Widen(int factor) { widen_ *= factor; }
+  // 'count' widened, in int whatever the options say.
+  int Widened(int count) const {
+    return static_cast<int>(std::min<int64_t>(int64_t{count} * widen_,
+                                              std::numeric_limits<int>::max()));
+  }
 
   // What a right fit's residuals show (NoiseModel::ExpectedM) for the
   // beams as averaged: their median range std and the map's.
