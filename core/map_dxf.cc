@@ -1253,18 +1253,21 @@ void DxfReader::ReadLine(const Entity& e) {
   AddWall(e, e.line, a, b);
 }
 
+// The corners of a 3DFACE, SOLID or TRACE (groups 10-13 and 20-23), as
+// their errors name them.
+constexpr const char* kCornerNames[4][2] = {{"corner 1 x", "corner 1 y"},
+                                            {"corner 2 x", "corner 2 y"},
+                                            {"corner 3 x", "corner 3 y"},
+                                            {"corner 4 x", "corner 4 y"}};
+
 void DxfReader::Read3dFace(const Entity& e) {
   // World coordinates (a 3DFACE has no object coordinate system); the
   // fourth corner is the third again for a triangle.
-  static const char* kNames[4][2] = {{"corner 1 x", "corner 1 y"},
-                                     {"corner 2 x", "corner 2 y"},
-                                     {"corner 3 x", "corner 3 y"},
-                                     {"corner 4 x", "corner 4 y"}};
   Eigen::Vector2d corner[4];
   int lines[4];
   for (int k = 0; k < 4; ++k) {
-    const double x = Required(e, 10 + k, kNames[k][0]);
-    const double y = Required(e, 20 + k, kNames[k][1]);
+    const double x = Required(e, 10 + k, kCornerNames[k][0]);
+    const double y = Required(e, 20 + k, kCornerNames[k][1]);
     lines[k] = LineOf(e, 10 + k);
     corner[k] = Point(e, lines[k], {x, y});
   }
@@ -1398,10 +1401,6 @@ void DxfReader::ReadMline(const Entity& e) {
 // 1, 2, 4, 3 (DXF's order); the fourth may be left out (a triangle). Its
 // outline is the walls (a thick wall drawn filled).
 void DxfReader::ReadSolid(const Entity& e) {
-  static const char* kNames[4][2] = {{"corner 1 x", "corner 1 y"},
-                                     {"corner 2 x", "corner 2 y"},
-                                     {"corner 3 x", "corner 3 y"},
-                                     {"corner 4 x", "corner 4 y"}};
   const double sign = OcsSign(e);
   Eigen::Vector2d listed[4];
   int listed_lines[4];
@@ -1411,8 +1410,8 @@ void DxfReader::ReadSolid(const Entity& e) {
       listed_lines[3] = listed_lines[2];
       continue;
     }
-    const double x = Required(e, 10 + k, kNames[k][0]);
-    const double y = Required(e, 20 + k, kNames[k][1]);
+    const double x = Required(e, 10 + k, kCornerNames[k][0]);
+    const double y = Required(e, 20 + k, kCornerNames[k][1]);
     listed_lines[k] = LineOf(e, 10 + k);
     listed[k] = Point(e, listed_lines[k], {sign * x, y});
   }

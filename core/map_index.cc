@@ -15,6 +15,7 @@
 #include "core/error.h"
 #include "core/internal/cell_key.h"
 #include "core/internal/limits.h"
+#include "core/internal/statistics.h"
 
 namespace lrfcal {
 
@@ -69,10 +70,8 @@ Eigen::Vector2d LocalOrigin(const Map& map) {
     xs.push_back(0.5 * (s.a.x() + s.b.x()));
     ys.push_back(0.5 * (s.a.y() + s.b.y()));
   }
-  const size_t mid = xs.size() / 2;
-  std::nth_element(xs.begin(), xs.begin() + mid, xs.end());
-  std::nth_element(ys.begin(), ys.begin() + mid, ys.end());
-  const Eigen::Vector2d median(xs[mid], ys[mid]);
+  const Eigen::Vector2d median(internal::UpperMedian(std::move(xs)),
+                               internal::UpperMedian(std::move(ys)));
   if (median.cwiseAbs().maxCoeff() <= MapIndex::kLocalFrameM) {
     return Eigen::Vector2d::Zero();
   }
@@ -141,10 +140,6 @@ MapIndex::MapIndex(const Map& map_given, const MapIndexOptions& options)
 }
 
 MapIndex::~MapIndex() = default;
-
-Pose2 MapIndex::ToLocal(const Pose2& pose) const {
-  return Pose2(pose.translation() - origin_, pose.theta());
-}
 
 Pose2 MapIndex::ToMap(const Pose2& local) const {
   return Pose2(local.translation() + origin_, local.theta());

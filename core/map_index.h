@@ -68,8 +68,7 @@ class MapIndex {
   const Map& map() const { return map_; }
   // Where the index's frame's origin lies in map coordinates.
   const Eigen::Vector2d& origin() const { return origin_; }
-  // A pose between map coordinates and the index's frame.
-  Pose2 ToLocal(const Pose2& pose) const;
+  // A pose in the index's frame, in map coordinates.
   Pose2 ToMap(const Pose2& local) const;
   const SampledMap& sampled() const { return sampled_; }
   double cell_size_m() const { return cell_size_m_; }

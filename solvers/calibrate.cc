@@ -483,12 +483,6 @@ int TiesWithBest(const std::vector<RefinedCandidate>& ranked) {
       }));
 }
 
-// Whether 'stage' ran (result.timings names it).
-bool HasTimed(const CalibrationResult& result, const std::string& stage) {
-  return std::any_of(result.timings.begin(), result.timings.end(),
-                     [&](const StageTime& t) { return t.stage == stage; });
-}
-
 // How much the global search widens, once, when ties fill its list: from 8
 // candidates to 32, a row of 8 identical rooms seen 4 ways. Each widening
 // costs about a global search more (seconds on a 300 m site), paid only on
@@ -828,6 +822,7 @@ CalibrationResult CalibrateOnce(const MapIndex& index, const Scans& scans,
                         result.preprocessed.range_std_m, &result);
 
   std::string far;
+  bool chain_ended = false;  // its last step (D's: the global search) ran
   for (size_t i = 0; i < chain.size(); ++i) {
     std::vector<Candidate> proposed;
     try {
@@ -844,7 +839,10 @@ CalibrationResult CalibrateOnce(const MapIndex& index, const Scans& scans,
       break;
     }
     if (!proposed.empty()) dispatcher.Refine(proposed);
-    if (i + 1 == chain.size()) break;
+    if (i + 1 == chain.size()) {
+      chain_ended = true;
+      break;
+    }
     const std::vector<RefinedCandidate> ranked =
         WinnerFirst(result.candidates, &far);
     const bool have_best = !ranked.empty();
@@ -891,15 +889,15 @@ CalibrationResult CalibrateOnce(const MapIndex& index, const Scans& scans,
   // the best: the truth may be one it did not keep, and an ambiguous
   // verdict would then list look-alikes without it. While the ties fill the
   // list, the search keeps and refines four times as many.
-  if (complete_ties && chain.back().method == Method::kBnb &&
-      !chain.back().use_guess && HasTimed(result, "bnb_global") &&
+  if (complete_ties && chain_ended && chain.back().method == Method::kBnb &&
+      !chain.back().use_guess &&
       TiesWithBest(BestFirst(result.candidates)) >=
           options.bnb.max_candidates) {
     dispatcher.Widen(kWiden);
     const std::vector<Candidate> more = dispatcher.Propose(chain.back());
     if (!more.empty()) dispatcher.Refine(more);
     const int ties = TiesWithBest(BestFirst(result.candidates));
-    const int kept = options.bnb.max_candidates * kWiden;
+    const int kept = dispatcher.Widened(options.bnb.max_candidates);
     result.notes.push_back("look-alike places filled the global search's " +
                            std::to_string(options.bnb.max_candidates) +
                            " candidates: it kept " + std::to_string(kept) +
