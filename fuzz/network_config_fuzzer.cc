@@ -24,6 +24,7 @@
 #include "apps/network_report.h"
 #include "apps/network_resume.h"
 #include "core/map.h"
+#include "core/pose2.h"
 #include "core/sensor_model.h"
 #include "fuzz/fuzz_checks.h"
 
@@ -62,10 +63,15 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       fingerprints.push_back(static_cast<int>(i));
       config.sensors[i].model = lrfcal::SensorModel::Sim180();
       const lrfcal::InitialGuess& g = config.sensors[i].guess;
-      LRFCAL_FUZZ_EXPECT((!g.x || std::isfinite(*g.x)) &&
-                             (!g.y || std::isfinite(*g.y)) &&
-                             (!g.theta_rad || std::abs(*g.theta_rad) <= M_PI),
-                         "a guess not finite, or a heading not wrapped");
+      // The reader bounds, not wraps, a heading (as --theta_deg): 540
+      // degrees is kept as 3 pi.
+      LRFCAL_FUZZ_EXPECT(
+          (!g.x || std::abs(*g.x) <= lrfcal::internal::kMaxCoordinateM) &&
+              (!g.y || std::abs(*g.y) <= lrfcal::internal::kMaxCoordinateM) &&
+              (!g.theta_rad || std::abs(lrfcal::RadToDeg(*g.theta_rad)) <=
+                                   lrfcal::kMaxHeadingDeg),
+          "a guess not finite or beyond the maps' coordinates, or a heading "
+          "beyond kMaxHeadingDeg");
     }
     std::istringstream report(report_text.value_or(""));
     std::istringstream progress(progress_text.value_or(""));
