@@ -44,6 +44,33 @@ Map::Map(std::vector<Segment> segments) : segments_(std::move(segments)) {
   }
 }
 
+Map::Map(std::vector<Segment> segments, std::vector<CurveTangents> tangents)
+    : Map(std::move(segments)) {
+  CHECK(tangents.empty() || tangents.size() == segments_.size())
+      << tangents.size() << " tangents for " << segments_.size() << " walls";
+  for (const CurveTangents& t : tangents) {
+    CHECK(t.at_a.allFinite() && t.at_b.allFinite() &&
+          std::abs(t.at_a.norm() - 1.0) < 1e-9 &&
+          std::abs(t.at_b.norm() - 1.0) < 1e-9)
+        << "curve tangents not unit";
+  }
+  tangents_ = std::move(tangents);
+}
+
+Eigen::Vector2d Map::NormalAt(int i, double t) const {
+  CHECK(i >= 0 && static_cast<size_t>(i) < segments_.size()) << i;
+  Eigen::Vector2d along = segments_[i].b - segments_[i].a;
+  if (!tangents_.empty()) {
+    const CurveTangents& c = tangents_[i];
+    // Tangents within a half turn of each other (a chord spans less than
+    // one): their blend never vanishes.
+    const Eigen::Vector2d blend = (1.0 - t) * c.at_a + t * c.at_b;
+    if (blend.squaredNorm() > 1e-12) along = blend;
+  }
+  along.normalize();
+  return Eigen::Vector2d(-along.y(), along.x());
+}
+
 double RayRangeToSegment(const Segment& segment, const Eigen::Vector2d& origin,
                          const Eigen::Vector2d& direction) {
   const Eigen::Vector2d e = segment.b - segment.a;
@@ -68,7 +95,7 @@ Map Map::Translated(const Eigen::Vector2d& offset) const {
     s.a += offset;
     s.b += offset;
   }
-  Map map(std::move(moved));
+  Map map(std::move(moved), tangents_);
   map.std_m_ = std_m_;
   return map;
 }

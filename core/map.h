@@ -56,12 +56,27 @@ struct SampledMap {
   std::vector<int> segment;  // the wall each point lies on
 };
 
+// The unit tangents, at its two ends, of the curve a wall's segment is a
+// chord of (a DXF arc, circle, ellipse or bulge, ARCHITECTURE.md "Curved
+// walls"). A chord's own normal is off the drawn wall's by up to half the
+// angle the chord spans; the information a pose gets from the wall is the
+// drawn wall's (inside a round room the heading is unobservable, though
+// the chords' corners would seem to fix it).
+struct CurveTangents {
+  Eigen::Vector2d at_a;
+  Eigen::Vector2d at_b;
+};
+
 // The walls of an environment, as line segments in metres.
 class Map {
  public:
   Map() = default;
   // CHECKs that every segment has finite end points and positive length.
   explicit Map(std::vector<Segment> segments);
+  // Walls some of which are chords of curves: 'tangents' holds one per
+  // segment (a straight wall's are its own direction at both ends), or
+  // none. CHECKs unit, finite tangents.
+  Map(std::vector<Segment> segments, std::vector<CurveTangents> tangents);
 
   const std::vector<Segment>& segments() const { return segments_; }
   bool empty() const { return segments_.empty(); }
@@ -73,6 +88,12 @@ class Map {
   // drawing), and the calibration's MapStd option decides.
   double std_m() const { return std_m_; }
   void set_std_m(double std_m);
+  // The unit normal of the drawn wall at 't' in [0, 1] along segment 'i':
+  // the segment's own, or for a chord of a curve the normal interpolated
+  // between the curve's at the chord's ends (normalised linear: for a
+  // circle's chord, exactly the radial direction through the point).
+  Eigen::Vector2d NormalAt(int i, double t) const;
+  bool has_curves() const { return !tangents_.empty(); }
   // The same walls moved by 'offset' (and the same std_m).
   Map Translated(const Eigen::Vector2d& offset) const;
 
@@ -86,6 +107,7 @@ class Map {
 
  private:
   std::vector<Segment> segments_;
+  std::vector<CurveTangents> tangents_;  // empty, or one per segment
   Bounds bounds_;
   double std_m_ = 0.0;
 };

@@ -486,6 +486,13 @@ class DxfReader {
                const Eigen::Vector2d& q, double bulge);
   void AddWall(const Entity& e, int line, const Eigen::Vector2d& a,
                const Eigen::Vector2d& b);
+  // The wall a-b (map metres), a chord of a curve whose tangents at a and
+  // b are 'ta' and 'tb' in drawing units (WallBuilder::AddChord). A chord
+  // turning a quarter turn or more (a tiny circle's) is a plain wall: the
+  // blend of its tangents says little of the curve.
+  void AddChord(const Entity& e, int line, const Eigen::Vector2d& a,
+                const Eigen::Vector2d& b, const Eigen::Vector2d& ta,
+                const Eigen::Vector2d& tb);
 
   struct Vertex {
     Eigen::Vector2d point;
@@ -1167,6 +1174,19 @@ void DxfReader::AddWall(const Entity& e, int line, const Eigen::Vector2d& a,
   walls_.Add(a, b, Where(line) + ": " + e.Name());
 }
 
+void DxfReader::AddChord(const Entity& e, int line, const Eigen::Vector2d& a,
+                         const Eigen::Vector2d& b, const Eigen::Vector2d& ta,
+                         const Eigen::Vector2d& tb) {
+  const Eigen::Vector2d ta_m = place_.linear * ta;
+  const Eigen::Vector2d tb_m = place_.linear * tb;
+  if (!(ta_m.norm() > 0.0 && tb_m.norm() > 0.0) || !(ta_m.dot(tb_m) > 0.0)) {
+    AddWall(e, line, a, b);
+    return;
+  }
+  walls_.AddChord(a, b, {ta_m.normalized(), tb_m.normalized()},
+                  Where(line) + ": " + e.Name());
+}
+
 void DxfReader::AddArc(const Entity& e, int line, const Eigen::Vector2d& center,
                        const Eigen::Matrix2d& axes, double start_rad,
                        double sweep_rad) {
@@ -1177,14 +1197,17 @@ void DxfReader::AddArc(const Entity& e, int line, const Eigen::Vector2d& center,
           .singularValues()(0);
   const int n = std::max(std::abs(sweep_rad) >= 2.0 * M_PI ? 3 : 1,
                          Chords(e, line, radius_m, sweep_rad));
-  Eigen::Vector2d previous;
+  Eigen::Vector2d previous, previous_tangent;
   for (int k = 0; k <= n; ++k) {
     const double a = start_rad + sweep_rad * k / n;
     // Checked like a drawn point: a huge radius must not slip through.
     const Eigen::Vector2d p = Point(
         e, line, center + axes * Eigen::Vector2d(std::cos(a), std::sin(a)));
-    if (k > 0) AddWall(e, line, previous, p);
+    const Eigen::Vector2d tangent =
+        axes * Eigen::Vector2d(-std::sin(a), std::cos(a));
+    if (k > 0) AddChord(e, line, previous, p, previous_tangent, tangent);
     previous = p;
+    previous_tangent = tangent;
   }
 }
 
@@ -1212,6 +1235,9 @@ void DxfReader::AddEdge(const Entity& e, int line, const Eigen::Vector2d& p,
          "bulge " + std::to_string(bulge) + " makes an arc beyond 1e6 m");
   }
   const int n = Chords(e, line, radius * place_.stretch, sweep);
+  const auto tangent_at = [](double a) {
+    return Eigen::Vector2d(-std::sin(a), std::cos(a));
+  };
   Eigen::Vector2d previous = p_m;
   for (int k = 1; k <= n; ++k) {
     const double a = start + sweep * k / n;
@@ -1221,7 +1247,8 @@ void DxfReader::AddEdge(const Entity& e, int line, const Eigen::Vector2d& p,
                : Point(e, line,
                        center +
                            radius * Eigen::Vector2d(std::cos(a), std::sin(a)));
-    AddWall(e, line, previous, point);
+    AddChord(e, line, previous, point, tangent_at(start + sweep * (k - 1) / n),
+             tangent_at(a));
     previous = point;
   }
 }

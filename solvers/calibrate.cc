@@ -705,7 +705,8 @@ void Assess(const std::string& refiner_reason, const std::string& bad_fit,
     }
     result->status = CalibrationStatus::kDegenerate;
     result->reason = "degenerate: the beams do not fix " + unknown +
-                     " (all returns on one wall, or on parallel walls only)";
+                     " (all returns on one wall, on parallel walls only, "
+                     "or on arcs of one circle)";
     return;
   }
   if (result->ambiguous) {

@@ -5,9 +5,11 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <sstream>
 #include <string>
 
 #include "core/error.h"
+#include "core/map_dxf.h"
 #include "core/scan.h"
 #include "core/sensor_model.h"
 #include "core/simulator.h"
@@ -157,6 +159,31 @@ TEST(Calibrate, EveryOneOfManyIdenticalRoomsIsListed) {
                             }))
         << "room " << k;
   }
+}
+
+TEST(Calibrate, InARoundRoomTheHeadingIsReportedUnknown) {
+  // A 6 m round room as a CAD program draws it (one CIRCLE): from off its
+  // centre the beams fix the distance to the centre, never the turn about
+  // it. The fit converges on the chords; the verdict must say degenerate.
+  std::istringstream dxf(
+      "0\nSECTION\n2\nENTITIES\n0\nCIRCLE\n10\n0\n20\n0\n40\n6\n"
+      "0\nENDSEC\n0\nEOF\n");
+  const Map round = ParseDxfMap(dxf, "round.dxf", DxfOptions(), nullptr);
+  const SensorModel model = SensorModel::Sim180();
+  const Pose2 truth(2.5, -1.0, DegToRad(35));
+  SimulatorOptions sim;
+  sim.num_scans = 5;
+  const Scans scans = Simulate(round, truth, model, sim);
+  const CalibrationResult r = Calibrate(
+      round, scans, model, Guess(2.45, -1.05, RadToDeg(truth.theta()) + 1.0),
+      CalibrationOptions());
+  EXPECT_EQ(r.status, CalibrationStatus::kDegenerate) << r.reason;
+  EXPECT_NE(r.reason.find("theta_deg"), std::string::npos) << r.reason;
+  EXPECT_FALSE(r.IsUsable());
+  // Wherever on the family it stopped, it is as far from the centre as the
+  // truth (the component the beams do fix), within the range noise.
+  EXPECT_NEAR(r.pose.translation().norm(), truth.translation().norm(),
+              10 * model.std_m);
 }
 
 TEST(Calibrate, AGuessFarOutsideTheMapIsBadInput) {

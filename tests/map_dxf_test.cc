@@ -164,16 +164,52 @@ TEST(ParseDxfMap, PolylineReadsItsVerticesUntilSeqend) {
   EXPECT_TRUE(SameWalls(Walls({{{0, 0}, {1, 0}}}), fitted, 0));
 }
 
-// Every vertex of 'map' lies on the circle about 'center' of 'radius', and
-// every chord strays at most 'tolerance' from it.
+// Every vertex of 'map' lies on the circle about 'center' of 'radius',
+// every chord strays at most 'tolerance' from it, and the wall's normal
+// along each chord is the circle's, radial (Map::NormalAt), not the chord's.
 void ExpectChordsOfCircle(const Map& map, const Eigen::Vector2d& center,
                           double radius, double tolerance) {
-  for (const Segment& s : map.segments()) {
+  ASSERT_TRUE(map.has_curves());
+  for (size_t i = 0; i < map.segments().size(); ++i) {
+    const Segment& s = map.segments()[i];
     EXPECT_NEAR((s.a - center).norm(), radius, 1e-9);
     EXPECT_NEAR((s.b - center).norm(), radius, 1e-9);
     const double sagitta = radius - (0.5 * (s.a + s.b) - center).norm();
     EXPECT_LE(sagitta, tolerance + 1e-12);
+    for (double t : {0.0, 0.37, 1.0}) {
+      const Eigen::Vector2d radial =
+          (s.a + t * (s.b - s.a) - center).normalized();
+      EXPECT_NEAR(std::abs(map.NormalAt(static_cast<int>(i), t).dot(radial)),
+                  1.0, 1e-9)
+          << "chord " << i << " at " << t;
+    }
   }
+}
+
+TEST(ParseDxfMap, StraightWallsBesideACurveKeepTheirOwnNormal) {
+  // A LINE before and after an ARC: the map has curves, but a line's normal
+  // is its own at any t.
+  const Map map =
+      Parse(Dxf(Line("1", 0, 0, 4, 0) +
+                "0\nARC\n5\n2\n10\n0\n20\n0\n40\n3\n50\n0\n51\n90\n" +
+                Line("3", 0, 0, 0, 4)));
+  ASSERT_TRUE(map.has_curves());
+  const int last = static_cast<int>(map.segments().size()) - 1;
+  for (double t : {0.0, 0.5, 1.0}) {
+    EXPECT_NEAR(std::abs(map.NormalAt(0, t).y()), 1.0, 1e-12);
+    EXPECT_NEAR(std::abs(map.NormalAt(last, t).x()), 1.0, 1e-12);
+  }
+  // A map of lines only carries no tangents.
+  EXPECT_FALSE(Parse(Dxf(Line("1", 0, 0, 4, 0))).has_curves());
+}
+
+TEST(ParseDxfMap, AMirroredInsertsCircleKeepsItsRadialNormals) {
+  // Mirrored in x and stretched 2x uniformly: still a circle, of radius 2
+  // about (10 - 2, 5).
+  const Map map =
+      Parse(DxfWithBlocks(Block("RING", "0\nCIRCLE\n10\n1\n20\n0\n40\n1\n"),
+                          Insert("9", "RING", 10, 5, "41\n-2\n42\n2\n")));
+  ExpectChordsOfCircle(map, {8, 5}, 2, 0.01 + 1e-9);
 }
 
 TEST(ParseDxfMap, ArcBecomesChordsWithinTheTolerance) {

@@ -27,6 +27,59 @@ Map Circle(double radius, int sides) {
   return Map(walls);
 }
 
+// The same chords as Circle, knowing the circle's tangents at their ends
+// (as a DXF CIRCLE reads), when 'curve'.
+Map CircleChords(double radius, int sides, bool curve) {
+  const Map chords = Circle(radius, sides);
+  if (!curve) return chords;
+  std::vector<CurveTangents> tangents;
+  for (int k = 0; k < sides; ++k) {
+    const double a0 = 2 * M_PI * k / sides, a1 = 2 * M_PI * (k + 1) / sides;
+    tangents.push_back(
+        {{-std::sin(a0), std::cos(a0)}, {-std::sin(a1), std::cos(a1)}});
+  }
+  return Map(chords.segments(), tangents);
+}
+
+TEST(ObservabilityAt, OffCentreInARoundRoomTheTurnAboutItsCentreIsUnknown) {
+  // A 5 m round room drawn as a CAD program's circle, 158 chords within
+  // 1 cm of it, seen from 3 m off its centre: a turn about the centre
+  // changes no range of the drawn wall, whatever the chords' corners say.
+  const SensorModel model = SensorModel::Sim180();
+  const Pose2 pose(3.0, 0.0, DegToRad(100));
+  const Observability drawn =
+      ObservabilityAt(CircleChords(5.0, 158, true), pose, model, 10);
+  EXPECT_TRUE(drawn.degenerate);
+  // The turn about the centre (0, 0): d(x, y) = (-y, x) dtheta, in (x, y,
+  // L theta) units.
+  const Eigen::Vector3d turn =
+      Eigen::Vector3d(0.0, 3.0, drawn.length_m).normalized();
+  EXPECT_NEAR(std::abs(drawn.weakest.dot(turn)), 1.0, 1e-6);
+  EXPECT_TRUE(std::isinf(drawn.bound_std.y_m) &&
+              std::isinf(drawn.bound_std.theta_rad));
+  // The chords alone (a map of lines) seem to fix it: their corners.
+  EXPECT_FALSE(ObservabilityAt(CircleChords(5.0, 158, false), pose, model, 10)
+                   .degenerate);
+  // A straight wall in view (a D-shaped room: the half circle x >= 0 and
+  // its diameter) fixes the turn.
+  const Map round = CircleChords(5.0, 158, true);
+  std::vector<Segment> walls;
+  std::vector<CurveTangents> tangents;
+  for (size_t i = 0; i < round.segments().size(); ++i) {
+    const Segment& s = round.segments()[i];
+    if (s.a.x() < 0.0 || s.b.x() < 0.0) continue;
+    walls.push_back(s);
+    const Eigen::Vector2d n0 = round.NormalAt(static_cast<int>(i), 0.0);
+    const Eigen::Vector2d n1 = round.NormalAt(static_cast<int>(i), 1.0);
+    tangents.push_back({{n0.y(), -n0.x()}, {n1.y(), -n1.x()}});
+  }
+  walls.push_back({{0, -5}, {0, 5}});
+  tangents.push_back({{0, 1}, {0, 1}});
+  EXPECT_FALSE(
+      ObservabilityAt(Map(walls, tangents), Pose2(3.0, 0.0, M_PI), model, 10)
+          .degenerate);
+}
+
 TEST(RangeFisherInformation, CentreOfACircularRoomMatchesTheClosedForm) {
   // Every beam meets the wall head on: dr/dt = -u, so the information is
   // sum u u^T / sigma^2 = N / (2 sigma^2) I, and the bound sigma sqrt(2/N)

@@ -27,18 +27,42 @@ void WallBuilder::Warn(const std::string& where, const std::string& text) {
 
 void WallBuilder::Add(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
                       const std::string& where) {
+  if (!Keep(a, b, where)) return;
+  if (!tangents_.empty()) {
+    const Eigen::Vector2d along = (b - a).normalized();
+    tangents_.push_back({along, along});
+  }
+}
+
+void WallBuilder::AddChord(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                           const CurveTangents& tangents,
+                           const std::string& where) {
+  const size_t before = segments_.size();
+  if (!Keep(a, b, where)) return;
+  if (tangents_.empty()) {
+    for (size_t i = 0; i < before; ++i) {
+      const Eigen::Vector2d along =
+          (segments_[i].b - segments_[i].a).normalized();
+      tangents_.push_back({along, along});
+    }
+  }
+  tangents_.push_back(tangents);
+}
+
+bool WallBuilder::Keep(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                       const std::string& where) {
   CHECK(a.allFinite() && b.allFinite()) << where;
   const Segment s{a, b};
   if (!(s.Length() > 0.0)) {
     Warn(where, "zero-length wall skipped");
-    return;
+    return false;
   }
   // The same wall twice (either direction) would count double in e_pp.
   const Key key = {a.x(), a.y(), b.x(), b.y()};
   const Key reversed = {b.x(), b.y(), a.x(), a.y()};
   if (seen_.count(key) || seen_.count(reversed)) {
     Warn(where, "duplicate wall skipped");
-    return;
+    return false;
   }
   if (segments_.size() >= kMaxWalls) {
     throw InputError(where, 0,
@@ -47,6 +71,7 @@ void WallBuilder::Add(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
   }
   seen_.insert(key);
   segments_.push_back(s);
+  return true;
 }
 
 Map WallBuilder::Finish(const std::string& hint,
@@ -58,7 +83,7 @@ Map WallBuilder::Finish(const std::string& hint,
   if (segments_.empty()) {
     throw InputError(file_name_, 0, "map has no walls" + hint);
   }
-  Map map(std::move(segments_));
+  Map map(std::move(segments_), std::move(tangents_));
   const Eigen::Vector2d span = map.bounds().max - map.bounds().min;
   if (span.maxCoeff() > kMaxExtentM) {
     char text[200];

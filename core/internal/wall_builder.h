@@ -39,6 +39,10 @@ class WallBuilder {
   // InputError at 'where' beyond kMaxWalls walls.
   void Add(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
            const std::string& where);
+  // The wall a-b as a chord of a curve with unit 'tangents' at a and b
+  // (Map::NormalAt).
+  void AddChord(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                const CurveTangents& tangents, const std::string& where);
   // Adds "'where': 'text'" to the warnings; after kMaxWarnings, only
   // counts them, and Finish adds one warning with the count.
   void Warn(const std::string& where, const std::string& text);
@@ -53,11 +57,19 @@ class WallBuilder {
   Map Finish(const std::string& hint = "", const std::string& units_hint = "");
 
  private:
+  // Whether a-b is a new wall (not zero-length, not a duplicate: each
+  // warned), added to segments_; throws beyond kMaxWalls.
+  bool Keep(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+            const std::string& where);
+
   std::string file_name_;
   std::vector<std::string>* warnings_;
   size_t warned_ = 0;
   size_t suppressed_ = 0;
   std::vector<Segment> segments_;
+  // One a wall once a chord of a curve was added (straight walls' their
+  // direction), else none: Map(segments, tangents).
+  std::vector<CurveTangents> tangents_;
   // The walls' end points (x1, y1, x2, y2), hashed: a 10 MB drawing's
   // 120,000 walls took 8% of its reading in a tree's lookups.
   using Key = std::array<double, 4>;
