@@ -150,10 +150,16 @@ std::string SummaryLine(const CalibrationResult& result) {
                 result.runtime_s * 1e3);
   std::string text = line;
   if (result.covariance_valid) {
-    std::snprintf(line, sizeof(line), "; std %.1f mm, %.1f mm, %.3f deg",
-                  result.std.x_m * 1e3, result.std.y_m * 1e3,
-                  RadToDeg(result.std.theta_rad));
-    text += line;
+    // "unknown" where the beams do not fix a component (an infinite std).
+    const auto shown = [](double value, double scale, const char* format) {
+      if (!std::isfinite(value)) return std::string("unknown");
+      char number[32];
+      std::snprintf(number, sizeof(number), format, value * scale);
+      return std::string(number);
+    };
+    text += "; std " + shown(result.std.x_m, 1e3, "%.1f mm") + ", " +
+            shown(result.std.y_m, 1e3, "%.1f mm") + ", " +
+            shown(result.std.theta_rad, 180.0 / M_PI, "%.3f deg");
   }
   if (result.degenerate) {
     const Eigen::Vector3d& w = result.observability.weakest;

@@ -950,6 +950,15 @@ CalibrationResult CalibrateOnce(const MapIndex& index, const Scans& scans,
                                               result.preprocessed.angles_rad,
                                               result.preprocessed.num_returns);
   result.degenerate = result.observability.degenerate;
+  if (result.degenerate && result.covariance_valid) {
+    // A component the drawn walls do not fix has no std, whatever the fit's
+    // curvature says (a round room's chords' corners, ARCHITECTURE.md
+    // "Curved walls"): infinite, as the bound's.
+    const PoseStd& bound = result.observability.bound_std;
+    if (!std::isfinite(bound.x_m)) result.std.x_m = bound.x_m;
+    if (!std::isfinite(bound.y_m)) result.std.y_m = bound.y_m;
+    if (!std::isfinite(bound.theta_rad)) result.std.theta_rad = bound.theta_rad;
+  }
   Assess(refined.reason, bad_fit, far, &result);
   result.runtime_s = SecondsSince(start);
   return result;

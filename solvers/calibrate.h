@@ -236,6 +236,9 @@ struct CalibrationResult {
   // excess of 'noise.estimated_m'.
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
   bool covariance_valid = false;
+  // The covariance's stds, but infinite in a component a 'degenerate' pose
+  // leaves unknown (the bound's infinite components): a fit on a round
+  // room's chords is sure of a heading no range of the drawn wall fixes.
   PoseStd std;
   // How sure anyone could be from these sweeps: the Cramer-Rao bound at
   // 'pose' for the sensor model and the number of sweeps averaged, and the

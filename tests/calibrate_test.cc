@@ -180,6 +180,8 @@ TEST(Calibrate, InARoundRoomTheHeadingIsReportedUnknown) {
   EXPECT_EQ(r.status, CalibrationStatus::kDegenerate) << r.reason;
   EXPECT_NE(r.reason.find("theta_deg"), std::string::npos) << r.reason;
   EXPECT_FALSE(r.IsUsable());
+  // Nor does its std claim the heading the chords' corners seem to fix.
+  EXPECT_TRUE(std::isinf(r.std.theta_rad)) << RadToDeg(r.std.theta_rad);
   // Wherever on the family it stopped, it is as far from the centre as the
   // truth (the component the beams do fix), within the range noise.
   EXPECT_NEAR(r.pose.translation().norm(), truth.translation().norm(),

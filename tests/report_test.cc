@@ -6,9 +6,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <sstream>
 #include <string>
 
 #include "apps/network_report.h"
+#include "core/map_dxf.h"
 #include "core/map_index.h"
 #include "core/simulator.h"
 #include "solvers/calibrate.h"
@@ -220,6 +222,29 @@ TEST_F(NumericalGuardTest, AllBeamsOnOneWallSaysWhatIsUnknown) {
                                                 "not fix x"),
             std::string::npos)
       << j["reason"];
+  ExpectNoNaN(j, r);
+}
+
+TEST_F(NumericalGuardTest, ARoundRoomsStdNamesNoHeading) {
+  // A 6 m round room (one DXF CIRCLE) seen off its centre: the fit on the
+  // chords has a covariance, but neither the report nor the line may give a
+  // heading std the drawn wall cannot support.
+  std::istringstream dxf(
+      "0\nSECTION\n2\nENTITIES\n0\nCIRCLE\n10\n0\n20\n0\n40\n6\n"
+      "0\nENDSEC\n0\nEOF\n");
+  const Map round = ParseDxfMap(dxf, "round.dxf", DxfOptions(), nullptr);
+  SimulatorOptions sim;
+  sim.num_scans = 5;
+  const Scans scans = Simulate(round, Pose2(2.5, -1.0, 0.6), model_, sim);
+  CalibrationResult r;
+  const nlohmann::json j =
+      Report(round, scans, Guess(2.45, -1.05, 0.62), CalibrationOptions(), &r);
+  ASSERT_TRUE(j["degenerate"].get<bool>()) << j["reason"];
+  ASSERT_TRUE(r.covariance_valid);
+  EXPECT_TRUE(j["std"]["theta_deg"].is_null()) << j["std"];
+  EXPECT_TRUE(j["crlb"]["theta_deg"].is_null()) << j["crlb"];
+  const std::string line = SummaryLine(r);
+  EXPECT_NE(line.find(", unknown; DEGENERATE"), std::string::npos) << line;
   ExpectNoNaN(j, r);
 }
 
