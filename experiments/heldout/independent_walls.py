@@ -8,7 +8,7 @@ nested up to 64 deep; MLINE through its virtual_entities(). The entities read
 as walls are the plan's curves: LINE, LWPOLYLINE, 2D and 3D POLYLINE (not
 polyface or polygon meshes), ARC, CIRCLE, ELLIPSE and SPLINE, each turned
 into a path by ezdxf.path.make_path (which applies the entity's OCS /
-extrusion) and flattened by ezdxf's Path.flattening to chords that stray at
+extrusion; arcs as at least BEZIER_PER_TURN cubic Beziers a turn) and flattened by ezdxf's Path.flattening to chords that stray at
 most FLATTEN_TOL_M = 0.01 m from the curve, then projected onto the plan
 (z dropped). Entities that are invisible (group 60 = 1), or on a layer that
 is off or frozen, are not drawn by a CAD program and are not walls here.
@@ -35,6 +35,8 @@ import zlib
 import numpy as np
 
 FLATTEN_TOL_M = 0.01
+# 64 Beziers a turn: 2.7e-4 R / 16^6, 1.6e-11 R (a micrometre at R = 50 km).
+BEZIER_PER_TURN = 64
 MAX_INSERT_DEPTH = 64
 
 # $INSUNITS code -> metres per drawing unit (DXF reference, HEADER section).
@@ -162,7 +164,12 @@ def read_dxf(path):
                     r.skipped.get("hidden (invisible flag, layer off/frozen)", 0) + 1
                 continue
             try:
-                p = ezdxf.path.make_path(e)
+                # At least BEZIER_PER_TURN cubic Beziers a full turn of an
+                # arc, circle or ellipse: make_path's default, one a quarter
+                # turn, strays up to 2.7e-4 R from the circle (13.6 mm at
+                # R = 50 m, over FLATTEN_TOL_M), and that stray shrinks as
+                # the sixth power of the angle each spans.
+                p = ezdxf.path.make_path(e, segments=BEZIER_PER_TURN)
             except Exception as ex:
                 key = "%s: no path (%s)" % (et, ex)
                 r.skipped[key] = r.skipped.get(key, 0) + 1

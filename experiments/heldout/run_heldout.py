@@ -421,7 +421,7 @@ def write_results(file_rows, run_rows, lrfcal):
     md.append("```\nexperiments/heldout/run_heldout.sh %s\n```\n" % lrfcal)
     md.append("Independent reading: ezdxf %s (model space, INSERT/MINSERT exploded by "
               "ezdxf's virtual_entities, curves flattened by ezdxf.path to chords within "
-              "%g m, invisible entities and entities on off or frozen layers left out; "
+              "%g m, arcs as at least %d cubic Beziers a turn, invisible entities and entities on off or frozen layers left out; "
               "`independent_walls.py`). Simulation in Python, not `lrfcal simulate`: %d beams "
               "over %g deg, max range %g m, range noise %g mm, %d sweeps a pose, K = %d poses "
               "a file from numpy.random.default_rng(%d) uniformly in the walls' extent, kept "
@@ -429,7 +429,7 @@ def write_results(file_rows, run_rows, lrfcal):
               "%d draws). lrfcal: `calibrate --map=FILE --scans=SIM.csv "
               "--sensor=heldout_sim361.yaml --threads=1 --out=R.json`, no guess (scenario D). "
               "Right: within %d cm and %g deg.\n" % (
-                  _ezdxf_version(), iw.FLATTEN_TOL_M, N_BEAMS, FOV_DEG, MAX_RANGE,
+                  _ezdxf_version(), iw.FLATTEN_TOL_M, iw.BEZIER_PER_TURN, N_BEAMS, FOV_DEG, MAX_RANGE,
                   SIGMA * 1000, SWEEPS, K, SEED, CLEARANCE, MAX_DRAWS, TOL_POS * 100, TOL_DEG))
     md.append("## Files: what each reader reads\n")
     md.append("| file | writer | $ACADVER | $INSUNITS | model space entities | ezdxf walls (segments, m) | "
