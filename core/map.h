@@ -57,7 +57,8 @@ struct SampledMap {
 };
 
 // The unit tangents, at its two ends, of the curve a wall's segment is a
-// chord of (a DXF arc, circle, ellipse or bulge, ARCHITECTURE.md "Curved
+// chord of (a DXF arc, circle, ellipse, bulge, spline or helix,
+// ARCHITECTURE.md "Curved
 // walls"). A chord's own normal is off the drawn wall's by up to half the
 // angle the chord spans; the information a pose gets from the wall is the
 // drawn wall's (inside a round room the heading is unobservable, though

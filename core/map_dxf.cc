@@ -1686,6 +1686,15 @@ void DxfReader::ReadSpline(const Entity& e) {
     auto at = [&](double t) {
       return Point(e, e.line, SplinePoint(knots, cw, degree, span, t));
     };
+    // The curve's direction at t, drawing units (AddChord): a difference
+    // over a millionth of the span, one-sided at its ends, where a knot of
+    // full multiplicity may turn a corner.
+    auto direction = [&](double t) {
+      const double h = 1e-6 * (b - a);
+      return Eigen::Vector2d(
+          SplinePoint(knots, cw, degree, span, std::min(b, t + h)) -
+          SplinePoint(knots, cw, degree, span, std::max(a, t - h)));
+    };
     for (int q = 3; q >= 0; --q) {
       const double t0 = a + (b - a) * q / 4.0;
       const double t1 = q == 3 ? b : a + (b - a) * (q + 1) / 4.0;
@@ -1715,7 +1724,8 @@ void DxfReader::ReadSpline(const Entity& e) {
       }
       if (first) previous = piece.p0;
       first = false;
-      AddWall(e, e.line, previous, piece.p1);
+      AddChord(e, e.line, previous, piece.p1, direction(piece.t0),
+               direction(piece.t1));
       previous = piece.p1;
     }
   }

@@ -314,8 +314,9 @@ void ExpectQuarterOfUnitCircle(const Map& map, double tolerance) {
   for (const Segment& s : map.segments()) {
     EXPECT_NEAR(s.a.norm(), 1.0, 1e-12);
     EXPECT_NEAR(s.b.norm(), 1.0, 1e-12);
-    EXPECT_GE((0.5 * (s.a + s.b)).norm(), 1.0 - tolerance);
   }
+  // On the circle, within the tolerance, and normal to it (radial).
+  ExpectChordsOfCircle(map, {0, 0}, 1.0, tolerance);
   EXPECT_NEAR(map.TotalLength(), M_PI / 2, tolerance);
   EXPECT_NEAR(map.bounds().min.x(), 0, 1e-12);
   EXPECT_NEAR(map.bounds().max.y(), 1, 1e-12);
