@@ -58,11 +58,10 @@ struct SampledMap {
 
 // The unit tangents, at its two ends, of the curve a wall's segment is a
 // chord of (a DXF arc, circle, ellipse, bulge, spline or helix,
-// ARCHITECTURE.md "Curved
-// walls"). A chord's own normal is off the drawn wall's by up to half the
-// angle the chord spans; the information a pose gets from the wall is the
-// drawn wall's (inside a round room the heading is unobservable, though
-// the chords' corners would seem to fix it).
+// ARCHITECTURE.md "Curved walls"). A chord's own normal is off the drawn wall's
+// by up to half the angle the chord spans; the information a pose gets from the
+// wall is the drawn wall's (inside a round room the heading is unobservable,
+// though the chords' corners would seem to fix it).
 struct CurveTangents {
   Eigen::Vector2d at_a;
   Eigen::Vector2d at_b;

@@ -32,12 +32,9 @@ bool BeamInformation(const Map& map, const Pose2& T_map_sensor,
   }
   // The drawn wall's normal where the beam ends (a curve's, not its
   // chord's: Map::NormalAt), at the hit's parameter along the segment.
-  const Segment& wall = map.segments()[hit.segment];
-  const Eigen::Vector2d d = wall.b - wall.a;
   const Eigen::Vector2d end = T_map_sensor.translation() + hit.range_m * u;
-  const double t =
-      std::clamp((end - wall.a).dot(d) / d.squaredNorm(), 0.0, 1.0);
-  const Eigen::Vector2d n = map.NormalAt(hit.segment, t);
+  const Eigen::Vector2d n = map.NormalAt(
+      hit.segment, ClosestPointOnSegment(map.segments()[hit.segment], end).t);
   const double nu = n.dot(u);
   if (std::abs(nu) < 1e-9) return false;  // grazing: no range to speak of
   if (wall_reflectivity > 0.0 &&

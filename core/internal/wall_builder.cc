@@ -25,13 +25,20 @@ void WallBuilder::Warn(const std::string& where, const std::string& text) {
   warnings_->push_back(where + ": " + text);
 }
 
+namespace {
+
+// A straight wall's tangents: its own direction at both ends.
+CurveTangents Straight(const Segment& s) {
+  const Eigen::Vector2d along = (s.b - s.a).normalized();
+  return {along, along};
+}
+
+}  // namespace
+
 void WallBuilder::Add(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
                       const std::string& where) {
   if (!Keep(a, b, where)) return;
-  if (!tangents_.empty()) {
-    const Eigen::Vector2d along = (b - a).normalized();
-    tangents_.push_back({along, along});
-  }
+  if (!tangents_.empty()) tangents_.push_back(Straight(segments_.back()));
 }
 
 void WallBuilder::AddChord(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
@@ -41,9 +48,7 @@ void WallBuilder::AddChord(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
   if (!Keep(a, b, where)) return;
   if (tangents_.empty()) {
     for (size_t i = 0; i < before; ++i) {
-      const Eigen::Vector2d along =
-          (segments_[i].b - segments_[i].a).normalized();
-      tangents_.push_back({along, along});
+      tangents_.push_back(Straight(segments_[i]));
     }
   }
   tangents_.push_back(tangents);
