@@ -87,7 +87,7 @@ nlohmann::json CalibrationReport(const CalibrationResult& result,
   report["runtime_s"] = result.runtime_s;
   report["iterations"] = {{"icp", result.icp_iterations},
                           {"refiner_rounds", result.refiner_rounds},
-                          {"ceres", result.solver_iterations}};
+                          {"solver", result.solver_iterations}};
   report["beams"] = {{"total", pre.beams_total},
                      {"used", result.beams_used},
                      {"inliers", result.inliers},

@@ -7,8 +7,9 @@ add_library(lrfcal_solvers
   icp.cc
   network.cc
   parallel.cc
+  pose_fit.cc
   refiner.cc
   vertex_matching.cc
   voting.cc
 )
-target_link_libraries(lrfcal_solvers PUBLIC lrfcal_core lrfcal_features Ceres::ceres Threads::Threads)
+target_link_libraries(lrfcal_solvers PUBLIC lrfcal_core lrfcal_features Threads::Threads)

@@ -1,79 +1,14 @@
 #include "solvers/refiner.h"
 
-#include <ceres/ceres.h>
 #include <glog/logging.h>
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <memory>
 
 namespace lrfcal {
 namespace {
-
-// The map point a beam is matched to in the current round. With a wall's
-// 'normal' the residual is the distance to the wall's line, so the point may
-// slide along the wall (point-to-line for a fixed correspondence); without
-// one, the distance to 'point' itself.
-struct Match {
-  Eigen::Vector2d point = Eigen::Vector2d::Zero();
-  Eigen::Vector2d normal = Eigen::Vector2d::Zero();
-  bool use_normal = false;
-  double weight = 1.0;    // 1 / the residual's std (the beam's and the map's)
-  double beam_std = 1.0;  // the beam's own part of it, metres
-};
-
-// Residual of one beam end point 'p' (sensor frame) against its current
-// match, whitened by the beam's standard deviation. The match is read
-// through a pointer so that one Problem serves every round.
-class BeamResidual {
- public:
-  BeamResidual(const Eigen::Vector2d& p, const Match* match)
-      : p_(p), match_(match) {}
-
-  template <typename T>
-  bool operator()(const T* const pose, T* residual) const {
-    using std::cos;
-    using std::sin;
-    const T c = cos(pose[2]), s = sin(pose[2]);
-    const T dx = c * p_.x() - s * p_.y() + pose[0] - match_->point.x();
-    const T dy = s * p_.x() + c * p_.y() + pose[1] - match_->point.y();
-    if (match_->use_normal) {
-      residual[0] =
-          match_->weight * (match_->normal.x() * dx + match_->normal.y() * dy);
-      residual[1] = T(0.0);
-    } else {
-      residual[0] = match_->weight * dx;
-      residual[1] = match_->weight * dy;
-    }
-    return true;
-  }
-
-  static ceres::CostFunction* Create(const Eigen::Vector2d& p,
-                                     const Match* match) {
-    return new ceres::AutoDiffCostFunction<BeamResidual, 2, 3>(
-        new BeamResidual(p, match));
-  }
-
- private:
-  Eigen::Vector2d p_;
-  const Match* match_;
-};
-
-std::unique_ptr<ceres::LossFunction> MakeLoss(const RefinerOptions& options) {
-  switch (options.loss) {
-    case LossType::kNone:
-      return nullptr;
-    case LossType::kHuber:
-      return std::make_unique<ceres::HuberLoss>(options.LossScale());
-    case LossType::kCauchy:
-      return std::make_unique<ceres::CauchyLoss>(options.LossScale());
-    case LossType::kTrimmed:  // plain least squares over the inliers
-      return nullptr;
-  }
-  return nullptr;
-}
 
 constexpr double kMadToStd = 1.4826;  // see IcpOptions::trim_sigmas
 
@@ -137,12 +72,14 @@ bool SameSurface(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
 }
 
 // The measured noise of the beams 'active' (all when empty) at 'result'->
-// pose under the last round's 'matches' (RefinerResult's inlier_rms_m,
+// pose under the last round's 'residuals', whose beams' own stds are
+// 'beam_std' (RefinerResult's inlier_rms_m,
 // inlier_mean_z2, fitted and noise_excess), and the pose's covariance from
 // them (covariance, covariance_valid: false when the information is rank
 // deficient).
 void PoseCovariance(const std::vector<Eigen::Vector2d>& points_sensor,
-                    const std::vector<Match>& matches,
+                    const std::vector<PoseResidual>& residuals,
+                    const std::vector<double>& beam_std,
                     const std::vector<char>& active, double map_std_m,
                     RefinerResult* result) {
   const Pose2& pose = result->pose;
@@ -159,21 +96,21 @@ void PoseCovariance(const std::vector<Eigen::Vector2d>& points_sensor,
   int count = 0;
   int last = -1;  // the last beam put on a surface
   for (size_t i = 0; i < n; ++i) {
-    const Match& m = matches[i];
+    const PoseResidual& m = residuals[i];
     if (!active.empty() && !active[i]) continue;
     if (m.weight == 0.0) continue;
     const Eigen::Vector2d rp = rotation * points_sensor[i];
     const Eigen::Vector2d q = rp + pose.translation();
     const Eigen::Vector2d d_theta(-rp.y(), rp.x());
     const double std = 1.0 / m.weight;
-    const double own_share = m.beam_std * m.beam_std / (std * std);
-    if (m.use_normal) {
+    const double own_share = beam_std[i] * beam_std[i] / (std * std);
+    if (m.point_to_line) {
       const Eigen::Vector3d j(m.normal.x(), m.normal.y(),
                               m.normal.dot(d_theta));
       const Eigen::Vector3d jw = j * m.weight;
       information += jw * jw.transpose();
       own += own_share * jw * jw.transpose();
-      const double r = m.normal.dot(q - m.point);
+      const double r = m.normal.dot(q - m.target);
       sum_d2 += r * r;
       sum_z2 += r * r * m.weight * m.weight;
       // A wall offset moves every residual of its surface alike.
@@ -189,7 +126,7 @@ void PoseCovariance(const std::vector<Eigen::Vector2d>& points_sensor,
       information += jw.transpose() * jw;
       // A match at a wall's end: the map's part counted as its own.
       own += jw.transpose() * jw;
-      const double r2 = (q - m.point).squaredNorm();
+      const double r2 = (q - m.target).squaredNorm();
       sum_d2 += r2 / 2.0;
       sum_z2 += r2 * m.weight * m.weight / 2.0;
     }
@@ -223,31 +160,6 @@ void PoseCovariance(const std::vector<Eigen::Vector2d>& points_sensor,
 }
 
 }  // namespace
-
-const char* LossName(LossType loss) {
-  switch (loss) {
-    case LossType::kNone:
-      return "none";
-    case LossType::kHuber:
-      return "huber";
-    case LossType::kCauchy:
-      return "cauchy";
-    case LossType::kTrimmed:
-      return "trimmed";
-  }
-  return "?";
-}
-
-bool ParseLoss(const std::string& text, LossType* loss) {
-  for (LossType l : {LossType::kNone, LossType::kHuber, LossType::kCauchy,
-                     LossType::kTrimmed}) {
-    if (text == LossName(l)) {
-      *loss = l;
-      return true;
-    }
-  }
-  return false;
-}
 
 bool RefinerOptions::IsValid(std::string* error) const {
   auto fail = [error](const char* text) {
@@ -292,49 +204,44 @@ RefinerResult Refine(const std::vector<Eigen::Vector2d>& points_sensor,
     result.rounds = warm.rounds;
     result.solver_iterations = warm.solver_iterations;
   }
-  const std::unique_ptr<ceres::LossFunction> loss = MakeLoss(options);
-
-  ceres::Problem::Options problem_options;
-  problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  ceres::Solver::Options solver_options;
-  solver_options.linear_solver_type = ceres::DENSE_QR;
-  solver_options.max_num_iterations = options.max_solver_iterations;
-  solver_options.logging_type = ceres::SILENT;
-  solver_options.num_threads = 1;
+  PoseFitOptions fit_options;
+  fit_options.loss = options.loss;
+  fit_options.loss_scale = options.LossScale();
+  fit_options.max_iterations = options.max_solver_iterations;
 
   const auto& segments = index.map().segments();
-  double pose[3] = {result.pose.x(), result.pose.y(), result.pose.theta()};
   const size_t n = points_sensor.size();
-  std::vector<Match> matches(n);
+  std::vector<PoseResidual> residuals(n);
+  std::vector<double> beam_std(n);
   // kTrimmed's state: which beams the last round fitted, and its scale.
   const bool trimmed = options.loss == LossType::kTrimmed;
   std::vector<char> active(n, 1), previous_active, two_d(n, 0);
   std::vector<double> z(n, 0.0);
   double trim_scale = std::numeric_limits<double>::infinity();
   int num_active = static_cast<int>(n);
-  ceres::Problem problem(problem_options);
-  for (size_t i = 0; i < points_sensor.size(); ++i) {
-    problem.AddResidualBlock(
-        BeamResidual::Create(points_sensor[i], &matches[i]), loss.get(), pose);
-  }
   const int warm_rounds = result.rounds;
   double last_step_m = std::numeric_limits<double>::infinity();
   double last_step_rad = std::numeric_limits<double>::infinity();
   for (int round = 0; round < options.max_rounds; ++round) {
     const Eigen::Matrix2d rotation = result.pose.rotation();
-    for (size_t i = 0; i < points_sensor.size(); ++i) {
+    for (size_t i = 0; i < n; ++i) {
       const Eigen::Vector2d q =
           rotation * points_sensor[i] + result.pose.translation();
-      Match& match = matches[i];
-      match.beam_std = sigmas_m[i];
+      // The beam's match this round (a wall's normal makes it
+      // point-to-line, so the point may slide along the wall), and the
+      // beam's own part of the residual's std (the weight is 1 / the whole
+      // std, the beam's and the map's).
+      PoseResidual& r = residuals[i];
+      r.point_sensor = points_sensor[i];
+      beam_std[i] = sigmas_m[i];
       if (options.residual == Correspondence::kSegment) {
         const ClosestPoint closest = index.NearestOnSegments(q);
-        match.point = closest.point;
-        match.use_normal = closest.interior;
+        r.target = closest.point;
+        r.point_to_line = closest.interior;
         if (closest.interior) {
           const Segment& wall = segments[closest.segment];
           const Eigen::Vector2d along = (wall.b - wall.a).normalized();
-          match.normal = Eigen::Vector2d(-along.y(), along.x());
+          r.normal = Eigen::Vector2d(-along.y(), along.x());
           // The distance to the wall's line errs by the range error times
           // cos(incidence) plus the beam's angular jitter times range times
           // sin(incidence): weighting by that std makes the fit the maximum
@@ -342,50 +249,39 @@ RefinerResult Refine(const std::vector<Eigen::Vector2d>& points_sensor,
           // near-grazing beams, whose match is the least sure, from ruling.
           const double range = points_sensor[i].norm();
           const Eigen::Vector2d u = rotation * points_sensor[i] / range;
-          const double along_range = sigmas_m[i] * match.normal.dot(u);
-          const double across =
-              range * options.angular_std_rad *
-              match.normal.dot(Eigen::Vector2d(-u.y(), u.x()));
-          match.beam_std = std::max(std::hypot(along_range, across),
-                                    options.min_incidence_factor * sigmas_m[i]);
+          const double along_range = sigmas_m[i] * r.normal.dot(u);
+          const double across = range * options.angular_std_rad *
+                                r.normal.dot(Eigen::Vector2d(-u.y(), u.x()));
+          beam_std[i] = std::max(std::hypot(along_range, across),
+                                 options.min_incidence_factor * sigmas_m[i]);
         }
       } else {
-        match.point = index.Match(q, Correspondence::kSampledPoint);
-        match.use_normal = false;
+        r.target = index.Match(q, Correspondence::kSampledPoint);
+        r.point_to_line = false;
       }
-      match.weight = 1.0 / std::hypot(match.beam_std, options.map_std_m);
-      two_d[i] = !match.use_normal;
-      z[i] = match.weight * (match.use_normal
-                                 ? std::abs(match.normal.dot(q - match.point))
-                                 : (q - match.point).norm());
+      r.weight = 1.0 / std::hypot(beam_std[i], options.map_std_m);
+      two_d[i] = !r.point_to_line;
+      z[i] = r.weight * (r.point_to_line ? std::abs(r.normal.dot(q - r.target))
+                                         : (q - r.target).norm());
     }
     if (trimmed) {
       previous_active = active;
       num_active =
           TrimBeams(z, two_d, options.trim_sigmas, &trim_scale, &active);
       for (size_t i = 0; i < n; ++i) {
-        if (!active[i]) matches[i].weight = 0.0;
+        if (!active[i]) residuals[i].weight = 0.0;
       }
     }
-    ceres::Solver::Summary summary;
-    ceres::Solve(solver_options, &problem, &summary);
-    result.solver_iterations += static_cast<int>(summary.iterations.size());
-    result.final_cost = summary.final_cost;
+    const PoseFitResult fit = FitPose(residuals, result.pose, fit_options);
+    result.solver_iterations += fit.iterations;
+    result.final_cost = fit.cost;
     result.rounds = warm_rounds + round + 1;
-    if (!summary.IsSolutionUsable() ||
-        !(std::isfinite(pose[0]) && std::isfinite(pose[1]) &&
-          std::isfinite(pose[2]))) {
+    if (!fit.usable) {
       // The last usable pose stands: never a NaN one.
-      result.reason = "Ceres: " + (summary.IsSolutionUsable()
-                                       ? std::string("a non-finite pose")
-                                       : summary.message);
-      pose[0] = result.pose.x();
-      pose[1] = result.pose.y();
-      pose[2] = result.pose.theta();
+      result.reason = "the pose fit failed: " + fit.message;
       break;
     }
-    const Pose2 updated(pose[0], pose[1], pose[2]);
-    pose[2] = updated.theta();  // normalised for the next round
+    const Pose2& updated = fit.pose;
     const double step_m =
         (updated.translation() - result.pose.translation()).norm();
     const double step_rad =
@@ -410,7 +306,8 @@ RefinerResult Refine(const std::vector<Eigen::Vector2d>& points_sensor,
   if (!trimmed) {
     for (size_t i = 0; i < n; ++i) fit_set[i] = z[i] <= 3.0;
   }
-  PoseCovariance(points_sensor, matches, fit_set, options.map_std_m, &result);
+  PoseCovariance(points_sensor, residuals, beam_std, fit_set,
+                 options.map_std_m, &result);
   // On a staircase of grid cells a beam's nearest wall can alternate
   // between two steps from round to round, and the pose with it, so the
   // round cap ends a fit that has settled for every purpose: a pose that

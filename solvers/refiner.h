@@ -7,16 +7,9 @@
 
 #include "core/map_index.h"
 #include "core/pose2.h"
+#include "solvers/pose_fit.h"
 
 namespace lrfcal {
-
-// How the refiner weighs a beam by its residual. kTrimmed is a hard cut:
-// each round fits by plain least squares the beams within a chi-square cut
-// of their own std, the rest weigh nothing (see RefinerOptions).
-enum class LossType { kNone, kHuber, kCauchy, kTrimmed };
-const char* LossName(LossType loss);
-// "none", "huber", "cauchy", "trimmed"; false for anything else.
-bool ParseLoss(const std::string& text, LossType* loss);
 
 struct RefinerOptions {
   // Trimmed by measurement: with 5-40% of the beams on unmapped objects it
@@ -84,9 +77,9 @@ struct RefinerResult {
   bool converged = false;
   std::string reason;               // why it stopped
   int rounds = 0;                   // correspondence searches
-  int solver_iterations = 0;        // Ceres iterations over all rounds
+  int solver_iterations = 0;  // FitPose's steps over all rounds
   double mean_squared_error = 0.0;  // Eq. 1 at 'pose' (unweighted), m^2
-  double final_cost = 0.0;          // Ceres cost of the last round
+  double final_cost = 0.0;          // FitPose's cost of the last round
   // Beams within 3 expected stds (the beam's and the map's in quadrature)
   // of their wall: explained by the map at 'pose'.
   int inliers = 0;
@@ -110,7 +103,7 @@ struct RefinerResult {
   bool covariance_valid = false;
 };
 
-// Finishes a pose: minimises Eq. 1 over (x, y, theta) with Ceres, each beam
+// Finishes a pose: minimises Eq. 1 over (x, y, theta) (FitPose), each beam
 // weighted by 1/'sigmas_m'[i] and passed through the robust loss (or, with
 // kTrimmed, kept or dropped), and alternates correspondence search and
 // solve from 'initial' until the pose stops moving (and, trimmed, the
