@@ -94,6 +94,11 @@ DEFINE_string(loss, "trimmed",
 DEFINE_string(correspondence, "segment",
               "calibrate: match beams to the exact wall ('segment') or to the "
               "nearest sampled map point ('sampled_point', the paper).");
+DEFINE_string(icp, "point_to_point",
+              "calibrate: how ICP solves each iteration: 'point_to_point' (the "
+              "paper's closed form by SVD; alias 'svd') or 'point_to_line' "
+              "(to the matched wall, a fifth of the iterations; segment "
+              "correspondence only).");
 DEFINE_double(points_per_metre, 50.0,
               "calibrate: density of the sampled map points (the paper: 50; "
               "at most 1000).");
@@ -369,6 +374,14 @@ int RunCalibrate() {
   } else {
     FlagError("correspondence", "'" + FLAGS_correspondence +
                                     "' is not one of segment, sampled_point");
+  }
+  if (!ParseIcpMetric(FLAGS_icp, &options.icp.metric)) {
+    FlagError("icp", "'" + FLAGS_icp +
+                         "' is not one of point_to_point, svd, point_to_line");
+  }
+  if (options.icp.metric == IcpMetric::kPointToLine &&
+      options.icp.correspondence != Correspondence::kSegment) {
+    FlagError("icp", "point_to_line needs the walls: --correspondence=segment");
   }
   if (!ParseMethod(FLAGS_method, &options.method)) {
     FlagError(
@@ -876,10 +889,26 @@ const std::vector<Command>& Commands() {
   static const std::vector<Command> commands = {
       {"calibrate",
        "find a sensor's pose from its scans and the map",
-       {"map", "map_units", "dxf_layers", "scans", "sensor", "x", "y",
-        "theta_deg", "guess_std", "map_std_m", "mirrored", "loss",
-        "correspondence", "points_per_metre", "method", "threads", "truth",
-        "out", "plot"},
+       {"map",
+        "map_units",
+        "dxf_layers",
+        "scans",
+        "sensor",
+        "x",
+        "y",
+        "theta_deg",
+        "guess_std",
+        "map_std_m",
+        "mirrored",
+        "loss",
+        "correspondence",
+        "icp",
+        "points_per_metre",
+        "method",
+        "threads",
+        "truth",
+        "out",
+        "plot"},
        RunCalibrate},
       {"crlb",
        "the Cramer-Rao bound of a sensor placement (Censi 2007)",

@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "solvers/parallel.h"
+#include "solvers/pose_fit.h"
 
 namespace lrfcal {
 namespace {
@@ -76,6 +77,28 @@ bool IcpOptions::IsValid(std::string* error) const {
   return true;
 }
 
+const char* IcpMetricName(IcpMetric metric) {
+  switch (metric) {
+    case IcpMetric::kPointToPoint:
+      return "point_to_point";
+    case IcpMetric::kPointToLine:
+      return "point_to_line";
+  }
+  return "?";
+}
+
+bool ParseIcpMetric(const std::string& text, IcpMetric* metric) {
+  if (text == "svd" || text == IcpMetricName(IcpMetric::kPointToPoint)) {
+    *metric = IcpMetric::kPointToPoint;
+    return true;
+  }
+  if (text == IcpMetricName(IcpMetric::kPointToLine)) {
+    *metric = IcpMetric::kPointToLine;
+    return true;
+  }
+  return false;
+}
+
 IcpOptions SearchIcpOptions() {
   IcpOptions options;
   options.max_iterations = 50;
@@ -126,6 +149,10 @@ IcpResult AlignIcp(const std::vector<Eigen::Vector2d>& points_sensor,
   std::vector<char> kept(n, 1);
   std::vector<int> associations(n, -1);
   std::vector<int> previous_associations;
+  const bool point_to_line = options.metric == IcpMetric::kPointToLine &&
+                             options.correspondence == Correspondence::kSegment;
+  std::vector<PoseResidual> residuals(point_to_line ? n : 0);
+  const auto& segments = index.map().segments();
   result.stop_reason = "iteration cap";
   for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
     const Eigen::Matrix2d rotation = result.pose.rotation();
@@ -137,7 +164,21 @@ IcpResult AlignIcp(const std::vector<Eigen::Vector2d>& points_sensor,
                                     &squared_distance));
         matched[i] = index.sampled().points[associations[i]];
       } else {
-        matched[i] = index.NearestOnSegments(moved[i]).point;
+        const ClosestPoint closest = index.NearestOnSegments(moved[i]);
+        matched[i] = closest.point;
+        if (point_to_line) {
+          PoseResidual& r = residuals[i];
+          r.point_sensor = points_sensor[i];
+          r.target = closest.point;
+          r.point_to_line = closest.interior;
+          // The wall, and whether at its end, tell the pairs apart.
+          associations[i] = 2 * closest.segment + (closest.interior ? 1 : 0);
+          if (closest.interior) {
+            const Segment& wall = segments[closest.segment];
+            const Eigen::Vector2d along = (wall.b - wall.a).normalized();
+            r.normal = Eigen::Vector2d(-along.y(), along.x());
+          }
+        }
       }
       distances[i] = (moved[i] - matched[i]).norm();
     }
@@ -154,14 +195,42 @@ IcpResult AlignIcp(const std::vector<Eigen::Vector2d>& points_sensor,
       if (!kept[i]) associations[i] = -2 - associations[i];
     }
     // The paper's criterion: the same associations as the last iteration
-    // give the same transform again.
-    if (options.correspondence == Correspondence::kSampledPoint &&
+    // give the same transform again (point to line: the same walls, and the
+    // same ones at their ends).
+    if ((options.correspondence == Correspondence::kSampledPoint ||
+         point_to_line) &&
         associations == previous_associations) {
       result.converged = true;
       result.stop_reason = "associations repeat";
       break;
     }
     previous_associations = associations;
+    if (point_to_line) {
+      // The pairs' own least-squares pose (FitPose, a few Gauss-Newton
+      // steps with the pairs fixed). Its step is the sensor's own move,
+      // not a transform about the map's origin (whose translation grows
+      // with the distance from it).
+      for (size_t i = 0; i < n; ++i) residuals[i].weight = kept[i] ? 1.0 : 0.0;
+      const PoseFitResult fit =
+          FitPose(residuals, result.pose, PoseFitOptions());
+      if (!fit.usable) {
+        result.stop_reason = "the pose fit failed: " + fit.message;
+        break;
+      }
+      const double step_m =
+          (fit.pose.translation() - result.pose.translation()).norm();
+      const double step_rad =
+          std::abs(NormalizeAngle(fit.pose.theta() - result.pose.theta()));
+      result.pose = fit.pose;
+      result.path.push_back(result.pose);
+      result.iterations = iteration + 1;
+      if (step_m < options.min_step_m && step_rad < options.min_step_rad) {
+        result.converged = true;
+        result.stop_reason = "step below tolerance";
+        break;
+      }
+      continue;
+    }
     Pose2 step;
     if (result.inliers == static_cast<int>(n)) {
       step = SolveRigidTransform(moved, matched);

@@ -11,12 +11,36 @@
 
 namespace lrfcal {
 
+// How an ICP iteration solves for the pose from its pairs.
+enum class IcpMetric {
+  // The paper's (Eq. 3): point to point, in closed form by SVD (Arun et al.
+  // 1987). Linear convergence along a wall: tens of iterations, each a
+  // nearest-wall query per beam.
+  kPointToPoint,
+  // Point to the matched wall's line (Chen and Medioni 1992), a pair at a
+  // wall's end point to point, solved by FitPose: the sliding along walls
+  // that point to point crawls through is one step, so it settles in a few
+  // iterations. Needs the walls, so kSegment only.
+  kPointToLine,
+};
+const char* IcpMetricName(IcpMetric metric);
+// "point_to_point" (alias "svd"), "point_to_line"; false otherwise.
+bool ParseIcpMetric(const std::string& text, IcpMetric* metric);
+
 struct IcpOptions {
   int max_iterations = 200;
   // How a scan point finds its map point: the paper's nearest sampled point
   // (kd-tree), or the exact closest point on a wall (Besl and McKay's
   // closest point on the model, here on segments; faster with the grid).
   Correspondence correspondence = Correspondence::kSegment;
+  // kSampledPoint always solves point to point (a sampled point has no
+  // wall), as the paper does. Point to point by measurement: point to line
+  // took a fifth of the iterations, but on the field study's real sweeps
+  // (experiments/results/field.md) it ended in another basin often enough
+  // to cost scenario A 2 right answers of 300 and add 2 silent wrong ones
+  // (30-40 mm further off on ACES's rough grid walls), so it is the
+  // option (calibrate --icp=point_to_line), not the default.
+  IcpMetric metric = IcpMetric::kPointToPoint;
   // Stop when an iteration moves the pose less than this. ICP only hands
   // the refiner a start: crawling on to 1e-6 m along a wall costs tens of
   // iterations and changes nothing after the refinement.

@@ -71,6 +71,41 @@ TEST_F(IcpTest, RecoversKnownTransformOnNoiseFreeData) {
   EXPECT_EQ(result.path.size(), static_cast<size_t>(result.iterations));
 }
 
+TEST_F(IcpTest, PointToLineConvergesInAFewIterationsWherePointToPointCrawls) {
+  // Slid 0.3 m along a wall and turned: point to point crawls along the
+  // walls (linear convergence), point to line takes the slide in one step
+  // and stops when the walls matched repeat.
+  const Pose2 start = Pose2(0.3, -0.2, DegToRad(4.0)) * truth_;
+  IcpOptions options;
+  options.max_iterations = 2000;
+  options.min_step_m = 0.0;
+  options.min_step_rad = 0.0;
+  options.metric = IcpMetric::kPointToLine;
+  const IcpResult line = AlignIcp(points_, index_, start, options);
+  EXPECT_TRUE(line.converged) << line.stop_reason;
+  EXPECT_EQ(line.stop_reason, "associations repeat");
+  EXPECT_TRUE(test::PosesNear(truth_, line.pose, 1e-4, 1e-5));
+  options.metric = IcpMetric::kPointToPoint;
+  options.min_step_m = 1e-6;
+  options.min_step_rad = 1e-7;
+  const IcpResult point = AlignIcp(points_, index_, start, options);
+  EXPECT_TRUE(test::PosesNear(truth_, point.pose, 1e-4, 1e-5));
+  EXPECT_LE(line.iterations, 10);
+  EXPECT_GT(point.iterations, 3 * line.iterations);
+}
+
+TEST(IcpMetric, NamesParseBack) {
+  for (IcpMetric m : {IcpMetric::kPointToPoint, IcpMetric::kPointToLine}) {
+    IcpMetric parsed;
+    ASSERT_TRUE(ParseIcpMetric(IcpMetricName(m), &parsed));
+    EXPECT_EQ(parsed, m);
+  }
+  IcpMetric parsed = IcpMetric::kPointToLine;
+  EXPECT_TRUE(ParseIcpMetric("svd", &parsed));
+  EXPECT_EQ(parsed, IcpMetric::kPointToPoint);
+  EXPECT_FALSE(ParseIcpMetric("plane", &parsed));
+}
+
 TEST_F(IcpTest, SampledPointsStopWhenAssociationsRepeat) {
   IcpOptions options;
   options.correspondence = Correspondence::kSampledPoint;
