@@ -43,6 +43,7 @@ if(LRFCAL_FUZZ)
 endif()
 
 find_package(Eigen3 REQUIRED NO_MODULE)
+# The oracle tests/pose_fit_test.cc checks FitPose against; no library links it.
 find_package(Ceres REQUIRED)
 find_package(gflags REQUIRED)
 find_package(glog REQUIRED)

@@ -176,13 +176,27 @@ std::shared_ptr<const DistanceField> MapIndex::Field(double resolution_m,
   });
 }
 
+namespace {
+
+double RasterCells(const Bounds& box, double resolution_m) {
+  const Eigen::Vector2d size = (box.max - box.min) / resolution_m;
+  return (std::ceil(std::max(0.0, size.x())) + 1) *
+         (std::ceil(std::max(0.0, size.y())) + 1);
+}
+
+}  // namespace
+
+bool MapIndex::RasterFits(const Bounds& box, double resolution_m,
+                          double bytes_per_cell) {
+  return RasterCells(box, resolution_m) * bytes_per_cell <=
+         internal::kMaxRasterBytes;
+}
+
 void MapIndex::CheckRaster(const Bounds& box, double resolution_m,
                            double bytes_per_cell,
                            const std::string& what) const {
-  const Eigen::Vector2d size = (box.max - box.min) / resolution_m;
-  const double cells = (std::ceil(std::max(0.0, size.x())) + 1) *
-                       (std::ceil(std::max(0.0, size.y())) + 1);
-  if (cells * bytes_per_cell <= internal::kMaxRasterBytes) return;
+  if (RasterFits(box, resolution_m, bytes_per_cell)) return;
+  const double cells = RasterCells(box, resolution_m);
   const Bounds b = map_.bounds();
   char text[500];
   std::snprintf(

@@ -108,6 +108,9 @@ class MapIndex {
   // it allocates.
   void CheckRaster(const Bounds& box, double resolution_m,
                    double bytes_per_cell, const std::string& what) const;
+  // Whether that raster is within the cap (CheckRaster would pass).
+  static bool RasterFits(const Bounds& box, double resolution_m,
+                         double bytes_per_cell);
 
   // Where a sensor whose beams reach at most 'reach_m' can be: the bounding
   // boxes of the groups of walls, walls less than 2 'reach_m' apart in one

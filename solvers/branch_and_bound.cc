@@ -3,10 +3,10 @@
 #include <glog/logging.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <functional>
 #include <memory>
 
 #include "core/distance_field.h"
@@ -69,19 +69,34 @@ class ScoreGrids {
         1, 10);
   }
 
-  // The pyramid's levels, padded, with the field they come from.
+  // The pyramid's levels, padded, with the field they come from: throws
+  // InputError when over MapIndex's raster cap.
   static void CheckSize(const MapIndex& index, double resolution,
                         double blur_cells, const Bounds& raster) {
+    int depth = 0;
+    const Bounds b = Padded(index, resolution, blur_cells, raster, &depth);
+    index.CheckRaster(b, resolution, sizeof(float) * (depth + 2),
+                      "branch and bound's score pyramid");
+  }
+  // Whether CheckSize would pass.
+  static bool Fits(const MapIndex& index, double resolution, double blur_cells,
+                   const Bounds& raster) {
+    int depth = 0;
+    const Bounds b = Padded(index, resolution, blur_cells, raster, &depth);
+    return MapIndex::RasterFits(b, resolution, sizeof(float) * (depth + 2));
+  }
+
+  // The padded extent of the pyramid over 'raster', and its depth.
+  static Bounds Padded(const MapIndex& index, double resolution,
+                       double blur_cells, const Bounds& raster, int* depth) {
     const Bounds b = DistanceField::Extent(index.map(), resolution,
                                            blur_cells * resolution, raster);
     const Eigen::Vector2d cells = (b.max - b.min) / resolution;
-    const int depth = Depth(static_cast<int>(std::min(cells.x() + 1, 1e9)),
-                            static_cast<int>(std::min(cells.y() + 1, 1e9)));
+    *depth = Depth(static_cast<int>(std::min(cells.x() + 1, 1e9)),
+                   static_cast<int>(std::min(cells.y() + 1, 1e9)));
     const Eigen::Vector2d pad =
-        Eigen::Vector2d::Constant(resolution * ((1 << depth) - 1));
-    index.CheckRaster({b.min, b.max + pad}, resolution,
-                      sizeof(float) * (depth + 2),
-                      "branch and bound's score pyramid");
+        Eigen::Vector2d::Constant(resolution * ((1 << *depth) - 1));
+    return {b.min, b.max + pad};
   }
 
   float At(int level, int x, int y) const {
@@ -112,6 +127,11 @@ class ScoreGrids {
   int width_, height_, depth_, pad_, padded_width_, padded_height_;
   std::vector<std::vector<float>> levels_;
 };
+
+// The rasters' growth beyond a region is the beams' reach rounded up to
+// this: sensors whose farthest beams differ by less share a pyramid, at the
+// price of at most this much raster a side (a tenth of a 40 m reach).
+constexpr double kReachQuantumM = 4.0;
 
 double Resolution(const MapIndex& index, const BranchAndBoundOptions& options) {
   if (options.resolution_m > 0.0) return options.resolution_m;
@@ -207,23 +227,43 @@ SearchSetup Setup(const std::vector<Eigen::Vector2d>& points,
     const int n = static_cast<int>(std::ceil(2.0 * M_PI / step));
     for (int k = 0; k < n; ++k) setup.headings.push_back(2.0 * M_PI * k / n);
   }
-  // Only where the sensor can be: each box's raster reaches as far as the
-  // beams from it (and a region with no position inside its walls, a stray
-  // wall, needs none).
+  // Only where the sensor can be: each region's raster reaches as far as
+  // the beams from it (and a region with no position inside its walls, a
+  // stray wall, needs none).
   const double reach = BeamReach(points);
   const double blur = options.blur_cells * setup.resolution;
-  SearchWindow where = options.window;
-  where.heading_rad.reset();
-  for (const Bounds& box : SearchBoxes(index, reach, where)) {
-    const Eigen::Vector2d grow = Eigen::Vector2d::Constant(reach + blur);
-    const Bounds raster{box.min - grow, box.max + grow};
+  // Rasters span a region whole whatever the window, grown by the reach
+  // rounded up to kReachQuantumM: one pyramid and one mask per region then
+  // serve every search on the map (each sensor's verification around its
+  // guess, and the global search), built once and kept by the index. A
+  // region too big to raster whole is rastered over the window only.
+  const double grow_m =
+      kReachQuantumM * std::ceil((reach + blur) / kReachQuantumM);
+  const Eigen::Vector2d grow = Eigen::Vector2d::Constant(grow_m);
+  for (const Bounds& whole : *index.SearchRegions(reach)) {
+    Bounds box = whole;  // where the sensor is searched
+    if (options.window.center) {
+      const Eigen::Vector2d r =
+          Eigen::Vector2d::Constant(options.window.radius_m);
+      box.min = box.min.cwiseMax(*options.window.center - r);
+      box.max = box.max.cwiseMin(*options.window.center + r);
+      if (box.max.x() < box.min.x() || box.max.y() < box.min.y()) continue;
+    }
+    Bounds rastered = whole;
+    if (!ScoreGrids::Fits(index, setup.resolution, options.blur_cells,
+                          {whole.min - grow, whole.max + grow})) {
+      rastered = box;
+    }
+    const Bounds raster{rastered.min - grow, rastered.max + grow};
     ScoreGrids::CheckSize(index, setup.resolution, options.blur_cells, raster);
     RegionSetup region;
     char key[200];
     std::snprintf(key, sizeof(key), "bnb::InsideMask %.17g %.17g %.17g %.17g",
-                  box.min.x(), box.min.y(), box.max.x(), box.max.y());
-    region.inside = index.Cached<InsideMask>(
-        key, [&] { return std::make_shared<const InsideMask>(index, box); });
+                  rastered.min.x(), rastered.min.y(), rastered.max.x(),
+                  rastered.max.y());
+    region.inside = index.Cached<InsideMask>(key, [&] {
+      return std::make_shared<const InsideMask>(index, rastered);
+    });
     if (!region.inside->any) continue;
     region.grids = Grids(index, options, raster);
     const ScoreGrids& grids = *region.grids;
@@ -346,7 +386,9 @@ std::vector<GridPeak> BranchAndBoundPeaks(
   // of what it visited (best bound first, so the likeliest places).
   int64_t nodes = 0;
   bool stopped = false;
-  std::function<void(const Node&)> search = [&](const Node& node) {
+  // Depth first, best bound first: a node's children on the stack (no
+  // allocation per node; the depth is the pyramid's, at most 10).
+  auto search = [&](const Node& node, auto& self) -> void {
     if (node.bound <= threshold() || stopped) return;
     const RegionSetup& region = setup.regions[node.region];
     const ScoreGrids& grids = *region.grids;
@@ -361,8 +403,8 @@ std::vector<GridPeak> BranchAndBoundPeaks(
       return;
     }
     const int half = 1 << (node.level - 1);
-    std::vector<Node> children;
-    children.reserve(4);
+    std::array<Node, 4> children;
+    int count = 0;
     for (int dy : {0, half}) {
       for (int dx : {0, half}) {
         const int x = node.x + dx, y = node.y + dy;
@@ -375,14 +417,23 @@ std::vector<GridPeak> BranchAndBoundPeaks(
           stopped = true;
           return;
         }
-        children.push_back(
-            {node.region, node.heading, node.level - 1, x, y,
-             Bound(grids, node.level - 1, x, y, offsets[node.heading])});
+        children[count++] = {
+            node.region,
+            node.heading,
+            node.level - 1,
+            x,
+            y,
+            Bound(grids, node.level - 1, x, y, offsets[node.heading])};
       }
     }
-    std::sort(children.begin(), children.end(),
-              [](const Node& a, const Node& b) { return a.bound > b.bound; });
-    for (const Node& child : children) search(child);
+    // Best bound first, by insertion (at most 4; equal bounds keep their
+    // order, as a stable sort would).
+    for (int i = 1; i < count; ++i) {
+      for (int j = i; j > 0 && children[j].bound > children[j - 1].bound; --j) {
+        std::swap(children[j], children[j - 1]);
+      }
+    }
+    for (int i = 0; i < count; ++i) self(children[i], self);
   };
 
   // The roots: every heading's coarsest squares, best bound first, so that
@@ -407,7 +458,7 @@ std::vector<GridPeak> BranchAndBoundPeaks(
             (a.heading < b.heading ||
              (a.heading == b.heading && a.region < b.region)));
   });
-  for (const Node& root : roots) search(root);
+  for (const Node& root : roots) search(root, search);
   if (stopped) {
     LOG(WARNING) << "branch and bound stopped after " << options.max_nodes
                  << " squares (BranchAndBoundOptions::max_nodes): the map's "

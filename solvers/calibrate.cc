@@ -33,7 +33,11 @@ struct Step {
 // fall back on while the fit is bad (§3.2: "other case scenarios are
 // applied"), ending in the global search of scenario D. Branch and bound
 // takes scenario C from voting and D's global stage from the grid ICP
-// search: as reliable, and faster (experiments/results/bnb_study.md).
+// search: as reliable, and faster (experiments/results/bnb_study.md). A
+// branch and bound within the guess's 3 stds did not take B (and A's
+// verification) from the sweep: on the field study it missed a rival the
+// grid search found, one more silent wrong pose (docs/ARCHITECTURE.md,
+// "Speed").
 std::vector<Step> AutoChain(Scenario scenario) {
   const Step vertex{Method::kVertex, false}, global{Method::kBnb, false};
   switch (scenario) {

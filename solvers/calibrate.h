@@ -113,8 +113,9 @@ struct CalibrationOptions {
   // Scenario A also searches around its guess (as scenario B does) even
   // when ICP fits well, so that a look-alike place within
   // 'position_uncertainty_m' is reported as an ambiguity rather than
-  // silently taken or missed. Costs tens of milliseconds; false gives the
-  // paper's ICP-only scenario A in about 2 ms.
+  // silently taken or missed. Costs 10-20 ms on the shipped maps
+  // (experiments/results/bench.txt, "verified"); false gives the paper's
+  // ICP-only scenario A in about 3 ms.
   bool verify_guess = true;
   // How many distinct candidates of an initialiser are refined. Ranking
   // on unrefined scores loses the truth now and then on a cluttered map;

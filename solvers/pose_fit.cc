@@ -49,8 +49,8 @@ double Evaluate(const std::vector<PoseResidual>& residuals,
       cost += 0.5 * Rho(options.loss, a2, e * e, &rho_prime);
       if (h == nullptr) continue;
       const Eigen::Vector3d j =
-          r.weight * Eigen::Vector3d(r.normal.x(), r.normal.y(),
-                                     r.normal.dot(d_theta));
+          r.weight *
+          Eigen::Vector3d(r.normal.x(), r.normal.y(), r.normal.dot(d_theta));
       h->noalias() += rho_prime * j * j.transpose();
       *g += rho_prime * e * j;
     } else {
@@ -64,8 +64,8 @@ double Evaluate(const std::vector<PoseResidual>& residuals,
       (*h)(0, 2) += w2 * d_theta.x();
       (*h)(1, 2) += w2 * d_theta.y();
       (*h)(2, 2) += w2 * d_theta.squaredNorm();
-      (*g) += rho_prime * r.weight *
-              Eigen::Vector3d(e.x(), e.y(), d_theta.dot(e));
+      (*g) +=
+          rho_prime * r.weight * Eigen::Vector3d(e.x(), e.y(), d_theta.dot(e));
     }
   }
   if (h != nullptr) {
@@ -145,8 +145,8 @@ PoseFitResult FitPose(const std::vector<PoseResidual>& residuals,
       break;
     }
     const Eigen::Vector3d next = x + step;
-    const double next_cost = Evaluate(residuals, options, next, nullptr,
-                                      nullptr);
+    const double next_cost =
+        Evaluate(residuals, options, next, nullptr, nullptr);
     // A change of the cost within rounding of it ends the solve: the
     // minimum is found to the precision the cost can tell (steps then go
     // back and forth by its rounding).

@@ -306,8 +306,8 @@ RefinerResult Refine(const std::vector<Eigen::Vector2d>& points_sensor,
   if (!trimmed) {
     for (size_t i = 0; i < n; ++i) fit_set[i] = z[i] <= 3.0;
   }
-  PoseCovariance(points_sensor, residuals, beam_std, fit_set,
-                 options.map_std_m, &result);
+  PoseCovariance(points_sensor, residuals, beam_std, fit_set, options.map_std_m,
+                 &result);
   // On a staircase of grid cells a beam's nearest wall can alternate
   // between two steps from round to round, and the pose with it, so the
   // round cap ends a fit that has settled for every purpose: a pose that

@@ -77,7 +77,7 @@ struct RefinerResult {
   bool converged = false;
   std::string reason;               // why it stopped
   int rounds = 0;                   // correspondence searches
-  int solver_iterations = 0;  // FitPose's steps over all rounds
+  int solver_iterations = 0;        // FitPose's steps over all rounds
   double mean_squared_error = 0.0;  // Eq. 1 at 'pose' (unweighted), m^2
   double final_cost = 0.0;          // FitPose's cost of the last round
   // Beams within 3 expected stds (the beam's and the map's in quadrature)

@@ -489,7 +489,7 @@ TEST(Dispatcher, ScenarioDFallsBackToGlobalSearchWithoutCorners) {
   // An egg-shaped room of 36 walls, r = 6 + cos(a): every turn is about 10
   // degrees, no corner sharp enough for the vertex method, so D goes on to
   // the global branch and bound. Only mirror-symmetric, so the pose is
-  // unique.
+  // unique, though the room turned by one wall fits nearly as well.
   std::vector<Segment> walls;
   const int sides = 36;
   auto at = [](double a) {
@@ -509,9 +509,11 @@ TEST(Dispatcher, ScenarioDFallsBackToGlobalSearchWithoutCorners) {
                 CalibrationOptions());
   EXPECT_TRUE(HasStage(r, "vertex"));
   EXPECT_TRUE(HasStage(r, "bnb_global"));
-  ASSERT_FALSE(r.notes.empty());
-  EXPECT_NE(r.notes.back().find("fell back to bnb"), std::string::npos)
-      << r.notes.back();
+  EXPECT_TRUE(std::any_of(r.notes.begin(), r.notes.end(), [](const auto& n) {
+    return n.find("fell back to bnb") != std::string::npos;
+  }));
+  // The room turned by one wall's 10 degrees (and shifted a little) fits
+  // within the noise too (the scores tie): the best is the truth.
   EXPECT_TRUE(test::PosesNear(truth, r.pose, 0.03, DegToRad(0.3)));
 }
 
@@ -549,6 +551,28 @@ TEST(Dispatcher, BadFullGuessFallsBackAndRecovers) {
       << r.notes[0];
   EXPECT_TRUE(test::PosesNear(truth, r.pose, 0.02, DegToRad(0.2)));
   EXPECT_FALSE(r.bad_fit);
+}
+
+TEST(Dispatcher, AFailedIcpDropsTheHeadingNotThePosition) {
+  // The position guessed 0.3 m off, the heading 120 degrees off (12 of its
+  // stds): ICP fits badly, and the search around the position must try
+  // every heading (A -> B), not only those within the guess's 3 stds (as a
+  // search narrowed by the heading, the verification's, would).
+  const Map map = LoadMap(std::string(LRFCAL_SOURCE_DIR) +
+                          "/experiments/maps/iter_basement.csv");
+  const MapIndex index(map, MapIndexOptions());
+  const Pose2 truth(33.75, 1.0, DegToRad(90.0));
+  const Scans scans =
+      Simulate(map, truth, SensorModel::Sim180(), SimulatorOptions());
+  const CalibrationResult r =
+      Calibrate(index, scans, SensorModel::Sim180(), Guess(33.95, 1.2, 210.0),
+                CalibrationOptions());
+  ASSERT_FALSE(r.notes.empty());
+  EXPECT_NE(r.notes[0].find("icp ended with bad fit"), std::string::npos)
+      << r.notes[0];
+  EXPECT_TRUE(HasStage(r, "sweep"));
+  EXPECT_FALSE(HasStage(r, "vertex")) << "the search around the guess sufficed";
+  EXPECT_TRUE(test::PosesNear(truth, r.pose, 0.02, DegToRad(0.2)));
 }
 
 // Scenario A end to end on the shipped maps, at the paper's true poses.

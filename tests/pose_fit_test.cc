@@ -27,10 +27,18 @@ std::vector<PoseResidual> RoomResiduals(const Pose2& truth, double sigma,
     const double t = unit(rng);
     Eigen::Vector2d on_wall;
     switch (wall) {
-      case 0: on_wall = {6.0 * t, 0.0}; break;
-      case 1: on_wall = {0.0, 4.0 * t}; break;
-      case 2: on_wall = {6.0 * t, 4.0}; break;
-      default: on_wall = {6.0, 4.0 * t}; break;
+      case 0:
+        on_wall = {6.0 * t, 0.0};
+        break;
+      case 1:
+        on_wall = {0.0, 4.0 * t};
+        break;
+      case 2:
+        on_wall = {6.0 * t, 4.0};
+        break;
+      default:
+        on_wall = {6.0, 4.0 * t};
+        break;
     }
     PoseResidual r;
     r.normal = normals[wall];
@@ -56,10 +64,10 @@ struct CeresResidual {
     using std::cos;
     using std::sin;
     const T c = cos(pose[2]), s = sin(pose[2]);
-    const T dx =
-        c * r_.point_sensor.x() - s * r_.point_sensor.y() + pose[0] - r_.target.x();
-    const T dy =
-        s * r_.point_sensor.x() + c * r_.point_sensor.y() + pose[1] - r_.target.y();
+    const T dx = c * r_.point_sensor.x() - s * r_.point_sensor.y() + pose[0] -
+                 r_.target.x();
+    const T dy = s * r_.point_sensor.x() + c * r_.point_sensor.y() + pose[1] -
+                 r_.target.y();
     if (r_.point_to_line) {
       residual[0] = r_.weight * (r_.normal.x() * dx + r_.normal.y() * dy);
       residual[1] = T(0.0);
@@ -106,8 +114,7 @@ TEST(FitPose, RecoversThePoseFromExactMatchesInAFewSteps) {
   const Pose2 inverse = truth.inverse();
   for (PoseResidual& r : exact) r.point_sensor = inverse * r.target;
   PoseFitOptions options;
-  const PoseFitResult fit =
-      FitPose(exact, Pose2(2.9, 1.1, 0.55), options);
+  const PoseFitResult fit = FitPose(exact, Pose2(2.9, 1.1, 0.55), options);
   ASSERT_TRUE(fit.usable) << fit.message;
   EXPECT_NEAR(fit.pose.x(), truth.x(), 1e-9);
   EXPECT_NEAR(fit.pose.y(), truth.y(), 1e-9);
