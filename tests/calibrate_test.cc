@@ -532,47 +532,55 @@ TEST_F(DispatcherTest, SameResultForAnyThreadCount) {
   }
 }
 
-TEST(Dispatcher, BadFullGuessFallsBackAndRecovers) {
-  // On the pillared basement, ICP from this guess (3.9 m and 12 degrees
-  // off) ends 5.5 m away with a third of the beams off the walls: the
-  // paper's cue to try scenario B.
-  const Map map = LoadMap(std::string(LRFCAL_SOURCE_DIR) +
-                          "/experiments/maps/iter_basement.csv");
-  const MapIndex index(map, MapIndexOptions());
-  const Pose2 truth(33.75, 1.0, DegToRad(90.0));
-  const Scans scans =
-      Simulate(map, truth, SensorModel::Sim180(), SimulatorOptions());
+// One sweep at a pose on the pillared basement, for the fallbacks from a bad
+// full guess.
+class BasementFallbackTest : public ::testing::Test {
+ protected:
+  BasementFallbackTest()
+      : map_(LoadMap(std::string(LRFCAL_SOURCE_DIR) +
+                     "/experiments/maps/iter_basement.csv")),
+        index_(map_, MapIndexOptions()),
+        truth_(33.75, 1.0, DegToRad(90.0)),
+        scans_(Simulate(map_, truth_, SensorModel::Sim180(),
+                        SimulatorOptions())) {}
+
+  CalibrationResult Run(const InitialGuess& guess,
+                        const CalibrationOptions& options) const {
+    return Calibrate(index_, scans_, SensorModel::Sim180(), guess, options);
+  }
+
+  Map map_;
+  MapIndex index_;
+  Pose2 truth_;
+  Scans scans_;
+};
+
+TEST_F(BasementFallbackTest, BadFullGuessFallsBackAndRecovers) {
+  // ICP from this guess (3.9 m and 12 degrees off) ends 5.5 m away with a
+  // third of the beams off the walls: the paper's cue to try scenario B.
   CalibrationOptions options;
   options.verify_guess = false;  // so that only a bad fit leads on to B
-  const CalibrationResult r = Calibrate(index, scans, SensorModel::Sim180(),
-                                        Guess(29.9, 0.4, 102.1), options);
+  const CalibrationResult r = Run(Guess(29.9, 0.4, 102.1), options);
   ASSERT_FALSE(r.notes.empty());
   EXPECT_NE(r.notes[0].find("fell back to sweep"), std::string::npos)
       << r.notes[0];
-  EXPECT_TRUE(test::PosesNear(truth, r.pose, 0.02, DegToRad(0.2)));
+  EXPECT_TRUE(test::PosesNear(truth_, r.pose, 0.02, DegToRad(0.2)));
   EXPECT_FALSE(r.bad_fit);
 }
 
-TEST(Dispatcher, AFailedIcpDropsTheHeadingNotThePosition) {
+TEST_F(BasementFallbackTest, AFailedIcpDropsTheHeadingNotThePosition) {
   // The position guessed 0.3 m off, the heading 120 degrees off (12 of its
   // stds): ICP fits badly, and the search around the position must try
   // every heading (A -> B), not only those within the guess's 3 stds (as a
   // search narrowed by the heading, the verification's, would).
-  const Map map = LoadMap(std::string(LRFCAL_SOURCE_DIR) +
-                          "/experiments/maps/iter_basement.csv");
-  const MapIndex index(map, MapIndexOptions());
-  const Pose2 truth(33.75, 1.0, DegToRad(90.0));
-  const Scans scans =
-      Simulate(map, truth, SensorModel::Sim180(), SimulatorOptions());
   const CalibrationResult r =
-      Calibrate(index, scans, SensorModel::Sim180(), Guess(33.95, 1.2, 210.0),
-                CalibrationOptions());
+      Run(Guess(33.95, 1.2, 210.0), CalibrationOptions());
   ASSERT_FALSE(r.notes.empty());
   EXPECT_NE(r.notes[0].find("icp ended with bad fit"), std::string::npos)
       << r.notes[0];
   EXPECT_TRUE(HasStage(r, "sweep"));
   EXPECT_FALSE(HasStage(r, "vertex")) << "the search around the guess sufficed";
-  EXPECT_TRUE(test::PosesNear(truth, r.pose, 0.02, DegToRad(0.2)));
+  EXPECT_TRUE(test::PosesNear(truth_, r.pose, 0.02, DegToRad(0.2)));
 }
 
 // Scenario A end to end on the shipped maps, at the paper's true poses.
