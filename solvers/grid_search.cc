@@ -243,6 +243,7 @@ std::vector<Candidate> GridIcpSearch(
 
   // The best distinct grid poses over all headings.
   std::vector<Candidate> grid_best;
+  grid_best.reserve(headings.size() * static_cast<size_t>(keep));
   for (const auto& list : best_per_heading) {
     for (const GridPose& g : list) {
       grid_best.push_back({Pose2(positions[g.position], headings[g.heading]),
