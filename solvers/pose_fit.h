@@ -53,9 +53,9 @@ struct PoseFitResult {
 // stationary points are the loss's: the gradient sum rho'(s_i) J_i^T r_i is
 // the same), Ceres's own trust-region and tolerance choices where they
 // matter. Allocation-free: the work is a pass over the residuals a step.
-// A round of the refiner costs about 15 us for 361 beams, where a Ceres
-// Solve of the same problem cost about 0.5 ms (experiments/results/
-// bench.txt).
+// With it scenario A's refine stage took 1.8 ms where a Ceres Solve a
+// round took 3.7 ms, and the pose fit 7% of the local fit's samples where
+// Ceres took 17% (issue 16's note; docs/ARCHITECTURE.md, "Speed").
 PoseFitResult FitPose(const std::vector<PoseResidual>& residuals,
                       const Pose2& initial, const PoseFitOptions& options);
 
