@@ -25,18 +25,16 @@ double Rho(LossType loss, double a2, double s, double* derivative) {
   return s;
 }
 
-// The cost 1/2 sum rho at (x, y, theta) and, when 'h' is given, the
-// reweighted normal equations: h = sum rho' J^T J, g = sum rho' J^T r.
+// The cost 1/2 sum rho at (x, y, theta) and the reweighted normal
+// equations there: h = sum rho' J^T J, g = sum rho' J^T r.
 double Evaluate(const std::vector<PoseResidual>& residuals,
                 const PoseFitOptions& options, const Eigen::Vector3d& x,
                 Eigen::Matrix3d* h, Eigen::Vector3d* g) {
   const double c = std::cos(x.z()), s = std::sin(x.z());
   const double a2 = options.loss_scale * options.loss_scale;
   double cost = 0.0;
-  if (h != nullptr) {
-    h->setZero();
-    g->setZero();
-  }
+  h->setZero();
+  g->setZero();
   for (const PoseResidual& r : residuals) {
     if (r.weight == 0.0) continue;
     const Eigen::Vector2d rp(c * r.point_sensor.x() - s * r.point_sensor.y(),
@@ -47,7 +45,6 @@ double Evaluate(const std::vector<PoseResidual>& residuals,
     if (r.point_to_line) {
       const double e = r.weight * r.normal.dot(d);
       cost += 0.5 * Rho(options.loss, a2, e * e, &rho_prime);
-      if (h == nullptr) continue;
       const Eigen::Vector3d j =
           r.weight *
           Eigen::Vector3d(r.normal.x(), r.normal.y(), r.normal.dot(d_theta));
@@ -56,7 +53,6 @@ double Evaluate(const std::vector<PoseResidual>& residuals,
     } else {
       const Eigen::Vector2d e = r.weight * d;
       cost += 0.5 * Rho(options.loss, a2, e.squaredNorm(), &rho_prime);
-      if (h == nullptr) continue;
       const double w2 = rho_prime * r.weight * r.weight;
       // J = weight [I | d_theta].
       (*h)(0, 0) += w2;
@@ -68,10 +64,8 @@ double Evaluate(const std::vector<PoseResidual>& residuals,
           rho_prime * r.weight * Eigen::Vector3d(e.x(), e.y(), d_theta.dot(e));
     }
   }
-  if (h != nullptr) {
-    (*h)(2, 0) = (*h)(0, 2);
-    (*h)(2, 1) = (*h)(1, 2);
-  }
+  (*h)(2, 0) = (*h)(0, 2);
+  (*h)(2, 1) = (*h)(1, 2);
   return cost;
 }
 
@@ -144,9 +138,13 @@ PoseFitResult FitPose(const std::vector<PoseResidual>& residuals,
     if (step.norm() <= kParameterTolerance * (x.norm() + kParameterTolerance)) {
       break;
     }
+    // The trial point's normal equations with its cost, in the same pass:
+    // most steps are taken, and they are then the next step's.
     const Eigen::Vector3d next = x + step;
+    Eigen::Matrix3d next_h;
+    Eigen::Vector3d next_g;
     const double next_cost =
-        Evaluate(residuals, options, next, nullptr, nullptr);
+        Evaluate(residuals, options, next, &next_h, &next_g);
     // A change of the cost within rounding of it ends the solve: the
     // minimum is found to the precision the cost can tell (steps then go
     // back and forth by its rounding).
@@ -154,7 +152,9 @@ PoseFitResult FitPose(const std::vector<PoseResidual>& residuals,
         std::abs(next_cost - cost) <= kRoundingFloor * std::abs(cost);
     if (std::isfinite(next_cost) && next_cost < cost) {
       x = next;
-      cost = Evaluate(residuals, options, x, &h, &g);
+      cost = next_cost;
+      h = next_h;
+      g = next_g;
       damping = std::max(damping / 3.0, 1e-16);
       growth = 2.0;
     } else {
