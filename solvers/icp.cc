@@ -152,7 +152,6 @@ IcpResult AlignIcp(const std::vector<Eigen::Vector2d>& points_sensor,
   const bool point_to_line = options.metric == IcpMetric::kPointToLine &&
                              options.correspondence == Correspondence::kSegment;
   std::vector<PoseResidual> residuals(point_to_line ? n : 0);
-  const auto& segments = index.map().segments();
   result.stop_reason = "iteration cap";
   for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
     const Eigen::Matrix2d rotation = result.pose.rotation();
@@ -167,17 +166,9 @@ IcpResult AlignIcp(const std::vector<Eigen::Vector2d>& points_sensor,
         const ClosestPoint closest = index.NearestOnSegments(moved[i]);
         matched[i] = closest.point;
         if (point_to_line) {
-          PoseResidual& r = residuals[i];
-          r.point_sensor = points_sensor[i];
-          r.target = closest.point;
-          r.point_to_line = closest.interior;
+          residuals[i] = ResidualToWall(index.map(), points_sensor[i], closest);
           // The wall, and whether at its end, tell the pairs apart.
           associations[i] = 2 * closest.segment + (closest.interior ? 1 : 0);
-          if (closest.interior) {
-            const Segment& wall = segments[closest.segment];
-            const Eigen::Vector2d along = (wall.b - wall.a).normalized();
-            r.normal = Eigen::Vector2d(-along.y(), along.x());
-          }
         }
       }
       distances[i] = (moved[i] - matched[i]).norm();

@@ -110,6 +110,20 @@ bool ParseLoss(const std::string& text, LossType* loss) {
   return false;
 }
 
+PoseResidual ResidualToWall(const Map& map, const Eigen::Vector2d& point_sensor,
+                            const ClosestPoint& closest) {
+  PoseResidual r;
+  r.point_sensor = point_sensor;
+  r.target = closest.point;
+  r.point_to_line = closest.interior;
+  if (closest.interior) {
+    const Segment& wall = map.segments()[closest.segment];
+    const Eigen::Vector2d along = (wall.b - wall.a).normalized();
+    r.normal = Eigen::Vector2d(-along.y(), along.x());
+  }
+  return r;
+}
+
 PoseFitResult FitPose(const std::vector<PoseResidual>& residuals,
                       const Pose2& initial, const PoseFitOptions& options) {
   PoseFitResult result;

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "core/map.h"
 #include "core/pose2.h"
 
 namespace lrfcal {
@@ -28,6 +29,14 @@ struct PoseResidual {
   bool point_to_line = false;
   double weight = 1.0;
 };
+
+// Beam end 'point_sensor' against 'closest', the wall point of 'map' closest
+// to it as the current pose moves it: to the line of that wall (its own
+// segment's, along which the point may slide) when 'closest' lies inside
+// the wall, else to that end point. Weight 1. ICP's point to line and the
+// refiner's rounds both match this way.
+PoseResidual ResidualToWall(const Map& map, const Eigen::Vector2d& point_sensor,
+                            const ClosestPoint& closest);
 
 struct PoseFitOptions {
   // kTrimmed and kNone are plain least squares (the cut is the caller's).

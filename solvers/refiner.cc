@@ -209,7 +209,6 @@ RefinerResult Refine(const std::vector<Eigen::Vector2d>& points_sensor,
   fit_options.loss_scale = options.LossScale();
   fit_options.max_iterations = options.max_solver_iterations;
 
-  const auto& segments = index.map().segments();
   const size_t n = points_sensor.size();
   std::vector<PoseResidual> residuals(n);
   std::vector<double> beam_std(n);
@@ -232,16 +231,11 @@ RefinerResult Refine(const std::vector<Eigen::Vector2d>& points_sensor,
       // beam's own part of the residual's std (the weight is 1 / the whole
       // std, the beam's and the map's).
       PoseResidual& r = residuals[i];
-      r.point_sensor = points_sensor[i];
       beam_std[i] = sigmas_m[i];
       if (options.residual == Correspondence::kSegment) {
-        const ClosestPoint closest = index.NearestOnSegments(q);
-        r.target = closest.point;
-        r.point_to_line = closest.interior;
-        if (closest.interior) {
-          const Segment& wall = segments[closest.segment];
-          const Eigen::Vector2d along = (wall.b - wall.a).normalized();
-          r.normal = Eigen::Vector2d(-along.y(), along.x());
+        r = ResidualToWall(index.map(), points_sensor[i],
+                           index.NearestOnSegments(q));
+        if (r.point_to_line) {
           // The distance to the wall's line errs by the range error times
           // cos(incidence) plus the beam's angular jitter times range times
           // sin(incidence): weighting by that std makes the fit the maximum
@@ -256,6 +250,7 @@ RefinerResult Refine(const std::vector<Eigen::Vector2d>& points_sensor,
                                  options.min_incidence_factor * sigmas_m[i]);
         }
       } else {
+        r.point_sensor = points_sensor[i];
         r.target = index.Match(q, Correspondence::kSampledPoint);
         r.point_to_line = false;
       }
