@@ -347,6 +347,7 @@ void MapIndex::BuildGrid() {
   cell_walls_.reserve(cell_start_.back());
   for (const auto& list : walls_of)
     cell_walls_.insert(cell_walls_.end(), list.begin(), list.end());
+  BuildNearLists();
 }
 
 bool MapIndex::CellOf(const Eigen::Vector2d& p, int* ix, int* iy) const {
@@ -435,53 +436,88 @@ bool MapIndex::NearestNeighbor(const Eigen::Vector2d& query, int* index,
   return true;
 }
 
-ClosestPoint MapIndex::NearestOnSegments(const Eigen::Vector2d& query) const {
-  int cx, cy;
-  // Outside the grid no wall is near.
-  if (!CellOf(query, &cx, &cy)) return NearestBeyondRings(query);
-
-  const auto& segments = map_.segments();
-  ClosestPoint best;
-  double best_squared = std::numeric_limits<double>::infinity();
-  auto consider_cell = [&](int ix, int iy) {
-    const size_t c = static_cast<size_t>(iy) * grid_width_ + ix;
-    for (int k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
-      const int s = cell_walls_[k];
-      const SegmentPoint p = ClosestPointOnSegment(segments[s], query);
-      const double d2 = (p.point - query).squaredNorm();
-      if (d2 < best_squared) {
-        best_squared = d2;
-        best.point = p.point;
-        best.segment = s;
-        best.interior = p.t > 0.0 && p.t < 1.0;
-      }
-    }
-  };
+int MapIndex::MaxRing() const {
   // Far from every wall the rings grow (8 r cells in ring r), and a wrong
   // pose in a search puts many points there: past a few rings (at most
   // (2 kMaxRing + 1)^2 cells) a few walls are checked by brute force, and
   // many by the kd-tree, in logarithmic time. (Brute force over a million
   // walls, a query at a time, took a search over 20 minutes.)
   constexpr int kMaxRing = 8;
-  const int max_ring =
-      std::max(2, std::min({std::max(grid_width_, grid_height_),
-                            static_cast<int>(segments.size() / 8), kMaxRing}));
+  return std::max(
+      2, std::min({std::max(grid_width_, grid_height_),
+                   static_cast<int>(map_.segments().size() / 8), kMaxRing}));
+}
+
+template <typename Visit>
+void MapIndex::ForEachWallInRing(int cx, int cy, int ring,
+                                 const Visit& visit) const {
+  auto cell = [&](int ix, int iy) {
+    const size_t c = static_cast<size_t>(iy) * grid_width_ + ix;
+    for (int k = cell_start_[c]; k < cell_start_[c + 1]; ++k)
+      visit(cell_walls_[k]);
+  };
+  const int x0 = cx - ring, x1 = cx + ring, y0 = cy - ring, y1 = cy + ring;
+  for (int ix = std::max(0, x0); ix <= std::min(grid_width_ - 1, x1); ++ix) {
+    if (y0 >= 0) cell(ix, y0);
+    if (ring > 0 && y1 < grid_height_) cell(ix, y1);
+  }
+  for (int iy = std::max(0, y0 + 1); iy <= std::min(grid_height_ - 1, y1 - 1);
+       ++iy) {
+    if (x0 >= 0) cell(x0, iy);
+    if (ring > 0 && x1 < grid_width_) cell(x1, iy);
+  }
+}
+
+ClosestPoint MapIndex::NearestOnSegments(const Eigen::Vector2d& query) const {
+  int cx, cy;
+  // Outside the grid no wall is near.
+  if (!CellOf(query, &cx, &cy)) return NearestBeyondRings(query);
+  const size_t c = static_cast<size_t>(cy) * grid_width_ + cx;
+  if (near_start_[c] < 0) return NearestByRings(query, cx, cy);
+  // The walls that can be nearest anywhere in this cell, in the order the
+  // rings visit them: the rings' answer, ties included, in a few checks.
+  const auto& segments = map_.segments();
+  ClosestPoint best;
+  double best_squared = std::numeric_limits<double>::infinity();
+  const int end = std::abs(near_start_[c + 1]) - 1;
+  for (int k = near_start_[c] - 1; k < end; ++k) {
+    const int s = near_walls_[k];
+    const SegmentPoint p = ClosestPointOnSegment(segments[s], query);
+    const double d2 = (p.point - query).squaredNorm();
+    if (d2 < best_squared) {
+      best_squared = d2;
+      best.point = p.point;
+      best.segment = s;
+      best.interior = p.t > 0.0 && p.t < 1.0;
+    }
+  }
+  best.distance = std::sqrt(best_squared);
+  return best;
+}
+
+ClosestPoint MapIndex::NearestByRings(const Eigen::Vector2d& query, int cx,
+                                      int cy) const {
+  const auto& segments = map_.segments();
+  ClosestPoint best;
+  double best_squared = std::numeric_limits<double>::infinity();
+  auto consider = [&](int s) {
+    const SegmentPoint p = ClosestPointOnSegment(segments[s], query);
+    const double d2 = (p.point - query).squaredNorm();
+    if (d2 < best_squared) {
+      best_squared = d2;
+      best.point = p.point;
+      best.segment = s;
+      best.interior = p.t > 0.0 && p.t < 1.0;
+    }
+  };
+  const int max_ring = MaxRing();
   for (int ring = 0; ring <= max_ring; ++ring) {
     // Every point of a cell in ring r is at least (r - 1) cells from the
     // query (it lies somewhere inside its own cell): once the best wall is
     // closer than that, no later ring can hold a closer one.
     if (ring >= 1 && best_squared <= std::pow((ring - 1) * cell_size_m_, 2))
       break;
-    const int x0 = cx - ring, x1 = cx + ring, y0 = cy - ring, y1 = cy + ring;
-    for (int ix = std::max(0, x0); ix <= std::min(grid_width_ - 1, x1); ++ix) {
-      if (y0 >= 0) consider_cell(ix, y0);
-      if (ring > 0 && y1 < grid_height_) consider_cell(ix, y1);
-    }
-    for (int iy = std::max(0, y0 + 1); iy <= std::min(grid_height_ - 1, y1 - 1);
-         ++iy) {
-      if (x0 >= 0) consider_cell(x0, iy);
-      if (ring > 0 && x1 < grid_width_) consider_cell(x1, iy);
-    }
+    ForEachWallInRing(cx, cy, ring, consider);
   }
   // Rings ran out before they proved the best one closest.
   if (best_squared > std::pow(max_ring * cell_size_m_, 2)) {
@@ -489,6 +525,81 @@ ClosestPoint MapIndex::NearestOnSegments(const Eigen::Vector2d& query) const {
   }
   best.distance = std::sqrt(best_squared);
   return best;
+}
+
+void MapIndex::BuildNearLists() {
+  // For a cell of centre m and half diagonal h whose nearest wall is d0
+  // from m, every query q in it has a wall within d0 + h, so its nearest
+  // wall w has |m - w| <= |q - w| + h <= d0 + 2 h: the cell lists the walls
+  // within that radius of m (and a rounding margin), in the order the rings
+  // from the cell first visit them. The rings then return the first of the
+  // nearest walls in that order, and so does the list: the same answer,
+  // ties included.
+  //
+  // Only cells within kListedRing cells of a wall have a list: a beam of a
+  // pose near the truth ends there, and the lists then cost a few cells of
+  // work per cell along the walls, not per cell of the map's extent (most
+  // of a sparse drawing's). Other cells keep the rings (near_start_
+  // negative), as does a cell whose d0 + h reaches the rings' end, where a
+  // query's answer may come from beyond them (the kd-tree, with its own tie
+  // order).
+  constexpr int kListedRing = 2;
+  const size_t num_cells = static_cast<size_t>(grid_width_) * grid_height_;
+  std::vector<char> listed(num_cells, 0);
+  for (int cy = 0; cy < grid_height_; ++cy) {
+    for (int cx = 0; cx < grid_width_; ++cx) {
+      const size_t c = static_cast<size_t>(cy) * grid_width_ + cx;
+      if (cell_start_[c] == cell_start_[c + 1]) continue;
+      for (int y = std::max(0, cy - kListedRing);
+           y <= std::min(grid_height_ - 1, cy + kListedRing); ++y) {
+        for (int x = std::max(0, cx - kListedRing);
+             x <= std::min(grid_width_ - 1, cx + kListedRing); ++x) {
+          listed[static_cast<size_t>(y) * grid_width_ + x] = 1;
+        }
+      }
+    }
+  }
+  const auto& segments = map_.segments();
+  const double half_diagonal = 0.5 * std::sqrt(2.0) * cell_size_m_;
+  const Bounds b = map_.bounds();
+  const double margin =
+      1e-9 * (cell_size_m_ + std::max(b.min.cwiseAbs().maxCoeff(),
+                                      b.max.cwiseAbs().maxCoeff()));
+  const double ring_end = MaxRing() * cell_size_m_;
+  // Signed, one-based starts: a cell's list is near_walls_[|start(c)| - 1,
+  // |start(c + 1)| - 1), and a negative start(c) says it has none.
+  near_start_.assign(num_cells + 1, 1);
+  near_walls_.clear();
+  std::vector<size_t> seen_at(segments.size(), num_cells);
+  for (int cy = 0; cy < grid_height_; ++cy) {
+    for (int cx = 0; cx < grid_width_; ++cx) {
+      const size_t c = static_cast<size_t>(cy) * grid_width_ + cx;
+      const int start = static_cast<int>(near_walls_.size()) + 1;
+      near_start_[c] = -start;
+      if (!listed[c]) continue;
+      const Eigen::Vector2d m =
+          grid_origin_ + cell_size_m_ * Eigen::Vector2d(cx + 0.5, cy + 0.5);
+      const ClosestPoint nearest = NearestByRings(m, cx, cy);
+      if (nearest.segment < 0 ||
+          !(nearest.distance + half_diagonal + margin < ring_end)) {
+        continue;
+      }
+      near_start_[c] = start;
+      const double radius = nearest.distance + 2.0 * half_diagonal + margin;
+      // A point within 'radius' of m lies in a cell at most this many
+      // cells from m's along each axis.
+      const int rings = static_cast<int>(std::ceil(radius / cell_size_m_));
+      for (int ring = 0; ring <= rings; ++ring) {
+        ForEachWallInRing(cx, cy, ring, [&](int s) {
+          if (seen_at[s] == c) return;
+          seen_at[s] = c;
+          const SegmentPoint p = ClosestPointOnSegment(segments[s], m);
+          if ((p.point - m).norm() <= radius) near_walls_.push_back(s);
+        });
+      }
+    }
+  }
+  near_start_[num_cells] = static_cast<int>(near_walls_.size()) + 1;
 }
 
 ClosestPoint MapIndex::NearestBeyondRings(const Eigen::Vector2d& query) const {

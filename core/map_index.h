@@ -36,9 +36,10 @@ const char* CorrespondenceName(Correspondence correspondence);
 // after (safe to query from several threads), and the rasters the global
 // searches derive from the map, built on first use and kept:
 // - the paper's: the walls sampled to points, in a PCL kd-tree;
-// - ours: a uniform grid whose cells list the walls crossing them; a query
-//   scans rings of cells outward until no closer wall can exist, and returns
-//   the exact closest point on a wall;
+// - ours: a uniform grid whose cells list the walls crossing them, and,
+//   near the walls, the few walls that can be nearest anywhere in the cell;
+//   a query checks those, or elsewhere scans rings of cells outward until no
+//   closer wall can exist, and returns the exact closest point on a wall;
 // - distance fields, one per resolution and cap asked for.
 //
 // The index works in its own frame: map coordinates minus origin(). The
@@ -79,7 +80,9 @@ class MapIndex {
                        double* squared_distance) const;
 
   // Exact closest point on any wall. Same answer as Map::FindClosest, in
-  // bounded work: rings of grid cells near the walls, and far from them
+  // bounded work: the cell's list of the walls that can be nearest in it
+  // (about 20 ns against 60 for the rings: bench NearestWall), rings of
+  // grid cells farther out, and far from the walls
   // (or outside the grid) the kd-tree's nearest sample, then the walls of
   // the samples in the thin shell where a closer wall could still lie.
   ClosestPoint NearestOnSegments(const Eigen::Vector2d& query) const;
@@ -145,6 +148,16 @@ class MapIndex {
       const std::function<std::shared_ptr<const void>()>& make) const;
   bool CellOf(const Eigen::Vector2d& p, int* ix, int* iy) const;
 
+  // The rings' search from the query's cell (cx, cy), and what
+  // NearestOnSegments answers from it where the cell has no near list.
+  ClosestPoint NearestByRings(const Eigen::Vector2d& query, int cx,
+                              int cy) const;
+  int MaxRing() const;
+  // Calls visit(wall) for the walls listed in the cells of ring 'ring'
+  // about (cx, cy), in the one order every ring walk uses.
+  template <typename Visit>
+  void ForEachWallInRing(int cx, int cy, int ring, const Visit& visit) const;
+  void BuildNearLists();
   ClosestPoint NearestBeyondRings(const Eigen::Vector2d& query) const;
   ClosestPoint NearestByKdTree(const Eigen::Vector2d& query) const;
 
@@ -164,6 +177,9 @@ class MapIndex {
   // cell_start_[c + 1]).
   std::vector<int> cell_start_;
   std::vector<int> cell_walls_;
+  // Per cell, the walls that can be nearest to a query in it (BuildNearLists).
+  std::vector<int> near_start_;
+  std::vector<int> near_walls_;
 };
 
 // Eq. 1: the mean over 'points_sensor' of the squared distance between each

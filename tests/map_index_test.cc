@@ -161,21 +161,31 @@ TEST_P(NearestOnSegmentsTest, CastRayEqualsBruteForce) {
 }
 
 TEST_P(NearestOnSegmentsTest, ExactOnAndNearWalls) {
-  // Points on the walls and a hair off them, where cell boundaries matter.
-  const Map map = GridStressMap();
-  MapIndexOptions options;
-  options.cell_size_m = GetParam();
-  const MapIndex index(map, options);
-  std::mt19937_64 rng(23);
-  std::uniform_real_distribution<double> t(0.0, 1.0), offset(-0.02, 0.02);
-  for (int n = 0; n < 3000; ++n) {
-    const Segment& s =
-        map.segments()[static_cast<size_t>(n) % map.segments().size()];
-    const Eigen::Vector2d q =
-        s.a + t(rng) * (s.b - s.a) + Eigen::Vector2d(offset(rng), offset(rng));
-    EXPECT_NEAR(index.NearestOnSegments(q).distance,
-                map.FindClosest(q).distance, 1e-12)
-        << q.transpose();
+  // Points on the walls and a hair off them, where cell boundaries matter,
+  // and up to two cells off, where the cells list the walls that can be
+  // nearest (MapIndex::BuildNearLists) instead of walking rings: a wall
+  // missing from a list would lose to a farther one here.
+  for (const Map& map : {GridStressMap(), ClutterMap()}) {
+    MapIndexOptions options;
+    options.cell_size_m = GetParam();
+    const MapIndex index(map, options);
+    std::mt19937_64 rng(23);
+    std::uniform_real_distribution<double> t(0.0, 1.0), hair(-0.02, 0.02);
+    std::uniform_real_distribution<double> cells(-2.0 * index.cell_size_m(),
+                                                 2.0 * index.cell_size_m());
+    for (int n = 0; n < 6000; ++n) {
+      const Segment& s =
+          map.segments()[static_cast<size_t>(n) % map.segments().size()];
+      const Eigen::Vector2d off = n % 2 == 0
+                                      ? Eigen::Vector2d(hair(rng), hair(rng))
+                                      : Eigen::Vector2d(cells(rng), cells(rng));
+      const Eigen::Vector2d q = s.a + t(rng) * (s.b - s.a) + off;
+      const ClosestPoint expected = map.FindClosest(q);
+      const ClosestPoint found = index.NearestOnSegments(q);
+      EXPECT_NEAR(found.distance, expected.distance, 1e-12) << q.transpose();
+      EXPECT_NEAR((found.point - expected.point).norm(), 0.0, 1e-9)
+          << q.transpose();
+    }
   }
 }
 
