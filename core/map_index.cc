@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <limits>
 #include <mutex>
@@ -307,6 +308,31 @@ std::shared_ptr<const void> MapIndex::CachedImpl(
   return value;
 }
 
+bool MapIndex::StepCrossesCell(const Eigen::Vector2d& a,
+                               const Eigen::Vector2d& b, int x, int y) const {
+  // Liang-Barsky: clip the step to the cell grown by a rounding margin.
+  const double margin = 1e-9 * cell_size_m_;
+  const Eigen::Vector2d lo = grid_origin_ +
+                             cell_size_m_ * Eigen::Vector2d(x, y) -
+                             Eigen::Vector2d::Constant(margin);
+  const Eigen::Vector2d hi =
+      lo + Eigen::Vector2d::Constant(cell_size_m_ + 2.0 * margin);
+  const Eigen::Vector2d d = b - a;
+  double t0 = 0.0, t1 = 1.0;
+  for (int axis = 0; axis < 2; ++axis) {
+    if (d(axis) == 0.0) {
+      if (a(axis) < lo(axis) || a(axis) > hi(axis)) return false;
+      continue;
+    }
+    double ta = (lo(axis) - a(axis)) / d(axis);
+    double tb = (hi(axis) - a(axis)) / d(axis);
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+  }
+  return t0 <= t1;
+}
+
 void MapIndex::BuildGrid() {
   const Bounds b = map_.bounds();
   // One cell of margin so that walls on the border are inside the grid.
@@ -317,24 +343,41 @@ void MapIndex::BuildGrid() {
       static_cast<int>(std::ceil((b.max.y() - b.min.y()) / cell_size_m_)) + 3;
   const size_t num_cells = static_cast<size_t>(grid_width_) * grid_height_;
 
-  // Walk each wall in steps shorter than a cell, listing every cell it
-  // crosses (and, for a conservative list, the cells its steps straddle).
+  // Walk each wall in steps shorter than a quarter cell, listing the cells
+  // of the box each step spans: a step lies in its box, and its box in
+  // those cells, so every cell a wall crosses lists it (a wall that clips a
+  // cell's corner between two steps included), which the rays' walk and
+  // its jumps over empty cells rely on.
   std::vector<std::vector<int>> walls_of(num_cells);
   const auto& segments = map_.segments();
   for (size_t s = 0; s < segments.size(); ++s) {
     const int steps =
         static_cast<int>(std::ceil(4.0 * segments[s].Length() / cell_size_m_)) +
         1;
+    int last_x = 0, last_y = 0;
+    Eigen::Vector2d previous = segments[s].a;
     for (int k = 0; k <= steps; ++k) {
       const Eigen::Vector2d p =
           segments[s].a +
           (segments[s].b - segments[s].a) * (static_cast<double>(k) / steps);
       int ix, iy;
       CHECK(CellOf(p, &ix, &iy));
-      std::vector<int>& list =
-          walls_of[static_cast<size_t>(iy) * grid_width_ + ix];
-      if (list.empty() || list.back() != static_cast<int>(s))
-        list.push_back(static_cast<int>(s));
+      if (k == 0) last_x = ix, last_y = iy;
+      for (int y = std::min(iy, last_y); y <= std::max(iy, last_y); ++y) {
+        for (int x = std::min(ix, last_x); x <= std::max(ix, last_x); ++x) {
+          // Of a diagonal step's four cells, the ones it does cross.
+          if ((x != ix || y != iy) && (x != last_x || y != last_y) &&
+              !StepCrossesCell(previous, p, x, y)) {
+            continue;
+          }
+          std::vector<int>& list =
+              walls_of[static_cast<size_t>(y) * grid_width_ + x];
+          if (list.empty() || list.back() != static_cast<int>(s))
+            list.push_back(static_cast<int>(s));
+        }
+      }
+      last_x = ix, last_y = iy;
+      previous = p;
     }
   }
   cell_start_.assign(num_cells + 1, 0);
@@ -348,6 +391,43 @@ void MapIndex::BuildGrid() {
   for (const auto& list : walls_of)
     cell_walls_.insert(cell_walls_.end(), list.begin(), list.end());
   BuildNearLists();
+  BuildFreeRings();
+}
+
+void MapIndex::BuildFreeRings() {
+  // The Chebyshev distance, in cells, to the nearest cell that lists a
+  // wall: two passes of the 8-neighbour chamfer, exact for this metric.
+  const size_t num_cells = static_cast<size_t>(grid_width_) * grid_height_;
+  constexpr uint16_t kFar = std::numeric_limits<uint16_t>::max();
+  free_rings_.assign(num_cells, kFar);
+  auto at = [&](int x, int y) -> uint16_t& {
+    return free_rings_[static_cast<size_t>(y) * grid_width_ + x];
+  };
+  auto relax = [&](uint16_t& k, int x, int y) {
+    if (x < 0 || y < 0 || x >= grid_width_ || y >= grid_height_) return;
+    const uint16_t n = at(x, y);
+    if (n != kFar && n + 1 < k) k = static_cast<uint16_t>(n + 1);
+  };
+  for (int y = 0; y < grid_height_; ++y) {
+    for (int x = 0; x < grid_width_; ++x) {
+      const size_t c = static_cast<size_t>(y) * grid_width_ + x;
+      uint16_t& k = at(x, y);
+      if (cell_start_[c] != cell_start_[c + 1]) k = 0;
+      relax(k, x - 1, y - 1);
+      relax(k, x, y - 1);
+      relax(k, x + 1, y - 1);
+      relax(k, x - 1, y);
+    }
+  }
+  for (int y = grid_height_ - 1; y >= 0; --y) {
+    for (int x = grid_width_ - 1; x >= 0; --x) {
+      uint16_t& k = at(x, y);
+      relax(k, x + 1, y + 1);
+      relax(k, x, y + 1);
+      relax(k, x - 1, y + 1);
+      relax(k, x + 1, y);
+    }
+  }
 }
 
 bool MapIndex::CellOf(const Eigen::Vector2d& p, int* ix, int* iy) const {
@@ -383,29 +463,44 @@ RayHit MapIndex::CastRay(const Eigen::Vector2d& origin,
     t1 = std::min(t1, tb);
   }
   if (!(t0 <= t1)) return best;
-  const Eigen::Vector2d g =
-      (origin + t0 * direction - grid_origin_) / cell_size_m_;
-  int cell[2] = {
-      std::clamp(static_cast<int>(std::floor(g.x())), 0, grid_width_ - 1),
-      std::clamp(static_cast<int>(std::floor(g.y())), 0, grid_height_ - 1)};
   const int limit[2] = {grid_width_, grid_height_};
-  int step[2];
+  int cell[2], step[2];
   double next[2], delta[2];  // ray parameter of the next boundary, per cell
-  for (int a = 0; a < 2; ++a) {
-    if (std::abs(direction(a)) < 1e-15) {
-      step[a] = 0;
-      next[a] = delta[a] = std::numeric_limits<double>::infinity();
-      continue;
+  // Starts the walk at ray parameter t (inside the grid's part of the ray).
+  auto enter = [&](double t) {
+    const Eigen::Vector2d g =
+        (origin + t * direction - grid_origin_) / cell_size_m_;
+    cell[0] = std::clamp(static_cast<int>(std::floor(g.x())), 0, limit[0] - 1);
+    cell[1] = std::clamp(static_cast<int>(std::floor(g.y())), 0, limit[1] - 1);
+    for (int a = 0; a < 2; ++a) {
+      if (std::abs(direction(a)) < 1e-15) {
+        step[a] = 0;
+        next[a] = delta[a] = std::numeric_limits<double>::infinity();
+        continue;
+      }
+      step[a] = direction(a) > 0.0 ? 1 : -1;
+      const double boundary =
+          grid_origin_(a) + (cell[a] + (step[a] > 0 ? 1 : 0)) * cell_size_m_;
+      next[a] = (boundary - origin(a)) / direction(a);
+      delta[a] = cell_size_m_ / std::abs(direction(a));
     }
-    step[a] = direction(a) > 0.0 ? 1 : -1;
-    const double boundary =
-        grid_origin_(a) + (cell[a] + (step[a] > 0 ? 1 : 0)) * cell_size_m_;
-    next[a] = (boundary - origin(a)) / direction(a);
-    delta[a] = cell_size_m_ / std::abs(direction(a));
-  }
+  };
+  enter(t0);
+  double t_entered = t0;  // where the walk entered the current cell
   const auto& segments = map_.segments();
   while (true) {
     const size_t c = static_cast<size_t>(cell[1]) * grid_width_ + cell[0];
+    // A cell k rings from the nearest listed cell is at least k - 1 cells
+    // from every wall, and so is the ray within that of where it entered:
+    // jump there (a hall's open floor in one step, not cell by cell).
+    if (free_rings_[c] >= 3) {
+      const double t =
+          t_entered + (free_rings_[c] - 1) * cell_size_m_ * (1.0 - 1e-9);
+      if (t > t1) break;
+      enter(t);
+      t_entered = t;
+      continue;
+    }
     for (int k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
       const int s = cell_walls_[k];
       const double r = RayRangeToSegment(segments[s], origin, direction);
@@ -417,6 +512,7 @@ RayHit MapIndex::CastRay(const Eigen::Vector2d& origin,
     const int a = next[0] < next[1] ? 0 : 1;
     cell[a] += step[a];
     if (cell[a] < 0 || cell[a] >= limit[a]) break;
+    t_entered = next[a];
     next[a] += delta[a];
   }
   return best;

@@ -2,6 +2,7 @@
 #define LRFCAL_CORE_MAP_INDEX_H_
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
@@ -87,10 +88,11 @@ class MapIndex {
   // the samples in the thin shell where a closer wall could still lie.
   ClosestPoint NearestOnSegments(const Eigen::Vector2d& query) const;
   // The first wall the ray from 'origin' along unit 'direction' meets, by
-  // walking the segment grid's cells along it (Amanatides and Woo 1987)
-  // and stopping at the first cell past which no nearer hit can lie, or
-  // beyond 'max_range_m' (a hit past it may or may not be returned). Same
-  // answer as CastRay(map, ...) (core/simulator.h) within 'max_range_m'.
+  // walking the segment grid's cells along it (Amanatides and Woo 1987),
+  // jumping over open floor (cells far from every wall), and stopping at the
+  // first cell past which no nearer hit can lie, or beyond 'max_range_m' (a hit
+  // past it may or may not be returned). Same answer as CastRay(map, ...)
+  // (core/simulator.h) within 'max_range_m'.
   RayHit CastRay(const Eigen::Vector2d& origin,
                  const Eigen::Vector2d& direction, double max_range_m) const;
 
@@ -143,6 +145,9 @@ class MapIndex {
   struct RasterCache;
 
   void BuildGrid();
+  // Whether the step from a to b meets cell (x, y) of the grid.
+  bool StepCrossesCell(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                       int x, int y) const;
   std::shared_ptr<const void> CachedImpl(
       const std::string& key,
       const std::function<std::shared_ptr<const void>()>& make) const;
@@ -158,6 +163,7 @@ class MapIndex {
   template <typename Visit>
   void ForEachWallInRing(int cx, int cy, int ring, const Visit& visit) const;
   void BuildNearLists();
+  void BuildFreeRings();
   ClosestPoint NearestBeyondRings(const Eigen::Vector2d& query) const;
   ClosestPoint NearestByKdTree(const Eigen::Vector2d& query) const;
 
@@ -180,6 +186,9 @@ class MapIndex {
   // Per cell, the walls that can be nearest to a query in it (BuildNearLists).
   std::vector<int> near_start_;
   std::vector<int> near_walls_;
+  // Per cell, how many cells from the nearest cell that lists a wall
+  // (Chebyshev, capped at 65535): the rays jump over open floor by it.
+  std::vector<uint16_t> free_rings_;
 };
 
 // Eq. 1: the mean over 'points_sensor' of the squared distance between each

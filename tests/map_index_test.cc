@@ -160,6 +160,43 @@ TEST_P(NearestOnSegmentsTest, CastRayEqualsBruteForce) {
   }
 }
 
+TEST_P(NearestOnSegmentsTest, CastRayJumpsOverOpenFloorExactly) {
+  // A 40 m hall with a few short walls at every angle in it: the rays jump
+  // over the open floor by the cells' distance to the nearest listed cell,
+  // and must still meet the first wall in their way, including a short
+  // wall that only clips the corner of a cell.
+  std::vector<Segment> walls = {{{0, 0}, {40, 0}},
+                                {{40, 0}, {40, 40}},
+                                {{40, 40}, {0, 40}},
+                                {{0, 40}, {0, 0}}};
+  std::mt19937_64 random(41);
+  std::uniform_real_distribution<double> coordinate(2.0, 38.0),
+      length(0.01, 1.5), angle(-M_PI, M_PI);
+  for (int i = 0; i < 30; ++i) {
+    const Eigen::Vector2d a(coordinate(random), coordinate(random));
+    const double l = length(random), t = angle(random);
+    walls.push_back({a, a + l * Eigen::Vector2d(std::cos(t), std::sin(t))});
+  }
+  const Map map(walls);
+  MapIndexOptions options;
+  options.cell_size_m = GetParam();
+  const MapIndex index(map, options);
+  int short_walls_hit = 0;
+  for (const Eigen::Vector2d& origin : RandomQueries(map, -1.0, 4000, 43)) {
+    const double a = angle(random);
+    const Eigen::Vector2d direction(std::cos(a), std::sin(a));
+    const RayHit expected = CastRay(map, origin, direction);
+    const RayHit found = index.CastRay(origin, direction,
+                                       std::numeric_limits<double>::infinity());
+    ASSERT_GE(expected.segment, 0);
+    ASSERT_GE(found.segment, 0) << origin.transpose();
+    EXPECT_NEAR(found.range_m, expected.range_m, 1e-9)
+        << origin.transpose() << " along " << direction.transpose();
+    if (expected.segment >= 4) ++short_walls_hit;
+  }
+  EXPECT_GT(short_walls_hit, 100);
+}
+
 TEST_P(NearestOnSegmentsTest, ExactOnAndNearWalls) {
   // Points on the walls and a hair off them, where cell boundaries matter,
   // and up to two cells off, where the cells list the walls that can be
