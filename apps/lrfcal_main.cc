@@ -411,6 +411,11 @@ int RunCalibrate() {
   }
   options.mirrored = FLAGS_mirrored;
   options.map_index.points_per_metre = FLAGS_points_per_metre;
+  // Thinned samples are exact for the walls' matches, not as the matches
+  // themselves; a density asked for is kept or refused.
+  options.map_index.thin_to_fit =
+      options.icp.correspondence == Correspondence::kSegment &&
+      !FlagGiven("points_per_metre");
   options.map_index.map_name = context.map_path;
   std::string error;
   if (!options.IsValid(&error)) FlagError("points_per_metre", error);
@@ -432,6 +437,15 @@ int RunCalibrate() {
                  w.c_str());
   }
   const MapIndex index(map, options.map_index);
+  if (index.points_per_metre() < options.map_index.points_per_metre) {
+    std::fprintf(stderr,
+                 "lrfcal: warning: %s: %.0f km of walls sampled at %.3g points "
+                 "per metre, not %g: the most the map index holds "
+                 "(exact for the segment correspondence)\n",
+                 context.map_path.c_str(), map.TotalLength() / 1e3,
+                 index.points_per_metre(), options.map_index.points_per_metre);
+    context.options.map_index.points_per_metre = index.points_per_metre();
+  }
   const CalibrationResult result =
       Calibrate(index, scans, model, context.guess, options);
 
@@ -623,6 +637,8 @@ int RunNetwork() {
   interrupt_requested = false;
   options.cancelled = [] { return interrupt_requested.load(); };
   options.calibration.map_index.map_name = config.map_path;
+  options.calibration.map_index.thin_to_fit =
+      options.calibration.icp.correspondence == Correspondence::kSegment;
   const MapIndex index(map, options.calibration.map_index);
   NetworkResult result;
   {

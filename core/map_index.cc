@@ -65,6 +65,16 @@ namespace {
 // midpoint (each coordinate's), to the kilometre, when it lies beyond
 // kLocalFrameM, else zero. The median, not the bounds' centre: one stray
 // wall 900 km off must not move the frame away from the building.
+// The points Map::Sample makes at 'points_per_metre', counted before a
+// point is made: its intervals, and its end points.
+double SampleCount(const Map& map, double points_per_metre) {
+  double points = 0.0;
+  for (const Segment& s : map.segments()) {
+    points += std::max(1.0, std::ceil(s.Length() * points_per_metre)) + 1.0;
+  }
+  return points;
+}
+
 Eigen::Vector2d LocalOrigin(const Map& map) {
   std::vector<double> xs, ys;
   for (const Segment& s : map.segments()) {
@@ -90,28 +100,38 @@ MapIndex::MapIndex(const Map& map_given, const MapIndexOptions& options)
   CHECK(options.IsValid(&error)) << error;
   CHECK(!map_given.empty()) << "MapIndex of an empty map";
   const Map& map = map_;
-  // Counted before a point is made: Map::Sample's intervals, and its end
-  // points.
-  double points = 0.0;
-  for (const Segment& s : map.segments()) {
-    points +=
-        std::max(1.0, std::ceil(s.Length() * options.points_per_metre)) + 1.0;
+  points_per_metre_ = options.points_per_metre;
+  if (SampleCount(map, points_per_metre_) > internal::kMaxSampledPoints &&
+      options.thin_to_fit) {
+    // The densest sampling within the cap: Map::Sample makes at most
+    // length * density + 2 points a wall, so this density fits but for
+    // rounding, which the loop takes off.
+    const double walls = static_cast<double>(map.segments().size());
+    points_per_metre_ = (internal::kMaxSampledPoints - 2.0 * walls) /
+                        std::max(map.TotalLength(), 1e-9);
+    while (points_per_metre_ > 0.0 &&
+           SampleCount(map, points_per_metre_) > internal::kMaxSampledPoints) {
+      points_per_metre_ *= 0.99;
+    }
   }
-  if (points > internal::kMaxSampledPoints) {
+  const double points = SampleCount(map, points_per_metre_);
+  if (!(points_per_metre_ > 0.0) || points > internal::kMaxSampledPoints) {
     char text[400];
     std::snprintf(text, sizeof(text),
-                  "%.0f km of walls sampled at %g points per metre make %.3g "
-                  "points, over the %.0f million the map index holds: a map "
-                  "in the wrong unit (millimetres?), a huge arc or circle, or "
-                  "lower --points_per_metre",
-                  map.TotalLength() / 1e3, options.points_per_metre, points,
+                  "%.0f km of walls (%zu walls) sampled at %g points per metre "
+                  "make %.3g points, over the %.0f million the map index "
+                  "holds: a map in the wrong unit (millimetres?), a huge arc "
+                  "or circle, or lower --points_per_metre",
+                  map.TotalLength() / 1e3, map.segments().size(),
+                  options.points_per_metre,
+                  SampleCount(map, options.points_per_metre),
                   internal::kMaxSampledPoints / 1e6);
     throw InputError(map_name_, 0, text);
   }
-  sampled_ = map.Sample(options.points_per_metre);
+  sampled_ = map.Sample(points_per_metre_);
   // Map::Sample's spacing on a wall is at most 1 / points_per_metre, so
   // every point of a wall lies within half that of a sample.
-  sample_spacing_m_ = 0.5 / options.points_per_metre;
+  sample_spacing_m_ = 0.5 / points_per_metre_;
 
   pcl::PointCloud<pcl::PointXY>::Ptr cloud(new pcl::PointCloud<pcl::PointXY>);
   cloud->points.reserve(sampled_.points.size());

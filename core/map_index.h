@@ -22,6 +22,15 @@ struct MapIndexOptions {
   double cell_size_m = 0.0;
   // The map as its errors name it (its file, on the command line).
   std::string map_name = "map";
+  // When 'points_per_metre' would make more than internal::kMaxSampledPoints
+  // points (over 100 km of walls at 50 a metre): sample as densely as the
+  // cap allows instead of refusing the map. Exact for the segment
+  // correspondence, which reads the samples only far from every wall to
+  // find the walls near the nearest one (within twice the spacing); off for
+  // the paper's sampled-point correspondence, whose matches are the samples
+  // and whose accuracy is their spacing. points_per_metre() says what was
+  // used.
+  bool thin_to_fit = true;
 
   bool IsValid(std::string* error) const;
 };
@@ -60,7 +69,8 @@ class MapIndex {
   static constexpr double kLocalFrameM = 1.6e4;
 
   // Throws InputError naming options.map_name when sampling the walls would
-  // make over internal::kMaxSampledPoints points.
+  // make over internal::kMaxSampledPoints points (and thinning them, when
+  // allowed, cannot bring them under: some 2.5 million walls).
   MapIndex(const Map& map, const MapIndexOptions& options);
   ~MapIndex();
   MapIndex(const MapIndex&) = delete;
@@ -74,6 +84,9 @@ class MapIndex {
   Pose2 ToMap(const Pose2& local) const;
   const SampledMap& sampled() const { return sampled_; }
   double cell_size_m() const { return cell_size_m_; }
+  // The density the walls were sampled at: options.points_per_metre, or
+  // less when thinned to fit (MapIndexOptions::thin_to_fit).
+  double points_per_metre() const { return points_per_metre_; }
 
   // Nearest sampled map point to 'query': its index into sampled().points
   // and the squared distance. False only for an empty map.
@@ -171,6 +184,7 @@ class MapIndex {
   Eigen::Vector2d origin_ = Eigen::Vector2d::Zero();
   Map map_;
   SampledMap sampled_;
+  double points_per_metre_ = 0.0;
   double sample_spacing_m_ = 0.0;  // no wall point farther from a sample
   std::unique_ptr<KdTree> kdtree_;
   std::unique_ptr<RasterCache> rasters_;

@@ -165,9 +165,22 @@ void ExpectMapError(const CommandRun& run, const std::string& map,
 
 TEST(BoundsCli, AMapInMillimetresIsAClearError) {
   const std::string map = WriteTemp("room_mm.csv", RoomScaled(1000.0));
-  // Its 42 km of walls at 50 points per metre: over the sampling cap.
+  // Its 42 km of walls: the global search's raster over 12 km x 9 km is
+  // over its cap, an error that names the likely unit.
   ExpectMapError(Lrfcal("calibrate --map=" + map + " --scans=" + RoomScans()),
                  map, "millimetres");
+  // Three times that, 126 km of walls, is also over the sampling cap at 50
+  // points per metre: sampled thinner (and said so) when no density was
+  // asked for, refused at that cap when one was.
+  const std::string big = WriteTemp("room_3000.csv", RoomScaled(3000.0));
+  const CommandRun thinned =
+      Lrfcal("calibrate --map=" + big + " --scans=" + RoomScans());
+  ExpectMapError(thinned, big, "millimetres");
+  EXPECT_NE(thinned.err.find("points per metre, not 50"), std::string::npos)
+      << thinned.err;
+  ExpectMapError(Lrfcal("calibrate --map=" + big + " --scans=" + RoomScans() +
+                        " --points_per_metre=50"),
+                 big, "over the 5 million the map index holds");
   // Sampled sparsely, the search's raster of 12 km x 9 km is over its cap.
   ExpectMapError(Lrfcal("calibrate --map=" + map + " --scans=" + RoomScans() +
                         " --points_per_metre=0.1"),
@@ -334,9 +347,36 @@ TEST(MapIndexBounds, FarQueriesAmongManyWallsEqualBruteForce) {
   }
 }
 
+TEST(MapIndexBounds, OverTheSampleCapTheSamplesThinAndAnswersStayExact) {
+  // 120 km of walls at 50 per metre: 6 million samples, over the cap. The
+  // index samples as densely as the cap allows, and the exact nearest wall
+  // (which reads the samples only far from every wall) does not change.
+  std::vector<Segment> walls = {{{0, 0}, {60000, 0}}, {{0, 4}, {60000, 4}}};
+  for (int i = 0; i <= 60; ++i)
+    walls.push_back({{1000.0 * i, 0}, {1000.0 * i, 4}});
+  const Map map(walls);
+  MapIndexOptions options;
+  const MapIndex index(map, options);
+  EXPECT_LT(index.points_per_metre(), options.points_per_metre);
+  EXPECT_GT(index.points_per_metre(), 0.9 * 5e6 / map.TotalLength());
+  EXPECT_LE(index.sampled().points.size(), 5000000u);
+  // Queries in the index's frame (60 km from end to end: a local one).
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> x(-100.0, 60100.0), y(-50.0, 54.0);
+  for (int i = 0; i < 2000; ++i) {
+    const Eigen::Vector2d q = Eigen::Vector2d(x(rng), y(rng)) - index.origin();
+    ASSERT_NEAR(index.NearestOnSegments(q).distance,
+                index.map().FindClosest(q).distance, 1e-9)
+        << q.transpose();
+  }
+}
+
 TEST(MapIndexBounds, SamplingOverTheCapIsAnInputErrorNamingTheMap) {
   MapIndexOptions options;
   options.map_name = "plan.dxf";
+  // Asked for its density (the sampled-point correspondence, or a density
+  // given on the command line): kept or refused, never thinned.
+  options.thin_to_fit = false;
   // 2 x 60,000 km at 50 per metre: 6e9 points.
   const Map map(std::vector<Segment>{{{0, 0}, {6e7, 0}}, {{0, 1}, {6e7, 1}}});
   try {
