@@ -436,7 +436,8 @@ int RunCalibrate() {
     std::fprintf(stderr, "lrfcal: warning: %s: %s\n", context.map_path.c_str(),
                  w.c_str());
   }
-  const MapIndex index(map, options.map_index);
+  const Calibrator calibrator(map, options);
+  const MapIndex& index = calibrator.index();
   if (index.points_per_metre() < options.map_index.points_per_metre) {
     std::fprintf(stderr,
                  "lrfcal: warning: %s: %.0f km of walls sampled at %.3g points "
@@ -447,7 +448,7 @@ int RunCalibrate() {
     context.options.map_index.points_per_metre = index.points_per_metre();
   }
   const CalibrationResult result =
-      Calibrate(index, scans, model, context.guess, options);
+      calibrator.Calibrate(scans, model, context.guess);
 
   if (!FLAGS_out.empty()) {
     WriteFileAtomically(FLAGS_out,

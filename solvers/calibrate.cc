@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <cstdio>
 #include <limits>
+#include <memory>
+#include <utility>
 
 #include "core/error.h"
 #include "core/internal/statistics.h"
@@ -1013,17 +1015,35 @@ CalibrationResult CalibrateInFrame(const MapIndex& index, const Scans& scans,
 
 }  // namespace
 
-CalibrationResult Calibrate(const MapIndex& index, const Scans& scans,
-                            const SensorModel& model, const InitialGuess& guess,
-                            const CalibrationOptions& options) {
+Calibrator::Calibrator(const Map& map, const CalibrationOptions& options)
+    : options_(options) {
+  std::string error;
+  CHECK(options_.IsValid(&error)) << error;
+  const Clock::time_point start = Clock::now();
+  index_ = std::make_shared<const MapIndex>(map, options_.map_index);
+  index_seconds_ = SecondsSince(start);
+}
+
+Calibrator::Calibrator(std::shared_ptr<const MapIndex> index,
+                       const CalibrationOptions& options)
+    : index_(std::move(index)), options_(options) {
+  CHECK(index_ != nullptr);
+  std::string error;
+  CHECK(options_.IsValid(&error)) << error;
+}
+
+CalibrationResult Calibrator::Calibrate(const Scans& scans,
+                                        const SensorModel& model,
+                                        const InitialGuess& guess) const {
+  const MapIndex& index = *index_;
   if (index.origin().isZero()) {
-    return CalibrateInFrame(index, scans, model, guess, options);
+    return CalibrateInFrame(index, scans, model, guess, options_);
   }
   InitialGuess local = guess;
   if (local.x) *local.x -= index.origin().x();
   if (local.y) *local.y -= index.origin().y();
   CalibrationResult result =
-      CalibrateInFrame(index, scans, model, local, options);
+      CalibrateInFrame(index, scans, model, local, options_);
   // Every pose the result holds; the rest (covariance, stds, the bound and
   // its weakest direction, scores) does not depend on where the origin is.
   result.pose = index.ToMap(result.pose);
@@ -1035,15 +1055,23 @@ CalibrationResult Calibrate(const MapIndex& index, const Scans& scans,
   return result;
 }
 
+CalibrationResult Calibrate(const MapIndex& index, const Scans& scans,
+                            const SensorModel& model, const InitialGuess& guess,
+                            const CalibrationOptions& options) {
+  // Not owned: the aliasing constructor with no owner.
+  const std::shared_ptr<const MapIndex> borrowed(
+      std::shared_ptr<const MapIndex>(), &index);
+  return Calibrator(borrowed, options).Calibrate(scans, model, guess);
+}
+
 CalibrationResult Calibrate(const Map& map, const Scans& scans,
                             const SensorModel& model, const InitialGuess& guess,
                             const CalibrationOptions& options) {
-  const Clock::time_point start = Clock::now();
-  const MapIndex index(map, options.map_index);
-  const double index_seconds = SecondsSince(start);
-  CalibrationResult result = Calibrate(index, scans, model, guess, options);
-  result.timings.insert(result.timings.begin(), {"map_index", index_seconds});
-  result.runtime_s += index_seconds;
+  const Calibrator calibrator(map, options);
+  CalibrationResult result = calibrator.Calibrate(scans, model, guess);
+  result.timings.insert(result.timings.begin(),
+                        {"map_index", calibrator.index_seconds()});
+  result.runtime_s += calibrator.index_seconds();
   return result;
 }
 

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -266,14 +267,47 @@ struct CalibrationResult {
   double runtime_s = 0.0;
 };
 
-// Finds the sensor's pose T_map_sensor from its sweeps 'scans' and the map in
-// 'index' (paper §3): preprocessing (§3.1), the initialiser the scenario (or
-// options.method) picks, then the Ceres refinement of its best candidates.
-// Throws InputError when a forced method lacks the part of the guess it
-// needs, when the guess's stds are not positive, or when the guessed
-// position lies farther outside the map's bounds than its search radius
-// (another frame or unit). A fit that fails is data, not an error: see
-// 'status' and 'reason'.
+// Calibrates sensors against one map (paper §3): preprocessing (§3.1), the
+// initialiser the scenario (or options.method) picks, then the refinement
+// of its best candidates, and the verdict. What depends only on the map is
+// built once, by the constructor or on first use, and shared by every call:
+// the MapIndex (the segment grid and its near-wall lists, the kd-tree, the
+// search regions) and the rasters the searches derive from it (distance
+// fields, branch and bound's score pyramids, kept by the index). So one
+// Calibrator serves every sensor on a map, and a localization stack's
+// repeated recalibration pays for the map once. Calibrate is const and
+// may run on several threads at once.
+class Calibrator {
+ public:
+  // Builds the map's index with options.map_index; throws InputError as
+  // MapIndex does (a map too big to sample).
+  Calibrator(const Map& map, const CalibrationOptions& options);
+  // On an index already built, shared with other calibrators (other option
+  // sets on the same map).
+  Calibrator(std::shared_ptr<const MapIndex> index,
+             const CalibrationOptions& options);
+
+  // The pose T_map_sensor from the sensor's sweeps 'scans'. Throws
+  // InputError when a forced method lacks the part of the guess it needs,
+  // when the guess's stds are not positive, or when the guessed position
+  // lies farther outside the map's bounds than its search radius (another
+  // frame or unit). A fit that fails is data, not an error: see 'status'
+  // and 'reason'.
+  CalibrationResult Calibrate(const Scans& scans, const SensorModel& model,
+                              const InitialGuess& guess) const;
+
+  const MapIndex& index() const { return *index_; }
+  const CalibrationOptions& options() const { return options_; }
+  // What the constructor spent building the index (0 when given one).
+  double index_seconds() const { return index_seconds_; }
+
+ private:
+  std::shared_ptr<const MapIndex> index_;
+  CalibrationOptions options_;
+  double index_seconds_ = 0.0;
+};
+
+// One calibration on an index the caller keeps (a Calibrator for the call).
 CalibrationResult Calibrate(const MapIndex& index, const Scans& scans,
                             const SensorModel& model, const InitialGuess& guess,
                             const CalibrationOptions& options);
@@ -289,8 +323,8 @@ std::string GuessOutsideMap(
     const Map& map, const InitialGuess& guess,
     const Eigen::Vector2d& origin = Eigen::Vector2d::Zero());
 
-// The same, building the map index first (once per call: reuse a MapIndex
-// for many sensors on one map).
+// One calibration, building the map's index first (once per call: a
+// Calibrator keeps it for many).
 CalibrationResult Calibrate(const Map& map, const Scans& scans,
                             const SensorModel& model, const InitialGuess& guess,
                             const CalibrationOptions& options);

@@ -4,9 +4,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <random>
 #include <sstream>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "core/error.h"
 #include "core/map_dxf.h"
@@ -58,6 +61,60 @@ TEST(Calibrate, ForcedMethodNeedsItsPartOfTheGuess) {
                   options);
       },
       {"'voting' needs theta"}));
+}
+
+// One Calibrator per map serves many sensors, from several threads at
+// once: each call gives what a one-shot calibration of the same sensor
+// gives, to the bit, and two calibrators with other options share one
+// index.
+TEST(Calibrator, ServesManySensorsOnItsMapAsOneShotCallsDo) {
+  const Map map = test::RoomMap();
+  const SensorModel model = SensorModel::Sim180();
+  const std::vector<Pose2> truths = {Pose2(3, 2, 0.5), Pose2(6, 4, -2.0),
+                                     Pose2(9, 3, 2.5), Pose2(2, 5, 1.0)};
+  std::vector<Scans> scans;
+  for (size_t i = 0; i < truths.size(); ++i) {
+    SimulatorOptions sim;
+    sim.seed = 11 + i;
+    scans.push_back(Simulate(map, truths[i], model, sim));
+  }
+  const Calibrator calibrator(map, CalibrationOptions());
+  EXPECT_GT(calibrator.index_seconds(), 0.0);
+  std::vector<CalibrationResult> together(truths.size());
+  std::vector<std::thread> threads;
+  for (size_t i = 0; i < truths.size(); ++i) {
+    threads.emplace_back([&, i] {
+      together[i] = calibrator.Calibrate(scans[i], model, Guess({}, {}, {}));
+    });
+  }
+  for (std::thread& t : threads) t.join();
+  for (size_t i = 0; i < truths.size(); ++i) {
+    const CalibrationResult alone = Calibrate(
+        map, scans[i], model, Guess({}, {}, {}), CalibrationOptions());
+    EXPECT_EQ(together[i].pose.x(), alone.pose.x()) << i;
+    EXPECT_EQ(together[i].pose.y(), alone.pose.y()) << i;
+    EXPECT_EQ(together[i].pose.theta(), alone.pose.theta()) << i;
+    EXPECT_EQ(together[i].status, alone.status) << i;
+    EXPECT_EQ(together[i].candidates.size(), alone.candidates.size()) << i;
+    // The one-shot call also timed building the index.
+    ASSERT_FALSE(alone.timings.empty());
+    EXPECT_EQ(alone.timings.front().stage, "map_index");
+  }
+  CalibrationOptions paper;
+  paper.icp.correspondence = paper.refiner.residual =
+      Correspondence::kSampledPoint;
+  const auto index = std::make_shared<const MapIndex>(map, MapIndexOptions());
+  const Calibrator ours(index, CalibrationOptions()), papers(index, paper);
+  EXPECT_EQ(&ours.index(), &papers.index());
+  EXPECT_EQ(ours.index_seconds(), 0.0);
+  const CalibrationResult a =
+      ours.Calibrate(scans[0], model, Guess({}, {}, {}));
+  EXPECT_EQ(a.pose.x(), together[0].pose.x());
+  const CalibrationResult b =
+      papers.Calibrate(scans[0], model, Guess(3.4, 1.7, 36));
+  ASSERT_TRUE(b.IsUsable()) << b.reason;
+  EXPECT_TRUE(
+      test::PosesNear(truths[0], b.pose, 4 * b.std.x_m, 4 * b.std.theta_rad));
 }
 
 // A drawing in a national grid's coordinates (this offset is a

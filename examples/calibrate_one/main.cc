@@ -49,9 +49,11 @@ int Run(int argc, char** argv) {
   }
   const lrfcal::Scans scans = lrfcal::LoadScans(scans_path);
   lrfcal::CheckScansAgainstModel(scans, model, scans_path);
-  lrfcal::CalibrationOptions options;
+  // Builds what depends on the map alone, once: keep it to calibrate more
+  // sensors on this map.
+  const lrfcal::Calibrator calibrator(map, lrfcal::CalibrationOptions());
   const lrfcal::CalibrationResult result =
-      lrfcal::Calibrate(map, scans, model, guess, options);
+      calibrator.Calibrate(scans, model, guess);
 
   std::printf("scenario  %s, method %s, e_pp %.1f mm\n",
               lrfcal::ScenarioName(result.scenario), result.method.c_str(),

@@ -20,8 +20,8 @@
 //   lrfcal::InitialGuess guess;
 //   guess.x = 14.75;  // heading unknown: scenario B
 //   guess.y = 0.7;
-//   lrfcal::CalibrationResult r = lrfcal::Calibrate(
-//       map, scans, model, guess, lrfcal::CalibrationOptions());
+//   const lrfcal::Calibrator calibrator(map, lrfcal::CalibrationOptions());
+//   lrfcal::CalibrationResult r = calibrator.Calibrate(scans, model, guess);
 //   if (r.IsUsable()) {
 //     // r.pose.x(), r.pose.y(), r.pose.theta() (radians); r.std.
 //   } else {
@@ -54,10 +54,12 @@
 // - CalibrationOptions: the methods' settings with working defaults; one
 //   field per stage (preprocess, icp, refiner, ...), 'method' to force an
 //   initialiser, 'num_threads', a 'progress' callback; IsValid(&error).
-// - Calibrate(map, scans, model, guess, options) -> CalibrationResult. The
-//   overload taking a MapIndex (core/map_index.h) instead of the Map reuses
-//   the map's index and rasters across calls: build one MapIndex(map,
-//   options.map_index) per map when calibrating many sensors on it.
+// - Calibrator(map, options): what depends on the map alone (its MapIndex,
+//   core/map_index.h, and the rasters the searches derive from it), built
+//   once and shared by every call; Calibrate(scans, model, guess) ->
+//   CalibrationResult, const and safe on several threads at once. One per
+//   map serves every sensor on it. Calibrate(map, scans, model, guess,
+//   options) is the one-shot form.
 // - CalibrationResult: 'pose' (a Pose2, T_map_sensor: x(), y(), theta() in
 //   radians, ToString()), the verdict 'status' (ok, ambiguous, degenerate,
 //   bad_fit, not_converged, no_walls_in_view) with its 'reason' and
