@@ -334,7 +334,7 @@ bool BranchAndBoundOptions::IsValid(std::string* error) const {
 
 std::vector<GridPeak> BranchAndBoundPeaks(
     const std::vector<Eigen::Vector2d>& points_sensor, const MapIndex& index,
-    const BranchAndBoundOptions& options) {
+    const BranchAndBoundOptions& options, BranchAndBoundSummary* summary) {
   std::string error;
   CHECK(options.IsValid(&error)) << error;
   if (points_sensor.empty()) return {};
@@ -466,6 +466,10 @@ std::vector<GridPeak> BranchAndBoundPeaks(
                     "the best of the squares it visited";
   }
   VLOG(1) << "branch and bound: " << nodes << " squares";
+  if (summary != nullptr) {
+    summary->nodes = std::min(nodes, options.max_nodes);
+    summary->stopped = stopped;
+  }
   // Peaks kept before the best was found may lie below the final margin.
   while (!peaks.empty() && peaks.back().score < threshold()) peaks.pop_back();
   return peaks;
@@ -473,9 +477,9 @@ std::vector<GridPeak> BranchAndBoundPeaks(
 
 std::vector<Candidate> BranchAndBoundSearch(
     const std::vector<Eigen::Vector2d>& points_sensor, const MapIndex& index,
-    const BranchAndBoundOptions& options) {
+    const BranchAndBoundOptions& options, BranchAndBoundSummary* summary) {
   const std::vector<GridPeak> peaks =
-      BranchAndBoundPeaks(points_sensor, index, options);
+      BranchAndBoundPeaks(points_sensor, index, options, summary);
   std::vector<Pose2> starts;
   for (const GridPeak& p : peaks) starts.push_back(p.pose);
   return SelectDistinct(

@@ -56,9 +56,17 @@ struct BranchAndBoundOptions {
 // distinct poses found so far. Exact at its resolution: no pose of the
 // grid scores higher than the best one returned. Positions outside the
 // walls are skipped; the peaks are finished by ICP.
+// What a search did, as ceres::Solver::Summary says what a solve did.
+struct BranchAndBoundSummary {
+  int64_t nodes = 0;     // bounds evaluated
+  bool stopped = false;  // at options.max_nodes: the peaks are the best of
+                         // the squares visited, and a better pose may lie in
+                         // one it never reached
+};
 std::vector<Candidate> BranchAndBoundSearch(
     const std::vector<Eigen::Vector2d>& points_sensor, const MapIndex& index,
-    const BranchAndBoundOptions& options);
+    const BranchAndBoundOptions& options,
+    BranchAndBoundSummary* summary = nullptr);
 
 // The search's raw peaks, best first: grid poses and their scores (the
 // number of beams' worth of 1 - (d / blur)^2), before ICP.
@@ -68,7 +76,8 @@ struct GridPeak {
 };
 std::vector<GridPeak> BranchAndBoundPeaks(
     const std::vector<Eigen::Vector2d>& points_sensor, const MapIndex& index,
-    const BranchAndBoundOptions& options);
+    const BranchAndBoundOptions& options,
+    BranchAndBoundSummary* summary = nullptr);
 
 // For tests: the best grid pose's score by the same scoring, found by
 // visiting every pose of the grid (slow).

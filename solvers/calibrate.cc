@@ -278,7 +278,21 @@ class Dispatcher {
         }
         bnb.peaks = Widened(bnb.peaks);
         bnb.max_candidates = Widened(bnb.max_candidates);
-        candidates = BranchAndBoundSearch(points_, index_, bnb);
+        BranchAndBoundSummary summary;
+        candidates = BranchAndBoundSearch(points_, index_, bnb, &summary);
+        if (summary.stopped) {
+          // The log is off in the CLI; the result says it.
+          char text[300];
+          std::snprintf(
+              text, sizeof(text),
+              "the branch and bound%s stopped at its budget of %lld squares "
+              "(BranchAndBoundOptions::max_nodes) before it had searched "
+              "everywhere: a better pose may lie where it did not reach "
+              "(a guessed x and y narrow the search)",
+              step.use_guess ? "" : " over the whole map",
+              static_cast<long long>(bnb.max_nodes));
+          result_->notes.push_back(text);
+        }
         break;
       }
       case Method::kAuto:

@@ -2,8 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <string>
+
 #include "core/preprocess.h"
 #include "core/simulator.h"
+#include "solvers/calibrate.h"
 #include "test_helpers.h"
 
 namespace lrfcal {
@@ -49,6 +53,45 @@ TEST(BranchAndBound, RanksTheTruePoseFirstInARoom) {
     // A start for the refiner: ICP on 90 beams, at most 50 iterations.
     EXPECT_TRUE(test::PosesNear(truth, c[0].pose, 0.05, DegToRad(1.0)));
   }
+}
+
+// The search's summary says how many bounds it evaluated, and whether it
+// stopped at its budget; Calibrate then says so in the result's notes (the
+// CLI turns the log off, and a search cut short may miss the truth: a
+// 400 x 300 m campus needed 8 times the default budget).
+TEST(BranchAndBound, ASearchCutShortSaysSoAndCalibrateNotesIt) {
+  const Map map = test::RoomMap();
+  const MapIndex index(map, MapIndexOptions());
+  const Pose2 truth(8.3, 2.7, DegToRad(140.0));
+  const std::vector<Eigen::Vector2d> points = test::SweepPoints(map, truth, 3);
+  BranchAndBoundSummary whole;
+  BranchAndBoundSearch(points, index, BranchAndBoundOptions(), &whole);
+  EXPECT_FALSE(whole.stopped);
+  EXPECT_GT(whole.nodes, 100);
+  BranchAndBoundOptions tight;
+  tight.max_nodes = whole.nodes / 10;
+  BranchAndBoundSummary cut;
+  BranchAndBoundSearch(points, index, tight, &cut);
+  EXPECT_TRUE(cut.stopped);
+  EXPECT_EQ(cut.nodes, tight.max_nodes);
+
+  CalibrationOptions options;
+  options.method = Method::kBnb;
+  options.bnb.max_nodes = tight.max_nodes;
+  const Scans scans =
+      Simulate(map, truth, SensorModel::Sim180(), SimulatorOptions());
+  const CalibrationResult result =
+      Calibrate(index, scans, SensorModel::Sim180(), InitialGuess(), options);
+  const bool noted = std::any_of(
+      result.notes.begin(), result.notes.end(), [](const std::string& note) {
+        return note.find("stopped at its budget") != std::string::npos;
+      });
+  EXPECT_TRUE(noted);
+  options.bnb.max_nodes = BranchAndBoundOptions().max_nodes;
+  const CalibrationResult full =
+      Calibrate(index, scans, SensorModel::Sim180(), InitialGuess(), options);
+  for (const std::string& note : full.notes)
+    EXPECT_EQ(note.find("stopped at its budget"), std::string::npos) << note;
 }
 
 TEST(BranchAndBound, WindowsOfAPartialGuessAreHonoured) {
