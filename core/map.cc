@@ -123,20 +123,11 @@ SampledMap Map::Sample(double points_per_metre) const {
 }
 
 ClosestPoint Map::FindClosest(const Eigen::Vector2d& query) const {
-  ClosestPoint best;
-  double best_squared = std::numeric_limits<double>::infinity();
+  ClosestSoFar best(query);
   for (size_t i = 0; i < segments_.size(); ++i) {
-    const SegmentPoint p = ClosestPointOnSegment(segments_[i], query);
-    const double d2 = (p.point - query).squaredNorm();
-    if (d2 < best_squared) {
-      best_squared = d2;
-      best.point = p.point;
-      best.segment = static_cast<int>(i);
-      best.interior = p.t > 0.0 && p.t < 1.0;
-    }
+    best.Offer(segments_[i], static_cast<int>(i));
   }
-  if (best.segment >= 0) best.distance = std::sqrt(best_squared);
-  return best;
+  return best.Result();
 }
 
 Map ParseMap(std::istream& in, const std::string& file_name,

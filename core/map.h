@@ -2,7 +2,9 @@
 #define LRFCAL_CORE_MAP_H_
 
 #include <Eigen/Core>
+#include <cmath>
 #include <istream>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -30,6 +32,36 @@ struct ClosestPoint {
   int segment = -1;       // index into Map::segments(); -1 if the map is empty
   double distance = 0.0;  // metres
   bool interior = false;  // false when 'point' is an end point of the segment
+};
+
+// The closest to 'query' of the walls offered, one at a time: the first
+// offered wins a tie (so a search's order decides which of two equally
+// near walls it returns).
+class ClosestSoFar {
+ public:
+  explicit ClosestSoFar(const Eigen::Vector2d& query) : query_(query) {}
+  void Offer(const Segment& wall, int index) {
+    const SegmentPoint p = ClosestPointOnSegment(wall, query_);
+    const double d2 = (p.point - query_).squaredNorm();
+    if (d2 < squared_) {
+      squared_ = d2;
+      best_.point = p.point;
+      best_.segment = index;
+      best_.interior = p.t > 0.0 && p.t < 1.0;
+    }
+  }
+  // The squared distance to the closest so far (infinity before any).
+  double squared() const { return squared_; }
+  ClosestPoint Result() const {
+    ClosestPoint result = best_;
+    if (result.segment >= 0) result.distance = std::sqrt(squared_);
+    return result;
+  }
+
+ private:
+  Eigen::Vector2d query_;
+  ClosestPoint best_;
+  double squared_ = std::numeric_limits<double>::infinity();
 };
 
 // The nearest wall hit by the ray from 'origin' along unit 'direction':

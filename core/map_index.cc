@@ -593,54 +593,33 @@ ClosestPoint MapIndex::NearestOnSegments(const Eigen::Vector2d& query) const {
   // The walls that can be nearest anywhere in this cell, in the order the
   // rings visit them: the rings' answer, ties included, in a few checks.
   const auto& segments = map_.segments();
-  ClosestPoint best;
-  double best_squared = std::numeric_limits<double>::infinity();
+  ClosestSoFar best(query);
   const int end = std::abs(near_start_[c + 1]) - 1;
   for (int k = near_start_[c] - 1; k < end; ++k) {
-    const int s = near_walls_[k];
-    const SegmentPoint p = ClosestPointOnSegment(segments[s], query);
-    const double d2 = (p.point - query).squaredNorm();
-    if (d2 < best_squared) {
-      best_squared = d2;
-      best.point = p.point;
-      best.segment = s;
-      best.interior = p.t > 0.0 && p.t < 1.0;
-    }
+    best.Offer(segments[near_walls_[k]], near_walls_[k]);
   }
-  best.distance = std::sqrt(best_squared);
-  return best;
+  return best.Result();
 }
 
 ClosestPoint MapIndex::NearestByRings(const Eigen::Vector2d& query, int cx,
                                       int cy) const {
   const auto& segments = map_.segments();
-  ClosestPoint best;
-  double best_squared = std::numeric_limits<double>::infinity();
-  auto consider = [&](int s) {
-    const SegmentPoint p = ClosestPointOnSegment(segments[s], query);
-    const double d2 = (p.point - query).squaredNorm();
-    if (d2 < best_squared) {
-      best_squared = d2;
-      best.point = p.point;
-      best.segment = s;
-      best.interior = p.t > 0.0 && p.t < 1.0;
-    }
-  };
+  ClosestSoFar best(query);
+  auto consider = [&](int s) { best.Offer(segments[s], s); };
   const int max_ring = MaxRing();
   for (int ring = 0; ring <= max_ring; ++ring) {
     // Every point of a cell in ring r is at least (r - 1) cells from the
     // query (it lies somewhere inside its own cell): once the best wall is
     // closer than that, no later ring can hold a closer one.
-    if (ring >= 1 && best_squared <= std::pow((ring - 1) * cell_size_m_, 2))
+    if (ring >= 1 && best.squared() <= std::pow((ring - 1) * cell_size_m_, 2))
       break;
     ForEachWallInRing(cx, cy, ring, consider);
   }
   // Rings ran out before they proved the best one closest.
-  if (best_squared > std::pow(max_ring * cell_size_m_, 2)) {
+  if (best.squared() > std::pow(max_ring * cell_size_m_, 2)) {
     return NearestBeyondRings(query);
   }
-  best.distance = std::sqrt(best_squared);
-  return best;
+  return best.Result();
 }
 
 void MapIndex::BuildNearLists() {
