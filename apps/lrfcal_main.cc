@@ -428,7 +428,12 @@ int RunCalibrate() {
 
   const Map map = LoadMapWarning(context.map_path);
   const SensorModel model = LoadSensorModel(FLAGS_sensor);
-  const Scans scans = LoadScans(context.scans_path);
+  std::vector<std::string> scan_warnings;
+  const Scans scans = LoadScans(context.scans_path, &scan_warnings);
+  for (const std::string& w : scan_warnings) {
+    std::fprintf(stderr, "lrfcal: warning: %s: %s\n",
+                 context.scans_path.c_str(), w.c_str());
+  }
   CheckScansWithModel(scans, model, context.scans_path);
   // Before Calibrate, whose global search over a map in the wrong units
   // may stop at its raster cap.

@@ -1,9 +1,15 @@
 #include "core/scan.h"
 
+#include <glog/logging.h>
+
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "core/carmen_log.h"
 #include "core/error.h"
@@ -119,7 +125,46 @@ Scans ParseScans(std::istream& in, const std::string& file_name) {
   return scans;
 }
 
+namespace {
+
+// What a CARMEN log's laser poses say against one fixed sensor: a pose that
+// moves by more than a millimetre, or turns by more than 1e-4 rad (a
+// millimetre at 10 m), moves the beams by more than any LRF's range noise
+// (a millimetre at best) between the sweeps that calibrate averages.
+void CarmenPoseWarnings(const CarmenLog& log,
+                        std::vector<std::string>* warnings) {
+  if (log.laser_poses.size() < 2) return;
+  double moved = 0.0, turned = 0.0;
+  for (const Pose2& p : log.laser_poses) {
+    const PoseError e = ComparePoses(log.laser_poses.front(), p);
+    moved = std::max(moved, e.position_m);
+    turned = std::max(turned, e.heading_rad);
+  }
+  if (moved <= 1e-3 && turned <= 1e-4) return;
+  char text[400];
+  std::snprintf(text, sizeof(text),
+                "the log's laser pose moves by up to %.3g m and %.3g deg over "
+                "its %zu sweeps: a moving robot's sweeps, which calibrate "
+                "averages as one fixed sensor's; give it the sweeps of one "
+                "stop, or one sweep",
+                moved, RadToDeg(turned), log.laser_poses.size());
+  warnings->push_back(text);
+}
+
+}  // namespace
+
 Scans LoadScans(const std::string& path) {
+  std::vector<std::string> warnings;
+  return LoadScans(path, &warnings);
+}
+
+Scans LoadScans(const std::string& path, std::vector<std::string>* warnings) {
+  CHECK(warnings != nullptr);
+  auto carmen = [&](std::istream& in) {
+    CarmenLog log = ParseCarmenLog(in, path);
+    CarmenPoseWarnings(log, warnings);
+    return std::move(log.scans);
+  };
   std::ifstream in;
   OpenForReading(path, "scans file", &in);
   std::string ext;
@@ -128,7 +173,7 @@ Scans LoadScans(const std::string& path) {
     ext = path.substr(dot + 1);
     for (char& c : ext) c = static_cast<char>(std::tolower(c));
   }
-  if (ext == "log") return ParseCarmenLog(in, path).scans;
+  if (ext == "log") return carmen(in);
   // Otherwise the first line tells: a CARMEN message, a LaserScan header, or
   // the scans CSV (with or without its header).
   std::vector<std::string> first;
@@ -143,7 +188,7 @@ Scans LoadScans(const std::string& path) {
   }
   if (!first.empty() && (first[0] == "FLASER" || first[0] == "ROBOTLASER1" ||
                          first[0] == "ODOM" || first[0] == "PARAM")) {
-    return ParseCarmenLog(in, path).scans;
+    return carmen(in);
   }
   if (IsLaserScanCsvHeader(first)) return ParseLaserScanCsv(in, path);
   return ParseScans(in, path);

@@ -35,6 +35,10 @@ using Scans = std::vector<Scan>;
 //   anything else: the scans CSV below (ParseScans).
 // Throws InputError naming the file, the line and the problem.
 Scans LoadScans(const std::string& path);
+// The same, adding to 'warnings' what the file says about its sweeps that
+// calibrating them as one fixed sensor's would get wrong: a CARMEN log
+// whose logged laser pose moves (a robot's log, whose sweeps are averaged).
+Scans LoadScans(const std::string& path, std::vector<std::string>* warnings);
 
 // Reads the scans CSV of DESIGN.md: header "scan,angle_deg,range_m" with an
 // optional 4th column "intensity"; one row a beam; sweeps numbered 0..K-1 in

@@ -288,6 +288,37 @@ TEST(LoadScans, ChoosesTheReaderByExtensionOrFirstLine) {
       {bad_ros + ":2:", "angle_increment 'x' is not a number"}));
 }
 
+// A CARMEN log is a robot's as often as a fixed sensor's: its logged laser
+// pose tells them apart, and the warning says that averaging a moving
+// robot's sweeps is wrong.
+TEST(LoadScans, ACarmenLogWhosePoseMovesIsWarnedOf) {
+  std::vector<std::string> warnings;
+  LoadScans(
+      std::string(LRFCAL_SOURCE_DIR) + "/experiments/data/intel_excerpt.log",
+      &warnings);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("the log's laser pose moves by up to"),
+            std::string::npos)
+      << warnings[0];
+  EXPECT_NE(warnings[0].find("over its 20 sweeps"), std::string::npos);
+  // A fixed sensor's log (the same pose, to its printed digits) is not.
+  warnings.clear();
+  const std::string still =
+      WriteTemp("lrfcal_still.log",
+                "FLASER 3 1 2 3 4.5 1.25 0.3 4.5 1.25 0.3 1.5 host 1.5\n"
+                "FLASER 3 1 2 3 4.5 1.25 0.3 4.5 1.25 0.3 1.6 host 1.6\n");
+  EXPECT_EQ(LoadScans(still, &warnings).size(), 2u);
+  EXPECT_TRUE(warnings.empty());
+  // Turning on the spot by a hundredth of a degree moves far beams by 2 mm
+  // at 10 m: warned of.
+  const std::string turning = WriteTemp(
+      "lrfcal_turning.log",
+      "FLASER 3 1 2 3 4.5 1.25 0.3 4.5 1.25 0.3 1.5 host 1.5\n"
+      "FLASER 3 1 2 3 4.5 1.25 0.3002 4.5 1.25 0.3002 1.6 host 1.6\n");
+  LoadScans(turning, &warnings);
+  EXPECT_EQ(warnings.size(), 1u);
+}
+
 Scans ScansAt(std::vector<double> angles_deg, double range) {
   Scan scan;
   for (double a : angles_deg) {
