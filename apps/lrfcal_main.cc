@@ -101,7 +101,9 @@ DEFINE_string(icp, "point_to_point",
               "correspondence only).");
 DEFINE_double(points_per_metre, 50.0,
               "calibrate: density of the sampled map points (the paper: 50; "
-              "at most 1000).");
+              "at most 1000). Left at its default, over 100 km of walls are "
+              "sampled as densely as the 5 million points the index holds "
+              "allow (exact for --correspondence=segment).");
 DEFINE_string(
     method, "auto",
     "calibrate: initialiser: auto (by the guess: icp, sweep, voting or "
