@@ -61,10 +61,6 @@ const char* CorrespondenceName(Correspondence correspondence) {
 
 namespace {
 
-// The index's origin for 'map' (MapIndex's frame): the walls' median
-// midpoint (each coordinate's), to the kilometre, when it lies beyond
-// kLocalFrameM, else zero. The median, not the bounds' centre: one stray
-// wall 900 km off must not move the frame away from the building.
 // The points Map::Sample makes at 'points_per_metre', counted before a
 // point is made: its intervals, and its end points.
 double SampleCount(const Map& map, double points_per_metre) {
@@ -75,6 +71,10 @@ double SampleCount(const Map& map, double points_per_metre) {
   return points;
 }
 
+// The index's origin for 'map' (MapIndex's frame): the walls' median
+// midpoint (each coordinate's), to the kilometre, when it lies beyond
+// kLocalFrameM, else zero. The median, not the bounds' centre: one stray
+// wall 900 km off must not move the frame away from the building.
 Eigen::Vector2d LocalOrigin(const Map& map) {
   std::vector<double> xs, ys;
   for (const Segment& s : map.segments()) {
@@ -101,20 +101,21 @@ MapIndex::MapIndex(const Map& map_given, const MapIndexOptions& options)
   CHECK(!map_given.empty()) << "MapIndex of an empty map";
   const Map& map = map_;
   points_per_metre_ = options.points_per_metre;
-  if (SampleCount(map, points_per_metre_) > internal::kMaxSampledPoints &&
-      options.thin_to_fit) {
+  const double asked = SampleCount(map, options.points_per_metre);
+  double points = asked;
+  if (points > internal::kMaxSampledPoints && options.thin_to_fit) {
     // The densest sampling within the cap: Map::Sample makes at most
     // length * density + 2 points a wall, so this density fits but for
     // rounding, which the loop takes off.
     const double walls = static_cast<double>(map.segments().size());
     points_per_metre_ = (internal::kMaxSampledPoints - 2.0 * walls) /
                         std::max(map.TotalLength(), 1e-9);
-    while (points_per_metre_ > 0.0 &&
-           SampleCount(map, points_per_metre_) > internal::kMaxSampledPoints) {
+    points = SampleCount(map, points_per_metre_);
+    while (points_per_metre_ > 0.0 && points > internal::kMaxSampledPoints) {
       points_per_metre_ *= 0.99;
+      points = SampleCount(map, points_per_metre_);
     }
   }
-  const double points = SampleCount(map, points_per_metre_);
   if (!(points_per_metre_ > 0.0) || points > internal::kMaxSampledPoints) {
     char text[400];
     std::snprintf(text, sizeof(text),
@@ -123,8 +124,7 @@ MapIndex::MapIndex(const Map& map_given, const MapIndexOptions& options)
                   "holds: a map in the wrong unit (millimetres?), a huge arc "
                   "or circle, or lower --points_per_metre",
                   map.TotalLength() / 1e3, map.segments().size(),
-                  options.points_per_metre,
-                  SampleCount(map, options.points_per_metre),
+                  options.points_per_metre, asked,
                   internal::kMaxSampledPoints / 1e6);
     throw InputError(map_name_, 0, text);
   }
@@ -410,8 +410,8 @@ void MapIndex::BuildGrid() {
   cell_walls_.reserve(cell_start_.back());
   for (const auto& list : walls_of)
     cell_walls_.insert(cell_walls_.end(), list.begin(), list.end());
-  BuildNearLists();
   BuildFreeRings();
+  BuildNearLists();
 }
 
 void MapIndex::BuildFreeRings() {
@@ -589,13 +589,14 @@ ClosestPoint MapIndex::NearestOnSegments(const Eigen::Vector2d& query) const {
   // Outside the grid no wall is near.
   if (!CellOf(query, &cx, &cy)) return NearestBeyondRings(query);
   const size_t c = static_cast<size_t>(cy) * grid_width_ + cx;
-  if (near_start_[c] < 0) return NearestByRings(query, cx, cy);
+  if (near_start_[c] == near_start_[c + 1]) {
+    return NearestByRings(query, cx, cy);
+  }
   // The walls that can be nearest anywhere in this cell, in the order the
   // rings visit them: the rings' answer, ties included, in a few checks.
   const auto& segments = map_.segments();
   ClosestSoFar best(query);
-  const int end = std::abs(near_start_[c + 1]) - 1;
-  for (int k = near_start_[c] - 1; k < end; ++k) {
+  for (int k = near_start_[c]; k < near_start_[c + 1]; ++k) {
     best.Offer(segments[near_walls_[k]], near_walls_[k]);
   }
   return best.Result();
@@ -631,29 +632,16 @@ void MapIndex::BuildNearLists() {
   // nearest walls in that order, and so does the list: the same answer,
   // ties included.
   //
-  // Only cells within kListedRing cells of a wall have a list: a beam of a
-  // pose near the truth ends there, and the lists then cost a few cells of
-  // work per cell along the walls, not per cell of the map's extent (most
-  // of a sparse drawing's). Other cells keep the rings (near_start_
-  // negative), as does a cell whose d0 + h reaches the rings' end, where a
-  // query's answer may come from beyond them (the kd-tree, with its own tie
-  // order).
+  // Only cells within kListedRing cells of a cell that lists a wall
+  // (free_rings_) have a list: a beam of a pose near the truth ends there,
+  // and the lists then cost a few cells of work per cell along the walls,
+  // not per cell of the map's extent (most of a sparse drawing's). Other
+  // cells keep the rings (an empty list), as does a cell whose d0 + h
+  // reaches the rings' end, where a query's answer may come from beyond
+  // them (the kd-tree, with its own tie order). A listed cell's list holds
+  // at least its centre's nearest wall.
   constexpr int kListedRing = 2;
   const size_t num_cells = static_cast<size_t>(grid_width_) * grid_height_;
-  std::vector<char> listed(num_cells, 0);
-  for (int cy = 0; cy < grid_height_; ++cy) {
-    for (int cx = 0; cx < grid_width_; ++cx) {
-      const size_t c = static_cast<size_t>(cy) * grid_width_ + cx;
-      if (cell_start_[c] == cell_start_[c + 1]) continue;
-      for (int y = std::max(0, cy - kListedRing);
-           y <= std::min(grid_height_ - 1, cy + kListedRing); ++y) {
-        for (int x = std::max(0, cx - kListedRing);
-             x <= std::min(grid_width_ - 1, cx + kListedRing); ++x) {
-          listed[static_cast<size_t>(y) * grid_width_ + x] = 1;
-        }
-      }
-    }
-  }
   const auto& segments = map_.segments();
   const double half_diagonal = 0.5 * std::sqrt(2.0) * cell_size_m_;
   const Bounds b = map_.bounds();
@@ -661,17 +649,16 @@ void MapIndex::BuildNearLists() {
       1e-9 * (cell_size_m_ + std::max(b.min.cwiseAbs().maxCoeff(),
                                       b.max.cwiseAbs().maxCoeff()));
   const double ring_end = MaxRing() * cell_size_m_;
-  // Signed, one-based starts: a cell's list is near_walls_[|start(c)| - 1,
-  // |start(c + 1)| - 1), and a negative start(c) says it has none.
-  near_start_.assign(num_cells + 1, 1);
+  // Compressed rows, as cell_start_: cell c's list is
+  // near_walls_[near_start_[c] .. near_start_[c + 1]).
+  near_start_.assign(num_cells + 1, 0);
   near_walls_.clear();
   std::vector<size_t> seen_at(segments.size(), num_cells);
   for (int cy = 0; cy < grid_height_; ++cy) {
     for (int cx = 0; cx < grid_width_; ++cx) {
       const size_t c = static_cast<size_t>(cy) * grid_width_ + cx;
-      const int start = static_cast<int>(near_walls_.size()) + 1;
-      near_start_[c] = -start;
-      if (!listed[c]) continue;
+      near_start_[c] = static_cast<int>(near_walls_.size());
+      if (free_rings_[c] > kListedRing) continue;
       const Eigen::Vector2d m =
           grid_origin_ + cell_size_m_ * Eigen::Vector2d(cx + 0.5, cy + 0.5);
       const ClosestPoint nearest = NearestByRings(m, cx, cy);
@@ -679,7 +666,6 @@ void MapIndex::BuildNearLists() {
           !(nearest.distance + half_diagonal + margin < ring_end)) {
         continue;
       }
-      near_start_[c] = start;
       const double radius = nearest.distance + 2.0 * half_diagonal + margin;
       // A point within 'radius' of m lies in a cell at most this many
       // cells from m's along each axis.
@@ -694,7 +680,7 @@ void MapIndex::BuildNearLists() {
       }
     }
   }
-  near_start_[num_cells] = static_cast<int>(near_walls_.size()) + 1;
+  near_start_[num_cells] = static_cast<int>(near_walls_.size());
 }
 
 ClosestPoint MapIndex::NearestBeyondRings(const Eigen::Vector2d& query) const {

@@ -197,7 +197,8 @@ class MapIndex {
   // cell_start_[c + 1]).
   std::vector<int> cell_start_;
   std::vector<int> cell_walls_;
-  // Per cell, the walls that can be nearest to a query in it (BuildNearLists).
+  // Per cell, the walls that can be nearest to a query in it
+  // (BuildNearLists), compressed as cell_start_; empty: the rings answer.
   std::vector<int> near_start_;
   std::vector<int> near_walls_;
   // Per cell, how many cells from the nearest cell that lists a wall
