@@ -1049,15 +1049,20 @@ Calibrator::Calibrator(std::shared_ptr<const MapIndex> index,
 CalibrationResult Calibrator::Calibrate(const Scans& scans,
                                         const SensorModel& model,
                                         const InitialGuess& guess) const {
-  const MapIndex& index = *index_;
+  return lrfcal::Calibrate(*index_, scans, model, guess, options_);
+}
+
+CalibrationResult Calibrate(const MapIndex& index, const Scans& scans,
+                            const SensorModel& model, const InitialGuess& guess,
+                            const CalibrationOptions& options) {
   if (index.origin().isZero()) {
-    return CalibrateInFrame(index, scans, model, guess, options_);
+    return CalibrateInFrame(index, scans, model, guess, options);
   }
   InitialGuess local = guess;
   if (local.x) *local.x -= index.origin().x();
   if (local.y) *local.y -= index.origin().y();
   CalibrationResult result =
-      CalibrateInFrame(index, scans, model, local, options_);
+      CalibrateInFrame(index, scans, model, local, options);
   // Every pose the result holds; the rest (covariance, stds, the bound and
   // its weakest direction, scores) does not depend on where the origin is.
   result.pose = index.ToMap(result.pose);
@@ -1067,15 +1072,6 @@ CalibrationResult Calibrator::Calibrate(const Scans& scans,
   }
   for (Pose2& p : result.icp_path) p = index.ToMap(p);
   return result;
-}
-
-CalibrationResult Calibrate(const MapIndex& index, const Scans& scans,
-                            const SensorModel& model, const InitialGuess& guess,
-                            const CalibrationOptions& options) {
-  // Not owned: the aliasing constructor with no owner.
-  const std::shared_ptr<const MapIndex> borrowed(
-      std::shared_ptr<const MapIndex>(), &index);
-  return Calibrator(borrowed, options).Calibrate(scans, model, guess);
 }
 
 CalibrationResult Calibrate(const Map& map, const Scans& scans,

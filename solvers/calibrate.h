@@ -307,7 +307,8 @@ class Calibrator {
   double index_seconds_ = 0.0;
 };
 
-// One calibration on an index the caller keeps (a Calibrator for the call).
+// One calibration on an index the caller keeps (what Calibrator::Calibrate
+// runs on its own).
 CalibrationResult Calibrate(const MapIndex& index, const Scans& scans,
                             const SensorModel& model, const InitialGuess& guess,
                             const CalibrationOptions& options);
