@@ -68,7 +68,8 @@ const std::vector<Experiment>& Experiments() {
        "scenarios A-D over random poses: success, error and time "
        "percentiles, RMS error over the Cramer-Rao bound",
        MonteCarloStudy},
-      {"scaling", "run time against the number of walls and of beams",
+      {"scaling",
+       "run time against the number of walls, of beams and the map's area",
        ScalingStudy},
       {"figures",
        "plots like the paper's Figures 5, 6 and 10, and a look-alike room",

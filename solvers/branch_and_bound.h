@@ -37,12 +37,13 @@ struct BranchAndBoundOptions {
   double truncation_m = 0.25;  // score cap of the ICP'd candidates
   int num_threads = 0;         // for the ICP; the search itself is serial
   SearchWindow window;         // a partial guess restricts the search
-  // The most squares whose bound is evaluated (a few hundred ns each) before
-  // the search stops with the peaks it has: on a map of clutter (a million
-  // walls of a centimetre) the bound prunes nothing and the search would
-  // visit every pose of the grid. 5 million: 8.5 times the 584,000 of a
-  // global search on the ITER basement, 72 times the asymmetric hall's
-  // 69,000.
+  // The most nodes whose bound is evaluated (under a microsecond each)
+  // before the search stops with the peaks it has: on a map of clutter (a
+  // million walls of a centimetre) the bound prunes nothing and the search
+  // would visit every pose of the grid. 5 million: 17 times the most a
+  // global search took on six poses of the ITER basement (289,000), 60
+  // times the asymmetric hall's (82,000), 8 times a 400 x 300 m campus's
+  // (609,000; experiments/maps/make_campus.py).
   int64_t max_nodes = 5000000;
 
   bool IsValid(std::string* error) const;
@@ -50,12 +51,15 @@ struct BranchAndBoundOptions {
 
 // Scenario C and D by branch and bound (Olson 2009, "Real-time correlative
 // scan matching"): a pyramid of max-pooled score grids bounds the score of
-// every pose of a square of cells at once; depth-first from the squares of
-// the coarsest level, over all headings together, best bound first, a
-// square is split only while its bound beats the worst of the best 'peaks'
-// distinct poses found so far. Exact at its resolution: no pose of the
-// grid scores higher than the best one returned. Positions outside the
-// walls are skipped; the peaks are finished by ICP.
+// every pose of a square of cells and an interval of headings at once (each
+// beam's best over the cells its end point can reach from them); depth
+// first from the coarsest squares and intervals, best bound first, a node
+// is split (its headings while they spread the median beam over as many
+// cells as its square is wide, else its square) only while its bound beats
+// the worst of the best 'peaks' distinct poses found so far. Exact at its
+// resolution: no pose of the grid scores higher than the best one
+// returned. Positions outside the walls are skipped; the peaks are
+// finished by ICP.
 // What a search did, as ceres::Solver::Summary says what a solve did.
 struct BranchAndBoundSummary {
   int64_t nodes = 0;     // bounds evaluated
@@ -85,6 +89,15 @@ double ExhaustiveBestScore(const std::vector<Eigen::Vector2d>& points_sensor,
                            const MapIndex& index,
                            const BranchAndBoundOptions& options,
                            Pose2* best_pose);
+
+// For tests: the largest amount by which any pose of 'samples' random nodes
+// of the search (squares of up to 8 x 8 cells, intervals of up to 16
+// headings, all at pyramid levels the search uses) scores above its node's
+// bound. At most 0 when the bound is admissible, as exactness needs.
+double WorstBoundExcess(const std::vector<Eigen::Vector2d>& points_sensor,
+                        const MapIndex& index,
+                        const BranchAndBoundOptions& options, int samples,
+                        uint64_t seed);
 
 }  // namespace lrfcal
 

@@ -285,7 +285,7 @@ class Dispatcher {
           char text[300];
           std::snprintf(
               text, sizeof(text),
-              "the branch and bound%s stopped at its budget of %lld squares "
+              "the branch and bound%s stopped at its budget of %lld nodes "
               "(BranchAndBoundOptions::max_nodes) before it had searched "
               "everywhere: a better pose may lie where it did not reach "
               "(a guessed x and y narrow the search)",

@@ -14,15 +14,23 @@ namespace lrfcal {
 namespace {
 
 TEST(BranchAndBound, FindsTheExhaustiveSearchsBestGridPose) {
-  // Exact at its resolution: pruning by the max-pooled bounds never loses
-  // the best pose of the grid (an inadmissible bound would).
+  // Exact at its resolution: pruning by the max-pooled bounds over squares
+  // of positions and intervals of headings never loses the best pose of the
+  // grid (an inadmissible bound would), over all headings or a window of
+  // them (a partial guess: fewer headings, so other intervals).
   const Map map = test::RoomMap();
   const MapIndex index(map, MapIndexOptions());
-  BranchAndBoundOptions options;
-  options.resolution_m = 0.1;
-  options.max_beams = 24;  // keeps the exhaustive oracle quick
-  for (const Pose2& truth :
-       {Pose2(8.3, 2.7, DegToRad(140.0)), Pose2(3.0, 6.0, 0.3)}) {
+  BranchAndBoundOptions global;
+  global.resolution_m = 0.1;
+  global.max_beams = 24;  // keeps the exhaustive oracle quick
+  BranchAndBoundOptions windowed = global;
+  windowed.window.heading_rad = DegToRad(120.0);
+  windowed.window.heading_window_rad = DegToRad(35.0);
+  for (const auto& [options, truth] :
+       {std::pair{global, Pose2(8.3, 2.7, DegToRad(140.0))},
+        std::pair{global, Pose2(3.0, 6.0, 0.3)},
+        std::pair{windowed, Pose2(8.3, 2.7, DegToRad(140.0))},
+        std::pair{windowed, Pose2(3.0, 6.0, DegToRad(100.0))}}) {
     const std::vector<Eigen::Vector2d> points =
         test::SweepPoints(map, truth, 3);
     Pose2 exhaustive_pose;
@@ -42,6 +50,24 @@ TEST(BranchAndBound, FindsTheExhaustiveSearchsBestGridPose) {
   }
 }
 
+TEST(BranchAndBound, NoPoseOfANodeScoresAboveItsBound) {
+  // The property exactness rests on, node by node: every pose of a square
+  // of positions and an interval of headings scores at most the node's
+  // bound (a test of the best pose alone can miss a bound that is too low
+  // where the best pose is not). Float sums of the same terms in another
+  // order differ by a few ulps.
+  const Map map = test::RoomMap();
+  const MapIndex index(map, MapIndexOptions());
+  BranchAndBoundOptions options;
+  options.resolution_m = 0.1;
+  for (const Pose2& truth :
+       {Pose2(8.3, 2.7, DegToRad(140.0)), Pose2(3.0, 6.0, 0.3)}) {
+    EXPECT_LE(WorstBoundExcess(test::SweepPoints(map, truth, 3), index, options,
+                               3000, 7),
+              1e-4);
+  }
+}
+
 TEST(BranchAndBound, RanksTheTruePoseFirstInARoom) {
   const Map map = test::RoomMap();
   const MapIndex index(map, MapIndexOptions());
@@ -58,8 +84,9 @@ TEST(BranchAndBound, RanksTheTruePoseFirstInARoom) {
 // The search's summary says how many bounds it evaluated, and whether it
 // stopped at its budget; Calibrate then says so in the result's notes (the
 // CLI turns the log off, and a search cut short may miss the truth: on a
-// 400 x 300 m campus (experiments/maps/make_campus.py) 5 million squares
-// missed it where 100 million found it).
+// 400 x 300 m campus (experiments/maps/make_campus.py), before the search
+// split headings as well as positions, 5 million squares missed it where
+// 100 million found it).
 TEST(BranchAndBound, ASearchCutShortSaysSoAndCalibrateNotesIt) {
   const Map map = test::RoomMap();
   const MapIndex index(map, MapIndexOptions());

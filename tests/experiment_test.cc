@@ -109,7 +109,8 @@ TEST(ScalingStudy, OneRunPerSizeAndTimesPositive) {
   ExperimentOptions options;
   options.trials = 1;
   const ExperimentReport r = RunExperiment(*FindExperiment("scaling"), options);
-  ASSERT_EQ(r.csv.rows().size(), 10u);  // 5 building sizes, 5 resolutions
+  // 5 building sizes, 5 resolutions, 6 campus sizes
+  ASSERT_EQ(r.csv.rows().size(), 16u);
   double previous_walls = 0.0;
   for (size_t i = 0; i < 5; ++i) {
     const double walls = Cell(r.csv, i, "walls");
@@ -119,6 +120,14 @@ TEST(ScalingStudy, OneRunPerSizeAndTimesPositive) {
     EXPECT_GT(Cell(r.csv, i, "d_median_ms"), 0.0);
   }
   EXPECT_EQ(Cell(r.csv, 9, "beams"), 1441.0);
+  // The campus's walls grow with its area, and the global search runs.
+  previous_walls = 0.0;
+  for (size_t i = 10; i < 16; ++i) {
+    const double walls = Cell(r.csv, i, "walls");
+    EXPECT_GT(walls, previous_walls);
+    previous_walls = walls;
+    EXPECT_GT(Cell(r.csv, i, "global_median_ms"), 0.0);
+  }
 }
 
 TEST(FiguresStudy, WritesEveryFigureAndTheLookAlikeRoomIsAmbiguous) {
