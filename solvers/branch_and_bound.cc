@@ -515,8 +515,14 @@ std::vector<GridPeak> BranchAndBoundPeaks(
   const auto offsets = Offsets(setup);
 
   // The best distinct leaves so far; a leaf near a kept one replaces it
-  // only when better, so the list holds separate peaks.
-  std::vector<GridPeak> peaks;
+  // only when better, so the list holds separate peaks: the search prunes
+  // against it. Which leaf a peak ends as depends on the order the search
+  // meets them, so the peaks returned are chosen afresh at the end from
+  // 'pool', every leaf that beat the threshold when met (each leaf above the
+  // final threshold among them, whatever the order: the threshold only
+  // rises).
+  std::vector<GridPeak> peaks, pool;
+  size_t compacted = 0;  // pool's size after its last compaction
   const Separation separation;
   // A peak far below the best is no use: the grid pose nearest the true
   // pose loses at most (1 / blur_cells)^2 a beam to the grid (each beam
@@ -532,6 +538,16 @@ std::vector<GridPeak> BranchAndBoundPeaks(
     return std::max(kth, peaks.front().score - margin);
   };
   auto insert = [&](const GridPeak& leaf) {
+    pool.push_back(leaf);
+    // Leaves at or below the threshold now can never be returned.
+    if (pool.size() >= std::max<size_t>(1 << 16, 2 * compacted)) {
+      const double below = threshold();
+      pool.erase(
+          std::remove_if(pool.begin(), pool.end(),
+                         [&](const GridPeak& p) { return p.score <= below; }),
+          pool.end());
+      compacted = pool.size();
+    }
     for (GridPeak& p : peaks) {
       const PoseError e = ComparePoses(p.pose, leaf.pose);
       if (e.position_m < separation.position_m &&
@@ -717,9 +733,30 @@ std::vector<GridPeak> BranchAndBoundPeaks(
     summary->nodes = std::min(nodes, options.max_nodes);
     summary->stopped = stopped;
   }
-  // Peaks kept before the best was found may lie below the final margin.
-  while (!peaks.empty() && peaks.back().score < threshold()) peaks.pop_back();
-  return peaks;
+  // The best distinct leaves, by the final threshold, best first (greedy
+  // non-maximum suppression; equal scores in pose order, not the search's).
+  const double kept = threshold();
+  pool.erase(std::remove_if(pool.begin(), pool.end(),
+                            [&](const GridPeak& p) { return p.score < kept; }),
+             pool.end());
+  std::sort(pool.begin(), pool.end(), [](const GridPeak& a, const GridPeak& b) {
+    if (a.score != b.score) return a.score > b.score;
+    if (a.pose.x() != b.pose.x()) return a.pose.x() < b.pose.x();
+    if (a.pose.y() != b.pose.y()) return a.pose.y() < b.pose.y();
+    return a.pose.theta() < b.pose.theta();
+  });
+  std::vector<GridPeak> distinct;
+  for (const GridPeak& leaf : pool) {
+    if (static_cast<int>(distinct.size()) >= options.peaks) break;
+    const bool near =
+        std::any_of(distinct.begin(), distinct.end(), [&](const GridPeak& p) {
+          const PoseError e = ComparePoses(p.pose, leaf.pose);
+          return e.position_m < separation.position_m &&
+                 e.heading_rad < separation.heading_rad;
+        });
+    if (!near) distinct.push_back(leaf);
+  }
+  return distinct;
 }
 
 std::vector<Candidate> BranchAndBoundSearch(
