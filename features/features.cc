@@ -14,6 +14,7 @@
 
 namespace lrfcal {
 
+using internal::kMadToStd;
 using internal::Median;
 namespace {
 
@@ -21,8 +22,6 @@ constexpr double kDegree = M_PI / 180.0;
 
 // Tukey's bisquare tuning constant: 95% efficiency at the normal.
 constexpr double kBisquareC = 4.685;
-// Consistency factor of the median absolute deviation for a normal.
-constexpr double kMadToSigma = 1.4826;
 // Floor of the robust scale in the bisquare refit: noise-free (or rounded to
 // 1 mm) points have a MAD near zero, and a zero scale would weigh nothing.
 constexpr double kMinRobustScaleM = 1e-3;
@@ -72,7 +71,7 @@ Line FitWeighted(const Eigen::Vector2d* p, int n, const double* w) {
 double RobustScale(const Eigen::Vector2d* p, int n, const Line& line) {
   std::vector<double> residuals(n);
   for (int i = 0; i < n; ++i) residuals[i] = std::abs(line.Distance(p[i]));
-  return kMadToSigma * Median(std::move(residuals));
+  return kMadToStd * Median(std::move(residuals));
 }
 
 // IRLS with Tukey's bisquare weights from the OLS line, the scale graduated

@@ -7,56 +7,35 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/internal/statistics.h"
 #include "solvers/parallel.h"
 #include "solvers/pose_fit.h"
 
 namespace lrfcal {
 namespace {
 
-// 1 / Phi^-1(3/4): the MAD of a zero-mean normal residual times this is its
-// std.
-constexpr double kMadToStd = 1.4826;
-// Marks 'kept' the closest half of 'values' (ties kept), when the cut kept
-// fewer ('count'): the median scale holds below half outliers, so a cut
-// that keeps fewer is no inlier test; the best-fitting half is least
-// trimmed squares' choice at its breakdown point (Rousseeuw 1984). Returns
-// the new count.
-int KeepAtLeastHalf(const std::vector<double>& values, int count,
-                    std::vector<char>* kept) {
-  const size_t half = (values.size() + 1) / 2;
-  if (static_cast<size_t>(count) >= half) return count;
-  std::vector<double> sorted = values;
-  std::nth_element(sorted.begin(), sorted.begin() + (half - 1), sorted.end());
-  const double bound = sorted[half - 1];
-  count = 0;
-  for (size_t i = 0; i < values.size(); ++i) {
-    (*kept)[i] = values[i] <= bound;
-    count += (*kept)[i];
-  }
-  return count;
-}
-
 // Which of 'distances' an iteration of trimmed ICP keeps (see
 // IcpOptions::trim_sigmas), the scale from those 'kept' so far, which is
-// updated. Returns the number kept.
+// updated. Returns the number kept. 'previous' is scratch, kept by the
+// caller so that an iteration allocates nothing.
 int TrimPairs(const std::vector<double>& distances, const IcpOptions& options,
-              std::vector<char>* kept) {
-  std::vector<double> previous;
-  previous.reserve(distances.size());
+              std::vector<char>* kept, std::vector<double>* scratch) {
+  std::vector<double>& previous = *scratch;
+  previous.clear();
   for (size_t i = 0; i < distances.size(); ++i) {
     if ((*kept)[i]) previous.push_back(distances[i]);
   }
   if (previous.empty()) previous = distances;
   auto middle = previous.begin() + previous.size() / 2;
   std::nth_element(previous.begin(), middle, previous.end());
-  const double scale = std::max(options.sigma_m, kMadToStd * *middle);
+  const double scale = std::max(options.sigma_m, internal::kMadToStd * *middle);
   const double cut = options.trim_sigmas * scale;
   int count = 0;
   for (size_t i = 0; i < distances.size(); ++i) {
     (*kept)[i] = distances[i] <= cut;
     count += (*kept)[i];
   }
-  return KeepAtLeastHalf(distances, count, kept);
+  return internal::KeepAtLeastHalf(distances, count, kept);
 }
 
 }  // namespace
@@ -145,7 +124,8 @@ IcpResult AlignIcp(const std::vector<Eigen::Vector2d>& points_sensor,
   const bool trimmed = options.trim_sigmas > 0.0;
   std::vector<Eigen::Vector2d> moved(n), matched(n);
   std::vector<Eigen::Vector2d> moved_kept, matched_kept;
-  std::vector<double> distances(n);
+  std::vector<double> distances(n), trim_scratch;
+  trim_scratch.reserve(n);
   std::vector<char> kept(n, 1);
   std::vector<int> associations(n, -1);
   std::vector<int> previous_associations;
@@ -173,8 +153,9 @@ IcpResult AlignIcp(const std::vector<Eigen::Vector2d>& points_sensor,
       }
       distances[i] = (moved[i] - matched[i]).norm();
     }
-    result.inliers =
-        trimmed ? TrimPairs(distances, options, &kept) : static_cast<int>(n);
+    result.inliers = trimmed
+                         ? TrimPairs(distances, options, &kept, &trim_scratch)
+                         : static_cast<int>(n);
     if (result.inliers == 0) {
       // Every distance was dropped (not a number: a pose or points off every
       // scale); there is no transform to solve for.

@@ -7,10 +7,10 @@
 #include <cmath>
 #include <limits>
 
+#include "core/internal/statistics.h"
+
 namespace lrfcal {
 namespace {
-
-constexpr double kMadToStd = 1.4826;  // see IcpOptions::trim_sigmas
 
 // The radius of a two-dimensional standard normal that holds as much as
 // [-k, k] of a one-dimensional one: sqrt of chi-square(2)'s quantile.
@@ -31,7 +31,7 @@ int TrimBeams(const std::vector<double>& z, const std::vector<char>& two_d,
   if (!previous.empty()) {
     auto middle = previous.begin() + previous.size() / 2;
     std::nth_element(previous.begin(), middle, previous.end());
-    *s = std::min(*s, std::max(1.0, kMadToStd * *middle));
+    *s = std::min(*s, std::max(1.0, internal::kMadToStd * *middle));
   }
   const double cut = trim_sigmas * *s;
   const double cut_2d = EqualCoverageRadius2d(trim_sigmas) * *s;
@@ -40,19 +40,9 @@ int TrimBeams(const std::vector<double>& z, const std::vector<char>& two_d,
     (*active)[i] = z[i] <= (two_d[i] ? cut_2d : cut);
     count += (*active)[i];
   }
-  // Never fewer than the best-fitting half, as trimmed ICP (icp.cc): below
-  // that the median is no inlier scale.
-  const size_t half = (z.size() + 1) / 2;
-  if (static_cast<size_t>(count) < half) {
-    std::vector<double> sorted = z;
-    std::nth_element(sorted.begin(), sorted.begin() + (half - 1), sorted.end());
-    count = 0;
-    for (size_t i = 0; i < z.size(); ++i) {
-      (*active)[i] = z[i] <= sorted[half - 1];
-      count += (*active)[i];
-    }
-  }
-  return count;
+  // Never fewer than the best-fitting half, as trimmed ICP: below that the
+  // median is no inlier scale.
+  return internal::KeepAtLeastHalf(z, count, active);
 }
 
 // The one-sided 1% point of the standard normal: a measured noise counts as

@@ -10,6 +10,31 @@
 namespace lrfcal {
 namespace internal {
 
+// 1 / Phi^-1(3/4): the median absolute deviation of a zero-mean normal
+// residual times this is its std.
+constexpr double kMadToStd = 1.4826;
+
+// Marks 'kept' the smallest half of 'values' (ties kept) when a cut kept
+// fewer ('count'): the median scale behind the cut holds below half
+// outliers, so a cut that keeps fewer is no inlier test; the best-fitting
+// half is least trimmed squares' choice at its breakdown point (Rousseeuw
+// 1984). Returns the new count. Trimmed ICP and the refiner's trimmed
+// rounds both end their cuts with it.
+inline int KeepAtLeastHalf(const std::vector<double>& values, int count,
+                           std::vector<char>* kept) {
+  const size_t half = (values.size() + 1) / 2;
+  if (static_cast<size_t>(count) >= half) return count;
+  std::vector<double> sorted = values;
+  std::nth_element(sorted.begin(), sorted.begin() + (half - 1), sorted.end());
+  const double bound = sorted[half - 1];
+  count = 0;
+  for (size_t i = 0; i < values.size(); ++i) {
+    (*kept)[i] = values[i] <= bound;
+    count += (*kept)[i];
+  }
+  return count;
+}
+
 // The median of 'values': the middle one, or the mean of the middle two for
 // an even count. CHECKs that there is one.
 inline double Median(std::vector<double> values) {
