@@ -218,6 +218,16 @@ class Dispatcher {
                            [](const Candidate& a, const Candidate& b) {
                              return a.score < b.score;
                            });
+          // Two ends closer than ICP's own step tolerance are one answer:
+          // the refiner would take both to the same optimum, and keep the
+          // first (Refine's rule for a pose found again), so only the first
+          // is refined (on clean sweeps they lie half a millimetre apart,
+          // and the second refinement was a sixth of the local fit).
+          const PoseError apart = ComparePoses(icp.pose, paper.pose);
+          if (apart.position_m < trimmed.min_step_m &&
+              apart.heading_rad < trimmed.min_step_rad) {
+            candidates.pop_back();
+          }
         }
         break;
       }
