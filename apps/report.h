@@ -19,9 +19,9 @@ struct ReportContext {
   CalibrationOptions options;
 };
 
-// The JSON report of DESIGN.md: pose{x, y, theta_deg}, scenario, method,
-// e_pp_mm, converged, runtime_s, iterations, plus beams, timings and the
-// ICP path. Keys are stable once released.
+// The JSON report (README.md, "File formats"): pose{x, y, theta_deg}, scenario,
+// method, e_pp_mm, converged, runtime_s, iterations, plus beams, timings and
+// the ICP path. Keys are stable once released.
 nlohmann::json CalibrationReport(const CalibrationResult& result,
                                  const ReportContext& context);
 

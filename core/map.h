@@ -184,9 +184,9 @@ Map LoadMap(const std::string& path,
 Map LoadMap(const std::string& path, const MapLoadOptions& options,
             std::vector<std::string>* warnings = nullptr);
 
-// Reads a map in the CSV format of DESIGN.md: one wall a line, "x1,y1,x2,y2"
-// (commas or blanks), an optional header line, '#' comments. Or a map of
-// points, one "x,y" a line (a map recorded earlier, a point cloud of the
+// Reads a map in the CSV format of README.md ("File formats"): one wall a line,
+// "x1,y1,x2,y2" (commas or blanks), an optional header line, '#' comments. Or a
+// map of points, one "x,y" a line (a map recorded earlier, a point cloud of the
 // walls): the first line with numbers says which, and every line must have
 // as many. Points become walls by WallsFromPoints (core/map_points.h); a
 // warning says how many walls they made and how many points lie on none.

@@ -40,9 +40,10 @@ Scans LoadScans(const std::string& path);
 // whose logged laser pose moves (a robot's log, whose sweeps are averaged).
 Scans LoadScans(const std::string& path, std::vector<std::string>* warnings);
 
-// Reads the scans CSV of DESIGN.md: header "scan,angle_deg,range_m" with an
-// optional 4th column "intensity"; one row a beam; sweeps numbered 0..K-1 in
-// order; an invalid return is "nan", empty, "inf" or 0.
+// Reads the scans CSV of README.md ("File formats"): header
+// "scan,angle_deg,range_m" with an optional 4th column "intensity"; one row a
+// beam; sweeps numbered 0..K-1 in order; an invalid return is "nan", empty,
+// "inf" or 0.
 Scans ParseScans(std::istream& in, const std::string& file_name);
 
 // Writes 'scans' in the format LoadScans reads; invalid returns as "nan".
