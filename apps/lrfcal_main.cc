@@ -365,31 +365,23 @@ int RunCalibrate() {
 
   CalibrationOptions& options = context.options;
   if (!UseLossNamed(FLAGS_loss, &options)) {
-    FlagError("loss", "'" + FLAGS_loss + "' is not one of " + kLossNames);
+    FlagError("loss", "'" + FLAGS_loss + "' is not one of " + LossNames());
   }
-  if (FLAGS_correspondence == "segment") {
-    options.icp.correspondence = options.refiner.residual =
-        Correspondence::kSegment;
-  } else if (FLAGS_correspondence == "sampled_point") {
-    options.icp.correspondence = options.refiner.residual =
-        Correspondence::kSampledPoint;
-  } else {
+  if (!ParseCorrespondence(FLAGS_correspondence, &options.icp.correspondence)) {
     FlagError("correspondence", "'" + FLAGS_correspondence +
-                                    "' is not one of segment, sampled_point");
+                                    "' is not one of " + CorrespondenceNames());
   }
+  options.refiner.residual = options.icp.correspondence;
   if (!ParseIcpMetric(FLAGS_icp, &options.icp.metric)) {
-    FlagError("icp", "'" + FLAGS_icp +
-                         "' is not one of point_to_point, svd, point_to_line");
+    FlagError("icp", "'" + FLAGS_icp + "' is not one of " + IcpMetricNames());
   }
   if (options.icp.metric == IcpMetric::kPointToLine &&
       options.icp.correspondence != Correspondence::kSegment) {
     FlagError("icp", "point_to_line needs the walls: --correspondence=segment");
   }
   if (!ParseMethod(FLAGS_method, &options.method)) {
-    FlagError(
-        "method",
-        "'" + FLAGS_method +
-            "' is not one of auto, icp, sweep, voting, vertex, grid, bnb");
+    FlagError("method",
+              "'" + FLAGS_method + "' is not one of " + MethodNames());
   }
   const std::string missing = MissingGuessFor(options.method, context.guess);
   if (!missing.empty()) {

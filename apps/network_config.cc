@@ -117,7 +117,7 @@ NetworkConfig ParseNetworkConfig(std::istream& in,
     // As calibrate --loss does: 'none' is the paper's method end to end.
     const std::string loss = yaml.Text("loss");
     if (!UseLossNamed(loss, &config.options)) {
-      yaml.Fail("loss", "'" + loss + "' is not one of " + kLossNames);
+      yaml.Fail("loss", "'" + loss + "' is not one of " + LossNames());
     }
   }
   if (yaml.Has("map_std_m")) {
@@ -130,10 +130,7 @@ NetworkConfig ParseNetworkConfig(std::istream& in,
   if (yaml.Has("method")) {
     const std::string method = yaml.Text("method");
     if (!ParseMethod(method, &config.options.method)) {
-      yaml.Fail("method",
-                "'" + method +
-                    "' is not one of auto, icp, sweep, voting, vertex, grid, "
-                    "bnb");
+      yaml.Fail("method", "'" + method + "' is not one of " + MethodNames());
     }
   }
   const std::vector<internal::YamlMap> entries = yaml.Mappings("sensors");

@@ -15,6 +15,7 @@
 
 #include "core/error.h"
 #include "core/internal/cell_key.h"
+#include "core/internal/enum_names.h"
 #include "core/internal/limits.h"
 #include "core/internal/statistics.h"
 
@@ -49,14 +50,21 @@ bool MapIndexOptions::IsValid(std::string* error) const {
   return true;
 }
 
+constexpr internal::NamedValue<Correspondence> kCorrespondenceNames[] = {
+    {Correspondence::kSegment, "segment"},
+    {Correspondence::kSampledPoint, "sampled_point"}};
+
 const char* CorrespondenceName(Correspondence correspondence) {
-  switch (correspondence) {
-    case Correspondence::kSampledPoint:
-      return "sampled_point";
-    case Correspondence::kSegment:
-      return "segment";
-  }
-  return "?";
+  return internal::NameIn(kCorrespondenceNames, correspondence);
+}
+
+bool ParseCorrespondence(const std::string& text,
+                         Correspondence* correspondence) {
+  return internal::ValueIn(kCorrespondenceNames, text, correspondence);
+}
+
+std::string CorrespondenceNames() {
+  return internal::NamesIn(kCorrespondenceNames);
 }
 
 namespace {

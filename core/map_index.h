@@ -41,6 +41,11 @@ enum class Correspondence {
   kSegment,       // exact closest point on a wall, segment grid
 };
 const char* CorrespondenceName(Correspondence correspondence);
+// "segment", "sampled_point"; false, '*correspondence' untouched, otherwise.
+bool ParseCorrespondence(const std::string& text,
+                         Correspondence* correspondence);
+// The names ParseCorrespondence takes, as a message lists them.
+std::string CorrespondenceNames();
 
 // The map's two nearest-wall structures, built once per map and read-only
 // after (safe to query from several threads), and the rasters the global

@@ -12,6 +12,7 @@
 #include <utility>
 
 #include "core/error.h"
+#include "core/internal/enum_names.h"
 #include "core/internal/statistics.h"
 
 namespace lrfcal {
@@ -530,50 +531,37 @@ Scenario ScenarioOf(const InitialGuess& guess) {
   return Scenario::kD;
 }
 
+constexpr internal::NamedValue<Scenario> kScenarioNames[] = {
+    {Scenario::kA, "A"},
+    {Scenario::kB, "B"},
+    {Scenario::kC, "C"},
+    {Scenario::kD, "D"}};
+constexpr internal::NamedValue<Method> kMethodNames[] = {
+    {Method::kAuto, "auto"},     {Method::kIcp, "icp"},
+    {Method::kSweep, "sweep"},   {Method::kVoting, "voting"},
+    {Method::kVertex, "vertex"}, {Method::kGrid, "grid"},
+    {Method::kBnb, "bnb"}};
+constexpr internal::NamedValue<CalibrationStatus> kStatusNames[] = {
+    {CalibrationStatus::kOk, "ok"},
+    {CalibrationStatus::kAmbiguous, "ambiguous"},
+    {CalibrationStatus::kDegenerate, "degenerate"},
+    {CalibrationStatus::kBadFit, "bad_fit"},
+    {CalibrationStatus::kNotConverged, "not_converged"},
+    {CalibrationStatus::kNoWallsInView, "no_walls_in_view"}};
+
 const char* ScenarioName(Scenario scenario) {
-  switch (scenario) {
-    case Scenario::kA:
-      return "A";
-    case Scenario::kB:
-      return "B";
-    case Scenario::kC:
-      return "C";
-    case Scenario::kD:
-      return "D";
-  }
-  return "?";
+  return internal::NameIn(kScenarioNames, scenario);
 }
 
 const char* MethodName(Method method) {
-  switch (method) {
-    case Method::kAuto:
-      return "auto";
-    case Method::kIcp:
-      return "icp";
-    case Method::kSweep:
-      return "sweep";
-    case Method::kVoting:
-      return "voting";
-    case Method::kVertex:
-      return "vertex";
-    case Method::kGrid:
-      return "grid";
-    case Method::kBnb:
-      return "bnb";
-  }
-  return "?";
+  return internal::NameIn(kMethodNames, method);
 }
 
 bool ParseMethod(const std::string& text, Method* method) {
-  for (Method m : {Method::kAuto, Method::kIcp, Method::kSweep, Method::kVoting,
-                   Method::kVertex, Method::kGrid, Method::kBnb}) {
-    if (text == MethodName(m)) {
-      *method = m;
-      return true;
-    }
-  }
-  return false;
+  return internal::ValueIn(kMethodNames, text, method);
 }
+
+std::string MethodNames() { return internal::NamesIn(kMethodNames); }
 
 std::string MissingGuessFor(Method method, const InitialGuess& guess) {
   const bool position = guess.x && guess.y;
@@ -656,21 +644,7 @@ bool InitialGuess::IsValid(std::string* error) const {
 }
 
 const char* StatusName(CalibrationStatus status) {
-  switch (status) {
-    case CalibrationStatus::kOk:
-      return "ok";
-    case CalibrationStatus::kAmbiguous:
-      return "ambiguous";
-    case CalibrationStatus::kDegenerate:
-      return "degenerate";
-    case CalibrationStatus::kBadFit:
-      return "bad_fit";
-    case CalibrationStatus::kNotConverged:
-      return "not_converged";
-    case CalibrationStatus::kNoWallsInView:
-      return "no_walls_in_view";
-  }
-  return "?";
+  return internal::NameIn(kStatusNames, status);
 }
 
 std::string GuessOutsideMap(const Map& map, const InitialGuess& guess,

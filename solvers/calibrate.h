@@ -74,6 +74,8 @@ const char* MethodName(Method method);
 // "auto", "icp", "sweep", "voting", "vertex", "grid", "bnb"; false
 // otherwise.
 bool ParseMethod(const std::string& text, Method* method);
+// The names ParseMethod takes, as a message lists them.
+std::string MethodNames();
 // The parts of the guess 'method' needs and 'guess' lacks ("x and y"), or ""
 // when it has them (kAuto and kGrid need nothing).
 std::string MissingGuessFor(Method method, const InitialGuess& guess);
@@ -146,10 +148,8 @@ struct CalibrationOptions {
 void UseLoss(LossType loss, CalibrationOptions* options);
 // UseLoss of the loss named 'name' (LossName), as calibrate --loss and a
 // network config's 'loss' both apply it; false, 'options' untouched, for a
-// name that is none of kLossNames.
+// name that is none of LossNames().
 bool UseLossNamed(const std::string& name, CalibrationOptions* options);
-// The names UseLossNamed takes, for messages.
-constexpr const char* kLossNames = "trimmed, huber, cauchy, none";
 
 // A refined candidate, as the report lists it.
 struct RefinedCandidate {

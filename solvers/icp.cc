@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 
+#include "core/internal/enum_names.h"
 #include "core/internal/statistics.h"
 #include "solvers/parallel.h"
 #include "solvers/pose_fit.h"
@@ -68,27 +69,22 @@ bool IcpOptions::IsValid(std::string* error) const {
   return true;
 }
 
+// "svd" is point to point's other name (the paper solves it by SVD); a
+// value's name is its first.
+constexpr internal::NamedValue<IcpMetric> kIcpMetricNames[] = {
+    {IcpMetric::kPointToPoint, "point_to_point"},
+    {IcpMetric::kPointToPoint, "svd"},
+    {IcpMetric::kPointToLine, "point_to_line"}};
+
 const char* IcpMetricName(IcpMetric metric) {
-  switch (metric) {
-    case IcpMetric::kPointToPoint:
-      return "point_to_point";
-    case IcpMetric::kPointToLine:
-      return "point_to_line";
-  }
-  return "?";
+  return internal::NameIn(kIcpMetricNames, metric);
 }
 
 bool ParseIcpMetric(const std::string& text, IcpMetric* metric) {
-  if (text == "svd" || text == IcpMetricName(IcpMetric::kPointToPoint)) {
-    *metric = IcpMetric::kPointToPoint;
-    return true;
-  }
-  if (text == IcpMetricName(IcpMetric::kPointToLine)) {
-    *metric = IcpMetric::kPointToLine;
-    return true;
-  }
-  return false;
+  return internal::ValueIn(kIcpMetricNames, text, metric);
 }
+
+std::string IcpMetricNames() { return internal::NamesIn(kIcpMetricNames); }
 
 IcpOptions SearchIcpOptions() {
   IcpOptions options;

@@ -26,6 +26,8 @@ enum class IcpMetric {
 const char* IcpMetricName(IcpMetric metric);
 // "point_to_point" (alias "svd"), "point_to_line"; false otherwise.
 bool ParseIcpMetric(const std::string& text, IcpMetric* metric);
+// The names ParseIcpMetric takes, as a message lists them.
+std::string IcpMetricNames();
 
 struct IcpOptions {
   int max_iterations = 200;

@@ -11,6 +11,7 @@
 #include <set>
 
 #include "core/error.h"
+#include "core/internal/enum_names.h"
 #include "solvers/parallel.h"
 
 namespace lrfcal {
@@ -61,20 +62,15 @@ NetworkSensorResult CalibrateOne(const MapIndex& index,
 
 }  // namespace
 
+constexpr internal::NamedValue<SensorStatus> kSensorStatusNames[] = {
+    {SensorStatus::kOk, "ok"},
+    {SensorStatus::kAmbiguous, "ambiguous"},
+    {SensorStatus::kDegenerate, "degenerate"},
+    {SensorStatus::kFailed, "failed"},
+    {SensorStatus::kNotRun, "not_run"}};
+
 const char* SensorStatusName(SensorStatus status) {
-  switch (status) {
-    case SensorStatus::kOk:
-      return "ok";
-    case SensorStatus::kAmbiguous:
-      return "ambiguous";
-    case SensorStatus::kDegenerate:
-      return "degenerate";
-    case SensorStatus::kFailed:
-      return "failed";
-    case SensorStatus::kNotRun:
-      return "not_run";
-  }
-  return "?";
+  return internal::NameIn(kSensorStatusNames, status);
 }
 
 bool NetworkOptions::IsValid(std::string* error) const {

@@ -2,6 +2,9 @@
 
 #include <Eigen/Cholesky>
 #include <cmath>
+#include <string>
+
+#include "core/internal/enum_names.h"
 
 namespace lrfcal {
 namespace {
@@ -85,30 +88,22 @@ constexpr double kRoundingFloor = 1e-12;
 
 }  // namespace
 
+// In the order messages list them: the default first.
+constexpr internal::NamedValue<LossType> kLossNames[] = {
+    {LossType::kTrimmed, "trimmed"},
+    {LossType::kHuber, "huber"},
+    {LossType::kCauchy, "cauchy"},
+    {LossType::kNone, "none"}};
+
 const char* LossName(LossType loss) {
-  switch (loss) {
-    case LossType::kNone:
-      return "none";
-    case LossType::kHuber:
-      return "huber";
-    case LossType::kCauchy:
-      return "cauchy";
-    case LossType::kTrimmed:
-      return "trimmed";
-  }
-  return "?";
+  return internal::NameIn(kLossNames, loss);
 }
 
 bool ParseLoss(const std::string& text, LossType* loss) {
-  for (LossType l : {LossType::kNone, LossType::kHuber, LossType::kCauchy,
-                     LossType::kTrimmed}) {
-    if (text == LossName(l)) {
-      *loss = l;
-      return true;
-    }
-  }
-  return false;
+  return internal::ValueIn(kLossNames, text, loss);
 }
+
+std::string LossNames() { return internal::NamesIn(kLossNames); }
 
 PoseResidual ResidualToWall(const Map& map, const Eigen::Vector2d& point_sensor,
                             const ClosestPoint& closest) {

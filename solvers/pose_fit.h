@@ -17,6 +17,8 @@ enum class LossType { kNone, kHuber, kCauchy, kTrimmed };
 const char* LossName(LossType loss);
 // "none", "huber", "cauchy", "trimmed"; false for anything else.
 bool ParseLoss(const std::string& text, LossType* loss);
+// The names ParseLoss takes, as a message lists them ("trimmed, huber, ...").
+std::string LossNames();
 
 // One beam end point with its match held fixed for a solve: the distance
 // of the moved point to the line through 'target' along 'normal'

@@ -38,6 +38,7 @@ lrfcal_add_test(map_index_test lrfcal_core)
 
 # Solvers and the command line.
 lrfcal_add_test(icp_test lrfcal_solvers)
+lrfcal_add_test(enum_names_test lrfcal_solvers)
 lrfcal_add_test(refiner_test lrfcal_solvers)
 # Ceres is the oracle FitPose is checked against.
 lrfcal_add_test(pose_fit_test lrfcal_solvers Ceres::ceres)
