@@ -733,28 +733,18 @@ std::vector<GridPeak> BranchAndBoundPeaks(
     summary->nodes = std::min(nodes, options.max_nodes);
     summary->stopped = stopped;
   }
-  // The best distinct leaves, by the final threshold, best first (greedy
-  // non-maximum suppression; equal scores in pose order, not the search's).
+  // The best distinct leaves, by the final threshold, best first
+  // (SelectDistinct's greedy non-maximum suppression, ties in pose order, not
+  // the search's).
   const double kept = threshold();
-  pool.erase(std::remove_if(pool.begin(), pool.end(),
-                            [&](const GridPeak& p) { return p.score < kept; }),
-             pool.end());
-  std::sort(pool.begin(), pool.end(), [](const GridPeak& a, const GridPeak& b) {
-    if (a.score != b.score) return a.score > b.score;
-    if (a.pose.x() != b.pose.x()) return a.pose.x() < b.pose.x();
-    if (a.pose.y() != b.pose.y()) return a.pose.y() < b.pose.y();
-    return a.pose.theta() < b.pose.theta();
-  });
+  std::vector<Candidate> leaves;
+  for (const GridPeak& p : pool) {
+    if (p.score >= kept) leaves.push_back({p.pose, -p.score, "bnb"});
+  }
   std::vector<GridPeak> distinct;
-  for (const GridPeak& leaf : pool) {
-    if (static_cast<int>(distinct.size()) >= options.peaks) break;
-    const bool near =
-        std::any_of(distinct.begin(), distinct.end(), [&](const GridPeak& p) {
-          const PoseError e = ComparePoses(p.pose, leaf.pose);
-          return e.position_m < separation.position_m &&
-                 e.heading_rad < separation.heading_rad;
-        });
-    if (!near) distinct.push_back(leaf);
+  for (const Candidate& c :
+       SelectDistinct(std::move(leaves), options.peaks, separation)) {
+    distinct.push_back({c.pose, -c.score});
   }
   return distinct;
 }
