@@ -149,6 +149,71 @@ void PoseCovariance(const std::vector<Eigen::Vector2d>& points_sensor,
   result->covariance_valid = result->covariance.allFinite();
 }
 
+// One round's matches at 'pose': each beam's residual (to its wall's line,
+// so the point may slide along the wall, or to the wall's end or a sampled
+// point), the beam's own part of its std ('beam_std'; the weight is 1 / the
+// whole std, the beam's and the map's), whether the residual is
+// two-dimensional, and its whitened size 'z'.
+void MatchBeams(const std::vector<Eigen::Vector2d>& points_sensor,
+                const std::vector<double>& sigmas_m, const MapIndex& index,
+                const Pose2& pose, const RefinerOptions& options,
+                std::vector<PoseResidual>* residuals,
+                std::vector<double>* beam_std, std::vector<char>* two_d,
+                std::vector<double>* z) {
+  const Eigen::Matrix2d rotation = pose.rotation();
+  for (size_t i = 0; i < points_sensor.size(); ++i) {
+    const Eigen::Vector2d q = rotation * points_sensor[i] + pose.translation();
+    PoseResidual& r = (*residuals)[i];
+    double& own_std = (*beam_std)[i];
+    own_std = sigmas_m[i];
+    if (options.residual == Correspondence::kSegment) {
+      r = ResidualToWall(index.map(), points_sensor[i],
+                         index.NearestOnSegments(q));
+      if (r.point_to_line) {
+        // The distance to the wall's line errs by the range error times
+        // cos(incidence) plus the beam's angular jitter times range times
+        // sin(incidence): weighting by that std makes the fit the maximum
+        // likelihood one (the Cramer-Rao bound's model). The floor keeps
+        // near-grazing beams, whose match is the least sure, from ruling.
+        const double range = points_sensor[i].norm();
+        const Eigen::Vector2d u = rotation * points_sensor[i] / range;
+        const double along_range = sigmas_m[i] * r.normal.dot(u);
+        const double across = range * options.angular_std_rad *
+                              r.normal.dot(Eigen::Vector2d(-u.y(), u.x()));
+        own_std = std::max(std::hypot(along_range, across),
+                           options.min_incidence_factor * sigmas_m[i]);
+      }
+    } else {
+      r.point_sensor = points_sensor[i];
+      r.target = index.Match(q, Correspondence::kSampledPoint);
+      r.point_to_line = false;
+    }
+    r.weight = 1.0 / std::hypot(own_std, options.map_std_m);
+    (*two_d)[i] = !r.point_to_line;
+    (*z)[i] = r.weight * (r.point_to_line ? std::abs(r.normal.dot(q - r.target))
+                                          : (q - r.target).norm());
+  }
+}
+
+// RefinerResult's mean_squared_error and inliers at result->pose, against
+// the residual's own metric (the beam's distance to its match, unweighted).
+void FinalStatistics(const std::vector<Eigen::Vector2d>& points_sensor,
+                     const std::vector<double>& sigmas_m, const MapIndex& index,
+                     const RefinerOptions& options, RefinerResult* result) {
+  const Eigen::Matrix2d rotation = result->pose.rotation();
+  double sum = 0.0;
+  for (size_t i = 0; i < points_sensor.size(); ++i) {
+    const Eigen::Vector2d q =
+        rotation * points_sensor[i] + result->pose.translation();
+    const double d2 = (index.Match(q, options.residual) - q).squaredNorm();
+    sum += d2;
+    const double expected2 =
+        sigmas_m[i] * sigmas_m[i] + options.map_std_m * options.map_std_m;
+    if (d2 <= 9.0 * expected2) ++result->inliers;
+  }
+  result->mean_squared_error = sum / points_sensor.size();
+}
+
 }  // namespace
 
 bool RefinerOptions::IsValid(std::string* error) const {
@@ -212,43 +277,8 @@ RefinerResult Refine(const std::vector<Eigen::Vector2d>& points_sensor,
   double last_step_m = std::numeric_limits<double>::infinity();
   double last_step_rad = std::numeric_limits<double>::infinity();
   for (int round = 0; round < options.max_rounds; ++round) {
-    const Eigen::Matrix2d rotation = result.pose.rotation();
-    for (size_t i = 0; i < n; ++i) {
-      const Eigen::Vector2d q =
-          rotation * points_sensor[i] + result.pose.translation();
-      // The beam's match this round (a wall's normal makes it
-      // point-to-line, so the point may slide along the wall), and the
-      // beam's own part of the residual's std (the weight is 1 / the whole
-      // std, the beam's and the map's).
-      PoseResidual& r = residuals[i];
-      beam_std[i] = sigmas_m[i];
-      if (options.residual == Correspondence::kSegment) {
-        r = ResidualToWall(index.map(), points_sensor[i],
-                           index.NearestOnSegments(q));
-        if (r.point_to_line) {
-          // The distance to the wall's line errs by the range error times
-          // cos(incidence) plus the beam's angular jitter times range times
-          // sin(incidence): weighting by that std makes the fit the maximum
-          // likelihood one (the Cramer-Rao bound's model). The floor keeps
-          // near-grazing beams, whose match is the least sure, from ruling.
-          const double range = points_sensor[i].norm();
-          const Eigen::Vector2d u = rotation * points_sensor[i] / range;
-          const double along_range = sigmas_m[i] * r.normal.dot(u);
-          const double across = range * options.angular_std_rad *
-                                r.normal.dot(Eigen::Vector2d(-u.y(), u.x()));
-          beam_std[i] = std::max(std::hypot(along_range, across),
-                                 options.min_incidence_factor * sigmas_m[i]);
-        }
-      } else {
-        r.point_sensor = points_sensor[i];
-        r.target = index.Match(q, Correspondence::kSampledPoint);
-        r.point_to_line = false;
-      }
-      r.weight = 1.0 / std::hypot(beam_std[i], options.map_std_m);
-      two_d[i] = !r.point_to_line;
-      z[i] = r.weight * (r.point_to_line ? std::abs(r.normal.dot(q - r.target))
-                                         : (q - r.target).norm());
-    }
+    MatchBeams(points_sensor, sigmas_m, index, result.pose, options, &residuals,
+               &beam_std, &two_d, &z);
     if (trimmed) {
       previous_active = active;
       num_active =
@@ -308,19 +338,7 @@ RefinerResult Refine(const std::vector<Eigen::Vector2d>& points_sensor,
         "(matches alternate between walls)";
   }
 
-  // Final statistics at the returned pose, against the same metric.
-  const Eigen::Matrix2d rotation = result.pose.rotation();
-  double sum = 0.0;
-  for (size_t i = 0; i < points_sensor.size(); ++i) {
-    const Eigen::Vector2d q =
-        rotation * points_sensor[i] + result.pose.translation();
-    const double d2 = (index.Match(q, options.residual) - q).squaredNorm();
-    sum += d2;
-    const double expected2 =
-        sigmas_m[i] * sigmas_m[i] + options.map_std_m * options.map_std_m;
-    if (d2 <= 9.0 * expected2) ++result.inliers;
-  }
-  result.mean_squared_error = sum / points_sensor.size();
+  FinalStatistics(points_sensor, sigmas_m, index, options, &result);
   return result;
 }
 
