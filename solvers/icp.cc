@@ -18,8 +18,8 @@ namespace {
 
 // Which of 'distances' an iteration of trimmed ICP keeps (see
 // IcpOptions::trim_sigmas), the scale from those 'kept' so far, which is
-// updated. Returns the number kept. 'previous' is scratch, kept by the
-// caller so that an iteration allocates nothing.
+// updated, and sets '*cut_out' to the cut. Returns the number kept.
+// 'scratch' is the caller's, so that an iteration allocates nothing.
 int TrimPairs(const std::vector<double>& distances, const IcpOptions& options,
               std::vector<char>* kept, std::vector<double>* scratch,
               double* cut_out) {
@@ -145,9 +145,11 @@ IcpResult AlignIcp(const std::vector<Eigen::Vector2d>& points_sensor,
   // sampled-point ICP stops when its associations repeat, as the paper's.
   const bool accelerate = options.accelerate && !point_to_line &&
                           options.correspondence == Correspondence::kSegment;
-  double rms_range = 0.0;
-  for (const Eigen::Vector2d& p : points_sensor) rms_range += p.squaredNorm();
-  rms_range = std::max(std::sqrt(rms_range / n), 1e-3);
+  double rms_range = 0.0;  // only extrapolation needs it
+  if (accelerate) {
+    for (const Eigen::Vector2d& p : points_sensor) rms_range += p.squaredNorm();
+    rms_range = std::max(std::sqrt(rms_range / n), 1e-3);
+  }
   constexpr double kCos10Deg = 0.984807753;
   Eigen::Vector3d last_delta = Eigen::Vector3d::Zero();
   int since_jump = 2;
