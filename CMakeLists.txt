@@ -23,6 +23,9 @@ option(LRFCAL_FUZZ "Build the libFuzzer targets in fuzz/ (clang)" OFF)
 option(LRFCAL_WITH_MRPT "Field study: add MRPT's CICP as a row (needs libmrpt-dev)" OFF)
 
 add_compile_options(-Wall -Wextra)
+# __FILE__ (glog's CHECK messages) relative to the tree: no absolute path of
+# the build machine in an installed binary (tests/install_test.sh checks).
+add_compile_options(-ffile-prefix-map=${PROJECT_SOURCE_DIR}/=)
 if(LRFCAL_WERROR)
   add_compile_options(-Werror)
 endif()
@@ -76,12 +79,13 @@ endif()
 add_subdirectory(features)
 add_subdirectory(solvers)
 add_subdirectory(plot)
-# The experiments' library is always built: `lrfcal experiment` runs it.
-# LRFCAL_BUILD_EXPERIMENTS adds the benchmarks and stand-alone studies.
+# The studies, benchmarks and their tool lrfcal_study: a clone's, not the
+# product's (nothing of experiments/ is installed, and lrfcal does not link
+# it). Off, the tests of the studies go too.
 if(LRFCAL_BUILD_EXPERIMENTS)
   find_package(benchmark REQUIRED)
+  add_subdirectory(experiments)
 endif()
-add_subdirectory(experiments)
 add_subdirectory(apps)
 # make install: the libraries as the CMake package lrfcal (lrfcal::lrfcal).
 include(cmake/install.cmake)

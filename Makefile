@@ -31,20 +31,20 @@ build: configure
 demo: deps
 	$(MAKE) build
 	@mkdir -p demo
-	$(LRFCAL) simulate --map=experiments/maps/asymmetric.csv --pose=75,0,90 \
+	$(LRFCAL) simulate --map=data/maps/asymmetric.csv --pose=75,0,90 \
 	  --sensor=sim180 --scans=100 --seed=1 --out=demo/scans.csv
-	$(LRFCAL) calibrate --map=experiments/maps/asymmetric.csv --scans=demo/scans.csv \
+	$(LRFCAL) calibrate --map=data/maps/asymmetric.csv --scans=demo/scans.csv \
 	  --sensor=sim180 --x=73.55 --y=-5.28 --theta_deg=73 --truth=75,0,90 --out=demo/result.json \
 	  --plot=demo/plot.png
 	@echo "report: demo/result.json, plot: demo/plot.png"
 
-# Calibrates the four sensors of experiments/network/network.yaml at once;
+# Calibrates the four sensors of data/network/network.yaml at once;
 # one has no valid return and fails alone, the others find their poses.
 .PHONY: network-demo
 network-demo: deps
 	$(MAKE) build
 	@mkdir -p demo
-	$(LRFCAL) network --config=experiments/network/network.yaml \
+	$(LRFCAL) network --config=data/network/network.yaml \
 	  --out=demo/network.json --plot_dir=demo/network
 	@echo "report: demo/network.json, plots: demo/network/<name>.png and demo/network/network.png"
 

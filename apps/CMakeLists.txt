@@ -1,6 +1,6 @@
 add_executable(lrfcal lrfcal_main.cc)
 target_link_libraries(lrfcal PRIVATE lrfcal_solvers gflags nlohmann_json::nlohmann_json)
-target_link_libraries(lrfcal PRIVATE lrfcal_plot lrfcal_experiments)
+target_link_libraries(lrfcal PRIVATE lrfcal_plot)
 # lrfcal network: its config reader a library of its own so that its tests
 # link it (yaml-cpp: it reads with core/internal/yaml_reader.h).
 add_library(lrfcal_network_config network_config.cc)

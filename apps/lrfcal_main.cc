@@ -35,7 +35,6 @@
 #include "core/scan.h"
 #include "core/sensor_model.h"
 #include "core/simulator.h"
-#include "experiments/experiment.h"
 #include "features/features.h"
 #include "plot/calibration_plot.h"
 #include "plot/network_plot.h"
@@ -58,16 +57,15 @@ DEFINE_string(scans, "",
               "of sweeps.");
 DEFINE_string(sensor, "sim180",
               "Sensor model: sim180, urg04lx or a .yaml sensor model file.");
-DEFINE_string(out, "",
-              "calibrate: JSON report to write. simulate: scans CSV to write. "
-              "features: JSON of the segments and vertices. experiment: "
-              "folder for <name>.md, .csv and plots. network: JSON report "
-              "of every sensor.");
+DEFINE_string(
+    out, "",
+    "calibrate: JSON report to write. simulate: scans CSV to write. "
+    "features: JSON of the segments and vertices. network: JSON report "
+    "of every sensor.");
 DEFINE_string(pose, "",
               "simulate: true pose X,Y,THETA_DEG (m, m, degrees). crlb: the "
               "sensor's planned pose.");
-DEFINE_uint64(seed, 1,
-              "simulate, experiment: random seed; same seed, same results.");
+DEFINE_uint64(seed, 1, "simulate: random seed; same seed, same scans.");
 DEFINE_double(wall_reflectivity, 0.8,
               "simulate: diffuse reflectivity of the walls, 0..1.");
 DEFINE_double(x, 0.0, "calibrate: guessed x (m); leave out if unknown.");
@@ -127,14 +125,6 @@ DEFINE_string(plot, "",
               "calibrate: plot to write, .png, .svg or .pdf: the map, the "
               "guess, the estimate with its uncertainty, the beams, the "
               "candidates and the ICP path.");
-DEFINE_string(name, "",
-              "experiment: which one (table1, field, montecarlo, scaling, "
-              "figures, ...; --name=list lists them).");
-DEFINE_int32(trials, 0,
-             "experiment: trials per case (0: the experiment's default).");
-DEFINE_string(maps_dir, "",
-              "experiment: folder of the shipped maps (default: "
-              "experiments/maps of the source tree).");
 DEFINE_string(config, "",
               "network: the network's YAML file: the map, and each sensor's "
               "name, scans, model and optional guess (README).");
@@ -851,49 +841,6 @@ int RunFeatures() {
   return kExitOk;
 }
 
-int RunExperimentCommand() {
-  const std::string name = RequiredFlag("name", FLAGS_name);
-  if (name == "list") {
-    for (const Experiment& e : Experiments()) {
-      std::printf("%-12s %s\n", e.name.c_str(), e.summary.c_str());
-    }
-    return kExitOk;
-  }
-  const Experiment* experiment = FindExperiment(name);
-  if (experiment == nullptr) {
-    std::string known;
-    for (const Experiment& e : Experiments()) {
-      known += (known.empty() ? "" : ", ") + e.name;
-    }
-    FlagError("name", "'" + name + "' is not an experiment (" + known + ")");
-  }
-  if (FLAGS_trials < 0) FlagError("trials", "must be >= 0");
-  if (FLAGS_threads < 0) FlagError("threads", "must be >= 0");
-  ExperimentOptions options;
-  options.seed = FLAGS_seed;
-  options.trials = FLAGS_trials;
-  options.num_threads = FLAGS_threads;
-  options.out_dir = FLAGS_out;
-  // Before minutes of trials, not after.
-  if (!options.out_dir.empty() &&
-      !std::filesystem::is_directory(options.out_dir)) {
-    FlagError("out", "'" + options.out_dir + "' is not a folder");
-  }
-  if (!FLAGS_maps_dir.empty()) options.maps_dir = FLAGS_maps_dir;
-  if (isatty(fileno(stderr))) {
-    options.progress = [name](double fraction) {
-      std::fprintf(stderr, "\r%s %3.0f%%%s", name.c_str(), 100.0 * fraction,
-                   fraction >= 1.0 ? "\n" : "");
-    };
-  }
-  const ExperimentReport report = RunExperiment(*experiment, options);
-  std::printf("%s", report.markdown.c_str());
-  for (const std::string& file : report.files) {
-    std::printf("  wrote     %s\n", file.c_str());
-  }
-  return kExitOk;
-}
-
 struct Command {
   const char* name;
   const char* summary;
@@ -930,10 +877,6 @@ const std::vector<Command>& Commands() {
        "the Cramer-Rao bound of a sensor placement (Censi 2007)",
        {"map", "map_units", "dxf_layers", "pose", "sensor", "scans"},
        RunCrlb},
-      {"experiment",
-       "run a study of the paper's and ours (--name=list lists them)",
-       {"name", "trials", "seed", "threads", "maps_dir", "out"},
-       RunExperimentCommand},
       {"features",
        "extract the line segments and corners of a scan (paper section 3.5.1)",
        {"scans", "sensor", "preset", "cluster_m", "split_m", "slope_deg",

@@ -33,9 +33,9 @@ if(LRFCAL_WITH_MRPT)
   endif()
 endif()
 
-if(NOT LRFCAL_BUILD_EXPERIMENTS)
-  return()
-endif()
+# lrfcal_study --name=NAME: every study of experiment.cc's list.
+add_executable(lrfcal_study study_main.cc)
+target_link_libraries(lrfcal_study PRIVATE lrfcal_experiments gflags)
 
 add_executable(lrfcal_bench bench/calibrate_benchmark.cc)
 target_link_libraries(lrfcal_bench PRIVATE lrfcal_solvers benchmark::benchmark)

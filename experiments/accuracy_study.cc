@@ -45,8 +45,8 @@ int Run() {
               FLAGS_sweeps);
   std::printf("| map | | x | y | theta |\n|---|---|---|---|---|\n");
   for (const Case& c : cases) {
-    const Map map = LoadMap(std::string(LRFCAL_SOURCE_DIR) +
-                            "/experiments/maps/" + c.map + ".csv");
+    const Map map = LoadMap(std::string(LRFCAL_SOURCE_DIR) + "/data/maps/" +
+                            c.map + ".csv");
     CalibrationOptions options;
     options.verify_guess = false;  // the pose, not the search, is measured here
     options.refiner.min_incidence_factor = FLAGS_min_incidence_factor;

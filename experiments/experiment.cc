@@ -130,7 +130,7 @@ ShippedMap LoadShippedMap(const std::string& maps_dir,
 }
 
 std::string DefaultMapsDir() {
-  return std::string(LRFCAL_SOURCE_DIR) + "/experiments/maps";
+  return std::string(LRFCAL_SOURCE_DIR) + "/data/maps";
 }
 
 std::string DefaultDataDir() {
@@ -138,7 +138,7 @@ std::string DefaultDataDir() {
 }
 
 std::string DefaultSensorsDir() {
-  return std::string(LRFCAL_SOURCE_DIR) + "/experiments/sensors";
+  return std::string(LRFCAL_SOURCE_DIR) + "/data/sensors";
 }
 
 std::vector<std::string> ShippedMapNames() {

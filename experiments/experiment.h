@@ -15,14 +15,14 @@
 
 namespace lrfcal {
 
-// experiments/maps of the source tree this was built from.
+// data/maps of the source tree this was built from.
 std::string DefaultMapsDir();
-// experiments/data (real logs) and experiments/sensors (sensor model files)
+// experiments/data (real logs) and data/sensors (sensor model files)
 // of that tree.
 std::string DefaultDataDir();
 std::string DefaultSensorsDir();
 
-// What every experiment takes (`lrfcal experiment --name=...`).
+// What every experiment takes (`build/experiments/lrfcal_study --name=...`).
 struct ExperimentOptions {
   uint64_t seed = 1;  // same seed, same tables (timings aside)
   int trials = 0;     // 0: the experiment's own default

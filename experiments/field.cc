@@ -1,4 +1,4 @@
-// The earlier field study, kept for `lrfcal experiment --name=field_points`
+// The earlier field study, kept for `lrfcal_study --name=field_points`
 // and FieldStudyOfSweeps (`--name=field` is now field_study.cc: three logs,
 // random sweeps, occupancy grids). The field half of the paper's Table 1
 // (issue 6) on real recorded scans:
@@ -519,7 +519,7 @@ ExperimentReport FieldStudyOfSweeps(const ExperimentOptions& options,
       std::string(of_points ? "# Table 1, field half, on maps of points: "
                             : "# Table 1, field half: ") +
       "real scans of the Intel Research Lab\n\n" +
-      (of_points ? "Written by `lrfcal experiment --name=field_points "
+      (of_points ? "Written by `lrfcal_study --name=field_points "
                    "--out=experiments/results`"
                  : "Written by FieldStudyOfSweeps (the earlier Intel-only "
                    "field study on wall pieces; `--name=field` is now the "

@@ -1,4 +1,4 @@
-// The field study (`lrfcal experiment --name=field`): single real sweeps of
+// The field study (`lrfcal_study --name=field`): single real sweeps of
 // three classic CARMEN logs (Intel Research Lab, ACES, Freiburg 079), each
 // calibrated as if it were a fixed sensor against a ROS-style occupancy
 // grid made only from the robot's other passes, and compared with the
@@ -766,7 +766,7 @@ ExperimentReport FieldStudyOfLogs(const ExperimentOptions& options,
       "# Field study: single real sweeps of three buildings, on occupancy "
       "grids of the robot's other passes\n\n";
   text += Format(
-      "Written by `lrfcal experiment --name=field --seed=%llu%s "
+      "Written by `lrfcal_study --name=field --seed=%llu%s "
       "--out=DIR`. Same seed, same tables (times aside); the thread count "
       "(%d here) changes nothing but the time. **The whole study took %.0f "
       "s (%.1f min).**\n\n",

@@ -112,8 +112,8 @@ int Run() {
       "p95 ms |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|\n");
   for (const std::string name : {"asymmetric", "iter_basement"}) {
-    const Map map = LoadMap(std::string(LRFCAL_SOURCE_DIR) +
-                            "/experiments/maps/" + name + ".csv");
+    const Map map =
+        LoadMap(std::string(LRFCAL_SOURCE_DIR) + "/data/maps/" + name + ".csv");
     CalibrationOptions options;
     options.num_threads = FLAGS_threads;
     options.vertex.full_score_hypotheses = FLAGS_vertex_full_score;

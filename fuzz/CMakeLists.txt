@@ -27,8 +27,8 @@ if(LRFCAL_FUZZ)
 endif()
 
 # Example files, by target (relative to the source tree).
-set(examples_map_csv experiments/maps/asymmetric.csv
-  experiments/maps/iter_basement.csv tests/data/plan.csv)
+set(examples_map_csv data/maps/asymmetric.csv
+  data/maps/iter_basement.csv tests/data/plan.csv)
 set(examples_map_dxf tests/data/plan.dxf tests/data/plan_dxflib.dxf)
 set(examples_map_ros_yaml tests/data/plan.yaml
   tests/data/realfiles/ros/testmap2.yaml tests/data/realfiles/ros/depot.yaml)
@@ -37,10 +37,10 @@ set(examples_map_ros_pgm tests/data/plan.pgm
 set(examples_scans_csv)
 set(examples_laser_scan_csv)
 set(examples_carmen_log experiments/data/intel_excerpt.log)
-set(examples_sensor_model experiments/sensors/sim180.yaml
-  experiments/sensors/urg04lx.yaml)
+set(examples_sensor_model data/sensors/sim180.yaml
+  data/sensors/urg04lx.yaml)
 set(examples_cli_args)
-set(examples_network_config experiments/network/network.yaml)
+set(examples_network_config data/network/network.yaml)
 
 if(LRFCAL_FUZZ)
   add_custom_target(lrfcal_fuzzers)

@@ -43,7 +43,7 @@ struct BranchAndBoundOptions {
   // would visit every pose of the grid. 5 million: 17 times the most a
   // global search took on six poses of the ITER basement (289,000), 60
   // times the asymmetric hall's (82,000), 8 times a 400 x 300 m campus's
-  // (609,000; experiments/maps/make_campus.py).
+  // (609,000; data/maps/make_campus.py).
   int64_t max_nodes = 5000000;
 
   bool IsValid(std::string* error) const;

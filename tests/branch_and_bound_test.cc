@@ -84,7 +84,7 @@ TEST(BranchAndBound, RanksTheTruePoseFirstInARoom) {
 // The search's summary says how many bounds it evaluated, and whether it
 // stopped at its budget; Calibrate then says so in the result's notes (the
 // CLI turns the log off, and a search cut short may miss the truth: on a
-// 400 x 300 m campus (experiments/maps/make_campus.py), before the search
+// 400 x 300 m campus (data/maps/make_campus.py), before the search
 // split headings as well as positions, 5 million squares missed it where
 // 100 million found it).
 TEST(BranchAndBound, ASearchCutShortSaysSoAndCalibrateNotesIt) {

@@ -30,7 +30,7 @@ InitialGuess GuessAt(const Pose2& pose) {
 }
 
 Map ShippedMap(const std::string& name) {
-  return LoadMap(std::string(LRFCAL_SOURCE_DIR) + "/experiments/maps/" + name);
+  return LoadMap(std::string(LRFCAL_SOURCE_DIR) + "/data/maps/" + name);
 }
 
 Scans Sweeps(const Map& map, const Pose2& pose, int sweeps, uint64_t seed) {

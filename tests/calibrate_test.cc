@@ -595,7 +595,7 @@ class BasementFallbackTest : public ::testing::Test {
  protected:
   BasementFallbackTest()
       : map_(LoadMap(std::string(LRFCAL_SOURCE_DIR) +
-                     "/experiments/maps/iter_basement.csv")),
+                     "/data/maps/iter_basement.csv")),
         index_(map_, MapIndexOptions()),
         truth_(33.75, 1.0, DegToRad(90.0)),
         scans_(Simulate(map_, truth_, SensorModel::Sim180(),
@@ -652,7 +652,7 @@ void PrintTo(const ShippedCase& c, std::ostream* os) { *os << c.map; }
 class ShippedMapTest : public ::testing::TestWithParam<ShippedCase> {
  protected:
   ShippedMapTest()
-      : map_(LoadMap(std::string(LRFCAL_SOURCE_DIR) + "/experiments/maps/" +
+      : map_(LoadMap(std::string(LRFCAL_SOURCE_DIR) + "/data/maps/" +
                      GetParam().map)),
         index_(map_, MapIndexOptions()),
         model_(SensorModel::Sim180()),
@@ -837,8 +837,8 @@ TEST(Calibrate, ABetterFitNearAnIcpLocalMinimumReplacesIt) {
   const Map map = LoadMap(dir + "intel_145_map.csv");
   const MapIndex index(map, MapIndexOptions());
   const Scans scans = LoadScans(dir + "intel_145_scan.csv");
-  const SensorModel model = LoadSensorModel(
-      std::string(LRFCAL_SOURCE_DIR) + "/experiments/sensors/sick_lms200.yaml");
+  const SensorModel model = LoadSensorModel(std::string(LRFCAL_SOURCE_DIR) +
+                                            "/data/sensors/sick_lms200.yaml");
   const Pose2 recorded(5.48857, -19.2185, DegToRad(-178.79866));
   InitialGuess guess;
   guess.x = 5.212393332;

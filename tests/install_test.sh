@@ -39,6 +39,15 @@ done
 if grep -rl '#include <pcl' "$prefix/include" >/dev/null; then
   fail "an installed header includes PCL"
 fi
+# Nothing installed may name the machine it was built on: the installed
+# command must not look for files in the clone (issue 17), nor its CHECK
+# messages print the builder's paths. The prefix's own files (the CMake
+# package) name only the prefix.
+for tree in "$(cd "$source" && pwd -P)" "$(cd "$build" && pwd -P)"; do
+  leaks=$(grep -rlF "$tree" "$prefix" || true)
+  [ -z "$leaks" ] || fail "installed files name the build machine's $tree: $leaks"
+done
+[ ! -e "$prefix/bin/lrfcal_study" ] || fail "the studies' tool is installed"
 
 # The example, as its README says to build it. -Werror: the consumer's own
 # code (the installed headers are system headers to it).
@@ -49,7 +58,7 @@ grep -q "^lrfcal_DIR:PATH=$prefix/" "$tmp/example/CMakeCache.txt" ||
   fail "the example found another lrfcal: $(grep lrfcal_DIR "$tmp/example/CMakeCache.txt")"
 quiet "$cmake" --build "$tmp/example" -j2
 
-map=$source/experiments/maps/asymmetric.csv
+map=$source/data/maps/asymmetric.csv
 quiet "$prefix/bin/lrfcal" simulate --map="$map" --pose=75,0,90 \
   --sensor=sim180 --scans=10 --seed=7 --out="$tmp/scans.csv"
 # The paper's scenario B guess, 5.5 m off; the heading is unknown.

@@ -53,10 +53,9 @@ std::string WriteTemp(const std::string& name, const std::string& text) {
 
 // Runs lrfcal with 'args' (split by the shell), timing it and measuring its
 // peak memory (the shell's rusage includes the lrfcal it waited for).
-CommandRun Lrfcal(const std::string& args) {
+CommandRun RunBinary(const std::string& binary, const std::string& args) {
   const std::string out = TempDir() + "/stdout", err = TempDir() + "/stderr";
-  const std::string command =
-      std::string(LRFCAL_BINARY) + " " + args + " >" + out + " 2>" + err;
+  const std::string command = binary + " " + args + " >" + out + " 2>" + err;
   CommandRun run;
   const auto start = std::chrono::steady_clock::now();
   const pid_t pid = fork();
@@ -75,6 +74,10 @@ CommandRun Lrfcal(const std::string& args) {
   run.out = ReadAll(out);
   run.err = ReadAll(err);
   return run;
+}
+
+CommandRun Lrfcal(const std::string& args) {
+  return RunBinary(LRFCAL_BINARY, args);
 }
 
 int Lines(const std::string& text) {
@@ -351,26 +354,40 @@ TEST(LrfcalCli, PlotWritesTheFileAndABadExtensionExits2) {
             2);
 }
 
-TEST(LrfcalCli, ExperimentWritesItsTablesAndAnUnknownNameExits2) {
-  const CommandRun list = Lrfcal("experiment --name=list");
+// The studies are a tool of the clone's, apart from the product: lrfcal
+// itself has no experiment command (issue 17).
+TEST(LrfcalCli, TheStudiesAreNotACommandOfTheProduct) {
+  const CommandRun run = Lrfcal("experiment --name=list");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("unknown command 'experiment'"), std::string::npos)
+      << run.err;
+}
+
+#ifdef LRFCAL_STUDY_BINARY
+TEST(LrfcalStudy, WritesItsTablesAndAnUnknownNameExits2) {
+  auto study = [](const std::string& args) {
+    return RunBinary(LRFCAL_STUDY_BINARY, args);
+  };
+  const CommandRun list = study("--name=list");
   EXPECT_EQ(list.exit_code, 0);
   EXPECT_NE(list.out.find("table1"), std::string::npos) << list.out;
 
-  const CommandRun unknown = Lrfcal("experiment --name=table9");
+  const CommandRun unknown = study("--name=table9");
   EXPECT_EQ(unknown.exit_code, 2);
   EXPECT_EQ(Lines(unknown.err), 1) << unknown.err;
   EXPECT_NE(unknown.err.find("--name"), std::string::npos) << unknown.err;
   EXPECT_NE(unknown.err.find("table1"), std::string::npos) << unknown.err;
 
-  const CommandRun run =
-      Lrfcal("experiment --name=table1 --trials=1 --out=" + TempDir());
+  const CommandRun run = study("--name=table1 --trials=1 --out=" + TempDir());
   EXPECT_EQ(run.exit_code, 0) << run.err;
   EXPECT_NE(ReadAll(TempDir() + "/table1.md").find("**lrfcal**"),
             std::string::npos);
   EXPECT_NE(ReadAll(TempDir() + "/table1.csv").find("map,scenario,trial"),
             std::string::npos);
-  EXPECT_EQ(Lrfcal("experiment --name=table1 --out=/no/such/dir").exit_code, 2);
+  EXPECT_EQ(study("--name=table1 --out=/no/such/dir").exit_code, 2);
+  EXPECT_EQ(study("--name=table1 stray").exit_code, 2);
 }
+#endif
 
 TEST(LrfcalCli, SkippedWallsAreWarnedOfAndTheRunGoesOn) {
   const std::string map = WriteTemp(

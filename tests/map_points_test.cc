@@ -20,7 +20,7 @@ namespace lrfcal {
 namespace {
 
 Map ShippedMap(const std::string& name) {
-  return LoadMap(std::string(LRFCAL_SOURCE_DIR) + "/experiments/maps/" + name);
+  return LoadMap(std::string(LRFCAL_SOURCE_DIR) + "/data/maps/" + name);
 }
 
 // The walls of 'map' sampled every 1/'per_metre' (ends included), each

@@ -312,8 +312,7 @@ TEST(ParseSensorModel, EmptyOrNotAMappingIsAnError) {
 }
 
 TEST(LoadSensorModel, ShippedFilesEqualTheBuiltIns) {
-  const std::string dir =
-      std::string(LRFCAL_SOURCE_DIR) + "/experiments/sensors/";
+  const std::string dir = std::string(LRFCAL_SOURCE_DIR) + "/data/sensors/";
   EXPECT_TRUE(
       SameModel(LoadSensorModel(dir + "sim180.yaml"), SensorModel::Sim180()));
   EXPECT_TRUE(

@@ -187,8 +187,8 @@ void PrintTo(const ShippedCase& c, std::ostream* os) { *os << c.map; }
 class VotingShippedMapTest : public ::testing::TestWithParam<ShippedCase> {};
 
 TEST_P(VotingShippedMapTest, BestCandidateRefinesToTheTruePose) {
-  const Map map = LoadMap(std::string(LRFCAL_SOURCE_DIR) +
-                          "/experiments/maps/" + GetParam().map);
+  const Map map =
+      LoadMap(std::string(LRFCAL_SOURCE_DIR) + "/data/maps/" + GetParam().map);
   const MapIndex index(map, MapIndexOptions());
   const Pose2& truth = GetParam().truth;
   const PreprocessedScan scan = Sweep(map, truth, 11);

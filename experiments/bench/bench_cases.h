@@ -41,9 +41,9 @@ inline const std::vector<Case>& Cases() {
   return cases;
 }
 
-// experiments/maps/'name'.csv; needs LRFCAL_SOURCE_DIR.
+// data/maps/'name'.csv; needs LRFCAL_SOURCE_DIR.
 inline std::string MapPath(const std::string& name) {
-  return std::string(LRFCAL_SOURCE_DIR) + "/experiments/maps/" + name + ".csv";
+  return std::string(LRFCAL_SOURCE_DIR) + "/data/maps/" + name + ".csv";
 }
 
 // kDatasets simulations of 'sweeps' sweeps of 'model' at 'c.truth' on 'map',

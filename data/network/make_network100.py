@@ -2,7 +2,7 @@
 """Writes a 100-sensor network on the asymmetric map for issue 16's timing
 target ("100-sensor network (a quarter each of A, B, C, D) < 2 s on 2 cores").
 
-  experiments/network/make_network100.py build/apps/lrfcal OUT_DIR
+  data/network/make_network100.py build/apps/lrfcal OUT_DIR
   build/apps/lrfcal network --config=OUT_DIR/net.yaml --out=OUT_DIR/r.json --threads=2
 
 Poses uniform in the map's bounds (random.seed(16)), kept when at least 80% of

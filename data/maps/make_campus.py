@@ -2,7 +2,7 @@
 """Writes a 400 x 300 m campus as a ROS map_server map (PGM + YAML), for the
 speed target of issue 16: scenario D on a grid map of that size.
 
-  experiments/maps/make_campus.py OUT_DIR [--resolution=0.1] [--seed=16]
+  data/maps/make_campus.py OUT_DIR [--resolution=0.1] [--seed=16]
 
 A fenced site with 24 buildings of random size, each divided into rooms by
 interior walls with doorways, and a few free-standing walls; walls one or

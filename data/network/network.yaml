@@ -1,12 +1,12 @@
-# lrfcal network --config=experiments/network/network.yaml (make network-demo)
+# lrfcal network --config=data/network/network.yaml (make network-demo)
 #
 # Four of the paper's 180-degree LRFs (sim180) fixed on the asymmetric map.
 # Paths are relative to this file's folder. The scans were simulated, from
 # the repository's top folder, with
-#   lrfcal simulate --map=experiments/maps/asymmetric.csv --pose=75,0,90 --scans=3 --seed=1 --out=experiments/network/paper.csv
-#   lrfcal simulate --map=experiments/maps/asymmetric.csv --pose=6,12,-40 --scans=3 --seed=2 --out=experiments/network/west.csv
-#   lrfcal simulate --map=experiments/maps/asymmetric.csv --pose=40,3,60 --scans=3 --seed=3 --out=experiments/network/middle.csv
-#   lrfcal simulate --map=experiments/maps/asymmetric.csv --pose=50,-50,-90 --scans=1 --seed=4 --out=experiments/network/dead.csv
+#   lrfcal simulate --map=data/maps/asymmetric.csv --pose=75,0,90 --scans=3 --seed=1 --out=data/network/paper.csv
+#   lrfcal simulate --map=data/maps/asymmetric.csv --pose=6,12,-40 --scans=3 --seed=2 --out=data/network/west.csv
+#   lrfcal simulate --map=data/maps/asymmetric.csv --pose=40,3,60 --scans=3 --seed=3 --out=data/network/middle.csv
+#   lrfcal simulate --map=data/maps/asymmetric.csv --pose=50,-50,-90 --scans=1 --seed=4 --out=data/network/dead.csv
 # so the true poses are (75, 0, 90), (6, 12, -40) and (40, 3, 60); 'dead'
 # faces away from every wall and has no valid return at all.
 map: ../maps/asymmetric.csv
