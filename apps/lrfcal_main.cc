@@ -27,19 +27,20 @@
 #include "apps/network_resume.h"
 #include "apps/report.h"
 #include "core/error.h"
-#include "core/file_io.h"
+#include "core/internal/file_io.h"
+#include "core/internal/map_index.h"
+#include "core/internal/preprocess.h"
 #include "core/map.h"
-#include "core/map_index.h"
 #include "core/observability.h"
-#include "core/preprocess.h"
 #include "core/scan.h"
 #include "core/sensor_model.h"
 #include "core/simulator.h"
-#include "features/features.h"
+#include "features/internal/features.h"
 #include "plot/calibration_plot.h"
 #include "plot/network_plot.h"
 #include "plot/plot.h"
 #include "solvers/calibrate.h"
+#include "solvers/internal/calibration_settings.h"
 #include "solvers/network.h"
 
 DEFINE_string(map, "",
@@ -354,19 +355,18 @@ int RunCalibrate() {
   if (!FLAGS_plot.empty()) PlotFormatOf(FLAGS_plot);
 
   CalibrationOptions& options = context.options;
-  if (!UseLossNamed(FLAGS_loss, &options)) {
+  if (!ParseLoss(FLAGS_loss, &options.loss)) {
     FlagError("loss", "'" + FLAGS_loss + "' is not one of " + LossNames());
   }
-  if (!ParseCorrespondence(FLAGS_correspondence, &options.icp.correspondence)) {
+  if (!ParseCorrespondence(FLAGS_correspondence, &options.correspondence)) {
     FlagError("correspondence", "'" + FLAGS_correspondence +
                                     "' is not one of " + CorrespondenceNames());
   }
-  options.refiner.residual = options.icp.correspondence;
-  if (!ParseIcpMetric(FLAGS_icp, &options.icp.metric)) {
+  if (!ParseIcpMetric(FLAGS_icp, &options.icp_metric)) {
     FlagError("icp", "'" + FLAGS_icp + "' is not one of " + IcpMetricNames());
   }
-  if (options.icp.metric == IcpMetric::kPointToLine &&
-      options.icp.correspondence != Correspondence::kSegment) {
+  if (options.icp_metric == IcpMetric::kPointToLine &&
+      options.correspondence != Correspondence::kSegment) {
     FlagError("icp", "point_to_line needs the walls: --correspondence=segment");
   }
   if (!ParseMethod(FLAGS_method, &options.method)) {
@@ -394,13 +394,10 @@ int RunCalibrate() {
     options.map_std_m = FLAGS_map_std_m;
   }
   options.mirrored = FLAGS_mirrored;
-  options.map_index.points_per_metre = FLAGS_points_per_metre;
-  // Thinned samples are exact for the walls' matches, not as the matches
-  // themselves; a density asked for is kept or refused.
-  options.map_index.thin_to_fit =
-      options.icp.correspondence == Correspondence::kSegment &&
-      !FlagGiven("points_per_metre");
-  options.map_index.map_name = context.map_path;
+  if (FlagGiven("points_per_metre")) {
+    options.points_per_metre = FLAGS_points_per_metre;
+  }
+  options.map_name = context.map_path;
   std::string error;
   if (!options.IsValid(&error)) FlagError("points_per_metre", error);
   std::vector<InputFile> inputs = {{"map file", context.map_path},
@@ -427,14 +424,16 @@ int RunCalibrate() {
   }
   const Calibrator calibrator(map, options);
   const MapIndex& index = calibrator.index();
-  if (index.points_per_metre() < options.map_index.points_per_metre) {
+  const double asked_per_metre =
+      calibrator.settings().map_index.points_per_metre;
+  if (index.points_per_metre() < asked_per_metre) {
     std::fprintf(stderr,
                  "lrfcal: warning: %s: %.0f km of walls sampled at %.3g points "
                  "per metre, not %g: the most the map index holds "
                  "(exact for the segment correspondence)\n",
                  context.map_path.c_str(), map.TotalLength() / 1e3,
-                 index.points_per_metre(), options.map_index.points_per_metre);
-    context.options.map_index.points_per_metre = index.points_per_metre();
+                 index.points_per_metre(), asked_per_metre);
+    context.points_per_metre_used = index.points_per_metre();
   }
   const CalibrationResult result =
       calibrator.Calibrate(scans, model, context.guess);
@@ -626,10 +625,8 @@ int RunNetwork() {
   }
   interrupt_requested = false;
   options.cancelled = [] { return interrupt_requested.load(); };
-  options.calibration.map_index.map_name = config.map_path;
-  options.calibration.map_index.thin_to_fit =
-      options.calibration.icp.correspondence == Correspondence::kSegment;
-  const MapIndex index(map, options.calibration.map_index);
+  options.calibration.map_name = config.map_path;
+  const MapIndex index(map, ResolveSettings(options.calibration).map_index);
   NetworkResult result;
   {
     const InterruptHandler handler;

@@ -8,7 +8,7 @@
 #include <map>
 
 #include "core/error.h"
-#include "core/file_io.h"
+#include "core/internal/file_io.h"
 #include "core/internal/wall_builder.h"
 #include "core/internal/yaml_reader.h"
 #include "core/pose2.h"
@@ -114,9 +114,10 @@ NetworkConfig ParseNetworkConfig(std::istream& in,
     }
   }
   if (yaml.Has("loss")) {
-    // As calibrate --loss does: 'none' is the paper's method end to end.
+    // The same field calibrate --loss fills, resolved by the same function
+    // (ResolveSettings): 'none' is the paper's method end to end.
     const std::string loss = yaml.Text("loss");
-    if (!UseLossNamed(loss, &config.options)) {
+    if (!ParseLoss(loss, &config.options.loss)) {
       yaml.Fail("loss", "'" + loss + "' is not one of " + LossNames());
     }
   }

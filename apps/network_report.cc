@@ -112,7 +112,7 @@ nlohmann::json NetworkReport(const NetworkConfig& config,
   nlohmann::json report;
   report["config"] = config.path;
   report["map"] = config.map_path;
-  report["settings"] = {{"loss", LossName(config.options.refiner.loss)},
+  report["settings"] = {{"loss", LossName(config.options.loss)},
                         {"method", MethodName(config.options.method)},
                         {"threads", result.num_threads},
                         {"threads_per_sensor", result.threads_per_sensor}};

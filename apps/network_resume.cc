@@ -12,12 +12,13 @@
 #include <stdexcept>
 
 #include "core/error.h"
-#include "core/file_io.h"
+#include "core/internal/file_io.h"
+#include "core/internal/preprocess.h"
 #include "core/internal/wall_builder.h"
 #include "core/observability.h"
-#include "core/preprocess.h"
 #include "core/scan.h"
 #include "core/sensor_model.h"
+#include "solvers/internal/calibration_settings.h"
 
 #ifndef LRFCAL_VERSION
 #define LRFCAL_VERSION "unknown"
@@ -298,7 +299,7 @@ nlohmann::json SensorFingerprint(const NetworkConfig& config, int index,
            {{"x", value(g.x)},
             {"y", value(g.y)},
             {"theta_rad", value(g.theta_rad)}}},
-          {"loss", LossName(config.options.refiner.loss)},
+          {"loss", LossName(config.options.loss)},
           {"method", MethodName(config.options.method)},
           {"version", LRFCAL_VERSION}};
 }
@@ -448,7 +449,8 @@ NetworkSensorResult ResultFromEntry(const nlohmann::json& entry,
     try {
       const Scans scans =
           sensor.scans ? *sensor.scans : LoadScans(sensor.scans_path);
-      r.preprocessed = Preprocess(scans, *out.model, options.preprocess);
+      r.preprocessed =
+          Preprocess(scans, *out.model, ResolveSettings(options).preprocess);
       r.observability = ObservabilityOfBeams(map, r.pose, *out.model,
                                              r.preprocessed.angles_rad,
                                              r.preprocessed.num_returns);

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "core/error.h"
+#include "solvers/internal/calibration_settings.h"
 
 namespace lrfcal {
 namespace {
@@ -35,6 +36,8 @@ nlohmann::json OptionalJson(const std::optional<double>& value, double scale) {
 nlohmann::json CalibrationReport(const CalibrationResult& result,
                                  const ReportContext& context) {
   const PreprocessedScan& pre = result.preprocessed;
+  // What each stage ran with: the options as every caller resolves them.
+  const CalibrationSettings settings = ResolveSettings(context.options);
   nlohmann::json report;
   report["pose"] = PoseJson(result.pose);
   report["scenario"] = ScenarioName(result.scenario);
@@ -96,7 +99,7 @@ nlohmann::json CalibrationReport(const CalibrationResult& result,
   report["preprocessing"] = {
       {"sweeps", pre.num_sweeps},
       {"normality_test", PreprocessedScan::kNormalityTest},
-      {"normality_alpha", context.options.preprocess.normality_alpha},
+      {"normality_alpha", settings.preprocess.normality_alpha},
       {"sigma_one_return_mm", pre.sigma_one_return_m * 1e3}};
   nlohmann::json timings = nlohmann::json::object();
   // A stage that ran more than once (refine after each initialiser) adds up.
@@ -115,16 +118,17 @@ nlohmann::json CalibrationReport(const CalibrationResult& result,
                       {"scans", context.scans_path},
                       {"sensor", context.sensor}};
   report["settings"] = {
-      {"loss", LossName(context.options.refiner.loss)},
-      {"loss_scale_sigmas", context.options.refiner.LossScale()},
-      {"residual", CorrespondenceName(context.options.refiner.residual)},
-      {"icp_correspondence",
-       CorrespondenceName(context.options.icp.correspondence)},
-      {"icp_metric", IcpMetricName(context.options.icp.metric)},
-      {"points_per_metre", context.options.map_index.points_per_metre},
-      {"method", MethodName(context.options.method)},
-      {"mirrored", context.options.mirrored},
-      {"threads", context.options.num_threads}};
+      {"loss", LossName(settings.refiner.loss)},
+      {"loss_scale_sigmas", settings.refiner.LossScale()},
+      {"residual", CorrespondenceName(settings.refiner.residual)},
+      {"icp_correspondence", CorrespondenceName(settings.icp.correspondence)},
+      {"icp_metric", IcpMetricName(settings.icp.metric)},
+      {"points_per_metre", context.points_per_metre_used > 0.0
+                               ? context.points_per_metre_used
+                               : settings.map_index.points_per_metre},
+      {"method", MethodName(settings.method)},
+      {"mirrored", settings.mirrored},
+      {"threads", settings.num_threads}};
   nlohmann::json path = nlohmann::json::array();
   for (const Pose2& p : result.icp_path) path.push_back(PoseJson(p));
   report["icp_path"] = path;

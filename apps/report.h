@@ -17,6 +17,9 @@ struct ReportContext {
   InitialGuess guess;
   std::optional<Pose2> truth;  // simulated data: the pose the scans came from
   CalibrationOptions options;
+  // The map index's samples per metre of wall, when it sampled fewer than
+  // the options asked for (a large map, thinned to fit); 0: as asked.
+  double points_per_metre_used = 0.0;
 };
 
 // The JSON report (README.md, "File formats"): pose{x, y, theta_deg}, scenario,

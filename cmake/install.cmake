@@ -40,14 +40,28 @@ install(TARGETS lrfcal_plot
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS lrfcal RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
-# Every header of the library folders but internal/ (the .cc files' own).
-# include/, not CMAKE_INSTALL_INCLUDEDIR: core/CMakeLists.txt names
-# include/lrfcal as lrfcal_core's installed include directory.
-foreach(folder core features solvers plot)
-  install(DIRECTORY ${PROJECT_SOURCE_DIR}/${folder}/
-    DESTINATION include/lrfcal/${folder}
-    FILES_MATCHING PATTERN "*.h"
-    PATTERN "internal" EXCLUDE)
+# The public headers alone (docs/ARCHITECTURE.md, "Layers, and what is public"): what
+# <lrfcal/lrfcal.h> and the plot component declare. Everything under an
+# internal/ folder is the implementation's and is not installed; a public
+# header never includes one. Folder layout kept: include/lrfcal/core/map.h.
+set(LRFCAL_PUBLIC_HEADERS
+  core/error.h
+  core/fit_types.h
+  core/map.h
+  core/observability.h
+  core/pose2.h
+  core/scan.h
+  core/sensor_model.h
+  core/simulator.h
+  solvers/calibrate.h
+  solvers/network.h
+  plot/calibration_plot.h
+  plot/network_plot.h
+  plot/plot.h)
+foreach(header ${LRFCAL_PUBLIC_HEADERS})
+  get_filename_component(folder ${header} DIRECTORY)
+  install(FILES ${PROJECT_SOURCE_DIR}/${header}
+    DESTINATION include/lrfcal/${folder})
 endforeach()
 install(FILES ${PROJECT_SOURCE_DIR}/include/lrfcal/lrfcal.h
   DESTINATION include/lrfcal)

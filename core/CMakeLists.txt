@@ -1,20 +1,20 @@
 add_library(lrfcal_core
-  carmen_log.cc
-  distance_field.cc
   error.cc
-  file_io.cc
+  internal/carmen_log.cc
+  internal/distance_field.cc
+  internal/file_io.cc
+  internal/laser_scan_csv.cc
+  internal/map_dxf.cc
+  internal/map_index.cc
+  internal/map_points.cc
+  internal/map_ros.cc
+  internal/preprocess.cc
   internal/text_fields.cc
   internal/wall_builder.cc
   internal/yaml_reader.cc
-  laser_scan_csv.cc
   map.cc
-  map_points.cc
-  map_dxf.cc
-  map_index.cc
-  map_ros.cc
   observability.cc
   pose2.cc
-  preprocess.cc
   scan.cc
   sensor_model.cc
   simulator.cc

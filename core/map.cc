@@ -10,13 +10,13 @@
 #include <limits>
 
 #include "core/error.h"
-#include "core/file_io.h"
+#include "core/internal/file_io.h"
 #include "core/internal/limits.h"
+#include "core/internal/map_dxf.h"
+#include "core/internal/map_points.h"
+#include "core/internal/map_ros.h"
 #include "core/internal/text_fields.h"
 #include "core/internal/wall_builder.h"
-#include "core/map_dxf.h"
-#include "core/map_points.h"
-#include "core/map_ros.h"
 
 namespace lrfcal {
 namespace {

@@ -11,13 +11,13 @@
 #include <utility>
 #include <vector>
 
-#include "core/carmen_log.h"
 #include "core/error.h"
-#include "core/file_io.h"
+#include "core/internal/carmen_log.h"
+#include "core/internal/file_io.h"
+#include "core/internal/laser_scan_csv.h"
 #include "core/internal/limits.h"
 #include "core/internal/statistics.h"
 #include "core/internal/text_fields.h"
-#include "core/laser_scan_csv.h"
 #include "core/pose2.h"
 
 namespace lrfcal {

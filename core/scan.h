@@ -1,6 +1,7 @@
 #ifndef LRFCAL_CORE_SCAN_H_
 #define LRFCAL_CORE_SCAN_H_
 
+#include <Eigen/Core>
 #include <istream>
 #include <ostream>
 #include <string>
@@ -79,6 +80,33 @@ std::vector<std::string> ScanModelWarnings(const Scans& scans,
 // resolution. Calibrate adds it to its notes.
 std::vector<std::string> MapScaleWarnings(const Scans& scans,
                                           const Bounds& map_bounds);
+
+// One averaged sweep: the beams that survived the preprocessing (paper
+// §3.1, core/internal/preprocess.h), each with its range and that range's
+// standard deviation. A calibration reports it (CalibrationResult).
+struct PreprocessedScan {
+  std::vector<double> angles_rad;
+  std::vector<double> ranges_m;
+  std::vector<double> range_std_m;
+  std::vector<int> num_returns;  // valid returns averaged per beam
+
+  int num_sweeps = 0;
+  int beams_total = 0;
+  int beams_dropped_few_returns = 0;
+  int beams_dropped_non_normal = 0;
+  int returns_dropped_stray = 0;  // over all beams
+  // Returns below the model's min_range_m, taken as no return (over all
+  // beams; ScanModelWarnings tells the user).
+  int returns_below_min_range = 0;
+  // Pooled sample standard deviation of one return, from beams with enough
+  // returns (0 when there were none): to compare with the model's std_m.
+  double sigma_one_return_m = 0.0;
+  static constexpr const char* kNormalityTest = "Anderson-Darling";
+
+  size_t size() const { return ranges_m.size(); }
+  // Beam end points in the sensor frame.
+  std::vector<Eigen::Vector2d> Points() const;
+};
 
 }  // namespace lrfcal
 

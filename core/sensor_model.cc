@@ -7,7 +7,7 @@
 #include <fstream>
 
 #include "core/error.h"
-#include "core/file_io.h"
+#include "core/internal/file_io.h"
 #include "core/internal/yaml_reader.h"
 #include "core/pose2.h"
 

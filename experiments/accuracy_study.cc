@@ -12,10 +12,11 @@
 #include <cstdio>
 #include <string>
 
+#include "core/internal/map_index.h"
 #include "core/map.h"
-#include "core/map_index.h"
 #include "core/simulator.h"
 #include "solvers/calibrate.h"
+#include "solvers/internal/calibration_settings.h"
 
 DEFINE_int32(trials, 200, "Runs per map, each with fresh noise.");
 DEFINE_int32(sweeps, 100, "Sweeps averaged per run.");
@@ -47,7 +48,7 @@ int Run() {
   for (const Case& c : cases) {
     const Map map = LoadMap(std::string(LRFCAL_SOURCE_DIR) + "/data/maps/" +
                             c.map + ".csv");
-    CalibrationOptions options;
+    CalibrationSettings options;
     options.verify_guess = false;  // the pose, not the search, is measured here
     options.refiner.min_incidence_factor = FLAGS_min_incidence_factor;
     options.preprocess.window_sigmas = FLAGS_window_sigmas;

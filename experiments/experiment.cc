@@ -10,9 +10,9 @@
 #include <limits>
 #include <thread>
 
-#include "core/file_io.h"
+#include "core/internal/file_io.h"
 #include "experiments/studies.h"
-#include "solvers/grid_search.h"
+#include "solvers/internal/grid_search.h"
 
 namespace lrfcal {
 
@@ -125,7 +125,7 @@ ShippedMap LoadShippedMap(const std::string& maps_dir,
   shipped.name = name;
   shipped.map = LoadMap(maps_dir + "/" + name + ".csv");
   shipped.index =
-      std::make_unique<MapIndex>(shipped.map, CalibrationOptions().map_index);
+      std::make_unique<MapIndex>(shipped.map, CalibrationSettings().map_index);
   return shipped;
 }
 

@@ -8,10 +8,11 @@
 #include <string>
 #include <vector>
 
+#include "core/internal/map_index.h"
 #include "core/map.h"
-#include "core/map_index.h"
 #include "core/pose2.h"
 #include "solvers/calibrate.h"
+#include "solvers/internal/calibration_settings.h"
 
 namespace lrfcal {
 

@@ -23,9 +23,9 @@
 #include <string>
 #include <vector>
 
-#include "core/carmen_log.h"
-#include "core/map_index.h"
-#include "core/map_points.h"
+#include "core/internal/carmen_log.h"
+#include "core/internal/map_index.h"
+#include "core/internal/map_points.h"
 #include "experiments/field_map.h"
 #include "experiments/studies.h"
 #include "plot/plot.h"
@@ -323,7 +323,7 @@ ExperimentReport FieldStudyOfSweeps(const ExperimentOptions& options,
   // The four scenarios by lrfcal's dispatcher, and the paper's scenario A
   // (ICP from the guess alone, no search around it, no fallback).
   const std::vector<Variant>& variants = Variants();
-  std::vector<CalibrationOptions> calibration(variants.size());
+  std::vector<CalibrationSettings> calibration(variants.size());
   for (size_t v = 0; v < variants.size(); ++v) {
     calibration[v].num_threads = options.num_threads;
     if (variants[v].icp_alone) {

@@ -13,7 +13,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/map_ros.h"
+#include "core/internal/map_ros.h"
 #include "core/pose2.h"
 #include "core/scan.h"
 

@@ -10,7 +10,7 @@
 #include <sstream>
 
 #include "core/error.h"
-#include "core/map_points.h"
+#include "core/internal/map_points.h"
 #include "experiments/experiment.h"
 
 namespace lrfcal {

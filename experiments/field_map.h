@@ -16,12 +16,12 @@
 #include <string>
 #include <vector>
 
-#include "core/carmen_log.h"
+#include "core/internal/carmen_log.h"
+#include "core/internal/map_index.h"
 #include "core/map.h"
-#include "core/map_index.h"
 #include "core/pose2.h"
 #include "core/scan.h"
-#include "features/features.h"
+#include "features/internal/features.h"
 
 namespace lrfcal {
 

@@ -15,9 +15,9 @@
 #include <string>
 #include <vector>
 
-#include "core/carmen_log.h"
 #include "core/error.h"
-#include "core/file_io.h"
+#include "core/internal/carmen_log.h"
+#include "core/internal/file_io.h"
 #include "experiments/field_map.h"
 
 DEFINE_string(log, "", "Corrected CARMEN log (FLASER or ROBOTLASER1).");

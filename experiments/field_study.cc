@@ -41,10 +41,10 @@
 #include <thread>
 #include <vector>
 
-#include "core/carmen_log.h"
 #include "core/error.h"
-#include "core/map_index.h"
-#include "core/map_ros.h"
+#include "core/internal/carmen_log.h"
+#include "core/internal/map_index.h"
+#include "core/internal/map_ros.h"
 #include "experiments/field_grid.h"
 #include "experiments/field_map.h"
 #include "experiments/studies.h"
@@ -215,7 +215,7 @@ Run Judge(CalibrationResult result, const Pose2& reference) {
 
 Run CalibrateAndJudge(const MapIndex& index, const Scan& scan,
                       const SensorModel& model, const InitialGuess& guess,
-                      const CalibrationOptions& options,
+                      const CalibrationSettings& options,
                       const Pose2& reference) {
   try {
     return Judge(Calibrate(index, {scan}, model, guess, options), reference);
@@ -542,15 +542,15 @@ LogOutcome RunLog(const ExperimentOptions& options, const FieldLogSpec& spec,
     out.tests[k].guess = PerturbedGuess(out.tests[k].reference, &rng);
   }
 
-  CalibrationOptions rows[kNumRows];
+  CalibrationSettings rows[kNumRows];
   rows[kAIcp].method = Method::kIcp;
   rows[kAIcp].verify_guess = false;
-  CalibrationOptions global;
+  CalibrationSettings global;
   global.method = Method::kBnb;
-  CalibrationOptions from_truth = rows[kAIcp];
+  CalibrationSettings from_truth = rows[kAIcp];
   // Parallel over sweeps, so one thread each: the results do not depend on
   // it (nor on the order the sweeps are run in).
-  for (CalibrationOptions* o :
+  for (CalibrationSettings* o :
        {&rows[kA], &rows[kAIcp], &rows[kD], &global, &from_truth}) {
     o->num_threads = 1;
   }
@@ -835,7 +835,7 @@ ExperimentReport FieldStudyOfLogs(const ExperimentOptions& options,
         "MapIndex is for Calibrate). CSV flags: converged or "
         "iteration_cap, its iterations and goodness (the fraction of "
         "points paired in its last pass).\n",
-        CalibrationOptions().map_index.points_per_metre,
+        CalibrationSettings().map_index.points_per_metre,
         icp.options.maxIterations, icp.options.minAbsStep_trans * 1e3,
         icp.options.minAbsStep_rot, icp.options.thresholdDist,
         RadToDeg(icp.options.thresholdAng), icp.options.ALFA,

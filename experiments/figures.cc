@@ -12,9 +12,9 @@
 
 #include "core/simulator.h"
 #include "experiments/studies.h"
-#include "features/features.h"
+#include "features/internal/features.h"
 #include "plot/calibration_plot.h"
-#include "solvers/voting.h"
+#include "solvers/internal/voting.h"
 
 namespace lrfcal {
 namespace {
@@ -40,7 +40,7 @@ ExperimentReport FiguresStudy(const ExperimentOptions& options) {
         SimulatorOptions sim;
         sim.seed = options.seed;
         const Scans scans = Simulate(shipped.map, truth, model, sim);
-        CalibrationOptions calibration;
+        CalibrationSettings calibration;
         calibration.num_threads = options.num_threads;
         calibration.method = method;
         const InitialGuess guess = GuessFrom(scenario, guess_pose);
@@ -81,7 +81,7 @@ ExperimentReport FiguresStudy(const ExperimentOptions& options) {
       [&](Plot* plot, const CalibrationResult& r) {
         const VoteGrid votes =
             VotesAtHeading(r.preprocessed.Points(), *asymmetric.index,
-                           truth.theta(), CalibrationOptions().voting);
+                           truth.theta(), CalibrationSettings().voting);
         plot->map_view().DrawVotes(votes);
         plot->AddLegend(LegendSymbol::kPatch, PlotColours().outlier,
                         "votes at the true heading (darker: more)");

@@ -97,7 +97,7 @@ ExperimentReport GridSweepStudy(const ExperimentOptions& options) {
   const SensorModel model = SensorModel::Sim180();
   const std::string map_file = "depot.yaml";
   const Map map = LoadMap(options.maps_dir + "/" + map_file);
-  const MapIndex index(map, CalibrationOptions().map_index);
+  const MapIndex index(map, CalibrationSettings().map_index);
   const double ratio_limit = 3.0;
   const double offset_m = 0.3, turn_rad = DegToRad(5.0);
   const std::vector<Variant> variants = {
@@ -148,7 +148,7 @@ ExperimentReport GridSweepStudy(const ExperimentOptions& options) {
     sim.seed = options.seed * 100000 + trial;
     const Scans scans = Simulate(map, truth, model, sim);
     for (size_t v = 0; v < variants.size(); ++v) {
-      CalibrationOptions calibration;
+      CalibrationSettings calibration;
       calibration.num_threads = options.num_threads;
       calibration.map_std_m = variants[v].map_std_m;
       const CalibrationResult r =
@@ -264,7 +264,7 @@ ExperimentReport GridSweepStudy(const ExperimentOptions& options) {
           "(inside the building; %d positions rejected), any heading. One "
           "sweep simulated on the same map at each; scenario A guess: the "
           "truth moved %.1f m in a random direction and turned %.0f degrees "
-          "either way; default CalibrationOptions but for the map's std. "
+          "either way; default CalibrationSettings but for the map's std. "
           "Ratio = error over the reported std (position: over "
           "sqrt(std_x^2 + std_y^2); a trial without a std counts as over). "
           "right = within 20 mm and 0.2 deg, or 5 Cramer-Rao bounds "

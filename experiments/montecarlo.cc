@@ -29,7 +29,7 @@ ExperimentReport MonteCarloStudy(const ExperimentOptions& options) {
   size_t done = 0;
   for (const std::string& name : maps) {
     const ShippedMap shipped = LoadShippedMap(options.maps_dir, name);
-    CalibrationOptions calibration;
+    CalibrationSettings calibration;
     calibration.num_threads = options.num_threads;
     for (char scenario : scenarios) {
       // The same poses for every scenario, as in scenario_study.

@@ -23,7 +23,7 @@
 #include "core/simulator.h"
 #include "experiments/studies.h"
 #include "plot/plot.h"
-#include "solvers/parallel.h"
+#include "solvers/internal/parallel.h"
 
 namespace lrfcal {
 namespace {
@@ -380,7 +380,7 @@ Trial RunTrial(const ShippedMap& shipped, const PoseSet& set, int set_index,
           break;
       }
       wrong_index = std::make_unique<MapIndex>(Map(walls),
-                                               CalibrationOptions().map_index);
+                                               CalibrationSettings().map_index);
       index = wrong_index.get();
     }
     trial.outcomes[l].resize(std::size(kSweeps));
@@ -397,7 +397,7 @@ Trial RunTrial(const ShippedMap& shipped, const PoseSet& set, int set_index,
                            &scans);
       }
       for (const Variant& v : Variants()) {
-        CalibrationOptions calibration;
+        CalibrationSettings calibration;
         calibration.method = Method::kIcp;
         calibration.num_threads = 1;
         UseLoss(v.loss, &calibration);
@@ -647,7 +647,7 @@ ExperimentReport OutliersStudy(const ExperimentOptions& options) {
     if (levels[l].value == 0.0) clean = l;
     if (std::abs(levels[l].value - 0.2) < 1e-9) headline = l;
   }
-  const std::string default_loss = LossName(CalibrationOptions().refiner.loss);
+  const std::string default_loss = LossName(CalibrationSettings().refiner.loss);
 
   std::string text =
       "# Outliers: unmapped objects, map errors, spurious returns\n\n";
@@ -721,7 +721,7 @@ ExperimentReport OutliersStudy(const ExperimentOptions& options) {
     int right = 0, flagged = 0;
     size_t default_variant = 0;
     for (size_t v = 0; v < variants.size(); ++v) {
-      if (variants[v].loss == CalibrationOptions().refiner.loss &&
+      if (variants[v].loss == CalibrationSettings().refiner.loss &&
           variants[v].trimmed_icp) {
         default_variant = v;
       }

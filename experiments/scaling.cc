@@ -107,7 +107,7 @@ Timing TimeScenarios(const MapIndex& index, const SensorModel& model,
     SimulatorOptions sim;
     sim.seed = options.seed * 100000 + trial;
     const Scans scans = Simulate(index.map(), truth, model, sim);
-    CalibrationOptions calibration;
+    CalibrationSettings calibration;
     calibration.num_threads = options.num_threads;
     // A guess 1 m and a few degrees off: within ICP's reach everywhere.
     InitialGuess guess = near;
@@ -142,7 +142,7 @@ AreaTiming TimeArea(const Map& map, const SensorModel& model, int trials,
                     const ExperimentOptions& options) {
   AreaTiming t;
   const auto start = std::chrono::steady_clock::now();
-  const MapIndex index(map, CalibrationOptions().map_index);
+  const MapIndex index(map, CalibrationSettings().map_index);
   t.index_ms = std::chrono::duration<double, std::milli>(
                    std::chrono::steady_clock::now() - start)
                    .count();
@@ -153,7 +153,7 @@ AreaTiming TimeArea(const Map& map, const SensorModel& model, int trials,
     SimulatorOptions sim;
     sim.seed = options.seed * 100000 + trial;
     const Scans scans = Simulate(map, truth, model, sim);
-    CalibrationOptions calibration;
+    CalibrationSettings calibration;
     calibration.num_threads = options.num_threads;
     for (const Method method : {Method::kAuto, Method::kBnb}) {
       calibration.method = method;
@@ -197,7 +197,7 @@ ExperimentReport ScalingStudy(const ExperimentOptions& options) {
   for (int k : ks) {
     std::mt19937_64 rng(options.seed + k);
     const Map map = Building(k, &rng);
-    const MapIndex index(map, CalibrationOptions().map_index);
+    const MapIndex index(map, CalibrationSettings().map_index);
     const SensorModel model = SensorModel::Sim180();
     const Timing t = TimeScenarios(index, model, trials, options);
     const std::string walls = std::to_string(map.segments().size());

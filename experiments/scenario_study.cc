@@ -21,12 +21,13 @@
 #include <string>
 #include <vector>
 
+#include "core/internal/map_index.h"
 #include "core/map.h"
-#include "core/map_index.h"
 #include "core/simulator.h"
-#include "features/features.h"
+#include "features/internal/features.h"
 #include "solvers/calibrate.h"
-#include "solvers/grid_search.h"
+#include "solvers/internal/calibration_settings.h"
+#include "solvers/internal/grid_search.h"
 
 DEFINE_int32(trials, 50, "Random true poses per map and scenario.");
 DEFINE_int32(threads, 0, "Threads for the searches (0: every core).");
@@ -114,7 +115,7 @@ int Run() {
   for (const std::string name : {"asymmetric", "iter_basement"}) {
     const Map map =
         LoadMap(std::string(LRFCAL_SOURCE_DIR) + "/data/maps/" + name + ".csv");
-    CalibrationOptions options;
+    CalibrationSettings options;
     options.num_threads = FLAGS_threads;
     options.vertex.full_score_hypotheses = FLAGS_vertex_full_score;
     options.vertex.icp_starts = FLAGS_vertex_icp_starts;

@@ -89,7 +89,7 @@ ExperimentReport Table1Study(const ExperimentOptions& options) {
           LoadShippedMap(options.maps_dir, row.map));
       current_map = row.map;
     }
-    CalibrationOptions calibration;
+    CalibrationSettings calibration;
     calibration.num_threads = options.num_threads;
     const InitialGuess guess = GuessFrom(row.scenario, row.guess);
     std::vector<double> e_pp, error_mm, error_deg, runtime;

@@ -1,4 +1,4 @@
 add_library(lrfcal_features
-  features.cc
+  internal/features.cc
 )
 target_link_libraries(lrfcal_features PUBLIC lrfcal_core)

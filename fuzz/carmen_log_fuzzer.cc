@@ -8,7 +8,7 @@
 #include <sstream>
 #include <string>
 
-#include "core/carmen_log.h"
+#include "core/internal/carmen_log.h"
 #include "core/scan.h"
 #include "fuzz/fuzz_checks.h"
 

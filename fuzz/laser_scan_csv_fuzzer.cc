@@ -6,7 +6,7 @@
 #include <sstream>
 #include <string>
 
-#include "core/laser_scan_csv.h"
+#include "core/internal/laser_scan_csv.h"
 #include "core/scan.h"
 #include "fuzz/fuzz_checks.h"
 

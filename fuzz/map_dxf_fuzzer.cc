@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "core/internal/map_dxf.h"
 #include "core/map.h"
-#include "core/map_dxf.h"
 #include "fuzz/fuzz_checks.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

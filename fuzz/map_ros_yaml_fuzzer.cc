@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "core/internal/map_ros.h"
 #include "core/map.h"
-#include "core/map_ros.h"
 #include "fuzz/fuzz_checks.h"
 
 namespace {

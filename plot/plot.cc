@@ -14,7 +14,9 @@
 #include <sstream>
 
 #include "core/error.h"
-#include "core/file_io.h"
+#include "core/internal/file_io.h"
+#include "features/internal/features.h"
+#include "solvers/internal/voting.h"
 
 namespace lrfcal {
 namespace {

@@ -12,12 +12,16 @@
 
 #include "core/map.h"
 #include "core/pose2.h"
-#include "features/features.h"
-#include "solvers/voting.h"
 
 typedef struct _cairo cairo_t;  // keeps cairo.h out of this header
 
 namespace lrfcal {
+
+// The studies' figures draw these (features/internal/features.h,
+// solvers/internal/voting.h); declared only, so that this public header
+// does not include the implementation's.
+struct ScanFeatures;
+struct VoteGrid;
 
 // A colour, channels in [0, 1].
 struct Rgb {

@@ -1,15 +1,15 @@
 add_library(lrfcal_solvers
-  angle_sweep.cc
-  branch_and_bound.cc
   calibrate.cc
-  candidates.cc
-  grid_search.cc
-  icp.cc
+  internal/angle_sweep.cc
+  internal/branch_and_bound.cc
+  internal/candidates.cc
+  internal/grid_search.cc
+  internal/icp.cc
+  internal/parallel.cc
+  internal/pose_fit.cc
+  internal/refiner.cc
+  internal/vertex_matching.cc
+  internal/voting.cc
   network.cc
-  parallel.cc
-  pose_fit.cc
-  refiner.cc
-  vertex_matching.cc
-  voting.cc
 )
 target_link_libraries(lrfcal_solvers PUBLIC lrfcal_core lrfcal_features Threads::Threads)

@@ -14,6 +14,7 @@
 #include "core/error.h"
 #include "core/internal/enum_names.h"
 #include "core/internal/statistics.h"
+#include "solvers/internal/calibration_settings.h"
 
 namespace lrfcal {
 namespace {
@@ -166,7 +167,7 @@ std::vector<RefinedCandidate> WinnerFirst(
 class Dispatcher {
  public:
   Dispatcher(const MapIndex& index, const SensorModel& model,
-             const InitialGuess& guess, const CalibrationOptions& options,
+             const InitialGuess& guess, const CalibrationSettings& options,
              const std::vector<Eigen::Vector2d>& points,
              const std::vector<double>& sigmas, CalibrationResult* result)
       : index_(index),
@@ -491,7 +492,7 @@ class Dispatcher {
   const MapIndex& index_;
   const SensorModel& model_;
   const InitialGuess& guess_;
-  const CalibrationOptions& options_;
+  const CalibrationSettings& options_;
   const std::vector<Eigen::Vector2d>& points_;
   const std::vector<double>& sigmas_;
   CalibrationResult* result_;
@@ -577,20 +578,52 @@ std::string MissingGuessFor(Method method, const InitialGuess& guess) {
   }
 }
 
-void UseLoss(LossType loss, CalibrationOptions* options) {
+void UseLoss(LossType loss, CalibrationSettings* options) {
   options->refiner.loss = loss;
   options->icp.trim_sigmas =
       loss == LossType::kNone ? 0.0 : IcpOptions().trim_sigmas;
 }
 
-bool UseLossNamed(const std::string& name, CalibrationOptions* options) {
-  LossType loss;
-  if (!ParseLoss(name, &loss)) return false;
-  UseLoss(loss, options);
-  return true;
+CalibrationSettings ResolveSettings(const CalibrationOptions& options) {
+  CalibrationSettings settings;
+  UseLoss(options.loss, &settings);
+  // One matching for both: the refiner's residuals are what ICP matched.
+  settings.icp.correspondence = options.correspondence;
+  settings.refiner.residual = options.correspondence;
+  settings.icp.metric = options.icp_metric;
+  // Thinned samples are exact for the walls' matches, not as the matches
+  // themselves; a density asked for is kept or refused.
+  if (options.points_per_metre) {
+    settings.map_index.points_per_metre = *options.points_per_metre;
+    settings.map_index.thin_to_fit = false;
+  } else {
+    settings.map_index.thin_to_fit =
+        options.correspondence == Correspondence::kSegment;
+  }
+  settings.map_index.map_name = options.map_name;
+  settings.method = options.method;
+  settings.map_std_m = options.map_std_m;
+  settings.through_wall_rate = options.through_wall_rate;
+  settings.verify_guess = options.verify_guess;
+  settings.mirrored = options.mirrored;
+  settings.suggest_mirrored = options.suggest_mirrored;
+  settings.num_threads = options.num_threads;
+  settings.progress = options.progress;
+  return settings;
 }
 
 bool CalibrationOptions::IsValid(std::string* error) const {
+  if (icp_metric == IcpMetric::kPointToLine &&
+      correspondence != Correspondence::kSegment) {
+    if (error != nullptr) {
+      *error = "point_to_line ICP needs the walls: the segment correspondence";
+    }
+    return false;
+  }
+  return ResolveSettings(*this).IsValid(error);
+}
+
+bool CalibrationSettings::IsValid(std::string* error) const {
   if (!preprocess.IsValid(error) || !map_index.IsValid(error) ||
       !icp.IsValid(error) || !refiner.IsValid(error) || !sweep.IsValid(error) ||
       !voting.IsValid(error) || !vertex.IsValid(error) ||
@@ -745,7 +778,7 @@ void Mirror(PreprocessedScan* scan) {
 CalibrationResult CalibrateOnce(const MapIndex& index, const Scans& scans,
                                 const SensorModel& model,
                                 const InitialGuess& guess,
-                                const CalibrationOptions& options,
+                                const CalibrationSettings& options,
                                 bool complete_ties = true) {
   std::string error;
   CHECK(options.IsValid(&error)) << error;
@@ -973,7 +1006,7 @@ CalibrationResult CalibrateOnce(const MapIndex& index, const Scans& scans,
 CalibrationResult CalibrateInFrame(const MapIndex& index, const Scans& scans,
                                    const SensorModel& model,
                                    const InitialGuess& guess,
-                                   const CalibrationOptions& options) {
+                                   const CalibrationSettings& options) {
   CalibrationResult result = CalibrateOnce(index, scans, model, guess, options);
   if (result.IsUsable() || !options.suggest_mirrored ||
       result.status == CalibrationStatus::kNoWallsInView ||
@@ -984,7 +1017,7 @@ CalibrationResult CalibrateInFrame(const MapIndex& index, const Scans& scans,
   // angles run the other way: when the mirrored beams give a usable pose
   // that scores decisively better (as Choose weighs an outside candidate),
   // say so. Costs a second calibration, on failures only.
-  CalibrationOptions mirrored_options = options;
+  CalibrationSettings mirrored_options = options;
   mirrored_options.mirrored = !options.mirrored;
   mirrored_options.suggest_mirrored = false;
   mirrored_options.progress = nullptr;
@@ -1014,31 +1047,39 @@ CalibrationResult CalibrateInFrame(const MapIndex& index, const Scans& scans,
 }  // namespace
 
 Calibrator::Calibrator(const Map& map, const CalibrationOptions& options)
-    : options_(options) {
+    : Calibrator(map, ResolveSettings(options)) {}
+
+Calibrator::Calibrator(std::shared_ptr<const MapIndex> index,
+                       const CalibrationOptions& options)
+    : Calibrator(std::move(index), ResolveSettings(options)) {}
+
+Calibrator::Calibrator(const Map& map, const CalibrationSettings& settings)
+    : settings_(std::make_shared<const CalibrationSettings>(settings)) {
   std::string error;
-  CHECK(options_.IsValid(&error)) << error;
+  CHECK(settings_->IsValid(&error)) << error;
   const Clock::time_point start = Clock::now();
-  index_ = std::make_shared<const MapIndex>(map, options_.map_index);
+  index_ = std::make_shared<const MapIndex>(map, settings_->map_index);
   index_seconds_ = SecondsSince(start);
 }
 
 Calibrator::Calibrator(std::shared_ptr<const MapIndex> index,
-                       const CalibrationOptions& options)
-    : index_(std::move(index)), options_(options) {
+                       const CalibrationSettings& settings)
+    : index_(std::move(index)),
+      settings_(std::make_shared<const CalibrationSettings>(settings)) {
   CHECK(index_ != nullptr);
   std::string error;
-  CHECK(options_.IsValid(&error)) << error;
+  CHECK(settings_->IsValid(&error)) << error;
 }
 
 CalibrationResult Calibrator::Calibrate(const Scans& scans,
                                         const SensorModel& model,
                                         const InitialGuess& guess) const {
-  return lrfcal::Calibrate(*index_, scans, model, guess, options_);
+  return lrfcal::Calibrate(*index_, scans, model, guess, *settings_);
 }
 
 CalibrationResult Calibrate(const MapIndex& index, const Scans& scans,
                             const SensorModel& model, const InitialGuess& guess,
-                            const CalibrationOptions& options) {
+                            const CalibrationSettings& options) {
   if (index.origin().isZero()) {
     return CalibrateInFrame(index, scans, model, guess, options);
   }
@@ -1061,7 +1102,13 @@ CalibrationResult Calibrate(const MapIndex& index, const Scans& scans,
 CalibrationResult Calibrate(const Map& map, const Scans& scans,
                             const SensorModel& model, const InitialGuess& guess,
                             const CalibrationOptions& options) {
-  const Calibrator calibrator(map, options);
+  return Calibrate(map, scans, model, guess, ResolveSettings(options));
+}
+
+CalibrationResult Calibrate(const Map& map, const Scans& scans,
+                            const SensorModel& model, const InitialGuess& guess,
+                            const CalibrationSettings& settings) {
+  const Calibrator calibrator(map, settings);
   CalibrationResult result = calibrator.Calibrate(scans, model, guess);
   result.timings.insert(result.timings.begin(),
                         {"map_index", calibrator.index_seconds()});

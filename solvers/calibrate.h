@@ -8,22 +8,19 @@
 #include <string>
 #include <vector>
 
+#include "core/fit_types.h"
 #include "core/map.h"
-#include "core/map_index.h"
 #include "core/observability.h"
 #include "core/pose2.h"
-#include "core/preprocess.h"
 #include "core/scan.h"
 #include "core/sensor_model.h"
-#include "solvers/angle_sweep.h"
-#include "solvers/branch_and_bound.h"
-#include "solvers/grid_search.h"
-#include "solvers/icp.h"
-#include "solvers/refiner.h"
-#include "solvers/vertex_matching.h"
-#include "solvers/voting.h"
 
 namespace lrfcal {
+
+class MapIndex;  // core/internal/map_index.h
+// Every stage's settings (solvers/internal/calibration_settings.h): what
+// CalibrationOptions resolves to, and what the studies vary stage by stage.
+struct CalibrationSettings;
 
 // What is known of the sensor's pose before calibration; a missing part is
 // unknown. Which parts are given picks the scenario (paper §3).
@@ -80,16 +77,29 @@ std::string MethodNames();
 // when it has them (kAuto and kGrid need nothing).
 std::string MissingGuessFor(Method method, const InitialGuess& guess);
 
+// How to calibrate, as a user chooses it: the CLI's flags and a network
+// YAML's keys fill this same struct, and the library's caller does too.
+// Every stage's own settings follow from it in one place
+// (solvers/internal/calibration_settings.h, ResolveSettings); a field here
+// is never overwritten behind the caller's back.
 struct CalibrationOptions {
-  PreprocessOptions preprocess;
-  MapIndexOptions map_index;
-  IcpOptions icp;
-  RefinerOptions refiner;
-  AngleSweepOptions sweep;
-  VotingOptions voting;
-  VertexMatchingOptions vertex;
-  GridSearchOptions grid;
-  BranchAndBoundOptions bnb;
+  // The refinement's robust loss (LossNames()). Trimmed by measurement: with
+  // 5-40% of the beams on unmapped objects it was right most often and as
+  // accurate as the others on clean scans (experiments/results/
+  // outliers.md). Every robust loss also trims the final ICP, which hands
+  // the refiner a start the clutter did not pull; kNone is the paper's
+  // method end to end (plain ICP, plain least squares).
+  LossType loss = LossType::kTrimmed;
+  // How ICP and the refiner match a beam to the map (one choice for both):
+  // the exact closest point on a wall, or the paper's nearest sampled point.
+  Correspondence correspondence = Correspondence::kSegment;
+  // How ICP solves each iteration; kPointToLine needs kSegment.
+  IcpMetric icp_metric = IcpMetric::kPointToPoint;
+  // Samples per metre of wall for the map's kd-tree (what kSampledPoint
+  // matches, and what seeds the searches). Unset: 50, thinned to fit the
+  // index's cap on a large map when matching is kSegment (the samples are
+  // then not the matches); set: kept, or refused when over the cap.
+  std::optional<double> points_per_metre;
   // kAuto picks by scenario and falls back while the fit is bad: A -> B ->
   // D, B -> D, C -> D, where D is vertex, then a global branch and bound.
   // A forced method runs alone.
@@ -107,24 +117,13 @@ struct CalibrationOptions {
   // a bad one: 5% is a map that misdraws one wall in twenty along the
   // beams' paths.
   double through_wall_rate = 0.05;
-  // Candidates are compared by Eq. 1 with each beam's squared distance
-  // capped at this many expected stds (NoiseModel::ExpectedM(), one sweep;
-  // TruncatedErrorStats; refined ones also pay the cap for each beam that
-  // would pass through a wall), so that unmapped objects cost the cap
-  // instead of deciding the ranking. Sets the initialisers' truncation_m.
-  double truncation_sigmas = 5.0;
   // Scenario A also searches around its guess (as scenario B does) even
-  // when ICP fits well, so that a look-alike place within
-  // 'position_uncertainty_m' is reported as an ambiguity rather than
-  // silently taken or missed. Costs 10-20 ms on the shipped maps
-  // (experiments/results/bench.txt, "verified"); false gives the paper's
-  // ICP-only scenario A in about 3 ms.
+  // when ICP fits well, so that a look-alike place within the guess's
+  // region is reported as an ambiguity rather than silently taken or
+  // missed. Costs 10-20 ms on the shipped maps (experiments/results/
+  // bench.txt, "verified"); false gives the paper's ICP-only scenario A in
+  // about 3 ms.
   bool verify_guess = true;
-  // How many distinct candidates of an initialiser are refined. Ranking
-  // on unrefined scores loses the truth now and then on a cluttered map;
-  // refining all 8 that voting proposes recovered every such case (voting
-  // study over 200 poses on the basement map).
-  int refine_candidates = 8;
   // The sensor is mounted upside down: its beam angles run clockwise in the
   // map (CLI --mirrored, network YAML 'mirrored: true'). The pose is the
   // sensor's x axis in the map either way.
@@ -133,23 +132,17 @@ struct CalibrationOptions {
   // note suggesting 'mirrored' when that fits decisively better (a second
   // calibration, on failures only).
   bool suggest_mirrored = true;
-  // Threads for the initialisers (0: every core); results do not depend on
-  // it. Sets the initialisers' num_threads.
+  // Threads for the searches (0: every core); results do not depend on it.
   int num_threads = 0;
+  // What error messages about the map call it (its file's name).
+  std::string map_name = "map";
   // Told (stage, fraction done) during long stages; may be empty.
   std::function<void(const std::string&, double)> progress;
 
+  // Every value in range and the choices compatible (kPointToLine with
+  // kSegment); false with the reason otherwise.
   bool IsValid(std::string* error) const;
 };
-
-// Sets the refiner's 'loss' and whether the final ICP trims: kNone is the
-// paper's method end to end (plain ICP, plain least squares); every robust
-// loss gets trimmed ICP, which hands it a start the clutter did not pull.
-void UseLoss(LossType loss, CalibrationOptions* options);
-// UseLoss of the loss named 'name' (LossName), as calibrate --loss and a
-// network config's 'loss' both apply it; false, 'options' untouched, for a
-// name that is none of LossNames().
-bool UseLossNamed(const std::string& name, CalibrationOptions* options);
 
 // A refined candidate, as the report lists it.
 struct RefinedCandidate {
@@ -279,13 +272,21 @@ struct CalibrationResult {
 // may run on several threads at once.
 class Calibrator {
  public:
-  // Builds the map's index with options.map_index; throws InputError as
-  // MapIndex does (a map too big to sample).
+  // Builds the map's index; throws InputError as LoadMap does for a map
+  // too big to sample at options.points_per_metre. CHECKs
+  // options.IsValid() (the CLI and a network config refuse bad values as
+  // bad input first).
   Calibrator(const Map& map, const CalibrationOptions& options);
   // On an index already built, shared with other calibrators (other option
-  // sets on the same map).
+  // sets on the same map; CalibrateNetwork's sensors).
   Calibrator(std::shared_ptr<const MapIndex> index,
              const CalibrationOptions& options);
+  // The same with every stage's settings given
+  // (solvers/internal/calibration_settings.h): for the studies and tests
+  // that vary one stage.
+  Calibrator(const Map& map, const CalibrationSettings& settings);
+  Calibrator(std::shared_ptr<const MapIndex> index,
+             const CalibrationSettings& settings);
 
   // The pose T_map_sensor from the sensor's sweeps 'scans'. Throws
   // InputError when a forced method lacks the part of the guess it needs,
@@ -297,21 +298,15 @@ class Calibrator {
                               const InitialGuess& guess) const;
 
   const MapIndex& index() const { return *index_; }
-  const CalibrationOptions& options() const { return options_; }
+  const CalibrationSettings& settings() const { return *settings_; }
   // What the constructor spent building the index (0 when given one).
   double index_seconds() const { return index_seconds_; }
 
  private:
   std::shared_ptr<const MapIndex> index_;
-  CalibrationOptions options_;
+  std::shared_ptr<const CalibrationSettings> settings_;
   double index_seconds_ = 0.0;
 };
-
-// One calibration on an index the caller keeps (what Calibrator::Calibrate
-// runs on its own).
-CalibrationResult Calibrate(const MapIndex& index, const Scans& scans,
-                            const SensorModel& model, const InitialGuess& guess,
-                            const CalibrationOptions& options);
 
 // Why 'guess' is no guess on 'map': its stds are not positive, or its
 // position (when it has x and y) is not finite or lies farther outside the

@@ -12,7 +12,8 @@
 
 #include "core/error.h"
 #include "core/internal/enum_names.h"
-#include "solvers/parallel.h"
+#include "solvers/internal/calibration_settings.h"
+#include "solvers/internal/parallel.h"
 
 namespace lrfcal {
 namespace {
@@ -26,7 +27,7 @@ double SecondsSince(Clock::time_point start) {
 // Reads what 'sensor' lacks and calibrates it; every failure is data.
 NetworkSensorResult CalibrateOne(const MapIndex& index,
                                  const NetworkSensor& sensor,
-                                 const CalibrationOptions& options) {
+                                 const CalibrationSettings& options) {
   const Clock::time_point start = Clock::now();
   NetworkSensorResult out;
   out.name = sensor.name;
@@ -132,7 +133,7 @@ NetworkResult CalibrateNetwork(const MapIndex& index,
   // Sensors first (they are independent, and scale best); each gets an
   // equal share of the threads left over for its searches.
   const int outer = std::max(1, std::min(threads, n));
-  CalibrationOptions calibration = options.calibration;
+  CalibrationSettings calibration = ResolveSettings(options.calibration);
   calibration.num_threads = ThreadsPerSensor(options.num_threads, n);
   calibration.progress = nullptr;
 
@@ -171,6 +172,13 @@ NetworkResult CalibrateNetwork(const MapIndex& index,
   result.interrupted = interrupted;
   result.runtime_s = SecondsSince(start);
   return result;
+}
+
+NetworkResult CalibrateNetwork(const Map& map,
+                               const std::vector<NetworkSensor>& sensors,
+                               const NetworkOptions& options) {
+  const MapIndex index(map, ResolveSettings(options.calibration).map_index);
+  return CalibrateNetwork(index, sensors, options);
 }
 
 }  // namespace lrfcal

@@ -6,7 +6,6 @@
 #include <string>
 #include <vector>
 
-#include "core/map_index.h"
 #include "core/scan.h"
 #include "core/sensor_model.h"
 #include "solvers/calibrate.h"
@@ -118,6 +117,11 @@ SensorStatus StatusOf(const CalibrationResult& result, std::string* reason);
 // order given; once 'options.cancelled' says so, the rest are kNotRun.
 // CHECKs that 'options' are valid, 'skip' sized, and the names unique.
 NetworkResult CalibrateNetwork(const MapIndex& index,
+                               const std::vector<NetworkSensor>& sensors,
+                               const NetworkOptions& options);
+// The same, building the map's index first (options.calibration's
+// sampling); throws InputError as Calibrator's constructor does.
+NetworkResult CalibrateNetwork(const Map& map,
                                const std::vector<NetworkSensor>& sensors,
                                const NetworkOptions& options);
 

@@ -18,10 +18,10 @@
 #include <string>
 #include <vector>
 
-#include "core/distance_field.h"
 #include "core/error.h"
+#include "core/internal/distance_field.h"
+#include "core/internal/map_index.h"
 #include "core/map.h"
-#include "core/map_index.h"
 
 namespace lrfcal {
 namespace {

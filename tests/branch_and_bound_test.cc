@@ -1,13 +1,14 @@
-#include "solvers/branch_and_bound.h"
+#include "solvers/internal/branch_and_bound.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <string>
 
-#include "core/preprocess.h"
+#include "core/internal/preprocess.h"
 #include "core/simulator.h"
 #include "solvers/calibrate.h"
+#include "solvers/internal/calibration_settings.h"
 #include "test_helpers.h"
 
 namespace lrfcal {
@@ -103,7 +104,7 @@ TEST(BranchAndBound, ASearchCutShortSaysSoAndCalibrateNotesIt) {
   EXPECT_TRUE(cut.stopped);
   EXPECT_EQ(cut.nodes, tight.max_nodes);
 
-  CalibrationOptions options;
+  CalibrationSettings options;
   options.method = Method::kBnb;
   options.bnb.max_nodes = tight.max_nodes;
   const Scans scans =

@@ -16,10 +16,11 @@
 #include <string>
 #include <vector>
 
-#include "core/map_index.h"
-#include "core/map_ros.h"
+#include "core/internal/map_index.h"
+#include "core/internal/map_ros.h"
 #include "core/simulator.h"
 #include "solvers/calibrate.h"
+#include "solvers/internal/calibration_settings.h"
 
 namespace lrfcal {
 namespace {
@@ -130,8 +131,8 @@ CalibrationResult CalibrateD(const Map& map, const Pose2& truth, int sweeps,
   sim.seed = seed;
   const SensorModel model = SensorModel::Sim180();
   const Scans scans = Simulate(map, truth, model, sim);
-  const MapIndex index(map, CalibrationOptions().map_index);
-  return Calibrate(index, scans, model, InitialGuess(), CalibrationOptions());
+  const MapIndex index(map, CalibrationSettings().map_index);
+  return Calibrate(index, scans, model, InitialGuess(), CalibrationSettings());
 }
 
 // Poses off the centre, looking at both kinds of feature or at one.

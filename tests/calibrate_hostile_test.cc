@@ -16,6 +16,7 @@
 #include "core/simulator.h"
 #include "solver_test_helpers.h"
 #include "solvers/calibrate.h"
+#include "solvers/internal/calibration_settings.h"
 #include "test_helpers.h"
 
 namespace lrfcal {
@@ -60,7 +61,7 @@ TEST(Calibrate, AGuessThatIsNoNumberIsBadInput) {
     EXPECT_TRUE(test::ThrowsInputError(
         [&] {
           Calibrate(index, scans, SensorModel::Sim180(), guess,
-                    CalibrationOptions());
+                    CalibrationSettings());
         },
         {"initial guess", "is not a heading"}))
         << theta;
@@ -71,7 +72,7 @@ TEST(Calibrate, AGuessThatIsNoNumberIsBadInput) {
     EXPECT_TRUE(test::ThrowsInputError(
         [&] {
           Calibrate(index, scans, SensorModel::Sim180(), guess,
-                    CalibrationOptions());
+                    CalibrationSettings());
         },
         {"initial guess", "x = ", "is not a number"}))
         << x;
@@ -80,7 +81,7 @@ TEST(Calibrate, AGuessThatIsNoNumberIsBadInput) {
   InitialGuess turns = GuessAt(Pose2(3, 2, 0.5));
   turns.theta_rad = 0.5 + 2.0 * M_PI * 20.0;
   const CalibrationResult r = Calibrate(index, scans, SensorModel::Sim180(),
-                                        turns, CalibrationOptions());
+                                        turns, CalibrationSettings());
   EXPECT_TRUE(test::PosesNear(Pose2(3, 2, 0.5), r.pose, 0.05, 0.01));
 }
 
@@ -93,7 +94,7 @@ TEST(Calibrate, NoMappedWallWithinReachOfTheGuessIsNoWallsInView) {
   const Scans scans = Sweeps(test::RoomMap(), Pose2(3, 2, 0.5), 1, 1);
   const CalibrationResult r =
       Calibrate(index, scans, SensorModel::Sim180(),
-                GuessAt(Pose2(200, 0, 0.5)), CalibrationOptions());
+                GuessAt(Pose2(200, 0, 0.5)), CalibrationSettings());
   EXPECT_EQ(r.status, CalibrationStatus::kNoWallsInView);
   EXPECT_NE(r.reason.find("no mapped wall within 106.0 m"), std::string::npos)
       << r.reason;
@@ -107,7 +108,7 @@ TEST(Calibrate, AMapThatEnclosesNoPlaceIsAFailedFitNotBadInput) {
   const MapIndex index(map, MapIndexOptions());
   const Scans scans = Sweeps(map, Pose2(5, 3, -M_PI / 2), 1, 1);
   const CalibrationResult r = Calibrate(index, scans, SensorModel::Sim180(),
-                                        InitialGuess(), CalibrationOptions());
+                                        InitialGuess(), CalibrationSettings());
   EXPECT_NE(r.status, CalibrationStatus::kNoWallsInView) << r.reason;
   EXPECT_NE(r.status, CalibrationStatus::kOk) << r.reason;
 }
@@ -126,11 +127,11 @@ TEST(Calibrate, ScansOfAnotherBuildingAreNeverUsable) {
   for (int i = 0; i < 2; ++i) {
     const CalibrationResult on_hall = Calibrate(
         hall_index, Sweeps(basement, in_basement[i], 10, 3),
-        SensorModel::Sim180(), GuessAt(in_hall[i]), CalibrationOptions());
+        SensorModel::Sim180(), GuessAt(in_hall[i]), CalibrationSettings());
     EXPECT_FALSE(on_hall.IsUsable()) << on_hall.pose.ToString();
     const CalibrationResult on_basement = Calibrate(
         basement_index, Sweeps(hall, in_hall[i], 10, 3), SensorModel::Sim180(),
-        GuessAt(in_basement[i]), CalibrationOptions());
+        GuessAt(in_basement[i]), CalibrationSettings());
     EXPECT_FALSE(on_basement.IsUsable()) << on_basement.pose.ToString();
   }
 }
@@ -145,7 +146,7 @@ TEST(Calibrate, AnUpsideDownSensorIsFlaggedAndFoundWhenMirrored) {
     // The guess is the truth itself: the unmirrored beams still fit nowhere
     // near it, which must be said, and the note names the way out.
     const CalibrationResult plain =
-        Calibrate(index, scans, model, GuessAt(truth), CalibrationOptions());
+        Calibrate(index, scans, model, GuessAt(truth), CalibrationSettings());
     EXPECT_FALSE(plain.IsUsable()) << plain.pose.ToString();
     EXPECT_TRUE(std::any_of(plain.notes.begin(), plain.notes.end(),
                             [](const std::string& note) {
@@ -153,7 +154,7 @@ TEST(Calibrate, AnUpsideDownSensorIsFlaggedAndFoundWhenMirrored) {
                                      std::string::npos;
                             }))
         << truth.ToString();
-    CalibrationOptions options;
+    CalibrationSettings options;
     options.mirrored = true;
     const CalibrationResult mirrored =
         Calibrate(index, scans, model, GuessAt(truth), options);
@@ -177,7 +178,7 @@ TEST(Calibrate, OneBeamReadingFarInEverySweepDoesNotFailTheFit) {
   for (Scan& scan : scans) scan.ranges_m[180] = 99.9;
   const CalibrationResult r =
       Calibrate(index, scans, model, GuessAt(Pose2(73.55, -5.28, 1.274)),
-                CalibrationOptions());
+                CalibrationSettings());
   EXPECT_TRUE(r.IsUsable()) << r.reason;
   const test::PredictedStd limit = test::PredictPoseStd(hall, truth, model);
   EXPECT_TRUE(test::PosesNear(truth, r.pose, 4 * limit.position_m / 10.0,

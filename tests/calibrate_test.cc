@@ -12,11 +12,12 @@
 #include <vector>
 
 #include "core/error.h"
-#include "core/map_dxf.h"
+#include "core/internal/map_dxf.h"
 #include "core/scan.h"
 #include "core/sensor_model.h"
 #include "core/simulator.h"
 #include "solver_test_helpers.h"
+#include "solvers/internal/calibration_settings.h"
 #include "test_helpers.h"
 
 namespace lrfcal {
@@ -46,7 +47,7 @@ TEST(Calibrate, ForcedMethodNeedsItsPartOfTheGuess) {
   const MapIndex index(map, MapIndexOptions());
   const Scans scans =
       Simulate(map, Pose2(3, 2, 0), SensorModel::Sim180(), SimulatorOptions());
-  CalibrationOptions options;
+  CalibrationSettings options;
   options.method = Method::kSweep;
   EXPECT_TRUE(test::ThrowsInputError(
       [&] {
@@ -78,7 +79,7 @@ TEST(Calibrator, ServesManySensorsOnItsMapAsOneShotCallsDo) {
     sim.seed = 11 + i;
     scans.push_back(Simulate(map, truths[i], model, sim));
   }
-  const Calibrator calibrator(map, CalibrationOptions());
+  const Calibrator calibrator(map, CalibrationSettings());
   EXPECT_GT(calibrator.index_seconds(), 0.0);
   std::vector<CalibrationResult> together(truths.size());
   std::vector<std::thread> threads;
@@ -90,7 +91,7 @@ TEST(Calibrator, ServesManySensorsOnItsMapAsOneShotCallsDo) {
   for (std::thread& t : threads) t.join();
   for (size_t i = 0; i < truths.size(); ++i) {
     const CalibrationResult alone = Calibrate(
-        map, scans[i], model, Guess({}, {}, {}), CalibrationOptions());
+        map, scans[i], model, Guess({}, {}, {}), CalibrationSettings());
     EXPECT_EQ(together[i].pose.x(), alone.pose.x()) << i;
     EXPECT_EQ(together[i].pose.y(), alone.pose.y()) << i;
     EXPECT_EQ(together[i].pose.theta(), alone.pose.theta()) << i;
@@ -100,11 +101,11 @@ TEST(Calibrator, ServesManySensorsOnItsMapAsOneShotCallsDo) {
     ASSERT_FALSE(alone.timings.empty());
     EXPECT_EQ(alone.timings.front().stage, "map_index");
   }
-  CalibrationOptions paper;
+  CalibrationSettings paper;
   paper.icp.correspondence = paper.refiner.residual =
       Correspondence::kSampledPoint;
   const auto index = std::make_shared<const MapIndex>(map, MapIndexOptions());
-  const Calibrator ours(index, CalibrationOptions()), papers(index, paper);
+  const Calibrator ours(index, CalibrationSettings()), papers(index, paper);
   EXPECT_EQ(&ours.index(), &papers.index());
   EXPECT_EQ(ours.index_seconds(), 0.0);
   const CalibrationResult a =
@@ -138,10 +139,10 @@ TEST(Calibrate, SurveyCoordinatesGiveThePoseOfTheSameMapNearItsOrigin) {
   SimulatorOptions sim;
   sim.num_scans = 5;
   const Scans scans = Simulate(local, truth, model, sim);
-  CalibrationOptions paper;
+  CalibrationSettings paper;
   paper.icp.correspondence = Correspondence::kSampledPoint;
   paper.refiner.residual = Correspondence::kSampledPoint;
-  for (const CalibrationOptions& options : {CalibrationOptions(), paper}) {
+  for (const CalibrationSettings& options : {CalibrationSettings(), paper}) {
     // Exact wall points make the two frames' fits equal to rounding; the
     // samples of the two maps round differently, and so may match other
     // samples: within a std then.
@@ -203,7 +204,7 @@ TEST(Calibrate, EveryOneOfManyIdenticalRoomsIsListed) {
   const Scans scans = Simulate(
       row, Pose2(in_room.x() + 20.0 * truth_room, in_room.y(), in_room.theta()),
       model, sim);
-  CalibrationOptions options;
+  CalibrationSettings options;
   options.num_threads = 2;
   const CalibrationResult r =
       Calibrate(index, scans, model, Guess({}, {}, {}), options);
@@ -233,7 +234,7 @@ TEST(Calibrate, InARoundRoomTheHeadingIsReportedUnknown) {
   const Scans scans = Simulate(round, truth, model, sim);
   const CalibrationResult r = Calibrate(
       round, scans, model, Guess(2.45, -1.05, RadToDeg(truth.theta()) + 1.0),
-      CalibrationOptions());
+      CalibrationSettings());
   EXPECT_EQ(r.status, CalibrationStatus::kDegenerate) << r.reason;
   EXPECT_NE(r.reason.find("theta_deg"), std::string::npos) << r.reason;
   EXPECT_FALSE(r.IsUsable());
@@ -254,13 +255,13 @@ TEST(Calibrate, AGuessFarOutsideTheMapIsBadInput) {
   EXPECT_TRUE(test::ThrowsInputError(
       [&] {
         Calibrate(index, scans, SensorModel::Sim180(), Guess(3000, 2000, 0.5),
-                  CalibrationOptions());
+                  CalibrationSettings());
       },
       {"initial guess", "outside the map's bounds"}));
   // A guess a few metres off the walls is still a guess.
   const CalibrationResult r =
       Calibrate(index, scans, SensorModel::Sim180(), Guess(-2.0, 2.0, 0.5),
-                CalibrationOptions());
+                CalibrationSettings());
   EXPECT_TRUE(test::PosesNear(Pose2(3, 2, 0.5), r.pose, 0.05, 0.01));
 }
 
@@ -286,7 +287,7 @@ TEST(Calibrate, BeamsThatMissEveryWallAreABadFit) {
   const MapIndex index(far_wall, MapIndexOptions());
   const CalibrationResult result =
       Calibrate(index, scans, SensorModel::Sim180(),
-                Guess(500.5, 503, M_PI / 2), CalibrationOptions());
+                Guess(500.5, 503, M_PI / 2), CalibrationSettings());
   EXPECT_FALSE(result.converged);
   EXPECT_NE(result.reason.find("near a wall"), std::string::npos)
       << result.reason;
@@ -311,7 +312,8 @@ TEST(InitialGuess, ItsStdsMustBePositive) {
       Simulate(map, Pose2(3, 2, 0), SensorModel::Sim180(), SimulatorOptions());
   EXPECT_TRUE(test::ThrowsInputError(
       [&] {
-        Calibrate(index, scans, SensorModel::Sim180(), g, CalibrationOptions());
+        Calibrate(index, scans, SensorModel::Sim180(), g,
+                  CalibrationSettings());
       },
       {"initial guess", "heading std"}));
 }
@@ -364,7 +366,7 @@ TEST(Calibrate, AMapThatDoesNotMatchIsABadFit) {
                                SimulatorOptions());
   const CalibrationResult r =
       Calibrate(index, scans, SensorModel::Sim180(),
-                Guess(3.9, 2.6, RadToDeg(0.3)), CalibrationOptions());
+                Guess(3.9, 2.6, RadToDeg(0.3)), CalibrationSettings());
   EXPECT_TRUE(r.bad_fit);
   EXPECT_EQ(r.status, CalibrationStatus::kBadFit) << r.reason;
   EXPECT_NE(r.reason.find("bad fit"), std::string::npos) << r.reason;
@@ -382,7 +384,7 @@ TEST(Calibrate, BeamsSeenThroughAMappedWallAreABadFit) {
   const MapIndex index(map, MapIndexOptions());
   const Scans scans = Simulate(room, Pose2(3, 2, 0.0), SensorModel::Sim180(),
                                SimulatorOptions());
-  CalibrationOptions options;
+  CalibrationSettings options;
   options.method = Method::kIcp;  // the fit at the truth, no search
   const CalibrationResult r =
       Calibrate(index, scans, SensorModel::Sim180(), Guess(3, 2, 0), options);
@@ -402,10 +404,10 @@ TEST(Calibrate, TheMapsStdWidensThePosesStd) {
   sim.num_scans = 100;
   const Scans scans = Simulate(map, truth, SensorModel::Sim180(), sim);
   const InitialGuess guess = Guess(3.1, 2.1, RadToDeg(0.3) + 2);
-  CalibrationOptions exact;
+  CalibrationSettings exact;
   const CalibrationResult a =
       Calibrate(index, scans, SensorModel::Sim180(), guess, exact);
-  CalibrationOptions surveyed;
+  CalibrationSettings surveyed;
   surveyed.map_std_m = 0.03;
   const CalibrationResult b =
       Calibrate(index, scans, SensorModel::Sim180(), guess, surveyed);
@@ -434,7 +436,7 @@ TEST(Calibrate, ABestFitFarOutsideTheGuessIsFlagged) {
   InitialGuess guess = Guess(5.5, 3.5, RadToDeg(0.3));
   guess.position_std_m = 0.5;
   const CalibrationResult r = Calibrate(index, scans, SensorModel::Sim180(),
-                                        guess, CalibrationOptions());
+                                        guess, CalibrationSettings());
   EXPECT_TRUE(test::PosesNear(truth, r.pose, 0.05, DegToRad(0.5)));
   EXPECT_EQ(r.status, CalibrationStatus::kAmbiguous) << r.reason;
   EXPECT_NE(r.reason.find("stds from the guess"), std::string::npos)
@@ -443,7 +445,7 @@ TEST(Calibrate, ABestFitFarOutsideTheGuessIsFlagged) {
   // With the default std (2 m) the same guess is a guess, and the pose ok.
   guess.position_std_m = 2.0;
   const CalibrationResult ok = Calibrate(index, scans, SensorModel::Sim180(),
-                                         guess, CalibrationOptions());
+                                         guess, CalibrationSettings());
   EXPECT_TRUE(test::PosesNear(truth, ok.pose, 0.05, DegToRad(0.5)));
   EXPECT_EQ(ok.status, CalibrationStatus::kOk) << ok.reason;
 }
@@ -478,7 +480,7 @@ class DispatcherTest : public ::testing::Test {
 
   CalibrationResult Run(
       const InitialGuess& guess,
-      const CalibrationOptions& options = CalibrationOptions()) {
+      const CalibrationSettings& options = CalibrationSettings()) {
     return Calibrate(index_, scans_, model_, guess, options);
   }
 
@@ -533,7 +535,7 @@ TEST_F(DispatcherTest, ALoneCoordinateCountsAsUnknownPositionAndIsNoted) {
 }
 
 TEST_F(DispatcherTest, ForcedMethodRunsAlone) {
-  CalibrationOptions options;
+  CalibrationSettings options;
   options.method = Method::kGrid;
   const CalibrationResult r = Run(Guess(9.5, 2.0, 128), options);
   EXPECT_EQ(r.scenario, Scenario::kA);
@@ -563,7 +565,7 @@ TEST(Dispatcher, ScenarioDFallsBackToGlobalSearchWithoutCorners) {
       Simulate(map, truth, SensorModel::Sim180(), SimulatorOptions());
   const CalibrationResult r =
       Calibrate(index, scans, SensorModel::Sim180(), Guess({}, {}, {}),
-                CalibrationOptions());
+                CalibrationSettings());
   EXPECT_TRUE(HasStage(r, "vertex"));
   EXPECT_TRUE(HasStage(r, "bnb_global"));
   EXPECT_TRUE(std::any_of(r.notes.begin(), r.notes.end(), [](const auto& n) {
@@ -575,7 +577,7 @@ TEST(Dispatcher, ScenarioDFallsBackToGlobalSearchWithoutCorners) {
 }
 
 TEST_F(DispatcherTest, SameResultForAnyThreadCount) {
-  CalibrationOptions one, two;
+  CalibrationSettings one, two;
   one.num_threads = 1;
   two.num_threads = 2;
   const CalibrationResult a = Run(Guess({}, {}, {}), one);
@@ -602,7 +604,7 @@ class BasementFallbackTest : public ::testing::Test {
                         SimulatorOptions())) {}
 
   CalibrationResult Run(const InitialGuess& guess,
-                        const CalibrationOptions& options) const {
+                        const CalibrationSettings& options) const {
     return Calibrate(index_, scans_, SensorModel::Sim180(), guess, options);
   }
 
@@ -615,7 +617,7 @@ class BasementFallbackTest : public ::testing::Test {
 TEST_F(BasementFallbackTest, BadFullGuessFallsBackAndRecovers) {
   // ICP from this guess (3.9 m and 12 degrees off) ends 5.5 m away with a
   // third of the beams off the walls: the paper's cue to try scenario B.
-  CalibrationOptions options;
+  CalibrationSettings options;
   options.verify_guess = false;  // so that only a bad fit leads on to B
   const CalibrationResult r = Run(Guess(29.9, 0.4, 102.1), options);
   ASSERT_FALSE(r.notes.empty());
@@ -631,7 +633,7 @@ TEST_F(BasementFallbackTest, AFailedIcpDropsTheHeadingNotThePosition) {
   // every heading (A -> B), not only those within the guess's 3 stds (as a
   // search narrowed by the heading, the verification's, would).
   const CalibrationResult r =
-      Run(Guess(33.95, 1.2, 210.0), CalibrationOptions());
+      Run(Guess(33.95, 1.2, 210.0), CalibrationSettings());
   ASSERT_FALSE(r.notes.empty());
   EXPECT_NE(r.notes[0].find("icp ended with bad fit"), std::string::npos)
       << r.notes[0];
@@ -665,7 +667,7 @@ class ShippedMapTest : public ::testing::TestWithParam<ShippedCase> {
     const Scans scans = Simulate(map_, GetParam().truth, model_, sim);
     return Calibrate(index_, scans, model_,
                      Guess(guess.x(), guess.y(), RadToDeg(guess.theta())),
-                     CalibrationOptions());
+                     CalibrationSettings());
   }
 
   Map map_;
@@ -736,7 +738,7 @@ TEST_P(ShippedMapTest, ScenariosBCDFromThePapersPartialGuesses) {
        {Guess(g.x(), g.y(), {}), Guess({}, {}, RadToDeg(g.theta())),
         Guess({}, {}, {})}) {
     const CalibrationResult r =
-        Calibrate(index_, scans, model_, guess, CalibrationOptions());
+        Calibrate(index_, scans, model_, guess, CalibrationSettings());
     EXPECT_TRUE(test::PosesNear(GetParam().truth, r.pose, 4 * limit_.position_m,
                                 4 * limit_.heading_rad))
         << "scenario " << ScenarioName(r.scenario);
@@ -765,7 +767,7 @@ TEST(Calibrate, DefaultLossIgnoresAThirdOfTheBeamsOnAnUnmappedBox) {
   const Pose2 start = Pose2(0.4, -0.3, DegToRad(5.0)) * truth;
   const InitialGuess guess =
       Guess(start.x(), start.y(), RadToDeg(start.theta()));
-  CalibrationOptions paper;
+  CalibrationSettings paper;
   UseLoss(LossType::kNone, &paper);
   EXPECT_EQ(paper.icp.trim_sigmas, 0.0);
   for (uint64_t seed = 1; seed <= 2; ++seed) {
@@ -773,7 +775,7 @@ TEST(Calibrate, DefaultLossIgnoresAThirdOfTheBeamsOnAnUnmappedBox) {
     sim.seed = seed;
     const Scans scans = Simulate(world, truth, model, sim);
     const CalibrationResult r =
-        Calibrate(index, scans, model, guess, CalibrationOptions());
+        Calibrate(index, scans, model, guess, CalibrationSettings());
     EXPECT_TRUE(
         test::PosesNear(truth, r.pose, position_tolerance, heading_tolerance));
     EXPECT_EQ(r.method, "icp");
@@ -816,7 +818,7 @@ TEST(Calibrate, ARealDrawingOfNestedMirroredBlocksInScenarioD) {
   sim.seed = 4;
   const Scans scans = Simulate(map, truth, model, sim);
   const CalibrationResult r =
-      Calibrate(index, scans, model, InitialGuess(), CalibrationOptions());
+      Calibrate(index, scans, model, InitialGuess(), CalibrationSettings());
   ASSERT_TRUE(r.IsUsable()) << r.reason;
   const test::PredictedStd limit = test::PredictPoseStd(map, truth, model);
   EXPECT_TRUE(test::PosesNear(truth, r.pose,
@@ -847,14 +849,14 @@ TEST(Calibrate, ABetterFitNearAnIcpLocalMinimumReplacesIt) {
   guess.position_std_m = 0.40;
   guess.heading_std_rad = DegToRad(10.4);
   // The local minimum is there: ICP alone stops in it.
-  CalibrationOptions icp_only;
+  CalibrationSettings icp_only;
   icp_only.method = Method::kIcp;
   icp_only.verify_guess = false;
   const CalibrationResult stuck =
       Calibrate(index, scans, model, guess, icp_only);
   EXPECT_GT(ComparePoses(stuck.pose, recorded).position_m, 0.2);
   const CalibrationResult r =
-      Calibrate(index, scans, model, guess, CalibrationOptions());
+      Calibrate(index, scans, model, guess, CalibrationSettings());
   ASSERT_TRUE(r.IsUsable()) << r.reason;
   const PoseError e = ComparePoses(r.pose, recorded);
   EXPECT_LT(e.position_m, 0.10);

@@ -11,6 +11,7 @@
 #include "core/sensor_model.h"
 #include "core/simulator.h"
 #include "solvers/calibrate.h"
+#include "solvers/internal/calibration_settings.h"
 #include "tests/plot_test_helpers.h"
 #include "tests/test_helpers.h"
 
@@ -30,7 +31,7 @@ class CalibrationPlotTest : public ::testing::Test {
   }
 
   CalibrationResult Run(const InitialGuess& guess) const {
-    CalibrationOptions options;
+    CalibrationSettings options;
     options.num_threads = 1;
     return Calibrate(map_, scans_, SensorModel::Sim180(), guess, options);
   }

@@ -1,8 +1,8 @@
-#include "solvers/candidates.h"
+#include "solvers/internal/candidates.h"
 
 #include <gtest/gtest.h>
 
-#include "core/map_index.h"
+#include "core/internal/map_index.h"
 #include "test_helpers.h"
 
 namespace lrfcal {

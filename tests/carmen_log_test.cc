@@ -1,4 +1,4 @@
-#include "core/carmen_log.h"
+#include "core/internal/carmen_log.h"
 
 #include <gtest/gtest.h>
 

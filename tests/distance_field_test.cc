@@ -1,4 +1,4 @@
-#include "core/distance_field.h"
+#include "core/internal/distance_field.h"
 
 #include <gtest/gtest.h>
 

@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
-#include "core/map_index.h"
+#include "core/internal/map_index.h"
 #include "solvers/calibrate.h"
-#include "solvers/icp.h"
-#include "solvers/pose_fit.h"
+#include "solvers/internal/icp.h"
+#include "solvers/internal/pose_fit.h"
 
 namespace lrfcal {
 namespace {

@@ -1,4 +1,4 @@
-#include "features/features.h"
+#include "features/internal/features.h"
 
 #include <gtest/gtest.h>
 
@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
+#include "core/internal/preprocess.h"
 #include "core/map.h"
 #include "core/pose2.h"
-#include "core/preprocess.h"
 #include "core/scan.h"
 #include "core/sensor_model.h"
 #include "core/simulator.h"

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <vector>
 
+#include "core/internal/map_ros.h"
 #include "core/map.h"
-#include "core/map_ros.h"
 
 namespace lrfcal {
 namespace {

@@ -11,13 +11,13 @@
 #include <string>
 #include <vector>
 
-#include "core/carmen_log.h"
+#include "core/internal/carmen_log.h"
 #include "core/map.h"
 #include "core/pose2.h"
 #include "core/scan.h"
 #include "core/sensor_model.h"
 #include "core/simulator.h"
-#include "features/features.h"
+#include "features/internal/features.h"
 #include "tests/test_helpers.h"
 
 namespace lrfcal {

@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "core/error.h"
-#include "core/file_io.h"
+#include "core/internal/file_io.h"
 #include "core/map.h"
 #include "core/scan.h"
 #include "core/sensor_model.h"

@@ -1,4 +1,4 @@
-#include "core/file_io.h"
+#include "core/internal/file_io.h"
 
 #include <gtest/gtest.h>
 

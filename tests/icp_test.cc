@@ -1,11 +1,11 @@
-#include "solvers/icp.h"
+#include "solvers/internal/icp.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
-#include "core/preprocess.h"
+#include "core/internal/preprocess.h"
 #include "core/simulator.h"
 #include "solver_test_helpers.h"
 #include "test_helpers.h"

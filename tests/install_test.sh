@@ -30,12 +30,25 @@ quiet "$cmake" --install "$build" --prefix "$prefix"
 config=$(find "$prefix" -name lrfcalConfig.cmake)
 [ -n "$config" ] || fail "no lrfcalConfig.cmake under $prefix"
 for file in include/lrfcal/lrfcal.h include/lrfcal/core/map.h \
-  include/lrfcal/solvers/calibrate.h include/lrfcal/features/features.h \
-  include/lrfcal/plot/calibration_plot.h bin/lrfcal; do
+  include/lrfcal/solvers/calibrate.h include/lrfcal/plot/calibration_plot.h \
+  bin/lrfcal; do
   [ -e "$prefix/$file" ] || fail "$file is not installed"
 done
-[ ! -e "$prefix/include/lrfcal/core/internal" ] ||
-  fail "core/internal/ is installed"
+# The public surface is small (issue 17): at most 15 headers, none of the
+# implementation's internal/ ones, and every one compiles on its own with
+# nothing but the installed tree (the include check below).
+headers=$(cd "$prefix/include" && find . -name '*.h' | sort)
+count=$(echo "$headers" | wc -l)
+[ "$count" -le 15 ] || fail "$count headers are installed, over 15: $headers"
+if echo "$headers" | grep -q internal; then
+  fail "an internal header is installed: $headers"
+fi
+for header in $headers; do
+  echo "#include \"${header#./}\"" >"$tmp/one.cc"
+  quiet "$cxx" -std=c++17 -fsyntax-only -I"$prefix/include" \
+    -I"$prefix/include/lrfcal" \
+    -I/usr/include/eigen3 "$tmp/one.cc"
+done
 if grep -rl '#include <pcl' "$prefix/include" >/dev/null; then
   fail "an installed header includes PCL"
 fi

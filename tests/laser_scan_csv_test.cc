@@ -1,4 +1,4 @@
-#include "core/laser_scan_csv.h"
+#include "core/internal/laser_scan_csv.h"
 
 #include <gtest/gtest.h>
 

@@ -44,27 +44,26 @@ TEST_F(LrfcalHeader, CalibrateFromTheMapFindsThePose) {
   EXPECT_EQ(r.timings.front().stage, "map_index");
 }
 
-TEST_F(LrfcalHeader, TheMapOverloadIsTheIndexOverload) {
+TEST_F(LrfcalHeader, TheOneShotFormIsTheCalibratorsCall) {
   const CalibrationOptions options;
-  const MapIndex index(map_, options.map_index);
-  const CalibrationResult from_index =
-      Calibrate(index, scans_, model_, guess_, options);
-  const CalibrationResult from_map =
+  const Calibrator calibrator(map_, options);
+  const CalibrationResult from_calibrator =
+      calibrator.Calibrate(scans_, model_, guess_);
+  const CalibrationResult one_shot =
       Calibrate(map_, scans_, model_, guess_, options);
-  EXPECT_TRUE(test::PosesNear(from_index.pose, from_map.pose, 1e-9, 1e-9));
-  EXPECT_EQ(from_index.method, from_map.method);
-  EXPECT_EQ(from_index.candidates.size(), from_map.candidates.size());
+  EXPECT_TRUE(test::PosesNear(from_calibrator.pose, one_shot.pose, 1e-9, 1e-9));
+  EXPECT_EQ(from_calibrator.method, one_shot.method);
+  EXPECT_EQ(from_calibrator.candidates.size(), one_shot.candidates.size());
 }
 
 TEST_F(LrfcalHeader, CalibrateNetworkIsPublicToo) {
-  const MapIndex index(map_, MapIndexOptions());
   NetworkSensor sensor;
   sensor.name = "lrf1";
   sensor.scans = scans_;
   sensor.model = model_;
   sensor.guess = guess_;
   const NetworkResult result =
-      CalibrateNetwork(index, {sensor}, NetworkOptions());
+      CalibrateNetwork(map_, {sensor}, NetworkOptions());
   ASSERT_EQ(result.sensors.size(), 1u);
   EXPECT_EQ(result.sensors[0].status, SensorStatus::kOk)
       << result.sensors[0].reason;

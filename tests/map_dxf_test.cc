@@ -1,4 +1,4 @@
-#include "core/map_dxf.h"
+#include "core/internal/map_dxf.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "core/map_index.h"
+#include "core/internal/map_index.h"
 
 #include <gtest/gtest.h>
 
@@ -10,10 +10,10 @@
 #include <thread>
 #include <vector>
 
-#include "core/distance_field.h"
+#include "core/internal/distance_field.h"
+#include "core/internal/preprocess.h"
 #include "core/map.h"
 #include "core/pose2.h"
-#include "core/preprocess.h"
 #include "core/scan.h"
 #include "core/sensor_model.h"
 #include "core/simulator.h"

@@ -1,4 +1,4 @@
-#include "core/map_points.h"
+#include "core/internal/map_points.h"
 
 #include <gtest/gtest.h>
 
@@ -14,6 +14,7 @@
 #include "core/simulator.h"
 #include "solver_test_helpers.h"
 #include "solvers/calibrate.h"
+#include "solvers/internal/calibration_settings.h"
 #include "test_helpers.h"
 
 namespace lrfcal {
@@ -237,7 +238,7 @@ TEST(PointMap, CalibratesInEveryScenario) {
   for (const InitialGuess& guess : {a, b, c, d}) {
     SCOPED_TRACE(ScenarioName(ScenarioOf(guess)));
     const CalibrationResult r =
-        Calibrate(index, scans, model, guess, CalibrationOptions());
+        Calibrate(index, scans, model, guess, CalibrationSettings());
     EXPECT_TRUE(r.converged);
     EXPECT_TRUE(test::PosesNear(truth, r.pose, position_m, heading_rad));
   }

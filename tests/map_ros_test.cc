@@ -1,4 +1,4 @@
-#include "core/map_ros.h"
+#include "core/internal/map_ros.h"
 
 #include <gtest/gtest.h>
 #include <png.h>

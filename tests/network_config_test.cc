@@ -44,7 +44,7 @@ TEST(NetworkConfig, ReadsTheMapSensorsAndGuessesRelativeToItsFolder) {
   const NetworkConfig c = Parse(kNetwork);
   EXPECT_EQ(c.path, "site/net.yaml");
   EXPECT_EQ(c.map_path, "maps/room.csv");
-  EXPECT_EQ(c.options.refiner.loss, LossType::kCauchy);
+  EXPECT_EQ(c.options.loss, LossType::kCauchy);
   EXPECT_EQ(c.options.method, Method::kAuto);
   ASSERT_EQ(c.sensors.size(), 3u);
   EXPECT_EQ(c.sensor_lines, (std::vector<int>{5, 9, 14}));

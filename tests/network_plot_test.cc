@@ -6,8 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "core/map_index.h"
+#include "core/internal/map_index.h"
 #include "core/simulator.h"
+#include "solvers/internal/calibration_settings.h"
 #include "solvers/network.h"
 #include "tests/plot_test_helpers.h"
 #include "tests/test_helpers.h"

@@ -21,6 +21,7 @@
 #include "apps/network_resume.h"
 #include "core/error.h"
 #include "core/simulator.h"
+#include "solvers/internal/calibration_settings.h"
 #include "test_helpers.h"
 
 namespace lrfcal {
@@ -98,19 +99,24 @@ TEST(NetworkConfigYaml, ASecondDocumentIsRefusedAtItsLine) {
       1u);
 }
 
-// Item 5: the config and calibrate --loss apply a loss by one function.
+// Item 5: the config and calibrate --loss fill one field, which one function
+// resolves (issue 17: a config's 'none' once still trimmed ICP).
 TEST(NetworkConfigLoss, EveryLossAsTheCommandLineAppliesIt) {
   for (const char* loss : {"trimmed", "huber", "cauchy", "none"}) {
     const NetworkConfig c =
         ParseText(std::string("loss: ") + loss + "\n" + kOneSensor);
     CalibrationOptions cli;
-    ASSERT_TRUE(UseLossNamed(loss, &cli));
-    EXPECT_EQ(c.options.refiner.loss, cli.refiner.loss) << loss;
-    EXPECT_EQ(c.options.icp.trim_sigmas, cli.icp.trim_sigmas) << loss;
+    ASSERT_TRUE(ParseLoss(loss, &cli.loss));
+    EXPECT_EQ(c.options.loss, cli.loss) << loss;
+    const CalibrationSettings from_config = ResolveSettings(c.options);
+    const CalibrationSettings from_cli = ResolveSettings(cli);
+    EXPECT_EQ(from_config.refiner.loss, from_cli.refiner.loss) << loss;
+    EXPECT_EQ(from_config.icp.trim_sigmas, from_cli.icp.trim_sigmas) << loss;
   }
   // 'none' is the paper's method end to end: plain ICP, untrimmed.
-  EXPECT_EQ(ParseText(std::string("loss: none\n") + kOneSensor)
-                .options.icp.trim_sigmas,
+  EXPECT_EQ(ResolveSettings(
+                ParseText(std::string("loss: none\n") + kOneSensor).options)
+                .icp.trim_sigmas,
             0.0);
   EXPECT_TRUE(test::ThrowsInputError(
       [&] { ParseText(std::string("loss: l1\n") + kOneSensor); },
@@ -192,7 +198,7 @@ class NetworkReliabilityTest : public ::testing::Test {
       recorded[i] =
           FingerprintAsRead(config_, i, map_digest, fingerprints[i], s);
     };
-    const MapIndex index(map_, options.calibration.map_index);
+    const MapIndex index(map_, ResolveSettings(options.calibration).map_index);
     NetworkResult result = CalibrateNetwork(index, config_.sensors, options);
     for (size_t i = 0; i < state.kept.size(); ++i) {
       if (!state.kept[i].is_null()) {

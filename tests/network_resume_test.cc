@@ -11,6 +11,7 @@
 #include "apps/network_report.h"
 #include "core/error.h"
 #include "core/simulator.h"
+#include "solvers/internal/calibration_settings.h"
 #include "test_helpers.h"
 
 namespace lrfcal {
@@ -97,7 +98,7 @@ class NetworkResumeTest : public ::testing::Test {
     options.cancelled = [&] {
       return stop_after >= 0 && finished >= stop_after;
     };
-    const MapIndex index(map_, options.calibration.map_index);
+    const MapIndex index(map_, ResolveSettings(options.calibration).map_index);
     NetworkResult result = CalibrateNetwork(index, config_.sensors, options);
     for (size_t i = 0; i < state.kept.size(); ++i) {
       if (!state.kept[i].is_null()) {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/simulator.h"
+#include "solvers/internal/calibration_settings.h"
 #include "test_helpers.h"
 
 namespace lrfcal {

@@ -1,4 +1,4 @@
-#include "solvers/parallel.h"
+#include "solvers/internal/parallel.h"
 
 #include <gtest/gtest.h>
 

@@ -9,11 +9,11 @@
 #include <string>
 #include <vector>
 
+#include "core/internal/map_index.h"
 #include "core/map.h"
-#include "core/map_index.h"
 #include "core/pose2.h"
-#include "features/features.h"
-#include "solvers/voting.h"
+#include "features/internal/features.h"
+#include "solvers/internal/voting.h"
 #include "tests/plot_test_helpers.h"
 #include "tests/test_helpers.h"
 

@@ -1,4 +1,4 @@
-#include "solvers/pose_fit.h"
+#include "solvers/internal/pose_fit.h"
 
 #include <ceres/ceres.h>
 #include <gtest/gtest.h>

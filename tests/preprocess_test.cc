@@ -1,4 +1,4 @@
-#include "core/preprocess.h"
+#include "core/internal/preprocess.h"
 
 #include <gtest/gtest.h>
 

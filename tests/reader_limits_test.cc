@@ -12,13 +12,13 @@
 #include <string>
 
 #include "apps/network_config.h"
-#include "core/carmen_log.h"
+#include "core/internal/carmen_log.h"
+#include "core/internal/laser_scan_csv.h"
 #include "core/internal/limits.h"
+#include "core/internal/map_dxf.h"
+#include "core/internal/map_ros.h"
 #include "core/internal/text_fields.h"
-#include "core/laser_scan_csv.h"
 #include "core/map.h"
-#include "core/map_dxf.h"
-#include "core/map_ros.h"
 #include "core/scan.h"
 #include "core/sensor_model.h"
 #include "test_helpers.h"

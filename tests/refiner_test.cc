@@ -1,10 +1,10 @@
-#include "solvers/refiner.h"
+#include "solvers/internal/refiner.h"
 
 #include <gtest/gtest.h>
 
 #include <random>
 
-#include "core/preprocess.h"
+#include "core/internal/preprocess.h"
 #include "core/simulator.h"
 #include "solver_test_helpers.h"
 #include "test_helpers.h"

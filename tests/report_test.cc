@@ -10,10 +10,11 @@
 #include <string>
 
 #include "apps/network_report.h"
-#include "core/map_dxf.h"
-#include "core/map_index.h"
+#include "core/internal/map_dxf.h"
+#include "core/internal/map_index.h"
 #include "core/simulator.h"
 #include "solvers/calibrate.h"
+#include "solvers/internal/calibration_settings.h"
 #include "solvers/network.h"
 #include "test_helpers.h"
 
@@ -56,7 +57,7 @@ class ReportDeterminismTest : public ::testing::Test {
     context.guess = guess;
     context.options = options;
     const CalibrationResult result =
-        Calibrate(index_, scans_, model_, guess, options);
+        Calibrate(index_, scans_, model_, guess, ResolveSettings(options));
     return WithoutTimings(CalibrationReport(result, context)).dump(2);
   }
 
@@ -121,7 +122,7 @@ class NumericalGuardTest : public ::testing::Test {
   // The report of calibrating 'scans' on 'map' from 'guess'.
   nlohmann::json Report(const Map& map, const Scans& scans,
                         const InitialGuess& guess,
-                        const CalibrationOptions& options,
+                        const CalibrationSettings& options,
                         CalibrationResult* result) const {
     const MapIndex index(map, options.map_index);
     *result = Calibrate(index, scans, model_, guess, options);
@@ -130,7 +131,6 @@ class NumericalGuardTest : public ::testing::Test {
     context.scans_path = "scans.csv";
     context.sensor = "sim180";
     context.guess = guess;
-    context.options = options;
     return CalibrationReport(*result, context);
   }
 
@@ -166,7 +166,7 @@ TEST_F(NumericalGuardTest, FewerBeamsThanThePoseNeedsIsNotConverged) {
   scans[0].ranges_m = {2.0, NAN, 2.0};  // two returns for three unknowns
   CalibrationResult r;
   const nlohmann::json j =
-      Report(room_, scans, Guess(4, 3, 0.5), CalibrationOptions(), &r);
+      Report(room_, scans, Guess(4, 3, 0.5), CalibrationSettings(), &r);
   EXPECT_FALSE(j["converged"].get<bool>());
   EXPECT_NE(j["reason"].get<std::string>().find("usable beams"),
             std::string::npos)
@@ -177,7 +177,7 @@ TEST_F(NumericalGuardTest, FewerBeamsThanThePoseNeedsIsNotConverged) {
 TEST_F(NumericalGuardTest, CeresRoundCapIsNotConverged) {
   const Scans scans =
       Simulate(room_, Pose2(4, 3, 0.5), model_, SimulatorOptions());
-  CalibrationOptions options;
+  CalibrationSettings options;
   options.method = Method::kIcp;
   options.verify_guess = false;
   options.refiner.max_rounds = 1;
@@ -193,7 +193,7 @@ TEST_F(NumericalGuardTest, CeresRoundCapIsNotConverged) {
 TEST_F(NumericalGuardTest, IcpIterationCapStillGivesAFinitePose) {
   const Scans scans =
       Simulate(room_, Pose2(4, 3, 0.5), model_, SimulatorOptions());
-  CalibrationOptions options;
+  CalibrationSettings options;
   options.method = Method::kIcp;
   options.icp.max_iterations = 1;
   options.refiner.max_rounds = 1;
@@ -213,7 +213,7 @@ TEST_F(NumericalGuardTest, AllBeamsOnOneWallSaysWhatIsUnknown) {
       Simulate(wall, Pose2(0, 3, -M_PI / 2), model_, SimulatorOptions());
   CalibrationResult r;
   const nlohmann::json j =
-      Report(wall, scans, Guess(0.5, 2.8, -1.5), CalibrationOptions(), &r);
+      Report(wall, scans, Guess(0.5, 2.8, -1.5), CalibrationSettings(), &r);
   EXPECT_TRUE(j["degenerate"].get<bool>()) << j.dump();
   EXPECT_EQ(j["pose"]["unknown"], nlohmann::json({"x"})) << j["pose"];
   // Not converged, and the reason names what the beams cannot fix.
@@ -238,7 +238,7 @@ TEST_F(NumericalGuardTest, ARoundRoomsStdNamesNoHeading) {
   const Scans scans = Simulate(round, Pose2(2.5, -1.0, 0.6), model_, sim);
   CalibrationResult r;
   const nlohmann::json j =
-      Report(round, scans, Guess(2.45, -1.05, 0.62), CalibrationOptions(), &r);
+      Report(round, scans, Guess(2.45, -1.05, 0.62), CalibrationSettings(), &r);
   ASSERT_TRUE(j["degenerate"].get<bool>()) << j["reason"];
   ASSERT_TRUE(r.covariance_valid);
   EXPECT_TRUE(j["std"]["theta_deg"].is_null()) << j["std"];

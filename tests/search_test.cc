@@ -4,10 +4,10 @@
 
 #include <gtest/gtest.h>
 
-#include "core/preprocess.h"
+#include "core/internal/preprocess.h"
 #include "core/simulator.h"
-#include "solvers/angle_sweep.h"
-#include "solvers/grid_search.h"
+#include "solvers/internal/angle_sweep.h"
+#include "solvers/internal/grid_search.h"
 #include "test_helpers.h"
 
 namespace lrfcal {

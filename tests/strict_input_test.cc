@@ -13,15 +13,16 @@
 
 #include "apps/cli_args.h"
 #include "core/error.h"
+#include "core/internal/laser_scan_csv.h"
+#include "core/internal/map_index.h"
+#include "core/internal/preprocess.h"
 #include "core/internal/text_fields.h"
-#include "core/laser_scan_csv.h"
-#include "core/map_index.h"
-#include "core/preprocess.h"
 #include "core/scan.h"
 #include "core/sensor_model.h"
 #include "core/simulator.h"
 #include "solvers/calibrate.h"
-#include "solvers/candidates.h"
+#include "solvers/internal/calibration_settings.h"
+#include "solvers/internal/candidates.h"
 #include "tests/test_helpers.h"
 
 namespace lrfcal {
@@ -244,7 +245,7 @@ TEST(StrictSensorModel, CalibrateNotesAWrongModel) {
   const Scans scans = RoomScans(SensorModel::Sim180(), 5);
   const CalibrationResult result =
       Calibrate(test::RoomMap(), scans, SensorModel::Urg04lx(),
-                FullGuess(4.2, 2.8, 28.0), CalibrationOptions());
+                FullGuess(4.2, 2.8, 28.0), CalibrationSettings());
   bool noted = false;
   for (const std::string& note : result.notes) {
     noted = noted || Contains(note, "beyond the max range 4 m");
@@ -299,7 +300,7 @@ TEST(MapScale, CalibrateNotesAMapInTheWrongUnits) {
   // this warning).
   const CalibrationResult result =
       Calibrate(ScaledRoom(1000.0), scans, SensorModel::Sim180(),
-                FullGuess(4000.0, 3000.0, 30.0), CalibrationOptions());
+                FullGuess(4000.0, 3000.0, 30.0), CalibrationSettings());
   EXPECT_FALSE(result.IsUsable());
   bool noted = false;
   for (const std::string& note : result.notes) {
@@ -340,7 +341,7 @@ TEST(StrictNotes, ACandidatesExplainedShareIsAShare) {
   }();
   const CalibrationResult result =
       Calibrate(moved, scans, SensorModel::Sim180(), InitialGuess(),
-                CalibrationOptions());
+                CalibrationSettings());
   ASSERT_FALSE(result.candidates.empty());
   for (const RefinedCandidate& c : result.candidates) {
     EXPECT_GE(c.explained_fraction, 0.0);

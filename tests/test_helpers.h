@@ -14,9 +14,9 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/internal/preprocess.h"
 #include "core/map.h"
 #include "core/pose2.h"
-#include "core/preprocess.h"
 #include "core/simulator.h"
 
 namespace lrfcal {

@@ -7,6 +7,7 @@
 
 #include "core/simulator.h"
 #include "solvers/calibrate.h"
+#include "solvers/internal/calibration_settings.h"
 #include "test_helpers.h"
 
 namespace lrfcal {
@@ -25,7 +26,7 @@ TEST(Uncertainty, ReportedStdMatchesMonteCarloAndTheBound) {
   const MapIndex index(map, MapIndexOptions());
   const SensorModel model = SensorModel::Sim180();
   const Pose2 truth(8.3, 2.7, DegToRad(140.0));
-  CalibrationOptions options;
+  CalibrationSettings options;
   options.verify_guess = false;
   const int trials = 200;
   Eigen::Vector3d sum_squared = Eigen::Vector3d::Zero(),
@@ -64,7 +65,7 @@ TEST(Uncertainty, CorridorIsReportedDegenerate) {
   const MapIndex index(corridor, MapIndexOptions());
   const SensorModel model = SensorModel::Sim180();
   const Pose2 truth(0.0, 0.2, DegToRad(10.0));
-  CalibrationOptions options;
+  CalibrationSettings options;
   options.verify_guess = false;
   const CalibrationResult r =
       Calibrate(index, Simulate(corridor, truth, model, {}), model,
@@ -88,7 +89,7 @@ TEST(Uncertainty, BareRectangleIsAmbiguous) {
   const Pose2 truth(3.0, 2.0, DegToRad(30.0));
   const CalibrationResult r =
       Calibrate(index, Simulate(rectangle, truth, model, {}), model,
-                InitialGuess(), CalibrationOptions());
+                InitialGuess(), CalibrationSettings());
   EXPECT_TRUE(r.ambiguous);
   ASSERT_GE(r.candidates.size(), 2u);
   const Pose2 twin(10.0 - truth.x(), 6.0 - truth.y(), truth.theta() + M_PI);

@@ -1,12 +1,12 @@
-#include "solvers/vertex_matching.h"
+#include "solvers/internal/vertex_matching.h"
 
 #include <gtest/gtest.h>
 
 #include <string>
 
-#include "core/preprocess.h"
+#include "core/internal/preprocess.h"
 #include "core/simulator.h"
-#include "solvers/refiner.h"
+#include "solvers/internal/refiner.h"
 #include "test_helpers.h"
 
 namespace lrfcal {

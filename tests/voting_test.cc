@@ -1,4 +1,4 @@
-#include "solvers/voting.h"
+#include "solvers/internal/voting.h"
 
 #include <gtest/gtest.h>
 
@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "core/preprocess.h"
+#include "core/internal/preprocess.h"
 #include "core/simulator.h"
-#include "solvers/icp.h"
-#include "solvers/refiner.h"
+#include "solvers/internal/icp.h"
+#include "solvers/internal/refiner.h"
 #include "test_helpers.h"
 
 namespace lrfcal {

@@ -17,6 +17,7 @@
 #include "core/sensor_model.h"
 #include "core/simulator.h"
 #include "solvers/calibrate.h"
+#include "solvers/internal/calibration_settings.h"
 
 namespace lrfcal {
 namespace bench {

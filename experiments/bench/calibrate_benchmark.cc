@@ -17,12 +17,13 @@
 #include <string>
 #include <vector>
 
+#include "core/internal/map_dxf.h"
+#include "core/internal/map_index.h"
+#include "core/internal/map_points.h"
 #include "core/map.h"
-#include "core/map_dxf.h"
-#include "core/map_index.h"
-#include "core/map_points.h"
 #include "experiments/bench/bench_cases.h"
 #include "solvers/calibrate.h"
+#include "solvers/internal/calibration_settings.h"
 
 namespace lrfcal {
 namespace {
@@ -36,7 +37,7 @@ void BM_ScenarioA(benchmark::State& state, const Case& c, int sweeps,
                   Correspondence correspondence, bool verify_guess) {
   const Map map = LoadMap(MapPath(c.map_name));
   const SensorModel model = SensorModel::Sim180();
-  CalibrationOptions options;
+  CalibrationSettings options;
   options.icp.correspondence = correspondence;
   options.refiner.residual = correspondence;
   options.verify_guess = verify_guess;

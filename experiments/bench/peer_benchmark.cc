@@ -13,7 +13,7 @@
 // - the peer, on the same inputs: the walls sampled at
 //   MapIndexOptions::points_per_metre (50 per metre: the very points of
 //   MapIndex::sampled()), the averaged sweep (Preprocess with
-//   CalibrationOptions' defaults, as Calibrate does) as beam end points in
+//   CalibrationSettings' defaults, as Calibrate does) as beam end points in
 //   the sensor frame, and the same guess as the initial T_map_sensor.
 // Timed as each library is used for many scans on one map: the map's
 // kd-tree (ours, PCL's, MRPT's) is built once before the timing; the
@@ -58,11 +58,12 @@
 #include <string>
 #include <vector>
 
+#include "core/internal/map_index.h"
+#include "core/internal/preprocess.h"
 #include "core/map.h"
-#include "core/map_index.h"
-#include "core/preprocess.h"
 #include "experiments/bench/bench_cases.h"
 #include "solvers/calibrate.h"
+#include "solvers/internal/calibration_settings.h"
 
 namespace lrfcal {
 namespace {
@@ -241,7 +242,7 @@ template <typename Peer>
 void BM_Peer(benchmark::State& state, const Case& c, int sweeps) {
   const Map map = LoadMap(MapPath(c.map_name));
   const SensorModel model = SensorModel::Sim180();
-  CalibrationOptions options;
+  CalibrationSettings options;
   options.verify_guess = false;
   const MapIndex index(map, options.map_index);
   const std::vector<Scans> datasets =

@@ -3,7 +3,9 @@
 
 // lrfcal as a library: the pose of a fixed 2D laser range finder from its
 // scans and a map of the walls. This one header is the public interface; it
-// includes the headers below, which document each declaration in full. With
+// includes the headers below, which document each declaration in full, and
+// they are all that `make install` puts in include/lrfcal/ with the plot
+// component's three (docs/ARCHITECTURE.md, "Layers, and what is public"). With
 // CMake:
 //
 //   find_package(lrfcal REQUIRED)
@@ -34,8 +36,7 @@
 // - Map LoadMap(path): the walls, one segment "x1,y1,x2,y2" a line, metres,
 //   or a map of points "x,y" made walls by line extraction; DXF and ROS
 //   map_server maps too (core/map.h). Map(std::vector<Segment>) builds one
-//   in code, Map(WallsFromPoints(points, PointMapOptions())) one from a
-//   point cloud in memory (core/map_points.h).
+//   in code.
 // - Scans LoadScans(path): the sweeps of one sensor, "scan,angle_deg,range_m"
 //   rows; a Scans is a std::vector<Scan> of angles (radians) and ranges
 //   (metres, NaN when invalid), every sweep with the same beams
@@ -51,12 +52,15 @@
 //   ('position_std_m', 'heading_std_rad'; 2 m and 10 deg by default). Which
 //   parts are given picks the paper's scenario: A all three, B x and y, C
 //   theta, D none; a lone x or y counts as no position (solvers/calibrate.h).
-// - CalibrationOptions: the methods' settings with working defaults; one
-//   field per stage (preprocess, icp, refiner, ...), 'method' to force an
-//   initialiser, 'num_threads', a 'progress' callback; IsValid(&error).
-// - Calibrator(map, options): what depends on the map alone (its MapIndex,
-//   core/map_index.h, and the rasters the searches derive from it), built
-//   once and shared by every call; Calibrate(scans, model, guess) ->
+// - CalibrationOptions: what a user chooses, flat, with working defaults
+//   (the CLI's flags and a network YAML fill the same struct): 'loss',
+//   'correspondence', 'icp_metric', 'points_per_metre', 'method' to force
+//   an initialiser, 'map_std_m', 'through_wall_rate', 'verify_guess',
+//   'mirrored', 'num_threads', a 'progress' callback; IsValid(&error). Every
+//   stage's own settings follow from it in one place inside the library.
+// - Calibrator(map, options): what depends on the map alone (its index of
+//   the walls and the rasters the searches derive from it), built once and
+//   shared by every call; Calibrate(scans, model, guess) ->
 //   CalibrationResult, const and safe on several threads at once. One per
 //   map serves every sensor on it. Calibrate(map, scans, model, guess,
 //   options) is the one-shot form.
@@ -72,8 +76,8 @@
 //   and 'reason' names the components), 'ambiguous' with every fitting pose in
 //   'candidates' (best first), 'scenario', 'method', 'notes', 'timings'.
 //
-// - CalibrateNetwork(index, sensors, options) -> NetworkResult: many
-//   sensors on one map at once, sharing one MapIndex, each NetworkSensor
+// - CalibrateNetwork(map, sensors, options) -> NetworkResult: many
+//   sensors on one map at once, sharing one index of it, each NetworkSensor
 //   with its name, scans (in memory or a file), model and guess; every
 //   sensor gets a status (ok, ambiguous, degenerate, failed with its
 //   reason), and one sensor's unreadable file or failed fit never stops
@@ -91,9 +95,8 @@
 // lrfcal::lrfcal_plot and "plot/calibration_plot.h" (needs cairo).
 
 #include "core/error.h"
+#include "core/fit_types.h"
 #include "core/map.h"
-#include "core/map_index.h"
-#include "core/map_points.h"
 #include "core/observability.h"
 #include "core/pose2.h"
 #include "core/scan.h"

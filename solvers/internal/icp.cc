@@ -1,0 +1,323 @@
+#include "solvers/internal/icp.h"
+
+#include <glog/logging.h>
+
+#include <Eigen/LU>
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/internal/enum_names.h"
+#include "core/internal/statistics.h"
+#include "solvers/internal/parallel.h"
+#include "solvers/internal/pose_fit.h"
+
+namespace lrfcal {
+namespace {
+
+// Which of 'distances' an iteration of trimmed ICP keeps (see
+// IcpOptions::trim_sigmas), the scale from those 'kept' so far, which is
+// updated, and sets '*cut_out' to the cut. Returns the number kept.
+// 'scratch' is the caller's, so that an iteration allocates nothing.
+int TrimPairs(const std::vector<double>& distances, const IcpOptions& options,
+              std::vector<char>* kept, std::vector<double>* scratch,
+              double* cut_out) {
+  std::vector<double>& previous = *scratch;
+  previous.clear();
+  for (size_t i = 0; i < distances.size(); ++i) {
+    if ((*kept)[i]) previous.push_back(distances[i]);
+  }
+  if (previous.empty()) previous = distances;
+  auto middle = previous.begin() + previous.size() / 2;
+  std::nth_element(previous.begin(), middle, previous.end());
+  const double scale = std::max(options.sigma_m, internal::kMadToStd * *middle);
+  const double cut = options.trim_sigmas * scale;
+  *cut_out = cut;
+  int count = 0;
+  for (size_t i = 0; i < distances.size(); ++i) {
+    (*kept)[i] = distances[i] <= cut;
+    count += (*kept)[i];
+  }
+  return internal::KeepAtLeastHalf(distances, count, kept);
+}
+
+// The mean of min(d^2, cut^2) over 'distances': the cost trimmed ICP lowers
+// (plain ICP's mean squared distance when 'cut' is infinite), by which an
+// extrapolated pose is accepted.
+double TruncatedCost(const std::vector<double>& distances, double cut) {
+  double sum = 0.0;
+  for (double d : distances) sum += std::min(d * d, cut * cut);
+  return sum / distances.size();
+}
+
+}  // namespace
+
+bool IcpOptions::IsValid(std::string* error) const {
+  if (max_iterations < 1) {
+    if (error != nullptr) *error = "max_iterations must be >= 1";
+    return false;
+  }
+  if (!(min_step_m >= 0.0 && min_step_rad >= 0.0)) {
+    if (error != nullptr) *error = "minimum steps must be >= 0";
+    return false;
+  }
+  if (!(trim_sigmas >= 0.0 && sigma_m >= 0.0)) {
+    if (error != nullptr) *error = "trim_sigmas and sigma_m must be >= 0";
+    return false;
+  }
+  return true;
+}
+
+// "svd" is point to point's other name (the paper solves it by SVD); a
+// value's name is its first.
+constexpr internal::NamedValue<IcpMetric> kIcpMetricNames[] = {
+    {IcpMetric::kPointToPoint, "point_to_point"},
+    {IcpMetric::kPointToPoint, "svd"},
+    {IcpMetric::kPointToLine, "point_to_line"}};
+
+const char* IcpMetricName(IcpMetric metric) {
+  return internal::NameIn(kIcpMetricNames, metric);
+}
+
+bool ParseIcpMetric(const std::string& text, IcpMetric* metric) {
+  return internal::ValueIn(kIcpMetricNames, text, metric);
+}
+
+std::string IcpMetricNames() { return internal::NamesIn(kIcpMetricNames); }
+
+IcpOptions SearchIcpOptions() {
+  IcpOptions options;
+  options.max_iterations = 50;
+  options.trim_sigmas = 0.0;
+  options.accelerate = false;
+  return options;
+}
+
+Pose2 SolveRigidTransform(const std::vector<Eigen::Vector2d>& source,
+                          const std::vector<Eigen::Vector2d>& target) {
+  CHECK_EQ(source.size(), target.size());
+  CHECK(!source.empty());
+  const double n = static_cast<double>(source.size());
+  Eigen::Vector2d source_mean = Eigen::Vector2d::Zero();
+  Eigen::Vector2d target_mean = Eigen::Vector2d::Zero();
+  for (size_t i = 0; i < source.size(); ++i) {
+    source_mean += source[i];
+    target_mean += target[i];
+  }
+  source_mean /= n;
+  target_mean /= n;
+  Eigen::Matrix2d h = Eigen::Matrix2d::Zero();
+  for (size_t i = 0; i < source.size(); ++i) {
+    h += (source[i] - source_mean) * (target[i] - target_mean).transpose();
+  }
+  const Eigen::JacobiSVD<Eigen::Matrix2d> svd(
+      h, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix2d v = svd.matrixV();
+  // Arun's correction: a reflection (det = -1) is not a rotation.
+  if ((v * svd.matrixU().transpose()).determinant() < 0.0) v.col(1) *= -1.0;
+  const Eigen::Matrix2d r = v * svd.matrixU().transpose();
+  const double theta = std::atan2(r(1, 0), r(0, 0));
+  return Pose2(target_mean - r * source_mean, theta);
+}
+
+IcpResult AlignIcp(const std::vector<Eigen::Vector2d>& points_sensor,
+                   const MapIndex& index, const Pose2& initial,
+                   const IcpOptions& options) {
+  std::string error;
+  CHECK(options.IsValid(&error)) << error;
+  CHECK(!points_sensor.empty());
+  IcpResult result;
+  result.pose = initial;
+  const size_t n = points_sensor.size();
+  const bool trimmed = options.trim_sigmas > 0.0;
+  std::vector<Eigen::Vector2d> moved(n), matched(n);
+  std::vector<Eigen::Vector2d> moved_kept, matched_kept;
+  std::vector<double> distances(n), trim_scratch;
+  trim_scratch.reserve(n);
+  std::vector<char> kept(n, 1);
+  std::vector<int> associations(n, -1);
+  std::vector<int> previous_associations;
+  const bool point_to_line = options.metric == IcpMetric::kPointToLine &&
+                             options.correspondence == Correspondence::kSegment;
+  std::vector<PoseResidual> residuals(point_to_line ? n : 0);
+  // Extrapolation (below): point to point on the walls only; the paper's
+  // sampled-point ICP stops when its associations repeat, as the paper's.
+  const bool accelerate = options.accelerate && !point_to_line &&
+                          options.correspondence == Correspondence::kSegment;
+  double rms_range = 0.0;  // only extrapolation needs it
+  if (accelerate) {
+    for (const Eigen::Vector2d& p : points_sensor) rms_range += p.squaredNorm();
+    rms_range = std::max(std::sqrt(rms_range / n), 1e-3);
+  }
+  constexpr double kCos10Deg = 0.984807753;
+  Eigen::Vector3d last_delta = Eigen::Vector3d::Zero();
+  int since_jump = 2;
+  bool extrapolated = false;
+  Pose2 before_jump;
+  double jump_cost = 0.0, jump_cut = 0.0;
+  result.stop_reason = "iteration cap";
+  for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
+    const Eigen::Matrix2d rotation = result.pose.rotation();
+    for (size_t i = 0; i < n; ++i) {
+      moved[i] = rotation * points_sensor[i] + result.pose.translation();
+      if (options.correspondence == Correspondence::kSampledPoint) {
+        double squared_distance;
+        CHECK(index.NearestNeighbor(moved[i], &associations[i],
+                                    &squared_distance));
+        matched[i] = index.sampled().points[associations[i]];
+      } else {
+        const ClosestPoint closest = index.NearestOnSegments(moved[i]);
+        matched[i] = closest.point;
+        if (point_to_line) {
+          residuals[i] = ResidualToWall(index.map(), points_sensor[i], closest);
+          // The wall, and whether at its end, tell the pairs apart.
+          associations[i] = 2 * closest.segment + (closest.interior ? 1 : 0);
+        }
+      }
+      distances[i] = (moved[i] - matched[i]).norm();
+    }
+    double cut = std::numeric_limits<double>::infinity();
+    result.inliers =
+        trimmed ? TrimPairs(distances, options, &kept, &trim_scratch, &cut)
+                : static_cast<int>(n);
+    if (extrapolated) {
+      // The jump stands if it left the pairs no worse off than the pose it
+      // was made from had them; else that pose is matched again.
+      extrapolated = false;
+      if (!(TruncatedCost(distances, jump_cut) <= jump_cost)) {
+        result.pose = before_jump;
+        result.path.back() = result.pose;  // the iteration's pose, unjumped
+        since_jump = 0;
+        continue;
+      }
+    }
+    if (result.inliers == 0) {
+      // Every distance was dropped (not a number: a pose or points off every
+      // scale); there is no transform to solve for.
+      result.stop_reason = "no pairs kept";
+      break;
+    }
+    // A dropped pair is told apart from a kept one with the same map point.
+    for (size_t i = 0; i < n; ++i) {
+      if (!kept[i]) associations[i] = -2 - associations[i];
+    }
+    // The paper's criterion: the same associations as the last iteration
+    // give the same transform again (point to line: the same walls, and the
+    // same ones at their ends).
+    if ((options.correspondence == Correspondence::kSampledPoint ||
+         point_to_line) &&
+        associations == previous_associations) {
+      result.converged = true;
+      result.stop_reason = "associations repeat";
+      break;
+    }
+    previous_associations = associations;
+    if (point_to_line) {
+      // The pairs' own least-squares pose (FitPose, a few Gauss-Newton
+      // steps with the pairs fixed). Its step is the sensor's own move,
+      // not a transform about the map's origin (whose translation grows
+      // with the distance from it).
+      for (size_t i = 0; i < n; ++i) residuals[i].weight = kept[i] ? 1.0 : 0.0;
+      const PoseFitResult fit =
+          FitPose(residuals, result.pose, PoseFitOptions());
+      if (!fit.usable) {
+        result.stop_reason = "the pose fit failed: " + fit.message;
+        break;
+      }
+      const double step_m =
+          (fit.pose.translation() - result.pose.translation()).norm();
+      const double step_rad =
+          std::abs(NormalizeAngle(fit.pose.theta() - result.pose.theta()));
+      result.pose = fit.pose;
+      result.path.push_back(result.pose);
+      result.iterations = iteration + 1;
+      if (step_m < options.min_step_m && step_rad < options.min_step_rad) {
+        result.converged = true;
+        result.stop_reason = "step below tolerance";
+        break;
+      }
+      continue;
+    }
+    Pose2 step;
+    if (result.inliers == static_cast<int>(n)) {
+      step = SolveRigidTransform(moved, matched);
+    } else {
+      moved_kept.clear();
+      matched_kept.clear();
+      for (size_t i = 0; i < n; ++i) {
+        if (!kept[i]) continue;
+        moved_kept.push_back(moved[i]);
+        matched_kept.push_back(matched[i]);
+      }
+      step = SolveRigidTransform(moved_kept, matched_kept);
+    }
+    const Pose2 previous = result.pose;
+    result.pose = step * result.pose;
+    result.path.push_back(result.pose);
+    // Solves, not matches: a jump's check that fails matches without one.
+    result.iterations = static_cast<int>(result.path.size());
+    if (step.translation().norm() < options.min_step_m &&
+        std::abs(step.theta()) < options.min_step_rad) {
+      result.converged = true;
+      result.stop_reason = "step below tolerance";
+      break;
+    }
+    if (!accelerate) continue;
+    // Besl and McKay's accelerated ICP (1992, IV.C): point to point crawls
+    // along a weakly held direction in steps that shrink by a ratio r, so
+    // the steps still to come sum to r / (1 - r) of the last; when two steps
+    // point the same way (within 10 degrees, the heading counted as the
+    // move it gives a beam at the RMS range) and shrink, ICP jumps there
+    // (at most 25 steps' worth), checked by the next match.
+    const Eigen::Vector3d delta(
+        result.pose.x() - previous.x(), result.pose.y() - previous.y(),
+        NormalizeAngle(result.pose.theta() - previous.theta()) * rms_range);
+    ++since_jump;
+    if (since_jump >= 2 && last_delta.norm() > 0.0) {
+      const double ratio = delta.norm() / last_delta.norm();
+      const double cosine =
+          delta.dot(last_delta) / (delta.norm() * last_delta.norm());
+      if (ratio < 1.0 && cosine > kCos10Deg) {
+        const double factor = std::min(ratio / (1.0 - ratio), 25.0);
+        before_jump = result.pose;
+        jump_cost = TruncatedCost(distances, cut);
+        jump_cut = cut;
+        result.pose =
+            Pose2(result.pose.x() + factor * delta.x(),
+                  result.pose.y() + factor * delta.y(),
+                  result.pose.theta() + factor * delta.z() / rms_range);
+        result.path.back() = result.pose;  // the iteration ends there
+        extrapolated = true;
+        since_jump = 0;
+        last_delta.setZero();
+        continue;
+      }
+    }
+    last_delta = delta;
+  }
+  result.mean_squared_error = MeanSquaredError(points_sensor, result.pose,
+                                               index, options.correspondence);
+  return result;
+}
+
+std::vector<Candidate> AlignIcpFromEach(
+    const std::vector<Eigen::Vector2d>& points_sensor, const MapIndex& index,
+    const std::vector<Pose2>& starts, const IcpOptions& options,
+    int max_icp_points, double truncation_m, int num_threads,
+    const std::string& method) {
+  const std::vector<Eigen::Vector2d> icp_points =
+      Subsample(points_sensor, max_icp_points);
+  std::vector<Candidate> candidates(starts.size());
+  ParallelFor(static_cast<int>(starts.size()), num_threads, [&](int i) {
+    const IcpResult icp = AlignIcp(icp_points, index, starts[i], options);
+    candidates[i].pose = icp.pose;
+    candidates[i].score = TruncatedErrorStats(points_sensor, icp.pose, index,
+                                              truncation_m, /*free_space=*/true)
+                              .mean;
+    candidates[i].method = method;
+  });
+  return candidates;
+}
+
+}  // namespace lrfcal
