@@ -32,7 +32,7 @@ demo: deps
 	$(MAKE) build
 	@mkdir -p demo
 	$(LRFCAL) simulate --map=data/maps/asymmetric.csv --pose=75,0,90 \
-	  --sensor=sim180 --scans=100 --seed=1 --out=demo/scans.csv
+	  --sensor=sim180 --sweeps=100 --seed=1 --out=demo/scans.csv
 	$(LRFCAL) calibrate --map=data/maps/asymmetric.csv --scans=demo/scans.csv \
 	  --sensor=sim180 --x=73.55 --y=-5.28 --theta_deg=73 --truth=75,0,90 --out=demo/result.json \
 	  --plot=demo/plot.png

@@ -64,7 +64,7 @@ struct GuessStd {
 };
 GuessStd ParseGuessStd(const std::string& text);
 
-// A number of sweeps (simulate, crlb: --scans): whole, 1 to kMaxSweeps;
+// A number of sweeps (simulate, crlb: --sweeps): whole, 1 to kMaxSweeps;
 // 'command' names who wants it.
 int ParseSweepCount(const std::string& flag, const std::string& text,
                     const std::string& command);

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <memory>
 #include <stdexcept>
 
 #include "core/error.h"
@@ -488,6 +489,110 @@ void ProgressFile::Remove() {
   if (file_ != nullptr) std::fclose(file_);
   file_ = nullptr;
   std::remove(path_.c_str());
+}
+
+}  // namespace lrfcal
+
+namespace lrfcal {
+namespace {
+
+// --resume's state, with its notes told: what it keeps, and why the rest
+// rerun. Nothing kept without --resume.
+ResumeState ResumeFor(const NetworkConfig& config,
+                      const std::vector<nlohmann::json>& fingerprints,
+                      const NetworkJobOptions& options) {
+  const int n = static_cast<int>(config.sensors.size());
+  ResumeState resume;
+  resume.kept.assign(n, nullptr);
+  if (!options.resume) return resume;
+  resume = LoadResume(config, fingerprints, options.out_path);
+  if (!options.note) return resume;
+  if (!resume.found) {
+    options.note("--resume: no " + options.out_path + " yet, running all");
+    return resume;
+  }
+  int kept = 0;
+  for (int i = 0; i < n; ++i) kept += !resume.kept[i].is_null();
+  std::string text = "--resume: " + std::to_string(kept) + " of " +
+                     std::to_string(n) + " sensors kept";
+  for (int i = 0; i < n; ++i) {
+    if (resume.kept[i].is_null()) {
+      text += "; " + config.sensors[i].name + " rerun (" + resume.why_rerun[i] +
+              ")";
+    }
+  }
+  options.note(text);
+  return resume;
+}
+
+}  // namespace
+
+NetworkResult RunNetworkJob(const NetworkConfig& config, const Map& map,
+                            const std::string& map_digest,
+                            const NetworkJobOptions& options) {
+  CHECK(!options.resume || !options.out_path.empty());
+  const int n = static_cast<int>(config.sensors.size());
+  const bool report = !options.out_path.empty();
+  // What each sensor's result depends on, kept in the report for --resume.
+  // Taken before any sensor reads its files; 'recorded' is what the report
+  // says of each, FingerprintAsRead once it ran.
+  std::vector<nlohmann::json> fingerprints;
+  if (report) {
+    for (int i = 0; i < n; ++i) {
+      fingerprints.push_back(SensorFingerprint(config, i, map_digest));
+    }
+  }
+  std::vector<nlohmann::json> recorded = fingerprints;
+  const ResumeState resume = ResumeFor(config, fingerprints, options);
+
+  NetworkOptions network;
+  network.calibration = config.options;
+  network.calibration.map_name = config.map_path;
+  network.num_threads = options.num_threads;
+  network.progress = options.progress;
+  network.cancelled = options.cancelled;
+  if (options.resume) {
+    network.skip.resize(n);
+    for (int i = 0; i < n; ++i) network.skip[i] = !resume.kept[i].is_null();
+  }
+  // Each finished sensor's entry as it finishes: a run killed outright
+  // (kill -9, power) still leaves them for --resume.
+  std::unique_ptr<ProgressFile> progress;
+  const int threads_per_sensor = ThreadsPerSensor(options.num_threads, n);
+  if (report) {
+    progress = std::make_unique<ProgressFile>(options.out_path, config);
+    for (int i = 0; i < n; ++i) {
+      if (!resume.kept[i].is_null()) {
+        progress->Append(
+            {{"name", config.sensors[i].name}, {"entry", resume.kept[i]}});
+      }
+    }
+    network.finished = [&](int i, const NetworkSensorResult& s) {
+      recorded[i] =
+          FingerprintAsRead(config, i, map_digest, fingerprints[i], s);
+      nlohmann::json entry =
+          NetworkSensorReport(config, i, s, threads_per_sensor);
+      entry["fingerprint"] = recorded[i];
+      progress->Append({{"name", s.name}, {"entry", entry}});
+    };
+  }
+  NetworkResult result = CalibrateNetwork(map, config.sensors, network);
+  for (int i = 0; i < n; ++i) {
+    if (!resume.kept[i].is_null()) {
+      result.sensors[i] =
+          ResultFromEntry(resume.kept[i], config.sensors[i], map,
+                          config.options, options.for_plots);
+    }
+  }
+  if (report) {
+    // Kept entries as they were: the report an uninterrupted run writes.
+    WriteFileAtomically(
+        options.out_path,
+        DumpJson(ResumedNetworkReport(config, result, resume, recorded), 2) +
+            "\n");
+    progress->Remove();  // the report holds all it held
+  }
+  return result;
 }
 
 }  // namespace lrfcal

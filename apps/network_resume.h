@@ -2,6 +2,7 @@
 #define LRFCAL_APPS_NETWORK_RESUME_H_
 
 #include <cstdio>
+#include <functional>
 #include <istream>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -111,6 +112,33 @@ class ProgressFile {
   std::string path_;
   std::FILE* file_ = nullptr;
 };
+
+// A network run as `lrfcal network` makes it, as a library call: the
+// fingerprints of every sensor's inputs, --resume's kept sensors, the
+// progress file that a run killed outright leaves for the next, the
+// calibrations (CalibrateNetwork), and the report.
+struct NetworkJobOptions {
+  // The JSON report to write, with its progress file (ProgressPath) while
+  // the run lasts; empty: neither.
+  std::string out_path;
+  // Keep the sensors that 'out_path' (or its progress file) already has,
+  // finished and with unchanged inputs, and run the rest. Needs out_path.
+  bool resume = false;
+  // Kept sensors get back the beams and the bound that plots draw.
+  bool for_plots = false;
+  int num_threads = 0;  // in all (0: every core)
+  // As NetworkOptions': sensors done, and whether to stop starting more.
+  std::function<void(int, int)> progress;
+  std::function<bool()> cancelled;
+  // Told what --resume keeps and why the rest rerun, before any runs.
+  std::function<void(const std::string&)> note;
+};
+// Runs 'config' on 'map', whose file had 'map_digest' (FileDigest) when it
+// was read. Throws InputError as LoadResume does (a report of another
+// network) and when a file cannot be written.
+NetworkResult RunNetworkJob(const NetworkConfig& config, const Map& map,
+                            const std::string& map_digest,
+                            const NetworkJobOptions& options);
 
 }  // namespace lrfcal
 

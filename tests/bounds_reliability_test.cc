@@ -111,7 +111,7 @@ std::string RoomScans() {
     const std::string path = TempDir() + "/room_scans.csv";
     const CommandRun run =
         Lrfcal("simulate --map=" + map +
-               " --pose=4,3,30 --scans=10 --seed=1 --out=" + path);
+               " --pose=4,3,30 --sweeps=10 --seed=1 --out=" + path);
     EXPECT_EQ(run.exit_code, 0) << run.err;
     return path;
   }();

@@ -73,7 +73,7 @@ quiet "$cmake" --build "$tmp/example" -j2
 
 map=$source/data/maps/asymmetric.csv
 quiet "$prefix/bin/lrfcal" simulate --map="$map" --pose=75,0,90 \
-  --sensor=sim180 --scans=10 --seed=7 --out="$tmp/scans.csv"
+  --sensor=sim180 --sweeps=10 --seed=7 --out="$tmp/scans.csv"
 # The paper's scenario B guess, 5.5 m off; the heading is unknown.
 status=0
 "$tmp/example/calibrate_one" "$map" "$tmp/scans.csv" 73.55 -5.28 \

@@ -87,7 +87,7 @@ Inputs MakeInputs(const std::string& name) {
   in.map = WriteTemp(name + "/room.csv", kRoom);
   in.scans = in.dir + "/scans.csv";
   const CommandRun sim = Lrfcal("simulate --map=" + in.map +
-                                " --pose=4,3,30 --scans=2 --out=" + in.scans);
+                                " --pose=4,3,30 --sweeps=2 --out=" + in.scans);
   EXPECT_EQ(sim.exit_code, 0) << sim.err;
   return in;
 }

@@ -95,7 +95,7 @@ TEST(LrfcalCli, SimulateThenCalibrateRecoversThePose) {
   const std::string scans = TempDir() + "/scans.csv";
   const std::string report = TempDir() + "/report.json";
   CommandRun sim = Lrfcal("simulate --map=" + map +
-                          " --pose=4,3,30 --scans=10 --out=" + scans);
+                          " --pose=4,3,30 --sweeps=10 --out=" + scans);
   ASSERT_EQ(sim.exit_code, 0) << sim.err;
   CommandRun cal =
       Lrfcal("calibrate --map=" + map + " --scans=" + scans +
@@ -229,7 +229,7 @@ TEST(LrfcalCli, MirroredFlagFindsAnUpsideDownSensor) {
   const std::string room = WriteTemp("room.csv", kRoom);
   const std::string scans = TempDir() + "/upright_scans.csv";
   ASSERT_EQ(Lrfcal("simulate --map=" + room +
-                   " --pose=4,3,30 --scans=5 --out=" + scans)
+                   " --pose=4,3,30 --sweeps=5 --out=" + scans)
                 .exit_code,
             0);
   // Upside down: each sweep's ranges in the reverse order of its angles.
@@ -301,7 +301,7 @@ TEST(LrfcalCli, FeaturesListsSegmentsAndCorners) {
 TEST(LrfcalCli, CrlbSaysWhatAPlacementAllows) {
   const std::string room = WriteTemp("room.csv", kRoom);
   CommandRun run =
-      Lrfcal("crlb --map=" + room + " --pose=8.3,2.7,140 --scans=100");
+      Lrfcal("crlb --map=" + room + " --pose=8.3,2.7,140 --sweeps=100");
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_NE(run.out.find("100 sweeps"), std::string::npos) << run.out;
   EXPECT_EQ(run.out.find("DEGENERATE"), std::string::npos) << run.out;
@@ -442,7 +442,7 @@ TEST(LrfcalCli, ReadsDxfMapsAndYamlSensorModels) {
       "linear_resolution_m: 0.001\nangular_resolution_deg: 0.5\n");
   const std::string scans = TempDir() + "/lms_scans.csv";
   CommandRun sim = Lrfcal("simulate --map=" + map + " --sensor=" + sensor +
-                          " --pose=4,3,30 --scans=5 --out=" + scans);
+                          " --pose=4,3,30 --sweeps=5 --out=" + scans);
   ASSERT_EQ(sim.exit_code, 0) << sim.err;
   EXPECT_NE(sim.out.find("381 beams of lms"), std::string::npos) << sim.out;
   CommandRun cal = Lrfcal("calibrate --map=" + map + " --sensor=" + sensor +
@@ -480,7 +480,7 @@ TEST(LrfcalCli, MapUnitsOverridesInsunitsAndDxfLayersSelects) {
   const std::string map = WriteTemp("mm_as_m.dxf", dxf);
   const std::string out = TempDir() + "/mm_scans.csv";
   CommandRun run = Lrfcal("simulate --map=" + map +
-                          " --pose=4000,3000,30 --scans=1 --out=" + out);
+                          " --pose=4000,3000,30 --sweeps=1 --out=" + out);
   EXPECT_EQ(run.exit_code, 0) << run.err;
   EXPECT_NE(run.err.find("the walls span 1.2e+04 m by 8e+03 m"),
             std::string::npos)
@@ -491,7 +491,7 @@ TEST(LrfcalCli, MapUnitsOverridesInsunitsAndDxfLayersSelects) {
       << run.err;
 
   run = Lrfcal("simulate --map=" + map +
-               " --map_units=mm --dxf_layers=WALLS --pose=4,3,30 --scans=1 "
+               " --map_units=mm --dxf_layers=WALLS --pose=4,3,30 --sweeps=1 "
                "--out=" +
                out);
   EXPECT_EQ(run.exit_code, 0) << run.err;
@@ -502,12 +502,12 @@ TEST(LrfcalCli, MapUnitsOverridesInsunitsAndDxfLayersSelects) {
        {std::string("--map_units=yd"), std::string("--dxf_layers=DOORS"),
         std::string("--dxf_layers=,")}) {
     run = Lrfcal("simulate --map=" + map + " " + bad +
-                 " --pose=4,3,30 --scans=1 --out=" + out);
+                 " --pose=4,3,30 --sweeps=1 --out=" + out);
     EXPECT_EQ(run.exit_code, 2) << bad;
     EXPECT_EQ(Lines(run.err), 1) << run.err;
   }
   run = Lrfcal("simulate --map=" + WriteTemp("room.csv", kRoom) +
-               " --map_units=mm --pose=4,3,30 --scans=1 --out=" + out);
+               " --map_units=mm --pose=4,3,30 --sweeps=1 --out=" + out);
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.err.find("--map_units: applies to a .dxf map only"),
             std::string::npos)
@@ -522,11 +522,11 @@ TEST(LrfcalCli, NetworkReportsEverySensorAndExits0WithAFailedOne) {
   ASSERT_EQ(std::system(("mkdir -p " + dir + "/scans").c_str()), 0);
   WriteTemp("network/room.csv", kRoom);
   ASSERT_EQ(Lrfcal("simulate --map=" + dir + "/room.csv --pose=4,3,30 " +
-                   "--scans=2 --out=" + dir + "/scans/a.csv")
+                   "--sweeps=2 --out=" + dir + "/scans/a.csv")
                 .exit_code,
             0);
   ASSERT_EQ(Lrfcal("simulate --map=" + dir + "/room.csv --pose=8.3,2.7,140 " +
-                   "--scans=2 --seed=2 --out=" + dir + "/scans/b.csv")
+                   "--sweeps=2 --seed=2 --out=" + dir + "/scans/b.csv")
                 .exit_code,
             0);
   WriteTemp("network/scans/dead.csv",
@@ -645,7 +645,7 @@ TEST(LrfcalCli, NetworkStoppedBySigintKeepsWhatFinishedAndResumes) {
   for (int i = 0; i < 4; ++i) {
     const std::string name = "s" + std::to_string(i);
     ASSERT_EQ(Lrfcal("simulate --map=" + dir + "/room.csv --pose=" + poses[i] +
-                     " --scans=2 --seed=" + std::to_string(i + 1) +
+                     " --sweeps=2 --seed=" + std::to_string(i + 1) +
                      " --out=" + dir + "/" + name + ".csv")
                   .exit_code,
               0);
@@ -764,7 +764,7 @@ const std::string& GoodScans() {
     const std::string map = WriteTemp("good_room.csv", kRoom);
     const std::string path = TempDir() + "/good_scans.csv";
     EXPECT_EQ(Lrfcal("simulate --map=" + map +
-                     " --pose=4,3,30 --scans=2 --out=" + path)
+                     " --pose=4,3,30 --sweeps=2 --out=" + path)
                   .exit_code,
               0);
     return path;

@@ -77,40 +77,24 @@ class NetworkResumeTest : public ::testing::Test {
     return fingerprints;
   }
 
-  // A run as the command does it: resumed when 'resume', stopped once
-  // 'stop_after' sensors finished (-1: never); writes and returns the
-  // report.
-  nlohmann::json Run(bool resume, int stop_after, ResumeState* state_out) {
-    const std::vector<nlohmann::json> fingerprints = Fingerprints();
-    ResumeState state;
-    NetworkOptions options;
-    options.calibration = config_.options;
-    options.num_threads = 1;  // in order: the first sensor finishes first
-    if (resume) {
-      state = LoadResume(config_, fingerprints, out_);
-      options.skip.resize(config_.sensors.size());
-      for (size_t i = 0; i < state.kept.size(); ++i) {
-        options.skip[i] = !state.kept[i].is_null();
-      }
-    }
+  // A run as the command makes it (RunNetworkJob): resumed when 'resume',
+  // stopped once 'stop_after' sensors finished (-1: never); returns the
+  // report it wrote, and its notes in 'notes'.
+  nlohmann::json Run(bool resume, int stop_after,
+                     std::string* notes = nullptr) {
+    NetworkJobOptions job;
+    job.out_path = out_;
+    job.resume = resume;
+    job.num_threads = 1;  // in order: the first sensor finishes first
     std::atomic<int> finished{0};
-    options.finished = [&](int, const NetworkSensorResult&) { ++finished; };
-    options.cancelled = [&] {
-      return stop_after >= 0 && finished >= stop_after;
-    };
-    const MapIndex index(map_, ResolveSettings(options.calibration).map_index);
-    NetworkResult result = CalibrateNetwork(index, config_.sensors, options);
-    for (size_t i = 0; i < state.kept.size(); ++i) {
-      if (!state.kept[i].is_null()) {
-        result.sensors[i] = ResultFromEntry(state.kept[i], config_.sensors[i],
-                                            map_, config_.options, false);
-      }
-    }
-    const nlohmann::json report =
-        ResumedNetworkReport(config_, result, state, fingerprints);
-    std::ofstream(out_) << report.dump(2) << "\n";
-    if (state_out != nullptr) *state_out = state;
-    return report;
+    job.progress = [&](int done, int) { finished = done; };
+    job.cancelled = [&] { return stop_after >= 0 && finished >= stop_after; };
+    std::string told;
+    job.note = [&](const std::string& text) { told += text + "\n"; };
+    RunNetworkJob(config_, map_, FileDigest(config_.map_path), job);
+    if (notes != nullptr) *notes = told;
+    std::ifstream in(out_);
+    return nlohmann::json::parse(in);
   }
 
   std::string dir_;
@@ -120,12 +104,12 @@ class NetworkResumeTest : public ::testing::Test {
 };
 
 TEST_F(NetworkResumeTest, InterruptedThenResumedIsTheUninterruptedReport) {
-  const nlohmann::json whole = Run(false, -1, nullptr);
+  const nlohmann::json whole = Run(false, -1);
   ASSERT_EQ(whole["summary"]["ok"], 3) << whole.dump(2);
   EXPECT_EQ(whole["interrupted"], false);
   EXPECT_EQ(whole["summary"]["not_run"], 0);
 
-  const nlohmann::json stopped = Run(false, 1, nullptr);
+  const nlohmann::json stopped = Run(false, 1);
   EXPECT_EQ(stopped["interrupted"], true);
   EXPECT_EQ(stopped["sensors"][0]["status"], "ok");
   for (int i : {1, 2}) {
@@ -135,27 +119,29 @@ TEST_F(NetworkResumeTest, InterruptedThenResumedIsTheUninterruptedReport) {
   }
   EXPECT_EQ(stopped["summary"]["not_run"], 2);
 
-  ResumeState state;
-  const nlohmann::json resumed = Run(true, -1, &state);
-  ASSERT_EQ(state.kept.size(), 3u);
-  EXPECT_FALSE(state.kept[0].is_null());
-  EXPECT_EQ(state.why_rerun[1], "did not finish");
+  std::string notes;
+  const nlohmann::json resumed = Run(true, -1, &notes);
+  EXPECT_NE(notes.find("1 of 3 sensors kept; b rerun (did not finish)"),
+            std::string::npos)
+      << notes;
   EXPECT_EQ(resumed["interrupted"], false);
+  // The run left no progress file: the report holds it all.
+  EXPECT_FALSE(std::filesystem::exists(ProgressPath(out_)));
   // Byte for byte, but for the clock.
   EXPECT_EQ(WithoutTimings(resumed).dump(2), WithoutTimings(whole).dump(2));
   // The kept entry as it was, timings and all.
   EXPECT_EQ(resumed["sensors"][0], stopped["sensors"][0]);
 
   // All final now: a second resume runs nothing and changes nothing.
-  const nlohmann::json again = Run(true, 0, &state);
-  for (const nlohmann::json& kept : state.kept) EXPECT_FALSE(kept.is_null());
+  const nlohmann::json again = Run(true, 0, &notes);
+  EXPECT_NE(notes.find("3 of 3 sensors kept"), std::string::npos) << notes;
   // Every entry kept as it was, timings and all.
   EXPECT_EQ(again["sensors"].dump(2), resumed["sensors"].dump(2));
   EXPECT_EQ(WithoutTimings(again).dump(2), WithoutTimings(whole).dump(2));
 }
 
 TEST_F(NetworkResumeTest, AChangedScansFileRerunsItsSensor) {
-  Run(false, -1, nullptr);
+  Run(false, -1);
   WriteSensorScans("b", Pose2(8.3, 2.7, DegToRad(140)), 99);
   const std::vector<nlohmann::json> fingerprints = Fingerprints();
   const ResumeState state = LoadResume(config_, fingerprints, out_);
@@ -175,7 +161,7 @@ TEST_F(NetworkResumeTest, AChangedScansFileRerunsItsSensor) {
 }
 
 TEST_F(NetworkResumeTest, AReportOfAnotherNetworkIsRefused) {
-  Run(false, -1, nullptr);
+  Run(false, -1);
   NetworkConfig other = config_;
   other.path = dir_ + "/other.yaml";
   EXPECT_TRUE(test::ThrowsInputError(
@@ -193,7 +179,7 @@ TEST_F(NetworkResumeTest, AReportOfAnotherNetworkIsRefused) {
 }
 
 TEST_F(NetworkResumeTest, AProgressFileOfAKilledRunIsResumedFrom) {
-  const nlohmann::json whole = Run(false, -1, nullptr);
+  const nlohmann::json whole = Run(false, -1);
   std::filesystem::remove(out_);
   {
     // As a run killed outright leaves it: two entries, the last line cut.

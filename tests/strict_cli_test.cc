@@ -140,7 +140,7 @@ TEST(StrictCli, ScansOfAnotherSensorModelAreToldNamingTheFlag) {
   const std::string scans = TempDir() + "/sim180.csv";
   const std::string report = TempDir() + "/report.json";
   ASSERT_EQ(Lrfcal("simulate --map=" + map +
-                   " --pose=4,3,30 --scans=5 --out=" + scans)
+                   " --pose=4,3,30 --sweeps=5 --out=" + scans)
                 .exit_code,
             0);
   // sim180's 100 m beams read as a 4 m URG's.

@@ -31,7 +31,7 @@ while k < 100:
     scans = 's%03d.csv' % k
     done = subprocess.run(
         [lrfcal, 'simulate', '--map=' + map_path, '--pose=%f,%f,%f' % (x, y, t),
-         '--sensor=sim180', '--scans=1', '--seed=%d' % (k + 1),
+         '--sensor=sim180', '--sweeps=1', '--seed=%d' % (k + 1),
          '--out=' + os.path.join(out, scans)], capture_output=True)
     if done.returncode != 0:
         continue

@@ -3,10 +3,10 @@
 # Four of the paper's 180-degree LRFs (sim180) fixed on the asymmetric map.
 # Paths are relative to this file's folder. The scans were simulated, from
 # the repository's top folder, with
-#   lrfcal simulate --map=data/maps/asymmetric.csv --pose=75,0,90 --scans=3 --seed=1 --out=data/network/paper.csv
-#   lrfcal simulate --map=data/maps/asymmetric.csv --pose=6,12,-40 --scans=3 --seed=2 --out=data/network/west.csv
-#   lrfcal simulate --map=data/maps/asymmetric.csv --pose=40,3,60 --scans=3 --seed=3 --out=data/network/middle.csv
-#   lrfcal simulate --map=data/maps/asymmetric.csv --pose=50,-50,-90 --scans=1 --seed=4 --out=data/network/dead.csv
+#   lrfcal simulate --map=data/maps/asymmetric.csv --pose=75,0,90 --sweeps=3 --seed=1 --out=data/network/paper.csv
+#   lrfcal simulate --map=data/maps/asymmetric.csv --pose=6,12,-40 --sweeps=3 --seed=2 --out=data/network/west.csv
+#   lrfcal simulate --map=data/maps/asymmetric.csv --pose=40,3,60 --sweeps=3 --seed=3 --out=data/network/middle.csv
+#   lrfcal simulate --map=data/maps/asymmetric.csv --pose=50,-50,-90 --sweeps=1 --seed=4 --out=data/network/dead.csv
 # so the true poses are (75, 0, 90), (6, 12, -40) and (40, 3, 60); 'dead'
 # faces away from every wall and has no valid return at all.
 map: ../maps/asymmetric.csv

@@ -1,0 +1,141 @@
+// What lrfcal's commands share: the flags several read, and the checks of
+// flags, inputs and outputs (apps/commands.h).
+
+#include <gflags/gflags.h>
+
+#include <cctype>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "apps/cli_args.h"
+#include "apps/commands.h"
+#include "core/error.h"
+#include "core/internal/file_io.h"
+
+DEFINE_string(map, "",
+              "Map file: .csv/.txt (x1,y1,x2,y2 in metres a line), .dxf (CAD) "
+              "or .yaml (ROS map_server).");
+DEFINE_string(map_units, "",
+              "DXF map: its units, m, mm, cm, in or ft, over the drawing's "
+              "$INSUNITS. Default: $INSUNITS, metres without it.");
+DEFINE_string(dxf_layers, "",
+              "DXF map: the layers whose entities are walls, A,B,... (case "
+              "ignored). Default: every layer.");
+DEFINE_string(scans, "",
+              "calibrate, features: scans CSV (scan,angle_deg,range_m), "
+              "CARMEN .log or ROS LaserScan CSV.");
+DEFINE_string(sensor, "sim180",
+              "Sensor model: sim180, urg04lx or a .yaml sensor model file.");
+DEFINE_string(
+    out, "",
+    "calibrate: JSON report to write. simulate: scans CSV to write. "
+    "features: JSON of the segments and vertices. network: JSON report "
+    "of every sensor.");
+DEFINE_string(pose, "",
+              "simulate: true pose X,Y,THETA_DEG (m, m, degrees). crlb: the "
+              "sensor's planned pose.");
+DEFINE_int32(threads, 0,
+             "calibrate: threads for the searches (0: every core). "
+             "network: threads in all, shared by the sensors.");
+DEFINE_string(sweeps, "",
+              "simulate: the number of sweeps to write. crlb: the number of "
+              "sweeps averaged (default 1).");
+
+namespace lrfcal {
+
+void FlagError(const std::string& flag, const std::string& problem) {
+  throw InputError("--" + flag, 0, problem);
+}
+
+bool FlagGiven(const char* name) {
+  return !gflags::GetCommandLineFlagInfoOrDie(name).is_default;
+}
+
+std::string RequiredFlag(const std::string& name, const std::string& value) {
+  if (value.empty()) FlagError(name, "is required");
+  return value;
+}
+
+InputFile SensorInput(const std::string& sensor) {
+  auto ends_with = [&sensor](const std::string& end) {
+    return sensor.size() >= end.size() &&
+           sensor.compare(sensor.size() - end.size(), end.size(), end) == 0;
+  };
+  const bool file = ends_with(".yaml") || ends_with(".yml");
+  return {"sensor model file", file ? sensor : std::string()};
+}
+
+void CheckOutput(const std::string& flag, const std::string& path,
+                 const std::vector<InputFile>& inputs,
+                 const std::string& what) {
+  if (path.empty()) return;
+  for (const InputFile& input : inputs) {
+    if (input.path.empty() || !SameFile(path, input.path)) continue;
+    FlagError(flag, (what.empty() ? "" : what + " ") + "'" + path +
+                        "' is the " + input.what +
+                        (path == input.path ? "" : " '" + input.path + "'") +
+                        ": writing it would destroy an input; give another "
+                        "name");
+  }
+}
+
+MapLoadOptions MapOptionsFromFlags(const std::string& path) {
+  MapLoadOptions options;
+  std::string ext = path.size() >= 4 ? path.substr(path.size() - 4) : "";
+  for (char& c : ext) c = static_cast<char>(std::tolower(c));
+  for (const char* flag : {"map_units", "dxf_layers"}) {
+    if (FlagGiven(flag) && ext != ".dxf") {
+      FlagError(flag, "applies to a .dxf map only, not '" + path + "'");
+    }
+  }
+  if (!FLAGS_map_units.empty() &&
+      !ParseUnitName(FLAGS_map_units, &options.dxf.unit_m)) {
+    FlagError("map_units",
+              "'" + FLAGS_map_units + "' is not m, mm, cm, in or ft");
+  }
+  if (FlagGiven("dxf_layers") &&
+      !ParseLayerNames(FLAGS_dxf_layers, &options.dxf.layers)) {
+    FlagError("dxf_layers", "'" + FLAGS_dxf_layers +
+                                "' has an empty layer name (want A,B,...)");
+  }
+  return options;
+}
+
+Map LoadMapWarning(const std::string& path, const MapLoadOptions& options) {
+  std::vector<std::string> warnings;
+  Map map = LoadMap(path, options, &warnings);
+  for (const std::string& w : warnings) {
+    std::fprintf(stderr, "lrfcal: warning: %s\n", w.c_str());
+  }
+  return map;
+}
+
+void CheckScansWithModel(const Scans& scans, const SensorModel& model,
+                         const std::string& path, const std::string& sensor) {
+  const std::string suspect = "another sensor model?";
+  const std::string flag = " (--sensor=" + sensor + ")";
+  auto ends_suspecting = [&suspect](const std::string& text) {
+    return text.size() >= suspect.size() &&
+           text.compare(text.size() - suspect.size(), suspect.size(),
+                        suspect) == 0;
+  };
+  try {
+    CheckScansAgainstModel(scans, model, path);
+  } catch (const InputError& e) {
+    if (!ends_suspecting(e.problem())) throw;
+    throw InputError(e.file(), e.line(), e.problem() + flag);
+  }
+  for (const std::string& w : ScanModelWarnings(scans, model)) {
+    std::fprintf(stderr, "lrfcal: warning: %s: %s%s\n", path.c_str(), w.c_str(),
+                 ends_suspecting(w) ? flag.c_str() : "");
+  }
+}
+
+int SweepsFromFlags(const char* command) {
+  return FLAGS_sweeps.empty()
+             ? 1
+             : cli::ParseSweepCount("sweeps", FLAGS_sweeps, command);
+}
+
+}  // namespace lrfcal

@@ -1,0 +1,144 @@
+#ifndef LRFCAL_APPS_COMMANDS_H_
+#define LRFCAL_APPS_COMMANDS_H_
+
+// The lrfcal command's commands, one file each (apps/<name>_command.cc): an
+// <Name>Args struct of plain values, <Name>ArgsFromFlags() that reads and
+// checks the command's flags (InputError naming the flag), and
+// Run<Name>(const <Name>Args&) that runs it and returns the exit code.
+// lrfcal_main.cc dispatches; the flags several commands read are defined
+// once, in command_common.cc.
+
+#include <gflags/gflags.h>
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "apps/report.h"
+#include "core/map.h"
+#include "core/pose2.h"
+#include "core/scan.h"
+#include "core/sensor_model.h"
+#include "solvers/calibrate.h"
+
+DECLARE_string(map);
+DECLARE_string(map_units);
+DECLARE_string(dxf_layers);
+DECLARE_string(scans);
+DECLARE_string(sweeps);
+DECLARE_string(sensor);
+DECLARE_string(out);
+DECLARE_string(pose);
+DECLARE_int32(threads);
+
+namespace lrfcal {
+
+constexpr int kExitOk = 0;
+constexpr int kExitUntrusted = 1;  // ran, but the pose is not to be trusted
+constexpr int kExitBadInput = 2;
+// network: SIGINT or SIGTERM stopped it; the report holds what finished
+// (128 + SIGINT, as a shell reports a command that Ctrl-C ended).
+constexpr int kExitInterrupted = 130;
+
+// A bad flag value: reported like a bad file line.
+[[noreturn]] void FlagError(const std::string& flag,
+                            const std::string& problem);
+bool FlagGiven(const char* name);
+std::string RequiredFlag(const std::string& name, const std::string& value);
+
+// A file a command reads, named as its error message names it.
+struct InputFile {
+  std::string what;  // "map file", "scans file of sensor 'a'"
+  std::string path;  // empty: none
+};
+// --sensor as an input: a model file, told from a built-in name as
+// LoadSensorModel tells it (by its extension); none for a built-in.
+InputFile SensorInput(const std::string& sensor);
+// Refuses --'flag''s output 'path' (or, when 'what' is not empty, the
+// output 'what' that the flag makes) when it is one of 'inputs', by
+// identity: a hard link, a symlink or "./x" is the file 'x' too. Writing it
+// would destroy what the run reads, and what a rerun would need. Checked
+// before the run, not after minutes of it.
+void CheckOutput(const std::string& flag, const std::string& path,
+                 const std::vector<InputFile>& inputs,
+                 const std::string& what = "");
+
+// How --map_units and --dxf_layers read the map at 'path'; they apply to a
+// DXF drawing only, and given for another map are a mistake worth saying.
+MapLoadOptions MapOptionsFromFlags(const std::string& path);
+// LoadMap, with its warnings (walls skipped: zero length, duplicates) told
+// on stderr: a map that lost walls should not look whole.
+Map LoadMapWarning(const std::string& path, const MapLoadOptions& options);
+// CheckScansAgainstModel, and ScanModelWarnings on stderr: where either
+// suspects the sensor model ("another sensor model?"), the line names the
+// flag that chose it, --sensor='sensor'.
+void CheckScansWithModel(const Scans& scans, const SensorModel& model,
+                         const std::string& path, const std::string& sensor);
+// --sweeps: how many sweeps (1 when not given).
+int SweepsFromFlags(const char* command);
+
+// lrfcal calibrate.
+struct CalibrateArgs {
+  ReportContext context;  // map, scans, sensor, guess, truth and options
+  MapLoadOptions map_options;
+  std::string out_path;   // the JSON report; empty: none
+  std::string plot_path;  // empty: none
+};
+CalibrateArgs CalibrateArgsFromFlags();
+int RunCalibrate(const CalibrateArgs& args);
+
+// lrfcal network.
+struct NetworkArgs {
+  std::string config_path;
+  std::string out_path;  // the JSON report; empty: none
+  std::string plot_dir;  // empty: no plots
+  int num_threads = 0;
+  bool resume = false;
+};
+NetworkArgs NetworkArgsFromFlags();
+int RunNetwork(const NetworkArgs& args);
+
+// lrfcal simulate.
+struct SimulateArgs {
+  std::string map_path;
+  MapLoadOptions map_options;
+  std::string sensor;
+  std::string out_path;
+  Pose2 pose;
+  int sweeps = 1;
+  uint64_t seed = 1;
+  double wall_reflectivity = 0.8;
+};
+SimulateArgs SimulateArgsFromFlags();
+int RunSimulate(const SimulateArgs& args);
+
+// lrfcal crlb.
+struct CrlbArgs {
+  std::string map_path;
+  MapLoadOptions map_options;
+  std::string sensor;
+  Pose2 pose;
+  int sweeps = 1;
+};
+CrlbArgs CrlbArgsFromFlags();
+int RunCrlb(const CrlbArgs& args);
+
+// lrfcal features.
+struct FeaturesArgs {
+  std::string scans_path;
+  std::string sensor;
+  std::string out_path;  // the JSON of segments and vertices; empty: none
+  std::string preset = "sensor";
+  // Overrides of the preset's thresholds; 0 keeps the preset's.
+  double cluster_m = 0.0;
+  double split_m = 0.0;
+  double slope_deg = 0.0;
+  double proximity_m = 0.0;
+};
+FeaturesArgs FeaturesArgsFromFlags();
+int RunFeatures(const FeaturesArgs& args);
+
+}  // namespace lrfcal
+
+#endif  // LRFCAL_APPS_COMMANDS_H_
