@@ -775,27 +775,23 @@ void Mirror(PreprocessedScan* scan) {
 
 // 'complete_ties': widen the global search when ties fill its list (the
 // mirrored check, which only asks whether the mirror fits better, does not).
-CalibrationResult CalibrateOnce(const MapIndex& index, const Scans& scans,
-                                const SensorModel& model,
-                                const InitialGuess& guess,
-                                const CalibrationSettings& options,
-                                bool complete_ties = true) {
+// The steps the guess and options.method call for (a forced method runs
+// alone), once the guess is checked: InputError for a guess that is no
+// guess, or lacks what a forced method needs. Notes a lone coordinate.
+std::vector<Step> CheckedChain(const MapIndex& index, const InitialGuess& guess,
+                               const CalibrationSettings& options,
+                               CalibrationResult* result) {
   std::string error;
-  CHECK(options.IsValid(&error)) << error;
-  CHECK(model.IsValid(&error)) << error;
-  const Clock::time_point start = Clock::now();
-  CalibrationResult result;
-  result.scenario = ScenarioOf(guess);
+  result->scenario = ScenarioOf(guess);
   if (guess.x.has_value() != guess.y.has_value()) {
-    result.notes.push_back(
+    result->notes.push_back(
         std::string("only ") + (guess.x ? "x" : "y") +
         " was given: a lone coordinate is no position, so the position counts "
         "as unknown (scenario " +
-        ScenarioName(result.scenario) + ")");
+        ScenarioName(result->scenario) + ")");
   }
-  // A forced method runs alone.
   const std::vector<Step> chain = options.method == Method::kAuto
-                                      ? AutoChain(result.scenario)
+                                      ? AutoChain(result->scenario)
                                       : std::vector<Step>{{options.method}};
   if (!guess.IsValid(&error)) throw InputError("initial guess", 0, error);
   const std::string missing = MissingGuessFor(chain[0].method, guess);
@@ -808,31 +804,41 @@ CalibrationResult CalibrateOnce(const MapIndex& index, const Scans& scans,
       GuessOutsideMap(index.map(), guess, index.origin());
   if (!outside.empty()) throw InputError("initial guess", 0, outside);
 
+  return chain;
+}
+
+// Preprocesses the sweeps (§3.1) into result->preprocessed, with the
+// sensor model's and the map's warnings as notes. False, with the verdict
+// kNoWallsInView, when nothing can be fitted: under kMinBeams usable beams,
+// or no mapped wall within reach of the guessed position.
+bool PreprocessForFit(const MapIndex& index, const Scans& scans,
+                      const SensorModel& model, const InitialGuess& guess,
+                      const CalibrationSettings& options,
+                      CalibrationResult* result) {
   Clock::time_point stage = Clock::now();
-  result.preprocessed = Preprocess(scans, model, options.preprocess);
-  if (options.mirrored) Mirror(&result.preprocessed);
-  result.timings.push_back({"preprocess", SecondsSince(stage)});
+  result->preprocessed = Preprocess(scans, model, options.preprocess);
+  if (options.mirrored) Mirror(&result->preprocessed);
+  result->timings.push_back({"preprocess", SecondsSince(stage)});
   // A wrong sensor model shows as a wrong status (degenerate, bad fit):
   // the report says why.
   for (const std::string& warning : ScanModelWarnings(scans, model)) {
-    result.notes.push_back(warning);
+    result->notes.push_back(warning);
   }
   for (const std::string& warning :
        MapScaleWarnings(scans, index.map().bounds())) {
-    result.notes.push_back(warning);
+    result->notes.push_back(warning);
   }
-  result.beams_used = static_cast<int>(result.preprocessed.size());
+  result->beams_used = static_cast<int>(result->preprocessed.size());
   if (guess.x && guess.y) {
-    result.pose = Pose2(*guess.x, *guess.y, guess.theta_rad.value_or(0.0));
+    result->pose = Pose2(*guess.x, *guess.y, guess.theta_rad.value_or(0.0));
   }
-  if (result.beams_used < kMinBeams) {
-    result.reason = "only " + std::to_string(result.beams_used) +
-                    " usable beams after preprocessing; a pose needs " +
-                    std::to_string(kMinBeams);
-    result.bad_fit = true;
-    result.status = CalibrationStatus::kNoWallsInView;
-    result.runtime_s = SecondsSince(start);
-    return result;
+  if (result->beams_used < kMinBeams) {
+    result->reason = "only " + std::to_string(result->beams_used) +
+                     " usable beams after preprocessing; a pose needs " +
+                     std::to_string(kMinBeams);
+    result->bad_fit = true;
+    result->status = CalibrationStatus::kNoWallsInView;
+    return false;
   }
   if (guess.x && guess.y) {
     // The beams reach max range, the guess is off by up to
@@ -848,23 +854,28 @@ CalibrationResult CalibrateOnce(const MapIndex& index, const Scans& scans,
                     "(the sensor's max range and %g stds of the guess): "
                     "the nearest is %.1f m away",
                     reach, kGuessSearchSigmas, wall.distance);
-      result.reason = text;
-      result.bad_fit = true;
-      result.status = CalibrationStatus::kNoWallsInView;
-      result.runtime_s = SecondsSince(start);
-      return result;
+      result->reason = text;
+      result->bad_fit = true;
+      result->status = CalibrationStatus::kNoWallsInView;
+      return false;
     }
   }
-  const std::vector<Eigen::Vector2d> points = result.preprocessed.Points();
-  Dispatcher dispatcher(index, model, guess, options, points,
-                        result.preprocessed.range_std_m, &result);
+  return true;
+}
 
-  std::string far;
-  bool chain_ended = false;  // its last step (D's: the global search) ran
+// Runs the chain's steps, each initialiser's candidates refined, until one
+// fits well enough to stop (see the comments below) or the chain ends.
+// True when its last step ran (D's: the global search); 'far' as
+// WinnerFirst says it.
+bool RunChain(const std::vector<Step>& chain, const InitialGuess& guess,
+              const SensorModel& model, const CalibrationSettings& options,
+              Dispatcher* dispatcher, CalibrationResult* result,
+              std::string* far) {
+  bool chain_ended = false;
   for (size_t i = 0; i < chain.size(); ++i) {
     std::vector<Candidate> proposed;
     try {
-      proposed = dispatcher.Propose(chain[i]);
+      proposed = dispatcher->Propose(chain[i]);
     } catch (const InputError& e) {
       // With a guessed position, a fallback too big to run (a raster over
       // MapIndex::CheckRaster's cap: the global search of a huge site)
@@ -872,20 +883,20 @@ CalibrationResult CalibrateOnce(const MapIndex& index, const Scans& scans,
       // one the global search is the scenario's answer, and its error the
       // calibration's.
       if (i == 0 || !(guess.x && guess.y)) throw;
-      result.notes.push_back(std::string(MethodName(chain[i].method)) +
-                             " skipped: " + e.problem());
+      result->notes.push_back(std::string(MethodName(chain[i].method)) +
+                              " skipped: " + e.problem());
       break;
     }
-    if (!proposed.empty()) dispatcher.Refine(proposed);
+    if (!proposed.empty()) dispatcher->Refine(proposed);
     if (i + 1 == chain.size()) {
       chain_ended = true;
       break;
     }
     const std::vector<RefinedCandidate> ranked =
-        WinnerFirst(result.candidates, &far);
+        WinnerFirst(result->candidates, far);
     const bool have_best = !ranked.empty();
     const RefinedCandidate* best = have_best ? &ranked[0] : nullptr;
-    const bool bad = !have_best || dispatcher.BadFit(*best);
+    const bool bad = !have_best || dispatcher->BadFit(*best);
     if (!bad) {
       // A good ICP fit can still be the wrong one of two look-alike places
       // within the guess's uncertainty (two corners, a row of pillars): the
@@ -899,13 +910,13 @@ CalibrationResult CalibrateOnce(const MapIndex& index, const Scans& scans,
       // lists them all.
       if (chain[i].method == Method::kVertex) {
         if (HasRival(*best, ranked, model)) {
-          result.notes.push_back(
+          result->notes.push_back(
               "vertex found look-alike places: searched the whole map for "
               "more");
           continue;
         }
-        if (dispatcher.MeasurablyWorse(*best)) {
-          result.notes.push_back(
+        if (dispatcher->MeasurablyWorse(*best)) {
+          result->notes.push_back(
               "vertex's best fit is measurably worse than the noise model: "
               "searched the whole map for a better one");
           continue;
@@ -917,86 +928,131 @@ CalibrationResult CalibrateOnce(const MapIndex& index, const Scans& scans,
     std::snprintf(
         note, sizeof(note), "%s ended with %s: fell back to %s",
         MethodName(chain[i].method),
-        have_best ? dispatcher.BadFitReason(*best).c_str() : "no candidate",
+        have_best ? dispatcher->BadFitReason(*best).c_str() : "no candidate",
         MethodName(chain[i + 1].method));
-    result.notes.push_back(note);
+    result->notes.push_back(note);
   }
 
+  return chain_ended;
+}
+
+// Widens the global search while its ties with the best fill its list.
+void CompleteTies(const Step& global, const CalibrationSettings& options,
+                  Dispatcher* dispatcher, CalibrationResult* result) {
+  // A map of many look-alike places (repeated bays, rows of identical
+  // rooms) fills the global search's list with poses that fit as well as
+  // the best: the truth may be one it did not keep, and an ambiguous
+  // verdict would then list look-alikes without it. While the ties fill the
+  // list, the search keeps and refines four times as many.
+  if (TiesWithBest(BestFirst(result->candidates)) <
+      options.bnb.max_candidates) {
+    return;
+  }
+  dispatcher->Widen(kWiden);
+  const std::vector<Candidate> more = dispatcher->Propose(global);
+  if (!more.empty()) dispatcher->Refine(more);
+  const int ties = TiesWithBest(BestFirst(result->candidates));
+  const int kept = dispatcher->Widened(options.bnb.max_candidates);
+  result->notes.push_back("look-alike places filled the global search's " +
+                          std::to_string(options.bnb.max_candidates) +
+                          " candidates: it kept " + std::to_string(kept) +
+                          ", and " + std::to_string(ties) +
+                          " fit as well as the best" +
+                          (ties >= kept ? " (there may be more)" : ""));
+}
+
+// The verdict on the refined candidates: the winner first, its fit, its
+// uncertainty and bound, and the status (Assess).
+void Conclude(const MapIndex& index, const SensorModel& model,
+              const Dispatcher& dispatcher, std::string far,
+              CalibrationResult* result) {
+  result->candidates = WinnerFirst(std::move(result->candidates), &far);
+  result->noise.model_m = dispatcher.MedianBeamStdM();
+  result->noise.map_m = dispatcher.map_std_m();
+  if (result->candidates.empty()) {
+    // The map has walls in view, but no search found a place to start
+    // from (a map that encloses no position: a lone wall, open polylines).
+    result->status = CalibrationStatus::kBadFit;
+    result->reason =
+        "no pose found: no search found a position inside the walls to "
+        "start from (does the map enclose the sensor? give --x, --y)";
+    result->bad_fit = true;
+    return;
+  }
+  const RefinedCandidate& best = result->candidates[0];
+  const RefinerResult& refined = best.refinement;
+  result->method = best.method;
+  result->pose = best.pose;
+  result->converged = refined.converged;
+  result->refiner_rounds = refined.rounds;
+  result->solver_iterations = refined.solver_iterations;
+  result->inliers = refined.inliers;
+  result->rms_error_m = best.rms_error_m;
+  result->noise.estimated_m = refined.inlier_rms_m;
+  const std::string bad_fit = dispatcher.BadFitReason(best);
+  result->bad_fit = !bad_fit.empty();
+  result->ambiguous = !far.empty() || HasRival(best, result->candidates, model);
+  if (!far.empty()) result->notes.push_back(far);
+
+  // Uncertainty: what the fit says, and what the geometry allows.
+  result->covariance = refined.covariance;
+  result->covariance_valid = refined.covariance_valid;
+  if (result->covariance_valid) {
+    result->std = {std::sqrt(result->covariance(0, 0)),
+                   std::sqrt(result->covariance(1, 1)),
+                   std::sqrt(result->covariance(2, 2))};
+  }
+  // The bound of the beams measured and kept, not of every beam the model
+  // has: near-grazing hits on far walls, which would dominate the heading's
+  // information, return nothing.
+  result->observability = ObservabilityOfBeams(
+      index.map(), result->pose, model, result->preprocessed.angles_rad,
+      result->preprocessed.num_returns);
+  result->degenerate = result->observability.degenerate;
+  if (result->degenerate && result->covariance_valid) {
+    // A component the drawn walls do not fix has no std, whatever the fit's
+    // curvature says (a round room's chords' corners, ARCHITECTURE.md
+    // "Curved walls"): infinite, as the bound's.
+    const PoseStd& bound = result->observability.bound_std;
+    if (!std::isfinite(bound.x_m)) result->std.x_m = bound.x_m;
+    if (!std::isfinite(bound.y_m)) result->std.y_m = bound.y_m;
+    if (!std::isfinite(bound.theta_rad))
+      result->std.theta_rad = bound.theta_rad;
+  }
+  Assess(refined.reason, bad_fit, far, result);
+}
+
+CalibrationResult CalibrateOnce(const MapIndex& index, const Scans& scans,
+                                const SensorModel& model,
+                                const InitialGuess& guess,
+                                const CalibrationSettings& options,
+                                bool complete_ties = true) {
+  std::string error;
+  CHECK(options.IsValid(&error)) << error;
+  CHECK(model.IsValid(&error)) << error;
+  const Clock::time_point start = Clock::now();
+  CalibrationResult result;
+  const std::vector<Step> chain = CheckedChain(index, guess, options, &result);
+  if (!PreprocessForFit(index, scans, model, guess, options, &result)) {
+    result.runtime_s = SecondsSince(start);
+    return result;
+  }
+  const std::vector<Eigen::Vector2d> points = result.preprocessed.Points();
+  Dispatcher dispatcher(index, model, guess, options, points,
+                        result.preprocessed.range_std_m, &result);
+  std::string far;
+  const bool chain_ended =
+      RunChain(chain, guess, model, options, &dispatcher, &result, &far);
   // A map of many look-alike places (repeated bays, rows of identical
   // rooms) fills the global search's list with poses that fit as well as
   // the best: the truth may be one it did not keep, and an ambiguous
   // verdict would then list look-alikes without it. While the ties fill the
   // list, the search keeps and refines four times as many.
   if (complete_ties && chain_ended && chain.back().method == Method::kBnb &&
-      !chain.back().use_guess &&
-      TiesWithBest(BestFirst(result.candidates)) >=
-          options.bnb.max_candidates) {
-    dispatcher.Widen(kWiden);
-    const std::vector<Candidate> more = dispatcher.Propose(chain.back());
-    if (!more.empty()) dispatcher.Refine(more);
-    const int ties = TiesWithBest(BestFirst(result.candidates));
-    const int kept = dispatcher.Widened(options.bnb.max_candidates);
-    result.notes.push_back("look-alike places filled the global search's " +
-                           std::to_string(options.bnb.max_candidates) +
-                           " candidates: it kept " + std::to_string(kept) +
-                           ", and " + std::to_string(ties) +
-                           " fit as well as the best" +
-                           (ties >= kept ? " (there may be more)" : ""));
+      !chain.back().use_guess) {
+    CompleteTies(chain.back(), options, &dispatcher, &result);
   }
-  result.candidates = WinnerFirst(std::move(result.candidates), &far);
-  result.noise.model_m = dispatcher.MedianBeamStdM();
-  result.noise.map_m = dispatcher.map_std_m();
-  if (result.candidates.empty()) {
-    // The map has walls in view, but no search found a place to start
-    // from (a map that encloses no position: a lone wall, open polylines).
-    result.status = CalibrationStatus::kBadFit;
-    result.reason =
-        "no pose found: no search found a position inside the walls to "
-        "start from (does the map enclose the sensor? give --x, --y)";
-    result.bad_fit = true;
-    result.runtime_s = SecondsSince(start);
-    return result;
-  }
-  const RefinedCandidate& best = result.candidates[0];
-  const RefinerResult& refined = best.refinement;
-  result.method = best.method;
-  result.pose = best.pose;
-  result.converged = refined.converged;
-  result.refiner_rounds = refined.rounds;
-  result.solver_iterations = refined.solver_iterations;
-  result.inliers = refined.inliers;
-  result.rms_error_m = best.rms_error_m;
-  result.noise.estimated_m = refined.inlier_rms_m;
-  const std::string bad_fit = dispatcher.BadFitReason(best);
-  result.bad_fit = !bad_fit.empty();
-  result.ambiguous = !far.empty() || HasRival(best, result.candidates, model);
-  if (!far.empty()) result.notes.push_back(far);
-
-  // Uncertainty: what the fit says, and what the geometry allows.
-  result.covariance = refined.covariance;
-  result.covariance_valid = refined.covariance_valid;
-  if (result.covariance_valid) {
-    result.std = {std::sqrt(result.covariance(0, 0)),
-                  std::sqrt(result.covariance(1, 1)),
-                  std::sqrt(result.covariance(2, 2))};
-  }
-  // The bound of the beams measured and kept, not of every beam the model
-  // has: near-grazing hits on far walls, which would dominate the heading's
-  // information, return nothing.
-  result.observability = ObservabilityOfBeams(index.map(), result.pose, model,
-                                              result.preprocessed.angles_rad,
-                                              result.preprocessed.num_returns);
-  result.degenerate = result.observability.degenerate;
-  if (result.degenerate && result.covariance_valid) {
-    // A component the drawn walls do not fix has no std, whatever the fit's
-    // curvature says (a round room's chords' corners, ARCHITECTURE.md
-    // "Curved walls"): infinite, as the bound's.
-    const PoseStd& bound = result.observability.bound_std;
-    if (!std::isfinite(bound.x_m)) result.std.x_m = bound.x_m;
-    if (!std::isfinite(bound.y_m)) result.std.y_m = bound.y_m;
-    if (!std::isfinite(bound.theta_rad)) result.std.theta_rad = bound.theta_rad;
-  }
-  Assess(refined.reason, bad_fit, far, &result);
+  Conclude(index, model, dispatcher, std::move(far), &result);
   result.runtime_s = SecondsSince(start);
   return result;
 }
