@@ -94,25 +94,6 @@ TEST_F(IcpTest, PointToLineConvergesInAFewIterationsWherePointToPointCrawls) {
   EXPECT_GT(point.iterations, 3 * line.iterations);
 }
 
-TEST_F(IcpTest, ExtrapolationReachesTheSamePoseInFewerIterations) {
-  // Point to point crawls along the walls in steps that shrink by a steady
-  // ratio; jumping ahead by the steps still to come (Besl and McKay's
-  // accelerated ICP, an option: see IcpOptions::accelerate) lands on the
-  // same fixed point.
-  const Pose2 start = Pose2(0.3, -0.2, DegToRad(4.0)) * truth_;
-  IcpOptions options;
-  options.max_iterations = 2000;
-  options.min_step_m = 1e-6;
-  options.min_step_rad = 1e-7;
-  options.accelerate = false;
-  const IcpResult crawl = AlignIcp(points_, index_, start, options);
-  options.accelerate = true;
-  const IcpResult jumped = AlignIcp(points_, index_, start, options);
-  EXPECT_TRUE(crawl.converged && jumped.converged);
-  EXPECT_TRUE(test::PosesNear(crawl.pose, jumped.pose, 1e-4, 1e-5));
-  EXPECT_LT(2 * jumped.iterations, crawl.iterations);
-}
-
 TEST(IcpMetric, NamesParseBack) {
   for (IcpMetric m : {IcpMetric::kPointToPoint, IcpMetric::kPointToLine}) {
     IcpMetric parsed;

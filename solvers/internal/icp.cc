@@ -42,15 +42,6 @@ int TrimPairs(const std::vector<double>& distances, const IcpOptions& options,
   return internal::KeepAtLeastHalf(distances, count, kept);
 }
 
-// The mean of min(d^2, cut^2) over 'distances': the cost trimmed ICP lowers
-// (plain ICP's mean squared distance when 'cut' is infinite), by which an
-// extrapolated pose is accepted.
-double TruncatedCost(const std::vector<double>& distances, double cut) {
-  double sum = 0.0;
-  for (double d : distances) sum += std::min(d * d, cut * cut);
-  return sum / distances.size();
-}
-
 }  // namespace
 
 bool IcpOptions::IsValid(std::string* error) const {
@@ -90,7 +81,6 @@ IcpOptions SearchIcpOptions() {
   IcpOptions options;
   options.max_iterations = 50;
   options.trim_sigmas = 0.0;
-  options.accelerate = false;
   return options;
 }
 
@@ -141,21 +131,6 @@ IcpResult AlignIcp(const std::vector<Eigen::Vector2d>& points_sensor,
   const bool point_to_line = options.metric == IcpMetric::kPointToLine &&
                              options.correspondence == Correspondence::kSegment;
   std::vector<PoseResidual> residuals(point_to_line ? n : 0);
-  // Extrapolation (below): point to point on the walls only; the paper's
-  // sampled-point ICP stops when its associations repeat, as the paper's.
-  const bool accelerate = options.accelerate && !point_to_line &&
-                          options.correspondence == Correspondence::kSegment;
-  double rms_range = 0.0;  // only extrapolation needs it
-  if (accelerate) {
-    for (const Eigen::Vector2d& p : points_sensor) rms_range += p.squaredNorm();
-    rms_range = std::max(std::sqrt(rms_range / n), 1e-3);
-  }
-  constexpr double kCos10Deg = 0.984807753;
-  Eigen::Vector3d last_delta = Eigen::Vector3d::Zero();
-  int since_jump = 2;
-  bool extrapolated = false;
-  Pose2 before_jump;
-  double jump_cost = 0.0, jump_cut = 0.0;
   result.stop_reason = "iteration cap";
   for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
     const Eigen::Matrix2d rotation = result.pose.rotation();
@@ -181,17 +156,6 @@ IcpResult AlignIcp(const std::vector<Eigen::Vector2d>& points_sensor,
     result.inliers =
         trimmed ? TrimPairs(distances, options, &kept, &trim_scratch, &cut)
                 : static_cast<int>(n);
-    if (extrapolated) {
-      // The jump stands if it left the pairs no worse off than the pose it
-      // was made from had them; else that pose is matched again.
-      extrapolated = false;
-      if (!(TruncatedCost(distances, jump_cut) <= jump_cost)) {
-        result.pose = before_jump;
-        result.path.back() = result.pose;  // the iteration's pose, unjumped
-        since_jump = 0;
-        continue;
-      }
-    }
     if (result.inliers == 0) {
       // Every distance was dropped (not a number: a pose or points off every
       // scale); there is no transform to solve for.
@@ -252,49 +216,15 @@ IcpResult AlignIcp(const std::vector<Eigen::Vector2d>& points_sensor,
       }
       step = SolveRigidTransform(moved_kept, matched_kept);
     }
-    const Pose2 previous = result.pose;
     result.pose = step * result.pose;
     result.path.push_back(result.pose);
-    // Solves, not matches: a jump's check that fails matches without one.
-    result.iterations = static_cast<int>(result.path.size());
+    result.iterations = iteration + 1;
     if (step.translation().norm() < options.min_step_m &&
         std::abs(step.theta()) < options.min_step_rad) {
       result.converged = true;
       result.stop_reason = "step below tolerance";
       break;
     }
-    if (!accelerate) continue;
-    // Besl and McKay's accelerated ICP (1992, IV.C): point to point crawls
-    // along a weakly held direction in steps that shrink by a ratio r, so
-    // the steps still to come sum to r / (1 - r) of the last; when two steps
-    // point the same way (within 10 degrees, the heading counted as the
-    // move it gives a beam at the RMS range) and shrink, ICP jumps there
-    // (at most 25 steps' worth), checked by the next match.
-    const Eigen::Vector3d delta(
-        result.pose.x() - previous.x(), result.pose.y() - previous.y(),
-        NormalizeAngle(result.pose.theta() - previous.theta()) * rms_range);
-    ++since_jump;
-    if (since_jump >= 2 && last_delta.norm() > 0.0) {
-      const double ratio = delta.norm() / last_delta.norm();
-      const double cosine =
-          delta.dot(last_delta) / (delta.norm() * last_delta.norm());
-      if (ratio < 1.0 && cosine > kCos10Deg) {
-        const double factor = std::min(ratio / (1.0 - ratio), 25.0);
-        before_jump = result.pose;
-        jump_cost = TruncatedCost(distances, cut);
-        jump_cut = cut;
-        result.pose =
-            Pose2(result.pose.x() + factor * delta.x(),
-                  result.pose.y() + factor * delta.y(),
-                  result.pose.theta() + factor * delta.z() / rms_range);
-        result.path.back() = result.pose;  // the iteration ends there
-        extrapolated = true;
-        since_jump = 0;
-        last_delta.setZero();
-        continue;
-      }
-    }
-    last_delta = delta;
   }
   result.mean_squared_error = MeanSquaredError(points_sensor, result.pose,
                                                index, options.correspondence);

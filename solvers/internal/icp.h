@@ -31,18 +31,6 @@ struct IcpOptions {
   // iterations and changes nothing after the refinement.
   double min_step_m = 1e-3;
   double min_step_rad = 1e-4;
-  // Point to point on the walls: jump along the direction ICP crawls in
-  // (Besl and McKay 1992's accelerated ICP; see AlignIcp). Off by
-  // measurement: scenario A's two ICPs from the guess took 21 and 17
-  // iterations instead of 54 and 40 (the local fit 1.4 ms instead of 2.2),
-  // and the scenario and accuracy studies kept their verdicts, but on the
-  // field study's real sweeps (seed 13) scenario A lost two right, usable
-  // poses of 300 and gained a silent wrong one (ACES 358: 133 mm off where
-  // the crawl ended 92 mm off): on rough grid walls the refiner's answer
-  // depends on where ICP hands over. With the searches' ICPs extrapolated
-  // too, A kept its counts but a held-out drawing gained a silent wrong pose
-  // (SearchIcpOptions).
-  bool accelerate = false;
   // Trimmed ICP: an iteration solves on the pairs at most 'trim_sigmas'
   // times 'scale' apart, 'scale' = max('sigma_m', 1.4826 x the median
   // distance of the pairs kept the iteration before; all at the first). The
@@ -64,8 +52,9 @@ struct IcpOptions {
 // kSearchIcpPoints beams (see AlignIcpFromEach), untrimmed, not
 // extrapolated. A start in the right basin is there by then; the searches
 // rank by a truncated score and the refiner finishes every candidate on all
-// beams. Never extrapolated (IcpOptions::accelerate): that moves where a
-// capped ICP ends, and so which starts end as distinct candidates; with it,
+// beams. Never extrapolated (Besl and McKay's acceleration, measured
+// and removed: docs/ARCHITECTURE.md, "Speed"): that moves where a capped ICP
+// ends, and so which starts end as distinct candidates; with it,
 // vertex matching on a point-symmetric held-out drawing kept one twin
 // alone, and D took it (a silent wrong pose where the crawl had left
 // look-alikes for the global search).
