@@ -9,6 +9,7 @@
 #include <limits>
 #include <vector>
 
+#include "core/internal/statistics.h"
 #include "core/simulator.h"
 
 namespace lrfcal {
@@ -91,9 +92,7 @@ Observability Analyse(const Eigen::Matrix3d& information,
                       std::vector<double> ranges) {
   double median = 1.0;  // no beam on a wall: any length, nothing to scale
   if (!ranges.empty()) {
-    std::nth_element(ranges.begin(), ranges.begin() + ranges.size() / 2,
-                     ranges.end());
-    median = std::max(ranges[ranges.size() / 2], 1e-3);
+    median = std::max(internal::UpperMedianInPlace(&ranges), 1e-3);
   }
   Observability result = AnalyseInformation(information, median);
   result.beams_on_walls = static_cast<int>(ranges.size());

@@ -20,9 +20,7 @@ namespace {
 // pieces (its extent is their span along the refitted line), the side it
 // was seen from and by which sweeps.
 struct Wall {
-  double count = 0.0;
-  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
-  Eigen::Matrix2d sum_outer = Eigen::Matrix2d::Zero();
+  internal::LineMoments moments;
   std::vector<Eigen::Vector2d> ends;
   std::vector<int> sweeps;                              // sorted, distinct
   Eigen::Vector2d viewpoint = Eigen::Vector2d::Zero();  // of its first piece
@@ -52,9 +50,8 @@ struct Wall {
 // Total least squares line of the moments: the principal axis of the
 // scatter, through the centroid; the extent spans the pieces' ends.
 void Refit(Wall* w) {
-  w->centroid = w->sum / w->count;
-  const Eigen::Matrix2d scatter =
-      w->sum_outer / w->count - w->centroid * w->centroid.transpose();
+  w->centroid = w->moments.Centroid();
+  const Eigen::Matrix2d scatter = w->moments.Covariance();
   const double axis =
       0.5 * std::atan2(2.0 * scatter(0, 1), scatter(0, 0) - scatter(1, 1));
   w->direction = Eigen::Vector2d(std::cos(axis), std::sin(axis));
@@ -69,9 +66,7 @@ void Refit(Wall* w) {
 
 Wall WallOf(const WallPiece& piece) {
   Wall w;
-  w.count = piece.count;
-  w.sum = piece.sum;
-  w.sum_outer = piece.sum_outer;
+  w.moments = piece.moments;
   w.ends = {piece.a, piece.b};
   w.sweeps = {piece.sweep};
   w.viewpoint = piece.viewpoint;
@@ -99,9 +94,7 @@ bool Mergeable(const Wall& large, const Wall& small,
 }
 
 void Absorb(Wall* into, Wall* from) {
-  into->count += from->count;
-  into->sum += from->sum;
-  into->sum_outer += from->sum_outer;
+  into->moments += from->moments;
   into->ends.insert(into->ends.end(), from->ends.begin(), from->ends.end());
   std::vector<int> sweeps;
   std::set_union(into->sweeps.begin(), into->sweeps.end(), from->sweeps.begin(),
@@ -229,9 +222,7 @@ std::vector<WallPiece> ExtractWallPieces(const Scan& scan,
       t_min = std::min(t_min, t);
       t_max = std::max(t_max, t);
       const Eigen::Vector2d q = T_world_laser * p;
-      piece.count += 1.0;
-      piece.sum += q;
-      piece.sum_outer += q * q.transpose();
+      piece.moments.Add(q);
     }
     if (kept < options.features.min_segment_points ||
         kept < options.min_inlier_fraction * seen ||

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "core/internal/carmen_log.h"
+#include "core/internal/line_fit.h"
 #include "core/internal/map_index.h"
 #include "core/map.h"
 #include "core/pose2.h"
@@ -73,16 +74,14 @@ struct FieldMapOptions {
 };
 
 // A straight piece of one sweep, in the world frame: its end points, the
-// sensor position it was seen from, and the moments of its points (count,
-// sum, sum of outer products), from which merged walls are refitted.
+// sensor position it was seen from, and the moments of its points, from
+// which merged walls are refitted.
 struct WallPiece {
   Eigen::Vector2d a = Eigen::Vector2d::Zero();
   Eigen::Vector2d b = Eigen::Vector2d::Zero();
   Eigen::Vector2d viewpoint = Eigen::Vector2d::Zero();
   int sweep = -1;
-  double count = 0.0;
-  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
-  Eigen::Matrix2d sum_outer = Eigen::Matrix2d::Zero();
+  internal::LineMoments moments;
 
   double Length() const { return (b - a).norm(); }
 };

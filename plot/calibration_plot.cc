@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <vector>
 
+#include "core/internal/statistics.h"
+
 namespace lrfcal {
 namespace {
 
@@ -44,10 +46,8 @@ bool Finite2x2(const Eigen::Matrix3d& m) {
 }  // namespace
 
 double DefaultOutlierThreshold(const CalibrationResult& result) {
-  std::vector<double> stds = result.preprocessed.range_std_m;
-  if (stds.empty()) return 0.0;
-  std::nth_element(stds.begin(), stds.begin() + stds.size() / 2, stds.end());
-  return 3.0 * stds[stds.size() / 2];
+  if (result.preprocessed.range_std_m.empty()) return 0.0;
+  return 3.0 * internal::UpperMedian(result.preprocessed.range_std_m);
 }
 
 Plot PlotCalibration(const Map& map, const CalibrationResult& result,

@@ -178,8 +178,8 @@ TEST(ExtractWallPieces, AWallAheadIsOnePieceInTheWorldFrame) {
     EXPECT_NEAR(local.x(), 3.0, 0.01);
     EXPECT_NEAR(std::abs(local.y()), 5.0, 0.25);  // beams 0.2 m apart
   }
-  EXPECT_GT(p.count, 100);
-  const Eigen::Vector2d centroid = p.sum / p.count;
+  EXPECT_GT(p.moments.count, 100);
+  const Eigen::Vector2d centroid = p.moments.Centroid();
   EXPECT_NEAR((pose.inverse() * centroid).x(), 3.0, 0.01);
 }
 
@@ -207,9 +207,7 @@ TEST(MergeWallPieces, ThePiecesOfTwoFacesOfAPartitionStayTwo) {
     p.sweep = sweep;
     for (double y = y0; y <= y1; y += 0.05) {
       const Eigen::Vector2d q(x, y);
-      p.count += 1;
-      p.sum += q;
-      p.sum_outer += q * q.transpose();
+      p.moments.Add(q);
     }
     return p;
   };
@@ -235,9 +233,8 @@ TEST(MergeWallPieces, ThreeSweepsAreNeededForAWall) {
   p.a = Eigen::Vector2d(0, 0);
   p.b = Eigen::Vector2d(1, 0);
   p.viewpoint = Eigen::Vector2d(0.5, -1);
-  p.count = 2;
-  p.sum = p.a + p.b;
-  p.sum_outer = p.a * p.a.transpose() + p.b * p.b.transpose();
+  p.moments.Add(p.a);
+  p.moments.Add(p.b);
   std::vector<WallPiece> pieces = {p, p};
   pieces[1].sweep = 1;
   EXPECT_TRUE(MergeWallPieces(pieces, FieldMapOptions()).empty());

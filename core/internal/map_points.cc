@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "core/internal/cell_key.h"
+#include "core/internal/line_fit.h"
 #include "core/internal/statistics.h"
 
 namespace lrfcal {
@@ -18,48 +19,9 @@ namespace lrfcal {
 using internal::UpperMedian;
 namespace {
 
-// Count, sum and sum of outer products of a set of points: the total least
-// squares line of the set follows from them, and they grow one point at a
-// time.
-struct Moments {
-  double count = 0.0;
-  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
-  Eigen::Matrix2d sum_outer = Eigen::Matrix2d::Zero();
-
-  void Add(const Eigen::Vector2d& p) {
-    count += 1.0;
-    sum += p;
-    sum_outer += p * p.transpose();
-  }
-};
-
-// A total least squares line: through 'centroid' along 'direction'.
-struct LineFit {
-  Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
-  Eigen::Vector2d direction = Eigen::Vector2d(1, 0);
-  double across_m2 = 0.0;  // variance across the line
-  double along_m2 = 0.0;   // variance along it
-
-  double Distance(const Eigen::Vector2d& p) const {
-    return direction.x() * (p.y() - centroid.y()) -
-           direction.y() * (p.x() - centroid.x());
-  }
-  double Along(const Eigen::Vector2d& p) const {
-    return direction.dot(p - centroid);
-  }
-};
-
-LineFit Fit(const Moments& m) {
-  LineFit fit;
-  fit.centroid = m.sum / m.count;
-  const Eigen::Matrix2d covariance =
-      m.sum_outer / m.count - fit.centroid * fit.centroid.transpose();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(covariance);
-  fit.direction = eigen.eigenvectors().col(1);
-  fit.across_m2 = std::max(0.0, eigen.eigenvalues()(0));
-  fit.along_m2 = std::max(0.0, eigen.eigenvalues()(1));
-  return fit;
-}
+using internal::FitLine;
+using internal::LineFit;
+using Moments = internal::LineMoments;
 
 // The points, moved so that their mean is the origin, in a uniform grid of
 // square cells (about one point a cell over the points' bounding box) for
@@ -219,7 +181,7 @@ LocalFit FitNeighbourhood(const PointIndex& index, int i, double spacing_m,
     if (static_cast<int>(near.size()) < std::max(min_points, 3)) continue;
     Moments m;
     for (int j : near) m.Add(index.point(j));
-    local.line = Fit(m);
+    local.line = FitLine(m);
     // n / (n - 2): a line fitted to n points takes two degrees of freedom.
     local.scatter_m =
         std::sqrt(local.line.across_m2 * m.count / (m.count - 2.0));
@@ -282,11 +244,11 @@ std::vector<int> GrowWall(const PointIndex& index, int seed,
       // Refit as the wall grows by a quarter: a line from a dozen noisy
       // points, extrapolated, would turn the wall's far points away.
       if (4 * members.size() >= 5 * fitted && members.size() >= 3) {
-        *line = Fit(m);
+        *line = FitLine(m);
         fitted = members.size();
       }
     }
-    if (members.size() >= 2) *line = Fit(m);
+    if (members.size() >= 2) *line = FitLine(m);
     // The points on the final line, by their place along it.
     std::vector<std::pair<double, int>> along;
     along.reserve(members.size());
@@ -322,7 +284,7 @@ std::vector<int> GrowWall(const PointIndex& index, int seed,
   if (members.size() >= 2) {
     Moments m;
     for (int i : members) m.Add(index.point(i));
-    *line = Fit(m);
+    *line = FitLine(m);
   }
   return members;
 }
@@ -380,23 +342,19 @@ void MergeCollinear(std::vector<Piece>* pieces, double tolerance_m) {
             std::abs(large.line.Distance(b)) <= tolerance_m;
         if (!ends_on_line) {
           Moments merged = large.moments;
-          merged.count += small.moments.count;
-          merged.sum += small.moments.sum;
-          merged.sum_outer += small.moments.sum_outer;
+          merged += small.moments;
           const Eigen::Vector2d centroid =
               small.moments.sum / small.moments.count;
           if (std::abs(large.line.Distance(centroid)) > 0.5 * tolerance_m ||
-              std::sqrt(Fit(merged).across_m2) > 0.5 * tolerance_m) {
+              std::sqrt(FitLine(merged).across_m2) > 0.5 * tolerance_m) {
             continue;
           }
         }
         const Eigen::Vector2d ends[4] = {large.End(large.t_min),
                                          large.End(large.t_max), a, b};
         large.gap_m = std::max(large.gap_m, small.gap_m);
-        large.moments.count += small.moments.count;
-        large.moments.sum += small.moments.sum;
-        large.moments.sum_outer += small.moments.sum_outer;
-        large.line = Fit(large.moments);
+        large.moments += small.moments;
+        large.line = FitLine(large.moments);
         large.t_min = std::numeric_limits<double>::infinity();
         large.t_max = -large.t_min;
         for (const Eigen::Vector2d& e : ends) {

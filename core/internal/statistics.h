@@ -48,12 +48,19 @@ inline double Median(std::vector<double> values) {
 }
 
 // The upper of the middle two for an even count, the middle one for an odd
-// (one nth_element, no mean). CHECKs that there is one.
+// (one nth_element, no mean), reordering 'values' in place: for the loops
+// that keep a scratch vector rather than copy. CHECKs that there is one.
+template <typename T>
+T UpperMedianInPlace(std::vector<T>* values) {
+  CHECK(!values->empty());
+  const size_t mid = values->size() / 2;
+  std::nth_element(values->begin(), values->begin() + mid, values->end());
+  return (*values)[mid];
+}
+
+// The same of a copy.
 inline double UpperMedian(std::vector<double> values) {
-  CHECK(!values.empty());
-  const size_t mid = values.size() / 2;
-  std::nth_element(values.begin(), values.begin() + mid, values.end());
-  return values[mid];
+  return UpperMedianInPlace(&values);
 }
 
 // The smallest k with P(X <= k) >= 0.99 for X ~ Binomial(n, p): summed

@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "core/internal/cell_key.h"
+#include "core/internal/line_fit.h"
 #include "core/internal/statistics.h"
 
 namespace lrfcal {
@@ -126,32 +127,8 @@ struct Piece {
 int Size(const Piece& piece) { return piece.last - piece.first + 1; }
 
 // Running sums of the moments of points, for the total least squares cost of
-// any range in O(1).
-struct Moments {
-  double n = 0.0, x = 0.0, y = 0.0, xx = 0.0, xy = 0.0, yy = 0.0;
-  void Add(const Eigen::Vector2d& p) {
-    n += 1.0;
-    x += p.x();
-    y += p.y();
-    xx += p.x() * p.x();
-    xy += p.x() * p.y();
-    yy += p.y() * p.y();
-  }
-  Moments operator-(const Moments& o) const {
-    return {n - o.n, x - o.x, y - o.y, xx - o.xx, xy - o.xy, yy - o.yy};
-  }
-  // Sum of squared distances to the best line: the smaller eigenvalue of the
-  // scatter matrix.
-  double LineCost() const {
-    if (n < 2.0) return 0.0;
-    const double cxx = xx - x * x / n;
-    const double cxy = xy - x * y / n;
-    const double cyy = yy - y * y / n;
-    const double half_trace = 0.5 * (cxx + cyy);
-    const double half_diff = 0.5 * (cxx - cyy);
-    return std::max(0.0, half_trace - std::hypot(half_diff, cxy));
-  }
-};
+// any range in O(1) (LineMoments::LineCost).
+using Moments = internal::LineMoments;
 
 // The split of 'n' points into [0, k] and [k + 1, n - 1] (each side at least
 // 2 points when n >= 4) with the least total line cost; returns k.

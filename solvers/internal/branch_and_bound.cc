@@ -13,6 +13,7 @@
 #include <random>
 
 #include "core/internal/distance_field.h"
+#include "core/internal/statistics.h"
 
 namespace lrfcal {
 namespace {
@@ -419,9 +420,7 @@ class HeadingTree {
           widest[j] = std::max(widest[j], sides[i]);
         }
         if (beams_ > 0) {
-          std::nth_element(sides.begin(), sides.begin() + beams_ / 2,
-                           sides.end());
-          spread[j] = sides[beams_ / 2];
+          spread[j] = internal::UpperMedianInPlace(&sides);
         }
       }
       spreads_.push_back(std::move(spread));

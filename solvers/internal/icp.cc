@@ -29,9 +29,9 @@ int TrimPairs(const std::vector<double>& distances, const IcpOptions& options,
     if ((*kept)[i]) previous.push_back(distances[i]);
   }
   if (previous.empty()) previous = distances;
-  auto middle = previous.begin() + previous.size() / 2;
-  std::nth_element(previous.begin(), middle, previous.end());
-  const double scale = std::max(options.sigma_m, internal::kMadToStd * *middle);
+  const double scale =
+      std::max(options.sigma_m,
+               internal::kMadToStd * internal::UpperMedianInPlace(&previous));
   const double cut = options.trim_sigmas * scale;
   *cut_out = cut;
   int count = 0;

@@ -29,9 +29,9 @@ int TrimBeams(const std::vector<double>& z, const std::vector<char>& two_d,
     if ((*active)[i] && !two_d[i]) previous.push_back(z[i]);
   }
   if (!previous.empty()) {
-    auto middle = previous.begin() + previous.size() / 2;
-    std::nth_element(previous.begin(), middle, previous.end());
-    *s = std::min(*s, std::max(1.0, internal::kMadToStd * *middle));
+    *s = std::min(*s,
+                  std::max(1.0, internal::kMadToStd *
+                                    internal::UpperMedianInPlace(&previous)));
   }
   const double cut = trim_sigmas * *s;
   const double cut_2d = EqualCoverageRadius2d(trim_sigmas) * *s;
