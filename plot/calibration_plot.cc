@@ -50,6 +50,276 @@ double DefaultOutlierThreshold(const CalibrationResult& result) {
   return 3.0 * internal::UpperMedian(result.preprocessed.range_std_m);
 }
 
+namespace {
+
+// What the drawing steps of PlotCalibration share.
+struct Scene {
+  Plot* plot;
+  PlotView* view;
+  const Map& map;
+  const CalibrationResult& result;
+  const CalibrationPlotContext& context;
+  const PlotColours& colours;
+  bool has_estimate;  // a candidate was refined: a pose to draw
+  double sigmas;      // the ellipses' Mahalanobis radius
+  std::string sigma_text;
+};
+
+// The other candidates, ranked as the result lists them: drawn hollow, the
+// first few labelled. Returns them.
+std::vector<const RefinedCandidate*> DrawOtherCandidates(const Scene& scene) {
+  // The other candidates, ranked as the result lists them.
+  std::vector<const RefinedCandidate*> others;
+  for (const RefinedCandidate& c : scene.result.candidates) {
+    const PoseError e = ComparePoses(scene.result.pose, c.pose);
+    if (e.position_m <= kSameCandidateM && e.heading_rad <= kSameCandidateRad)
+      continue;
+    others.push_back(&c);
+  }
+  for (size_t i = 0; i < others.size(); ++i) {
+    scene.view->DrawPose(others[i]->pose, scene.colours.candidate,
+                         Fill::kHollow);
+    if (static_cast<int>(i) < kLabelledCandidates) {
+      scene.view->DrawLabel(
+          others[i]->pose.translation(),
+          Format("#%zu, e_pp %.0f mm", i + 2, others[i]->rms_error_m * 1e3),
+          scene.colours.candidate, Eigen::Vector2d(8, 16));
+    }
+  }
+
+  return others;
+}
+
+// The guess, with whichever parts it has (and ICP's path from a full one).
+void DrawGuess(const Scene& scene) {
+  const InitialGuess& guess = scene.context.guess;
+  const bool has_position = guess.x && guess.y;
+  const bool full_guess = has_position && guess.theta_rad;
+  std::string guess_text;
+  if (full_guess) {
+    const Pose2 g(*guess.x, *guess.y, *guess.theta_rad);
+    if (!scene.result.icp_path.empty()) {
+      std::vector<Eigen::Vector2d> path = {g.translation()};
+      for (const Pose2& p : scene.result.icp_path)
+        path.push_back(p.translation());
+      scene.view->DrawPath(path, scene.colours.path);
+      scene.plot->AddLegend(LegendSymbol::kDashedLine, scene.colours.path,
+                            Format("ICP path from the guess: %zu iterations",
+                                   scene.result.icp_path.size()));
+    }
+    scene.view->DrawPose(g, scene.colours.guess);
+    guess_text = "guess " + g.ToString();
+    if (scene.context.truth) {
+      const PoseError e = ComparePoses(*scene.context.truth, g);
+      guess_text += Format(": %.2f m and %.1f deg from the truth", e.position_m,
+                           RadToDeg(e.heading_rad));
+    }
+    scene.plot->AddLegend(LegendSymbol::kArrow, scene.colours.guess,
+                          guess_text);
+  } else if (has_position) {
+    scene.view->DrawPosition(Eigen::Vector2d(*guess.x, *guess.y),
+                             scene.colours.guess);
+    scene.plot->AddLegend(
+        LegendSymbol::kRing, scene.colours.guess,
+        Format("guess: position (%.3f, %.3f), heading unknown", *guess.x,
+               *guess.y));
+  } else if (guess.theta_rad) {
+    // A heading alone has no place: drawn from the estimate, to compare.
+    if (scene.has_estimate) {
+      scene.view->DrawHeading(scene.result.pose.translation(), *guess.theta_rad,
+                              scene.colours.guess);
+    }
+    scene.plot->AddLegend(
+        LegendSymbol::kDashedArrow, scene.colours.guess,
+        Format("guess: heading %.3f deg only, ", RadToDeg(*guess.theta_rad)) +
+            (scene.has_estimate ? "drawn from the estimate"
+                                : "and no estimate to draw it from"));
+  } else if (guess.x || guess.y) {
+    const bool vertical = guess.x.has_value();
+    const double value = vertical ? *guess.x : *guess.y;
+    scene.view->DrawCoordinateLine(vertical, value, scene.colours.guess);
+    scene.plot->AddLegend(
+        LegendSymbol::kDashedLine, scene.colours.guess,
+        std::string("guess: ") + (vertical ? "x" : "y") +
+            Format(" = %.3f only (ignored: a position needs both x "
+                   "and y)",
+                   value));
+  } else {
+    scene.plot->AddLegend(LegendSymbol::kNone, Rgb{0.35, 0.35, 0.35},
+                          "no guess: searched the whole map");
+  }
+}
+
+// The truth under the estimate, and the estimate with its legend.
+void DrawEstimate(const Scene& scene) {
+  // The truth under the estimate, its arrow longer: where they agree, the
+  // truth's tip shows past the estimate's; where they do not, both show.
+  if (scene.context.truth) {
+    scene.view->DrawPose(*scene.context.truth, scene.colours.truth,
+                         Fill::kHollow, 1.45);
+  }
+  if (scene.has_estimate)
+    scene.view->DrawPose(scene.result.pose, scene.colours.estimate);
+
+  if (scene.has_estimate) {
+    std::string text =
+        "estimate " + scene.result.pose.ToString() + ": scenario " +
+        ScenarioName(scene.result.scenario) + " by " + scene.result.method +
+        Format(", e_pp %.1f mm, ", scene.result.rms_error_m * 1e3) +
+        (scene.result.converged    ? "converged"
+         : scene.result.degenerate ? "not converged (degenerate)"
+                                   : "NOT converged");
+    scene.plot->AddLegend(LegendSymbol::kArrow, scene.colours.estimate, text);
+  }
+}
+
+// Uncertainty: what the fit says (the covariance's ellipse) and what
+// anyone could know (the bound's), in an inset around the estimate when
+// they are too small for the map; the legend's rows for both. Returns
+// whether the truth is in the inset; '*zoom' is the inset's zoom ("" none).
+bool DrawUncertainty(const Scene& scene, std::string* zoom) {
+  const double sigmas = scene.sigmas;
+  // Uncertainty: what the fit says, and what anyone could know (the bound).
+  const Eigen::Matrix2d covariance =
+      scene.result.covariance.topLeftCorner<2, 2>();
+  const bool show_covariance = scene.has_estimate &&
+                               scene.result.covariance_valid &&
+                               covariance.allFinite();
+  const bool show_bound = scene.has_estimate && !scene.result.degenerate &&
+                          Finite2x2(scene.result.observability.bound);
+  const Eigen::Matrix2d bound =
+      scene.result.observability.bound.topLeftCorner<2, 2>();
+  double radius = 0.0;
+  if (show_covariance) {
+    radius = CovarianceEllipse(covariance, sigmas).semi_major_m;
+  }
+  if (show_bound) {
+    radius = std::max(radius, CovarianceEllipse(bound, sigmas).semi_major_m);
+  }
+  double truth_distance = 0.0;
+  bool truth_in_inset = false;
+  if (scene.context.truth && scene.has_estimate) {
+    truth_distance =
+        (scene.context.truth->translation() - scene.result.pose.translation())
+            .norm();
+    truth_in_inset =
+        radius == 0.0 || truth_distance <= kInsetTruthRadii * radius;
+    if (truth_in_inset) radius = std::max(radius, truth_distance);
+  }
+  if (scene.has_estimate && radius > 0.0) {
+    const double side = kInsetSidePerRadius * radius;
+    const double zoom_factor =
+        scene.plot->options().inset_px / side / scene.view->pixels_per_metre();
+    *zoom = ZoomText(zoom_factor);
+    PlotView& inset = scene.plot->AddInset(
+        scene.result.pose.translation(), side,
+        zoom_factor > 1.5 ? "around the estimate, zoomed \u00d7" + *zoom
+                          : "around the estimate");
+    inset.DrawWalls(scene.map);
+    if (show_bound) {
+      inset.DrawEllipse(scene.result.pose.translation(), bound, scene.sigmas,
+                        scene.colours.bound, true);
+    }
+    if (show_covariance) {
+      inset.DrawEllipse(scene.result.pose.translation(), covariance,
+                        scene.sigmas, scene.colours.estimate);
+    }
+    if (truth_in_inset) {
+      inset.DrawPose(*scene.context.truth, scene.colours.truth, Fill::kHollow,
+                     1.45);
+    }
+    inset.DrawPose(scene.result.pose, scene.colours.estimate);
+    inset.DrawScaleBar();
+  }
+  if (show_covariance) {
+    const Ellipse e = CovarianceEllipse(covariance, sigmas);
+    const bool visible =
+        e.semi_major_m * scene.view->pixels_per_metre() >= kVisibleEllipsePx;
+    if (visible) {
+      scene.view->DrawEllipse(scene.result.pose.translation(), covariance,
+                              scene.sigmas, scene.colours.estimate);
+    }
+    scene.plot->AddLegend(
+        LegendSymbol::kEllipse, scene.colours.estimate,
+        scene.sigma_text +
+            Format(" ellipse of the estimate (%.1f%% of a 2-D normal): std "
+                   "x %.2f mm, y %.2f mm, ",
+                   100.0 * EllipseCoverage(sigmas), scene.result.std.x_m * 1e3,
+                   scene.result.std.y_m * 1e3) +
+            Format("theta %.4f deg", RadToDeg(scene.result.std.theta_rad)) +
+            (visible ? "" : "; too small for the map, see the inset"));
+  } else if (scene.has_estimate) {
+    scene.plot->AddLegend(
+        LegendSymbol::kNone, scene.colours.outlier,
+        "no covariance: the fit is rank deficient (see degenerate)");
+  }
+  if (show_bound) {
+    const PoseStd& b = scene.result.observability.bound_std;
+    scene.plot->AddLegend(
+        LegendSymbol::kDashedEllipse, scene.colours.bound,
+        scene.sigma_text + Format(" Cramer-Rao bound of this map, pose and %d "
+                                  "sweeps: std x %.2f mm, y %.2f mm",
+                                  scene.result.preprocessed.num_sweeps,
+                                  b.x_m * 1e3, b.y_m * 1e3));
+  }
+  return truth_in_inset;
+}
+
+void AddTruthLegend(const Scene& scene, bool truth_in_inset,
+                    const std::string& zoom) {
+  if (scene.context.truth) {
+    std::string text = "truth " + scene.context.truth->ToString();
+    if (scene.has_estimate) {
+      const PoseError e = ComparePoses(*scene.context.truth, scene.result.pose);
+      text += Format(": estimate off by %.2f mm and %.4f deg",
+                     e.position_m * 1e3, RadToDeg(e.heading_rad));
+      if (!truth_in_inset && !zoom.empty()) text += " (off the inset)";
+    }
+    scene.plot->AddLegend(LegendSymbol::kHollowArrow, scene.colours.truth,
+                          text);
+  }
+}
+
+// What should make an engineer stop, in the outlier colour, then the
+// result's notes.
+void AddWarnings(const Scene& scene) {
+  if (scene.result.ambiguous) {
+    scene.plot->AddLegend(
+        LegendSymbol::kNone, scene.colours.outlier,
+        "AMBIGUOUS: another pose fits as well (see the candidates)");
+  }
+  if (scene.result.degenerate) {
+    const Eigen::Vector3d& w = scene.result.observability.weakest;
+    scene.plot->AddLegend(
+        LegendSymbol::kNone, scene.colours.outlier,
+        Format("DEGENERATE: the pose cannot be known along (%.2f, "
+               "%.2f, %.2f) [x, y, theta]",
+               w(0), w(1), w(2)));
+  }
+  // A degenerate fit is not converged for that reason, said just above.
+  if (!scene.result.converged && !scene.result.degenerate) {
+    scene.plot->AddLegend(LegendSymbol::kNone, scene.colours.outlier,
+                          "NOT CONVERGED: " + scene.result.reason);
+  }
+  if (scene.result.bad_fit) {
+    scene.plot->AddLegend(
+        LegendSymbol::kNone, scene.colours.outlier,
+        "BAD FIT: do not trust this pose (" + scene.result.reason + ")");
+  }
+  if (!scene.result.IsUsable()) {
+    scene.plot->AddLegend(LegendSymbol::kNone, scene.colours.outlier,
+                          std::string("status ") +
+                              StatusName(scene.result.status) +
+                              ": not a pose to use as it is");
+  }
+  for (const std::string& note : scene.result.notes) {
+    scene.plot->AddLegend(LegendSymbol::kNone, Rgb{0.35, 0.35, 0.35},
+                          "note: " + note);
+  }
+}
+
+}  // namespace
+
 Plot PlotCalibration(const Map& map, const CalibrationResult& result,
                      const CalibrationPlotContext& context,
                      const PlotOptions& options) {
@@ -58,12 +328,9 @@ Plot PlotCalibration(const Map& map, const CalibrationResult& result,
   const PlotColours& colours = options.colours;
   const InitialGuess& guess = context.guess;
   const bool has_position = guess.x && guess.y;
-  const bool full_guess = has_position && guess.theta_rad;
   // No candidate was refined: there is no estimate to draw, only the
   // reason.
   const bool has_estimate = !result.method.empty();
-  const double sigmas = context.confidence_sigmas;
-  const std::string sigma_text = Format("%gσ", sigmas);
 
   std::vector<Eigen::Vector2d> keep_in_view;
   if (has_estimate) keep_in_view.push_back(result.pose.translation());
@@ -93,180 +360,22 @@ Plot PlotCalibration(const Map& map, const CalibrationResult& result,
                            threshold);
   }
 
-  // The other candidates, ranked as the result lists them.
-  std::vector<const RefinedCandidate*> others;
-  for (const RefinedCandidate& c : result.candidates) {
-    const PoseError e = ComparePoses(result.pose, c.pose);
-    if (e.position_m <= kSameCandidateM && e.heading_rad <= kSameCandidateRad)
-      continue;
-    others.push_back(&c);
-  }
-  for (size_t i = 0; i < others.size(); ++i) {
-    view.DrawPose(others[i]->pose, colours.candidate, Fill::kHollow);
-    if (static_cast<int>(i) < kLabelledCandidates) {
-      view.DrawLabel(
-          others[i]->pose.translation(),
-          Format("#%zu, e_pp %.0f mm", i + 2, others[i]->rms_error_m * 1e3),
-          colours.candidate, Eigen::Vector2d(8, 16));
-    }
-  }
-
-  // The guess, with whichever parts it has.
-  std::string guess_text;
-  if (full_guess) {
-    const Pose2 g(*guess.x, *guess.y, *guess.theta_rad);
-    if (!result.icp_path.empty()) {
-      std::vector<Eigen::Vector2d> path = {g.translation()};
-      for (const Pose2& p : result.icp_path) path.push_back(p.translation());
-      view.DrawPath(path, colours.path);
-      plot.AddLegend(LegendSymbol::kDashedLine, colours.path,
-                     Format("ICP path from the guess: %zu iterations",
-                            result.icp_path.size()));
-    }
-    view.DrawPose(g, colours.guess);
-    guess_text = "guess " + g.ToString();
-    if (context.truth) {
-      const PoseError e = ComparePoses(*context.truth, g);
-      guess_text += Format(": %.2f m and %.1f deg from the truth", e.position_m,
-                           RadToDeg(e.heading_rad));
-    }
-    plot.AddLegend(LegendSymbol::kArrow, colours.guess, guess_text);
-  } else if (has_position) {
-    view.DrawPosition(Eigen::Vector2d(*guess.x, *guess.y), colours.guess);
-    plot.AddLegend(LegendSymbol::kRing, colours.guess,
-                   Format("guess: position (%.3f, %.3f), heading unknown",
-                          *guess.x, *guess.y));
-  } else if (guess.theta_rad) {
-    // A heading alone has no place: drawn from the estimate, to compare.
-    if (has_estimate) {
-      view.DrawHeading(result.pose.translation(), *guess.theta_rad,
-                       colours.guess);
-    }
-    plot.AddLegend(
-        LegendSymbol::kDashedArrow, colours.guess,
-        Format("guess: heading %.3f deg only, ", RadToDeg(*guess.theta_rad)) +
-            (has_estimate ? "drawn from the estimate"
-                          : "and no estimate to draw it from"));
-  } else if (guess.x || guess.y) {
-    const bool vertical = guess.x.has_value();
-    const double value = vertical ? *guess.x : *guess.y;
-    view.DrawCoordinateLine(vertical, value, colours.guess);
-    plot.AddLegend(LegendSymbol::kDashedLine, colours.guess,
-                   std::string("guess: ") + (vertical ? "x" : "y") +
-                       Format(" = %.3f only (ignored: a position needs both x "
-                              "and y)",
-                              value));
-  } else {
-    plot.AddLegend(LegendSymbol::kNone, Rgb{0.35, 0.35, 0.35},
-                   "no guess: searched the whole map");
-  }
-
-  // The truth under the estimate, its arrow longer: where they agree, the
-  // truth's tip shows past the estimate's; where they do not, both show.
-  if (context.truth) {
-    view.DrawPose(*context.truth, colours.truth, Fill::kHollow, 1.45);
-  }
-  if (has_estimate) view.DrawPose(result.pose, colours.estimate);
-
-  if (has_estimate) {
-    std::string text = "estimate " + result.pose.ToString() + ": scenario " +
-                       ScenarioName(result.scenario) + " by " + result.method +
-                       Format(", e_pp %.1f mm, ", result.rms_error_m * 1e3) +
-                       (result.converged    ? "converged"
-                        : result.degenerate ? "not converged (degenerate)"
-                                            : "NOT converged");
-    plot.AddLegend(LegendSymbol::kArrow, colours.estimate, text);
-  }
-
-  // Uncertainty: what the fit says, and what anyone could know (the bound).
-  const Eigen::Matrix2d covariance = result.covariance.topLeftCorner<2, 2>();
-  const bool show_covariance =
-      has_estimate && result.covariance_valid && covariance.allFinite();
-  const bool show_bound = has_estimate && !result.degenerate &&
-                          Finite2x2(result.observability.bound);
-  const Eigen::Matrix2d bound =
-      result.observability.bound.topLeftCorner<2, 2>();
-  double radius = 0.0;
-  if (show_covariance) {
-    radius = CovarianceEllipse(covariance, sigmas).semi_major_m;
-  }
-  if (show_bound) {
-    radius = std::max(radius, CovarianceEllipse(bound, sigmas).semi_major_m);
-  }
-  double truth_distance = 0.0;
-  bool truth_in_inset = false;
-  if (context.truth && has_estimate) {
-    truth_distance =
-        (context.truth->translation() - result.pose.translation()).norm();
-    truth_in_inset =
-        radius == 0.0 || truth_distance <= kInsetTruthRadii * radius;
-    if (truth_in_inset) radius = std::max(radius, truth_distance);
-  }
+  const Scene scene{&plot,
+                    &view,
+                    map,
+                    result,
+                    context,
+                    colours,
+                    has_estimate,
+                    context.confidence_sigmas,
+                    Format("%gσ", context.confidence_sigmas)};
+  const std::vector<const RefinedCandidate*> others =
+      DrawOtherCandidates(scene);
+  DrawGuess(scene);
+  DrawEstimate(scene);
   std::string zoom;
-  if (has_estimate && radius > 0.0) {
-    const double side = kInsetSidePerRadius * radius;
-    const double zoom_factor =
-        options.inset_px / side / view.pixels_per_metre();
-    zoom = ZoomText(zoom_factor);
-    PlotView& inset = plot.AddInset(
-        result.pose.translation(), side,
-        zoom_factor > 1.5 ? "around the estimate, zoomed \u00d7" + zoom
-                          : "around the estimate");
-    inset.DrawWalls(map);
-    if (show_bound) {
-      inset.DrawEllipse(result.pose.translation(), bound, sigmas, colours.bound,
-                        true);
-    }
-    if (show_covariance) {
-      inset.DrawEllipse(result.pose.translation(), covariance, sigmas,
-                        colours.estimate);
-    }
-    if (truth_in_inset) {
-      inset.DrawPose(*context.truth, colours.truth, Fill::kHollow, 1.45);
-    }
-    inset.DrawPose(result.pose, colours.estimate);
-    inset.DrawScaleBar();
-  }
-  if (show_covariance) {
-    const Ellipse e = CovarianceEllipse(covariance, sigmas);
-    const bool visible =
-        e.semi_major_m * view.pixels_per_metre() >= kVisibleEllipsePx;
-    if (visible) {
-      view.DrawEllipse(result.pose.translation(), covariance, sigmas,
-                       colours.estimate);
-    }
-    plot.AddLegend(
-        LegendSymbol::kEllipse, colours.estimate,
-        sigma_text +
-            Format(" ellipse of the estimate (%.1f%% of a 2-D normal): std "
-                   "x %.2f mm, y %.2f mm, ",
-                   100.0 * EllipseCoverage(sigmas), result.std.x_m * 1e3,
-                   result.std.y_m * 1e3) +
-            Format("theta %.4f deg", RadToDeg(result.std.theta_rad)) +
-            (visible ? "" : "; too small for the map, see the inset"));
-  } else if (has_estimate) {
-    plot.AddLegend(LegendSymbol::kNone, colours.outlier,
-                   "no covariance: the fit is rank deficient (see degenerate)");
-  }
-  if (show_bound) {
-    const PoseStd& b = result.observability.bound_std;
-    plot.AddLegend(
-        LegendSymbol::kDashedEllipse, colours.bound,
-        sigma_text + Format(" Cramer-Rao bound of this map, pose and %d "
-                            "sweeps: std x %.2f mm, y %.2f mm",
-                            result.preprocessed.num_sweeps, b.x_m * 1e3,
-                            b.y_m * 1e3));
-  }
-  if (context.truth) {
-    std::string text = "truth " + context.truth->ToString();
-    if (has_estimate) {
-      const PoseError e = ComparePoses(*context.truth, result.pose);
-      text += Format(": estimate off by %.2f mm and %.4f deg",
-                     e.position_m * 1e3, RadToDeg(e.heading_rad));
-      if (!truth_in_inset && !zoom.empty()) text += " (off the inset)";
-    }
-    plot.AddLegend(LegendSymbol::kHollowArrow, colours.truth, text);
-  }
+  const bool truth_in_inset = DrawUncertainty(scene, &zoom);
+  AddTruthLegend(scene, truth_in_inset, zoom);
   if (has_estimate) {
     plot.AddLegend(
         LegendSymbol::kDot, colours.inlier,
@@ -284,35 +393,7 @@ Plot PlotCalibration(const Map& map, const CalibrationResult& result,
                        Format(", e_pp %.1f mm", next.rms_error_m * 1e3));
   }
 
-  // What should make an engineer stop, in the outlier colour.
-  if (result.ambiguous) {
-    plot.AddLegend(LegendSymbol::kNone, colours.outlier,
-                   "AMBIGUOUS: another pose fits as well (see the candidates)");
-  }
-  if (result.degenerate) {
-    const Eigen::Vector3d& w = result.observability.weakest;
-    plot.AddLegend(LegendSymbol::kNone, colours.outlier,
-                   Format("DEGENERATE: the pose cannot be known along (%.2f, "
-                          "%.2f, %.2f) [x, y, theta]",
-                          w(0), w(1), w(2)));
-  }
-  // A degenerate fit is not converged for that reason, said just above.
-  if (!result.converged && !result.degenerate) {
-    plot.AddLegend(LegendSymbol::kNone, colours.outlier,
-                   "NOT CONVERGED: " + result.reason);
-  }
-  if (result.bad_fit) {
-    plot.AddLegend(LegendSymbol::kNone, colours.outlier,
-                   "BAD FIT: do not trust this pose (" + result.reason + ")");
-  }
-  if (!result.IsUsable()) {
-    plot.AddLegend(LegendSymbol::kNone, colours.outlier,
-                   std::string("status ") + StatusName(result.status) +
-                       ": not a pose to use as it is");
-  }
-  for (const std::string& note : result.notes) {
-    plot.AddLegend(LegendSymbol::kNone, Rgb{0.35, 0.35, 0.35}, "note: " + note);
-  }
+  AddWarnings(scene);
   return plot;
 }
 
