@@ -31,11 +31,102 @@ nlohmann::json OptionalJson(const std::optional<double>& value, double scale) {
   return value ? nlohmann::json(*value * scale) : nlohmann::json(nullptr);
 }
 
+// How sure the fit is, and how sure anyone could be (the Cramer-Rao bound
+// for this map, pose, sensor and number of sweeps).
+void AddUncertainty(const CalibrationResult& result, nlohmann::json* report) {
+  if (result.covariance_valid) {
+    (*report)["std"] = PoseStdJson(result.std);
+    nlohmann::json rows = nlohmann::json::array();
+    for (int r = 0; r < 3; ++r) {
+      rows.push_back({result.covariance(r, 0), result.covariance(r, 1),
+                      result.covariance(r, 2)});
+    }
+    (*report)["covariance"] = {{"units", "x, y in m; theta in rad"},
+                               {"matrix", rows}};
+  } else {
+    (*report)["std"] = nullptr;
+    (*report)["covariance"] = nullptr;
+  }
+  const Observability& obs = result.observability;
+  (*report)["crlb"] = PoseStdJson(obs.bound_std);
+  (*report)["crlb"]["sweeps"] = result.preprocessed.num_sweeps;
+  (*report)["degenerate"] = result.degenerate;
+  if (result.degenerate) {
+    // The pose's components along the weakest direction are no estimates.
+    (*report)["unobservable"] = {obs.weakest(0), obs.weakest(1),
+                                 obs.weakest(2)};
+    (*report)["unobservable_theta_scale_m"] = obs.length_m;
+    (*report)["pose"]["unknown"] = UnknownComponents(obs);
+  }
+}
+
+// What the calibration did: its candidates, iterations, beams,
+// preprocessing, time and ICP's path.
+void AddWork(const CalibrationResult& result,
+             const CalibrationSettings& settings, nlohmann::json* report) {
+  const PreprocessedScan& pre = result.preprocessed;
+  nlohmann::json candidates = nlohmann::json::array();
+  for (const RefinedCandidate& c : result.candidates) {
+    candidates.push_back({{"pose", PoseJson(c.pose)},
+                          {"e_pp_mm", c.rms_error_m * 1e3},
+                          {"method", c.method}});
+  }
+  (*report)["candidates"] = candidates;
+  (*report)["runtime_s"] = result.runtime_s;
+  (*report)["iterations"] = {{"icp", result.icp_iterations},
+                             {"refiner_rounds", result.refiner_rounds},
+                             {"solver", result.solver_iterations}};
+  (*report)["beams"] = {{"total", pre.beams_total},
+                        {"used", result.beams_used},
+                        {"inliers", result.inliers},
+                        {"dropped_few_returns", pre.beams_dropped_few_returns},
+                        {"dropped_non_normal", pre.beams_dropped_non_normal}};
+  (*report)["preprocessing"] = {
+      {"sweeps", pre.num_sweeps},
+      {"normality_test", PreprocessedScan::kNormalityTest},
+      {"normality_alpha", settings.preprocess.normality_alpha},
+      {"sigma_one_return_mm", pre.sigma_one_return_m * 1e3}};
+  nlohmann::json timings = nlohmann::json::object();
+  // A stage that ran more than once (refine after each initialiser) adds up.
+  for (const StageTime& t : result.timings) {
+    timings[t.stage] = timings.value(t.stage, 0.0) + t.seconds;
+  }
+  (*report)["timings_s"] = timings;
+  nlohmann::json path = nlohmann::json::array();
+  for (const Pose2& p : result.icp_path) path.push_back(PoseJson(p));
+  (*report)["icp_path"] = path;
+}
+
+// How it was asked for: the guess and what each stage ran with.
+nlohmann::json SettingsJson(const ReportContext& context,
+                            const CalibrationSettings& settings) {
+  return {
+      {"loss", LossName(settings.refiner.loss)},
+      {"loss_scale_sigmas", settings.refiner.LossScale()},
+      {"residual", CorrespondenceName(settings.refiner.residual)},
+      {"icp_correspondence", CorrespondenceName(settings.icp.correspondence)},
+      {"icp_metric", IcpMetricName(settings.icp.metric)},
+      {"points_per_metre", context.points_per_metre_used > 0.0
+                               ? context.points_per_metre_used
+                               : settings.map_index.points_per_metre},
+      {"method", MethodName(settings.method)},
+      {"mirrored", settings.mirrored},
+      {"threads", settings.num_threads}};
+}
+
+nlohmann::json GuessJson(const InitialGuess& guess) {
+  return {{"x", OptionalJson(guess.x, 1.0)},
+          {"y", OptionalJson(guess.y, 1.0)},
+          {"theta_deg", OptionalJson(guess.theta_rad, 180.0 / M_PI)},
+          {"std",
+           {{"position_m", guess.position_std_m},
+            {"theta_deg", RadToDeg(guess.heading_std_rad)}}}};
+}
+
 }  // namespace
 
 nlohmann::json CalibrationReport(const CalibrationResult& result,
                                  const ReportContext& context) {
-  const PreprocessedScan& pre = result.preprocessed;
   // What each stage ran with: the options as every caller resolves them.
   const CalibrationSettings settings = ResolveSettings(context.options);
   nlohmann::json report;
@@ -54,84 +145,14 @@ nlohmann::json CalibrationReport(const CalibrationResult& result,
                      {"estimated_m", result.noise.estimated_m}};
   report["bad_fit"] = result.bad_fit;
   report["ambiguous"] = result.ambiguous;
-  // How sure the fit is, and how sure anyone could be (the Cramer-Rao bound
-  // for this map, pose, sensor and number of sweeps).
-  if (result.covariance_valid) {
-    report["std"] = PoseStdJson(result.std);
-    nlohmann::json rows = nlohmann::json::array();
-    for (int r = 0; r < 3; ++r) {
-      rows.push_back({result.covariance(r, 0), result.covariance(r, 1),
-                      result.covariance(r, 2)});
-    }
-    report["covariance"] = {{"units", "x, y in m; theta in rad"},
-                            {"matrix", rows}};
-  } else {
-    report["std"] = nullptr;
-    report["covariance"] = nullptr;
-  }
-  const Observability& obs = result.observability;
-  report["crlb"] = PoseStdJson(obs.bound_std);
-  report["crlb"]["sweeps"] = pre.num_sweeps;
-  report["degenerate"] = result.degenerate;
-  if (result.degenerate) {
-    // The pose's components along the weakest direction are no estimates.
-    report["unobservable"] = {obs.weakest(0), obs.weakest(1), obs.weakest(2)};
-    report["unobservable_theta_scale_m"] = obs.length_m;
-    report["pose"]["unknown"] = UnknownComponents(obs);
-  }
+  AddUncertainty(result, &report);
   report["notes"] = result.notes;
-  nlohmann::json candidates = nlohmann::json::array();
-  for (const RefinedCandidate& c : result.candidates) {
-    candidates.push_back({{"pose", PoseJson(c.pose)},
-                          {"e_pp_mm", c.rms_error_m * 1e3},
-                          {"method", c.method}});
-  }
-  report["candidates"] = candidates;
-  report["runtime_s"] = result.runtime_s;
-  report["iterations"] = {{"icp", result.icp_iterations},
-                          {"refiner_rounds", result.refiner_rounds},
-                          {"solver", result.solver_iterations}};
-  report["beams"] = {{"total", pre.beams_total},
-                     {"used", result.beams_used},
-                     {"inliers", result.inliers},
-                     {"dropped_few_returns", pre.beams_dropped_few_returns},
-                     {"dropped_non_normal", pre.beams_dropped_non_normal}};
-  report["preprocessing"] = {
-      {"sweeps", pre.num_sweeps},
-      {"normality_test", PreprocessedScan::kNormalityTest},
-      {"normality_alpha", settings.preprocess.normality_alpha},
-      {"sigma_one_return_mm", pre.sigma_one_return_m * 1e3}};
-  nlohmann::json timings = nlohmann::json::object();
-  // A stage that ran more than once (refine after each initialiser) adds up.
-  for (const StageTime& t : result.timings) {
-    timings[t.stage] = timings.value(t.stage, 0.0) + t.seconds;
-  }
-  report["timings_s"] = timings;
-  report["guess"] = {
-      {"x", OptionalJson(context.guess.x, 1.0)},
-      {"y", OptionalJson(context.guess.y, 1.0)},
-      {"theta_deg", OptionalJson(context.guess.theta_rad, 180.0 / M_PI)},
-      {"std",
-       {{"position_m", context.guess.position_std_m},
-        {"theta_deg", RadToDeg(context.guess.heading_std_rad)}}}};
+  AddWork(result, settings, &report);
+  report["guess"] = GuessJson(context.guess);
   report["inputs"] = {{"map", context.map_path},
                       {"scans", context.scans_path},
                       {"sensor", context.sensor}};
-  report["settings"] = {
-      {"loss", LossName(settings.refiner.loss)},
-      {"loss_scale_sigmas", settings.refiner.LossScale()},
-      {"residual", CorrespondenceName(settings.refiner.residual)},
-      {"icp_correspondence", CorrespondenceName(settings.icp.correspondence)},
-      {"icp_metric", IcpMetricName(settings.icp.metric)},
-      {"points_per_metre", context.points_per_metre_used > 0.0
-                               ? context.points_per_metre_used
-                               : settings.map_index.points_per_metre},
-      {"method", MethodName(settings.method)},
-      {"mirrored", settings.mirrored},
-      {"threads", settings.num_threads}};
-  nlohmann::json path = nlohmann::json::array();
-  for (const Pose2& p : result.icp_path) path.push_back(PoseJson(p));
-  report["icp_path"] = path;
+  report["settings"] = SettingsJson(context, settings);
   if (context.truth) {
     const PoseError error = ComparePoses(*context.truth, result.pose);
     report["truth"] = PoseJson(*context.truth);
