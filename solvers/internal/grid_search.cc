@@ -119,26 +119,30 @@ std::vector<Eigen::Vector2d> GridStartPositions(const MapIndex& index,
   return positions;
 }
 
-std::vector<Candidate> GridIcpSearch(
-    const std::vector<Eigen::Vector2d>& points_sensor, const MapIndex& index,
-    const GridSearchOptions& options) {
-  std::string error;
-  CHECK(options.IsValid(&error)) << error;
-  if (points_sensor.empty()) return {};
-  // Positions in each box where the sensor can be, each box with its own
-  // field over what the beams reach from it: the rasters follow the walls
-  // the sensor may see, not the map's extent.
-  const double reach = BeamReach(points_sensor);
-  struct Block {
-    std::shared_ptr<const DistanceField> field;
-    std::vector<float> cell_score;  // per cell, precomputed
-    size_t begin = 0, end = 0;      // its positions
-  };
+namespace {
+
+// The positions a grid search scores, in blocks: each box where the sensor
+// can be, with its own field over what the beams reach from it (the
+// rasters follow the walls the sensor may see, not the map's extent).
+struct Block {
+  std::shared_ptr<const DistanceField> field;
+  std::vector<float> cell_score;  // per cell, precomputed
+  size_t begin = 0, end = 0;      // its positions
+};
+struct ScoreGrid {
   std::vector<Block> blocks;
   std::vector<Eigen::Vector2d> positions;
   // Each position as an integer cell of its block's field; a beam then only
   // adds its rotated, discretised offset (Cartographer's DiscretizeScans).
   std::vector<Eigen::Vector2i> position_cells;
+};
+
+ScoreGrid BuildScoreGrid(const MapIndex& index, double reach,
+                         const GridSearchOptions& options) {
+  ScoreGrid grid;
+  std::vector<Block>& blocks = grid.blocks;
+  std::vector<Eigen::Vector2d>& positions = grid.positions;
+  std::vector<Eigen::Vector2i>& position_cells = grid.position_cells;
   for (const Bounds& box : SearchBoxes(index, reach, options.window)) {
     const Eigen::Vector2d grow =
         Eigen::Vector2d::Constant(reach + options.blur_m);
@@ -176,8 +180,12 @@ std::vector<Candidate> GridIcpSearch(
     block.end = positions.size();
     blocks.push_back(std::move(block));
   }
-  if (positions.empty()) return {};
+  return grid;
+}
 
+// Every heading of the search: the window's around its heading, or a whole
+// turn.
+std::vector<double> SearchHeadings(const GridSearchOptions& options) {
   std::vector<double> headings;
   if (options.window.heading_rad) {
     const int half = static_cast<int>(std::floor(
@@ -191,6 +199,65 @@ std::vector<Candidate> GridIcpSearch(
         1, static_cast<int>(std::round(2 * M_PI / options.heading_step_rad)));
     for (int k = 0; k < n; ++k) headings.push_back(2.0 * M_PI * k / n);
   }
+  return headings;
+}
+
+// The 'keep' best positions of 'grid' at heading 'headings[h]', best first
+// (ties: the lower position).
+std::vector<GridPose> ScoreHeading(const ScoreGrid& grid,
+                                   const std::vector<Eigen::Vector2d>& beams,
+                                   const std::vector<double>& headings, int h,
+                                   double resolution, int keep) {
+  const std::vector<Block>& blocks = grid.blocks;
+  const std::vector<Eigen::Vector2d>& positions = grid.positions;
+  const std::vector<Eigen::Vector2i>& position_cells = grid.position_cells;
+  const Eigen::Matrix2d rotation = Pose2(0, 0, headings[h]).rotation();
+  std::vector<Eigen::Vector2i> offsets;
+  for (const Eigen::Vector2d& v : beams) {
+    const Eigen::Vector2d r = rotation * v / resolution;
+    // Offsets from the position's cell; the half cell is where in its
+    // cell a position sits on average.
+    offsets.emplace_back(static_cast<int>(std::floor(r.x() + 0.5)),
+                         static_cast<int>(std::floor(r.y() + 0.5)));
+  }
+  std::vector<GridPose> scored;
+  scored.reserve(positions.size());
+  for (const Block& block : blocks) {
+    const DistanceField& field = *block.field;
+    for (size_t p = block.begin; p < block.end; ++p) {
+      float sum = 0.0f;
+      for (const Eigen::Vector2i& o : offsets) {
+        const int x = position_cells[p].x() + o.x(),
+                  y = position_cells[p].y() + o.y();
+        if (x >= 0 && y >= 0 && x < field.width() && y < field.height()) {
+          sum += block.cell_score[static_cast<size_t>(y) * field.width() + x];
+        }
+      }
+      scored.push_back({sum, static_cast<int>(p), h});
+    }
+  }
+  const size_t n = std::min<size_t>(keep, scored.size());
+  std::partial_sort(scored.begin(), scored.begin() + n, scored.end(),
+                    [](const GridPose& a, const GridPose& b) {
+                      return a.score > b.score ||
+                             (a.score == b.score && a.position < b.position);
+                    });
+  scored.resize(n);
+  return scored;
+}
+
+}  // namespace
+
+std::vector<Candidate> GridIcpSearch(
+    const std::vector<Eigen::Vector2d>& points_sensor, const MapIndex& index,
+    const GridSearchOptions& options) {
+  std::string error;
+  CHECK(options.IsValid(&error)) << error;
+  if (points_sensor.empty()) return {};
+  const double reach = BeamReach(points_sensor);
+  const ScoreGrid grid = BuildScoreGrid(index, reach, options);
+  if (grid.positions.empty()) return {};
+  const std::vector<double> headings = SearchHeadings(options);
   const std::vector<Eigen::Vector2d> beams =
       Subsample(points_sensor, options.score_beams);
   // Every block's field has the same cells.
@@ -200,42 +267,8 @@ std::vector<Candidate> GridIcpSearch(
   std::vector<std::vector<GridPose>> best_per_heading(headings.size());
   ParallelFor(
       static_cast<int>(headings.size()), options.num_threads, [&](int h) {
-        const Eigen::Matrix2d rotation = Pose2(0, 0, headings[h]).rotation();
-        std::vector<Eigen::Vector2i> offsets;
-        for (const Eigen::Vector2d& v : beams) {
-          const Eigen::Vector2d r = rotation * v / resolution;
-          // Offsets from the position's cell; the half cell is where in its
-          // cell a position sits on average.
-          offsets.emplace_back(static_cast<int>(std::floor(r.x() + 0.5)),
-                               static_cast<int>(std::floor(r.y() + 0.5)));
-        }
-        std::vector<GridPose> scored;
-        scored.reserve(positions.size());
-        for (const Block& block : blocks) {
-          const DistanceField& field = *block.field;
-          for (size_t p = block.begin; p < block.end; ++p) {
-            float sum = 0.0f;
-            for (const Eigen::Vector2i& o : offsets) {
-              const int x = position_cells[p].x() + o.x(),
-                        y = position_cells[p].y() + o.y();
-              if (x >= 0 && y >= 0 && x < field.width() && y < field.height()) {
-                sum +=
-                    block
-                        .cell_score[static_cast<size_t>(y) * field.width() + x];
-              }
-            }
-            scored.push_back({sum, static_cast<int>(p), h});
-          }
-        }
-        const size_t n = std::min<size_t>(keep, scored.size());
-        std::partial_sort(
-            scored.begin(), scored.begin() + n, scored.end(),
-            [](const GridPose& a, const GridPose& b) {
-              return a.score > b.score ||
-                     (a.score == b.score && a.position < b.position);
-            });
-        scored.resize(n);
-        best_per_heading[h] = std::move(scored);
+        best_per_heading[h] =
+            ScoreHeading(grid, beams, headings, h, resolution, keep);
         if (options.progress && h % 16 == 0) {
           options.progress(0.8 * h / static_cast<double>(headings.size()));
         }
@@ -246,8 +279,9 @@ std::vector<Candidate> GridIcpSearch(
   grid_best.reserve(headings.size() * static_cast<size_t>(keep));
   for (const auto& list : best_per_heading) {
     for (const GridPose& g : list) {
-      grid_best.push_back({Pose2(positions[g.position], headings[g.heading]),
-                           -static_cast<double>(g.score), "grid"});
+      grid_best.push_back(
+          {Pose2(grid.positions[g.position], headings[g.heading]),
+           -static_cast<double>(g.score), "grid"});
     }
   }
   grid_best = SelectDistinct(std::move(grid_best), keep, Separation());
