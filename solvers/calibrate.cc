@@ -193,65 +193,12 @@ class Dispatcher {
     std::vector<Candidate> candidates;
     const Method method = step.method;
     switch (method) {
-      case Method::kIcp: {
-        const Pose2 guess(*guess_.x, *guess_.y, *guess_.theta_rad);
-        const IcpOptions trimmed = FinalIcp();
-        const IcpResult icp = AlignIcp(points_, index_, guess, trimmed);
-        result_->icp_iterations += icp.iterations;
-        result_->icp_path = icp.path;
-        candidates.push_back({icp.pose,
-                              TruncatedMeanSquaredError(points_, icp.pose,
-                                                        index_, truncation_m_),
-                              "icp"});
-        // Trimmed ICP ignores the clutter, and sometimes also the far beams
-        // that pull a guess a metre and ten degrees off out of a basement's
-        // pillars; the paper's ICP follows them. Both are refined and the
-        // truncated score picks.
-        if (trimmed.trim_sigmas > 0.0) {
-          IcpOptions plain = trimmed;
-          plain.trim_sigmas = 0.0;
-          const IcpResult paper = AlignIcp(points_, index_, guess, plain);
-          result_->icp_iterations += paper.iterations;
-          candidates.push_back({paper.pose,
-                                TruncatedMeanSquaredError(
-                                    points_, paper.pose, index_, truncation_m_),
-                                "icp"});
-          std::stable_sort(candidates.begin(), candidates.end(),
-                           [](const Candidate& a, const Candidate& b) {
-                             return a.score < b.score;
-                           });
-          // Two ends closer than ICP's own step tolerance are one answer:
-          // the refiner would take both to the same optimum, and keep the
-          // first (Refine's rule for a pose found again), so only the first
-          // is refined (on clean sweeps they lie half a millimetre apart,
-          // and the second refinement was a sixth of the local fit).
-          const PoseError apart = ComparePoses(icp.pose, paper.pose);
-          if (apart.position_m < trimmed.min_step_m &&
-              apart.heading_rad < trimmed.min_step_rad) {
-            candidates.pop_back();
-          }
-        }
+      case Method::kIcp:
+        candidates = ProposeIcp();
         break;
-      }
-      case Method::kSweep: {
-        // The paper's sweep at the given position, and beside it a grid
-        // search within the position's uncertainty: a position guess metres
-        // off puts ICP from it in another minimum on a cluttered map.
-        const Eigen::Vector2d position(*guess_.x, *guess_.y);
-        AngleSweepOptions sweep = options_.sweep;
-        sweep.num_threads = options_.num_threads;
-        sweep.truncation_m = truncation_m_;
-        candidates = SweepHeadings(points_, index_, position, sweep);
-        GridSearchOptions grid = GridOptions();
-        grid.window.center = position;
-        grid.window.radius_m = kGuessSearchSigmas * guess_.position_std_m;
-        const std::vector<Candidate> nearby =
-            GridIcpSearch(points_, index_, grid);
-        candidates.insert(candidates.end(), nearby.begin(), nearby.end());
-        candidates = SelectDistinct(std::move(candidates),
-                                    options_.refine_candidates, Separation());
+      case Method::kSweep:
+        candidates = ProposeSweep();
         break;
-      }
       case Method::kVoting: {
         VotingOptions voting = options_.voting;
         voting.num_threads = options_.num_threads;
@@ -259,60 +206,137 @@ class Dispatcher {
         candidates = VoteForPose(points_, index_, *guess_.theta_rad, voting);
         break;
       }
-      case Method::kVertex: {
-        VertexMatchingOptions vertex = options_.vertex;
-        vertex.num_threads = options_.num_threads;
-        vertex.truncation_m = truncation_m_;
-        vertex.sigma_m = model_.std_m;
-        if (vertex.schedule.empty()) {
-          vertex.schedule = {FeatureOptions::FromSensor(model_),
-                             FeatureOptions::Simulation(),
-                             FeatureOptions::Field()};
-        }
-        candidates = MatchVertices(points_, index_, vertex).candidates;
+      case Method::kVertex:
+        candidates = ProposeVertex();
         break;
-      }
       case Method::kGrid:
         candidates = GridIcpSearch(points_, index_, GridOptions());
         break;
-      case Method::kBnb: {
-        BranchAndBoundOptions bnb = options_.bnb;
-        bnb.num_threads = options_.num_threads;
-        bnb.truncation_m = truncation_m_;
-        // A partial guess narrows the search as it does the others'.
-        if (step.use_guess && guess_.x && guess_.y) {
-          bnb.window.center = Eigen::Vector2d(*guess_.x, *guess_.y);
-          bnb.window.radius_m = kGuessSearchSigmas * guess_.position_std_m;
-        }
-        if (step.use_guess && guess_.theta_rad) {
-          bnb.window.heading_rad = *guess_.theta_rad;
-          bnb.window.heading_window_rad = options_.voting.heading_window_rad;
-        }
-        bnb.peaks = Widened(bnb.peaks);
-        bnb.max_candidates = Widened(bnb.max_candidates);
-        BranchAndBoundSummary summary;
-        candidates = BranchAndBoundSearch(points_, index_, bnb, &summary);
-        if (summary.stopped) {
-          // The log is off in the CLI; the result says it.
-          char text[300];
-          std::snprintf(
-              text, sizeof(text),
-              "the branch and bound%s stopped at its budget of %lld nodes "
-              "(BranchAndBoundOptions::max_nodes) before it had searched "
-              "everywhere: a better pose may lie where it did not reach "
-              "(a guessed x and y narrow the search)",
-              step.use_guess ? "" : " over the whole map",
-              static_cast<long long>(bnb.max_nodes));
-          result_->notes.push_back(text);
-        }
+      case Method::kBnb:
+        candidates = ProposeBnb(step);
         break;
-      }
       case Method::kAuto:
         LOG(FATAL) << "kAuto is resolved before proposing";
     }
     std::string stage = MethodName(method);
     if (method == Method::kBnb && !step.use_guess) stage += "_global";
     result_->timings.push_back({stage, SecondsSince(start)});
+    return candidates;
+  }
+
+  // Scenario A (§3.2): trimmed ICP from the full guess, and the paper's
+  // plain ICP beside it.
+  std::vector<Candidate> ProposeIcp() {
+    std::vector<Candidate> candidates;
+    const Pose2 guess(*guess_.x, *guess_.y, *guess_.theta_rad);
+    const IcpOptions trimmed = FinalIcp();
+    const IcpResult icp = AlignIcp(points_, index_, guess, trimmed);
+    result_->icp_iterations += icp.iterations;
+    result_->icp_path = icp.path;
+    candidates.push_back(
+        {icp.pose,
+         TruncatedMeanSquaredError(points_, icp.pose, index_, truncation_m_),
+         "icp"});
+    // Trimmed ICP ignores the clutter, and sometimes also the far beams
+    // that pull a guess a metre and ten degrees off out of a basement's
+    // pillars; the paper's ICP follows them. Both are refined and the
+    // truncated score picks.
+    if (trimmed.trim_sigmas > 0.0) {
+      IcpOptions plain = trimmed;
+      plain.trim_sigmas = 0.0;
+      const IcpResult paper = AlignIcp(points_, index_, guess, plain);
+      result_->icp_iterations += paper.iterations;
+      candidates.push_back({paper.pose,
+                            TruncatedMeanSquaredError(points_, paper.pose,
+                                                      index_, truncation_m_),
+                            "icp"});
+      std::stable_sort(candidates.begin(), candidates.end(),
+                       [](const Candidate& a, const Candidate& b) {
+                         return a.score < b.score;
+                       });
+      // Two ends closer than ICP's own step tolerance are one answer:
+      // the refiner would take both to the same optimum, and keep the
+      // first (Refine's rule for a pose found again), so only the first
+      // is refined (on clean sweeps they lie half a millimetre apart,
+      // and the second refinement was a sixth of the local fit).
+      const PoseError apart = ComparePoses(icp.pose, paper.pose);
+      if (apart.position_m < trimmed.min_step_m &&
+          apart.heading_rad < trimmed.min_step_rad) {
+        candidates.pop_back();
+      }
+    }
+    return candidates;
+  }
+
+  std::vector<Candidate> ProposeSweep() {
+    std::vector<Candidate> candidates;
+    // The paper's sweep at the given position, and beside it a grid
+    // search within the position's uncertainty: a position guess metres
+    // off puts ICP from it in another minimum on a cluttered map.
+    const Eigen::Vector2d position(*guess_.x, *guess_.y);
+    AngleSweepOptions sweep = options_.sweep;
+    sweep.num_threads = options_.num_threads;
+    sweep.truncation_m = truncation_m_;
+    candidates = SweepHeadings(points_, index_, position, sweep);
+    GridSearchOptions grid = GridOptions();
+    grid.window.center = position;
+    grid.window.radius_m = kGuessSearchSigmas * guess_.position_std_m;
+    const std::vector<Candidate> nearby = GridIcpSearch(points_, index_, grid);
+    candidates.insert(candidates.end(), nearby.begin(), nearby.end());
+    candidates = SelectDistinct(std::move(candidates),
+                                options_.refine_candidates, Separation());
+    return candidates;
+  }
+
+  // Scenario D's first step (§3.5): scan and map corners matched, over
+  // the sensor's feature thresholds and the paper's two presets.
+  std::vector<Candidate> ProposeVertex() {
+    std::vector<Candidate> candidates;
+    VertexMatchingOptions vertex = options_.vertex;
+    vertex.num_threads = options_.num_threads;
+    vertex.truncation_m = truncation_m_;
+    vertex.sigma_m = model_.std_m;
+    if (vertex.schedule.empty()) {
+      vertex.schedule = {FeatureOptions::FromSensor(model_),
+                         FeatureOptions::Simulation(), FeatureOptions::Field()};
+    }
+    candidates = MatchVertices(points_, index_, vertex).candidates;
+    return candidates;
+  }
+
+  // Branch and bound over the grid of poses (Olson 2009), within the
+  // guess's parts when the step uses them.
+  std::vector<Candidate> ProposeBnb(const Step& step) {
+    std::vector<Candidate> candidates;
+    BranchAndBoundOptions bnb = options_.bnb;
+    bnb.num_threads = options_.num_threads;
+    bnb.truncation_m = truncation_m_;
+    // A partial guess narrows the search as it does the others'.
+    if (step.use_guess && guess_.x && guess_.y) {
+      bnb.window.center = Eigen::Vector2d(*guess_.x, *guess_.y);
+      bnb.window.radius_m = kGuessSearchSigmas * guess_.position_std_m;
+    }
+    if (step.use_guess && guess_.theta_rad) {
+      bnb.window.heading_rad = *guess_.theta_rad;
+      bnb.window.heading_window_rad = options_.voting.heading_window_rad;
+    }
+    bnb.peaks = Widened(bnb.peaks);
+    bnb.max_candidates = Widened(bnb.max_candidates);
+    BranchAndBoundSummary summary;
+    candidates = BranchAndBoundSearch(points_, index_, bnb, &summary);
+    if (summary.stopped) {
+      // The log is off in the CLI; the result says it.
+      char text[300];
+      std::snprintf(
+          text, sizeof(text),
+          "the branch and bound%s stopped at its budget of %lld nodes "
+          "(BranchAndBoundOptions::max_nodes) before it had searched "
+          "everywhere: a better pose may lie where it did not reach "
+          "(a guessed x and y narrow the search)",
+          step.use_guess ? "" : " over the whole map",
+          static_cast<long long>(bnb.max_nodes));
+      result_->notes.push_back(text);
+    }
     return candidates;
   }
 
