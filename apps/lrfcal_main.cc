@@ -169,8 +169,14 @@ int Main(int argc, char** argv) {
       for (const char* f : command->flags)
         known = known || std::string(f) == flag;
       if (!known && FlagGiven(flag)) {
-        std::fprintf(stderr, "lrfcal: error: --%s is not a flag of '%s'\n",
-                     flag, command->name);
+        // simulate and crlb counted sweeps with --scans until --scans
+        // meant a file everywhere (0.1: --sweeps).
+        const bool old_count = std::string(flag) == "scans" &&
+                               (std::string(command->name) == "simulate" ||
+                                std::string(command->name) == "crlb");
+        std::fprintf(stderr, "lrfcal: error: --%s is not a flag of '%s'%s\n",
+                     flag, command->name,
+                     old_count ? " (the number of sweeps is --sweeps)" : "");
         return kExitBadInput;
       }
     }

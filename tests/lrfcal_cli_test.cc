@@ -416,6 +416,39 @@ TEST(LrfcalCli, HelpListsTheCommandsFlags) {
   }
 }
 
+// Each command's help lists its own flags and no other's (issue 17); a flag
+// another command owns is bad input naming it, and the sweep count that
+// simulate and crlb once took as --scans says where it went.
+TEST(LrfcalCli, ACommandOwnsItsFlags) {
+  const CommandRun simulate = Lrfcal("simulate --help");
+  EXPECT_EQ(simulate.exit_code, 0);
+  EXPECT_NE(simulate.out.find("--sweeps"), std::string::npos);
+  EXPECT_NE(simulate.out.find("--seed"), std::string::npos);
+  for (const char* other : {"--loss", "--config", "--scans", "--preset"}) {
+    EXPECT_EQ(simulate.out.find(std::string(other) + " "), std::string::npos)
+        << other;
+  }
+  const CommandRun calibrate = Lrfcal("calibrate --help");
+  for (const char* other : {"--sweeps", "--seed", "--config", "--resume"}) {
+    EXPECT_EQ(calibrate.out.find(std::string(other) + " "), std::string::npos)
+        << other;
+  }
+
+  const CommandRun foreign =
+      Lrfcal("crlb --map=m.csv --pose=1,2,3 --loss=none");
+  EXPECT_EQ(foreign.exit_code, 2);
+  EXPECT_EQ(Lines(foreign.err), 1) << foreign.err;
+  EXPECT_NE(foreign.err.find("--loss is not a flag of 'crlb'"),
+            std::string::npos)
+      << foreign.err;
+  const CommandRun old_count =
+      Lrfcal("simulate --map=m.csv --pose=1,2,3 --scans=3 --out=s.csv");
+  EXPECT_EQ(old_count.exit_code, 2);
+  EXPECT_NE(old_count.err.find("the number of sweeps is --sweeps"),
+            std::string::npos)
+      << old_count.err;
+}
+
 // The same room as a DXF drawing (LINEs in millimetres) and a sensor model
 // from a YAML file, end to end.
 TEST(LrfcalCli, ReadsDxfMapsAndYamlSensorModels) {
