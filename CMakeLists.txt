@@ -10,7 +10,7 @@ endif()
 
 option(LRFCAL_WERROR "Treat warnings as errors" OFF)
 option(LRFCAL_BUILD_TESTS "Build the GoogleTest suite" ON)
-option(LRFCAL_BUILD_EXPERIMENTS "Build benchmarks and experiments" ON)
+option(LRFCAL_BUILD_EXPERIMENTS "Build the benchmarks and the stand-alone study programs" ON)
 # make test-asan: everything built with AddressSanitizer and UBSan.
 option(LRFCAL_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 # make fuzz: the libFuzzer targets in fuzz/ (clang only), with the sanitizers.
@@ -79,11 +79,15 @@ endif()
 add_subdirectory(features)
 add_subdirectory(solvers)
 add_subdirectory(plot)
-# The studies, benchmarks and their tool lrfcal_study: a clone's, not the
+# The studies' library and their tool lrfcal_study: a clone's, not the
 # product's (nothing of experiments/ is installed, and lrfcal does not link
-# it). Off, the tests of the studies go too.
+# it). Built with the tests too, which cover the studies' code (under ASan
+# as well); LRFCAL_BUILD_EXPERIMENTS adds the benchmarks and the
+# stand-alone study programs.
 if(LRFCAL_BUILD_EXPERIMENTS)
   find_package(benchmark REQUIRED)
+endif()
+if(LRFCAL_BUILD_EXPERIMENTS OR LRFCAL_BUILD_TESTS)
   add_subdirectory(experiments)
 endif()
 add_subdirectory(apps)

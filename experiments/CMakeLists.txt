@@ -37,6 +37,10 @@ endif()
 add_executable(lrfcal_study study_main.cc)
 target_link_libraries(lrfcal_study PRIVATE lrfcal_experiments gflags)
 
+if(NOT LRFCAL_BUILD_EXPERIMENTS)
+  return()
+endif()
+
 add_executable(lrfcal_bench bench/calibrate_benchmark.cc)
 target_link_libraries(lrfcal_bench PRIVATE lrfcal_solvers benchmark::benchmark)
 target_compile_definitions(lrfcal_bench PRIVATE LRFCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,6 +1,6 @@
 // lrfcal_study: the studies of the paper's method and ours, apart from the
 // product (docs/ARCHITECTURE.md, "Layers, and what is public"). Built in a
-// clone (CMake option LRFCAL_BUILD_EXPERIMENTS, on by default) and never
+// clone (with the tests, or CMake option LRFCAL_BUILD_EXPERIMENTS) and never
 // installed: the studies read the clone's shipped maps and real logs by the
 // absolute path of the tree they were built from, which an installed binary
 // must not hold.

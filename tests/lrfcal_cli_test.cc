@@ -363,7 +363,6 @@ TEST(LrfcalCli, TheStudiesAreNotACommandOfTheProduct) {
       << run.err;
 }
 
-#ifdef LRFCAL_STUDY_BINARY
 TEST(LrfcalStudy, WritesItsTablesAndAnUnknownNameExits2) {
   auto study = [](const std::string& args) {
     return RunBinary(LRFCAL_STUDY_BINARY, args);
@@ -387,7 +386,6 @@ TEST(LrfcalStudy, WritesItsTablesAndAnUnknownNameExits2) {
   EXPECT_EQ(study("--name=table1 --out=/no/such/dir").exit_code, 2);
   EXPECT_EQ(study("--name=table1 stray").exit_code, 2);
 }
-#endif
 
 TEST(LrfcalCli, SkippedWallsAreWarnedOfAndTheRunGoesOn) {
   const std::string map = WriteTemp(
