@@ -385,6 +385,11 @@ TEST(LrfcalStudy, WritesItsTablesAndAnUnknownNameExits2) {
             std::string::npos);
   EXPECT_EQ(study("--name=table1 --out=/no/such/dir").exit_code, 2);
   EXPECT_EQ(study("--name=table1 stray").exit_code, 2);
+  const CommandRun bad_flag = study("--name=table1 --bogus=1");
+  EXPECT_EQ(bad_flag.exit_code, 2);
+  EXPECT_EQ(Lines(bad_flag.err), 1) << bad_flag.err;
+  EXPECT_NE(bad_flag.err.find("--bogus"), std::string::npos) << bad_flag.err;
+  EXPECT_EQ(study("--name=table1 --trials=many").exit_code, 2);
 }
 
 TEST(LrfcalCli, SkippedWallsAreWarnedOfAndTheRunGoesOn) {
