@@ -173,39 +173,50 @@ void DrawEstimate(const Scene& scene) {
   }
 }
 
-// Uncertainty: what the fit says (the covariance's ellipse) and what
-// anyone could know (the bound's), in an inset around the estimate when
-// they are too small for the map; the legend's rows for both. Returns
-// whether the truth is in the inset; '*zoom' is the inset's zoom ("" none).
-bool DrawUncertainty(const Scene& scene, std::string* zoom) {
+// What the plot shows of the uncertainty: what the fit says (the
+// covariance's ellipse) and what anyone could know (the bound's).
+struct Uncertainty {
+  Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();  // position, m^2
+  Eigen::Matrix2d bound = Eigen::Matrix2d::Zero();
+  bool show_covariance = false;
+  bool show_bound = false;
+  double radius = 0.0;  // the inset's: the larger ellipse, or the truth
+  bool truth_in_inset = false;
+};
+
+Uncertainty UncertaintyOf(const Scene& scene) {
   const double sigmas = scene.sigmas;
-  // Uncertainty: what the fit says, and what anyone could know (the bound).
-  const Eigen::Matrix2d covariance =
-      scene.result.covariance.topLeftCorner<2, 2>();
-  const bool show_covariance = scene.has_estimate &&
-                               scene.result.covariance_valid &&
-                               covariance.allFinite();
-  const bool show_bound = scene.has_estimate && !scene.result.degenerate &&
-                          Finite2x2(scene.result.observability.bound);
-  const Eigen::Matrix2d bound =
-      scene.result.observability.bound.topLeftCorner<2, 2>();
-  double radius = 0.0;
-  if (show_covariance) {
-    radius = CovarianceEllipse(covariance, sigmas).semi_major_m;
+  Uncertainty u;
+  u.covariance = scene.result.covariance.topLeftCorner<2, 2>();
+  u.show_covariance = scene.has_estimate && scene.result.covariance_valid &&
+                      u.covariance.allFinite();
+  u.show_bound = scene.has_estimate && !scene.result.degenerate &&
+                 Finite2x2(scene.result.observability.bound);
+  u.bound = scene.result.observability.bound.topLeftCorner<2, 2>();
+  if (u.show_covariance) {
+    u.radius = CovarianceEllipse(u.covariance, sigmas).semi_major_m;
   }
-  if (show_bound) {
-    radius = std::max(radius, CovarianceEllipse(bound, sigmas).semi_major_m);
+  if (u.show_bound) {
+    u.radius =
+        std::max(u.radius, CovarianceEllipse(u.bound, sigmas).semi_major_m);
   }
   double truth_distance = 0.0;
-  bool truth_in_inset = false;
   if (scene.context.truth && scene.has_estimate) {
     truth_distance =
         (scene.context.truth->translation() - scene.result.pose.translation())
             .norm();
-    truth_in_inset =
-        radius == 0.0 || truth_distance <= kInsetTruthRadii * radius;
-    if (truth_in_inset) radius = std::max(radius, truth_distance);
+    u.truth_in_inset =
+        u.radius == 0.0 || truth_distance <= kInsetTruthRadii * u.radius;
+    if (u.truth_in_inset) u.radius = std::max(u.radius, truth_distance);
   }
+  return u;
+}
+
+// The inset around the estimate, when there is one and an ellipse (or the
+// truth) to zoom in on;
+// '*zoom' is its zoom factor's text.
+void DrawInset(const Scene& scene, const Uncertainty& u, std::string* zoom) {
+  const double radius = u.radius;
   if (scene.has_estimate && radius > 0.0) {
     const double side = kInsetSidePerRadius * radius;
     const double zoom_factor =
@@ -216,27 +227,33 @@ bool DrawUncertainty(const Scene& scene, std::string* zoom) {
         zoom_factor > 1.5 ? "around the estimate, zoomed \u00d7" + *zoom
                           : "around the estimate");
     inset.DrawWalls(scene.map);
-    if (show_bound) {
-      inset.DrawEllipse(scene.result.pose.translation(), bound, scene.sigmas,
+    if (u.show_bound) {
+      inset.DrawEllipse(scene.result.pose.translation(), u.bound, scene.sigmas,
                         scene.colours.bound, true);
     }
-    if (show_covariance) {
-      inset.DrawEllipse(scene.result.pose.translation(), covariance,
+    if (u.show_covariance) {
+      inset.DrawEllipse(scene.result.pose.translation(), u.covariance,
                         scene.sigmas, scene.colours.estimate);
     }
-    if (truth_in_inset) {
+    if (u.truth_in_inset) {
       inset.DrawPose(*scene.context.truth, scene.colours.truth, Fill::kHollow,
                      1.45);
     }
     inset.DrawPose(scene.result.pose, scene.colours.estimate);
     inset.DrawScaleBar();
   }
-  if (show_covariance) {
-    const Ellipse e = CovarianceEllipse(covariance, sigmas);
+}
+
+// The legend's rows for the ellipses (and the covariance's ellipse on the
+// map when it is big enough to see there).
+void AddUncertaintyLegend(const Scene& scene, const Uncertainty& u) {
+  const double sigmas = scene.sigmas;
+  if (u.show_covariance) {
+    const Ellipse e = CovarianceEllipse(u.covariance, sigmas);
     const bool visible =
         e.semi_major_m * scene.view->pixels_per_metre() >= kVisibleEllipsePx;
     if (visible) {
-      scene.view->DrawEllipse(scene.result.pose.translation(), covariance,
+      scene.view->DrawEllipse(scene.result.pose.translation(), u.covariance,
                               scene.sigmas, scene.colours.estimate);
     }
     scene.plot->AddLegend(
@@ -253,7 +270,7 @@ bool DrawUncertainty(const Scene& scene, std::string* zoom) {
         LegendSymbol::kNone, scene.colours.outlier,
         "no covariance: the fit is rank deficient (see degenerate)");
   }
-  if (show_bound) {
+  if (u.show_bound) {
     const PoseStd& b = scene.result.observability.bound_std;
     scene.plot->AddLegend(
         LegendSymbol::kDashedEllipse, scene.colours.bound,
@@ -262,7 +279,16 @@ bool DrawUncertainty(const Scene& scene, std::string* zoom) {
                                   scene.result.preprocessed.num_sweeps,
                                   b.x_m * 1e3, b.y_m * 1e3));
   }
-  return truth_in_inset;
+}
+
+// Uncertainty: the ellipses, in an inset around the estimate when they are
+// too small for the map, and their legend rows. Returns whether the truth is
+// in the inset; '*zoom' is the inset's zoom ("" none).
+bool DrawUncertainty(const Scene& scene, std::string* zoom) {
+  const Uncertainty u = UncertaintyOf(scene);
+  DrawInset(scene, u, zoom);
+  AddUncertaintyLegend(scene, u);
+  return u.truth_in_inset;
 }
 
 void AddTruthLegend(const Scene& scene, bool truth_in_inset,
