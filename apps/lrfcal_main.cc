@@ -102,6 +102,70 @@ void PrintCommandHelp(const Command& command) {
   }
 }
 
+// Sets the flags 'args' give, one by one rather than by gflags' parser, so
+// that an unknown flag or a bad value is bad input (exit 2) like any other;
+// false once one line said what is wrong.
+bool SetFlags(const Command& command, const std::vector<std::string>& args) {
+  const cli::ParsedFlags parsed =
+      cli::ParseFlagArgs(args, [](const std::string& flag) {
+        gflags::CommandLineFlagInfo info;
+        return gflags::GetCommandLineFlagInfo(flag.c_str(), &info) &&
+               info.type == "bool";
+      });
+  if (!parsed.error.empty()) {
+    std::fprintf(stderr, "lrfcal: error: %s\n", parsed.error.c_str());
+    return false;
+  }
+  for (const cli::FlagArg& f : parsed.flags) {
+    const char* flag = f.name.c_str();
+    gflags::CommandLineFlagInfo info;
+    if (!gflags::GetCommandLineFlagInfo(flag, &info)) {
+      std::fprintf(stderr,
+                   "lrfcal: error: unknown flag --%s (try lrfcal %s --help)\n",
+                   flag, command.name);
+      return false;
+    }
+    const std::string problem = cli::FlagValueProblem(info.type, f.value);
+    if (!problem.empty()) {
+      std::fprintf(stderr, "lrfcal: error: --%s: %s\n", flag, problem.c_str());
+      return false;
+    }
+    if (gflags::SetCommandLineOption(flag, f.value.c_str()).empty()) {
+      std::fprintf(stderr, "lrfcal: error: --%s: '%s' is not a valid %s\n",
+                   flag, f.value.c_str(), info.type.c_str());
+      return false;
+    }
+  }
+  for (const std::string& w : parsed.warnings) {
+    std::fprintf(stderr, "lrfcal: warning: %s\n", w.c_str());
+  }
+  return true;
+}
+
+// A flag that another command owns is a mistake worth saying: false once
+// said.
+bool OwnsEveryFlagGiven(const Command& command) {
+  for (const Command& other : Commands()) {
+    for (const char* flag : other.flags) {
+      bool known = false;
+      for (const char* f : command.flags)
+        known = known || std::string(f) == flag;
+      if (!known && FlagGiven(flag)) {
+        // simulate and crlb counted sweeps with --scans until --scans
+        // meant a file everywhere (0.1: --sweeps).
+        const bool old_count = std::string(flag) == "scans" &&
+                               (std::string(command.name) == "simulate" ||
+                                std::string(command.name) == "crlb");
+        std::fprintf(stderr, "lrfcal: error: --%s is not a flag of '%s'%s\n",
+                     flag, command.name,
+                     old_count ? " (the number of sweeps is --sweeps)" : "");
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
 int Main(int argc, char** argv) {
   if (argc < 2 || std::string(argv[1]) == "--help" ||
       std::string(argv[1]) == "-h" || std::string(argv[1]) == "help") {
@@ -126,60 +190,9 @@ int Main(int argc, char** argv) {
       return kExitOk;
     }
   }
-  // Flags are set one by one, rather than by gflags' parser, so that an
-  // unknown flag or a bad value is bad input (exit 2) like any other.
-  const cli::ParsedFlags parsed = cli::ParseFlagArgs(
-      std::vector<std::string>(argv + 2, argv + argc),
-      [](const std::string& flag) {
-        gflags::CommandLineFlagInfo info;
-        return gflags::GetCommandLineFlagInfo(flag.c_str(), &info) &&
-               info.type == "bool";
-      });
-  if (!parsed.error.empty()) {
-    std::fprintf(stderr, "lrfcal: error: %s\n", parsed.error.c_str());
+  if (!SetFlags(*command, std::vector<std::string>(argv + 2, argv + argc)) ||
+      !OwnsEveryFlagGiven(*command)) {
     return kExitBadInput;
-  }
-  for (const cli::FlagArg& f : parsed.flags) {
-    const char* flag = f.name.c_str();
-    gflags::CommandLineFlagInfo info;
-    if (!gflags::GetCommandLineFlagInfo(flag, &info)) {
-      std::fprintf(stderr,
-                   "lrfcal: error: unknown flag --%s (try lrfcal %s --help)\n",
-                   flag, command->name);
-      return kExitBadInput;
-    }
-    const std::string problem = cli::FlagValueProblem(info.type, f.value);
-    if (!problem.empty()) {
-      std::fprintf(stderr, "lrfcal: error: --%s: %s\n", flag, problem.c_str());
-      return kExitBadInput;
-    }
-    if (gflags::SetCommandLineOption(flag, f.value.c_str()).empty()) {
-      std::fprintf(stderr, "lrfcal: error: --%s: '%s' is not a valid %s\n",
-                   flag, f.value.c_str(), info.type.c_str());
-      return kExitBadInput;
-    }
-  }
-  for (const std::string& w : parsed.warnings) {
-    std::fprintf(stderr, "lrfcal: warning: %s\n", w.c_str());
-  }
-  // A flag that another command owns is a mistake worth saying.
-  for (const Command& other : Commands()) {
-    for (const char* flag : other.flags) {
-      bool known = false;
-      for (const char* f : command->flags)
-        known = known || std::string(f) == flag;
-      if (!known && FlagGiven(flag)) {
-        // simulate and crlb counted sweeps with --scans until --scans
-        // meant a file everywhere (0.1: --sweeps).
-        const bool old_count = std::string(flag) == "scans" &&
-                               (std::string(command->name) == "simulate" ||
-                                std::string(command->name) == "crlb");
-        std::fprintf(stderr, "lrfcal: error: --%s is not a flag of '%s'%s\n",
-                     flag, command->name,
-                     old_count ? " (the number of sweeps is --sweeps)" : "");
-        return kExitBadInput;
-      }
-    }
   }
   try {
     return command->run();
