@@ -165,23 +165,33 @@ Scenario ScenarioNamed(const std::string& name) {
 // What ResultFromEntry makes of 'entry' but for the model and the plots'
 // beams; throws DamagedEntry (or a json exception) for an entry that is not
 // as NetworkSensorReport writes it, or not of 'sensor'.
-NetworkSensorResult ReadEntry(const nlohmann::json& entry,
-                              const NetworkSensor& sensor) {
-  if (Text(Field(entry, "name")) != sensor.name) {
-    throw DamagedEntry("the entry is of another sensor, '" +
-                       Text(Field(entry, "name")) + "'");
+// The covariance, its stds, the bound and a degenerate pose's unknown
+// direction, as CalibrationReport wrote them.
+void ReadUncertainty(const nlohmann::json& entry, CalibrationResult* r) {
+  const nlohmann::json& covariance = Field(entry, "covariance");
+  r->covariance_valid = covariance.is_object();
+  if (r->covariance_valid) {
+    const nlohmann::json& rows = Field(covariance, "matrix");
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) {
+        r->covariance(i, j) = Number(Element(Element(rows, i), j));
+      }
+    }
+    r->std = StdOf(Field(entry, "std"));
   }
-  NetworkSensorResult out;
-  out.name = sensor.name;
-  out.scans_path = sensor.scans_path;
-  out.guess = sensor.guess;
-  out.status = StatusNamed(Text(Field(entry, "status")));
-  if (out.status == SensorStatus::kFailed) {
-    out.reason = Text(Field(entry, "reason"));
+  r->observability.bound_std = StdOf(Field(entry, "crlb"));
+  const nlohmann::json& unobservable = Field(entry, "unobservable");
+  if (!unobservable.is_null()) {
+    for (int i = 0; i < 3; ++i) {
+      r->observability.weakest(i) = Number(Element(unobservable, i));
+    }
+    r->observability.length_m =
+        Number(Field(entry, "unobservable_theta_scale_m"));
   }
-  out.runtime_s = Number(Field(entry, "runtime_s"));
-  if (!std::isfinite(out.runtime_s)) out.runtime_s = 0.0;
-  if (!entry.contains("candidates")) return out;  // no fit ran
+}
+
+// The fit of an entry that has one (its "candidates").
+CalibrationResult ReadCalibration(const nlohmann::json& entry) {
   CalibrationResult r;
   r.scenario = ScenarioNamed(Text(Field(entry, "scenario")));
   if (Field(entry, "method").is_string()) {
@@ -207,26 +217,7 @@ NetworkSensorResult ReadEntry(const nlohmann::json& entry,
     r.noise.map_m = Number(Field(noise, "map_m"));
     r.noise.estimated_m = Number(Field(noise, "estimated_m"));
   }
-  const nlohmann::json& covariance = Field(entry, "covariance");
-  r.covariance_valid = covariance.is_object();
-  if (r.covariance_valid) {
-    const nlohmann::json& rows = Field(covariance, "matrix");
-    for (int i = 0; i < 3; ++i) {
-      for (int j = 0; j < 3; ++j) {
-        r.covariance(i, j) = Number(Element(Element(rows, i), j));
-      }
-    }
-    r.std = StdOf(Field(entry, "std"));
-  }
-  r.observability.bound_std = StdOf(Field(entry, "crlb"));
-  const nlohmann::json& unobservable = Field(entry, "unobservable");
-  if (!unobservable.is_null()) {
-    for (int i = 0; i < 3; ++i) {
-      r.observability.weakest(i) = Number(Element(unobservable, i));
-    }
-    r.observability.length_m =
-        Number(Field(entry, "unobservable_theta_scale_m"));
-  }
+  ReadUncertainty(entry, &r);
   const nlohmann::json& beams = Field(entry, "beams");
   if (!beams.is_null()) {
     r.beams_used = Count(Field(beams, "used"));
@@ -245,8 +236,28 @@ NetworkSensorResult ReadEntry(const nlohmann::json& entry,
   for (const nlohmann::json& note : List(entry, "notes")) {
     if (note.is_string()) r.notes.push_back(note);
   }
-  r.runtime_s = out.runtime_s;
-  out.calibration = r;
+  return r;
+}
+
+NetworkSensorResult ReadEntry(const nlohmann::json& entry,
+                              const NetworkSensor& sensor) {
+  if (Text(Field(entry, "name")) != sensor.name) {
+    throw DamagedEntry("the entry is of another sensor, '" +
+                       Text(Field(entry, "name")) + "'");
+  }
+  NetworkSensorResult out;
+  out.name = sensor.name;
+  out.scans_path = sensor.scans_path;
+  out.guess = sensor.guess;
+  out.status = StatusNamed(Text(Field(entry, "status")));
+  if (out.status == SensorStatus::kFailed) {
+    out.reason = Text(Field(entry, "reason"));
+  }
+  out.runtime_s = Number(Field(entry, "runtime_s"));
+  if (!std::isfinite(out.runtime_s)) out.runtime_s = 0.0;
+  if (!entry.contains("candidates")) return out;  // no fit ran
+  out.calibration = ReadCalibration(entry);
+  out.calibration->runtime_s = out.runtime_s;
   return out;
 }
 
