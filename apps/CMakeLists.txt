@@ -32,3 +32,7 @@ if(LRFCAL_FUZZ)
   target_compile_options(lrfcal_cli_args PRIVATE -fsanitize=fuzzer-no-link)
 endif()
 target_link_libraries(lrfcal_commands PUBLIC lrfcal_cli_args)
+# How lrfcal and lrfcal_study set their gflags from the command line.
+add_library(lrfcal_gflags_args gflags_args.cc)
+target_link_libraries(lrfcal_gflags_args PUBLIC lrfcal_cli_args gflags)
+target_link_libraries(lrfcal PRIVATE lrfcal_gflags_args)

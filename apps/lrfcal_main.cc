@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "apps/cli_args.h"
 #include "apps/commands.h"
+#include "apps/gflags_args.h"
 #include "core/error.h"
 
 namespace lrfcal {
@@ -102,46 +102,6 @@ void PrintCommandHelp(const Command& command) {
   }
 }
 
-// Sets the flags 'args' give, one by one rather than by gflags' parser, so
-// that an unknown flag or a bad value is bad input (exit 2) like any other;
-// false once one line said what is wrong.
-bool SetFlags(const Command& command, const std::vector<std::string>& args) {
-  const cli::ParsedFlags parsed =
-      cli::ParseFlagArgs(args, [](const std::string& flag) {
-        gflags::CommandLineFlagInfo info;
-        return gflags::GetCommandLineFlagInfo(flag.c_str(), &info) &&
-               info.type == "bool";
-      });
-  if (!parsed.error.empty()) {
-    std::fprintf(stderr, "lrfcal: error: %s\n", parsed.error.c_str());
-    return false;
-  }
-  for (const cli::FlagArg& f : parsed.flags) {
-    const char* flag = f.name.c_str();
-    gflags::CommandLineFlagInfo info;
-    if (!gflags::GetCommandLineFlagInfo(flag, &info)) {
-      std::fprintf(stderr,
-                   "lrfcal: error: unknown flag --%s (try lrfcal %s --help)\n",
-                   flag, command.name);
-      return false;
-    }
-    const std::string problem = cli::FlagValueProblem(info.type, f.value);
-    if (!problem.empty()) {
-      std::fprintf(stderr, "lrfcal: error: --%s: %s\n", flag, problem.c_str());
-      return false;
-    }
-    if (gflags::SetCommandLineOption(flag, f.value.c_str()).empty()) {
-      std::fprintf(stderr, "lrfcal: error: --%s: '%s' is not a valid %s\n",
-                   flag, f.value.c_str(), info.type.c_str());
-      return false;
-    }
-  }
-  for (const std::string& w : parsed.warnings) {
-    std::fprintf(stderr, "lrfcal: warning: %s\n", w.c_str());
-  }
-  return true;
-}
-
 // A flag that another command owns is a mistake worth saying: false once
 // said.
 bool OwnsEveryFlagGiven(const Command& command) {
@@ -190,7 +150,12 @@ int Main(int argc, char** argv) {
       return kExitOk;
     }
   }
-  if (!SetFlags(*command, std::vector<std::string>(argv + 2, argv + argc)) ||
+  // Any registered flag is read here; OwnsEveryFlagGiven then refuses
+  // another command's.
+  if (!SetFlagsFromArgs(
+          std::vector<std::string>(argv + 2, argv + argc), "lrfcal",
+          std::string("lrfcal ") + command->name + " --help",
+          [](const gflags::CommandLineFlagInfo&) { return true; }) ||
       !OwnsEveryFlagGiven(*command)) {
     return kExitBadInput;
   }

@@ -35,7 +35,8 @@ endif()
 
 # lrfcal_study --name=NAME: every study of experiment.cc's list.
 add_executable(lrfcal_study study_main.cc)
-target_link_libraries(lrfcal_study PRIVATE lrfcal_experiments gflags)
+# It reads its flags as lrfcal does (apps/gflags_args.h).
+target_link_libraries(lrfcal_study PRIVATE lrfcal_experiments lrfcal_gflags_args)
 
 if(NOT LRFCAL_BUILD_EXPERIMENTS)
   return()

@@ -17,7 +17,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <vector>
 
+#include "apps/gflags_args.h"
 #include "core/error.h"
 #include "experiments/experiment.h"
 
@@ -106,38 +108,20 @@ int main(int argc, char** argv) {
       "the studies of lrfcal (--name=list lists them)\n"
       "usage: lrfcal_study --name=NAME [--seed=N] [--trials=N] "
       "[--threads=N] [--out=DIR]");
-  // Flags are set one by one, rather than by gflags' parser (which exits 1),
-  // so that an unknown flag, a bad value or a stray argument is bad input:
-  // one line and exit 2, as lrfcal's.
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
+  std::vector<std::string> args(argv + 1, argv + argc);
+  for (const std::string& arg : args) {
     if (arg == "--help" || arg == "-h" || arg == "-help") {
       gflags::ShowUsageWithFlagsRestrict(argv[0], "study_main");
       return lrfcal::kExitOk;
     }
-    const size_t eq = arg.find('=');
-    const std::string name =
-        arg.rfind("--", 0) == 0
-            ? arg.substr(2,
-                         eq == std::string::npos ? std::string::npos : eq - 2)
-            : "";
-    gflags::CommandLineFlagInfo info;
-    if (name.empty() || !gflags::GetCommandLineFlagInfo(name.c_str(), &info) ||
-        info.filename.find("study_main") == std::string::npos) {
-      std::fprintf(stderr,
-                   "lrfcal_study: error: '%s' is not a flag of lrfcal_study "
-                   "(try --help)\n",
-                   arg.c_str());
-      return lrfcal::kExitBadInput;
-    }
-    const std::string value = eq == std::string::npos ? "" : arg.substr(eq + 1);
-    if ((eq == std::string::npos && info.type != "bool") ||
-        gflags::SetCommandLineOption(name.c_str(), value.c_str()).empty()) {
-      std::fprintf(stderr,
-                   "lrfcal_study: error: --%s: '%s' is not a valid %s\n",
-                   name.c_str(), value.c_str(), info.type.c_str());
-      return lrfcal::kExitBadInput;
-    }
+  }
+  // Its own flags only: not glog's, nor another program's.
+  if (!lrfcal::SetFlagsFromArgs(args, "lrfcal_study", "lrfcal_study --help",
+                                [](const gflags::CommandLineFlagInfo& info) {
+                                  return info.filename.find("study_main") !=
+                                         std::string::npos;
+                                })) {
+    return lrfcal::kExitBadInput;
   }
   try {
     return lrfcal::RunStudy();
