@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "apps/commands.h"
@@ -19,12 +20,21 @@
 namespace lrfcal {
 namespace {
 
+// A command: its name, one line of help, the flags it owns (a flag of
+// another command given to it is bad input) and how it runs.
 struct Command {
   const char* name;
   const char* summary;
   std::vector<const char*> flags;
   std::function<int()> run;
+  // What the error for another command's flag adds, by flag: where a flag
+  // this command once took went.
+  std::vector<std::pair<const char*, const char*>> moved_flags = {};
 };
+
+// simulate and crlb counted sweeps with --scans until --scans meant a file
+// everywhere (0.1).
+constexpr const char* kSweepsMoved = "the number of sweeps is --sweeps";
 
 const std::vector<Command>& Commands() {
   static const std::vector<Command> commands = {
@@ -54,7 +64,8 @@ const std::vector<Command>& Commands() {
       {"crlb",
        "the Cramer-Rao bound of a sensor placement (Censi 2007)",
        {"map", "map_units", "dxf_layers", "pose", "sensor", "sweeps"},
-       [] { return RunCrlb(CrlbArgsFromFlags()); }},
+       [] { return RunCrlb(CrlbArgsFromFlags()); },
+       {{"scans", kSweepsMoved}}},
       {"features",
        "extract the line segments and corners of a scan (paper section 3.5.1)",
        {"scans", "sensor", "preset", "cluster_m", "split_m", "slope_deg",
@@ -68,7 +79,8 @@ const std::vector<Command>& Commands() {
        "simulate sweeps of a sensor at a pose (paper section 4.1)",
        {"map", "map_units", "dxf_layers", "pose", "sensor", "sweeps", "seed",
         "wall_reflectivity", "out"},
-       [] { return RunSimulate(SimulateArgsFromFlags()); }},
+       [] { return RunSimulate(SimulateArgsFromFlags()); },
+       {{"scans", kSweepsMoved}}},
   };
   return commands;
 }
@@ -111,14 +123,13 @@ bool OwnsEveryFlagGiven(const Command& command) {
       for (const char* f : command.flags)
         known = known || std::string(f) == flag;
       if (!known && FlagGiven(flag)) {
-        // simulate and crlb counted sweeps with --scans until --scans
-        // meant a file everywhere (0.1: --sweeps).
-        const bool old_count = std::string(flag) == "scans" &&
-                               (std::string(command.name) == "simulate" ||
-                                std::string(command.name) == "crlb");
+        std::string hint;
+        for (const auto& [moved, where] : command.moved_flags) {
+          if (std::string(moved) == flag)
+            hint = std::string(" (") + where + ")";
+        }
         std::fprintf(stderr, "lrfcal: error: --%s is not a flag of '%s'%s\n",
-                     flag, command.name,
-                     old_count ? " (the number of sweeps is --sweeps)" : "");
+                     flag, command.name, hint.c_str());
         return false;
       }
     }
