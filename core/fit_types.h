@@ -53,6 +53,20 @@ bool ParseLoss(const std::string& text, LossType* loss);
 // The names ParseLoss takes, as a message lists them ("trimmed, huber, ...").
 std::string LossNames();
 
+// How one pose solve ended, as much of a ceres::Solver::Summary as a caller
+// reads: the refiner solves its 3x3 problem itself, by Levenberg-Marquardt
+// (solvers/internal/pose_fit.h, FitPose; docs/ARCHITECTURE.md, "Speed"), so
+// there is no Ceres summary to return.
+struct SolveSummary {
+  double initial_cost = 0.0;  // 1/2 sum rho(r^2) at the start
+  double final_cost = 0.0;    // and at the end
+  int iterations = 0;         // steps tried
+  // "the step is below the parameter tolerance", "the cost changes within
+  // its rounding", "the iteration cap", or why the solve failed.
+  std::string termination;
+  bool usable = true;  // false when the cost or a step was not finite
+};
+
 // What the refiner returns for one pose (solvers/internal/refiner.h, Refine):
 // every refined candidate of a calibration carries one.
 struct RefinerResult {
@@ -62,7 +76,7 @@ struct RefinerResult {
   int rounds = 0;                   // correspondence searches
   int solver_iterations = 0;        // FitPose's steps over all rounds
   double mean_squared_error = 0.0;  // Eq. 1 at 'pose' (unweighted), m^2
-  double final_cost = 0.0;          // FitPose's cost of the last round
+  SolveSummary last_solve;          // the last round's pose solve
   // Beams within 3 expected stds (the beam's and the map's in quadrature)
   // of their wall: explained by the map at 'pose'.
   int inliers = 0;

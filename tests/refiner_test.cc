@@ -51,6 +51,30 @@ TEST_F(RefinerTest, ConvergesToTruthOnNoiseFreeData) {
   EXPECT_EQ(result.inliers, static_cast<int>(points.size()));
 }
 
+// The last round's solve is reported as a Ceres summary would be: it starts
+// where the round's matches put it, never ends costlier, and says why it
+// stopped. At a converged pose the last round's matches are already fitted,
+// so its solve stops on a tolerance, not on the iteration cap.
+TEST_F(RefinerTest, ReportsTheLastRoundsSolve) {
+  std::vector<Eigen::Vector2d> points;
+  std::vector<double> sigmas;
+  Sweep(3, true, &points, &sigmas);
+  const Pose2 start = Pose2(0.1, 0.05, DegToRad(-1.5)) * truth_;
+  const RefinerResult result =
+      Refine(points, sigmas, index_, start, RefinerOptions());
+  ASSERT_TRUE(result.converged) << result.reason;
+  const SolveSummary& solve = result.last_solve;
+  EXPECT_TRUE(solve.usable);
+  EXPECT_GE(solve.iterations, 1);
+  EXPECT_LE(solve.iterations, RefinerOptions().max_solver_iterations);
+  EXPECT_LE(solve.final_cost, solve.initial_cost);
+  EXPECT_TRUE(solve.termination ==
+                  "the step is below the parameter tolerance" ||
+              solve.termination == "the cost changes within its rounding")
+      << solve.termination;
+  EXPECT_LE(solve.iterations, result.solver_iterations);
+}
+
 TEST_F(RefinerTest, ErrorMatchesPredictedStatisticalLimit) {
   const test::PredictedStd limit = test::PredictPoseStd(map_, truth_, model_);
   RefinerOptions huber;

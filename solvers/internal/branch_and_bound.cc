@@ -257,87 +257,110 @@ struct SearchSetup {
   std::vector<RegionSetup> regions;
 };
 
+// The headings searched: a step that moves the farthest searched beam by one
+// cell, over the window's arc or the whole turn.
+std::vector<double> Headings(const SearchSetup& setup,
+                             const BranchAndBoundOptions& options) {
+  double farthest = 0.0;
+  for (const Eigen::Vector2d& p : setup.beams)
+    farthest = std::max(farthest, p.norm());
+  const double step = setup.resolution / std::max(farthest, setup.resolution);
+  std::vector<double> headings;
+  if (options.window.heading_rad) {
+    const int half =
+        static_cast<int>(std::ceil(options.window.heading_window_rad / step));
+    for (int k = -half; k <= half; ++k) {
+      headings.push_back(*options.window.heading_rad + k * step);
+    }
+  } else {
+    const int n = static_cast<int>(std::ceil(2.0 * M_PI / step));
+    for (int k = 0; k < n; ++k) headings.push_back(2.0 * M_PI * k / n);
+  }
+  return headings;
+}
+
+// The position cells [x0, x1) x [y0, y1) of 'grids' searched in 'box' (the
+// region within the window): the box grown by the blur (the whole raster
+// of a map of one region), within the window.
+void SearchedCells(const ScoreGrids& grids, const Bounds& box, double blur,
+                   const BranchAndBoundOptions& options, RegionSetup* region) {
+  const Eigen::Vector2d margin = Eigen::Vector2d::Constant(blur);
+  const Eigen::Vector2i lo = grids.CellOf(box.min - margin);
+  const Eigen::Vector2i hi = grids.CellOf(box.max + margin);
+  region->x0 = std::max(0, lo.x());
+  region->y0 = std::max(0, lo.y());
+  region->x1 = std::min(grids.width(), hi.x() + 1);
+  region->y1 = std::min(grids.height(), hi.y() + 1);
+  if (options.window.center) {
+    const Eigen::Vector2d r =
+        Eigen::Vector2d::Constant(options.window.radius_m);
+    const Eigen::Vector2i wlo = grids.CellOf(*options.window.center - r);
+    const Eigen::Vector2i whi = grids.CellOf(*options.window.center + r);
+    region->x0 = std::max(region->x0, wlo.x());
+    region->y0 = std::max(region->y0, wlo.y());
+    region->x1 = std::min(region->x1, whi.x() + 1);
+    region->y1 = std::min(region->y1, whi.y() + 1);
+  }
+}
+
+// One search region, 'whole', set up: false when the sensor cannot be in it
+// (outside the window, or no position inside its walls).
+//
+// Rasters span a region whole whatever the window, grown by 'grow_m' (the
+// reach rounded up to kReachQuantumM): one pyramid and one mask per region
+// then serve every search on the map (each sensor's verification around
+// its guess, and the global search), built once and kept by the index. A
+// region too big to raster whole is rastered over the window only.
+bool SetUpRegion(const MapIndex& index, const BranchAndBoundOptions& options,
+                 const Bounds& whole, double resolution, double grow_m,
+                 RegionSetup* region) {
+  const double blur = options.blur_cells * resolution;
+  const Eigen::Vector2d grow = Eigen::Vector2d::Constant(grow_m);
+  Bounds box = whole;  // where the sensor is searched
+  if (options.window.center) {
+    const Eigen::Vector2d r =
+        Eigen::Vector2d::Constant(options.window.radius_m);
+    box.min = box.min.cwiseMax(*options.window.center - r);
+    box.max = box.max.cwiseMin(*options.window.center + r);
+    if (box.max.x() < box.min.x() || box.max.y() < box.min.y()) return false;
+  }
+  Bounds rastered = whole;
+  if (!ScoreGrids::Fits(index, resolution, options.blur_cells,
+                        {whole.min - grow, whole.max + grow})) {
+    rastered = box;
+  }
+  const Bounds raster{rastered.min - grow, rastered.max + grow};
+  ScoreGrids::CheckSize(index, resolution, options.blur_cells, raster);
+  char key[200];
+  std::snprintf(key, sizeof(key), "bnb::InsideMask %.17g %.17g %.17g %.17g",
+                rastered.min.x(), rastered.min.y(), rastered.max.x(),
+                rastered.max.y());
+  region->inside = index.Cached<InsideMask>(
+      key, [&] { return std::make_shared<const InsideMask>(index, rastered); });
+  if (!region->inside->any()) return false;
+  region->grids = Grids(index, options, raster);
+  SearchedCells(*region->grids, box, blur, options, region);
+  return region->x0 < region->x1 && region->y0 < region->y1;
+}
+
 SearchSetup Setup(const std::vector<Eigen::Vector2d>& points,
                   const MapIndex& index, const BranchAndBoundOptions& options) {
   SearchSetup setup;
   setup.beams = Subsample(points, options.max_beams);
   setup.resolution = Resolution(index, options);
-  double farthest = 0.0;
-  for (const Eigen::Vector2d& p : setup.beams)
-    farthest = std::max(farthest, p.norm());
-  // A heading step that moves the farthest searched beam by one cell.
-  const double step = setup.resolution / std::max(farthest, setup.resolution);
-  if (options.window.heading_rad) {
-    const int half =
-        static_cast<int>(std::ceil(options.window.heading_window_rad / step));
-    for (int k = -half; k <= half; ++k) {
-      setup.headings.push_back(*options.window.heading_rad + k * step);
-    }
-  } else {
-    const int n = static_cast<int>(std::ceil(2.0 * M_PI / step));
-    for (int k = 0; k < n; ++k) setup.headings.push_back(2.0 * M_PI * k / n);
-  }
+  setup.headings = Headings(setup, options);
   // Only where the sensor can be: each region's raster reaches as far as
   // the beams from it (and a region with no position inside its walls, a
   // stray wall, needs none).
   const double reach = BeamReach(points);
   const double blur = options.blur_cells * setup.resolution;
-  // Rasters span a region whole whatever the window, grown by the reach
-  // rounded up to kReachQuantumM: one pyramid and one mask per region then
-  // serve every search on the map (each sensor's verification around its
-  // guess, and the global search), built once and kept by the index. A
-  // region too big to raster whole is rastered over the window only.
   const double grow_m =
       kReachQuantumM * std::ceil((reach + blur) / kReachQuantumM);
-  const Eigen::Vector2d grow = Eigen::Vector2d::Constant(grow_m);
   for (const Bounds& whole : *index.SearchRegions(reach)) {
-    Bounds box = whole;  // where the sensor is searched
-    if (options.window.center) {
-      const Eigen::Vector2d r =
-          Eigen::Vector2d::Constant(options.window.radius_m);
-      box.min = box.min.cwiseMax(*options.window.center - r);
-      box.max = box.max.cwiseMin(*options.window.center + r);
-      if (box.max.x() < box.min.x() || box.max.y() < box.min.y()) continue;
-    }
-    Bounds rastered = whole;
-    if (!ScoreGrids::Fits(index, setup.resolution, options.blur_cells,
-                          {whole.min - grow, whole.max + grow})) {
-      rastered = box;
-    }
-    const Bounds raster{rastered.min - grow, rastered.max + grow};
-    ScoreGrids::CheckSize(index, setup.resolution, options.blur_cells, raster);
     RegionSetup region;
-    char key[200];
-    std::snprintf(key, sizeof(key), "bnb::InsideMask %.17g %.17g %.17g %.17g",
-                  rastered.min.x(), rastered.min.y(), rastered.max.x(),
-                  rastered.max.y());
-    region.inside = index.Cached<InsideMask>(key, [&] {
-      return std::make_shared<const InsideMask>(index, rastered);
-    });
-    if (!region.inside->any()) continue;
-    region.grids = Grids(index, options, raster);
-    const ScoreGrids& grids = *region.grids;
-    // The cells of the box grown by the blur (the whole raster of a map of
-    // one region), and of the window.
-    const Eigen::Vector2d margin = Eigen::Vector2d::Constant(blur);
-    const Eigen::Vector2i lo = grids.CellOf(box.min - margin);
-    const Eigen::Vector2i hi = grids.CellOf(box.max + margin);
-    region.x0 = std::max(0, lo.x());
-    region.y0 = std::max(0, lo.y());
-    region.x1 = std::min(grids.width(), hi.x() + 1);
-    region.y1 = std::min(grids.height(), hi.y() + 1);
-    if (options.window.center) {
-      const Eigen::Vector2d r =
-          Eigen::Vector2d::Constant(options.window.radius_m);
-      const Eigen::Vector2i wlo = grids.CellOf(*options.window.center - r);
-      const Eigen::Vector2i whi = grids.CellOf(*options.window.center + r);
-      region.x0 = std::max(region.x0, wlo.x());
-      region.y0 = std::max(region.y0, wlo.y());
-      region.x1 = std::min(region.x1, whi.x() + 1);
-      region.y1 = std::min(region.y1, whi.y() + 1);
+    if (SetUpRegion(index, options, whole, setup.resolution, grow_m, &region)) {
+      setup.regions.push_back(std::move(region));
     }
-    if (region.x0 >= region.x1 || region.y0 >= region.y1) continue;
-    setup.regions.push_back(std::move(region));
   }
   return setup;
 }
@@ -486,6 +509,296 @@ float IntervalBound(const ScoreGrids& grids, int level, int x, int y,
   return sum;
 }
 
+// The best distinct leaves so far; a leaf near a kept one replaces it
+// only when better, so the list holds separate peaks: the search prunes
+// against it. Which leaf a peak ends as depends on the order the search
+// meets them, so the peaks returned are chosen afresh at the end from
+// 'pool_', every leaf that beat the threshold when met (each leaf above the
+// final threshold among them, whatever the order: the threshold only
+// rises).
+class PeakList {
+ public:
+  // A peak far below the best is no use: the grid pose nearest the true
+  // pose loses at most (1 / blur_cells)^2 a beam to the grid (each beam
+  // moves at most a cell), so one scoring 'margin_' below the best cannot
+  // be it. Twice that bound, for the noise.
+  PeakList(const BranchAndBoundOptions& options, size_t beams)
+      : peaks_wanted_(options.peaks),
+        margin_(2.0 * beams / (options.blur_cells * options.blur_cells)) {}
+
+  // The score a node's bound must beat to hold a peak worth returning.
+  double threshold() const {
+    if (peaks_.empty()) return -1.0;
+    const double kth = static_cast<int>(peaks_.size()) < peaks_wanted_
+                           ? -1.0
+                           : peaks_.back().score;
+    return std::max(kth, peaks_.front().score - margin_);
+  }
+
+  void Insert(const GridPeak& leaf) {
+    pool_.push_back(leaf);
+    // Leaves at or below the threshold now can never be returned.
+    if (pool_.size() >= std::max<size_t>(1 << 16, 2 * compacted_)) {
+      const double below = threshold();
+      pool_.erase(
+          std::remove_if(pool_.begin(), pool_.end(),
+                         [&](const GridPeak& p) { return p.score <= below; }),
+          pool_.end());
+      compacted_ = pool_.size();
+    }
+    for (GridPeak& p : peaks_) {
+      const PoseError e = ComparePoses(p.pose, leaf.pose);
+      if (e.position_m < separation_.position_m &&
+          e.heading_rad < separation_.heading_rad) {
+        if (leaf.score > p.score) p = leaf;
+        SortBestFirst();
+        return;
+      }
+    }
+    peaks_.push_back(leaf);
+    SortBestFirst();
+    if (static_cast<int>(peaks_.size()) > peaks_wanted_) peaks_.pop_back();
+  }
+
+  // The best distinct leaves, by the final threshold, best first
+  // (SelectDistinct's greedy non-maximum suppression, ties in pose order,
+  // not the search's).
+  std::vector<GridPeak> Distinct() const {
+    const double kept = threshold();
+    std::vector<Candidate> leaves;
+    for (const GridPeak& p : pool_) {
+      if (p.score >= kept) leaves.push_back({p.pose, -p.score, "bnb"});
+    }
+    std::vector<GridPeak> distinct;
+    for (const Candidate& c :
+         SelectDistinct(std::move(leaves), peaks_wanted_, separation_)) {
+      distinct.push_back({c.pose, -c.score});
+    }
+    return distinct;
+  }
+
+ private:
+  void SortBestFirst() {
+    std::sort(
+        peaks_.begin(), peaks_.end(),
+        [](const GridPeak& a, const GridPeak& b) { return a.score > b.score; });
+  }
+
+  const int peaks_wanted_;
+  const double margin_;
+  const Separation separation_;
+  std::vector<GridPeak> peaks_, pool_;
+  size_t compacted_ = 0;  // pool_'s size after its last compaction
+};
+
+// The search over one setup's regions, positions and headings.
+//
+// Depth first, best bound first: a node's children on the stack (no
+// allocation per node; the depth is the pyramid's and the heading tree's,
+// at most 10 and 13). A node splits its headings while their beams' boxes
+// are as wide as its square (the headings, not the positions, then keep
+// the bound loose), else its square. Bounds evaluated are counted: past
+// options.max_nodes the search stops, its peaks the best of what it
+// visited (best bound first, so the likeliest places).
+class Searcher {
+ public:
+  Searcher(const SearchSetup& setup, const BranchAndBoundOptions& options)
+      : setup_(setup),
+        options_(options),
+        offsets_(Offsets(setup)),
+        tree_(offsets_),
+        peaks_(options, setup.beams.size()) {}
+
+  void Run() {
+    for (const Node& root : Roots()) Search(root);
+  }
+
+  const PeakList& peaks() const { return peaks_; }
+  int64_t nodes() const { return nodes_; }
+  bool stopped() const { return stopped_; }
+
+ private:
+  // A node: a square of positions of 'level' at (x, y) of a region's
+  // grid, and an interval of headings ('arc': its level in the heading
+  // tree, 'heading': its index there).
+  struct Node {
+    int region, arc, heading, level, x, y;
+    float bound;
+  };
+  // A cell with at most 2^kEnumeratedArc headings scores them each.
+  static constexpr int kEnumeratedArc = 2;
+
+  float BoundOf(const ScoreGrids& grids, int level, int arc, int heading, int x,
+                int y) const {
+    // One heading: a lookup a beam (IntervalBound's sum, faster).
+    if (arc == 0) return Bound(grids, level, x, y, offsets_[heading]);
+    return IntervalBound(grids, level, x, y, tree_.boxes(arc, heading),
+                         tree_.beams());
+  }
+
+  // Counts a bound evaluated; false, and the search stopped, past the
+  // budget.
+  bool Spend() {
+    if (++nodes_ > options_.max_nodes) {
+      stopped_ = true;
+      return false;
+    }
+    return true;
+  }
+
+  void Search(const Node& node) {
+    if (node.bound <= peaks_.threshold() || stopped_) return;
+    if (node.level == 0 && node.arc <= kEnumeratedArc) {
+      ScoreCell(node);
+      return;
+    }
+    std::array<Node, 4> children;
+    const bool split_headings =
+        node.arc > 0 &&
+        (node.level == 0 ||
+         tree_.spread(node.arc, node.heading) >= 1 << node.level);
+    const int count = split_headings ? SplitHeadings(node, &children)
+                                     : SplitSquare(node, &children);
+    if (stopped_) return;
+    // Best bound first, by insertion (at most 4; equal bounds keep their
+    // order, as a stable sort would).
+    for (int i = 1; i < count; ++i) {
+      for (int j = i; j > 0 && children[j].bound > children[j - 1].bound; --j) {
+        std::swap(children[j], children[j - 1]);
+      }
+    }
+    for (int i = 0; i < count; ++i) Search(children[i]);
+  }
+
+  // A leaf cell: its pose with each of the node's few headings, kept when
+  // above the threshold.
+  void ScoreCell(const Node& node) {
+    const RegionSetup& region = setup_.regions[node.region];
+    const ScoreGrids& grids = *region.grids;
+    if (node.x < region.x0 || node.y < region.y0 || node.x >= region.x1 ||
+        node.y >= region.y1) {
+      return;
+    }
+    const Eigen::Vector2d p = grids.CellCentre(node.x, node.y);
+    if (!region.Inside(p)) return;
+    if (node.arc == 0) {
+      peaks_.Insert({Pose2(p, setup_.headings[node.heading]), node.bound});
+      return;
+    }
+    // A bound costs up to four lookups a beam, a pose one: a cell's few
+    // headings are scored each rather than bounded in halves.
+    std::array<GridPeak, 1 << kEnumeratedArc> leaves;
+    int count = 0;
+    const int first = node.heading << node.arc;
+    const int last = std::min<int>(first + (1 << node.arc),
+                                   static_cast<int>(setup_.headings.size()));
+    for (int h = first; h < last; ++h) {
+      if (!Spend()) return;
+      leaves[count++] = {Pose2(p, setup_.headings[h]),
+                         Bound(grids, 0, node.x, node.y, offsets_[h])};
+    }
+    std::stable_sort(
+        leaves.begin(), leaves.begin() + count,
+        [](const GridPeak& a, const GridPeak& b) { return a.score > b.score; });
+    for (int i = 0; i < count; ++i) {
+      if (leaves[i].score > peaks_.threshold()) peaks_.Insert(leaves[i]);
+    }
+  }
+
+  // The node's square with each half of its headings.
+  int SplitHeadings(const Node& node, std::array<Node, 4>* children) {
+    const ScoreGrids& grids = *setup_.regions[node.region].grids;
+    const int arc = node.arc - 1;
+    int count = 0;
+    for (int heading : {2 * node.heading, 2 * node.heading + 1}) {
+      if (heading >= tree_.count(arc)) continue;
+      if (!Spend()) return count;
+      (*children)[count++] = {
+          node.region,
+          arc,
+          heading,
+          node.level,
+          node.x,
+          node.y,
+          BoundOf(grids, node.level, arc, heading, node.x, node.y)};
+    }
+    return count;
+  }
+
+  // The node's headings with each quarter of its square that holds a
+  // searched position.
+  int SplitSquare(const Node& node, std::array<Node, 4>* children) {
+    const RegionSetup& region = setup_.regions[node.region];
+    const ScoreGrids& grids = *region.grids;
+    const int half = 1 << (node.level - 1);
+    int count = 0;
+    for (int dy : {0, half}) {
+      for (int dx : {0, half}) {
+        const int x = node.x + dx, y = node.y + dy;
+        // Squares wholly outside the searched positions hold nothing.
+        if (x >= region.x1 || y >= region.y1 || x + half <= region.x0 ||
+            y + half <= region.y0) {
+          continue;
+        }
+        if (!Spend()) return count;
+        (*children)[count++] = {
+            node.region,
+            node.arc,
+            node.heading,
+            node.level - 1,
+            x,
+            y,
+            BoundOf(grids, node.level - 1, node.arc, node.heading, x, y)};
+      }
+    }
+    return count;
+  }
+
+  // The roots: every region's coarsest squares, each with the widest
+  // intervals of headings whose beams' boxes are no wider than the squares,
+  // best bound first, so that good peaks are found early and prune the
+  // rest.
+  std::vector<Node> Roots() const {
+    std::vector<Node> roots;
+    for (size_t r = 0; r < setup_.regions.size(); ++r) {
+      const RegionSetup& region = setup_.regions[r];
+      const ScoreGrids& grids = *region.grids;
+      const int top = grids.depth(), size = 1 << top;
+      int arc = 0;
+      while (arc + 1 < tree_.levels()) {
+        int widest = 0;
+        for (int j = 0; j < tree_.count(arc + 1); ++j)
+          widest = std::max(widest, tree_.widest(arc + 1, j));
+        if (widest > size) break;
+        ++arc;
+      }
+      for (int h = 0; h < tree_.count(arc); ++h) {
+        for (int y = region.y0; y < region.y1; y += size) {
+          for (int x = region.x0; x < region.x1; x += size) {
+            roots.push_back({static_cast<int>(r), arc, h, top, x, y,
+                             BoundOf(grids, top, arc, h, x, y)});
+          }
+        }
+      }
+    }
+    std::sort(roots.begin(), roots.end(), [](const Node& a, const Node& b) {
+      return a.bound > b.bound ||
+             (a.bound == b.bound &&
+              (a.heading < b.heading ||
+               (a.heading == b.heading && a.region < b.region)));
+    });
+    return roots;
+  }
+
+  const SearchSetup& setup_;
+  const BranchAndBoundOptions& options_;
+  const std::vector<std::vector<Eigen::Vector2i>> offsets_;
+  const HeadingTree tree_;
+  PeakList peaks_;
+  int64_t nodes_ = 0;
+  bool stopped_ = false;
+};
+
 }  // namespace
 
 bool BranchAndBoundOptions::IsValid(std::string* error) const {
@@ -511,241 +824,20 @@ std::vector<GridPeak> BranchAndBoundPeaks(
   CHECK(options.IsValid(&error)) << error;
   if (points_sensor.empty()) return {};
   const SearchSetup setup = Setup(points_sensor, index, options);
-  const auto offsets = Offsets(setup);
-
-  // The best distinct leaves so far; a leaf near a kept one replaces it
-  // only when better, so the list holds separate peaks: the search prunes
-  // against it. Which leaf a peak ends as depends on the order the search
-  // meets them, so the peaks returned are chosen afresh at the end from
-  // 'pool', every leaf that beat the threshold when met (each leaf above the
-  // final threshold among them, whatever the order: the threshold only
-  // rises).
-  std::vector<GridPeak> peaks, pool;
-  size_t compacted = 0;  // pool's size after its last compaction
-  const Separation separation;
-  // A peak far below the best is no use: the grid pose nearest the true
-  // pose loses at most (1 / blur_cells)^2 a beam to the grid (each beam
-  // moves at most a cell), so one scoring 'margin' below the best cannot be
-  // it. Twice that bound, for the noise.
-  const double margin =
-      2.0 * setup.beams.size() / (options.blur_cells * options.blur_cells);
-  auto threshold = [&] {
-    if (peaks.empty()) return -1.0;
-    const double kth = static_cast<int>(peaks.size()) < options.peaks
-                           ? -1.0
-                           : peaks.back().score;
-    return std::max(kth, peaks.front().score - margin);
-  };
-  auto insert = [&](const GridPeak& leaf) {
-    pool.push_back(leaf);
-    // Leaves at or below the threshold now can never be returned.
-    if (pool.size() >= std::max<size_t>(1 << 16, 2 * compacted)) {
-      const double below = threshold();
-      pool.erase(
-          std::remove_if(pool.begin(), pool.end(),
-                         [&](const GridPeak& p) { return p.score <= below; }),
-          pool.end());
-      compacted = pool.size();
-    }
-    for (GridPeak& p : peaks) {
-      const PoseError e = ComparePoses(p.pose, leaf.pose);
-      if (e.position_m < separation.position_m &&
-          e.heading_rad < separation.heading_rad) {
-        if (leaf.score > p.score) p = leaf;
-        std::sort(peaks.begin(), peaks.end(),
-                  [](const GridPeak& a, const GridPeak& b) {
-                    return a.score > b.score;
-                  });
-        return;
-      }
-    }
-    peaks.push_back(leaf);
-    std::sort(
-        peaks.begin(), peaks.end(),
-        [](const GridPeak& a, const GridPeak& b) { return a.score > b.score; });
-    if (static_cast<int>(peaks.size()) > options.peaks) peaks.pop_back();
-  };
-
-  // A node: a square of positions of 'level' at (x, y) of a region's
-  // grid, and an interval of headings ('arc': its level in the heading
-  // tree, 'heading': its index there).
-  struct Node {
-    int region, arc, heading, level, x, y;
-    float bound;
-  };
-  const HeadingTree tree(offsets);
-  // A cell with at most 2^kEnumeratedArc headings scores them each.
-  constexpr int kEnumeratedArc = 2;
-  const int beams = tree.beams();
-  auto bound_of = [&](const ScoreGrids& grids, int level, int arc, int heading,
-                      int x, int y) {
-    // One heading: a lookup a beam (IntervalBound's sum, faster).
-    if (arc == 0) return Bound(grids, level, x, y, offsets[heading]);
-    return IntervalBound(grids, level, x, y, tree.boxes(arc, heading), beams);
-  };
-  // Bounds evaluated: past the budget the search stops, its peaks the best
-  // of what it visited (best bound first, so the likeliest places).
-  int64_t nodes = 0;
-  bool stopped = false;
-  // Depth first, best bound first: a node's children on the stack (no
-  // allocation per node; the depth is the pyramid's and the heading
-  // tree's, at most 10 and 13). A node splits its headings while their
-  // beams' boxes are as wide as its square (the headings, not the
-  // positions, then keep the bound loose), else its square.
-  auto search = [&](const Node& node, auto& self) -> void {
-    if (node.bound <= threshold() || stopped) return;
-    const RegionSetup& region = setup.regions[node.region];
-    const ScoreGrids& grids = *region.grids;
-    if (node.level == 0 && node.arc <= kEnumeratedArc) {
-      if (node.x < region.x0 || node.y < region.y0 || node.x >= region.x1 ||
-          node.y >= region.y1) {
-        return;
-      }
-      const Eigen::Vector2d p = grids.CellCentre(node.x, node.y);
-      if (!region.Inside(p)) return;
-      if (node.arc == 0) {
-        insert({Pose2(p, setup.headings[node.heading]), node.bound});
-        return;
-      }
-      // A bound costs up to four lookups a beam, a pose one: a cell's few
-      // headings are scored each rather than bounded in halves.
-      std::array<GridPeak, 1 << kEnumeratedArc> leaves;
-      int count = 0;
-      const int first = node.heading << node.arc;
-      const int last = std::min<int>(first + (1 << node.arc),
-                                     static_cast<int>(setup.headings.size()));
-      for (int h = first; h < last; ++h) {
-        if (++nodes > options.max_nodes) {
-          stopped = true;
-          return;
-        }
-        leaves[count++] = {Pose2(p, setup.headings[h]),
-                           Bound(grids, 0, node.x, node.y, offsets[h])};
-      }
-      std::stable_sort(leaves.begin(), leaves.begin() + count,
-                       [](const GridPeak& a, const GridPeak& b) {
-                         return a.score > b.score;
-                       });
-      for (int i = 0; i < count; ++i) {
-        if (leaves[i].score > threshold()) insert(leaves[i]);
-      }
-      return;
-    }
-    std::array<Node, 4> children;
-    int count = 0;
-    const bool split_headings =
-        node.arc > 0 &&
-        (node.level == 0 ||
-         tree.spread(node.arc, node.heading) >= 1 << node.level);
-    if (split_headings) {
-      const int arc = node.arc - 1;
-      for (int heading : {2 * node.heading, 2 * node.heading + 1}) {
-        if (heading >= tree.count(arc)) continue;
-        if (++nodes > options.max_nodes) {
-          stopped = true;
-          return;
-        }
-        children[count++] = {
-            node.region,
-            arc,
-            heading,
-            node.level,
-            node.x,
-            node.y,
-            bound_of(grids, node.level, arc, heading, node.x, node.y)};
-      }
-    } else {
-      const int half = 1 << (node.level - 1);
-      for (int dy : {0, half}) {
-        for (int dx : {0, half}) {
-          const int x = node.x + dx, y = node.y + dy;
-          // Squares wholly outside the searched positions hold nothing.
-          if (x >= region.x1 || y >= region.y1 || x + half <= region.x0 ||
-              y + half <= region.y0) {
-            continue;
-          }
-          if (++nodes > options.max_nodes) {
-            stopped = true;
-            return;
-          }
-          children[count++] = {
-              node.region,
-              node.arc,
-              node.heading,
-              node.level - 1,
-              x,
-              y,
-              bound_of(grids, node.level - 1, node.arc, node.heading, x, y)};
-        }
-      }
-    }
-    // Best bound first, by insertion (at most 4; equal bounds keep their
-    // order, as a stable sort would).
-    for (int i = 1; i < count; ++i) {
-      for (int j = i; j > 0 && children[j].bound > children[j - 1].bound; --j) {
-        std::swap(children[j], children[j - 1]);
-      }
-    }
-    for (int i = 0; i < count; ++i) self(children[i], self);
-  };
-
-  // The roots: every region's coarsest squares, each with the widest
-  // intervals of headings whose beams' boxes are no wider than the squares,
-  // best bound first, so that good peaks are found early and prune the rest.
-  std::vector<Node> roots;
-  for (size_t r = 0; r < setup.regions.size(); ++r) {
-    const RegionSetup& region = setup.regions[r];
-    const ScoreGrids& grids = *region.grids;
-    const int top = grids.depth(), size = 1 << top;
-    int arc = 0;
-    while (arc + 1 < tree.levels()) {
-      int widest = 0;
-      for (int j = 0; j < tree.count(arc + 1); ++j)
-        widest = std::max(widest, tree.widest(arc + 1, j));
-      if (widest > size) break;
-      ++arc;
-    }
-    for (int h = 0; h < tree.count(arc); ++h) {
-      for (int y = region.y0; y < region.y1; y += size) {
-        for (int x = region.x0; x < region.x1; x += size) {
-          roots.push_back({static_cast<int>(r), arc, h, top, x, y,
-                           bound_of(grids, top, arc, h, x, y)});
-        }
-      }
-    }
-  }
-  std::sort(roots.begin(), roots.end(), [](const Node& a, const Node& b) {
-    return a.bound > b.bound ||
-           (a.bound == b.bound &&
-            (a.heading < b.heading ||
-             (a.heading == b.heading && a.region < b.region)));
-  });
-  for (const Node& root : roots) search(root, search);
-  if (stopped) {
+  Searcher searcher(setup, options);
+  searcher.Run();
+  if (searcher.stopped()) {
     LOG(WARNING) << "branch and bound stopped after " << options.max_nodes
                  << " nodes (BranchAndBoundOptions::max_nodes): the map's "
                     "clutter left its bound nothing to prune; its peaks are "
                     "the best of the nodes it visited";
   }
-  VLOG(1) << "branch and bound: " << nodes << " nodes";
+  VLOG(1) << "branch and bound: " << searcher.nodes() << " nodes";
   if (summary != nullptr) {
-    summary->nodes = std::min(nodes, options.max_nodes);
-    summary->stopped = stopped;
+    summary->nodes = std::min(searcher.nodes(), options.max_nodes);
+    summary->stopped = searcher.stopped();
   }
-  // The best distinct leaves, by the final threshold, best first
-  // (SelectDistinct's greedy non-maximum suppression, ties in pose order, not
-  // the search's).
-  const double kept = threshold();
-  std::vector<Candidate> leaves;
-  for (const GridPeak& p : pool) {
-    if (p.score >= kept) leaves.push_back({p.pose, -p.score, "bnb"});
-  }
-  std::vector<GridPeak> distinct;
-  for (const Candidate& c :
-       SelectDistinct(std::move(leaves), options.peaks, separation)) {
-    distinct.push_back({c.pose, -c.score});
-  }
-  return distinct;
+  return searcher.peaks().Distinct();
 }
 
 std::vector<Candidate> BranchAndBoundSearch(

@@ -42,6 +42,118 @@ int TrimPairs(const std::vector<double>& distances, const IcpOptions& options,
   return internal::KeepAtLeastHalf(distances, count, kept);
 }
 
+// One iteration's pairs, and the buffers ICP keeps across iterations so
+// that an iteration allocates nothing.
+struct IcpPairs {
+  IcpPairs(size_t n, bool point_to_line)
+      : moved(n),
+        matched(n),
+        distances(n),
+        kept(n, 1),
+        associations(n, -1),
+        residuals(point_to_line ? n : 0) {
+    scratch.reserve(n);
+  }
+  std::vector<Eigen::Vector2d> moved, matched;  // the end points, matches
+  std::vector<Eigen::Vector2d> moved_kept, matched_kept;
+  std::vector<double> distances, scratch;
+  std::vector<char> kept;
+  // Which map point (sampled) or wall (point to line) each pair has.
+  std::vector<int> associations, previous_associations;
+  std::vector<PoseResidual> residuals;  // point to line
+};
+
+// Moves every end point by 'pose' and pairs it with its match: the nearest
+// sampled map point, or the closest point on a wall (with its residual to
+// the wall, point to line).
+void MatchPairs(const std::vector<Eigen::Vector2d>& points_sensor,
+                const MapIndex& index, const Pose2& pose,
+                const IcpOptions& options, bool point_to_line,
+                IcpPairs* pairs) {
+  const Eigen::Matrix2d rotation = pose.rotation();
+  for (size_t i = 0; i < points_sensor.size(); ++i) {
+    Eigen::Vector2d& moved = pairs->moved[i];
+    Eigen::Vector2d& matched = pairs->matched[i];
+    moved = rotation * points_sensor[i] + pose.translation();
+    if (options.correspondence == Correspondence::kSampledPoint) {
+      double squared_distance;
+      CHECK(index.NearestNeighbor(moved, &pairs->associations[i],
+                                  &squared_distance));
+      matched = index.sampled().points[pairs->associations[i]];
+    } else {
+      const ClosestPoint closest = index.NearestOnSegments(moved);
+      matched = closest.point;
+      if (point_to_line) {
+        pairs->residuals[i] =
+            ResidualToWall(index.map(), points_sensor[i], closest);
+        // The wall, and whether at its end, tell the pairs apart.
+        pairs->associations[i] =
+            2 * closest.segment + (closest.interior ? 1 : 0);
+      }
+    }
+    pairs->distances[i] = (moved - matched).norm();
+  }
+}
+
+// Point to line: the kept pairs' own least-squares pose (FitPose, a few
+// Gauss-Newton steps with the pairs fixed). Its step is the sensor's own
+// move, not a transform about the map's origin (whose translation grows
+// with the distance from it). False when ICP stops.
+bool PointToLineStep(const IcpOptions& options, int iteration, IcpPairs* pairs,
+                     IcpResult* result) {
+  for (size_t i = 0; i < pairs->residuals.size(); ++i) {
+    pairs->residuals[i].weight = pairs->kept[i] ? 1.0 : 0.0;
+  }
+  const PoseFitResult fit =
+      FitPose(pairs->residuals, result->pose, PoseFitOptions());
+  if (!fit.usable) {
+    result->stop_reason = "the pose fit failed: " + fit.message;
+    return false;
+  }
+  const double step_m =
+      (fit.pose.translation() - result->pose.translation()).norm();
+  const double step_rad =
+      std::abs(NormalizeAngle(fit.pose.theta() - result->pose.theta()));
+  result->pose = fit.pose;
+  result->path.push_back(result->pose);
+  result->iterations = iteration + 1;
+  if (step_m < options.min_step_m && step_rad < options.min_step_rad) {
+    result->converged = true;
+    result->stop_reason = "step below tolerance";
+    return false;
+  }
+  return true;
+}
+
+// Point to point (the paper's Eq. 3): the rigid transform of the kept
+// end points onto their matches, applied to the pose. False when ICP stops.
+bool PointToPointStep(const IcpOptions& options, int iteration, IcpPairs* pairs,
+                      IcpResult* result) {
+  Pose2 step;
+  if (result->inliers == static_cast<int>(pairs->moved.size())) {
+    step = SolveRigidTransform(pairs->moved, pairs->matched);
+  } else {
+    pairs->moved_kept.clear();
+    pairs->matched_kept.clear();
+    for (size_t i = 0; i < pairs->moved.size(); ++i) {
+      if (!pairs->kept[i]) continue;
+      pairs->moved_kept.push_back(pairs->moved[i]);
+      pairs->matched_kept.push_back(pairs->matched[i]);
+    }
+    step = SolveRigidTransform(pairs->moved_kept, pairs->matched_kept);
+  }
+  result->pose = step * result->pose;
+  result->path.push_back(result->pose);
+  result->iterations = iteration + 1;
+  if (step.translation().norm() < options.min_step_m &&
+      std::abs(step.theta()) < options.min_step_rad) {
+    result->converged = true;
+    result->stop_reason = "step below tolerance";
+    return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 bool IcpOptions::IsValid(std::string* error) const {
@@ -121,41 +233,17 @@ IcpResult AlignIcp(const std::vector<Eigen::Vector2d>& points_sensor,
   result.pose = initial;
   const size_t n = points_sensor.size();
   const bool trimmed = options.trim_sigmas > 0.0;
-  std::vector<Eigen::Vector2d> moved(n), matched(n);
-  std::vector<Eigen::Vector2d> moved_kept, matched_kept;
-  std::vector<double> distances(n), trim_scratch;
-  trim_scratch.reserve(n);
-  std::vector<char> kept(n, 1);
-  std::vector<int> associations(n, -1);
-  std::vector<int> previous_associations;
   const bool point_to_line = options.metric == IcpMetric::kPointToLine &&
                              options.correspondence == Correspondence::kSegment;
-  std::vector<PoseResidual> residuals(point_to_line ? n : 0);
+  IcpPairs pairs(n, point_to_line);
   result.stop_reason = "iteration cap";
   for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
-    const Eigen::Matrix2d rotation = result.pose.rotation();
-    for (size_t i = 0; i < n; ++i) {
-      moved[i] = rotation * points_sensor[i] + result.pose.translation();
-      if (options.correspondence == Correspondence::kSampledPoint) {
-        double squared_distance;
-        CHECK(index.NearestNeighbor(moved[i], &associations[i],
-                                    &squared_distance));
-        matched[i] = index.sampled().points[associations[i]];
-      } else {
-        const ClosestPoint closest = index.NearestOnSegments(moved[i]);
-        matched[i] = closest.point;
-        if (point_to_line) {
-          residuals[i] = ResidualToWall(index.map(), points_sensor[i], closest);
-          // The wall, and whether at its end, tell the pairs apart.
-          associations[i] = 2 * closest.segment + (closest.interior ? 1 : 0);
-        }
-      }
-      distances[i] = (moved[i] - matched[i]).norm();
-    }
+    MatchPairs(points_sensor, index, result.pose, options, point_to_line,
+               &pairs);
     double cut = std::numeric_limits<double>::infinity();
-    result.inliers =
-        trimmed ? TrimPairs(distances, options, &kept, &trim_scratch, &cut)
-                : static_cast<int>(n);
+    result.inliers = trimmed ? TrimPairs(pairs.distances, options, &pairs.kept,
+                                         &pairs.scratch, &cut)
+                             : static_cast<int>(n);
     if (result.inliers == 0) {
       // Every distance was dropped (not a number: a pose or points off every
       // scale); there is no transform to solve for.
@@ -164,67 +252,23 @@ IcpResult AlignIcp(const std::vector<Eigen::Vector2d>& points_sensor,
     }
     // A dropped pair is told apart from a kept one with the same map point.
     for (size_t i = 0; i < n; ++i) {
-      if (!kept[i]) associations[i] = -2 - associations[i];
+      if (!pairs.kept[i]) pairs.associations[i] = -2 - pairs.associations[i];
     }
     // The paper's criterion: the same associations as the last iteration
     // give the same transform again (point to line: the same walls, and the
     // same ones at their ends).
     if ((options.correspondence == Correspondence::kSampledPoint ||
          point_to_line) &&
-        associations == previous_associations) {
+        pairs.associations == pairs.previous_associations) {
       result.converged = true;
       result.stop_reason = "associations repeat";
       break;
     }
-    previous_associations = associations;
-    if (point_to_line) {
-      // The pairs' own least-squares pose (FitPose, a few Gauss-Newton
-      // steps with the pairs fixed). Its step is the sensor's own move,
-      // not a transform about the map's origin (whose translation grows
-      // with the distance from it).
-      for (size_t i = 0; i < n; ++i) residuals[i].weight = kept[i] ? 1.0 : 0.0;
-      const PoseFitResult fit =
-          FitPose(residuals, result.pose, PoseFitOptions());
-      if (!fit.usable) {
-        result.stop_reason = "the pose fit failed: " + fit.message;
-        break;
-      }
-      const double step_m =
-          (fit.pose.translation() - result.pose.translation()).norm();
-      const double step_rad =
-          std::abs(NormalizeAngle(fit.pose.theta() - result.pose.theta()));
-      result.pose = fit.pose;
-      result.path.push_back(result.pose);
-      result.iterations = iteration + 1;
-      if (step_m < options.min_step_m && step_rad < options.min_step_rad) {
-        result.converged = true;
-        result.stop_reason = "step below tolerance";
-        break;
-      }
-      continue;
-    }
-    Pose2 step;
-    if (result.inliers == static_cast<int>(n)) {
-      step = SolveRigidTransform(moved, matched);
-    } else {
-      moved_kept.clear();
-      matched_kept.clear();
-      for (size_t i = 0; i < n; ++i) {
-        if (!kept[i]) continue;
-        moved_kept.push_back(moved[i]);
-        matched_kept.push_back(matched[i]);
-      }
-      step = SolveRigidTransform(moved_kept, matched_kept);
-    }
-    result.pose = step * result.pose;
-    result.path.push_back(result.pose);
-    result.iterations = iteration + 1;
-    if (step.translation().norm() < options.min_step_m &&
-        std::abs(step.theta()) < options.min_step_rad) {
-      result.converged = true;
-      result.stop_reason = "step below tolerance";
-      break;
-    }
+    pairs.previous_associations = pairs.associations;
+    const bool go_on =
+        point_to_line ? PointToLineStep(options, iteration, &pairs, &result)
+                      : PointToPointStep(options, iteration, &pairs, &result);
+    if (!go_on) break;
   }
   result.mean_squared_error = MeanSquaredError(points_sensor, result.pose,
                                                index, options.correspondence);

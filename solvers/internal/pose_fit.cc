@@ -126,12 +126,14 @@ PoseFitResult FitPose(const std::vector<PoseResidual>& residuals,
   Eigen::Matrix3d h;
   Eigen::Vector3d g;
   double cost = Evaluate(residuals, options, x, &h, &g);
+  result.initial_cost = cost;
   double damping = kInitialDamping;
   double growth = 2.0;
   for (int it = 0; it < options.max_iterations; ++it) {
     if (!std::isfinite(cost) || !h.allFinite() || !g.allFinite()) {
       result.usable = false;
       result.message = "the cost is not a finite number";
+      result.termination = result.message;
       break;
     }
     const Eigen::Vector3d diagonal = h.diagonal().cwiseMax(kMinDiagonal);
@@ -142,9 +144,11 @@ PoseFitResult FitPose(const std::vector<PoseResidual>& residuals,
     if (!step.allFinite()) {
       result.usable = false;
       result.message = "a step that is not a finite number";
+      result.termination = result.message;
       break;
     }
     if (step.norm() <= kParameterTolerance * (x.norm() + kParameterTolerance)) {
+      result.termination = "the step is below the parameter tolerance";
       break;
     }
     // The trial point's normal equations with its cost, in the same pass:
@@ -170,7 +174,10 @@ PoseFitResult FitPose(const std::vector<PoseResidual>& residuals,
       damping *= growth;
       growth *= 2.0;
     }
-    if (at_floor) break;
+    if (at_floor) {
+      result.termination = "the cost changes within its rounding";
+      break;
+    }
   }
   result.pose = Pose2(x.x(), x.y(), x.z());
   result.cost = cost;

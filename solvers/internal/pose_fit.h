@@ -43,10 +43,13 @@ struct PoseFitResult {
   int iterations = 0;  // Levenberg-Marquardt steps tried
   // 1/2 sum rho(r^2) at 'pose' (Ceres's cost for the same problem).
   double cost = 0.0;
+  double initial_cost = 0.0;  // the same at 'initial'
   // False, with 'message', when the cost or the pose is not finite: the
   // pose is then the last finite one.
   bool usable = true;
   std::string message;
+  // Why the solve stopped (SolveSummary::termination's words).
+  std::string termination = "the iteration cap";
 };
 
 // Minimises 1/2 sum rho(|r_i|^2) over (x, y, theta) from 'initial' with the

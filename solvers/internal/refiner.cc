@@ -61,6 +61,68 @@ bool SameSurface(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
   return (a - b).norm() <= 5.0 * spacing;
 }
 
+// What PoseCovariance reads off the beams it counts: the information of
+// their whitened Jacobian rows (one for a point-to-line match, two for a
+// point match), the part of it from each beam's own noise, per surface the
+// sum of J / std (what a shared wall offset moves), and the residuals' sums.
+struct InformationSums {
+  Eigen::Matrix3d information = Eigen::Matrix3d::Zero();
+  Eigen::Matrix3d own = Eigen::Matrix3d::Zero();
+  std::vector<Eigen::Vector3d> shared;  // per surface: sum of J / std
+  double sum_d2 = 0.0, sum_z2 = 0.0, sum_std2 = 0.0;
+  int count = 0;
+};
+
+InformationSums SumInformation(
+    const std::vector<Eigen::Vector2d>& points_sensor,
+    const std::vector<PoseResidual>& residuals,
+    const std::vector<double>& beam_std, const std::vector<char>& active,
+    const Pose2& pose) {
+  InformationSums sums;
+  const Eigen::Matrix2d rotation = pose.rotation();
+  int last = -1;  // the last beam put on a surface
+  for (size_t i = 0; i < points_sensor.size(); ++i) {
+    const PoseResidual& m = residuals[i];
+    if (!active.empty() && !active[i]) continue;
+    if (m.weight == 0.0) continue;
+    const Eigen::Vector2d rp = rotation * points_sensor[i];
+    const Eigen::Vector2d q = rp + pose.translation();
+    const Eigen::Vector2d d_theta(-rp.y(), rp.x());
+    const double std = 1.0 / m.weight;
+    // The share of the beam's variance that is its own.
+    const double own_share = beam_std[i] * beam_std[i] / (std * std);
+    if (m.point_to_line) {
+      const Eigen::Vector3d j(m.normal.x(), m.normal.y(),
+                              m.normal.dot(d_theta));
+      const Eigen::Vector3d jw = j * m.weight;
+      sums.information += jw * jw.transpose();
+      sums.own += own_share * jw * jw.transpose();
+      const double r = m.normal.dot(q - m.target);
+      sums.sum_d2 += r * r;
+      sums.sum_z2 += r * r * m.weight * m.weight;
+      // A wall offset moves every residual of its surface alike.
+      if (last < 0 || !SameSurface(points_sensor[last], points_sensor[i])) {
+        sums.shared.push_back(Eigen::Vector3d::Zero());
+      }
+      sums.shared.back() += jw * m.weight;
+      last = static_cast<int>(i);
+    } else {
+      Eigen::Matrix<double, 2, 3> j;
+      j << 1.0, 0.0, d_theta.x(), 0.0, 1.0, d_theta.y();
+      const Eigen::Matrix<double, 2, 3> jw = j * m.weight;
+      sums.information += jw.transpose() * jw;
+      // A match at a wall's end: the map's part counted as its own.
+      sums.own += jw.transpose() * jw;
+      const double r2 = (q - m.target).squaredNorm();
+      sums.sum_d2 += r2 / 2.0;
+      sums.sum_z2 += r2 * m.weight * m.weight / 2.0;
+    }
+    sums.sum_std2 += std * std;
+    ++sums.count;
+  }
+  return sums;
+}
+
 // The measured noise of the beams 'active' (all when empty) at 'result'->
 // pose under the last round's 'residuals', whose beams' own stds are
 // 'beam_std' (RefinerResult's inlier_rms_m,
@@ -72,66 +134,19 @@ void PoseCovariance(const std::vector<Eigen::Vector2d>& points_sensor,
                     const std::vector<double>& beam_std,
                     const std::vector<char>& active, double map_std_m,
                     RefinerResult* result) {
-  const Pose2& pose = result->pose;
   result->covariance_valid = false;
-  const Eigen::Matrix2d rotation = pose.rotation();
-  const size_t n = points_sensor.size();
-  // Per beam: the whitened Jacobian rows (one for a point-to-line match,
-  // two for a point match), the share of its variance that is its own, and
-  // its surface.
-  Eigen::Matrix3d information = Eigen::Matrix3d::Zero();
-  Eigen::Matrix3d own = Eigen::Matrix3d::Zero();
-  std::vector<Eigen::Vector3d> shared;  // per surface: sum of J / std
-  double sum_d2 = 0.0, sum_z2 = 0.0, sum_std2 = 0.0;
-  int count = 0;
-  int last = -1;  // the last beam put on a surface
-  for (size_t i = 0; i < n; ++i) {
-    const PoseResidual& m = residuals[i];
-    if (!active.empty() && !active[i]) continue;
-    if (m.weight == 0.0) continue;
-    const Eigen::Vector2d rp = rotation * points_sensor[i];
-    const Eigen::Vector2d q = rp + pose.translation();
-    const Eigen::Vector2d d_theta(-rp.y(), rp.x());
-    const double std = 1.0 / m.weight;
-    const double own_share = beam_std[i] * beam_std[i] / (std * std);
-    if (m.point_to_line) {
-      const Eigen::Vector3d j(m.normal.x(), m.normal.y(),
-                              m.normal.dot(d_theta));
-      const Eigen::Vector3d jw = j * m.weight;
-      information += jw * jw.transpose();
-      own += own_share * jw * jw.transpose();
-      const double r = m.normal.dot(q - m.target);
-      sum_d2 += r * r;
-      sum_z2 += r * r * m.weight * m.weight;
-      // A wall offset moves every residual of its surface alike.
-      if (last < 0 || !SameSurface(points_sensor[last], points_sensor[i])) {
-        shared.push_back(Eigen::Vector3d::Zero());
-      }
-      shared.back() += jw * m.weight;
-      last = static_cast<int>(i);
-    } else {
-      Eigen::Matrix<double, 2, 3> j;
-      j << 1.0, 0.0, d_theta.x(), 0.0, 1.0, d_theta.y();
-      const Eigen::Matrix<double, 2, 3> jw = j * m.weight;
-      information += jw.transpose() * jw;
-      // A match at a wall's end: the map's part counted as its own.
-      own += jw.transpose() * jw;
-      const double r2 = (q - m.target).squaredNorm();
-      sum_d2 += r2 / 2.0;
-      sum_z2 += r2 * m.weight * m.weight / 2.0;
-    }
-    sum_std2 += std * std;
-    ++count;
-  }
+  const InformationSums sums =
+      SumInformation(points_sensor, residuals, beam_std, active, result->pose);
+  const int count = sums.count;
   result->fitted = count;
   if (count == 0) return;
-  result->inlier_rms_m = std::sqrt(sum_d2 / count);
-  result->inlier_mean_z2 = sum_z2 / count;
+  result->inlier_rms_m = std::sqrt(sums.sum_d2 / count);
+  result->inlier_mean_z2 = sums.sum_z2 / count;
   // The measured noise over the expected: its mean square has a standard
   // error of sqrt(2 / count) (chi-square) when the model holds.
   result->noise_excess =
       result->inlier_mean_z2 > 1.0 + kExcessZ * std::sqrt(2.0 / count);
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(information);
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(sums.information);
   const Eigen::Vector3d values = eigen.eigenvalues();
   if (!(values(0) > 1e-12 * values(2))) return;
   const Eigen::Matrix3d inverse = eigen.eigenvectors() *
@@ -141,11 +156,11 @@ void PoseCovariance(const std::vector<Eigen::Vector2d>& points_sensor,
   // each surface's beams, the cautious choice (it does not average away).
   double shared_var = map_std_m * map_std_m;
   if (result->noise_excess) {
-    shared_var += (result->inlier_mean_z2 - 1.0) * sum_std2 / count;
+    shared_var += (result->inlier_mean_z2 - 1.0) * sums.sum_std2 / count;
   }
   Eigen::Matrix3d surfaces = Eigen::Matrix3d::Zero();
-  for (const Eigen::Vector3d& u : shared) surfaces += u * u.transpose();
-  result->covariance = inverse * (own + shared_var * surfaces) * inverse;
+  for (const Eigen::Vector3d& u : sums.shared) surfaces += u * u.transpose();
+  result->covariance = inverse * (sums.own + shared_var * surfaces) * inverse;
   result->covariance_valid = result->covariance.allFinite();
 }
 
@@ -214,6 +229,115 @@ void FinalStatistics(const std::vector<Eigen::Vector2d>& points_sensor,
   result->mean_squared_error = sum / points_sensor.size();
 }
 
+// RefinerOptions::trim_from_cauchy: 'result' starts where a Cauchy fit from
+// it ends, with that fit's rounds and iterations counted.
+void WarmStartFromCauchy(const std::vector<Eigen::Vector2d>& points_sensor,
+                         const std::vector<double>& sigmas_m,
+                         const MapIndex& index, const RefinerOptions& options,
+                         RefinerResult* result) {
+  RefinerOptions soft = options;
+  soft.loss = LossType::kCauchy;
+  soft.loss_scale_sigmas = 0.0;
+  const RefinerResult warm =
+      Refine(points_sensor, sigmas_m, index, result->pose, soft);
+  result->pose = warm.pose;
+  result->rounds = warm.rounds;
+  result->solver_iterations = warm.solver_iterations;
+}
+
+// What the rounds leave for the covariance: the last round's matches
+// (MatchBeams') and kTrimmed's inliers ('active', all beams otherwise).
+struct RoundState {
+  explicit RoundState(size_t n)
+      : residuals(n), beam_std(n), active(n, 1), two_d(n, 0), z(n, 0.0) {}
+  std::vector<PoseResidual> residuals;
+  std::vector<double> beam_std;
+  std::vector<char> active, two_d;
+  std::vector<double> z;
+};
+
+// The last round's step of the pose.
+struct Steps {
+  double m = std::numeric_limits<double>::infinity();
+  double rad = std::numeric_limits<double>::infinity();
+};
+
+// The rounds: match every beam at the pose, trim (kTrimmed), solve with the
+// matches held, until the pose (and the inlier set) stops changing, the
+// solve fails or options.max_rounds. Fills 'result''s pose, converged,
+// reason, rounds, solver_iterations, last_solve and trimmed.
+Steps RunRounds(const std::vector<Eigen::Vector2d>& points_sensor,
+                const std::vector<double>& sigmas_m, const MapIndex& index,
+                const RefinerOptions& options, RoundState* state,
+                RefinerResult* result) {
+  PoseFitOptions fit_options;
+  fit_options.loss = options.loss;
+  fit_options.loss_scale = options.LossScale();
+  fit_options.max_iterations = options.max_solver_iterations;
+  const size_t n = points_sensor.size();
+  const bool trimmed = options.loss == LossType::kTrimmed;
+  // kTrimmed's state: which beams the last round fitted, and its scale.
+  std::vector<char> previous_active;
+  double trim_scale = std::numeric_limits<double>::infinity();
+  int num_active = static_cast<int>(n);
+  const int warm_rounds = result->rounds;
+  Steps last;
+  for (int round = 0; round < options.max_rounds; ++round) {
+    MatchBeams(points_sensor, sigmas_m, index, result->pose, options,
+               &state->residuals, &state->beam_std, &state->two_d, &state->z);
+    if (trimmed) {
+      previous_active = state->active;
+      num_active = TrimBeams(state->z, state->two_d, options.trim_sigmas,
+                             &trim_scale, &state->active);
+      for (size_t i = 0; i < n; ++i) {
+        if (!state->active[i]) state->residuals[i].weight = 0.0;
+      }
+    }
+    const PoseFitResult fit =
+        FitPose(state->residuals, result->pose, fit_options);
+    result->solver_iterations += fit.iterations;
+    result->last_solve =
+        SolveSummary{fit.initial_cost, fit.cost, fit.iterations,
+                     fit.termination, fit.usable};
+    result->rounds = warm_rounds + round + 1;
+    if (!fit.usable) {
+      // The last usable pose stands: never a NaN one.
+      result->reason = "the pose fit failed: " + fit.message;
+      break;
+    }
+    const Pose2& updated = fit.pose;
+    last.m = (updated.translation() - result->pose.translation()).norm();
+    last.rad = std::abs(NormalizeAngle(updated.theta() - result->pose.theta()));
+    result->pose = updated;
+    if (last.m < options.min_step_m && last.rad < options.min_step_rad &&
+        (!trimmed || state->active == previous_active)) {
+      result->converged = true;
+      result->reason = trimmed ? "pose and inlier set stopped changing"
+                               : "pose stopped moving";
+      break;
+    }
+  }
+  result->trimmed = static_cast<int>(n) - num_active;
+  return last;
+}
+
+// On a staircase of grid cells a beam's nearest wall can alternate
+// between two steps from round to round, and the pose with it, so the
+// round cap ends a fit that has settled for every purpose: a pose that
+// moves less than a tenth of its own std (1% of its variance) is found.
+void AcceptSettledAtRoundCap(const Steps& last, RefinerResult* result) {
+  if (!result->converged && result->reason == "round cap reached" &&
+      result->covariance_valid &&
+      last.m <= 0.1 * std::sqrt(result->covariance(0, 0) +
+                                result->covariance(1, 1)) &&
+      last.rad <= 0.1 * std::sqrt(result->covariance(2, 2))) {
+    result->converged = true;
+    result->reason =
+        "the pose moves less than a tenth of its std from round to round "
+        "(matches alternate between walls)";
+  }
+}
+
 }  // namespace
 
 bool RefinerOptions::IsValid(std::string* error) const {
@@ -250,94 +374,23 @@ RefinerResult Refine(const std::vector<Eigen::Vector2d>& points_sensor,
   result.pose = initial;
   result.reason = "round cap reached";
   if (options.loss == LossType::kTrimmed && options.trim_from_cauchy) {
-    RefinerOptions soft = options;
-    soft.loss = LossType::kCauchy;
-    soft.loss_scale_sigmas = 0.0;
-    const RefinerResult warm =
-        Refine(points_sensor, sigmas_m, index, initial, soft);
-    result.pose = warm.pose;
-    result.rounds = warm.rounds;
-    result.solver_iterations = warm.solver_iterations;
+    WarmStartFromCauchy(points_sensor, sigmas_m, index, options, &result);
   }
-  PoseFitOptions fit_options;
-  fit_options.loss = options.loss;
-  fit_options.loss_scale = options.LossScale();
-  fit_options.max_iterations = options.max_solver_iterations;
-
   const size_t n = points_sensor.size();
-  std::vector<PoseResidual> residuals(n);
-  std::vector<double> beam_std(n);
-  // kTrimmed's state: which beams the last round fitted, and its scale.
-  const bool trimmed = options.loss == LossType::kTrimmed;
-  std::vector<char> active(n, 1), previous_active, two_d(n, 0);
-  std::vector<double> z(n, 0.0);
-  double trim_scale = std::numeric_limits<double>::infinity();
-  int num_active = static_cast<int>(n);
-  const int warm_rounds = result.rounds;
-  double last_step_m = std::numeric_limits<double>::infinity();
-  double last_step_rad = std::numeric_limits<double>::infinity();
-  for (int round = 0; round < options.max_rounds; ++round) {
-    MatchBeams(points_sensor, sigmas_m, index, result.pose, options, &residuals,
-               &beam_std, &two_d, &z);
-    if (trimmed) {
-      previous_active = active;
-      num_active =
-          TrimBeams(z, two_d, options.trim_sigmas, &trim_scale, &active);
-      for (size_t i = 0; i < n; ++i) {
-        if (!active[i]) residuals[i].weight = 0.0;
-      }
-    }
-    const PoseFitResult fit = FitPose(residuals, result.pose, fit_options);
-    result.solver_iterations += fit.iterations;
-    result.final_cost = fit.cost;
-    result.rounds = warm_rounds + round + 1;
-    if (!fit.usable) {
-      // The last usable pose stands: never a NaN one.
-      result.reason = "the pose fit failed: " + fit.message;
-      break;
-    }
-    const Pose2& updated = fit.pose;
-    const double step_m =
-        (updated.translation() - result.pose.translation()).norm();
-    const double step_rad =
-        std::abs(NormalizeAngle(updated.theta() - result.pose.theta()));
-    result.pose = updated;
-    last_step_m = step_m;
-    last_step_rad = step_rad;
-    if (step_m < options.min_step_m && step_rad < options.min_step_rad &&
-        (!trimmed || active == previous_active)) {
-      result.converged = true;
-      result.reason = trimmed ? "pose and inlier set stopped changing"
-                              : "pose stopped moving";
-      break;
-    }
-  }
-  result.trimmed = static_cast<int>(n) - num_active;
+  RoundState state(n);
+  const Steps last =
+      RunRounds(points_sensor, sigmas_m, index, options, &state, &result);
 
   // Covariance at the solution, with the last round's matches.
   // The beams it was fitted on: kTrimmed's last inliers; a soft loss's
   // within 3 stds of their match (the rest it fitted with little weight).
-  std::vector<char> fit_set = active;
-  if (!trimmed) {
-    for (size_t i = 0; i < n; ++i) fit_set[i] = z[i] <= 3.0;
+  std::vector<char> fit_set = state.active;
+  if (options.loss != LossType::kTrimmed) {
+    for (size_t i = 0; i < n; ++i) fit_set[i] = state.z[i] <= 3.0;
   }
-  PoseCovariance(points_sensor, residuals, beam_std, fit_set, options.map_std_m,
-                 &result);
-  // On a staircase of grid cells a beam's nearest wall can alternate
-  // between two steps from round to round, and the pose with it, so the
-  // round cap ends a fit that has settled for every purpose: a pose that
-  // moves less than a tenth of its own std (1% of its variance) is found.
-  if (!result.converged && result.reason == "round cap reached" &&
-      result.covariance_valid &&
-      last_step_m <=
-          0.1 * std::sqrt(result.covariance(0, 0) + result.covariance(1, 1)) &&
-      last_step_rad <= 0.1 * std::sqrt(result.covariance(2, 2))) {
-    result.converged = true;
-    result.reason =
-        "the pose moves less than a tenth of its std from round to round "
-        "(matches alternate between walls)";
-  }
-
+  PoseCovariance(points_sensor, state.residuals, state.beam_std, fit_set,
+                 options.map_std_m, &result);
+  AcceptSettledAtRoundCap(last, &result);
   FinalStatistics(points_sensor, sigmas_m, index, options, &result);
   return result;
 }
