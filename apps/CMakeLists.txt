@@ -4,6 +4,7 @@
 # XArgsFromFlags), so the static library keeps every flag's definition.
 add_library(lrfcal_commands
   calibrate_command.cc
+  check_command.cc
   command_common.cc
   crlb_command.cc
   features_command.cc
@@ -20,7 +21,8 @@ target_link_libraries(lrfcal_network_config PUBLIC lrfcal_solvers PRIVATE yaml-c
 target_link_libraries(lrfcal_commands PUBLIC lrfcal_network_config)
 # The reports (calibrate's and network's) and a network run's resume: a
 # library so that tests build reports as the command does, and compare them.
-add_library(lrfcal_report report.cc network_report.cc network_resume.cc)
+add_library(lrfcal_report report.cc report_reader.cc network_report.cc
+  network_resume.cc)
 target_link_libraries(lrfcal_report PUBLIC lrfcal_network_config nlohmann_json::nlohmann_json)
 target_compile_definitions(lrfcal_report PRIVATE LRFCAL_VERSION="${PROJECT_VERSION}")
 target_link_libraries(lrfcal_commands PUBLIC lrfcal_report)

@@ -10,6 +10,7 @@
 
 #include "apps/cli_args.h"
 #include "apps/commands.h"
+#include "apps/network_resume.h"
 #include "apps/report.h"
 #include "core/error.h"
 #include "core/internal/file_io.h"
@@ -23,10 +24,6 @@ DEFINE_double(x, 0.0, "calibrate: guessed x (m); leave out if unknown.");
 DEFINE_double(y, 0.0, "calibrate: guessed y (m); leave out if unknown.");
 DEFINE_double(theta_deg, 0.0,
               "calibrate: guessed heading (deg); leave out if unknown.");
-DEFINE_string(guess_std, "2,10",
-              "calibrate: how far off the guess may be, one std: POS_M,"
-              "THETA_DEG. A pose outside the guess's 99% region wins only on "
-              "a decisive fit, and is then flagged ambiguous.");
 DEFINE_double(map_std_m, 0.0,
               "calibrate: how far the map's walls may lie from the real ones "
               "(m, one std). Default: a grid map's from its cell size, a map "
@@ -251,6 +248,11 @@ int RunCalibrate(const CalibrateArgs& args) {
 
   const CalibrateInputs in = LoadCalibrateInputs(args);
   ReportContext context = given;
+  // Digests of what was read, so that lrfcal check can tell another map or
+  // model from this one.
+  context.map_digest = FileDigest(context.map_path);
+  const std::string model_file = SensorInput(context.sensor).path;
+  if (!model_file.empty()) context.sensor_digest = FileDigest(model_file);
   const CalibrationResult result = Fit(in, &context);
   if (!args.out_path.empty()) {
     WriteFileAtomically(args.out_path,

@@ -38,6 +38,12 @@ DEFINE_string(pose, "",
 DEFINE_int32(threads, 0,
              "calibrate: threads for the searches (0: every core). "
              "network: threads in all, shared by the sensors.");
+DEFINE_string(guess_std, "2,10",
+              "calibrate, check: how far off the guess may be, one std: "
+              "POS_M,THETA_DEG. calibrate: a pose outside the guess's 99% "
+              "region wins only on a decisive fit, and is then flagged "
+              "ambiguous. check: how far the sensor may have moved and still "
+              "be found.");
 DEFINE_string(sweeps, "",
               "simulate: the number of sweeps to write. crlb: the number of "
               "sweeps averaged (default 1).");

@@ -30,6 +30,7 @@ DECLARE_string(sweeps);
 DECLARE_string(sensor);
 DECLARE_string(out);
 DECLARE_string(pose);
+DECLARE_string(guess_std);
 DECLARE_int32(threads);
 
 namespace lrfcal {
@@ -95,9 +96,22 @@ struct NetworkArgs {
   std::string plot_dir;  // empty: no plots
   int num_threads = 0;
   bool resume = false;
+  // --check: the earlier network report each sensor's fresh scans are
+  // checked against (lrfcal check for every sensor); empty: calibrate.
+  std::string check_path;
+  double level = 0.01;  // --level, for --check
 };
 NetworkArgs NetworkArgsFromFlags();
 int RunNetwork(const NetworkArgs& args);
+
+struct NetworkConfig;
+// network --check: every sensor of 'config' on 'map' (whose file had
+// 'map_digest') checked against its entry of args.check_path (a network
+// report of the same map and models, else InputError); a sensor without an
+// entry, a covariance or readable scans is 'cannot_tell'. Prints a row a
+// sensor, writes args.out_path, returns 0.
+int RunNetworkCheck(const NetworkConfig& config, const Map& map,
+                    const std::string& map_digest, const NetworkArgs& args);
 
 // lrfcal simulate.
 struct SimulateArgs {
@@ -123,6 +137,23 @@ struct CrlbArgs {
 };
 CrlbArgs CrlbArgsFromFlags();
 int RunCrlb(const CrlbArgs& args);
+
+// lrfcal check.
+struct CheckArgs {
+  std::string map_path;
+  MapLoadOptions map_options;
+  std::string scans_path;        // the fresh sweeps
+  std::string calibration_path;  // the earlier calibration's report
+  std::string sensor;            // the model; the report's when not given
+  bool sensor_given = false;
+  std::string out_path;  // the JSON report; empty: none
+  double level = 0.01;
+  double position_std_m = 2.0;
+  double heading_std_rad = 0.0;
+  int num_threads = 0;
+};
+CheckArgs CheckArgsFromFlags();
+int RunCheck(const CheckArgs& args);
 
 // lrfcal features.
 struct FeaturesArgs {

@@ -61,6 +61,11 @@ const std::vector<Command>& Commands() {
         "out",
         "plot"},
        [] { return RunCalibrate(CalibrateArgsFromFlags()); }},
+      {"check",
+       "has a calibrated sensor moved? its fresh scans against its report",
+       {"map", "map_units", "dxf_layers", "scans", "sensor", "calibration",
+        "level", "guess_std", "threads", "out"},
+       [] { return RunCheck(CheckArgsFromFlags()); }},
       {"crlb",
        "the Cramer-Rao bound of a sensor placement (Censi 2007)",
        {"map", "map_units", "dxf_layers", "pose", "sensor", "sweeps"},
@@ -73,7 +78,7 @@ const std::vector<Command>& Commands() {
        [] { return RunFeatures(FeaturesArgsFromFlags()); }},
       {"network",
        "calibrate every sensor of a network (a YAML config), in parallel",
-       {"config", "out", "plot_dir", "threads", "resume"},
+       {"config", "out", "plot_dir", "threads", "resume", "check", "level"},
        [] { return RunNetwork(NetworkArgsFromFlags()); }},
       {"simulate",
        "simulate sweeps of a sensor at a pose (paper section 4.1)",
@@ -96,7 +101,8 @@ void PrintUsage() {
       "exit codes: 0 a pose to use (status ok); 1 ran, but the pose is not "
       "to be used as it is (status ambiguous, degenerate, bad_fit or "
       "not_converged, said on stderr); 2 bad input (no walls in view too). "
-      "network: 0 once every sensor ran (each "
+      "check: 0 whatever it answers (moved yes, no or cannot_tell), 2 bad "
+      "input. network: 0 once every sensor ran (each "
       "has its status), 2 when its config or map is unusable (or --resume "
       "meets another network's report), 130 when SIGINT or SIGTERM stopped "
       "it (the report has what finished).\n");

@@ -28,6 +28,11 @@ DEFINE_string(config, "",
 DEFINE_string(plot_dir, "",
               "network: folder (created if missing) for a plot per sensor, "
               "<name>.png, and the overview of them all, network.png.");
+DEFINE_string(check, "",
+              "network: check every sensor's fresh scans (the config's) "
+              "against this earlier network report instead of calibrating: "
+              "has it moved (as lrfcal check)?");
+DECLARE_double(level);
 DEFINE_bool(resume, false,
             "network: keep the sensors that --out (and its progress file "
             "<out>.partial) already has, finished and with unchanged "
@@ -100,6 +105,9 @@ void CheckNetworkOutputs(const NetworkConfig& config, const NetworkArgs& args) {
     InputFile model = SensorInput(sensor.model_name);
     model.what += " of sensor '" + sensor.name + "'";
     inputs.push_back(model);
+  }
+  if (!args.check_path.empty()) {
+    inputs.push_back({"earlier report (--check)", args.check_path});
   }
   CheckOutput("out", args.out_path, inputs);
   if (!args.out_path.empty()) {
@@ -229,6 +237,16 @@ NetworkArgs NetworkArgsFromFlags() {
   if (args.resume && args.out_path.empty()) {
     FlagError("resume", "needs --out, the report to resume");
   }
+  args.check_path = FLAGS_check;
+  if (!args.check_path.empty() && (args.resume || !args.plot_dir.empty())) {
+    FlagError("check",
+              "checks against an earlier report: it resumes nothing "
+              "and plots nothing (drop --resume and --plot_dir)");
+  }
+  if (!(FLAGS_level > 0.0 && FLAGS_level < 1.0)) {
+    FlagError("level", "must be a probability in (0, 1), e.g. 0.01");
+  }
+  args.level = FLAGS_level;
   return args;
 }
 
@@ -237,6 +255,9 @@ int RunNetwork(const NetworkArgs& args) {
   CheckNetworkOutputs(config, args);
   std::string map_digest;
   const Map map = LoadNetworkMap(config, &map_digest);
+  if (!args.check_path.empty()) {
+    return RunNetworkCheck(config, map, map_digest, args);
+  }
   NetworkJobOptions job;
   job.out_path = args.out_path;
   job.resume = args.resume;

@@ -152,6 +152,12 @@ nlohmann::json CalibrationReport(const CalibrationResult& result,
   report["inputs"] = {{"map", context.map_path},
                       {"scans", context.scans_path},
                       {"sensor", context.sensor}};
+  if (!context.map_digest.empty()) {
+    report["inputs"]["map_digest"] = context.map_digest;
+  }
+  if (!context.sensor_digest.empty()) {
+    report["inputs"]["sensor_digest"] = context.sensor_digest;
+  }
   report["settings"] = SettingsJson(context, settings);
   if (context.truth) {
     const PoseError error = ComparePoses(*context.truth, result.pose);

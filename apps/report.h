@@ -14,6 +14,11 @@ struct ReportContext {
   std::string map_path;
   std::string scans_path;
   std::string sensor;
+  // The map file's and the sensor model file's digests (FileDigest), so that
+  // a later check knows the map and the model it was made with; empty: not
+  // written (a built-in model has none).
+  std::string map_digest;
+  std::string sensor_digest;
   InitialGuess guess;
   std::optional<Pose2> truth;  // simulated data: the pose the scans came from
   CalibrationOptions options;

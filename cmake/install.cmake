@@ -54,6 +54,7 @@ set(LRFCAL_PUBLIC_HEADERS
   core/sensor_model.h
   core/simulator.h
   solvers/calibrate.h
+  solvers/monitor.h
   solvers/network.h
   plot/calibration_plot.h
   plot/network_plot.h

@@ -139,6 +139,7 @@ Observability AnalyseInformation(const Eigen::Matrix3d& information,
                                  double length_m) {
   CHECK_GT(length_m, 0.0);
   Observability result;
+  result.information = information;
   result.length_m = length_m;
   // In (x, y, L theta): the information about L theta is I_theta / L^2.
   Eigen::Matrix3d scale = Eigen::Matrix3d::Identity();

@@ -40,6 +40,8 @@ struct PoseStd {
 
 // What the information matrix says of the pose.
 struct Observability {
+  // The Fisher information it is made of (RangeFisherInformation's units).
+  Eigen::Matrix3d information = Eigen::Matrix3d::Zero();
   // The Cramer-Rao bound, inverse of the information (infinite stds along
   // an unobservable direction).
   Eigen::Matrix3d bound = Eigen::Matrix3d::Zero();

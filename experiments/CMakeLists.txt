@@ -6,6 +6,7 @@ add_library(lrfcal_experiments
   field_map.cc
   field_study.cc
   grid_sweep.cc
+  living.cc
   montecarlo.cc
   outliers.cc
   scaling.cc

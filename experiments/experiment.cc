@@ -81,6 +81,10 @@ const std::vector<Experiment>& Experiments() {
       {"field_points",
        "the field half again, each map made of the revisits' points",
        FieldPointsStudy},
+      {"living",
+       "has a calibrated sensor moved? lrfcal check's false alarms and "
+       "detections, and a corridor's move it cannot see",
+       LivingStudy},
       {"outliers",
        "scenario A with unmapped objects, map errors and spurious returns: "
        "error and success per loss",

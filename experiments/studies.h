@@ -34,6 +34,8 @@ ExperimentReport FieldStudyOfSweeps(
     FieldMapKind kind = FieldMapKind::kWallPieces);
 ExperimentReport OutliersStudy(const ExperimentOptions& options);
 ExperimentReport GridSweepStudy(const ExperimentOptions& options);
+// Living with a calibrated network (living.cc): has a sensor moved?
+ExperimentReport LivingStudy(const ExperimentOptions& options);
 
 }  // namespace lrfcal
 

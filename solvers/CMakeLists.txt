@@ -10,6 +10,7 @@ add_library(lrfcal_solvers
   internal/refiner.cc
   internal/vertex_matching.cc
   internal/voting.cc
+  monitor.cc
   network.cc
 )
 target_link_libraries(lrfcal_solvers PUBLIC lrfcal_core lrfcal_features Threads::Threads)

@@ -115,6 +115,140 @@ TEST(LrfcalCli, SimulateThenCalibrateRecoversThePose) {
   }
 }
 
+// lrfcal check: an unmoved sensor has not moved, a moved one has, and a
+// report of another map, another model or without a covariance is bad
+// input named by its mismatch. It exits 0 whatever it answers.
+TEST(LrfcalCli, CheckTellsAMovedSensorFromAnUnmovedOne) {
+  const std::string map = WriteTemp("check_room.csv", kRoom);
+  const std::string dir = TempDir();
+  auto simulate = [&](const std::string& pose, int seed,
+                      const std::string& out) {
+    const CommandRun sim =
+        Lrfcal("simulate --map=" + map + " --pose=" + pose +
+               " --sweeps=10 --seed=" + std::to_string(seed) + " --out=" + out);
+    ASSERT_EQ(sim.exit_code, 0) << sim.err;
+  };
+  simulate("4,3,30", 1, dir + "/check_earlier.csv");
+  simulate("4,3,30", 2, dir + "/check_same.csv");
+  simulate("4.03,3,30", 3, dir + "/check_moved.csv");
+  const std::string earlier = dir + "/check_earlier.json";
+  const CommandRun cal =
+      Lrfcal("calibrate --map=" + map + " --scans=" + dir +
+             "/check_earlier.csv --x=4 --y=3 --theta_deg=30 --out=" + earlier);
+  ASSERT_EQ(cal.exit_code, 0) << cal.err;
+
+  const std::string report = dir + "/check.json";
+  const CommandRun same =
+      Lrfcal("check --map=" + map + " --scans=" + dir +
+             "/check_same.csv --calibration=" + earlier + " --out=" + report);
+  ASSERT_EQ(same.exit_code, 0) << same.err;
+  EXPECT_NE(same.out.find("moved: no"), std::string::npos) << same.out;
+  const nlohmann::json j = nlohmann::json::parse(ReadAll(report));
+  EXPECT_EQ(j["moved"], "no");
+  EXPECT_GT(j["p_value"].get<double>(), 0.01);
+  for (const char* key : {"x_mm", "y_mm", "theta_deg", "std"}) {
+    EXPECT_TRUE(j["shift"].contains(key)) << key;
+  }
+  EXPECT_TRUE(j.contains("changed_fraction"));
+  EXPECT_EQ(j["fresh"]["status"], "ok");
+
+  const CommandRun moved =
+      Lrfcal("check --map=" + map + " --scans=" + dir +
+             "/check_moved.csv --calibration=" + earlier + " --out=" + report);
+  ASSERT_EQ(moved.exit_code, 0) << moved.err;
+  const nlohmann::json m = nlohmann::json::parse(ReadAll(report));
+  EXPECT_EQ(m["moved"], "yes") << m["reason"];
+  EXPECT_NEAR(m["shift"]["x_mm"].get<double>(), 30.0, 5.0);
+
+  // Another map: the same walls, one moved by a centimetre.
+  std::string other_walls = kRoom;
+  other_walls.replace(other_walls.find("3,5,5,6.5"), 9, "3,5,5,6.51");
+  const std::string other = WriteTemp("check_other.csv", other_walls);
+  const CommandRun wrong_map =
+      Lrfcal("check --map=" + other + " --scans=" + dir +
+             "/check_same.csv --calibration=" + earlier);
+  EXPECT_EQ(wrong_map.exit_code, 2);
+  EXPECT_EQ(Lines(wrong_map.err), 1) << wrong_map.err;
+  EXPECT_NE(wrong_map.err.find("whose bytes differ"), std::string::npos)
+      << wrong_map.err;
+  const CommandRun wrong_model =
+      Lrfcal("check --map=" + map + " --scans=" + dir +
+             "/check_same.csv --sensor=urg04lx --calibration=" + earlier);
+  EXPECT_EQ(wrong_model.exit_code, 2);
+  EXPECT_NE(wrong_model.err.find("was calibrated with sensor model 'sim180'"),
+            std::string::npos)
+      << wrong_model.err;
+  nlohmann::json no_covariance = nlohmann::json::parse(ReadAll(earlier));
+  no_covariance["covariance"] = nullptr;
+  const std::string bare =
+      WriteTemp("check_no_covariance.json", no_covariance.dump());
+  const CommandRun without = Lrfcal("check --map=" + map + " --scans=" + dir +
+                                    "/check_same.csv --calibration=" + bare);
+  EXPECT_EQ(without.exit_code, 2);
+  EXPECT_EQ(Lines(without.err), 1) << without.err;
+  EXPECT_NE(without.err.find("has no covariance"), std::string::npos)
+      << without.err;
+  // A report damaged by hand is refused in one line, never a crash.
+  for (const char* damaged :
+       {"{\"pose\": 1, \"inputs\": 3}", "[1, 2]",
+        "{\"pose\": {\"x\": \"a\"}, "
+        "\"inputs\": {\"sensor\": \"sim180\"}, \"status\": 5}"}) {
+    const std::string path = WriteTemp("check_damaged.json", damaged);
+    const CommandRun run = Lrfcal("check --map=" + map + " --scans=" + dir +
+                                  "/check_same.csv --calibration=" + path);
+    EXPECT_EQ(run.exit_code, 2) << damaged << ": " << run.err;
+    EXPECT_EQ(Lines(run.err), 1) << run.err;
+  }
+}
+
+// network --check: each sensor's fresh scans (the config's) against its
+// entry of the earlier network report; one bumped, one not.
+TEST(LrfcalCli, NetworkCheckFindsTheBumpedSensor) {
+  const std::string dir = TempDir() + "/netcheck";
+  ASSERT_EQ(mkdir(dir.c_str(), 0755), 0);
+  const std::string map = dir + "/room.csv";
+  std::ofstream(map) << kRoom;
+  auto simulate = [&](const std::string& pose, int seed,
+                      const std::string& out) {
+    const CommandRun sim =
+        Lrfcal("simulate --map=" + map + " --pose=" + pose +
+               " --sweeps=10 --seed=" + std::to_string(seed) + " --out=" + out);
+    ASSERT_EQ(sim.exit_code, 0) << sim.err;
+  };
+  const std::string config = dir + "/network.yaml";
+  std::ofstream(config) << "map: room.csv\nsensors:\n"
+                           "  - name: still\n    scans: still.csv\n"
+                           "    model: sim180\n"
+                           "    guess: {x: 4, y: 3, theta_deg: 30}\n"
+                           "  - name: bumped\n    scans: bumped.csv\n"
+                           "    model: sim180\n"
+                           "    guess: {x: 8, y: 5, theta_deg: 200}\n";
+  simulate("4,3,30", 1, dir + "/still.csv");
+  simulate("8,5,200", 2, dir + "/bumped.csv");
+  const CommandRun first =
+      Lrfcal("network --config=" + config + " --out=" + dir + "/earlier.json");
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  // Fresh sweeps: the same pose, and one bumped by 30 mm and 0.5 deg.
+  simulate("4,3,30", 3, dir + "/still.csv");
+  simulate("8.03,5,200.5", 4, dir + "/bumped.csv");
+  const CommandRun check =
+      Lrfcal("network --config=" + config + " --check=" + dir +
+             "/earlier.json --out=" + dir + "/check.json");
+  ASSERT_EQ(check.exit_code, 0) << check.err;
+  const nlohmann::json j = nlohmann::json::parse(ReadAll(dir + "/check.json"));
+  ASSERT_EQ(j["sensors"].size(), 2u);
+  EXPECT_EQ(j["sensors"][0]["name"], "still");
+  EXPECT_EQ(j["sensors"][0]["moved"], "no") << j["sensors"][0]["reason"];
+  EXPECT_EQ(j["sensors"][1]["moved"], "yes") << j["sensors"][1]["reason"];
+  EXPECT_NEAR(j["sensors"][1]["shift"]["x_mm"].get<double>(), 30.0, 5.0);
+  // The check's output may not overwrite the report it reads.
+  const CommandRun same =
+      Lrfcal("network --config=" + config + " --check=" + dir +
+             "/earlier.json --out=" + dir + "/earlier.json");
+  EXPECT_EQ(same.exit_code, 2);
+  EXPECT_EQ(Lines(same.err), 1) << same.err;
+}
+
 TEST(LrfcalCli, MalformedMapLineIsOneErrorLineAndExit2) {
   const std::string map =
       WriteTemp("bad.csv", "x1,y1,x2,y2\n0,0,1,0\n0,0,one,1\n");

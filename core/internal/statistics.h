@@ -82,6 +82,20 @@ inline int BinomialQuantile99(int n, double p) {
   return k;
 }
 
+// P(X > x) for X ~ chi-square with 'dof' >= 1 degrees of freedom: the
+// p-value of a squared Mahalanobis length. Closed forms for one and two
+// degrees of freedom, then Q(x; k + 2) = Q(x; k) + (x/2)^(k/2) e^(-x/2) /
+// Gamma(k/2 + 1) (Abramowitz and Stegun 26.4.8).
+inline double ChiSquareSurvival(double x, int dof) {
+  if (!(x > 0.0)) return 1.0;
+  const double half = 0.5 * x;
+  double q = dof % 2 == 1 ? std::erfc(std::sqrt(half)) : std::exp(-half);
+  for (int k = dof % 2 == 1 ? 1 : 2; k + 2 <= dof; k += 2) {
+    q += std::exp(0.5 * k * std::log(half) - half - std::lgamma(0.5 * k + 1.0));
+  }
+  return std::min(1.0, q);
+}
+
 }  // namespace internal
 }  // namespace lrfcal
 

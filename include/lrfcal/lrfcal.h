@@ -82,6 +82,12 @@
 //   sensor gets a status (ok, ambiguous, degenerate, failed with its
 //   reason), and one sensor's unreadable file or failed fit never stops
 //   the others (solvers/network.h).
+// - CheckPose(calibrator, fresh_scans, model, earlier, options) ->
+//   CheckResult: has a calibrated sensor moved since? 'moved' (yes, no,
+//   cannot_tell) from a chi-square test of the displacement against both
+//   fits' covariances at options.level, with the shift, its std, the
+//   p-value and the share of beams on things the map lacks
+//   (solvers/monitor.h).
 //
 // Errors: a bad file or a bad argument throws lrfcal::InputError
 // (core/error.h), whose what() is one line "file:line: problem". A fit that
@@ -103,6 +109,7 @@
 #include "core/sensor_model.h"
 #include "core/simulator.h"
 #include "solvers/calibrate.h"
+#include "solvers/monitor.h"
 #include "solvers/network.h"
 
 #endif  // LRFCAL_LRFCAL_H_

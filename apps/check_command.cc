@@ -1,0 +1,406 @@
+// lrfcal check: has a calibrated sensor moved since its calibration
+// (apps/commands.h; solvers/monitor.h, CheckPose)?
+
+#include <gflags/gflags.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "apps/cli_args.h"
+#include "apps/commands.h"
+#include "apps/network_config.h"
+#include "apps/network_resume.h"
+#include "apps/report.h"
+#include "apps/report_reader.h"
+#include "core/error.h"
+#include "core/internal/file_io.h"
+#include "solvers/internal/parallel.h"
+#include "solvers/monitor.h"
+
+DEFINE_string(calibration, "",
+              "check: the earlier calibration's report (lrfcal calibrate "
+              "--out): the pose and covariance the fresh scans are tested "
+              "against.");
+DEFINE_double(level, 0.01,
+              "check: the test's false-alarm rate: the chance that an "
+              "unmoved sensor is reported moved.");
+
+namespace lrfcal {
+namespace {
+
+// The earlier report, parsed, with the path its errors name.
+nlohmann::json ReadReport(const std::string& path) {
+  std::ifstream in;
+  OpenForReading(path, "calibration report", &in);
+  const nlohmann::json report = nlohmann::json::parse(in, nullptr, false);
+  if (report.is_discarded()) {
+    throw InputError(path, 0, "is not JSON: not a calibration report");
+  }
+  if (!report.is_object()) {
+    throw InputError(path, 0,
+                     "is not a calibration report (not a JSON object)");
+  }
+  if (!report.contains("pose") || !report.contains("inputs")) {
+    throw InputError(path, 0,
+                     "is not a calibration report of lrfcal calibrate (no "
+                     "'pose' or 'inputs')");
+  }
+  return report;
+}
+
+// 'object[key]' as text; empty when either is not there or not of its
+// kind (a damaged report is then refused by what it lacks, never a crash).
+std::string TextAt(const nlohmann::json& object, const char* key) {
+  if (!object.is_object()) return "";
+  const auto value = object.find(key);
+  return value != object.end() && value->is_string() ? value->get<std::string>()
+                                                     : "";
+}
+
+const nlohmann::json& At(const nlohmann::json& object, const char* key) {
+  static const nlohmann::json kNull;
+  if (!object.is_object()) return kNull;
+  const auto value = object.find(key);
+  return value != object.end() ? *value : kNull;
+}
+
+// The report's "inputs" 'key' as text, empty when absent.
+std::string Input(const nlohmann::json& report, const char* key) {
+  return TextAt(At(report, "inputs"), key);
+}
+
+// The map and the model given are those the earlier calibration was made
+// with, by their digests: another map's or model's pose and covariance
+// would be compared with this one's as if they were.
+void CheckSameInputs(const nlohmann::json& report, const CheckArgs& args) {
+  const std::string their_map = Input(report, "map");
+  const std::string map_digest = Input(report, "map_digest");
+  if (map_digest.empty()) {
+    std::fprintf(stderr,
+                 "lrfcal: warning: %s: no map digest (a report of an older "
+                 "lrfcal): cannot tell whether it was made on %s\n",
+                 args.calibration_path.c_str(), args.map_path.c_str());
+  } else if (map_digest != FileDigest(args.map_path)) {
+    throw InputError(args.calibration_path, 0,
+                     "was calibrated on map '" + their_map +
+                         "', whose bytes differ from --map '" + args.map_path +
+                         "': check against the map it was calibrated on");
+  }
+  const std::string their_sensor = Input(report, "sensor");
+  const std::string sensor_digest = Input(report, "sensor_digest");
+  const std::string model_file = SensorInput(args.sensor).path;
+  const bool same =
+      model_file.empty()
+          ? sensor_digest.empty() && their_sensor == args.sensor
+          : !sensor_digest.empty() && sensor_digest == FileDigest(model_file);
+  if (!same) {
+    throw InputError(args.calibration_path, 0,
+                     "was calibrated with sensor model '" + their_sensor +
+                         "', not --sensor '" + args.sensor +
+                         "': check with the model it was calibrated with");
+  }
+}
+
+// The earlier pose and its covariance from 'report': a report without a
+// covariance (a failed fit) cannot be checked against, unless its pose was
+// degenerate (CheckPose tests the directions its walls fix).
+EarlierCalibration EarlierFrom(const nlohmann::json& report,
+                               const std::string& path,
+                               CalibrationResult* fit) {
+  EarlierCalibration earlier;
+  try {
+    *fit = ReadCalibration(report);
+    // Read whatever the method says: a pose that is not one is no pose to
+    // check against.
+    fit->pose = report::PoseOf(report::Field(report, "pose"));
+    const nlohmann::json& preprocessing =
+        report::Field(report, "preprocessing");
+    earlier.num_sweeps =
+        preprocessing.is_null()
+            ? 1
+            : std::max(1,
+                       report::Count(report::Field(preprocessing, "sweeps")));
+  } catch (const std::exception& e) {
+    throw InputError(
+        path, 0,
+        std::string("is damaged, not as lrfcal wrote it: ") + e.what());
+  }
+  earlier.pose = fit->pose;
+  if (fit->covariance_valid) {
+    earlier.covariance = fit->covariance;
+  } else if (!fit->degenerate) {
+    throw InputError(path, 0,
+                     "has no covariance (status '" + TextAt(report, "status") +
+                         "'): the check needs the earlier fit's uncertainty; "
+                         "recalibrate first");
+  }
+  return earlier;
+}
+
+nlohmann::json ShiftJson(const Eigen::Vector3d& shift) {
+  return {{"x_mm", shift(0) * 1e3},
+          {"y_mm", shift(1) * 1e3},
+          {"theta_deg", RadToDeg(shift(2))}};
+}
+
+// A std in the report's units, null when infinite (a direction the walls
+// do not fix).
+nlohmann::json FiniteOrNull(double value, double scale) {
+  return std::isfinite(value) ? nlohmann::json(value * scale)
+                              : nlohmann::json(nullptr);
+}
+
+// The check's answer in the report's words (README, "lrfcal check"):
+// moved, reason, p_value, shift {x_mm, y_mm, theta_deg, std}, the beams'
+// fractions and the earlier pose.
+nlohmann::json CheckJson(const CheckResult& r, double level,
+                         const EarlierCalibration& earlier) {
+  nlohmann::json report;
+  report["moved"] = MovedName(r.moved);
+  report["reason"] = r.reason;
+  report["p_value"] =
+      std::isfinite(r.p_value) ? nlohmann::json(r.p_value) : nullptr;
+  report["level"] = level;
+  report["statistic"] = r.statistic;
+  report["dof"] = r.dof;
+  report["shift"] = ShiftJson(r.shift);
+  report["shift"]["std"] = {
+      {"x_mm", FiniteOrNull(r.shift_std.x_m, 1e3)},
+      {"y_mm", FiniteOrNull(r.shift_std.y_m, 1e3)},
+      {"theta_deg", FiniteOrNull(r.shift_std.theta_rad, 180.0 / M_PI)}};
+  report["changed_fraction"] = r.changed_fraction;
+  report["unexplained_at_earlier_fraction"] = r.unexplained_at_earlier_fraction;
+  report["earlier"] = {{"pose",
+                        {{"x", earlier.pose.x()},
+                         {"y", earlier.pose.y()},
+                         {"theta_deg", RadToDeg(earlier.pose.theta())}}},
+                       {"sweeps", earlier.num_sweeps}};
+  return report;
+}
+
+CheckOptions CheckOptionsOf(double level, const InitialGuess& reach) {
+  CheckOptions check;
+  check.level = level;
+  check.position_std_m = reach.position_std_m;
+  check.heading_std_rad = reach.heading_std_rad;
+  return check;
+}
+
+// One sensor of a network checked against its entry of the earlier network
+// report ('earlier', null when it has none): its own problems (no entry, no
+// covariance, scans that cannot be read) are its row's 'cannot_tell', never
+// the run's.
+nlohmann::json CheckNetworkSensor(const NetworkConfig& config, int i,
+                                  const nlohmann::json& earlier,
+                                  const Calibrator& calibrator, double level) {
+  const NetworkSensor& sensor = config.sensors[i];
+  nlohmann::json row = {{"name", sensor.name}};
+  auto cannot_tell = [&row](const std::string& why) {
+    row["moved"] = MovedName(Moved::kCannotTell);
+    row["reason"] = why;
+    row["p_value"] = nullptr;
+    return row;
+  };
+  if (earlier.is_null()) {
+    return cannot_tell("the earlier report has no sensor of this name");
+  }
+  try {
+    CalibrationResult fit;
+    const EarlierCalibration before =
+        EarlierFrom(earlier, "its earlier entry", &fit);
+    const SensorModel model = LoadSensorModel(sensor.model_name);
+    const Scans scans = LoadScans(sensor.scans_path);
+    CheckScansAgainstModel(scans, model, sensor.scans_path);
+    const CheckResult r = CheckPose(calibrator, scans, model, before,
+                                    CheckOptionsOf(level, sensor.guess));
+    row.update(CheckJson(r, level, before));
+    row["fresh_status"] = StatusName(r.fresh.status);
+  } catch (const std::exception& e) {
+    // InputError, or a json type error of an entry not as lrfcal wrote it.
+    return cannot_tell(e.what());
+  }
+  return row;
+}
+
+// The earlier network report's entries by sensor, after checking that it is
+// a network report of this map (by the digest its fingerprints hold) and
+// that each sensor's model is the one it was calibrated with.
+std::vector<nlohmann::json> EarlierEntries(const NetworkConfig& config,
+                                           const std::string& map_digest,
+                                           const std::string& path) {
+  std::ifstream in;
+  OpenForReading(path, "network report", &in);
+  const nlohmann::json report = nlohmann::json::parse(in, nullptr, false);
+  if (report.is_discarded() || !report.is_object() ||
+      !report.contains("sensors") || !report["sensors"].is_array()) {
+    throw InputError(path, 0, "is not a network report of lrfcal network");
+  }
+  std::vector<nlohmann::json> entries(config.sensors.size());
+  for (size_t i = 0; i < config.sensors.size(); ++i) {
+    for (const nlohmann::json& entry : report["sensors"]) {
+      if (TextAt(entry, "name") != config.sensors[i].name) continue;
+      const nlohmann::json now =
+          SensorFingerprint(config, static_cast<int>(i), map_digest);
+      const nlohmann::json& then = At(entry, "fingerprint");
+      if (TextAt(then, "map") != now["map"]) {
+        throw InputError(path, 0,
+                         "sensor '" + config.sensors[i].name +
+                             "' was calibrated on another map than '" +
+                             config.map_path + "' (its digest differs)");
+      }
+      if (At(then, "model") != now["model"]) {
+        throw InputError(
+            path, 0,
+            "sensor '" + config.sensors[i].name +
+                "' was calibrated with another sensor model than '" +
+                config.sensors[i].model_name + "'");
+      }
+      entries[i] = entry;
+    }
+  }
+  return entries;
+}
+
+}  // namespace
+
+int RunNetworkCheck(const NetworkConfig& config, const Map& map,
+                    const std::string& map_digest, const NetworkArgs& args) {
+  const std::vector<nlohmann::json> earlier =
+      EarlierEntries(config, map_digest, args.check_path);
+  CalibrationOptions options = config.options;
+  options.num_threads = 1;  // the sensors run in parallel
+  const Calibrator calibrator(map, options);
+  nlohmann::json rows = nlohmann::json::array();
+  std::vector<nlohmann::json> checked(config.sensors.size());
+  ParallelFor(
+      static_cast<int>(config.sensors.size()), args.num_threads, [&](int i) {
+        checked[i] =
+            CheckNetworkSensor(config, i, earlier[i], calibrator, args.level);
+      });
+  int yes = 0, no = 0, cannot = 0;
+  std::printf("lrfcal network --check: %zu sensors on %s against %s\n",
+              config.sensors.size(), config.map_path.c_str(),
+              args.check_path.c_str());
+  for (const nlohmann::json& row : checked) {
+    const std::string moved = row["moved"];
+    yes += moved == "yes";
+    no += moved == "no";
+    cannot += moved == "cannot_tell";
+    std::printf("  %-16s moved: %-11s %s\n",
+                row["name"].get<std::string>().c_str(), moved.c_str(),
+                row["reason"].get<std::string>().c_str());
+    rows.push_back(row);
+  }
+  std::printf("  %d moved, %d not moved, %d cannot tell\n", yes, no, cannot);
+  if (!args.out_path.empty()) {
+    const nlohmann::json report = {{"config", config.path},
+                                   {"map", config.map_path},
+                                   {"check_of", args.check_path},
+                                   {"level", args.level},
+                                   {"sensors", rows}};
+    WriteFileAtomically(args.out_path, report.dump(2) + "\n");
+    std::printf("  report    %s\n", args.out_path.c_str());
+  }
+  return kExitOk;
+}
+
+CheckArgs CheckArgsFromFlags() {
+  CheckArgs args;
+  args.map_path = RequiredFlag("map", FLAGS_map);
+  args.scans_path = RequiredFlag("scans", FLAGS_scans);
+  args.calibration_path = RequiredFlag("calibration", FLAGS_calibration);
+  args.sensor = FLAGS_sensor;
+  args.sensor_given = FlagGiven("sensor");
+  args.out_path = FLAGS_out;
+  if (!(FLAGS_level > 0.0 && FLAGS_level < 1.0)) {
+    FlagError("level", "must be a probability in (0, 1), e.g. 0.01");
+  }
+  args.level = FLAGS_level;
+  const cli::GuessStd guess_std = cli::ParseGuessStd(FLAGS_guess_std);
+  args.position_std_m = guess_std.position_m;
+  args.heading_std_rad = guess_std.heading_rad;
+  if (FLAGS_threads < 0) FlagError("threads", "must be >= 0");
+  args.num_threads = FLAGS_threads;
+  args.map_options = MapOptionsFromFlags(args.map_path);
+  return args;
+}
+
+int RunCheck(const CheckArgs& given) {
+  CheckArgs args = given;
+  CheckOutput("out", args.out_path,
+              {{"map file", args.map_path},
+               {"scans file", args.scans_path},
+               {"calibration report", args.calibration_path},
+               SensorInput(args.sensor)});
+  const nlohmann::json earlier_report = ReadReport(args.calibration_path);
+  // The model defaults to the earlier calibration's.
+  if (!args.sensor_given) {
+    const std::string theirs = Input(earlier_report, "sensor");
+    if (!theirs.empty()) args.sensor = theirs;
+  }
+  CalibrationResult earlier_fit;
+  const EarlierCalibration earlier =
+      EarlierFrom(earlier_report, args.calibration_path, &earlier_fit);
+  const Map map = LoadMapWarning(args.map_path, args.map_options);
+  CheckSameInputs(earlier_report, args);
+  const SensorModel model = LoadSensorModel(args.sensor);
+  std::vector<std::string> warnings;
+  const Scans scans = LoadScans(args.scans_path, &warnings);
+  for (const std::string& w : warnings) {
+    std::fprintf(stderr, "lrfcal: warning: %s: %s\n", args.scans_path.c_str(),
+                 w.c_str());
+  }
+  CheckScansWithModel(scans, model, args.scans_path, args.sensor);
+
+  // The fresh fit judges the noise as the earlier one did: its loss and
+  // its map std.
+  ReportContext context;
+  context.map_path = args.map_path;
+  context.scans_path = args.scans_path;
+  context.sensor = args.sensor;
+  CalibrationOptions& options = context.options;
+  const std::string loss = TextAt(At(earlier_report, "settings"), "loss");
+  if (!loss.empty() && !ParseLoss(loss, &options.loss)) {
+    throw InputError(args.calibration_path, 0,
+                     "has loss '" + loss + "', not one of " + LossNames());
+  }
+  options.map_std_m = earlier_fit.noise.map_m;
+  options.num_threads = args.num_threads;
+  options.map_name = args.map_path;
+  InitialGuess reach;
+  reach.position_std_m = args.position_std_m;
+  reach.heading_std_rad = args.heading_std_rad;
+  const CheckOptions check = CheckOptionsOf(args.level, reach);
+  const Calibrator calibrator(map, options);
+  const CheckResult result =
+      CheckPose(calibrator, scans, model, earlier, check);
+  context.guess.x = earlier.pose.x();
+  context.guess.y = earlier.pose.y();
+  context.guess.theta_rad = earlier.pose.theta();
+  context.guess.position_std_m = check.position_std_m;
+  context.guess.heading_std_rad = check.heading_std_rad;
+  if (!args.out_path.empty()) {
+    nlohmann::json report = CheckJson(result, args.level, earlier);
+    report["earlier"]["report"] = args.calibration_path;
+    report["fresh"] = CalibrationReport(result.fresh, context);
+    WriteFileAtomically(args.out_path, report.dump(2) + "\n");
+  }
+  std::printf("lrfcal: moved: %s: %s\n", MovedName(result.moved),
+              result.reason.c_str());
+  std::printf("  earlier   %s\n", earlier.pose.ToString().c_str());
+  std::printf("  fresh     %s\n", SummaryLine(result.fresh).c_str());
+  std::printf(
+      "  beams     %.1f%% on things the map lacks; %.1f%% unexplained "
+      "at the earlier pose\n",
+      100.0 * result.changed_fraction,
+      100.0 * result.unexplained_at_earlier_fraction);
+  if (!args.out_path.empty())
+    std::printf("  report    %s\n", args.out_path.c_str());
+  // Whatever the answer, the check ran: 0.
+  return kExitOk;
+}
+
+}  // namespace lrfcal

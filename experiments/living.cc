@@ -1,0 +1,314 @@
+// Living with a calibrated network (issue 18): has a sensor moved? On the
+// shipped maps at random poses, each sensor is calibrated from 10 sweeps of
+// sim180, then checked (CheckPose) against 10 fresh sweeps: unmoved, unmoved
+// with a fifth of its beams on a new object, moved 20 mm, turned 0.3 deg;
+// and in a corridor with no end in view, moved 50 mm along it (which no
+// scan can see) and 20 mm across it.
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <mutex>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "core/simulator.h"
+#include "experiments/studies.h"
+#include "solvers/internal/parallel.h"
+#include "solvers/monitor.h"
+
+namespace lrfcal {
+namespace {
+
+constexpr int kSweeps = 10;  // the issue's: 10 sweeps of sim180
+
+// A case of the check: how the fresh sweeps differ from the earlier ones,
+// what the check should answer, and the most (or least) often it may
+// answer it otherwise.
+struct Case {
+  const char* name;
+  const char* map;  // a shipped map, or "corridor"
+  Moved expected;
+  double target;  // the least share of 'expected' answers
+  const char* target_text;
+};
+
+const std::vector<Case>& Cases() {
+  static const std::vector<Case> cases = {
+      {"unmoved", "shipped", Moved::kNo, 0.985,
+       "false alarms <= 1.5% at the 1% level"},
+      {"unmoved, 20% of beams on a new object", "shipped", Moved::kNo, 0.98,
+       "false alarms <= 2%"},
+      {"moved 20 mm", "shipped", Moved::kYes, 0.95, "detected >= 95%"},
+      {"turned 0.3 deg", "shipped", Moved::kYes, 0.95, "detected >= 95%"},
+      {"corridor, moved 50 mm along it", "corridor", Moved::kCannotTell, 0.95,
+       "cannot_tell"},
+      {"corridor, moved 20 mm across it", "corridor", Moved::kYes, 0.95,
+       "detected >= 95%"},
+  };
+  return cases;
+}
+
+// Two walls 2 m apart and 200 m long: from near the middle, no beam of
+// sim180 (100 m) reaches an end, so a shift along it changes no range.
+Map CorridorMap() {
+  return Map({{Eigen::Vector2d(-100, 0), Eigen::Vector2d(100, 0)},
+              {Eigen::Vector2d(-100, 2), Eigen::Vector2d(100, 2)}});
+}
+
+// 'world' with a screen the map lacks across the beams of 'model' from
+// 'pose' in a random arc of a fifth of its field of view, at 60% of the
+// range each beam reaches there: a new object catching 20% of the beams.
+Map WithScreen(const Map& world, const Pose2& pose, const SensorModel& model,
+               std::mt19937_64* rng) {
+  const int beams = model.NumBeams(), arc = beams / 5;
+  std::uniform_int_distribution<int> first_beam(0, beams - arc);
+  const int first = first_beam(*rng);
+  std::vector<Segment> walls = world.segments();
+  Eigen::Vector2d previous = Eigen::Vector2d::Zero();
+  for (int i = first; i <= first + arc; i += 2) {
+    const double angle = pose.theta() + model.BeamAngle(std::min(i, beams - 1));
+    const Eigen::Vector2d u(std::cos(angle), std::sin(angle));
+    const RayHit hit = CastRay(world, pose.translation(), u);
+    const double range = hit.segment < 0
+                             ? 0.6 * model.max_range_m
+                             : 0.6 * std::min(hit.range_m, model.max_range_m);
+    const Eigen::Vector2d p = pose.translation() + range * u;
+    if (i > first) walls.push_back({previous, p});
+    previous = p;
+  }
+  return Map(walls);
+}
+
+struct Row {
+  std::string map;
+  int trial = 0;
+  std::string case_name;
+  std::string moved;  // the answer
+  bool as_expected = false;
+  double p_value = 0.0;
+  Eigen::Vector3d shift = Eigen::Vector3d::Zero();
+  Eigen::Vector3d true_shift = Eigen::Vector3d::Zero();
+  double changed_fraction = 0.0;
+  // Each fit's error against the truth in its own covariance's units
+  // (squared Mahalanobis, chi-square(3) when the covariance is right): which
+  // of the two a false alarm comes from. NaN without a covariance.
+  double earlier_z2 = std::nan("");
+  double fresh_z2 = std::nan("");
+  double seconds = 0.0;
+  std::string skipped;  // why the trial has no check ("" when it has)
+};
+
+// The true pose of a trial on 'map' and the fresh pose of 'c' from it.
+struct Trial {
+  Pose2 truth, fresh;
+  Map world;  // what the fresh sweeps see
+};
+
+Trial MakeTrial(const Case& c, const Map& map, const MapIndex& index,
+                const SensorModel& model, std::mt19937_64* rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Trial t;
+  t.world = map;
+  const std::string name = c.name;
+  if (std::string(c.map) == "corridor") {
+    t.truth = Pose2(-20.0 + 40.0 * u(*rng), 0.5 + u(*rng),
+                    DegToRad(20.0 + 140.0 * u(*rng)));
+    const bool along = name.find("along") != std::string::npos;
+    t.fresh = Pose2(t.truth.x() + (along ? 0.05 : 0.0),
+                    t.truth.y() + (along ? 0.0 : 0.02), t.truth.theta());
+    return t;
+  }
+  t.truth = RandomTruePose(index, rng);
+  t.fresh = t.truth;
+  if (name == "moved 20 mm") {
+    const double a = 2.0 * M_PI * u(*rng);
+    t.fresh = Pose2(t.truth.x() + 0.02 * std::cos(a),
+                    t.truth.y() + 0.02 * std::sin(a), t.truth.theta());
+  } else if (name == "turned 0.3 deg") {
+    t.fresh = Pose2(t.truth.translation(),
+                    t.truth.theta() + (u(*rng) < 0.5 ? -1 : 1) * DegToRad(0.3));
+  } else if (name.find("new object") != std::string::npos) {
+    t.world = WithScreen(map, t.truth, model, rng);
+  }
+  return t;
+}
+
+// The squared Mahalanobis length of 'fit''s error from 'truth'.
+double ErrorZ2(const CalibrationResult& fit, const Pose2& truth) {
+  if (!fit.covariance_valid || fit.degenerate) return std::nan("");
+  const Eigen::Vector3d e(fit.pose.x() - truth.x(), fit.pose.y() - truth.y(),
+                          NormalizeAngle(fit.pose.theta() - truth.theta()));
+  return e.dot(fit.covariance.ldlt().solve(e));
+}
+
+Row RunTrial(const Case& c, const std::string& map_name,
+             const Calibrator& calibrator, const SensorModel& model, int trial,
+             uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  const Trial t =
+      MakeTrial(c, calibrator.index().map(), calibrator.index(), model, &rng);
+  Row row;
+  row.map = map_name;
+  row.trial = trial;
+  row.case_name = c.name;
+  row.true_shift =
+      Eigen::Vector3d(t.fresh.x() - t.truth.x(), t.fresh.y() - t.truth.y(),
+                      t.fresh.theta() - t.truth.theta());
+  SimulatorOptions sim;
+  sim.num_scans = kSweeps;
+  sim.seed = seed;
+  const CalibrationResult first = calibrator.Calibrate(
+      Simulate(calibrator.index().map(), t.truth, model, sim), model,
+      GuessFrom('A', t.truth));
+  const bool corridor = std::string(c.map) == "corridor";
+  // The check starts from a usable calibration (or, in the corridor, the
+  // degenerate one a corridor gives).
+  if (!(first.IsUsable() ||
+        (corridor && first.status == CalibrationStatus::kDegenerate))) {
+    row.skipped =
+        std::string("earlier calibration ") + StatusName(first.status);
+    return row;
+  }
+  EarlierCalibration earlier;
+  earlier.pose = first.pose;
+  if (first.covariance_valid && !first.degenerate)
+    earlier.covariance = first.covariance;
+  earlier.num_sweeps = first.preprocessed.num_sweeps;
+  sim.seed = seed ^ 0x9e3779b97f4a7c15ULL;
+  const auto start = std::chrono::steady_clock::now();
+  const CheckResult r = CheckPose(
+      calibrator, Simulate(t.world, t.fresh, model, sim), model, earlier);
+  row.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+          .count();
+  row.moved = MovedName(r.moved);
+  row.as_expected = r.moved == c.expected;
+  row.p_value = r.p_value;
+  row.shift = r.shift;
+  row.changed_fraction = r.changed_fraction;
+  row.earlier_z2 = ErrorZ2(first, t.truth);
+  row.fresh_z2 = ErrorZ2(r.fresh, t.fresh);
+  return row;
+}
+
+Table RowsTable(const std::vector<Row>& rows) {
+  Table csv({"map", "trial", "case", "moved", "as_expected", "p_value",
+             "shift_x_mm", "shift_y_mm", "shift_theta_deg", "true_x_mm",
+             "true_y_mm", "true_theta_deg", "changed_fraction", "earlier_z2",
+             "fresh_z2", "seconds", "skipped"});
+  for (const Row& r : rows) {
+    csv.AddRow(
+        {r.map, Format("%d", r.trial), r.case_name, r.moved,
+         r.skipped.empty() ? (r.as_expected ? "1" : "0") : "",
+         Format("%.4g", r.p_value), Format("%.2f", r.shift(0) * 1e3),
+         Format("%.2f", r.shift(1) * 1e3), Format("%.4f", RadToDeg(r.shift(2))),
+         Format("%.2f", r.true_shift(0) * 1e3),
+         Format("%.2f", r.true_shift(1) * 1e3),
+         Format("%.4f", RadToDeg(r.true_shift(2))),
+         Format("%.3f", r.changed_fraction), Format("%.3f", r.earlier_z2),
+         Format("%.3f", r.fresh_z2), Format("%.4f", r.seconds), r.skipped});
+  }
+  return csv;
+}
+
+std::string Summary(const std::vector<Row>& rows) {
+  std::string text =
+      "| case | checks | yes | no | cannot_tell | as expected | target | met "
+      "| median ms |\n|---|---|---|---|---|---|---|---|---|\n";
+  for (const Case& c : Cases()) {
+    int checks = 0, yes = 0, no = 0, cannot = 0, expected = 0;
+    std::vector<double> ms;
+    for (const Row& r : rows) {
+      if (r.case_name != c.name || !r.skipped.empty()) continue;
+      ++checks;
+      yes += r.moved == "yes";
+      no += r.moved == "no";
+      cannot += r.moved == "cannot_tell";
+      expected += r.as_expected;
+      ms.push_back(r.seconds * 1e3);
+    }
+    const double share =
+        checks > 0 ? static_cast<double>(expected) / checks : 0;
+    text +=
+        Format("| %s | %d | %d | %d | %d | %.1f%% | %s | %s | %.1f |\n", c.name,
+               checks, yes, no, cannot, 100.0 * share, c.target_text,
+               share >= c.target ? "yes" : "**no**", Percentile(ms, 0.5));
+  }
+  return text;
+}
+
+}  // namespace
+
+ExperimentReport LivingStudy(const ExperimentOptions& options) {
+  const int trials = options.trials > 0 ? options.trials : 100;
+  const SensorModel model = SensorModel::Sim180();
+  struct Job {
+    const Case* c;
+    std::string map_name;
+    const Calibrator* calibrator;
+    int map_index;
+    int trial;
+  };
+  CalibrationOptions calibration;
+  calibration.num_threads = 1;  // the trials run in parallel
+  std::vector<std::unique_ptr<Calibrator>> calibrators;
+  std::vector<std::string> names = ShippedMapNames();
+  for (const std::string& name : names) {
+    calibrators.push_back(std::make_unique<Calibrator>(
+        LoadShippedMap(options.maps_dir, name).map, calibration));
+  }
+  calibrators.push_back(
+      std::make_unique<Calibrator>(CorridorMap(), calibration));
+  names.push_back("corridor");
+  std::vector<Job> jobs;
+  for (const Case& c : Cases()) {
+    for (size_t m = 0; m < names.size(); ++m) {
+      if ((names[m] == "corridor") != (std::string(c.map) == "corridor"))
+        continue;
+      for (int k = 0; k < trials; ++k)
+        jobs.push_back(
+            {&c, names[m], calibrators[m].get(), static_cast<int>(m), k});
+    }
+  }
+  std::vector<Row> rows(jobs.size());
+  std::atomic<int> done{0};
+  ParallelFor(static_cast<int>(jobs.size()), options.num_threads, [&](int i) {
+    const Job& j = jobs[i];
+    // One seed per (map, trial): every case of a trial starts from the
+    // same pose and earlier sweeps.
+    const uint64_t seed = options.seed * 1000003ULL +
+                          static_cast<uint64_t>(j.map_index) * 10007ULL +
+                          static_cast<uint64_t>(j.trial);
+    rows[i] = RunTrial(*j.c, j.map_name, *j.calibrator, model, j.trial, seed);
+    if (options.progress) options.progress(++done / double(jobs.size()));
+  });
+  int skipped = 0;
+  for (const Row& r : rows) skipped += !r.skipped.empty();
+
+  ExperimentReport report;
+  report.csv = RowsTable(rows);
+  report.markdown =
+      "# Has a sensor moved? (`lrfcal check`, issue 18)\n\n"
+      "Written by `build/experiments/lrfcal_study --name=living --seed=" +
+      Format("%llu", static_cast<unsigned long long>(options.seed)) +
+      " --trials=" + Format("%d", trials) +
+      "`. Each trial calibrates a sensor at a random pose from 10 sweeps of "
+      "sim180 (scenario A), then checks it against 10 fresh sweeps "
+      "(`CheckPose`, level 1%) on the shipped maps (" +
+      ShippedMapNames()[0] + ", " + ShippedMapNames()[1] +
+      ") and in a corridor of two 200 m walls 2 m apart, whose ends no beam "
+      "reaches. The new object is a screen across a random fifth of the "
+      "field of view at 60% of the range the beams reach there.\n\n" +
+      Summary(rows) +
+      Format(
+          "\n%d trials had no usable earlier calibration and are left "
+          "out (`skipped` in the CSV).\n",
+          skipped);
+  return report;
+}
+
+}  // namespace lrfcal
