@@ -584,140 +584,207 @@ class StripHull {
   std::vector<Eigen::Vector2d> lower_, upper_;
 };
 
+// One face of the grid in a staircase's coordinates (see above): u along
+// the runs (a row's cells, or a column's when transposed), v across them;
+// its cells are the occupied ones whose neighbour at v + side is free.
+struct StairFace {
+  const OccupancyGrid& grid;
+  bool transposed;  // u is the row, v the column
+  int side;
+
+  int nu() const { return transposed ? grid.height : grid.width; }
+  int nv() const { return transposed ? grid.width : grid.height; }
+  bool Occupied(int u, int v) const {
+    const int c = transposed ? v : u, r = transposed ? u : v;
+    return c >= 0 && c < grid.width && r >= 0 && r < grid.height &&
+           grid.Occupied(c, r);
+  }
+  bool On(int u, int v) const {
+    return Occupied(u, v) && !Occupied(u, v + side);
+  }
+};
+
+// The face's runs along u, line by line: line v's are runs[line_begin[v]]
+// up to runs[line_begin[v + 1]], in order along u.
+void FindFaceRuns(const StairFace& face, std::vector<LineRun>* runs,
+                  std::vector<size_t>* line_begin) {
+  const int nu = face.nu(), nv = face.nv();
+  runs->clear();
+  line_begin->assign(static_cast<size_t>(nv) + 1, 0);
+  for (int v = 0; v < nv; ++v) {
+    (*line_begin)[v] = runs->size();
+    for (int u = 0; u < nu; ++u) {
+      if (!face.On(u, v)) continue;
+      const int u0 = u;
+      while (u + 1 < nu && face.On(u + 1, v)) ++u;
+      runs->push_back({v, u0, u});
+    }
+  }
+  (*line_begin)[nv] = runs->size();
+}
+
+// Links each run to its successor in line v + step ('next', -1 when it has
+// none) and marks the runs that are a successor ('has_previous').
+void LinkRuns(const std::vector<LineRun>& runs,
+              const std::vector<size_t>& line_begin, int nv, int step,
+              std::vector<long>* next, std::vector<uint8_t>* has_previous) {
+  has_previous->assign(runs.size(), 0);
+  next->assign(runs.size(), -1);
+  for (int v = std::max(0, -step); v < nv - std::max(0, step); ++v) {
+    // Each run's successor in line v + step: the run starting just
+    // after its end, or, for a run of two or more, at its last cell
+    // (a run of one so continued would be a line along v). The runs
+    // of a line are in order and apart, so one cursor walks both
+    // lines once (a binary search a run made a checkerboard's 30
+    // million cells take seconds).
+    size_t j = line_begin[v + step];
+    const size_t end = line_begin[v + step + 1];
+    for (size_t i = line_begin[v]; i < line_begin[v + 1]; ++i) {
+      const LineRun& run = runs[i];
+      while (j < end && runs[j].u0 < run.u1) ++j;
+      if (j == end) break;
+      if (runs[j].u0 == run.u1 + 1 ||
+          (runs[j].u0 == run.u1 && run.u1 > run.u0)) {
+        (*next)[i] = static_cast<long>(j);
+        (*has_previous)[j] = 1;
+      }
+    }
+  }
+}
+
+// Cuts one chain of runs, a staircase stepping by 'step' along v, into the
+// walls it holds (see above): pieces whose cells fit in the strip.
+class ChainCutter {
+ public:
+  ChainCutter(const StairFace& face, const std::vector<LineRun>& runs,
+              const std::vector<size_t>& chain, int step)
+      : face_(face),
+        runs_(runs),
+        chain_(chain),
+        step_(step),
+        u_ref_(runs[chain[0]].u0),
+        v_ref_(runs[chain[0]].v) {}
+
+  // Greedy pieces: grow while the cells fit in the strip; a new
+  // piece starts at the last run of the one before (walls meeting
+  // at a corner share its cells) when the two fit, else after it.
+  void Cut(std::vector<StairWall>* found) {
+    size_t s = 0;
+    CellSums sums;
+    Restart(0, 0, &sums);
+    for (size_t j = 1;; ++j) {
+      if (j < chain_.size()) {
+        const StripHull before = hull_;
+        hull_.Add(End(j, false));
+        hull_.Add(End(j, true));
+        if (hull_.Width() <= 2 * kToleranceCells) {
+          sums.Add(runs_[chain_[j]], u_ref_, v_ref_);
+          continue;
+        }
+        hull_ = before;
+      }
+      Emit(s, j - 1, sums, found);
+      if (j == chain_.size()) break;
+      s = j - 1;
+      if (!Restart(s, j, &sums)) Restart(s = j, j, &sums);
+    }
+  }
+
+ private:
+  // Run ends relative to the chain's first cell, v along the steps
+  // (so that the ends come in increasing (u, v) order).
+  Eigen::Vector2d End(size_t k, bool last) const {
+    const LineRun& run = runs_[chain_[k]];
+    return Eigen::Vector2d((last ? run.u1 : run.u0) - u_ref_,
+                           step_ * (run.v - v_ref_));
+  }
+
+  // The hull and the sums of runs s to e alone; whether they fit the strip.
+  bool Restart(size_t s, size_t e, CellSums* sums) {
+    hull_.Clear();
+    *sums = CellSums();
+    for (size_t k = s; k <= e; ++k) {
+      hull_.Add(End(k, false));
+      hull_.Add(End(k, true));
+      sums->Add(runs_[chain_[k]], u_ref_, v_ref_);
+    }
+    return hull_.Width() <= 2 * kToleranceCells;
+  }
+
+  // Runs s to e (the hull's, whose cells 'sums' adds up) as a wall, when
+  // they are three or more.
+  void Emit(size_t s, size_t e, const CellSums& sums,
+            std::vector<StairWall>* found) const {
+    if (e - s + 1 < 3) return;
+    // Cells exactly on a line are a 45-degree diagonal, which the
+    // diagonal runs give exactly.
+    if (hull_.Width() < 1e-9) return;
+    const FittedLine line = Fit(sums);
+    StairWall wall;
+    wall.transposed = face_.transposed;
+    wall.side = face_.side;
+    for (size_t k = s; k <= e; ++k) wall.runs.push_back(runs_[chain_[k]]);
+    wall.cells = static_cast<size_t>(sums.n);
+    wall.a = Project(line, runs_[chain_[s]].u0, runs_[chain_[s]].v);
+    wall.b = Project(line, runs_[chain_[e]].u1, runs_[chain_[e]].v);
+    found->push_back(std::move(wall));
+  }
+
+  // Cell (u, v) projected on 'line', in grid cell units.
+  Eigen::Vector2d Project(const FittedLine& line, int u, int v) const {
+    const Eigen::Vector2d p(u - u_ref_, v - v_ref_);
+    const Eigen::Vector2d q =
+        line.centre + line.direction.dot(p - line.centre) * line.direction +
+        Eigen::Vector2d(u_ref_ + 0.5, v_ref_ + 0.5);
+    return face_.transposed ? Eigen::Vector2d(q.y(), q.x()) : q;
+  }
+
+  const StairFace& face_;
+  const std::vector<LineRun>& runs_;
+  const std::vector<size_t>& chain_;
+  const int step_;
+  const int u_ref_, v_ref_;  // the chain's first cell
+  StripHull hull_;           // of the piece being grown
+};
+
+// The walls of each chain of runs ('next', from LinkRuns) that may be a
+// staircase: three runs or more, not a 45-degree diagonal.
+void CutChains(const StairFace& face, const std::vector<LineRun>& runs,
+               const std::vector<long>& next,
+               const std::vector<uint8_t>& has_previous, int step,
+               std::vector<StairWall>* found) {
+  std::vector<size_t> chain;
+  for (size_t first = 0; first < runs.size(); ++first) {
+    if (has_previous[first] || next[first] < 0) continue;
+    chain.clear();
+    for (long i = first; i >= 0; i = next[i]) chain.push_back(i);
+    if (chain.size() < 3) continue;
+    // Runs of one cell each, each just after the one before: a
+    // 45-degree diagonal, which the diagonal runs give exactly (as
+    // ChainCutter::Emit would find, at a hull test a run: a checkerboard's
+    // millions of them took seconds).
+    if (std::all_of(chain.begin(), chain.end(),
+                    [&](size_t k) { return runs[k].u0 == runs[k].u1; })) {
+      continue;
+    }
+    ChainCutter(face, runs, chain, step).Cut(found);
+  }
+}
+
 // The staircase walls of 'grid' (see above), largest first.
 std::vector<StairWall> FindStairWalls(const OccupancyGrid& grid) {
-  const int w = grid.width, h = grid.height;
-  auto occupied = [&](int c, int r) {
-    return c >= 0 && c < w && r >= 0 && r < h && grid.Occupied(c, r);
-  };
   std::vector<StairWall> found;
   std::vector<LineRun> runs;
+  std::vector<size_t> line_begin;
   std::vector<long> next;
   std::vector<uint8_t> has_previous;
-  std::vector<size_t> chain;
   for (const bool transposed : {false, true}) {
-    const int nu = transposed ? h : w, nv = transposed ? w : h;
-    auto at = [&](int u, int v) {
-      return transposed ? occupied(v, u) : occupied(u, v);
-    };
     for (const int side : {1, -1}) {
-      // The face: occupied cells with a free neighbour at v + side.
-      auto on = [&](int u, int v) { return at(u, v) && !at(u, v + side); };
-      runs.clear();
-      std::vector<size_t> line_begin(static_cast<size_t>(nv) + 1);
-      for (int v = 0; v < nv; ++v) {
-        line_begin[v] = runs.size();
-        for (int u = 0; u < nu; ++u) {
-          if (!on(u, v)) continue;
-          const int u0 = u;
-          while (u + 1 < nu && on(u + 1, v)) ++u;
-          runs.push_back({v, u0, u});
-        }
-      }
-      line_begin[nv] = runs.size();
-      next.resize(runs.size());
-      has_previous.resize(runs.size());
+      const StairFace face{grid, transposed, side};
+      FindFaceRuns(face, &runs, &line_begin);
       for (const int step : {1, -1}) {
-        std::fill(has_previous.begin(), has_previous.end(), 0);
-        std::fill(next.begin(), next.end(), -1);
-        for (int v = std::max(0, -step); v < nv - std::max(0, step); ++v) {
-          // Each run's successor in line v + step: the run starting just
-          // after its end, or, for a run of two or more, at its last cell
-          // (a run of one so continued would be a line along v). The runs
-          // of a line are in order and apart, so one cursor walks both
-          // lines once (a binary search a run made a checkerboard's 30
-          // million cells take seconds).
-          size_t j = line_begin[v + step];
-          const size_t end = line_begin[v + step + 1];
-          for (size_t i = line_begin[v]; i < line_begin[v + 1]; ++i) {
-            const LineRun& run = runs[i];
-            while (j < end && runs[j].u0 < run.u1) ++j;
-            if (j == end) break;
-            if (runs[j].u0 == run.u1 + 1 ||
-                (runs[j].u0 == run.u1 && run.u1 > run.u0)) {
-              next[i] = static_cast<long>(j);
-              has_previous[j] = 1;
-            }
-          }
-        }
-        for (size_t first = 0; first < runs.size(); ++first) {
-          if (has_previous[first] || next[first] < 0) continue;
-          chain.clear();
-          for (long i = first; i >= 0; i = next[i]) chain.push_back(i);
-          if (chain.size() < 3) continue;
-          // Runs of one cell each, each just after the one before: a
-          // 45-degree diagonal, which the diagonal runs give exactly (as
-          // emit below would find, at a hull test a run: a checkerboard's
-          // millions of them took seconds).
-          if (std::all_of(chain.begin(), chain.end(),
-                          [&](size_t k) { return runs[k].u0 == runs[k].u1; })) {
-            continue;
-          }
-          const int u_ref = runs[chain[0]].u0, v_ref = runs[chain[0]].v;
-          // Run ends relative to the chain's first cell, v along the steps
-          // (so that the ends come in increasing (u, v) order).
-          auto end = [&](size_t k, bool last) {
-            const LineRun& run = runs[chain[k]];
-            return Eigen::Vector2d((last ? run.u1 : run.u0) - u_ref,
-                                   step * (run.v - v_ref));
-          };
-          StripHull hull;
-          auto restart = [&](size_t s, size_t e, CellSums* sums) {
-            hull.Clear();
-            *sums = CellSums();
-            for (size_t k = s; k <= e; ++k) {
-              hull.Add(end(k, false));
-              hull.Add(end(k, true));
-              sums->Add(runs[chain[k]], u_ref, v_ref);
-            }
-            return hull.Width() <= 2 * kToleranceCells;
-          };
-          auto emit = [&](size_t s, size_t e, const CellSums& sums) {
-            if (e - s + 1 < 3) return;
-            // Cells exactly on a line are a 45-degree diagonal, which the
-            // diagonal runs give exactly.
-            if (hull.Width() < 1e-9) return;
-            const FittedLine line = Fit(sums);
-            StairWall wall;
-            wall.transposed = transposed;
-            wall.side = side;
-            for (size_t k = s; k <= e; ++k) wall.runs.push_back(runs[chain[k]]);
-            wall.cells = static_cast<size_t>(sums.n);
-            auto project = [&](int u, int v) {
-              const Eigen::Vector2d p(u - u_ref, v - v_ref);
-              const Eigen::Vector2d q =
-                  line.centre +
-                  line.direction.dot(p - line.centre) * line.direction +
-                  Eigen::Vector2d(u_ref + 0.5, v_ref + 0.5);
-              return transposed ? Eigen::Vector2d(q.y(), q.x()) : q;
-            };
-            wall.a = project(runs[chain[s]].u0, runs[chain[s]].v);
-            wall.b = project(runs[chain[e]].u1, runs[chain[e]].v);
-            found.push_back(std::move(wall));
-          };
-          // Greedy pieces: grow while the cells fit in the strip; a new
-          // piece starts at the last run of the one before (walls meeting
-          // at a corner share its cells) when the two fit, else after it.
-          size_t s = 0;
-          CellSums sums;
-          restart(0, 0, &sums);
-          for (size_t j = 1;; ++j) {
-            if (j < chain.size()) {
-              const StripHull before = hull;
-              hull.Add(end(j, false));
-              hull.Add(end(j, true));
-              if (hull.Width() <= 2 * kToleranceCells) {
-                sums.Add(runs[chain[j]], u_ref, v_ref);
-                continue;
-              }
-              hull = before;
-            }
-            emit(s, j - 1, sums);
-            if (j == chain.size()) break;
-            s = j - 1;
-            if (!restart(s, j, &sums)) restart(s = j, j, &sums);
-          }
-        }
+        LinkRuns(runs, line_begin, face.nv(), step, &next, &has_previous);
+        CutChains(face, runs, next, has_previous, step, &found);
       }
     }
   }
@@ -727,64 +794,65 @@ std::vector<StairWall> FindStairWalls(const OccupancyGrid& grid) {
   return found;
 }
 
-}  // namespace
+// Cells (c0, r0) to (c1, r1) in a line along one direction.
+struct Run {
+  int c0, r0, c1, r1;
+};
 
-Map WallsFromGrid(const OccupancyGrid& grid, const std::string& file_name,
-                  std::vector<std::string>* warnings) {
-  CHECK_GT(grid.width, 0);
-  CHECK_GT(grid.height, 0);
-  CHECK_GT(grid.resolution_m, 0.0);
-  CHECK_EQ(grid.occupied.size(), static_cast<size_t>(grid.width) * grid.height);
-  const int w = grid.width;
-  const int h = grid.height;
-  auto index = [w](int c, int r) { return static_cast<size_t>(r) * w + c; };
-  auto inside = [w, h](int c, int r) {
-    return c >= 0 && c < w && r >= 0 && r < h;
-  };
-  // Runs along direction (dc, dr) among the cells 'member' accepts: the
-  // length of each cell's run, and the runs as (first, last) cells.
-  struct Run {
-    int c0, r0, c1, r1;
-  };
-  auto find_runs = [&](int dc, int dr, const std::vector<uint8_t>& member,
-                       std::vector<int>* length, std::vector<Run>* runs) {
-    length->assign(member.size(), 0);
-    for (int r = 0; r < h; ++r) {
-      for (int c = 0; c < w; ++c) {
-        // A run starts at a member whose predecessor is not one.
-        if (!member[index(c, r)] ||
-            (inside(c - dc, r - dr) && member[index(c - dc, r - dr)])) {
-          continue;
-        }
-        int n = 0;
-        while (inside(c + n * dc, r + n * dr) &&
-               member[index(c + n * dc, r + n * dr)]) {
-          ++n;
-        }
-        for (int k = 0; k < n; ++k)
-          (*length)[index(c + k * dc, r + k * dr)] = n;
-        // A run of one cell is never a wall (see keep): not held, so that
-        // a grid of lone cells (a checkerboard, noise) costs no run a cell.
-        if (n >= 2) runs->push_back({c, r, c + (n - 1) * dc, r + (n - 1) * dr});
+// A grid's cells by column and row: the index of cell (c, r) in its
+// vectors (row by row), and whether (c, r) is a cell of it.
+struct CellIndex {
+  int w, h;
+  size_t operator()(int c, int r) const {
+    return static_cast<size_t>(r) * w + c;
+  }
+  bool Inside(int c, int r) const { return c >= 0 && c < w && r >= 0 && r < h; }
+};
+
+// Runs along direction (dc, dr) among the cells 'member' accepts: the
+// length of each cell's run, and the runs as (first, last) cells.
+void FindRuns(const CellIndex& index, int dc, int dr,
+              const std::vector<uint8_t>& member, std::vector<int>* length,
+              std::vector<Run>* runs) {
+  length->assign(member.size(), 0);
+  for (int r = 0; r < index.h; ++r) {
+    for (int c = 0; c < index.w; ++c) {
+      // A run starts at a member whose predecessor is not one.
+      if (!member[index(c, r)] ||
+          (index.Inside(c - dc, r - dr) && member[index(c - dc, r - dr)])) {
+        continue;
       }
+      int n = 0;
+      while (index.Inside(c + n * dc, r + n * dr) &&
+             member[index(c + n * dc, r + n * dr)]) {
+        ++n;
+      }
+      for (int k = 0; k < n; ++k) (*length)[index(c + k * dc, r + k * dr)] = n;
+      // A run of one cell is never a wall (see Keep): not held, so that
+      // a grid of lone cells (a checkerboard, noise) costs no run a cell.
+      if (n >= 2) runs->push_back({c, r, c + (n - 1) * dc, r + (n - 1) * dr});
     }
-  };
-  // A run is kept when it is at least two cells long and one of its cells
-  // has no longer run across it.
-  auto keep = [&](const Run& run, int dc, int dr, const std::vector<int>& along,
-                  const std::vector<int>& across) {
-    const int n = along[index(run.c0, run.r0)];
-    if (n < 2) return false;
-    for (int k = 0; k < n; ++k) {
-      const size_t i = index(run.c0 + k * dc, run.r0 + k * dr);
-      if (along[i] >= across[i]) return true;
-    }
-    return false;
-  };
+  }
+}
 
-  // The grid's corners must be within the map's coordinate limit.
-  for (double cx : {0.0, static_cast<double>(w)}) {
-    for (double cy : {0.0, static_cast<double>(h)}) {
+// A run is kept when it is at least two cells long and one of its cells
+// has no longer run across it.
+bool Keep(const CellIndex& index, const Run& run, int dc, int dr,
+          const std::vector<int>& along, const std::vector<int>& across) {
+  const int n = along[index(run.c0, run.r0)];
+  if (n < 2) return false;
+  for (int k = 0; k < n; ++k) {
+    const size_t i = index(run.c0 + k * dc, run.r0 + k * dr);
+    if (along[i] >= across[i]) return true;
+  }
+  return false;
+}
+
+// The grid's corners must be within the map's coordinate limit.
+void CheckGridWithinLimit(const OccupancyGrid& grid,
+                          const std::string& file_name) {
+  for (double cx : {0.0, static_cast<double>(grid.width)}) {
+    for (double cy : {0.0, static_cast<double>(grid.height)}) {
       const Eigen::Vector2d p =
           grid.origin *
           Eigen::Vector2d(cx * grid.resolution_m, cy * grid.resolution_m);
@@ -795,134 +863,197 @@ Map WallsFromGrid(const OccupancyGrid& grid, const std::string& file_name,
       }
     }
   }
-  internal::WallBuilder walls(file_name, warnings);
-  auto add = [&](const Run& run) {
-    auto centre = [&](int c, int r) {
-      return grid.origin * Eigen::Vector2d((c + 0.5) * grid.resolution_m,
-                                           (r + 0.5) * grid.resolution_m);
-    };
-    walls.Add(centre(run.c0, run.r0), centre(run.c1, run.r1), file_name);
-  };
+}
 
-  // Staircases first: each becomes one wall, and its cells are taken.
-  std::vector<uint8_t> taken(grid.occupied.size(), 0);
-  {
-    std::vector<StairWall> stairs = FindStairWalls(grid);
-    for (const StairWall& stair : stairs) {
-      auto cell = [&](int u, int v) {
-        return stair.transposed ? index(v, u) : index(u, v);
-      };
-      // Cells taken, or beside a taken one: mostly so, it is a wall found
-      // already, seen from its other face (a wall a cell or two thick) or
-      // along the other axis (a wall near 45 degrees is a staircase both
-      // ways); its cells are the wall's all the same.
-      size_t shadowed = 0;
-      for (const LineRun& run : stair.runs) {
-        for (int u = run.u0; u <= run.u1; ++u) {
-          const int c = stair.transposed ? run.v : u;
-          const int r = stair.transposed ? u : run.v;
-          bool near = taken[index(c, r)] == 1;
-          for (const auto& [dc, dr] :
-               {std::pair<int, int>{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
-            near = near || (inside(c + dc, r + dr) &&
-                            taken[index(c + dc, r + dr)] == 1);
-          }
-          shadowed += near;
-        }
+// The wall through the centres of the run's end cells.
+void AddRunWall(const OccupancyGrid& grid, const Run& run,
+                const std::string& file_name, internal::WallBuilder* walls) {
+  auto centre = [&](int c, int r) {
+    return grid.origin * Eigen::Vector2d((c + 0.5) * grid.resolution_m,
+                                         (r + 0.5) * grid.resolution_m);
+  };
+  walls->Add(centre(run.c0, run.r0), centre(run.c1, run.r1), file_name);
+}
+
+// How many of the staircase's cells are taken, or beside a taken one.
+size_t ShadowedCells(const StairWall& stair, const CellIndex& index,
+                     const std::vector<uint8_t>& taken) {
+  size_t shadowed = 0;
+  for (const LineRun& run : stair.runs) {
+    for (int u = run.u0; u <= run.u1; ++u) {
+      const int c = stair.transposed ? run.v : u;
+      const int r = stair.transposed ? u : run.v;
+      bool near = taken[index(c, r)] == 1;
+      for (const auto& [dc, dr] :
+           {std::pair<int, int>{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
+        near = near || (index.Inside(c + dc, r + dr) &&
+                        taken[index(c + dc, r + dr)] == 1);
       }
-      const bool again = 2 * shadowed >= stair.cells;
-      for (const LineRun& run : stair.runs) {
-        for (int u = run.u0; u <= run.u1; ++u) {
-          uint8_t& t = taken[cell(u, run.v)];
-          t = again ? std::max<uint8_t>(t, 2) : 1;
-        }
-      }
-      if (again) continue;
-      auto to_map = [&](const Eigen::Vector2d& p) {
-        return grid.origin * (p * grid.resolution_m);
-      };
-      walls.Add(to_map(stair.a), to_map(stair.b), file_name);
+      shadowed += near;
     }
   }
-  auto boundary = [&](int c, int r) {
-    auto free = [&](int c2, int r2) {
-      return !inside(c2, r2) || !grid.occupied[index(c2, r2)];
-    };
-    return free(c - 1, r) || free(c + 1, r) || free(c, r - 1) || free(c, r + 1);
-  };
-  // A run the staircases replace: its end cells taken or beside a taken
-  // cell, and its cells between taken or inside a thick wall. So a run
-  // along a staircase (its cells seen from the other face) goes, and a run
-  // across a thick staircase wall, from one face to the other; a wall
-  // running into a staircase stays.
-  auto near_taken = [&](int c, int r) {
-    return taken[index(c, r)] || (c > 0 && taken[index(c - 1, r)]) ||
-           (c + 1 < w && taken[index(c + 1, r)]) ||
-           (r > 0 && taken[index(c, r - 1)]) ||
-           (r + 1 < h && taken[index(c, r + 1)]);
-  };
-  auto replaced = [&](const Run& run, int dc, int dr) {
-    if (!near_taken(run.c0, run.r0) || !near_taken(run.c1, run.r1)) {
-      return false;
-    }
-    for (int c = run.c0 + dc, r = run.r0 + dr; c != run.c1 || r != run.r1;
-         c += dc, r += dr) {
-      if (!taken[index(c, r)] && boundary(c, r)) return false;
-    }
-    return true;
-  };
+  return shadowed;
+}
 
+// Staircases first: each becomes one wall, and its cells are taken (1, or
+// at least 2 when it is a wall found already). Returns which are taken.
+std::vector<uint8_t> AddStairWalls(const OccupancyGrid& grid,
+                                   const std::string& file_name,
+                                   internal::WallBuilder* walls) {
+  const CellIndex index{grid.width, grid.height};
+  std::vector<uint8_t> taken(grid.occupied.size(), 0);
+  for (const StairWall& stair : FindStairWalls(grid)) {
+    auto cell = [&](int u, int v) {
+      return stair.transposed ? index(v, u) : index(u, v);
+    };
+    // Cells taken, or beside a taken one: mostly so, it is a wall found
+    // already, seen from its other face (a wall a cell or two thick) or
+    // along the other axis (a wall near 45 degrees is a staircase both
+    // ways); its cells are the wall's all the same.
+    const size_t shadowed = ShadowedCells(stair, index, taken);
+    const bool again = 2 * shadowed >= stair.cells;
+    for (const LineRun& run : stair.runs) {
+      for (int u = run.u0; u <= run.u1; ++u) {
+        uint8_t& t = taken[cell(u, run.v)];
+        t = again ? std::max<uint8_t>(t, 2) : 1;
+      }
+    }
+    if (again) continue;
+    auto to_map = [&](const Eigen::Vector2d& p) {
+      return grid.origin * (p * grid.resolution_m);
+    };
+    walls->Add(to_map(stair.a), to_map(stair.b), file_name);
+  }
+  return taken;
+}
+
+// Whether cell (c, r) has a free neighbour (or the grid's edge) beside it.
+bool OnBoundary(const OccupancyGrid& grid, const CellIndex& index, int c,
+                int r) {
+  auto free = [&](int c2, int r2) {
+    return !index.Inside(c2, r2) || !grid.occupied[index(c2, r2)];
+  };
+  return free(c - 1, r) || free(c + 1, r) || free(c, r - 1) || free(c, r + 1);
+}
+
+// Whether cell (c, r), or one beside it, is taken.
+bool NearTaken(const CellIndex& index, const std::vector<uint8_t>& taken, int c,
+               int r) {
+  return taken[index(c, r)] || (c > 0 && taken[index(c - 1, r)]) ||
+         (c + 1 < index.w && taken[index(c + 1, r)]) ||
+         (r > 0 && taken[index(c, r - 1)]) ||
+         (r + 1 < index.h && taken[index(c, r + 1)]);
+}
+
+// A run the staircases replace: its end cells taken or beside a taken
+// cell, and its cells between taken or inside a thick wall. So a run
+// along a staircase (its cells seen from the other face) goes, and a run
+// across a thick staircase wall, from one face to the other; a wall
+// running into a staircase stays.
+bool Replaced(const OccupancyGrid& grid, const std::vector<uint8_t>& taken,
+              const Run& run, int dc, int dr) {
+  const CellIndex index{grid.width, grid.height};
+  if (!NearTaken(index, taken, run.c0, run.r0) ||
+      !NearTaken(index, taken, run.c1, run.r1)) {
+    return false;
+  }
+  for (int c = run.c0 + dc, r = run.r0 + dr; c != run.c1 || r != run.r1;
+       c += dc, r += dr) {
+    if (!taken[index(c, r)] && OnBoundary(grid, index, c, r)) return false;
+  }
+  return true;
+}
+
+// A run of two cells, one of them in a run of three or more across it:
+// a bump of one cell on a wall's face (a SLAM map's walls have many), not
+// a wall across the face. As one, a wall a cell long at right angles to
+// the face, it gave beams ending near the bump the wrong wall to match
+// (grid_sweep on the depot: 90% within 3 stds, 95.5% without). The bump's
+// cell is left out, a cell off the wall's line.
+bool Bump(const CellIndex& index, const Run& run,
+          const std::vector<int>& across) {
+  return std::abs(run.c1 - run.c0) + std::abs(run.r1 - run.r0) == 1 &&
+         (across[index(run.c0, run.r0)] >= 3 ||
+          across[index(run.c1, run.r1)] >= 3);
+}
+
+// The horizontal and vertical runs that are walls, added; returns the
+// cells in no horizontal or vertical run, nor a staircase, for the
+// diagonal walls. The run lengths are freed on return, before the
+// diagonal runs: the peak memory is what a 1e8-cell grid can afford.
+std::vector<uint8_t> AddAxisWalls(const OccupancyGrid& grid,
+                                  const std::vector<uint8_t>& taken,
+                                  const std::string& file_name,
+                                  internal::WallBuilder* walls) {
+  const CellIndex index{grid.width, grid.height};
   std::vector<int> horizontal, vertical;
   std::vector<Run> rows, columns;
-  find_runs(1, 0, grid.occupied, &horizontal, &rows);
-  find_runs(0, 1, grid.occupied, &vertical, &columns);
-  // A run of two cells, one of them in a run of three or more across it:
-  // a bump of one cell on a wall's face (a SLAM map's walls have many), not
-  // a wall across the face. As one, a wall a cell long at right angles to
-  // the face, it gave beams ending near the bump the wrong wall to match
-  // (grid_sweep on the depot: 90% within 3 stds, 95.5% without). The bump's
-  // cell is left out, a cell off the wall's line.
-  auto bump = [&](const Run& run, const std::vector<int>& across) {
-    return std::abs(run.c1 - run.c0) + std::abs(run.r1 - run.r0) == 1 &&
-           (across[index(run.c0, run.r0)] >= 3 ||
-            across[index(run.c1, run.r1)] >= 3);
-  };
+  FindRuns(index, 1, 0, grid.occupied, &horizontal, &rows);
+  FindRuns(index, 0, 1, grid.occupied, &vertical, &columns);
   for (const Run& run : rows) {
-    if (keep(run, 1, 0, horizontal, vertical) && !replaced(run, 1, 0) &&
-        !bump(run, vertical)) {
-      add(run);
+    if (Keep(index, run, 1, 0, horizontal, vertical) &&
+        !Replaced(grid, taken, run, 1, 0) && !Bump(index, run, vertical)) {
+      AddRunWall(grid, run, file_name, walls);
     }
   }
   for (const Run& run : columns) {
-    if (keep(run, 0, 1, vertical, horizontal) && !replaced(run, 0, 1) &&
-        !bump(run, horizontal)) {
-      add(run);
+    if (Keep(index, run, 0, 1, vertical, horizontal) &&
+        !Replaced(grid, taken, run, 0, 1) && !Bump(index, run, horizontal)) {
+      AddRunWall(grid, run, file_name, walls);
     }
   }
-  // Cells in no horizontal or vertical run, nor a staircase: diagonal walls.
   std::vector<uint8_t> lone(grid.occupied.size(), 0);
   for (size_t i = 0; i < lone.size(); ++i) {
     lone[i] =
         grid.occupied[i] && !taken[i] && horizontal[i] == 1 && vertical[i] == 1;
   }
-  // Freed before the diagonal runs: the peak memory is what a 1e8-cell grid
-  // can afford.
-  std::vector<int>().swap(horizontal);
-  std::vector<int>().swap(vertical);
+  return lone;
+}
+
+// The diagonal runs of the 'lone' cells that are walls, added; returns how
+// many lone cells are in no diagonal run either.
+int AddDiagonalWalls(const OccupancyGrid& grid,
+                     const std::vector<uint8_t>& lone,
+                     const std::string& file_name,
+                     internal::WallBuilder* walls) {
+  const CellIndex index{grid.width, grid.height};
   std::vector<int> rising, falling;
   std::vector<Run> rises, falls;
-  find_runs(1, 1, lone, &rising, &rises);
-  find_runs(1, -1, lone, &falling, &falls);
+  FindRuns(index, 1, 1, lone, &rising, &rises);
+  FindRuns(index, 1, -1, lone, &falling, &falls);
   for (const Run& run : rises) {
-    if (keep(run, 1, 1, rising, falling)) add(run);
+    if (Keep(index, run, 1, 1, rising, falling)) {
+      AddRunWall(grid, run, file_name, walls);
+    }
   }
   for (const Run& run : falls) {
-    if (keep(run, 1, -1, falling, rising)) add(run);
+    if (Keep(index, run, 1, -1, falling, rising)) {
+      AddRunWall(grid, run, file_name, walls);
+    }
   }
   int isolated = 0;
   for (size_t i = 0; i < lone.size(); ++i) {
     isolated += lone[i] && rising[i] == 1 && falling[i] == 1 ? 1 : 0;
   }
+  return isolated;
+}
+
+}  // namespace
+
+// Walls from the grid's staircases, then from its horizontal and vertical
+// runs, then from the diagonal runs of the cells left.
+Map WallsFromGrid(const OccupancyGrid& grid, const std::string& file_name,
+                  std::vector<std::string>* warnings) {
+  CHECK_GT(grid.width, 0);
+  CHECK_GT(grid.height, 0);
+  CHECK_GT(grid.resolution_m, 0.0);
+  CHECK_EQ(grid.occupied.size(), static_cast<size_t>(grid.width) * grid.height);
+  CheckGridWithinLimit(grid, file_name);
+  internal::WallBuilder walls(file_name, warnings);
+  const std::vector<uint8_t> taken = AddStairWalls(grid, file_name, &walls);
+  const std::vector<uint8_t> lone =
+      AddAxisWalls(grid, taken, file_name, &walls);
+  const int isolated = AddDiagonalWalls(grid, lone, file_name, &walls);
   if (isolated > 0) {
     walls.Warn(file_name, std::to_string(isolated) +
                               " isolated occupied cells skipped (no occupied "
