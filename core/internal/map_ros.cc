@@ -148,6 +148,138 @@ class PgmTokens {
   int line_ = 1;
 };
 
+// A PGM's size and maximum grey value: its header after the magic.
+struct PgmHeader {
+  int width = 0;
+  int height = 0;
+  uint32_t max = 0;
+  std::string max_token;  // the maximum as written, for the messages
+
+  size_t cells() const { return static_cast<size_t>(width) * height; }
+};
+
+PgmHeader ReadPgmHeader(PgmTokens* tokens) {
+  PgmHeader header;
+  header.width = tokens->Integer("width", 1, kMaxSide);
+  header.height = tokens->Integer("height", 1, kMaxSide);
+  if (static_cast<double>(header.width) * header.height > kMaxCells) {
+    tokens->Fail(std::to_string(header.width) + " x " +
+                 std::to_string(header.height) + " cells is more than 1e8");
+  }
+  const std::string max_token = tokens->Next();
+  if (max_token.empty() ||
+      max_token.find_first_not_of("0123456789") != std::string::npos) {
+    tokens->Fail("maximum grey value '" + max_token.substr(0, 20) +
+                 "' is not a whole number");
+  }
+  // Past 9 digits it is beyond 16 bits too (and beyond what stol takes).
+  const long max_value =
+      max_token.size() > 9 ? 1000000000L : std::stol(max_token);
+  if (max_value < 1 || max_value > 65535) {
+    tokens->Fail("maximum grey value " + max_token +
+                 " is outside [1, 65535] (8 or 16 bits)");
+  }
+  header.max = static_cast<uint32_t>(max_value);
+  header.max_token = max_token;
+  return header;
+}
+
+// Appends the cell of a pixel of grey 'value' to the grid.
+void AddGreyCell(const CellRule& rule, uint32_t value, uint32_t max,
+                 OccupancyGrid* grid) {
+  grid->occupied.push_back(rule.Wall(&value, 1, max, false, max) ? 1 : 0);
+}
+
+// More bytes than pixels is a size that does not match the data: the
+// image would be read shifted, or another image's first pixels as this
+// one's. Counted, not held.
+void CheckNoBytesAfterPixels(const std::string& path, std::istream& in,
+                             const PgmHeader& header, int separator,
+                             int first_byte, size_t bytes_per_sample) {
+  in.ignore(std::numeric_limits<std::streamsize>::max());
+  const std::streamsize extra = in.gcount();
+  if (extra > 0) {
+    const bool crlf = separator == '\r' && first_byte == '\n' &&
+                      extra == static_cast<std::streamsize>(bytes_per_sample);
+    throw InputError(
+        path, 0,
+        std::to_string(extra) + (extra == 1 ? " byte" : " bytes") +
+            " after the " + std::to_string(header.width) + " x " +
+            std::to_string(header.height) + " pixels: " +
+            (crlf ? "the header ends in CRLF, and a PGM has one "
+                    "whitespace byte after the maximum grey value, so its "
+                    "LF would be the first pixel: save the image with LF "
+                    "line ends"
+                  : "wrong width or height, or more than one image?"));
+  }
+}
+
+// A P5 (binary) PGM's pixels, after its header.
+void ReadP5Pixels(const std::string& path, std::istream& in,
+                  const PgmTokens& tokens, const PgmHeader& header,
+                  const CellRule& rule, OccupancyGrid* grid) {
+  const int width = header.width, height = header.height;
+  const uint32_t max = header.max;
+  // One whitespace byte, as the format has it (so a header ending in CRLF
+  // leaves its LF as the first pixel, found below by the byte left
+  // over), then a sample per pixel.
+  const int separator = in.get();
+  if (separator == std::char_traits<char>::eof() || !std::isspace(separator)) {
+    tokens.Fail("the maximum grey value " + header.max_token +
+                " must be followed by one whitespace byte (a newline)");
+  }
+  const size_t bytes_per_sample = max > 255 ? 2 : 1;
+  const size_t row_bytes = bytes_per_sample * width;
+  std::vector<unsigned char> row(row_bytes);
+  int first_byte = -1;
+  for (int r = 0; r < height; ++r) {
+    in.read(reinterpret_cast<char*>(row.data()),
+            static_cast<std::streamsize>(row_bytes));
+    const size_t got = static_cast<size_t>(in.gcount());
+    if (r == 0 && got > 0) first_byte = row[0];
+    if (got < row_bytes) {
+      throw InputError(path, 0,
+                       "image data has " + std::to_string(r * row_bytes + got) +
+                           " bytes, " + std::to_string(width) + " x " +
+                           std::to_string(height) + " needs " +
+                           std::to_string(header.cells() * bytes_per_sample) +
+                           (bytes_per_sample == 2 ? " (2 bytes a pixel)" : "") +
+                           ": truncated?");
+    }
+    for (int c = 0; c < width; ++c) {
+      const uint32_t value = bytes_per_sample == 1
+                                 ? row[c]
+                                 : (uint32_t{row[2 * c]} << 8) | row[2 * c + 1];
+      if (value > max) {
+        throw InputError(
+            path, 0,
+            "pixel " + std::to_string(static_cast<size_t>(r) * width + c) +
+                " is " + std::to_string(value) + ", above the maximum " +
+                std::to_string(max));
+      }
+      AddGreyCell(rule, value, max, grid);
+    }
+  }
+  CheckNoBytesAfterPixels(path, in, header, separator, first_byte,
+                          bytes_per_sample);
+}
+
+// A P2 (text) PGM's pixels, after its header.
+void ReadP2Pixels(PgmTokens* tokens, const PgmHeader& header,
+                  const CellRule& rule, OccupancyGrid* grid) {
+  for (size_t i = 0; i < header.cells(); ++i) {
+    AddGreyCell(
+        rule,
+        static_cast<uint32_t>(tokens->Integer("pixel " + std::to_string(i), 0,
+                                              static_cast<int>(header.max))),
+        header.max, grid);
+  }
+  if (!tokens->Next().empty()) {
+    tokens->Fail("more pixels than " + std::to_string(header.width) + " x " +
+                 std::to_string(header.height));
+  }
+}
+
 // A PGM (P5 binary or P2 text, 'format' the magic's digit) after its magic:
 // 8-bit (maximum grey value up to 255) or 16-bit (up to 65535, two bytes a
 // sample, the most significant first, as the format has it). 16-bit grey
@@ -158,108 +290,17 @@ class PgmTokens {
 void ReadPgmCells(const std::string& path, char format, std::istream& in,
                   const CellRule& rule, OccupancyGrid* grid) {
   PgmTokens tokens(in, path);
-  const int width = tokens.Integer("width", 1, kMaxSide);
-  const int height = tokens.Integer("height", 1, kMaxSide);
-  if (static_cast<double>(width) * height > kMaxCells) {
-    tokens.Fail(std::to_string(width) + " x " + std::to_string(height) +
-                " cells is more than 1e8");
-  }
-  const std::string max_token = tokens.Next();
-  if (max_token.empty() ||
-      max_token.find_first_not_of("0123456789") != std::string::npos) {
-    tokens.Fail("maximum grey value '" + max_token.substr(0, 20) +
-                "' is not a whole number");
-  }
-  // Past 9 digits it is beyond 16 bits too (and beyond what stol takes).
-  const long max_value =
-      max_token.size() > 9 ? 1000000000L : std::stol(max_token);
-  if (max_value < 1 || max_value > 65535) {
-    tokens.Fail("maximum grey value " + max_token +
-                " is outside [1, 65535] (8 or 16 bits)");
-  }
-  const uint32_t max = static_cast<uint32_t>(max_value);
-  grid->width = width;
-  grid->height = height;
-  const size_t cells = static_cast<size_t>(width) * height;
+  const PgmHeader header = ReadPgmHeader(&tokens);
+  grid->width = header.width;
+  grid->height = header.height;
   grid->occupied.clear();
   // Filled a row at a time as the data comes: the header alone (19 bytes
   // claiming 1e8 cells) must not make the reader allocate what the data
   // cannot fill.
-  auto add = [&](uint32_t value) {
-    grid->occupied.push_back(rule.Wall(&value, 1, max, false, max) ? 1 : 0);
-  };
   if (format == '5') {
-    // One whitespace byte, as the format has it (so a header ending in CRLF
-    // leaves its LF as the first pixel, found below by the byte left
-    // over), then a sample per pixel.
-    const int separator = in.get();
-    if (separator == std::char_traits<char>::eof() ||
-        !std::isspace(separator)) {
-      tokens.Fail("the maximum grey value " + max_token +
-                  " must be followed by one whitespace byte (a newline)");
-    }
-    const size_t bytes_per_sample = max > 255 ? 2 : 1;
-    const size_t row_bytes = bytes_per_sample * width;
-    std::vector<unsigned char> row(row_bytes);
-    int first_byte = -1;
-    for (int r = 0; r < height; ++r) {
-      in.read(reinterpret_cast<char*>(row.data()),
-              static_cast<std::streamsize>(row_bytes));
-      const size_t got = static_cast<size_t>(in.gcount());
-      if (r == 0 && got > 0) first_byte = row[0];
-      if (got < row_bytes) {
-        throw InputError(
-            path, 0,
-            "image data has " + std::to_string(r * row_bytes + got) +
-                " bytes, " + std::to_string(width) + " x " +
-                std::to_string(height) + " needs " +
-                std::to_string(cells * bytes_per_sample) +
-                (bytes_per_sample == 2 ? " (2 bytes a pixel)" : "") +
-                ": truncated?");
-      }
-      for (int c = 0; c < width; ++c) {
-        const uint32_t value =
-            bytes_per_sample == 1
-                ? row[c]
-                : (uint32_t{row[2 * c]} << 8) | row[2 * c + 1];
-        if (value > max) {
-          throw InputError(
-              path, 0,
-              "pixel " + std::to_string(static_cast<size_t>(r) * width + c) +
-                  " is " + std::to_string(value) + ", above the maximum " +
-                  std::to_string(max));
-        }
-        add(value);
-      }
-    }
-    // More bytes than pixels is a size that does not match the data: the
-    // image would be read shifted, or another image's first pixels as this
-    // one's. Counted, not held.
-    in.ignore(std::numeric_limits<std::streamsize>::max());
-    const std::streamsize extra = in.gcount();
-    if (extra > 0) {
-      const bool crlf = separator == '\r' && first_byte == '\n' &&
-                        extra == static_cast<std::streamsize>(bytes_per_sample);
-      throw InputError(
-          path, 0,
-          std::to_string(extra) + (extra == 1 ? " byte" : " bytes") +
-              " after the " + std::to_string(width) + " x " +
-              std::to_string(height) + " pixels: " +
-              (crlf ? "the header ends in CRLF, and a PGM has one "
-                      "whitespace byte after the maximum grey value, so its "
-                      "LF would be the first pixel: save the image with LF "
-                      "line ends"
-                    : "wrong width or height, or more than one image?"));
-    }
+    ReadP5Pixels(path, in, tokens, header, rule, grid);
   } else {
-    for (size_t i = 0; i < cells; ++i) {
-      add(static_cast<uint32_t>(tokens.Integer("pixel " + std::to_string(i), 0,
-                                               static_cast<int>(max))));
-    }
-    if (!tokens.Next().empty()) {
-      tokens.Fail("more pixels than " + std::to_string(width) + " x " +
-                  std::to_string(height));
-    }
+    ReadP2Pixels(&tokens, header, rule, grid);
   }
   FlipRows(grid);
 }
@@ -305,20 +346,9 @@ void PngRead(png_structp png, png_bytep data, size_t length) {
   }
 }
 
-// Decodes the PNG 'd->in' holds into 'grid'; false with d->problem set when
-// it cannot. Any PNG: grey, grey and alpha, RGB, RGBA or palette (whose
-// colours are read, as nav2 reads them; ROS1's SDL_image gave the palette
-// index as grey), 1 to 16 bits a sample, a tRNS chunk as alpha, interlaced
-// or not. 16-bit samples keep their precision (shade = value / 65535), as
-// nav2 reads them.
-bool DecodePng(PngDecoder* d, const CellRule& rule, OccupancyGrid* grid) {
-  d->png = png_create_read_struct(PNG_LIBPNG_VER_STRING, d, PngFail, PngWarn);
-  if (d->png == nullptr) throw std::bad_alloc();
-  d->info = png_create_info_struct(d->png);
-  if (d->info == nullptr) throw std::bad_alloc();
-  if (setjmp(png_jmpbuf(d->png))) return false;
-  png_structp png = d->png;
-  png_infop info = d->info;
+// Sets up 'png' to read from 'd' within the limits, skipping the chunks no
+// map needs.
+void StartPngRead(png_structp png, PngDecoder* d) {
   png_set_user_limits(png, kMaxSide, kMaxSide);
   // The chunks no map needs, with data of any length: text, the ICC
   // profile, suggested palettes, Exif, and every chunk libpng does not
@@ -335,6 +365,105 @@ bool DecodePng(PngDecoder* d, const CellRule& rule, OccupancyGrid* grid) {
   png_set_keep_unknown_chunks(png, PNG_HANDLE_CHUNK_NEVER, kIgnored,
                               sizeof(kIgnored) / 5);
   png_set_read_fn(png, d, PngRead);
+}
+
+// How the rows libpng gives hold a pixel's samples.
+struct PngSamples {
+  int channels;    // 1 to 4: grey, grey and alpha, RGB or RGBA
+  bool wide;       // 16 bits a sample (two bytes, most significant first)
+  bool has_alpha;  // the last channel
+  int colours;     // 1 (grey) or 3 (RGB)
+  uint32_t max;    // a sample's maximum
+};
+
+// Asks libpng for rows of 8 or 16-bit grey or RGB samples, with alpha when
+// the image has any (from a tRNS chunk too); their layout.
+PngSamples ExpandPngSamples(png_structp png, png_infop info) {
+  const int colour_type = png_get_color_type(png, info);
+  if (colour_type == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(png);
+  if (colour_type == PNG_COLOR_TYPE_GRAY && png_get_bit_depth(png, info) < 8) {
+    png_set_expand_gray_1_2_4_to_8(png);
+  }
+  if (png_get_valid(png, info, PNG_INFO_tRNS)) png_set_tRNS_to_alpha(png);
+  png_read_update_info(png, info);
+  PngSamples samples;
+  samples.channels = png_get_channels(png, info);
+  samples.wide = png_get_bit_depth(png, info) == 16;
+  samples.has_alpha = samples.channels == 2 || samples.channels == 4;
+  samples.colours = samples.channels <= 2 ? 1 : 3;
+  samples.max = samples.wide ? 65535 : 255;
+  return samples;
+}
+
+// Whether pixel x of the row read into d->row is a wall: 1 or 0.
+uint8_t PngWall(const PngDecoder& d, const PngSamples& samples,
+                const CellRule& rule, png_uint_32 x) {
+  const int channels = samples.channels;
+  uint32_t s[4];
+  for (int k = 0; k < channels; ++k) {
+    const size_t i = static_cast<size_t>(x) * channels + k;
+    s[k] = samples.wide ? (uint32_t{d.row[2 * i]} << 8) | d.row[2 * i + 1]
+                        : d.row[i];
+  }
+  return static_cast<uint8_t>(
+      rule.Wall(s, samples.colours,
+                samples.has_alpha ? s[channels - 1] : samples.max,
+                samples.has_alpha, samples.max)
+          ? 1
+          : 0);
+}
+
+// A row at a time, as the data comes: a short file fails before the
+// grid its header claims is allocated.
+void ReadPngRows(PngDecoder* d, const PngSamples& samples, const CellRule& rule,
+                 png_uint_32 width, png_uint_32 height, OccupancyGrid* grid) {
+  for (png_uint_32 y = 0; y < height; ++y) {
+    png_read_row(d->png, d->row.data(), nullptr);
+    for (png_uint_32 x = 0; x < width; ++x) {
+      grid->occupied.push_back(PngWall(*d, samples, rule, x));
+    }
+  }
+}
+
+// No png_set_interlace_handling: an interlaced image's passes come as
+// rows of their own, each pixel put where Adam7 has it, so that no more
+// than a row of samples is held. The first pass holds every eighth row:
+// the grid is needed whole.
+void ReadInterlacedPngRows(PngDecoder* d, const PngSamples& samples,
+                           const CellRule& rule, png_uint_32 width,
+                           png_uint_32 height, OccupancyGrid* grid) {
+  grid->occupied.assign(static_cast<size_t>(width) * height, 0);
+  for (int pass = 0; pass < 7; ++pass) {
+    const png_uint_32 columns = PNG_PASS_COLS(width, pass);
+    const png_uint_32 rows = PNG_PASS_ROWS(height, pass);
+    if (columns == 0 || rows == 0) continue;  // libpng skips it too
+    for (png_uint_32 y = 0; y < rows; ++y) {
+      png_read_row(d->png, d->row.data(), nullptr);
+      const size_t r = PNG_ROW_FROM_PASS_ROW(y, pass);
+      for (png_uint_32 x = 0; x < columns; ++x) {
+        grid->occupied[r * width + PNG_COL_FROM_PASS_COL(x, pass)] =
+            PngWall(*d, samples, rule, x);
+      }
+    }
+  }
+}
+
+// Decodes the PNG 'd->in' holds into 'grid'; false with d->problem set when
+// it cannot. Any PNG: grey, grey and alpha, RGB, RGBA or palette (whose
+// colours are read, as nav2 reads them; ROS1's SDL_image gave the palette
+// index as grey), 1 to 16 bits a sample, a tRNS chunk as alpha, interlaced
+// or not. 16-bit samples keep their precision (shade = value / 65535), as
+// nav2 reads them. The steps it calls hold no object with a destructor
+// either: libpng's errors jump back here through them.
+bool DecodePng(PngDecoder* d, const CellRule& rule, OccupancyGrid* grid) {
+  d->png = png_create_read_struct(PNG_LIBPNG_VER_STRING, d, PngFail, PngWarn);
+  if (d->png == nullptr) throw std::bad_alloc();
+  d->info = png_create_info_struct(d->png);
+  if (d->info == nullptr) throw std::bad_alloc();
+  if (setjmp(png_jmpbuf(d->png))) return false;
+  png_structp png = d->png;
+  png_infop info = d->info;
+  StartPngRead(png, d);
   png_read_info(png, info);
   const png_uint_32 width = png_get_image_width(png, info);
   const png_uint_32 height = png_get_image_height(png, info);
@@ -343,64 +472,17 @@ bool DecodePng(PngDecoder* d, const CellRule& rule, OccupancyGrid* grid) {
                  " cells is more than 1e8";
     return false;
   }
-  const int colour_type = png_get_color_type(png, info);
-  if (colour_type == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(png);
-  if (colour_type == PNG_COLOR_TYPE_GRAY && png_get_bit_depth(png, info) < 8) {
-    png_set_expand_gray_1_2_4_to_8(png);
-  }
-  if (png_get_valid(png, info, PNG_INFO_tRNS)) png_set_tRNS_to_alpha(png);
-  // No png_set_interlace_handling: an interlaced image's passes come as
-  // rows of their own, each pixel put where Adam7 has it, so that no more
-  // than a row of samples is held.
   const bool interlaced =
       png_get_interlace_type(png, info) != PNG_INTERLACE_NONE;
-  png_read_update_info(png, info);
-  const int channels = png_get_channels(png, info);
-  const bool wide = png_get_bit_depth(png, info) == 16;
-  const bool has_alpha = channels == 2 || channels == 4;
-  const int colours = channels <= 2 ? 1 : 3;
-  const uint32_t max = wide ? 65535 : 255;
+  const PngSamples samples = ExpandPngSamples(png, info);
   d->row.resize(png_get_rowbytes(png, info));
   grid->width = static_cast<int>(width);
   grid->height = static_cast<int>(height);
-  auto wall = [&](png_uint_32 x) {
-    uint32_t s[4];
-    for (int k = 0; k < channels; ++k) {
-      const size_t i = static_cast<size_t>(x) * channels + k;
-      s[k] =
-          wide ? (uint32_t{d->row[2 * i]} << 8) | d->row[2 * i + 1] : d->row[i];
-    }
-    return rule.Wall(s, colours, has_alpha ? s[channels - 1] : max, has_alpha,
-                     max)
-               ? 1
-               : 0;
-  };
   grid->occupied.clear();
   if (!interlaced) {
-    // A row at a time, as the data comes: a short file fails before the
-    // grid its header claims is allocated.
-    for (png_uint_32 y = 0; y < height; ++y) {
-      png_read_row(png, d->row.data(), nullptr);
-      for (png_uint_32 x = 0; x < width; ++x) {
-        grid->occupied.push_back(static_cast<uint8_t>(wall(x)));
-      }
-    }
+    ReadPngRows(d, samples, rule, width, height, grid);
   } else {
-    // The first pass holds every eighth row: the grid is needed whole.
-    grid->occupied.assign(static_cast<size_t>(width) * height, 0);
-    for (int pass = 0; pass < 7; ++pass) {
-      const png_uint_32 columns = PNG_PASS_COLS(width, pass);
-      const png_uint_32 rows = PNG_PASS_ROWS(height, pass);
-      if (columns == 0 || rows == 0) continue;  // libpng skips it too
-      for (png_uint_32 y = 0; y < rows; ++y) {
-        png_read_row(png, d->row.data(), nullptr);
-        const size_t r = PNG_ROW_FROM_PASS_ROW(y, pass);
-        for (png_uint_32 x = 0; x < columns; ++x) {
-          grid->occupied[r * width + PNG_COL_FROM_PASS_COL(x, pass)] =
-              static_cast<uint8_t>(wall(x));
-        }
-      }
-    }
+    ReadInterlacedPngRows(d, samples, rule, width, height, grid);
   }
   // The chunks after the image data, to IEND, with their CRCs.
   png_read_end(png, nullptr);
