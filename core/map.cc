@@ -130,6 +130,76 @@ ClosestPoint Map::FindClosest(const Eigen::Vector2d& query) const {
   return best.Result();
 }
 
+namespace {
+
+// A first line without any number is a header. (One with some numbers is
+// a wall with a typo: reported by ReadMapNumbers, not skipped.)
+bool IsMapHeader(const std::vector<std::string>& fields) {
+  double unused;
+  return std::none_of(fields.begin(), fields.end(), [&](const std::string& f) {
+    return internal::ParseDouble(f, &unused);
+  });
+}
+
+// The numbers of the reader's line, which must have the 'columns' fields
+// of the first data line ('first_data_line'): a wall's x1, y1, x2, y2 or
+// a point's x, y, each within the coordinate limit.
+void ReadMapNumbers(const internal::FieldReader& reader, int columns,
+                    int first_data_line, double (&v)[4]) {
+  const std::vector<std::string>& fields = reader.fields();
+  if (static_cast<int>(fields.size()) != columns) {
+    reader.Fail("expected " + std::to_string(columns) + " fields " +
+                (columns == 4 ? "x1,y1,x2,y2" : "x,y (a map of points)") +
+                " as on line " + std::to_string(first_data_line) + ", found " +
+                std::to_string(fields.size()));
+  }
+  const char* wall_names[] = {"x1", "y1", "x2", "y2"};
+  const char* point_names[] = {"x", "y"};
+  for (int i = 0; i < columns; ++i) {
+    const char* name = columns == 4 ? wall_names[i] : point_names[i];
+    v[i] = reader.Finite(i, name);
+    if (std::abs(v[i]) > internal::kMaxCoordinateM) {
+      reader.Fail(std::string(name) + " = " + fields[i] +
+                  " m is beyond 1e8 m: wrong units?");
+    }
+  }
+}
+
+// The walls of a map of points, made from them (map_points.h), with a
+// warning that says how.
+Map WallsOfPointMap(const std::vector<Eigen::Vector2d>& points,
+                    const std::string& file_name,
+                    internal::WallBuilder* walls) {
+  PointMapStats stats;
+  const std::vector<Segment> extracted =
+      WallsFromPoints(points, PointMapOptions(), &stats);
+  char summary[200];
+  std::snprintf(summary, sizeof(summary),
+                "%d points made %d walls (median spacing %.3g m, tolerance "
+                "%.3g m, median gap bridged %.3g m)",
+                stats.points, stats.walls, stats.spacing_m, stats.tolerance_m,
+                stats.max_gap_m);
+  walls->Warn(file_name, summary);
+  if (stats.unexplained_points > 0 && stats.walls > 0) {
+    walls->Warn(file_name, std::to_string(stats.unexplained_points) +
+                               " points lie on no wall and were skipped");
+  }
+  for (size_t i = 0; i < extracted.size(); ++i) {
+    walls->Add(extracted[i].a, extracted[i].b,
+               file_name + ": extracted wall " + std::to_string(i + 1));
+  }
+  Map map =
+      walls->Finish(": its " + std::to_string(stats.points) +
+                    " points make no straight wall of " +
+                    std::to_string(PointMapOptions().min_points) + " points");
+  // The walls are fitted through points scattered about them by this much
+  // (the tolerance is three times the median scatter, map_points.h).
+  map.set_std_m(stats.tolerance_m / 3.0);
+  return map;
+}
+
+}  // namespace
+
 Map ParseMap(std::istream& in, const std::string& file_name,
              std::vector<std::string>* warnings) {
   internal::FieldReader reader(&in, file_name);
@@ -143,14 +213,7 @@ Map ParseMap(std::istream& in, const std::string& file_name,
     const std::vector<std::string>& fields = reader.fields();
     if (first) {
       first = false;
-      // A first line without any number is a header. (One with some
-      // numbers is a wall with a typo: reported below, not skipped.)
-      double unused;
-      if (std::none_of(fields.begin(), fields.end(), [&](const std::string& f) {
-            return internal::ParseDouble(f, &unused);
-          })) {
-        continue;
-      }
+      if (IsMapHeader(fields)) continue;
     }
     if (columns == 0) {
       if (fields.size() != 2 && fields.size() != 4) {
@@ -162,23 +225,8 @@ Map ParseMap(std::istream& in, const std::string& file_name,
       columns = static_cast<int>(fields.size());
       first_data_line = reader.line_number();
     }
-    if (static_cast<int>(fields.size()) != columns) {
-      reader.Fail("expected " + std::to_string(columns) + " fields " +
-                  (columns == 4 ? "x1,y1,x2,y2" : "x,y (a map of points)") +
-                  " as on line " + std::to_string(first_data_line) +
-                  ", found " + std::to_string(fields.size()));
-    }
-    const char* wall_names[] = {"x1", "y1", "x2", "y2"};
-    const char* point_names[] = {"x", "y"};
     double v[4];
-    for (int i = 0; i < columns; ++i) {
-      const char* name = columns == 4 ? wall_names[i] : point_names[i];
-      v[i] = reader.Finite(i, name);
-      if (std::abs(v[i]) > internal::kMaxCoordinateM) {
-        reader.Fail(std::string(name) + " = " + fields[i] +
-                    " m is beyond 1e8 m: wrong units?");
-      }
-    }
+    ReadMapNumbers(reader, columns, first_data_line, v);
     if (columns == 2) {
       if (points.size() >= internal::kMaxMapPoints) {
         reader.Fail("more than " + std::to_string(internal::kMaxMapPoints) +
@@ -192,33 +240,7 @@ Map ParseMap(std::istream& in, const std::string& file_name,
               file_name + ":" + std::to_string(reader.line_number()));
   }
   if (columns != 2) return walls.Finish();
-
-  PointMapStats stats;
-  const std::vector<Segment> extracted =
-      WallsFromPoints(points, PointMapOptions(), &stats);
-  char summary[200];
-  std::snprintf(summary, sizeof(summary),
-                "%d points made %d walls (median spacing %.3g m, tolerance "
-                "%.3g m, median gap bridged %.3g m)",
-                stats.points, stats.walls, stats.spacing_m, stats.tolerance_m,
-                stats.max_gap_m);
-  walls.Warn(file_name, summary);
-  if (stats.unexplained_points > 0 && stats.walls > 0) {
-    walls.Warn(file_name, std::to_string(stats.unexplained_points) +
-                              " points lie on no wall and were skipped");
-  }
-  for (size_t i = 0; i < extracted.size(); ++i) {
-    walls.Add(extracted[i].a, extracted[i].b,
-              file_name + ": extracted wall " + std::to_string(i + 1));
-  }
-  Map map =
-      walls.Finish(": its " + std::to_string(stats.points) +
-                   " points make no straight wall of " +
-                   std::to_string(PointMapOptions().min_points) + " points");
-  // The walls are fitted through points scattered about them by this much
-  // (the tolerance is three times the median scatter, map_points.h).
-  map.set_std_m(stats.tolerance_m / 3.0);
-  return map;
+  return WallsOfPointMap(points, file_name, &walls);
 }
 
 namespace {
