@@ -74,6 +74,167 @@ double Reading(double r, double max_range_m) {
   return r == 0.0 || r >= max_range_m ? NAN : r;
 }
 
+// A FLASER line: its beams' angles over the field of view into 'scan', its
+// laser pose and timestamp into 'log', and its raw ranges into
+// 'flaser_ranges', kept until the no-return threshold is known.
+void ReadFlaser(const internal::FieldReader& reader,
+                const CarmenOptions& options, int first_line, CarmenLog* log,
+                Scan* scan, std::vector<std::vector<double>>* flaser_ranges) {
+  const std::vector<std::string>& fields = reader.fields();
+  const bool first = log->scans.empty();
+  const int n = Count(reader, 1, "num_readings", 1, kMaxReadings);
+  const size_t want = static_cast<size_t>(n) + 11;
+  if (fields.size() != want) {
+    reader.Fail("FLASER with " + std::to_string(n) + " readings needs " +
+                std::to_string(want) + " fields, has " +
+                std::to_string(fields.size()));
+  }
+  if (!first && static_cast<size_t>(n) != log->scans[0].size()) {
+    reader.Fail("FLASER has " + std::to_string(n) +
+                " readings, the first (line " + std::to_string(first_line) +
+                ") had " + std::to_string(log->scans[0].size()) +
+                ": every sweep must have the same beams");
+  }
+  std::vector<double> ranges;
+  const double fov = DegToRad(options.flaser_fov_deg);
+  for (int i = 0; i < n; ++i) {
+    ranges.push_back(Range(reader, 2 + i, i));
+    scan->angles_rad.push_back(-0.5 * fov + i * fov / n);
+  }
+  log->laser_poses.push_back(LaserPose(reader, 2 + n));
+  log->timestamps_s.push_back(reader.Finite(8 + n, "ipc_timestamp"));
+  flaser_ranges->push_back(ranges);
+}
+
+// What a ROBOTLASER1 line says of its beams.
+struct RobotLaserBeams {
+  int n = 0;  // readings
+  int m = 0;  // remissions
+  double start = 0.0;
+  double step = 0.0;
+  double max_range = 0.0;
+};
+
+// A ROBOTLASER1 line's beams, checked, and the same as the first line's
+// ('robot_start' and 'robot_step', set by the first).
+RobotLaserBeams ReadRobotLaserBeams(const internal::FieldReader& reader,
+                                    const CarmenLog& log, int first_line,
+                                    double* robot_start, double* robot_step) {
+  const std::vector<std::string>& fields = reader.fields();
+  const bool first = log.scans.empty();
+  RobotLaserBeams beams;
+  const int n = Count(reader, 8, "num_readings", 1, kMaxReadings);
+  const int m = fields.size() > 9u + n
+                    ? Count(reader, 9 + n, "num_remissions", 0, kMaxReadings)
+                    : 0;
+  const size_t want = static_cast<size_t>(n) + m + 24;
+  if (fields.size() != want) {
+    reader.Fail("ROBOTLASER1 with " + std::to_string(n) + " readings and " +
+                std::to_string(m) + " remissions needs " +
+                std::to_string(want) + " fields, has " +
+                std::to_string(fields.size()));
+  }
+  const double start = reader.Finite(2, "start_angle");
+  const double step = reader.Finite(4, "angular_resolution");
+  const double max_range = reader.Finite(5, "maximum_range");
+  if (std::abs(start) > 2.0 * M_PI + 1e-6) {
+    reader.Fail("start_angle " + fields[2] + " rad is beyond +-2 pi");
+  }
+  if (step == 0.0 || std::abs(step) * (n - 1) > 2.0 * M_PI + 1e-6) {
+    reader.Fail("angular_resolution " + fields[4] +
+                " rad is zero or spreads the beams beyond a full turn");
+  }
+  if (!(max_range > 0.0 && max_range <= 1e5)) {
+    reader.Fail("maximum_range " + fields[5] + " is not in (0, 1e5] m");
+  }
+  if (first) {
+    *robot_start = start;
+    *robot_step = step;
+  } else if (static_cast<size_t>(n) != log.scans[0].size() ||
+             start != *robot_start || step != *robot_step) {
+    reader.Fail(
+        "ROBOTLASER1 beams (" + std::to_string(n) + " from " + fields[2] +
+        " by " + fields[4] + " rad) differ from the first's (line " +
+        std::to_string(first_line) + "): every sweep must have the same beams");
+  }
+  beams.n = n;
+  beams.m = m;
+  beams.start = start;
+  beams.step = step;
+  beams.max_range = max_range;
+  return beams;
+}
+
+// A ROBOTLASER1 line: its beams (in increasing angle, no return as NaN)
+// into 'scan', its laser pose, timestamp and no-return threshold into
+// 'log'.
+void ReadRobotLaser(const internal::FieldReader& reader,
+                    const CarmenOptions& options, int first_line,
+                    double* robot_start, double* robot_step, CarmenLog* log,
+                    Scan* scan) {
+  const std::vector<std::string>& fields = reader.fields();
+  const RobotLaserBeams beams =
+      ReadRobotLaserBeams(reader, *log, first_line, robot_start, robot_step);
+  const int n = beams.n, m = beams.m;
+  const double start = beams.start, step = beams.step;
+  const double threshold =
+      options.max_range_m > 0.0 ? options.max_range_m : beams.max_range;
+  for (int i = 0; i < n; ++i) {
+    scan->angles_rad.push_back(start + i * step);
+    // A step below the angles' precision (1e-300 from 1.5) gives beams
+    // of one angle, which Scan's strictly increasing angles exclude.
+    if (i > 0 &&
+        !(step > 0.0 ? scan->angles_rad[i] > scan->angles_rad[i - 1]
+                     : scan->angles_rad[i] < scan->angles_rad[i - 1])) {
+      reader.Fail("angular_resolution " + fields[4] +
+                  " rad is too small to tell beams " + std::to_string(i - 1) +
+                  " and " + std::to_string(i) + " apart from start_angle " +
+                  fields[2]);
+    }
+    scan->ranges_m.push_back(Reading(Range(reader, 9 + i, i), threshold));
+  }
+  if (step < 0.0) {
+    // Clockwise scanners: beams in increasing angle, as Scan wants.
+    std::reverse(scan->angles_rad.begin(), scan->angles_rad.end());
+    std::reverse(scan->ranges_m.begin(), scan->ranges_m.end());
+  }
+  log->laser_poses.push_back(LaserPose(reader, 10 + n + m));
+  log->timestamps_s.push_back(reader.Finite(21 + n + m, "ipc_timestamp"));
+  log->max_range_m = threshold;
+}
+
+// A FLASER log's no-return threshold (the caller's, or the one the ranges
+// show) and its sweeps' ranges, no return as NaN.
+void SetFlaserRanges(const CarmenOptions& options,
+                     const std::vector<std::vector<double>>& flaser_ranges,
+                     CarmenLog* log) {
+  log->max_range_m = options.max_range_m > 0.0 ? options.max_range_m : kInf;
+  if (options.max_range_m == 0.0) {
+    // The no-echo value a logger writes stands out as the most common
+    // maximum: real ranges to walls are spread over many values.
+    double largest = 0.0;
+    size_t total = 0, at_largest = 0;
+    for (const std::vector<double>& ranges : flaser_ranges) {
+      for (double r : ranges) {
+        ++total;
+        if (r > largest) {
+          largest = r;
+          at_largest = 0;
+        }
+        if (r == largest) ++at_largest;
+      }
+    }
+    if (largest > 0.0 && at_largest >= 2 && at_largest >= 0.005 * total) {
+      log->max_range_m = largest;
+    }
+  }
+  for (size_t k = 0; k < log->scans.size(); ++k) {
+    for (double r : flaser_ranges[k]) {
+      log->scans[k].ranges_m.push_back(Reading(r, log->max_range_m));
+    }
+  }
+}
+
 }  // namespace
 
 bool CarmenOptions::IsValid(std::string* error) const {
@@ -105,8 +266,7 @@ CarmenLog ParseCarmenLog(std::istream& in, const std::string& file_name,
   double robot_start = 0.0, robot_step = 0.0;
   int first_line = 0;
   while (reader.Next()) {
-    const std::vector<std::string>& fields = reader.fields();
-    const std::string& name = fields[0];
+    const std::string& name = reader.fields()[0];
     if (!IsMessageName(name)) {
       reader.Fail("'" + name.substr(0, 40) +
                   "' is not a CARMEN message name: not a CARMEN log?");
@@ -130,89 +290,10 @@ CarmenLog ParseCarmenLog(std::istream& in, const std::string& file_name,
     }
     Scan scan;
     if (name == "FLASER") {
-      const int n = Count(reader, 1, "num_readings", 1, kMaxReadings);
-      const size_t want = static_cast<size_t>(n) + 11;
-      if (fields.size() != want) {
-        reader.Fail("FLASER with " + std::to_string(n) + " readings needs " +
-                    std::to_string(want) + " fields, has " +
-                    std::to_string(fields.size()));
-      }
-      if (!first && static_cast<size_t>(n) != log.scans[0].size()) {
-        reader.Fail("FLASER has " + std::to_string(n) +
-                    " readings, the first (line " + std::to_string(first_line) +
-                    ") had " + std::to_string(log.scans[0].size()) +
-                    ": every sweep must have the same beams");
-      }
-      std::vector<double> ranges;
-      const double fov = DegToRad(options.flaser_fov_deg);
-      for (int i = 0; i < n; ++i) {
-        ranges.push_back(Range(reader, 2 + i, i));
-        scan.angles_rad.push_back(-0.5 * fov + i * fov / n);
-      }
-      log.laser_poses.push_back(LaserPose(reader, 2 + n));
-      log.timestamps_s.push_back(reader.Finite(8 + n, "ipc_timestamp"));
-      flaser_ranges.push_back(ranges);
+      ReadFlaser(reader, options, first_line, &log, &scan, &flaser_ranges);
     } else {
-      const int n = Count(reader, 8, "num_readings", 1, kMaxReadings);
-      const int m =
-          fields.size() > 9u + n
-              ? Count(reader, 9 + n, "num_remissions", 0, kMaxReadings)
-              : 0;
-      const size_t want = static_cast<size_t>(n) + m + 24;
-      if (fields.size() != want) {
-        reader.Fail("ROBOTLASER1 with " + std::to_string(n) + " readings and " +
-                    std::to_string(m) + " remissions needs " +
-                    std::to_string(want) + " fields, has " +
-                    std::to_string(fields.size()));
-      }
-      const double start = reader.Finite(2, "start_angle");
-      const double step = reader.Finite(4, "angular_resolution");
-      const double max_range = reader.Finite(5, "maximum_range");
-      if (std::abs(start) > 2.0 * M_PI + 1e-6) {
-        reader.Fail("start_angle " + fields[2] + " rad is beyond +-2 pi");
-      }
-      if (step == 0.0 || std::abs(step) * (n - 1) > 2.0 * M_PI + 1e-6) {
-        reader.Fail("angular_resolution " + fields[4] +
-                    " rad is zero or spreads the beams beyond a full turn");
-      }
-      if (!(max_range > 0.0 && max_range <= 1e5)) {
-        reader.Fail("maximum_range " + fields[5] + " is not in (0, 1e5] m");
-      }
-      if (first) {
-        robot_start = start;
-        robot_step = step;
-      } else if (static_cast<size_t>(n) != log.scans[0].size() ||
-                 start != robot_start || step != robot_step) {
-        reader.Fail("ROBOTLASER1 beams (" + std::to_string(n) + " from " +
-                    fields[2] + " by " + fields[4] +
-                    " rad) differ from the first's (line " +
-                    std::to_string(first_line) +
-                    "): every sweep must have the same beams");
-      }
-      const double threshold =
-          options.max_range_m > 0.0 ? options.max_range_m : max_range;
-      for (int i = 0; i < n; ++i) {
-        scan.angles_rad.push_back(start + i * step);
-        // A step below the angles' precision (1e-300 from 1.5) gives beams
-        // of one angle, which Scan's strictly increasing angles exclude.
-        if (i > 0 &&
-            !(step > 0.0 ? scan.angles_rad[i] > scan.angles_rad[i - 1]
-                         : scan.angles_rad[i] < scan.angles_rad[i - 1])) {
-          reader.Fail("angular_resolution " + fields[4] +
-                      " rad is too small to tell beams " +
-                      std::to_string(i - 1) + " and " + std::to_string(i) +
-                      " apart from start_angle " + fields[2]);
-        }
-        scan.ranges_m.push_back(Reading(Range(reader, 9 + i, i), threshold));
-      }
-      if (step < 0.0) {
-        // Clockwise scanners: beams in increasing angle, as Scan wants.
-        std::reverse(scan.angles_rad.begin(), scan.angles_rad.end());
-        std::reverse(scan.ranges_m.begin(), scan.ranges_m.end());
-      }
-      log.laser_poses.push_back(LaserPose(reader, 10 + n + m));
-      log.timestamps_s.push_back(reader.Finite(21 + n + m, "ipc_timestamp"));
-      log.max_range_m = threshold;
+      ReadRobotLaser(reader, options, first_line, &robot_start, &robot_step,
+                     &log, &scan);
     }
     log.scans.push_back(scan);
     log.lines.push_back(reader.line_number());
@@ -223,33 +304,7 @@ CarmenLog ParseCarmenLog(std::istream& in, const std::string& file_name,
                          ? std::string("no FLASER or ROBOTLASER1 lines")
                          : "no " + options.message + " lines");
   }
-  if (log.message == "FLASER") {
-    log.max_range_m = options.max_range_m > 0.0 ? options.max_range_m : kInf;
-    if (options.max_range_m == 0.0) {
-      // The no-echo value a logger writes stands out as the most common
-      // maximum: real ranges to walls are spread over many values.
-      double largest = 0.0;
-      size_t total = 0, at_largest = 0;
-      for (const std::vector<double>& ranges : flaser_ranges) {
-        for (double r : ranges) {
-          ++total;
-          if (r > largest) {
-            largest = r;
-            at_largest = 0;
-          }
-          if (r == largest) ++at_largest;
-        }
-      }
-      if (largest > 0.0 && at_largest >= 2 && at_largest >= 0.005 * total) {
-        log.max_range_m = largest;
-      }
-    }
-    for (size_t k = 0; k < log.scans.size(); ++k) {
-      for (double r : flaser_ranges[k]) {
-        log.scans[k].ranges_m.push_back(Reading(r, log.max_range_m));
-      }
-    }
-  }
+  if (log.message == "FLASER") SetFlaserRanges(options, flaser_ranges, &log);
   return log;
 }
 
