@@ -28,6 +28,85 @@ int Scan::NumValid() const {
   return n;
 }
 
+namespace {
+
+// Whether the reader's line, the first, is the header (its first field no
+// number); fails unless its columns are the ones read. 'columns': the
+// header's count.
+bool ReadScansHeader(const internal::FieldReader& reader, size_t* columns) {
+  const std::vector<std::string>& fields = reader.fields();
+  double unused;
+  if (internal::ParseDouble(fields[0], &unused)) return false;
+  // Header: check that the columns are the ones we read.
+  if (fields.size() < 3 || fields[0] != "scan" || fields[1] != "angle_deg" ||
+      fields[2] != "range_m") {
+    reader.Fail("header must be scan,angle_deg,range_m[,intensity]");
+  }
+  *columns = fields.size();
+  if (*columns > 4) reader.Fail("header has more than 4 columns");
+  return true;
+}
+
+// The sweep the reader's line is a beam of: the last one, or a new one
+// after it (added to 'scans').
+size_t ReadSweepNumber(const internal::FieldReader& reader, Scans* scans) {
+  const std::vector<std::string>& fields = reader.fields();
+  const double scan_value = reader.Finite(0, "scan");
+  if (scan_value != std::floor(scan_value) || scan_value < 0) {
+    reader.Fail("scan '" + fields[0] + "' is not a sweep number 0, 1, ...");
+  }
+  // Compared as doubles: a huge sweep number does not fit a size_t.
+  if (scan_value == static_cast<double>(scans->size())) {
+    scans->emplace_back();
+  } else if (scan_value + 1.0 != static_cast<double>(scans->size())) {
+    reader.Fail("scan " + fields[0] + " out of order: expected " +
+                (scans->empty() ? std::string("0")
+                                : std::to_string(scans->size() - 1) + " or " +
+                                      std::to_string(scans->size())));
+  }
+  return static_cast<size_t>(scan_value);
+}
+
+// The range of the reader's line in metres: NaN for no return (empty,
+// infinite or 0).
+double ReadRange(const internal::FieldReader& reader) {
+  double range = 0.0;
+  const std::string& range_text = reader.fields()[2];
+  if (range_text.empty()) {
+    range = NAN;
+  } else if (!internal::ParseDouble(range_text, &range)) {
+    reader.Fail("range_m '" + range_text + "' is not a number");
+  }
+  if (std::isinf(range) || range == 0.0) range = NAN;  // no return
+  if (range < 0.0) reader.Fail("range_m " + range_text + " is negative");
+  if (range > 1e5) reader.Fail("range_m " + range_text + " is beyond 100 km");
+  return range;
+}
+
+// Fails unless the beam at 'angle' comes after the sweep's others and is
+// one of sweep 0's, in the same place.
+void CheckBeamAngle(const internal::FieldReader& reader, const Scans& scans,
+                    size_t scan_index, double angle) {
+  const Scan& scan = scans.back();
+  if (!scan.angles_rad.empty() && !(angle > scan.angles_rad.back())) {
+    reader.Fail("angle_deg " + reader.fields()[1] +
+                " does not increase within the sweep (repeated or unsorted)");
+  }
+  if (scans.size() > 1) {
+    const Scan& reference = scans.front();
+    const size_t i = scan.angles_rad.size();
+    if (i >= reference.size() ||
+        std::abs(reference.angles_rad[i] - angle) > 1e-9) {
+      reader.Fail("sweep " + std::to_string(scan_index) + " beam " +
+                  std::to_string(i) +
+                  " has an angle sweep 0 does not have: every sweep must "
+                  "have the same beams");
+    }
+  }
+}
+
+}  // namespace
+
 Scans ParseScans(std::istream& in, const std::string& file_name) {
   internal::FieldReader reader(&in, file_name);
   Scans scans;
@@ -38,17 +117,7 @@ Scans ParseScans(std::istream& in, const std::string& file_name) {
     const std::vector<std::string>& fields = reader.fields();
     if (first) {
       first = false;
-      double unused;
-      if (!internal::ParseDouble(fields[0], &unused)) {
-        // Header: check that the columns are the ones we read.
-        if (fields.size() < 3 || fields[0] != "scan" ||
-            fields[1] != "angle_deg" || fields[2] != "range_m") {
-          reader.Fail("header must be scan,angle_deg,range_m[,intensity]");
-        }
-        columns = fields.size();
-        if (columns > 4) reader.Fail("header has more than 4 columns");
-        continue;
-      }
+      if (ReadScansHeader(reader, &columns)) continue;
     }
     if (fields.size() < 3 || fields.size() > 4 ||
         (columns != 0 && fields.size() != columns)) {
@@ -58,57 +127,20 @@ Scans ParseScans(std::istream& in, const std::string& file_name) {
                                   : "3 fields scan,angle_deg,range_m") +
                   ", found " + std::to_string(fields.size()));
     }
-    const double scan_value = reader.Finite(0, "scan");
-    if (scan_value != std::floor(scan_value) || scan_value < 0) {
-      reader.Fail("scan '" + fields[0] + "' is not a sweep number 0, 1, ...");
-    }
-    // Compared as doubles: a huge sweep number does not fit a size_t.
-    if (scan_value == static_cast<double>(scans.size())) {
-      scans.emplace_back();
-    } else if (scan_value + 1.0 != static_cast<double>(scans.size())) {
-      reader.Fail("scan " + fields[0] + " out of order: expected " +
-                  (scans.empty() ? std::string("0")
-                                 : std::to_string(scans.size() - 1) + " or " +
-                                       std::to_string(scans.size())));
-    }
-    const size_t scan_index = static_cast<size_t>(scan_value);
+    const size_t scan_index = ReadSweepNumber(reader, &scans);
     const double angle_deg = reader.Finite(1, "angle_deg");
     if (std::abs(angle_deg) > 360.0) {
       reader.Fail("angle_deg " + fields[1] + " is beyond +-360");
     }
-    double range = 0.0;
-    const std::string& range_text = fields[2];
-    if (range_text.empty()) {
-      range = NAN;
-    } else if (!internal::ParseDouble(range_text, &range)) {
-      reader.Fail("range_m '" + range_text + "' is not a number");
-    }
-    if (std::isinf(range) || range == 0.0) range = NAN;  // no return
-    if (range < 0.0) reader.Fail("range_m " + range_text + " is negative");
-    if (range > 1e5) reader.Fail("range_m " + range_text + " is beyond 100 km");
-
-    Scan& scan = scans.back();
+    const double range = ReadRange(reader);
     const double angle = DegToRad(angle_deg);
-    if (!scan.angles_rad.empty() && !(angle > scan.angles_rad.back())) {
-      reader.Fail("angle_deg " + fields[1] +
-                  " does not increase within the sweep (repeated or unsorted)");
-    }
-    if (scans.size() > 1) {
-      const Scan& reference = scans.front();
-      const size_t i = scan.angles_rad.size();
-      if (i >= reference.size() ||
-          std::abs(reference.angles_rad[i] - angle) > 1e-9) {
-        reader.Fail("sweep " + std::to_string(scan_index) + " beam " +
-                    std::to_string(i) +
-                    " has an angle sweep 0 does not have: every sweep must "
-                    "have the same beams");
-      }
-    }
+    CheckBeamAngle(reader, scans, scan_index, angle);
     if (++beams > internal::kMaxBeams) {
       reader.Fail("more than " + std::to_string(internal::kMaxBeams) +
                   " beams in all: more sweeps than a calibration can use "
                   "(keep fewer)");
     }
+    Scan& scan = scans.back();
     scan.angles_rad.push_back(angle);
     scan.ranges_m.push_back(range);
   }
