@@ -383,6 +383,33 @@ class DxfReader {
   // The ASCII or binary groups of 'in', by its first bytes.
   std::unique_ptr<GroupSource> OpenGroups(std::istream& in);
 
+  // What the sections of the file hold, as ReadSections gathers them.
+  struct Sections {
+    std::vector<Entity> entities;        // of the ENTITIES section
+    std::vector<Entity> block_entities;  // of the BLOCKS section
+    bool have_entities = false;
+    bool have_eof = false;
+    bool any = false;   // any group at all
+    int last_line = 0;  // of the last group read
+    size_t held = 0;    // groups kept, against kMaxDxfGroups
+  };
+  // The sections up to 0/EOF (what follows it must still be groups).
+  void ReadSections(GroupSource& reader, Sections* sections);
+  // The section whose 0/SECTION is on 'section_line', from its name to its
+  // 0/ENDSEC: the entities of ENTITIES and BLOCKS kept, HEADER and TABLES
+  // read.
+  void ReadSection(GroupSource& reader, int section_line, Sections* sections);
+  // Fails unless the drawing has every layer the options name.
+  void CheckLayersInDrawing() const;
+  // Units in the options replace the header's (with a warning if they
+  // differ).
+  void UseUnitsGiven();
+  // The warnings for the entities skipped (not walls) or hidden.
+  void WarnSkipped();
+  // With no layers chosen and more than one read, the warning that lists
+  // them: furniture, text and grid layers read as walls.
+  void WarnEveryLayerRead();
+
   // A binary file's "line" is a byte offset, said as one.
   [[noreturn]] void Fail(int line, const std::string& problem) const {
     if (binary_ && line > 0) {
@@ -415,6 +442,24 @@ class DxfReader {
   // Draws the block that the INSERT (or MINSERT) at entities[i] names; returns
   // the index of its last entity (a SEQEND after ATTRIBs, or i).
   size_t ReadInsert(const std::vector<Entity>& entities, size_t i);
+  // The index of the INSERT at entities[i]'s last entity: its SEQEND when
+  // attributes follow it (counted as skipped), else i.
+  size_t SkipAttributes(const std::vector<Entity>& entities, size_t i);
+  // The block the INSERT 'e' draws; fails when it is missing, inserts
+  // itself, nests too deep or is an external reference.
+  const Block& InsertedBlock(const Entity& e) const;
+  // Where an INSERT puts its block, and a MINSERT its grid of copies.
+  struct InsertGeometry {
+    double x = 0.0, y = 0.0;    // the insertion point
+    double sx = 1.0, sy = 1.0;  // the scales
+    double rotation_deg = 0.0;
+    int columns = 1, rows = 1;
+    double column_step = 0.0, row_step = 0.0;
+  };
+  InsertGeometry ReadInsertGeometry(const Entity& e) const;
+  // Reads 'block' placed as the INSERT 'e' puts it, once per copy.
+  void DrawInsert(const Entity& e, const Block& block,
+                  const InsertGeometry& geometry);
 
   // The layer 'e' is drawn on: its own, or its INSERT's when it is "0".
   const std::string& LayerOf(const Entity& e) const {
@@ -586,21 +631,45 @@ std::unique_ptr<GroupSource> DxfReader::OpenGroups(std::istream& in) {
 
 Map DxfReader::Read(std::istream& in) {
   std::unique_ptr<GroupSource> source = OpenGroups(in);
-  GroupSource& reader = *source;
   for (const std::string& layer : options_.layers) {
     selected_.insert(Upper(layer));
   }
-  std::vector<Entity> entities;
-  std::vector<Entity> block_entities;
-  bool have_entities = false;
-  bool have_eof = false;
-  bool any = false;
-  int last_line = 0;
-  size_t held = 0;  // groups kept, against kMaxDxfGroups
+  Sections sections;
+  ReadSections(*source, &sections);
+  if (!sections.any) Fail(0, "empty DXF file");
+  if (!sections.have_eof) {
+    Fail(sections.last_line, "no 0/EOF at the end: truncated file?");
+  }
+  if (!sections.have_entities) Fail(0, "no ENTITIES section");
+  for (const Entity& e : sections.entities) layers_.insert(Upper(e.layer));
+  for (const Entity& e : sections.block_entities) {
+    layers_.insert(Upper(e.layer));
+  }
+  ReadBlocks(std::move(sections.block_entities));
+  CheckLayersInDrawing();
+  UseUnitsGiven();
+  place_.linear = unit_m_ * Eigen::Matrix2d::Identity();
+  place_.stretch = unit_m_;
+  ReadEntities(sections.entities);
+  WarnSkipped();
+  Map map = walls_.Finish(
+      !hidden_.empty()
+          ? std::string(" shown: what it draws is invisible or on frozen or "
+                        "off layers (name them in --dxf_layers to read them)")
+      : options_.layers.empty()
+          ? std::string(" (none of ") + kWallEntities + " in model space)"
+          : std::string(" on the selected layers"),
+      " (" + UnitSource() + ")" + kSetUnits);
+  CheckUnits(map);
+  WarnEveryLayerRead();
+  return map;
+}
+
+void DxfReader::ReadSections(GroupSource& reader, Sections* sections) {
   Group g;
   while (reader.Next(&g)) {
-    any = true;
-    last_line = g.line;
+    sections->any = true;
+    sections->last_line = g.line;
     if (g.code == 999) continue;  // comment
     if (g.code != 0 || (g.value != "SECTION" && g.value != "EOF")) {
       Fail(g.line, "expected 0 and SECTION or EOF, found " +
@@ -608,64 +677,67 @@ Map DxfReader::Read(std::istream& in) {
                        "'");
     }
     if (g.value == "EOF") {
-      have_eof = true;
+      sections->have_eof = true;
       // What follows is ignored, but must still be groups: a line lost
       // before it would have shifted them.
       while (reader.Next(&g)) {
       }
       break;
     }
-    const int section_line = g.line;
-    if (!reader.Next(&g) || g.code != 2) {
-      Fail(section_line, "SECTION without a name (group 2)");
-    }
-    last_line = g.line;
-    const std::string name = g.value;
-    if (name == "ENTITIES") {
-      if (have_entities) Fail(section_line, "a second ENTITIES section");
-      have_entities = true;
-    }
-    // CLASSES, OBJECTS, THUMBNAILIMAGE: nothing for walls, skipped as they
-    // stream.
-    const bool keep = name == "HEADER" || name == "TABLES" ||
-                      name == "BLOCKS" || name == "ENTITIES";
-    std::vector<Group> body;
-    bool ended = false;
-    while (reader.Next(&g)) {
-      last_line = g.line;
-      if (g.code == 0 && g.value == "ENDSEC") {
-        ended = true;
-        break;
-      }
-      if (!keep) continue;
-      if (++held > internal::kMaxDxfGroups) {
-        Fail(g.line,
-             "more than " + std::to_string(internal::kMaxDxfGroups) +
-                 " groups in the HEADER, TABLES, BLOCKS and "
-                 "ENTITIES sections: a drawing too large to read (split it, "
-                 "or purge what is not walls)");
-      }
-      if (name == "ENTITIES") {
-        AddToEntities(std::move(g), &entities);
-      } else if (name == "BLOCKS") {
-        AddToEntities(std::move(g), &block_entities);
-      } else {
-        body.push_back(std::move(g));
-      }
-    }
-    if (!ended) {
-      Fail(section_line,
-           "section " + name + " has no 0/ENDSEC: truncated file?");
-    }
-    if (name == "HEADER") ReadHeader(body);
-    if (name == "TABLES") ReadLayerTable(body);
+    ReadSection(reader, g.line, sections);
   }
-  if (!any) Fail(0, "empty DXF file");
-  if (!have_eof) Fail(last_line, "no 0/EOF at the end: truncated file?");
-  if (!have_entities) Fail(0, "no ENTITIES section");
-  for (const Entity& e : entities) layers_.insert(Upper(e.layer));
-  for (const Entity& e : block_entities) layers_.insert(Upper(e.layer));
-  ReadBlocks(std::move(block_entities));
+}
+
+void DxfReader::ReadSection(GroupSource& reader, int section_line,
+                            Sections* sections) {
+  Group g;
+  if (!reader.Next(&g) || g.code != 2) {
+    Fail(section_line, "SECTION without a name (group 2)");
+  }
+  sections->last_line = g.line;
+  const std::string name = g.value;
+  if (name == "ENTITIES") {
+    if (sections->have_entities) {
+      Fail(section_line, "a second ENTITIES section");
+    }
+    sections->have_entities = true;
+  }
+  // CLASSES, OBJECTS, THUMBNAILIMAGE: nothing for walls, skipped as they
+  // stream.
+  const bool keep = name == "HEADER" || name == "TABLES" || name == "BLOCKS" ||
+                    name == "ENTITIES";
+  std::vector<Group> body;
+  bool ended = false;
+  while (reader.Next(&g)) {
+    sections->last_line = g.line;
+    if (g.code == 0 && g.value == "ENDSEC") {
+      ended = true;
+      break;
+    }
+    if (!keep) continue;
+    if (++sections->held > internal::kMaxDxfGroups) {
+      Fail(g.line,
+           "more than " + std::to_string(internal::kMaxDxfGroups) +
+               " groups in the HEADER, TABLES, BLOCKS and "
+               "ENTITIES sections: a drawing too large to read (split it, "
+               "or purge what is not walls)");
+    }
+    if (name == "ENTITIES") {
+      AddToEntities(std::move(g), &sections->entities);
+    } else if (name == "BLOCKS") {
+      AddToEntities(std::move(g), &sections->block_entities);
+    } else {
+      body.push_back(std::move(g));
+    }
+  }
+  if (!ended) {
+    Fail(section_line, "section " + name + " has no 0/ENDSEC: truncated file?");
+  }
+  if (name == "HEADER") ReadHeader(body);
+  if (name == "TABLES") ReadLayerTable(body);
+}
+
+void DxfReader::CheckLayersInDrawing() const {
   for (const std::string& layer : options_.layers) {
     if (!layers_.count(Upper(layer))) {
       std::string known;
@@ -676,6 +748,9 @@ Map DxfReader::Read(std::istream& in) {
                   ")");
     }
   }
+}
+
+void DxfReader::UseUnitsGiven() {
   // The options' units win over $INSUNITS, also in a file without a HEADER.
   if (options_.unit_m > 0.0) {
     if (insunits_set_ && unit_m_ != options_.unit_m) {
@@ -686,9 +761,9 @@ Map DxfReader::Read(std::istream& in) {
     unit_m_ = options_.unit_m;
     unit_source_ = "the units given";
   }
-  place_.linear = unit_m_ * Eigen::Matrix2d::Identity();
-  place_.stretch = unit_m_;
-  ReadEntities(entities);
+}
+
+void DxfReader::WarnSkipped() {
   for (const auto& [type, count] : skipped_) {
     walls_.Warn(file_, "skipped " + std::to_string(count) + " " + type +
                            (count == 1 ? " entity" : " entities") +
@@ -707,15 +782,9 @@ Map DxfReader::Read(std::istream& in) {
                                  ": a CAD program does not show them. Name "
                                  "it in --dxf_layers to read it");
   }
-  Map map = walls_.Finish(
-      !hidden_.empty()
-          ? std::string(" shown: what it draws is invisible or on frozen or "
-                        "off layers (name them in --dxf_layers to read them)")
-      : options_.layers.empty()
-          ? std::string(" (none of ") + kWallEntities + " in model space)"
-          : std::string(" on the selected layers"),
-      " (" + UnitSource() + ")" + kSetUnits);
-  CheckUnits(map);
+}
+
+void DxfReader::WarnEveryLayerRead() {
   if (options_.layers.empty() && layer_entities_.size() > 1) {
     // Furniture, text and grid layers read as walls are a likely mistake:
     // the layers say which to choose.
@@ -731,7 +800,6 @@ Map DxfReader::Read(std::istream& in) {
                            ". Choose the walls' with --dxf_layers=A,B "
                            "(DxfOptions::layers)");
   }
-  return map;
 }
 
 std::string UnitText(double metres) {
@@ -947,6 +1015,25 @@ void DxfReader::ReadBlocks(std::vector<Entity>&& entities) {
 
 size_t DxfReader::ReadInsert(const std::vector<Entity>& entities, size_t i) {
   const Entity& e = entities[i];
+  const size_t last = SkipAttributes(entities, i);
+  if (e.paper_space) {
+    ++skipped_["paper-space"];
+    return last;
+  }
+  if (!InsertShown(e)) return last;
+  if (Tilted(e)) {
+    ++skipped_[kOutOfPlan];
+    return last;
+  }
+  const Block& block = InsertedBlock(e);
+  const InsertGeometry geometry = ReadInsertGeometry(e);
+  DrawInsert(e, block, geometry);
+  return last;
+}
+
+size_t DxfReader::SkipAttributes(const std::vector<Entity>& entities,
+                                 size_t i) {
+  const Entity& e = entities[i];
   // Attributes (text) follow an INSERT with group 66 set, up to a SEQEND.
   size_t last = i;
   if (Flags(e, 66) & 1) {
@@ -961,15 +1048,10 @@ size_t DxfReader::ReadInsert(const std::vector<Entity>& entities, size_t i) {
     }
     ++last;
   }
-  if (e.paper_space) {
-    ++skipped_["paper-space"];
-    return last;
-  }
-  if (!InsertShown(e)) return last;
-  if (Tilted(e)) {
-    ++skipped_[kOutOfPlan];
-    return last;
-  }
+  return last;
+}
+
+const Block& DxfReader::InsertedBlock(const Entity& e) const {
   const Group* name = Find(e, 2);
   if (name == nullptr) Fail(e, e.line, "missing block name (group 2)");
   const auto found = blocks_.find(Upper(name->value));
@@ -1000,30 +1082,40 @@ size_t DxfReader::ReadInsert(const std::vector<Entity>& entities, size_t i) {
              "' is an external reference (xref), drawn from another file: "
              "bind it in the CAD program");
   }
+  return block;
+}
+
+DxfReader::InsertGeometry DxfReader::ReadInsertGeometry(const Entity& e) const {
+  InsertGeometry g;
   // In the order of the file, so that the first bad group is reported.
-  const double x = Optional(e, 10, "insertion x", 0.0);
-  const double y = Optional(e, 20, "insertion y", 0.0);
-  const double sx = Optional(e, 41, "x scale", 1.0);
-  const double sy = Optional(e, 42, "y scale", 1.0);
-  const double rotation_deg = Optional(e, 50, "rotation", 0.0);
-  const int columns = Find(e, 70) != nullptr ? Flags(e, 70) : 1;
-  const int rows = Find(e, 71) != nullptr ? Flags(e, 71) : 1;
-  const double column_step = Optional(e, 44, "column spacing", 0.0);
-  const double row_step = Optional(e, 45, "row spacing", 0.0);
-  if (sx == 0.0 || sy == 0.0) {
-    Fail(e, LineOf(e, sx == 0.0 ? 41 : 42),
+  g.x = Optional(e, 10, "insertion x", 0.0);
+  g.y = Optional(e, 20, "insertion y", 0.0);
+  g.sx = Optional(e, 41, "x scale", 1.0);
+  g.sy = Optional(e, 42, "y scale", 1.0);
+  g.rotation_deg = Optional(e, 50, "rotation", 0.0);
+  g.columns = Find(e, 70) != nullptr ? Flags(e, 70) : 1;
+  g.rows = Find(e, 71) != nullptr ? Flags(e, 71) : 1;
+  g.column_step = Optional(e, 44, "column spacing", 0.0);
+  g.row_step = Optional(e, 45, "row spacing", 0.0);
+  if (g.sx == 0.0 || g.sy == 0.0) {
+    Fail(e, LineOf(e, g.sx == 0.0 ? 41 : 42),
          "scale 0 (group 41 or 42) draws the block as nothing");
   }
-  if (std::abs(sx) > 1e9 || std::abs(sy) > 1e9 ||
-      std::abs(rotation_deg) > 1e6) {
+  if (std::abs(g.sx) > 1e9 || std::abs(g.sy) > 1e9 ||
+      std::abs(g.rotation_deg) > 1e6) {
     Fail(e, e.line, "scale beyond 1e9 or rotation beyond 1e6 degrees");
   }
-  if (columns < 1 || rows < 1) {
-    Fail(e, LineOf(e, columns < 1 ? 70 : 71),
+  if (g.columns < 1 || g.rows < 1) {
+    Fail(e, LineOf(e, g.columns < 1 ? 70 : 71),
          "column and row counts (groups 70, 71) must be at least 1");
   }
+  return g;
+}
+
+void DxfReader::DrawInsert(const Entity& e, const Block& block,
+                           const InsertGeometry& g) {
   const double sign = OcsSign(e);
-  const double a = rotation_deg * M_PI / 180.0;
+  const double a = g.rotation_deg * M_PI / 180.0;
   Eigen::Matrix2d rotate;
   rotate << std::cos(a), -std::sin(a), std::sin(a), std::cos(a);
   // The INSERT's object coordinates (mirrored in x for extrusion -z) hold
@@ -1031,7 +1123,7 @@ size_t DxfReader::ReadInsert(const std::vector<Entity>& entities, size_t i) {
   // insertion + rotate * (cell + scale * (p - base)).
   const Eigen::Matrix2d ocs = Eigen::Vector2d(sign, 1.0).asDiagonal();
   const Eigen::Matrix2d local =
-      ocs * rotate * Eigen::Vector2d(sx, sy).asDiagonal();
+      ocs * rotate * Eigen::Vector2d(g.sx, g.sy).asDiagonal();
   const Placement outer = place_;
   Placement inner;
   inner.linear = outer.linear * local;
@@ -1040,8 +1132,8 @@ size_t DxfReader::ReadInsert(const std::vector<Entity>& entities, size_t i) {
   inner.layer = LayerOf(e);
   inner.chain = outer.chain;
   inner.chain.push_back(block.name);
-  for (int c = 0; c < columns; ++c) {
-    for (int r = 0; r < rows; ++r) {
+  for (int c = 0; c < g.columns; ++c) {
+    for (int r = 0; r < g.rows; ++r) {
       if (++expanded_ > kMaxExpandedEntities) {
         Fail(e, e.line,
              "more than " + std::to_string(kMaxExpandedEntities) +
@@ -1049,15 +1141,14 @@ size_t DxfReader::ReadInsert(const std::vector<Entity>& entities, size_t i) {
                  "a corrupt or runaway block nesting?");
       }
       const Eigen::Vector2d origin =
-          Eigen::Vector2d(x, y) +
-          rotate * Eigen::Vector2d(c * column_step, r * row_step);
+          Eigen::Vector2d(g.x, g.y) +
+          rotate * Eigen::Vector2d(c * g.column_step, r * g.row_step);
       inner.offset = outer.Apply(ocs * origin) - inner.linear * block.base;
       place_ = inner;
       ReadEntities(block.entities);
     }
   }
   place_ = outer;
-  return last;
 }
 
 const Group* DxfReader::Find(const Entity& e, int code) const {
