@@ -562,8 +562,45 @@ class DxfReader {
   void ReadArc(const Entity& e);
   void ReadEllipse(const Entity& e);
   void ReadSpline(const Entity& e);
+  // A SPLINE's knots (40), weights (41) and control points (10, 20: x, y
+  // and the line of the x).
+  void ReadSplineGroups(const Entity& e, std::vector<double>* knots,
+                        std::vector<double>* weights,
+                        std::vector<Eigen::Vector3d>* cw) const;
+  // Fails unless the degree, the knots and the weights make a curve of
+  // the 'n' control points.
+  void CheckSpline(const Entity& e, int degree,
+                   const std::vector<double>& knots,
+                   const std::vector<double>& weights, size_t n) const;
+  // A spline's chords so far: they join end to end.
+  struct SplineChords {
+    int count = 0;
+    Eigen::Vector2d previous;  // the last one's end
+    bool first = true;
+  };
+  // Adds the chords of knot span 'span' of the NURBS (SplinePoint).
+  void AddSplineSpan(const Entity& e, const std::vector<double>& knots,
+                     const std::vector<Eigen::Vector3d>& cw, int degree,
+                     int span, SplineChords* chords);
   void ReadHelix(const Entity& e);
   void ReadMline(const Entity& e);
+  // An MLINE's vertex: its point, its miter's direction and, per element
+  // of the style, its parameters (41).
+  struct MlineVertex {
+    Eigen::Vector2d p = Eigen::Vector2d::Zero();
+    Eigen::Vector2d miter = Eigen::Vector2d::Zero();
+    int line = 0;
+    std::vector<std::vector<double>> params;  // per element
+  };
+  std::vector<MlineVertex> ReadMlineVertices(const Entity& e,
+                                             int elements) const;
+  // Fails unless there are as many vertices as group 72 says, each with
+  // the parameters of the style's 'elements'.
+  void CheckMlineVertices(const Entity& e, int elements,
+                          const std::vector<MlineVertex>& vertices) const;
+  // Element j of the segment from -> to: its dashes, as walls.
+  void AddMlineElement(const Entity& e, const MlineVertex& from,
+                       const MlineVertex& to, int j);
   void ReadLwPolyline(const Entity& e);
   // Reads the POLYLINE at entities[i] with its VERTEX entities and SEQEND;
   // returns the index of the SEQEND.
@@ -1406,19 +1443,28 @@ void DxfReader::Read3dFace(const Entity& e) {
 void DxfReader::ReadMline(const Entity& e) {
   // AutoCAD's MLINESTYLE holds at most 16 elements.
   constexpr int kMaxElements = 16;
-  struct Vertex {
-    Eigen::Vector2d p = Eigen::Vector2d::Zero();
-    Eigen::Vector2d miter = Eigen::Vector2d::Zero();
-    int line = 0;
-    std::vector<std::vector<double>> params;  // per element
-  };
   const int elements = Flags(e, 73);
   if (elements < 1 || elements > kMaxElements) {
     Fail(e, LineOf(e, 73),
          "element count (group 73) must be 1 to " +
              std::to_string(kMaxElements));
   }
-  std::vector<Vertex> vertices;
+  const std::vector<MlineVertex> vertices = ReadMlineVertices(e, elements);
+  CheckMlineVertices(e, elements, vertices);
+  const size_t n = vertices.size();
+  const bool closed = (Flags(e, 71) & 2) != 0;
+  const size_t segments = n < 2 ? 0 : (closed ? n : n - 1);
+  for (size_t i = 0; i < segments; ++i) {
+    for (int j = 0; j < elements; ++j) {
+      AddMlineElement(e, vertices[i], vertices[(i + 1) % n], j);
+    }
+  }
+  if (segments == 0) Fail(e, e.line, "fewer than 2 vertices");
+}
+
+std::vector<DxfReader::MlineVertex> DxfReader::ReadMlineVertices(
+    const Entity& e, int elements) const {
+  std::vector<MlineVertex> vertices;
   size_t pending = 0;  // 41s still owed to the last 74
   // With subclass markers, the AcDbMline groups only.
   const bool marked = std::any_of(e.groups.begin(), e.groups.end(),
@@ -1441,7 +1487,7 @@ void DxfReader::ReadMline(const Entity& e) {
       Fail(e, g.line,
            "group " + std::to_string(g.code) + " before the first vertex");
     }
-    Vertex& v = vertices.back();
+    MlineVertex& v = vertices.back();
     if (g.code == 21) v.p.y() = Number(e, g, "vertex y");
     if (g.code == 13) v.miter.x() = Number(e, g, "miter x");
     if (g.code == 23) v.miter.y() = Number(e, g, "miter y");
@@ -1466,13 +1512,19 @@ void DxfReader::ReadMline(const Entity& e) {
     }
   }
   if (pending > 0) Fail(e, e.line, "element parameters (41) missing");
+  return vertices;
+}
+
+void DxfReader::CheckMlineVertices(
+    const Entity& e, int elements,
+    const std::vector<MlineVertex>& vertices) const {
   if (Find(e, 72) != nullptr &&
       Flags(e, 72) != static_cast<int>(vertices.size())) {
     Fail(e, LineOf(e, 72),
          "says " + Find(e, 72)->value + " vertices (group 72), has " +
              std::to_string(vertices.size()));
   }
-  for (const Vertex& v : vertices) {
+  for (const MlineVertex& v : vertices) {
     if (static_cast<int>(v.params.size()) != elements) {
       Fail(e, v.line,
            "vertex with " + std::to_string(v.params.size()) +
@@ -1480,38 +1532,32 @@ void DxfReader::ReadMline(const Entity& e) {
                std::to_string(elements) + " (group 73)");
     }
   }
-  const size_t n = vertices.size();
-  const bool closed = (Flags(e, 71) & 2) != 0;
-  const size_t segments = n < 2 ? 0 : (closed ? n : n - 1);
-  for (size_t i = 0; i < segments; ++i) {
-    const Vertex& from = vertices[i];
-    const Vertex& to = vertices[(i + 1) % n];
-    for (int j = 0; j < elements; ++j) {
-      auto at = [&](const Vertex& v) {
-        const std::vector<double>& p = v.params[j];
-        return Eigen::Vector2d(v.p + v.miter * (p.empty() ? 0.0 : p[0]));
-      };
-      const Eigen::Vector2d a = at(from), b = at(to);
-      const double length = (b - a).norm();
-      if (!(length > 0.0)) continue;
-      const Eigen::Vector2d u = (b - a) / length;
-      // The dashes: [t1, t2], [t3, t4], ..., the last open when odd; one
-      // whole dash without any.
-      std::vector<double> t(
-          from.params[j].begin() + (from.params[j].empty() ? 0 : 1),
-          from.params[j].end());
-      if (t.empty()) t.push_back(0.0);
-      if (t.size() % 2 == 1) t.push_back(length);
-      for (size_t k = 0; k + 1 < t.size(); k += 2) {
-        const double t0 = std::clamp(t[k], 0.0, length);
-        const double t1 = std::clamp(t[k + 1], 0.0, length);
-        if (!(t1 > t0)) continue;
-        AddWall(e, from.line, Point(e, from.line, a + t0 * u),
-                Point(e, from.line, a + t1 * u));
-      }
-    }
+}
+
+void DxfReader::AddMlineElement(const Entity& e, const MlineVertex& from,
+                                const MlineVertex& to, int j) {
+  auto at = [&](const MlineVertex& v) {
+    const std::vector<double>& p = v.params[j];
+    return Eigen::Vector2d(v.p + v.miter * (p.empty() ? 0.0 : p[0]));
+  };
+  const Eigen::Vector2d a = at(from), b = at(to);
+  const double length = (b - a).norm();
+  if (!(length > 0.0)) return;
+  const Eigen::Vector2d u = (b - a) / length;
+  // The dashes: [t1, t2], [t3, t4], ..., the last open when odd; one
+  // whole dash without any.
+  std::vector<double> t(
+      from.params[j].begin() + (from.params[j].empty() ? 0 : 1),
+      from.params[j].end());
+  if (t.empty()) t.push_back(0.0);
+  if (t.size() % 2 == 1) t.push_back(length);
+  for (size_t k = 0; k + 1 < t.size(); k += 2) {
+    const double t0 = std::clamp(t[k], 0.0, length);
+    const double t1 = std::clamp(t[k + 1], 0.0, length);
+    if (!(t1 > t0)) continue;
+    AddWall(e, from.line, Point(e, from.line, a + t0 * u),
+            Point(e, from.line, a + t1 * u));
   }
-  if (segments == 0) Fail(e, e.line, "fewer than 2 vertices");
 }
 
 // A SOLID or TRACE: a filled triangle or quadrilateral in its object
@@ -1686,33 +1732,59 @@ void DxfReader::ReadSpline(const Entity& e) {
   std::vector<double> knots;
   std::vector<double> weights;
   std::vector<Eigen::Vector3d> cw;  // x, y, line
+  ReadSplineGroups(e, &knots, &weights, &cw);
+  const size_t n = cw.size();
+  CheckSpline(e, degree, knots, weights, n);
+  std::vector<int> lines(n);
+  for (size_t i = 0; i < n; ++i) {
+    const double w = weights.empty() ? 1.0 : weights[i];
+    if (!(w > 0.0)) Fail(e, e.line, "weights (group 41) must be positive");
+    lines[i] = static_cast<int>(cw[i].z());
+    // Checked like any drawn point: the curve lies in their hull.
+    Point(e, lines[i], cw[i].head<2>());
+    cw[i] = Eigen::Vector3d(w * cw[i].x(), w * cw[i].y(), w);
+  }
+  SplineChords chords;
+  for (int span = degree; span < static_cast<int>(n); ++span) {
+    AddSplineSpan(e, knots, cw, degree, span, &chords);
+  }
+}
+
+void DxfReader::ReadSplineGroups(const Entity& e, std::vector<double>* knots,
+                                 std::vector<double>* weights,
+                                 std::vector<Eigen::Vector3d>* cw) const {
   bool have_y = true;
   size_t fit_points = 0;
   for (const Group& g : e.groups) {
-    if (g.code == 40) knots.push_back(Number(e, g, "knot"));
-    if (g.code == 41) weights.push_back(Number(e, g, "weight"));
+    if (g.code == 40) knots->push_back(Number(e, g, "knot"));
+    if (g.code == 41) weights->push_back(Number(e, g, "weight"));
     if (g.code == 11) ++fit_points;
     if (g.code == 10) {
       if (!have_y) Fail(e, g.line, "control point without a y (group 20)");
-      cw.push_back({Number(e, g, "x"), 0.0, static_cast<double>(g.line)});
+      cw->push_back({Number(e, g, "x"), 0.0, static_cast<double>(g.line)});
       have_y = false;
     } else if (g.code == 20) {
-      if (cw.empty() || have_y) {
+      if (cw->empty() || have_y) {
         Fail(e, g.line, "y (group 20) without an x (group 10) before it");
       }
-      cw.back().y() = Number(e, g, "y");
+      cw->back().y() = Number(e, g, "y");
       have_y = true;
     }
   }
   if (!have_y) Fail(e, e.line, "control point without a y (group 20)");
-  if (cw.empty()) {
+  if (cw->empty()) {
     Fail(e, e.line,
          fit_points > 0 ? "fit points without control points: save the "
                           "drawing with the spline's control points (or "
                           "explode it into lines)"
                         : "no control points (group 10)");
   }
-  const size_t n = cw.size();
+}
+
+void DxfReader::CheckSpline(const Entity& e, int degree,
+                            const std::vector<double>& knots,
+                            const std::vector<double>& weights,
+                            size_t n) const {
   if (degree < 1 || degree > kMaxSplineDegree) {
     Fail(e, LineOf(e, 71),
          "degree (group 71) must be 1 to " + std::to_string(kMaxSplineDegree));
@@ -1748,77 +1820,68 @@ void DxfReader::ReadSpline(const Entity& e) {
   if (!(knots[degree] < knots[n])) {
     Fail(e, e.line, "knots (group 40) leave the curve no length");
   }
-  std::vector<int> lines(n);
-  for (size_t i = 0; i < n; ++i) {
-    const double w = weights.empty() ? 1.0 : weights[i];
-    if (!(w > 0.0)) Fail(e, e.line, "weights (group 41) must be positive");
-    lines[i] = static_cast<int>(cw[i].z());
-    // Checked like any drawn point: the curve lies in their hull.
-    Point(e, lines[i], cw[i].head<2>());
-    cw[i] = Eigen::Vector3d(w * cw[i].x(), w * cw[i].y(), w);
-  }
-  // Each knot span is halved until the middle of each piece lies within
-  // the tolerance of its chord, measured in the map (so under any INSERT),
-  // starting from 4 pieces a span: a cubic's S-bend can put a midpoint on
-  // the chord.
-  int chords = 0;
-  Eigen::Vector2d previous;
-  bool first = true;
+}
+
+// Each knot span is halved until the middle of each piece lies within
+// the tolerance of its chord, measured in the map (so under any INSERT),
+// starting from 4 pieces a span: a cubic's S-bend can put a midpoint on
+// the chord.
+void DxfReader::AddSplineSpan(const Entity& e, const std::vector<double>& knots,
+                              const std::vector<Eigen::Vector3d>& cw,
+                              int degree, int span, SplineChords* chords) {
+  const double a = knots[span];
+  const double b = knots[span + 1];
+  if (!(a < b)) return;
+  auto at = [&](double t) {
+    return Point(e, e.line, SplinePoint(knots, cw, degree, span, t));
+  };
+  // The curve's direction at t, drawing units (AddChord): a difference
+  // over a millionth of the span, one-sided at its ends, where a knot of
+  // full multiplicity may turn a corner.
+  auto direction = [&](double t) {
+    const double h = 1e-6 * (b - a);
+    return Eigen::Vector2d(
+        SplinePoint(knots, cw, degree, span, std::min(b, t + h)) -
+        SplinePoint(knots, cw, degree, span, std::max(a, t - h)));
+  };
   struct Piece {
     double t0, t1;
     Eigen::Vector2d p0, p1;
     int depth;
   };
   std::vector<Piece> stack;
-  for (int span = degree; span < static_cast<int>(n); ++span) {
-    const double a = knots[span];
-    const double b = knots[span + 1];
-    if (!(a < b)) continue;
-    auto at = [&](double t) {
-      return Point(e, e.line, SplinePoint(knots, cw, degree, span, t));
-    };
-    // The curve's direction at t, drawing units (AddChord): a difference
-    // over a millionth of the span, one-sided at its ends, where a knot of
-    // full multiplicity may turn a corner.
-    auto direction = [&](double t) {
-      const double h = 1e-6 * (b - a);
-      return Eigen::Vector2d(
-          SplinePoint(knots, cw, degree, span, std::min(b, t + h)) -
-          SplinePoint(knots, cw, degree, span, std::max(a, t - h)));
-    };
-    for (int q = 3; q >= 0; --q) {
-      const double t0 = a + (b - a) * q / 4.0;
-      const double t1 = q == 3 ? b : a + (b - a) * (q + 1) / 4.0;
-      stack.push_back({t0, t1, at(t0), at(t1), 0});
+  for (int q = 3; q >= 0; --q) {
+    const double t0 = a + (b - a) * q / 4.0;
+    const double t1 = q == 3 ? b : a + (b - a) * (q + 1) / 4.0;
+    stack.push_back({t0, t1, at(t0), at(t1), 0});
+  }
+  while (!stack.empty()) {
+    const Piece piece = stack.back();
+    stack.pop_back();
+    const double tm = 0.5 * (piece.t0 + piece.t1);
+    const Eigen::Vector2d pm = at(tm);
+    const Eigen::Vector2d chord = piece.p1 - piece.p0;
+    const double length = chord.norm();
+    const double stray = length > 0.0
+                             ? std::abs(chord.x() * (pm - piece.p0).y() -
+                                        chord.y() * (pm - piece.p0).x()) /
+                                   length
+                             : (pm - piece.p0).norm();
+    if (stray > options_.chord_tolerance_m && piece.depth < 30) {
+      stack.push_back({tm, piece.t1, pm, piece.p1, piece.depth + 1});
+      stack.push_back({piece.t0, tm, piece.p0, pm, piece.depth + 1});
+      continue;
     }
-    while (!stack.empty()) {
-      const Piece piece = stack.back();
-      stack.pop_back();
-      const double tm = 0.5 * (piece.t0 + piece.t1);
-      const Eigen::Vector2d pm = at(tm);
-      const Eigen::Vector2d chord = piece.p1 - piece.p0;
-      const double length = chord.norm();
-      const double stray = length > 0.0
-                               ? std::abs(chord.x() * (pm - piece.p0).y() -
-                                          chord.y() * (pm - piece.p0).x()) /
-                                     length
-                               : (pm - piece.p0).norm();
-      if (stray > options_.chord_tolerance_m && piece.depth < 30) {
-        stack.push_back({tm, piece.t1, pm, piece.p1, piece.depth + 1});
-        stack.push_back({piece.t0, tm, piece.p0, pm, piece.depth + 1});
-        continue;
-      }
-      if (++chords > kMaxChordsPerCurve) {
-        Fail(e, e.line,
-             "needs more than " + std::to_string(kMaxChordsPerCurve) +
-                 " chords: wrong units, or a corrupt spline?");
-      }
-      if (first) previous = piece.p0;
-      first = false;
-      AddChord(e, e.line, previous, piece.p1, direction(piece.t0),
-               direction(piece.t1));
-      previous = piece.p1;
+    if (++chords->count > kMaxChordsPerCurve) {
+      Fail(e, e.line,
+           "needs more than " + std::to_string(kMaxChordsPerCurve) +
+               " chords: wrong units, or a corrupt spline?");
     }
+    if (chords->first) chords->previous = piece.p0;
+    chords->first = false;
+    AddChord(e, e.line, chords->previous, piece.p1, direction(piece.t0),
+             direction(piece.t1));
+    chords->previous = piece.p1;
   }
 }
 
