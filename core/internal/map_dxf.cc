@@ -383,6 +383,33 @@ class DxfReader {
   // The ASCII or binary groups of 'in', by its first bytes.
   std::unique_ptr<GroupSource> OpenGroups(std::istream& in);
 
+  // What the sections of the file hold, as ReadSections gathers them.
+  struct Sections {
+    std::vector<Entity> entities;        // of the ENTITIES section
+    std::vector<Entity> block_entities;  // of the BLOCKS section
+    bool have_entities = false;
+    bool have_eof = false;
+    bool any = false;   // any group at all
+    int last_line = 0;  // of the last group read
+    size_t held = 0;    // groups kept, against kMaxDxfGroups
+  };
+  // The sections up to 0/EOF (what follows it must still be groups).
+  void ReadSections(GroupSource& reader, Sections* sections);
+  // The section whose 0/SECTION is on 'section_line', from its name to its
+  // 0/ENDSEC: the entities of ENTITIES and BLOCKS kept, HEADER and TABLES
+  // read.
+  void ReadSection(GroupSource& reader, int section_line, Sections* sections);
+  // Fails unless the drawing has every layer the options name.
+  void CheckLayersInDrawing() const;
+  // Units in the options replace the header's (with a warning if they
+  // differ).
+  void UseUnitsGiven();
+  // The warnings for the entities skipped (not walls) or hidden.
+  void WarnSkipped();
+  // With no layers chosen and more than one read, the warning that lists
+  // them: furniture, text and grid layers read as walls.
+  void WarnEveryLayerRead();
+
   // A binary file's "line" is a byte offset, said as one.
   [[noreturn]] void Fail(int line, const std::string& problem) const {
     if (binary_ && line > 0) {
@@ -415,6 +442,24 @@ class DxfReader {
   // Draws the block that the INSERT (or MINSERT) at entities[i] names; returns
   // the index of its last entity (a SEQEND after ATTRIBs, or i).
   size_t ReadInsert(const std::vector<Entity>& entities, size_t i);
+  // The index of the INSERT at entities[i]'s last entity: its SEQEND when
+  // attributes follow it (counted as skipped), else i.
+  size_t SkipAttributes(const std::vector<Entity>& entities, size_t i);
+  // The block the INSERT 'e' draws; fails when it is missing, inserts
+  // itself, nests too deep or is an external reference.
+  const Block& InsertedBlock(const Entity& e) const;
+  // Where an INSERT puts its block, and a MINSERT its grid of copies.
+  struct InsertGeometry {
+    double x = 0.0, y = 0.0;    // the insertion point
+    double sx = 1.0, sy = 1.0;  // the scales
+    double rotation_deg = 0.0;
+    int columns = 1, rows = 1;
+    double column_step = 0.0, row_step = 0.0;
+  };
+  InsertGeometry ReadInsertGeometry(const Entity& e) const;
+  // Reads 'block' placed as the INSERT 'e' puts it, once per copy.
+  void DrawInsert(const Entity& e, const Block& block,
+                  const InsertGeometry& geometry);
 
   // The layer 'e' is drawn on: its own, or its INSERT's when it is "0".
   const std::string& LayerOf(const Entity& e) const {
@@ -517,8 +562,45 @@ class DxfReader {
   void ReadArc(const Entity& e);
   void ReadEllipse(const Entity& e);
   void ReadSpline(const Entity& e);
+  // A SPLINE's knots (40), weights (41) and control points (10, 20: x, y
+  // and the line of the x).
+  void ReadSplineGroups(const Entity& e, std::vector<double>* knots,
+                        std::vector<double>* weights,
+                        std::vector<Eigen::Vector3d>* cw) const;
+  // Fails unless the degree, the knots and the weights make a curve of
+  // the 'n' control points.
+  void CheckSpline(const Entity& e, int degree,
+                   const std::vector<double>& knots,
+                   const std::vector<double>& weights, size_t n) const;
+  // A spline's chords so far: they join end to end.
+  struct SplineChords {
+    int count = 0;
+    Eigen::Vector2d previous;  // the last one's end
+    bool first = true;
+  };
+  // Adds the chords of knot span 'span' of the NURBS (SplinePoint).
+  void AddSplineSpan(const Entity& e, const std::vector<double>& knots,
+                     const std::vector<Eigen::Vector3d>& cw, int degree,
+                     int span, SplineChords* chords);
   void ReadHelix(const Entity& e);
   void ReadMline(const Entity& e);
+  // An MLINE's vertex: its point, its miter's direction and, per element
+  // of the style, its parameters (41).
+  struct MlineVertex {
+    Eigen::Vector2d p = Eigen::Vector2d::Zero();
+    Eigen::Vector2d miter = Eigen::Vector2d::Zero();
+    int line = 0;
+    std::vector<std::vector<double>> params;  // per element
+  };
+  std::vector<MlineVertex> ReadMlineVertices(const Entity& e,
+                                             int elements) const;
+  // Fails unless there are as many vertices as group 72 says, each with
+  // the parameters of the style's 'elements'.
+  void CheckMlineVertices(const Entity& e, int elements,
+                          const std::vector<MlineVertex>& vertices) const;
+  // Element j of the segment from -> to: its dashes, as walls.
+  void AddMlineElement(const Entity& e, const MlineVertex& from,
+                       const MlineVertex& to, int j);
   void ReadLwPolyline(const Entity& e);
   // Reads the POLYLINE at entities[i] with its VERTEX entities and SEQEND;
   // returns the index of the SEQEND.
@@ -586,21 +668,45 @@ std::unique_ptr<GroupSource> DxfReader::OpenGroups(std::istream& in) {
 
 Map DxfReader::Read(std::istream& in) {
   std::unique_ptr<GroupSource> source = OpenGroups(in);
-  GroupSource& reader = *source;
   for (const std::string& layer : options_.layers) {
     selected_.insert(Upper(layer));
   }
-  std::vector<Entity> entities;
-  std::vector<Entity> block_entities;
-  bool have_entities = false;
-  bool have_eof = false;
-  bool any = false;
-  int last_line = 0;
-  size_t held = 0;  // groups kept, against kMaxDxfGroups
+  Sections sections;
+  ReadSections(*source, &sections);
+  if (!sections.any) Fail(0, "empty DXF file");
+  if (!sections.have_eof) {
+    Fail(sections.last_line, "no 0/EOF at the end: truncated file?");
+  }
+  if (!sections.have_entities) Fail(0, "no ENTITIES section");
+  for (const Entity& e : sections.entities) layers_.insert(Upper(e.layer));
+  for (const Entity& e : sections.block_entities) {
+    layers_.insert(Upper(e.layer));
+  }
+  ReadBlocks(std::move(sections.block_entities));
+  CheckLayersInDrawing();
+  UseUnitsGiven();
+  place_.linear = unit_m_ * Eigen::Matrix2d::Identity();
+  place_.stretch = unit_m_;
+  ReadEntities(sections.entities);
+  WarnSkipped();
+  Map map = walls_.Finish(
+      !hidden_.empty()
+          ? std::string(" shown: what it draws is invisible or on frozen or "
+                        "off layers (name them in --dxf_layers to read them)")
+      : options_.layers.empty()
+          ? std::string(" (none of ") + kWallEntities + " in model space)"
+          : std::string(" on the selected layers"),
+      " (" + UnitSource() + ")" + kSetUnits);
+  CheckUnits(map);
+  WarnEveryLayerRead();
+  return map;
+}
+
+void DxfReader::ReadSections(GroupSource& reader, Sections* sections) {
   Group g;
   while (reader.Next(&g)) {
-    any = true;
-    last_line = g.line;
+    sections->any = true;
+    sections->last_line = g.line;
     if (g.code == 999) continue;  // comment
     if (g.code != 0 || (g.value != "SECTION" && g.value != "EOF")) {
       Fail(g.line, "expected 0 and SECTION or EOF, found " +
@@ -608,64 +714,67 @@ Map DxfReader::Read(std::istream& in) {
                        "'");
     }
     if (g.value == "EOF") {
-      have_eof = true;
+      sections->have_eof = true;
       // What follows is ignored, but must still be groups: a line lost
       // before it would have shifted them.
       while (reader.Next(&g)) {
       }
       break;
     }
-    const int section_line = g.line;
-    if (!reader.Next(&g) || g.code != 2) {
-      Fail(section_line, "SECTION without a name (group 2)");
-    }
-    last_line = g.line;
-    const std::string name = g.value;
-    if (name == "ENTITIES") {
-      if (have_entities) Fail(section_line, "a second ENTITIES section");
-      have_entities = true;
-    }
-    // CLASSES, OBJECTS, THUMBNAILIMAGE: nothing for walls, skipped as they
-    // stream.
-    const bool keep = name == "HEADER" || name == "TABLES" ||
-                      name == "BLOCKS" || name == "ENTITIES";
-    std::vector<Group> body;
-    bool ended = false;
-    while (reader.Next(&g)) {
-      last_line = g.line;
-      if (g.code == 0 && g.value == "ENDSEC") {
-        ended = true;
-        break;
-      }
-      if (!keep) continue;
-      if (++held > internal::kMaxDxfGroups) {
-        Fail(g.line,
-             "more than " + std::to_string(internal::kMaxDxfGroups) +
-                 " groups in the HEADER, TABLES, BLOCKS and "
-                 "ENTITIES sections: a drawing too large to read (split it, "
-                 "or purge what is not walls)");
-      }
-      if (name == "ENTITIES") {
-        AddToEntities(std::move(g), &entities);
-      } else if (name == "BLOCKS") {
-        AddToEntities(std::move(g), &block_entities);
-      } else {
-        body.push_back(std::move(g));
-      }
-    }
-    if (!ended) {
-      Fail(section_line,
-           "section " + name + " has no 0/ENDSEC: truncated file?");
-    }
-    if (name == "HEADER") ReadHeader(body);
-    if (name == "TABLES") ReadLayerTable(body);
+    ReadSection(reader, g.line, sections);
   }
-  if (!any) Fail(0, "empty DXF file");
-  if (!have_eof) Fail(last_line, "no 0/EOF at the end: truncated file?");
-  if (!have_entities) Fail(0, "no ENTITIES section");
-  for (const Entity& e : entities) layers_.insert(Upper(e.layer));
-  for (const Entity& e : block_entities) layers_.insert(Upper(e.layer));
-  ReadBlocks(std::move(block_entities));
+}
+
+void DxfReader::ReadSection(GroupSource& reader, int section_line,
+                            Sections* sections) {
+  Group g;
+  if (!reader.Next(&g) || g.code != 2) {
+    Fail(section_line, "SECTION without a name (group 2)");
+  }
+  sections->last_line = g.line;
+  const std::string name = g.value;
+  if (name == "ENTITIES") {
+    if (sections->have_entities) {
+      Fail(section_line, "a second ENTITIES section");
+    }
+    sections->have_entities = true;
+  }
+  // CLASSES, OBJECTS, THUMBNAILIMAGE: nothing for walls, skipped as they
+  // stream.
+  const bool keep = name == "HEADER" || name == "TABLES" || name == "BLOCKS" ||
+                    name == "ENTITIES";
+  std::vector<Group> body;
+  bool ended = false;
+  while (reader.Next(&g)) {
+    sections->last_line = g.line;
+    if (g.code == 0 && g.value == "ENDSEC") {
+      ended = true;
+      break;
+    }
+    if (!keep) continue;
+    if (++sections->held > internal::kMaxDxfGroups) {
+      Fail(g.line,
+           "more than " + std::to_string(internal::kMaxDxfGroups) +
+               " groups in the HEADER, TABLES, BLOCKS and "
+               "ENTITIES sections: a drawing too large to read (split it, "
+               "or purge what is not walls)");
+    }
+    if (name == "ENTITIES") {
+      AddToEntities(std::move(g), &sections->entities);
+    } else if (name == "BLOCKS") {
+      AddToEntities(std::move(g), &sections->block_entities);
+    } else {
+      body.push_back(std::move(g));
+    }
+  }
+  if (!ended) {
+    Fail(section_line, "section " + name + " has no 0/ENDSEC: truncated file?");
+  }
+  if (name == "HEADER") ReadHeader(body);
+  if (name == "TABLES") ReadLayerTable(body);
+}
+
+void DxfReader::CheckLayersInDrawing() const {
   for (const std::string& layer : options_.layers) {
     if (!layers_.count(Upper(layer))) {
       std::string known;
@@ -676,6 +785,9 @@ Map DxfReader::Read(std::istream& in) {
                   ")");
     }
   }
+}
+
+void DxfReader::UseUnitsGiven() {
   // The options' units win over $INSUNITS, also in a file without a HEADER.
   if (options_.unit_m > 0.0) {
     if (insunits_set_ && unit_m_ != options_.unit_m) {
@@ -686,9 +798,9 @@ Map DxfReader::Read(std::istream& in) {
     unit_m_ = options_.unit_m;
     unit_source_ = "the units given";
   }
-  place_.linear = unit_m_ * Eigen::Matrix2d::Identity();
-  place_.stretch = unit_m_;
-  ReadEntities(entities);
+}
+
+void DxfReader::WarnSkipped() {
   for (const auto& [type, count] : skipped_) {
     walls_.Warn(file_, "skipped " + std::to_string(count) + " " + type +
                            (count == 1 ? " entity" : " entities") +
@@ -707,15 +819,9 @@ Map DxfReader::Read(std::istream& in) {
                                  ": a CAD program does not show them. Name "
                                  "it in --dxf_layers to read it");
   }
-  Map map = walls_.Finish(
-      !hidden_.empty()
-          ? std::string(" shown: what it draws is invisible or on frozen or "
-                        "off layers (name them in --dxf_layers to read them)")
-      : options_.layers.empty()
-          ? std::string(" (none of ") + kWallEntities + " in model space)"
-          : std::string(" on the selected layers"),
-      " (" + UnitSource() + ")" + kSetUnits);
-  CheckUnits(map);
+}
+
+void DxfReader::WarnEveryLayerRead() {
   if (options_.layers.empty() && layer_entities_.size() > 1) {
     // Furniture, text and grid layers read as walls are a likely mistake:
     // the layers say which to choose.
@@ -731,7 +837,6 @@ Map DxfReader::Read(std::istream& in) {
                            ". Choose the walls' with --dxf_layers=A,B "
                            "(DxfOptions::layers)");
   }
-  return map;
 }
 
 std::string UnitText(double metres) {
@@ -947,6 +1052,25 @@ void DxfReader::ReadBlocks(std::vector<Entity>&& entities) {
 
 size_t DxfReader::ReadInsert(const std::vector<Entity>& entities, size_t i) {
   const Entity& e = entities[i];
+  const size_t last = SkipAttributes(entities, i);
+  if (e.paper_space) {
+    ++skipped_["paper-space"];
+    return last;
+  }
+  if (!InsertShown(e)) return last;
+  if (Tilted(e)) {
+    ++skipped_[kOutOfPlan];
+    return last;
+  }
+  const Block& block = InsertedBlock(e);
+  const InsertGeometry geometry = ReadInsertGeometry(e);
+  DrawInsert(e, block, geometry);
+  return last;
+}
+
+size_t DxfReader::SkipAttributes(const std::vector<Entity>& entities,
+                                 size_t i) {
+  const Entity& e = entities[i];
   // Attributes (text) follow an INSERT with group 66 set, up to a SEQEND.
   size_t last = i;
   if (Flags(e, 66) & 1) {
@@ -961,15 +1085,10 @@ size_t DxfReader::ReadInsert(const std::vector<Entity>& entities, size_t i) {
     }
     ++last;
   }
-  if (e.paper_space) {
-    ++skipped_["paper-space"];
-    return last;
-  }
-  if (!InsertShown(e)) return last;
-  if (Tilted(e)) {
-    ++skipped_[kOutOfPlan];
-    return last;
-  }
+  return last;
+}
+
+const Block& DxfReader::InsertedBlock(const Entity& e) const {
   const Group* name = Find(e, 2);
   if (name == nullptr) Fail(e, e.line, "missing block name (group 2)");
   const auto found = blocks_.find(Upper(name->value));
@@ -1000,30 +1119,40 @@ size_t DxfReader::ReadInsert(const std::vector<Entity>& entities, size_t i) {
              "' is an external reference (xref), drawn from another file: "
              "bind it in the CAD program");
   }
+  return block;
+}
+
+DxfReader::InsertGeometry DxfReader::ReadInsertGeometry(const Entity& e) const {
+  InsertGeometry g;
   // In the order of the file, so that the first bad group is reported.
-  const double x = Optional(e, 10, "insertion x", 0.0);
-  const double y = Optional(e, 20, "insertion y", 0.0);
-  const double sx = Optional(e, 41, "x scale", 1.0);
-  const double sy = Optional(e, 42, "y scale", 1.0);
-  const double rotation_deg = Optional(e, 50, "rotation", 0.0);
-  const int columns = Find(e, 70) != nullptr ? Flags(e, 70) : 1;
-  const int rows = Find(e, 71) != nullptr ? Flags(e, 71) : 1;
-  const double column_step = Optional(e, 44, "column spacing", 0.0);
-  const double row_step = Optional(e, 45, "row spacing", 0.0);
-  if (sx == 0.0 || sy == 0.0) {
-    Fail(e, LineOf(e, sx == 0.0 ? 41 : 42),
+  g.x = Optional(e, 10, "insertion x", 0.0);
+  g.y = Optional(e, 20, "insertion y", 0.0);
+  g.sx = Optional(e, 41, "x scale", 1.0);
+  g.sy = Optional(e, 42, "y scale", 1.0);
+  g.rotation_deg = Optional(e, 50, "rotation", 0.0);
+  g.columns = Find(e, 70) != nullptr ? Flags(e, 70) : 1;
+  g.rows = Find(e, 71) != nullptr ? Flags(e, 71) : 1;
+  g.column_step = Optional(e, 44, "column spacing", 0.0);
+  g.row_step = Optional(e, 45, "row spacing", 0.0);
+  if (g.sx == 0.0 || g.sy == 0.0) {
+    Fail(e, LineOf(e, g.sx == 0.0 ? 41 : 42),
          "scale 0 (group 41 or 42) draws the block as nothing");
   }
-  if (std::abs(sx) > 1e9 || std::abs(sy) > 1e9 ||
-      std::abs(rotation_deg) > 1e6) {
+  if (std::abs(g.sx) > 1e9 || std::abs(g.sy) > 1e9 ||
+      std::abs(g.rotation_deg) > 1e6) {
     Fail(e, e.line, "scale beyond 1e9 or rotation beyond 1e6 degrees");
   }
-  if (columns < 1 || rows < 1) {
-    Fail(e, LineOf(e, columns < 1 ? 70 : 71),
+  if (g.columns < 1 || g.rows < 1) {
+    Fail(e, LineOf(e, g.columns < 1 ? 70 : 71),
          "column and row counts (groups 70, 71) must be at least 1");
   }
+  return g;
+}
+
+void DxfReader::DrawInsert(const Entity& e, const Block& block,
+                           const InsertGeometry& g) {
   const double sign = OcsSign(e);
-  const double a = rotation_deg * M_PI / 180.0;
+  const double a = g.rotation_deg * M_PI / 180.0;
   Eigen::Matrix2d rotate;
   rotate << std::cos(a), -std::sin(a), std::sin(a), std::cos(a);
   // The INSERT's object coordinates (mirrored in x for extrusion -z) hold
@@ -1031,7 +1160,7 @@ size_t DxfReader::ReadInsert(const std::vector<Entity>& entities, size_t i) {
   // insertion + rotate * (cell + scale * (p - base)).
   const Eigen::Matrix2d ocs = Eigen::Vector2d(sign, 1.0).asDiagonal();
   const Eigen::Matrix2d local =
-      ocs * rotate * Eigen::Vector2d(sx, sy).asDiagonal();
+      ocs * rotate * Eigen::Vector2d(g.sx, g.sy).asDiagonal();
   const Placement outer = place_;
   Placement inner;
   inner.linear = outer.linear * local;
@@ -1040,8 +1169,8 @@ size_t DxfReader::ReadInsert(const std::vector<Entity>& entities, size_t i) {
   inner.layer = LayerOf(e);
   inner.chain = outer.chain;
   inner.chain.push_back(block.name);
-  for (int c = 0; c < columns; ++c) {
-    for (int r = 0; r < rows; ++r) {
+  for (int c = 0; c < g.columns; ++c) {
+    for (int r = 0; r < g.rows; ++r) {
       if (++expanded_ > kMaxExpandedEntities) {
         Fail(e, e.line,
              "more than " + std::to_string(kMaxExpandedEntities) +
@@ -1049,15 +1178,14 @@ size_t DxfReader::ReadInsert(const std::vector<Entity>& entities, size_t i) {
                  "a corrupt or runaway block nesting?");
       }
       const Eigen::Vector2d origin =
-          Eigen::Vector2d(x, y) +
-          rotate * Eigen::Vector2d(c * column_step, r * row_step);
+          Eigen::Vector2d(g.x, g.y) +
+          rotate * Eigen::Vector2d(c * g.column_step, r * g.row_step);
       inner.offset = outer.Apply(ocs * origin) - inner.linear * block.base;
       place_ = inner;
       ReadEntities(block.entities);
     }
   }
   place_ = outer;
-  return last;
 }
 
 const Group* DxfReader::Find(const Entity& e, int code) const {
@@ -1315,19 +1443,28 @@ void DxfReader::Read3dFace(const Entity& e) {
 void DxfReader::ReadMline(const Entity& e) {
   // AutoCAD's MLINESTYLE holds at most 16 elements.
   constexpr int kMaxElements = 16;
-  struct Vertex {
-    Eigen::Vector2d p = Eigen::Vector2d::Zero();
-    Eigen::Vector2d miter = Eigen::Vector2d::Zero();
-    int line = 0;
-    std::vector<std::vector<double>> params;  // per element
-  };
   const int elements = Flags(e, 73);
   if (elements < 1 || elements > kMaxElements) {
     Fail(e, LineOf(e, 73),
          "element count (group 73) must be 1 to " +
              std::to_string(kMaxElements));
   }
-  std::vector<Vertex> vertices;
+  const std::vector<MlineVertex> vertices = ReadMlineVertices(e, elements);
+  CheckMlineVertices(e, elements, vertices);
+  const size_t n = vertices.size();
+  const bool closed = (Flags(e, 71) & 2) != 0;
+  const size_t segments = n < 2 ? 0 : (closed ? n : n - 1);
+  for (size_t i = 0; i < segments; ++i) {
+    for (int j = 0; j < elements; ++j) {
+      AddMlineElement(e, vertices[i], vertices[(i + 1) % n], j);
+    }
+  }
+  if (segments == 0) Fail(e, e.line, "fewer than 2 vertices");
+}
+
+std::vector<DxfReader::MlineVertex> DxfReader::ReadMlineVertices(
+    const Entity& e, int elements) const {
+  std::vector<MlineVertex> vertices;
   size_t pending = 0;  // 41s still owed to the last 74
   // With subclass markers, the AcDbMline groups only.
   const bool marked = std::any_of(e.groups.begin(), e.groups.end(),
@@ -1350,7 +1487,7 @@ void DxfReader::ReadMline(const Entity& e) {
       Fail(e, g.line,
            "group " + std::to_string(g.code) + " before the first vertex");
     }
-    Vertex& v = vertices.back();
+    MlineVertex& v = vertices.back();
     if (g.code == 21) v.p.y() = Number(e, g, "vertex y");
     if (g.code == 13) v.miter.x() = Number(e, g, "miter x");
     if (g.code == 23) v.miter.y() = Number(e, g, "miter y");
@@ -1375,13 +1512,19 @@ void DxfReader::ReadMline(const Entity& e) {
     }
   }
   if (pending > 0) Fail(e, e.line, "element parameters (41) missing");
+  return vertices;
+}
+
+void DxfReader::CheckMlineVertices(
+    const Entity& e, int elements,
+    const std::vector<MlineVertex>& vertices) const {
   if (Find(e, 72) != nullptr &&
       Flags(e, 72) != static_cast<int>(vertices.size())) {
     Fail(e, LineOf(e, 72),
          "says " + Find(e, 72)->value + " vertices (group 72), has " +
              std::to_string(vertices.size()));
   }
-  for (const Vertex& v : vertices) {
+  for (const MlineVertex& v : vertices) {
     if (static_cast<int>(v.params.size()) != elements) {
       Fail(e, v.line,
            "vertex with " + std::to_string(v.params.size()) +
@@ -1389,38 +1532,32 @@ void DxfReader::ReadMline(const Entity& e) {
                std::to_string(elements) + " (group 73)");
     }
   }
-  const size_t n = vertices.size();
-  const bool closed = (Flags(e, 71) & 2) != 0;
-  const size_t segments = n < 2 ? 0 : (closed ? n : n - 1);
-  for (size_t i = 0; i < segments; ++i) {
-    const Vertex& from = vertices[i];
-    const Vertex& to = vertices[(i + 1) % n];
-    for (int j = 0; j < elements; ++j) {
-      auto at = [&](const Vertex& v) {
-        const std::vector<double>& p = v.params[j];
-        return Eigen::Vector2d(v.p + v.miter * (p.empty() ? 0.0 : p[0]));
-      };
-      const Eigen::Vector2d a = at(from), b = at(to);
-      const double length = (b - a).norm();
-      if (!(length > 0.0)) continue;
-      const Eigen::Vector2d u = (b - a) / length;
-      // The dashes: [t1, t2], [t3, t4], ..., the last open when odd; one
-      // whole dash without any.
-      std::vector<double> t(
-          from.params[j].begin() + (from.params[j].empty() ? 0 : 1),
-          from.params[j].end());
-      if (t.empty()) t.push_back(0.0);
-      if (t.size() % 2 == 1) t.push_back(length);
-      for (size_t k = 0; k + 1 < t.size(); k += 2) {
-        const double t0 = std::clamp(t[k], 0.0, length);
-        const double t1 = std::clamp(t[k + 1], 0.0, length);
-        if (!(t1 > t0)) continue;
-        AddWall(e, from.line, Point(e, from.line, a + t0 * u),
-                Point(e, from.line, a + t1 * u));
-      }
-    }
+}
+
+void DxfReader::AddMlineElement(const Entity& e, const MlineVertex& from,
+                                const MlineVertex& to, int j) {
+  auto at = [&](const MlineVertex& v) {
+    const std::vector<double>& p = v.params[j];
+    return Eigen::Vector2d(v.p + v.miter * (p.empty() ? 0.0 : p[0]));
+  };
+  const Eigen::Vector2d a = at(from), b = at(to);
+  const double length = (b - a).norm();
+  if (!(length > 0.0)) return;
+  const Eigen::Vector2d u = (b - a) / length;
+  // The dashes: [t1, t2], [t3, t4], ..., the last open when odd; one
+  // whole dash without any.
+  std::vector<double> t(
+      from.params[j].begin() + (from.params[j].empty() ? 0 : 1),
+      from.params[j].end());
+  if (t.empty()) t.push_back(0.0);
+  if (t.size() % 2 == 1) t.push_back(length);
+  for (size_t k = 0; k + 1 < t.size(); k += 2) {
+    const double t0 = std::clamp(t[k], 0.0, length);
+    const double t1 = std::clamp(t[k + 1], 0.0, length);
+    if (!(t1 > t0)) continue;
+    AddWall(e, from.line, Point(e, from.line, a + t0 * u),
+            Point(e, from.line, a + t1 * u));
   }
-  if (segments == 0) Fail(e, e.line, "fewer than 2 vertices");
 }
 
 // A SOLID or TRACE: a filled triangle or quadrilateral in its object
@@ -1595,33 +1732,59 @@ void DxfReader::ReadSpline(const Entity& e) {
   std::vector<double> knots;
   std::vector<double> weights;
   std::vector<Eigen::Vector3d> cw;  // x, y, line
+  ReadSplineGroups(e, &knots, &weights, &cw);
+  const size_t n = cw.size();
+  CheckSpline(e, degree, knots, weights, n);
+  std::vector<int> lines(n);
+  for (size_t i = 0; i < n; ++i) {
+    const double w = weights.empty() ? 1.0 : weights[i];
+    if (!(w > 0.0)) Fail(e, e.line, "weights (group 41) must be positive");
+    lines[i] = static_cast<int>(cw[i].z());
+    // Checked like any drawn point: the curve lies in their hull.
+    Point(e, lines[i], cw[i].head<2>());
+    cw[i] = Eigen::Vector3d(w * cw[i].x(), w * cw[i].y(), w);
+  }
+  SplineChords chords;
+  for (int span = degree; span < static_cast<int>(n); ++span) {
+    AddSplineSpan(e, knots, cw, degree, span, &chords);
+  }
+}
+
+void DxfReader::ReadSplineGroups(const Entity& e, std::vector<double>* knots,
+                                 std::vector<double>* weights,
+                                 std::vector<Eigen::Vector3d>* cw) const {
   bool have_y = true;
   size_t fit_points = 0;
   for (const Group& g : e.groups) {
-    if (g.code == 40) knots.push_back(Number(e, g, "knot"));
-    if (g.code == 41) weights.push_back(Number(e, g, "weight"));
+    if (g.code == 40) knots->push_back(Number(e, g, "knot"));
+    if (g.code == 41) weights->push_back(Number(e, g, "weight"));
     if (g.code == 11) ++fit_points;
     if (g.code == 10) {
       if (!have_y) Fail(e, g.line, "control point without a y (group 20)");
-      cw.push_back({Number(e, g, "x"), 0.0, static_cast<double>(g.line)});
+      cw->push_back({Number(e, g, "x"), 0.0, static_cast<double>(g.line)});
       have_y = false;
     } else if (g.code == 20) {
-      if (cw.empty() || have_y) {
+      if (cw->empty() || have_y) {
         Fail(e, g.line, "y (group 20) without an x (group 10) before it");
       }
-      cw.back().y() = Number(e, g, "y");
+      cw->back().y() = Number(e, g, "y");
       have_y = true;
     }
   }
   if (!have_y) Fail(e, e.line, "control point without a y (group 20)");
-  if (cw.empty()) {
+  if (cw->empty()) {
     Fail(e, e.line,
          fit_points > 0 ? "fit points without control points: save the "
                           "drawing with the spline's control points (or "
                           "explode it into lines)"
                         : "no control points (group 10)");
   }
-  const size_t n = cw.size();
+}
+
+void DxfReader::CheckSpline(const Entity& e, int degree,
+                            const std::vector<double>& knots,
+                            const std::vector<double>& weights,
+                            size_t n) const {
   if (degree < 1 || degree > kMaxSplineDegree) {
     Fail(e, LineOf(e, 71),
          "degree (group 71) must be 1 to " + std::to_string(kMaxSplineDegree));
@@ -1657,77 +1820,68 @@ void DxfReader::ReadSpline(const Entity& e) {
   if (!(knots[degree] < knots[n])) {
     Fail(e, e.line, "knots (group 40) leave the curve no length");
   }
-  std::vector<int> lines(n);
-  for (size_t i = 0; i < n; ++i) {
-    const double w = weights.empty() ? 1.0 : weights[i];
-    if (!(w > 0.0)) Fail(e, e.line, "weights (group 41) must be positive");
-    lines[i] = static_cast<int>(cw[i].z());
-    // Checked like any drawn point: the curve lies in their hull.
-    Point(e, lines[i], cw[i].head<2>());
-    cw[i] = Eigen::Vector3d(w * cw[i].x(), w * cw[i].y(), w);
-  }
-  // Each knot span is halved until the middle of each piece lies within
-  // the tolerance of its chord, measured in the map (so under any INSERT),
-  // starting from 4 pieces a span: a cubic's S-bend can put a midpoint on
-  // the chord.
-  int chords = 0;
-  Eigen::Vector2d previous;
-  bool first = true;
+}
+
+// Each knot span is halved until the middle of each piece lies within
+// the tolerance of its chord, measured in the map (so under any INSERT),
+// starting from 4 pieces a span: a cubic's S-bend can put a midpoint on
+// the chord.
+void DxfReader::AddSplineSpan(const Entity& e, const std::vector<double>& knots,
+                              const std::vector<Eigen::Vector3d>& cw,
+                              int degree, int span, SplineChords* chords) {
+  const double a = knots[span];
+  const double b = knots[span + 1];
+  if (!(a < b)) return;
+  auto at = [&](double t) {
+    return Point(e, e.line, SplinePoint(knots, cw, degree, span, t));
+  };
+  // The curve's direction at t, drawing units (AddChord): a difference
+  // over a millionth of the span, one-sided at its ends, where a knot of
+  // full multiplicity may turn a corner.
+  auto direction = [&](double t) {
+    const double h = 1e-6 * (b - a);
+    return Eigen::Vector2d(
+        SplinePoint(knots, cw, degree, span, std::min(b, t + h)) -
+        SplinePoint(knots, cw, degree, span, std::max(a, t - h)));
+  };
   struct Piece {
     double t0, t1;
     Eigen::Vector2d p0, p1;
     int depth;
   };
   std::vector<Piece> stack;
-  for (int span = degree; span < static_cast<int>(n); ++span) {
-    const double a = knots[span];
-    const double b = knots[span + 1];
-    if (!(a < b)) continue;
-    auto at = [&](double t) {
-      return Point(e, e.line, SplinePoint(knots, cw, degree, span, t));
-    };
-    // The curve's direction at t, drawing units (AddChord): a difference
-    // over a millionth of the span, one-sided at its ends, where a knot of
-    // full multiplicity may turn a corner.
-    auto direction = [&](double t) {
-      const double h = 1e-6 * (b - a);
-      return Eigen::Vector2d(
-          SplinePoint(knots, cw, degree, span, std::min(b, t + h)) -
-          SplinePoint(knots, cw, degree, span, std::max(a, t - h)));
-    };
-    for (int q = 3; q >= 0; --q) {
-      const double t0 = a + (b - a) * q / 4.0;
-      const double t1 = q == 3 ? b : a + (b - a) * (q + 1) / 4.0;
-      stack.push_back({t0, t1, at(t0), at(t1), 0});
+  for (int q = 3; q >= 0; --q) {
+    const double t0 = a + (b - a) * q / 4.0;
+    const double t1 = q == 3 ? b : a + (b - a) * (q + 1) / 4.0;
+    stack.push_back({t0, t1, at(t0), at(t1), 0});
+  }
+  while (!stack.empty()) {
+    const Piece piece = stack.back();
+    stack.pop_back();
+    const double tm = 0.5 * (piece.t0 + piece.t1);
+    const Eigen::Vector2d pm = at(tm);
+    const Eigen::Vector2d chord = piece.p1 - piece.p0;
+    const double length = chord.norm();
+    const double stray = length > 0.0
+                             ? std::abs(chord.x() * (pm - piece.p0).y() -
+                                        chord.y() * (pm - piece.p0).x()) /
+                                   length
+                             : (pm - piece.p0).norm();
+    if (stray > options_.chord_tolerance_m && piece.depth < 30) {
+      stack.push_back({tm, piece.t1, pm, piece.p1, piece.depth + 1});
+      stack.push_back({piece.t0, tm, piece.p0, pm, piece.depth + 1});
+      continue;
     }
-    while (!stack.empty()) {
-      const Piece piece = stack.back();
-      stack.pop_back();
-      const double tm = 0.5 * (piece.t0 + piece.t1);
-      const Eigen::Vector2d pm = at(tm);
-      const Eigen::Vector2d chord = piece.p1 - piece.p0;
-      const double length = chord.norm();
-      const double stray = length > 0.0
-                               ? std::abs(chord.x() * (pm - piece.p0).y() -
-                                          chord.y() * (pm - piece.p0).x()) /
-                                     length
-                               : (pm - piece.p0).norm();
-      if (stray > options_.chord_tolerance_m && piece.depth < 30) {
-        stack.push_back({tm, piece.t1, pm, piece.p1, piece.depth + 1});
-        stack.push_back({piece.t0, tm, piece.p0, pm, piece.depth + 1});
-        continue;
-      }
-      if (++chords > kMaxChordsPerCurve) {
-        Fail(e, e.line,
-             "needs more than " + std::to_string(kMaxChordsPerCurve) +
-                 " chords: wrong units, or a corrupt spline?");
-      }
-      if (first) previous = piece.p0;
-      first = false;
-      AddChord(e, e.line, previous, piece.p1, direction(piece.t0),
-               direction(piece.t1));
-      previous = piece.p1;
+    if (++chords->count > kMaxChordsPerCurve) {
+      Fail(e, e.line,
+           "needs more than " + std::to_string(kMaxChordsPerCurve) +
+               " chords: wrong units, or a corrupt spline?");
     }
+    if (chords->first) chords->previous = piece.p0;
+    chords->first = false;
+    AddChord(e, e.line, chords->previous, piece.p1, direction(piece.t0),
+             direction(piece.t1));
+    chords->previous = piece.p1;
   }
 }
 
