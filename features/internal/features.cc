@@ -493,9 +493,15 @@ ScanFeatures ExtractFeatures(const std::vector<Eigen::Vector2d>& points,
   return features;
 }
 
-std::vector<Vertex> MapVertices(const Map& map, double min_angle_rad) {
-  CHECK(min_angle_rad >= 0.0 && min_angle_rad <= 0.5 * M_PI);
-  const auto& walls = map.segments();
+namespace {
+
+// (wall, wall, end, end) with the lower wall index first; end 0 is 'a', 1
+// is 'b'.
+using EndPair = std::tuple<int, int, int, int>;
+
+// Every pair of ends of two different walls within kMapVertexToleranceM of
+// each other, sorted.
+std::vector<EndPair> CoincidentEnds(const std::vector<Segment>& walls) {
   struct End {
     Eigen::Vector2d point;
     int wall;
@@ -511,8 +517,7 @@ std::vector<Vertex> MapVertices(const Map& map, double min_angle_rad) {
     return std::make_tuple(l.point.x(), l.point.y(), l.wall, l.end) <
            std::make_tuple(r.point.x(), r.point.y(), r.wall, r.end);
   });
-  // (wall, wall, end, end) with the lower wall index first.
-  std::vector<std::tuple<int, int, int, int>> pairs;
+  std::vector<EndPair> pairs;
   for (size_t k = 0; k < ends.size(); ++k) {
     for (size_t m = k + 1;
          m < ends.size() &&
@@ -528,8 +533,22 @@ std::vector<Vertex> MapVertices(const Map& map, double min_angle_rad) {
     }
   }
   std::sort(pairs.begin(), pairs.end());
+  return pairs;
+}
 
-  std::vector<Vertex> vertices;
+// Whether 'vertex' is a corner: its directions at least 'min_angle_rad' from
+// parallel either way.
+bool IsCorner(const Vertex& vertex, double min_angle_rad) {
+  const double angle = std::acos(
+      std::clamp(vertex.direction_a.dot(vertex.direction_b), -1.0, 1.0));
+  return !(angle < min_angle_rad || angle > M_PI - min_angle_rad);
+}
+
+// The corners where two walls' ends meet ('pairs' from CoincidentEnds), at
+// the middle of the two ends.
+void AddEndCorners(const std::vector<Segment>& walls,
+                   const std::vector<EndPair>& pairs, double min_angle_rad,
+                   std::vector<Vertex>* vertices) {
   for (const auto& [wall_a, wall_b, end_a, end_b] : pairs) {
     const Segment& sa = walls[wall_a];
     const Segment& sb = walls[wall_b];
@@ -543,86 +562,118 @@ std::vector<Vertex> MapVertices(const Map& map, double min_angle_rad) {
     vertex.direction_b = (far_b - corner_b).normalized();
     vertex.index_a = wall_a;
     vertex.index_b = wall_b;
-    const double angle = std::acos(
-        std::clamp(vertex.direction_a.dot(vertex.direction_b), -1.0, 1.0));
-    if (angle < min_angle_rad || angle > M_PI - min_angle_rad) continue;
-    vertices.push_back(vertex);
+    if (!IsCorner(vertex, min_angle_rad)) continue;
+    vertices->push_back(vertex);
   }
+}
+
+// Walls are bucketed in cells (sparse: memory follows the walls), so that
+// each end meets only the walls near it: over every wall, a million walls
+// took hours. A wall passing within the tolerance of an end has a point
+// listed in the end's cell or a neighbour (cells at least twice the
+// tolerance, listed points at most half a cell apart).
+class WallCells {
+ public:
+  explicit WallCells(const Map& map) : bounds_(map.bounds()) {
+    const auto& walls = map.segments();
+    const double area = (bounds_.max.x() - bounds_.min.x() + 1.0) *
+                        (bounds_.max.y() - bounds_.min.y() + 1.0);
+    cell_ = std::max(2.0 * kMapVertexToleranceM,
+                     std::sqrt(area / std::max<size_t>(1, walls.size())));
+    for (size_t j = 0; j < walls.size(); ++j) {
+      const int steps =
+          static_cast<int>(std::ceil(2.0 * walls[j].Length() / cell_)) + 1;
+      for (int k = 0; k <= steps; ++k) {
+        const auto c =
+            CellOf(walls[j].a + (walls[j].b - walls[j].a) *
+                                    (static_cast<double>(k) / steps));
+        std::vector<int>& list =
+            walls_in_[internal::CellKey(c.first, c.second)];
+        if (list.empty() || list.back() != static_cast<int>(j))
+          list.push_back(static_cast<int>(j));
+      }
+    }
+  }
+
+  // The walls listed in the cell of 'p' and its neighbours, into 'near'.
+  void WallsNear(const Eigen::Vector2d& p, std::vector<int>* near) const {
+    near->clear();
+    const auto c = CellOf(p);
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        const auto it =
+            walls_in_.find(internal::CellKey(c.first + dx, c.second + dy));
+        if (it != walls_in_.end())
+          near->insert(near->end(), it->second.begin(), it->second.end());
+      }
+    }
+    // In wall order, as the scan over every wall had them.
+    std::sort(near->begin(), near->end());
+    near->erase(std::unique(near->begin(), near->end()), near->end());
+  }
+
+ private:
+  std::pair<int64_t, int64_t> CellOf(const Eigen::Vector2d& p) const {
+    const int64_t x =
+        static_cast<int64_t>(std::floor((p.x() - bounds_.min.x()) / cell_));
+    const int64_t y =
+        static_cast<int64_t>(std::floor((p.y() - bounds_.min.y()) / cell_));
+    return std::make_pair(x, y);
+  }
+
+  Bounds bounds_;
+  double cell_ = 0.0;
+  std::unordered_map<uint64_t, std::vector<int>> walls_in_;
+};
+
+// The two corners that the end 'corner' of wall i (whose other end is
+// 'far') makes on the inside of wall j, one on each side of i; none when
+// the end is not on j or is at one of j's ends (AddEndCorners has those).
+void AddTJunctionCorners(const std::vector<Segment>& walls, size_t i, size_t j,
+                         const Eigen::Vector2d& corner,
+                         const Eigen::Vector2d& far, double min_angle_rad,
+                         std::vector<Vertex>* vertices) {
+  const SegmentPoint on = ClosestPointOnSegment(walls[j], corner);
+  const double length = walls[j].Length();
+  if ((on.point - corner).norm() > kMapVertexToleranceM ||
+      on.t * length <= kMapVertexToleranceM ||
+      (1.0 - on.t) * length <= kMapVertexToleranceM) {
+    return;  // not on j, or at j's end (handled above)
+  }
+  const Eigen::Vector2d along = (walls[j].b - walls[j].a) / length;
+  for (const Eigen::Vector2d& host : {along, Eigen::Vector2d(-along)}) {
+    Vertex vertex;
+    vertex.point = corner;
+    vertex.direction_a = (far - corner).normalized();
+    vertex.direction_b = host;
+    vertex.index_a = static_cast<int>(i);
+    vertex.index_b = static_cast<int>(j);
+    if (!IsCorner(vertex, min_angle_rad)) continue;
+    vertices->push_back(vertex);
+  }
+}
+
+}  // namespace
+
+std::vector<Vertex> MapVertices(const Map& map, double min_angle_rad) {
+  CHECK(min_angle_rad >= 0.0 && min_angle_rad <= 0.5 * M_PI);
+  const auto& walls = map.segments();
+  std::vector<Vertex> vertices;
+  AddEndCorners(walls, CoincidentEnds(walls), min_angle_rad, &vertices);
   // T-junctions: a wall ending on the inside of another makes a corner on
   // each side of it (an interior wall meeting an outline wall drawn as one
   // segment). Without them half the corners of a building are missing.
-  // Walls are bucketed in cells (sparse: memory follows the walls), so that
-  // each end meets only the walls near it: over every wall, a million walls
-  // took hours. A wall passing within the tolerance of an end has a point
-  // listed in the end's cell or a neighbour (cells at least twice the
-  // tolerance, listed points at most half a cell apart).
-  const Bounds bounds = map.bounds();
-  const double area = (bounds.max.x() - bounds.min.x() + 1.0) *
-                      (bounds.max.y() - bounds.min.y() + 1.0);
-  const double cell =
-      std::max(2.0 * kMapVertexToleranceM,
-               std::sqrt(area / std::max<size_t>(1, walls.size())));
-  auto cell_key = [&](const Eigen::Vector2d& p) {
-    const int64_t x =
-        static_cast<int64_t>(std::floor((p.x() - bounds.min.x()) / cell));
-    const int64_t y =
-        static_cast<int64_t>(std::floor((p.y() - bounds.min.y()) / cell));
-    return std::make_pair(x, y);
-  };
-  const auto pack = internal::CellKey;
-  std::unordered_map<uint64_t, std::vector<int>> walls_in;
-  for (size_t j = 0; j < walls.size(); ++j) {
-    const int steps =
-        static_cast<int>(std::ceil(2.0 * walls[j].Length() / cell)) + 1;
-    for (int k = 0; k <= steps; ++k) {
-      const auto c =
-          cell_key(walls[j].a + (walls[j].b - walls[j].a) *
-                                    (static_cast<double>(k) / steps));
-      std::vector<int>& list = walls_in[pack(c.first, c.second)];
-      if (list.empty() || list.back() != static_cast<int>(j))
-        list.push_back(static_cast<int>(j));
-    }
-  }
+  const WallCells cells(map);
   std::vector<int> near;
   for (size_t i = 0; i < walls.size(); ++i) {
     for (int end = 0; end < 2; ++end) {
       const Eigen::Vector2d corner = end == 0 ? walls[i].a : walls[i].b;
       const Eigen::Vector2d far = end == 0 ? walls[i].b : walls[i].a;
-      near.clear();
-      const auto c = cell_key(corner);
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dx = -1; dx <= 1; ++dx) {
-          const auto it = walls_in.find(pack(c.first + dx, c.second + dy));
-          if (it != walls_in.end())
-            near.insert(near.end(), it->second.begin(), it->second.end());
-        }
-      }
-      // In wall order, as the scan over every wall had them.
-      std::sort(near.begin(), near.end());
-      near.erase(std::unique(near.begin(), near.end()), near.end());
+      cells.WallsNear(corner, &near);
       for (const int near_wall : near) {
         const size_t j = static_cast<size_t>(near_wall);
         if (j == i) continue;
-        const SegmentPoint on = ClosestPointOnSegment(walls[j], corner);
-        const double length = walls[j].Length();
-        if ((on.point - corner).norm() > kMapVertexToleranceM ||
-            on.t * length <= kMapVertexToleranceM ||
-            (1.0 - on.t) * length <= kMapVertexToleranceM) {
-          continue;  // not on j, or at j's end (handled above)
-        }
-        const Eigen::Vector2d along = (walls[j].b - walls[j].a) / length;
-        for (const Eigen::Vector2d& host : {along, Eigen::Vector2d(-along)}) {
-          Vertex vertex;
-          vertex.point = corner;
-          vertex.direction_a = (far - corner).normalized();
-          vertex.direction_b = host;
-          vertex.index_a = static_cast<int>(i);
-          vertex.index_b = static_cast<int>(j);
-          const double angle = std::acos(std::clamp(
-              vertex.direction_a.dot(vertex.direction_b), -1.0, 1.0));
-          if (angle < min_angle_rad || angle > M_PI - min_angle_rad) continue;
-          vertices.push_back(vertex);
-        }
+        AddTJunctionCorners(walls, i, j, corner, far, min_angle_rad, &vertices);
       }
     }
   }
