@@ -425,6 +425,121 @@ int JoinCornersWithin(std::vector<Segment>* walls,
   return joined;
 }
 
+// The spacing near each point ('spacing') and the gap a wall may bridge
+// there ('gap'); sets s->spacing_m and s->max_gap_m. False when every point
+// is at one place.
+bool MeasureSpacing(const PointIndex& index, const PointMapOptions& options,
+                    PointMapStats* s, std::vector<double>* spacing,
+                    std::vector<double>* gap) {
+  const int n = index.size();
+  std::vector<double> nearest_of(n), nearest;
+  nearest.reserve(n);
+  for (int i = 0; i < n; ++i) {
+    nearest_of[i] = index.NearestDistance(i);
+    if (nearest_of[i] > 0.0) nearest.push_back(nearest_of[i]);
+  }
+  if (nearest.empty()) return false;  // every point at one place
+  s->spacing_m = UpperMedian(nearest);
+  // The spacing near each point: the median nearest-neighbour distance of
+  // its 8 nearest points, or the median of all if that is larger. A cloud of
+  // many sweeps is dense where the robot went often and sparse on walls it saw
+  // from afar; one spacing for all would leave the sparse walls unconnected.
+  spacing->assign(n, 0.0);
+  gap->assign(n, 0.0);
+  std::vector<double> around;
+  for (int i = 0; i < n; ++i) {
+    around.clear();
+    for (int j : index.Nearest(i, 8)) {
+      if (nearest_of[j] > 0.0) around.push_back(nearest_of[j]);
+    }
+    // Never below the median: only sparse places need wider reaches, and
+    // a dense place's own estimate would be noisy.
+    (*spacing)[i] = around.empty()
+                        ? s->spacing_m
+                        : std::max(s->spacing_m, UpperMedian(around));
+    (*gap)[i] =
+        options.max_gap_m > 0.0 ? options.max_gap_m : 4.0 * (*spacing)[i];
+  }
+  s->max_gap_m = UpperMedian(*gap);
+  return true;
+}
+
+// Seeds: the straightest neighbourhoods first, so that a wall starts in
+// its middle, not at a corner. 'local' holds the fits of every stride-th
+// point.
+std::vector<int> SeedOrder(const std::vector<LocalFit>& local, int n,
+                           int stride) {
+  std::vector<int> order;
+  for (int i = 0; i < n; i += stride) {
+    if (local[i / stride].straight) order.push_back(i);
+  }
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return local[a / stride].scatter_m < local[b / stride].scatter_m;
+  });
+  return order;
+}
+
+// Grows a wall from each seed of 'order' that no earlier wall took, and
+// keeps those of at least 'min_points' points and some length; adds the
+// points they explain to 'explained'.
+std::vector<Piece> GrowPieces(const PointIndex& index,
+                              const std::vector<int>& order,
+                              const std::vector<LocalFit>& local, int stride,
+                              const std::vector<double>& gap,
+                              double tolerance_m, int min_points,
+                              int* explained) {
+  const int n = index.size();
+  std::vector<int> wall_of(n, -1), stamp(n, -1);
+  std::vector<Piece> pieces;
+  for (int seed : order) {
+    if (wall_of[seed] >= 0) continue;
+    Piece piece;
+    const std::vector<int> members =
+        GrowWall(index, seed, local[seed / stride].line, tolerance_m, gap,
+                 wall_of, seed, &stamp, &piece.line);
+    if (static_cast<int>(members.size()) < min_points) continue;
+    piece.t_min = std::numeric_limits<double>::infinity();
+    piece.t_max = -piece.t_min;
+    for (int i : members) {
+      const double t = piece.line.Along(index.point(i));
+      piece.t_min = std::min(piece.t_min, t);
+      piece.t_max = std::max(piece.t_max, t);
+      piece.moments.Add(index.point(i));
+    }
+    if (!(piece.t_max > piece.t_min)) continue;
+    std::vector<double> gaps;
+    for (int i : members) gaps.push_back(gap[i]);
+    piece.gap_m = UpperMedian(gaps);
+    for (int i : members) wall_of[i] = static_cast<int>(pieces.size());
+    *explained += static_cast<int>(members.size());
+    pieces.push_back(piece);
+  }
+  return pieces;
+}
+
+// The walls of 'pieces' in the points' own frame, their ends joined at the
+// corners within each piece's gap; sets s->joined_corners.
+std::vector<Segment> WallsOfPieces(const std::vector<Piece>& pieces,
+                                   const PointIndex& index,
+                                   const PointMapOptions& options,
+                                   PointMapStats* s) {
+  std::vector<Segment> walls;
+  std::vector<double> reach;
+  for (const Piece& p : pieces) {
+    reach.push_back(p.gap_m);
+    const Eigen::Vector2d origin = index.centre() + p.line.centroid;
+    walls.push_back({origin + p.t_min * p.line.direction,
+                     origin + p.t_max * p.line.direction});
+  }
+  s->joined_corners =
+      JoinCornersWithin(&walls, reach, options.min_join_angle_rad);
+  walls.erase(
+      std::remove_if(walls.begin(), walls.end(),
+                     [](const Segment& w) { return !(w.Length() > 0); }),
+      walls.end());
+  return walls;
+}
+
 }  // namespace
 
 bool PointMapOptions::IsValid(std::string* error) const {
@@ -458,32 +573,8 @@ std::vector<Segment> WallsFromPoints(const std::vector<Eigen::Vector2d>& points,
 
   const PointIndex index(points);
   const int n = index.size();
-  std::vector<double> nearest_of(n), nearest;
-  nearest.reserve(n);
-  for (int i = 0; i < n; ++i) {
-    nearest_of[i] = index.NearestDistance(i);
-    if (nearest_of[i] > 0.0) nearest.push_back(nearest_of[i]);
-  }
-  if (nearest.empty()) return walls;  // every point at one place
-  s.spacing_m = UpperMedian(nearest);
-  // The spacing near each point: the median nearest-neighbour distance of
-  // its 8 nearest points, or the median of all if that is larger. A cloud of
-  // many sweeps is dense where the robot went often and sparse on walls it saw
-  // from afar; one spacing for all would leave the sparse walls unconnected.
-  std::vector<double> spacing(n), gap(n);
-  std::vector<double> around;
-  for (int i = 0; i < n; ++i) {
-    around.clear();
-    for (int j : index.Nearest(i, 8)) {
-      if (nearest_of[j] > 0.0) around.push_back(nearest_of[j]);
-    }
-    // Never below the median: only sparse places need wider reaches, and
-    // a dense place's own estimate would be noisy.
-    spacing[i] = around.empty() ? s.spacing_m
-                                : std::max(s.spacing_m, UpperMedian(around));
-    gap[i] = options.max_gap_m > 0.0 ? options.max_gap_m : 4.0 * spacing[i];
-  }
-  s.max_gap_m = UpperMedian(gap);
+  std::vector<double> spacing, gap;
+  if (!MeasureSpacing(index, options, &s, &spacing, &gap)) return walls;
 
   // Local fits of every point up to kMaxSeeds, then of every stride-th:
   // they seed the walls and measure the scatter, and a wall of a dense
@@ -502,55 +593,12 @@ std::vector<Segment> WallsFromPoints(const std::vector<Eigen::Vector2d>& points,
                       ? options.tolerance_m
                       : std::max(3.0 * UpperMedian(scatter), 0.1 * s.spacing_m);
 
-  // Seeds: the straightest neighbourhoods first, so that a wall starts in
-  // its middle, not at a corner.
-  std::vector<int> order;
-  for (int i = 0; i < n; i += stride) {
-    if (local[i / stride].straight) order.push_back(i);
-  }
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-    return local[a / stride].scatter_m < local[b / stride].scatter_m;
-  });
-  std::vector<int> wall_of(n, -1), stamp(n, -1);
-  std::vector<Piece> pieces;
   int explained = 0;
-  for (int seed : order) {
-    if (wall_of[seed] >= 0) continue;
-    Piece piece;
-    const std::vector<int> members =
-        GrowWall(index, seed, local[seed / stride].line, s.tolerance_m, gap,
-                 wall_of, seed, &stamp, &piece.line);
-    if (static_cast<int>(members.size()) < options.min_points) continue;
-    piece.t_min = std::numeric_limits<double>::infinity();
-    piece.t_max = -piece.t_min;
-    for (int i : members) {
-      const double t = piece.line.Along(index.point(i));
-      piece.t_min = std::min(piece.t_min, t);
-      piece.t_max = std::max(piece.t_max, t);
-      piece.moments.Add(index.point(i));
-    }
-    if (!(piece.t_max > piece.t_min)) continue;
-    std::vector<double> gaps;
-    for (int i : members) gaps.push_back(gap[i]);
-    piece.gap_m = UpperMedian(gaps);
-    for (int i : members) wall_of[i] = static_cast<int>(pieces.size());
-    explained += static_cast<int>(members.size());
-    pieces.push_back(piece);
-  }
+  std::vector<Piece> pieces =
+      GrowPieces(index, SeedOrder(local, n, stride), local, stride, gap,
+                 s.tolerance_m, options.min_points, &explained);
   MergeCollinear(&pieces, s.tolerance_m);
-  std::vector<double> reach;
-  for (const Piece& p : pieces) {
-    reach.push_back(p.gap_m);
-    const Eigen::Vector2d origin = index.centre() + p.line.centroid;
-    walls.push_back({origin + p.t_min * p.line.direction,
-                     origin + p.t_max * p.line.direction});
-  }
-  s.joined_corners =
-      JoinCornersWithin(&walls, reach, options.min_join_angle_rad);
-  walls.erase(
-      std::remove_if(walls.begin(), walls.end(),
-                     [](const Segment& w) { return !(w.Length() > 0); }),
-      walls.end());
+  walls = WallsOfPieces(pieces, index, options, &s);
   s.walls = static_cast<int>(walls.size());
   s.unexplained_points = n - explained;
   return walls;
