@@ -230,6 +230,115 @@ cairo_status_t AppendToString(void* closure, const unsigned char* data,
   return CAIRO_STATUS_SUCCESS;
 }
 
+// Where a legend row's symbol goes: from 'left' to 'end' along the row's
+// middle line 'mid', in a row 'row' pixels high.
+struct SymbolBox {
+  Eigen::Vector2d left, end, centre;
+  double mid = 0.0;
+  double width = 0.0;  // of the symbol
+  double row = 0.0;
+};
+
+// An ellipse filled lightly, or (dashed) only outlined.
+void DrawLegendEllipse(cairo_t* cr, bool dashed, const Rgb& colour,
+                       const SymbolBox& box) {
+  cairo_save(cr);
+  cairo_translate(cr, box.centre.x(), box.centre.y());
+  cairo_scale(cr, 0.5 * box.width - 2.0, 0.3 * box.row);
+  cairo_arc(cr, 0, 0, 1.0, 0.0, 2.0 * M_PI);
+  cairo_restore(cr);
+  if (!dashed) {
+    SetColour(cr, colour, 0.15);
+    cairo_fill_preserve(cr);
+  } else {
+    const double dash[] = {5.0, 3.0};
+    cairo_set_dash(cr, dash, 2, 0.0);
+  }
+  SetColour(cr, colour);
+  cairo_set_line_width(cr, 1.8);
+  cairo_stroke(cr);
+}
+
+// The heat map's ramp, low to high.
+void DrawLegendRamp(cairo_t* cr, const SymbolBox& box) {
+  const int n = 8;
+  for (int k = 0; k < n; ++k) {
+    const uint32_t c = HeatColour((k + 1.0) / n);
+    const double a = (c >> 24) / 255.0;
+    cairo_set_source_rgba(cr, ((c >> 16) & 255) / 255.0 / a,
+                          ((c >> 8) & 255) / 255.0 / a, (c & 255) / 255.0 / a,
+                          a);
+    const double w = (box.end.x() - box.left.x()) / n;
+    cairo_rectangle(cr, box.left.x() + k * w, box.mid - 0.3 * box.row, w + 0.3,
+                    0.6 * box.row);
+    cairo_fill(cr);
+  }
+}
+
+// A legend row's symbol in 'colour' (none for kNone).
+void DrawLegendSymbol(cairo_t* cr, LegendSymbol symbol, const Rgb& colour,
+                      const SymbolBox& box) {
+  const Eigen::Vector2d& left = box.left;
+  const Eigen::Vector2d& end = box.end;
+  const Eigen::Vector2d& centre = box.centre;
+  const double mid = box.mid;
+  switch (symbol) {
+    case LegendSymbol::kNone:
+      break;
+    case LegendSymbol::kLine:
+    case LegendSymbol::kDashedLine: {
+      if (symbol == LegendSymbol::kDashedLine) {
+        const double dash[] = {6.0, 4.0};
+        cairo_set_dash(cr, dash, 2, 0.0);
+      }
+      SetColour(cr, colour);
+      cairo_set_line_width(cr, 2.0);
+      cairo_move_to(cr, left.x(), mid);
+      cairo_line_to(cr, end.x(), mid);
+      cairo_stroke(cr);
+      break;
+    }
+    case LegendSymbol::kDashedArrow:
+      DrawArrow(cr, left, end, colour, Fill::kHollow, 2.0, true);
+      break;
+    case LegendSymbol::kArrow:
+    case LegendSymbol::kHollowArrow: {
+      const Fill fill =
+          symbol == LegendSymbol::kArrow ? Fill::kFilled : Fill::kHollow;
+      DrawArrow(cr, left + Eigen::Vector2d(5, 0), end, colour, fill, 2.2);
+      DrawDisc(cr, left + Eigen::Vector2d(5, 0),
+               fill == Fill::kFilled ? 4.5 : 6.0, colour, fill);
+      break;
+    }
+    case LegendSymbol::kRing:
+      DrawDisc(cr, centre, 7.0, colour, Fill::kHollow);
+      DrawDisc(cr, centre, 3.0, colour, Fill::kFilled);
+      break;
+    case LegendSymbol::kDot:
+      cairo_arc(cr, centre.x(), centre.y(), 2.5, 0.0, 2.0 * M_PI);
+      SetColour(cr, colour);
+      cairo_fill(cr);
+      break;
+    case LegendSymbol::kCross:
+      cairo_move_to(cr, centre.x() - 4, mid - 4);
+      cairo_line_to(cr, centre.x() + 4, mid + 4);
+      cairo_move_to(cr, centre.x() - 4, mid + 4);
+      cairo_line_to(cr, centre.x() + 4, mid - 4);
+      SetColour(cr, colour);
+      cairo_set_line_width(cr, 1.8);
+      cairo_stroke(cr);
+      break;
+    case LegendSymbol::kEllipse:
+    case LegendSymbol::kDashedEllipse:
+      DrawLegendEllipse(cr, symbol == LegendSymbol::kDashedEllipse, colour,
+                        box);
+      break;
+    case LegendSymbol::kPatch:
+      DrawLegendRamp(cr, box);
+      break;
+  }
+}
+
 }  // namespace
 
 bool PlotOptions::IsValid(std::string* error) const {
@@ -890,92 +999,15 @@ void Plot::DrawLegend(cairo_t* cr) const {
   SetFont(cr, font);
   double y = LegendTop();
   for (const LegendRow& r : legend_) {
-    const double mid = y + 0.5 * row;
-    const Eigen::Vector2d left(x0 + 2.0, mid), end(x0 + symbol_width, mid);
-    const Eigen::Vector2d centre = 0.5 * (left + end);
+    SymbolBox box;
+    box.mid = y + 0.5 * row;
+    box.left = Eigen::Vector2d(x0 + 2.0, box.mid);
+    box.end = Eigen::Vector2d(x0 + symbol_width, box.mid);
+    box.centre = 0.5 * (box.left + box.end);
+    box.width = symbol_width;
+    box.row = row;
     cairo_set_dash(cr, nullptr, 0, 0.0);
-    switch (r.symbol) {
-      case LegendSymbol::kNone:
-        break;
-      case LegendSymbol::kLine:
-      case LegendSymbol::kDashedLine: {
-        if (r.symbol == LegendSymbol::kDashedLine) {
-          const double dash[] = {6.0, 4.0};
-          cairo_set_dash(cr, dash, 2, 0.0);
-        }
-        SetColour(cr, r.colour);
-        cairo_set_line_width(cr, 2.0);
-        cairo_move_to(cr, left.x(), mid);
-        cairo_line_to(cr, end.x(), mid);
-        cairo_stroke(cr);
-        break;
-      }
-      case LegendSymbol::kDashedArrow:
-        DrawArrow(cr, left, end, r.colour, Fill::kHollow, 2.0, true);
-        break;
-      case LegendSymbol::kArrow:
-      case LegendSymbol::kHollowArrow: {
-        const Fill fill =
-            r.symbol == LegendSymbol::kArrow ? Fill::kFilled : Fill::kHollow;
-        DrawArrow(cr, left + Eigen::Vector2d(5, 0), end, r.colour, fill, 2.2);
-        DrawDisc(cr, left + Eigen::Vector2d(5, 0),
-                 fill == Fill::kFilled ? 4.5 : 6.0, r.colour, fill);
-        break;
-      }
-      case LegendSymbol::kRing:
-        DrawDisc(cr, centre, 7.0, r.colour, Fill::kHollow);
-        DrawDisc(cr, centre, 3.0, r.colour, Fill::kFilled);
-        break;
-      case LegendSymbol::kDot:
-        cairo_arc(cr, centre.x(), centre.y(), 2.5, 0.0, 2.0 * M_PI);
-        SetColour(cr, r.colour);
-        cairo_fill(cr);
-        break;
-      case LegendSymbol::kCross:
-        cairo_move_to(cr, centre.x() - 4, mid - 4);
-        cairo_line_to(cr, centre.x() + 4, mid + 4);
-        cairo_move_to(cr, centre.x() - 4, mid + 4);
-        cairo_line_to(cr, centre.x() + 4, mid - 4);
-        SetColour(cr, r.colour);
-        cairo_set_line_width(cr, 1.8);
-        cairo_stroke(cr);
-        break;
-      case LegendSymbol::kEllipse:
-      case LegendSymbol::kDashedEllipse: {
-        cairo_save(cr);
-        cairo_translate(cr, centre.x(), centre.y());
-        cairo_scale(cr, 0.5 * symbol_width - 2.0, 0.3 * row);
-        cairo_arc(cr, 0, 0, 1.0, 0.0, 2.0 * M_PI);
-        cairo_restore(cr);
-        if (r.symbol == LegendSymbol::kEllipse) {
-          SetColour(cr, r.colour, 0.15);
-          cairo_fill_preserve(cr);
-        } else {
-          const double dash[] = {5.0, 3.0};
-          cairo_set_dash(cr, dash, 2, 0.0);
-        }
-        SetColour(cr, r.colour);
-        cairo_set_line_width(cr, 1.8);
-        cairo_stroke(cr);
-        break;
-      }
-      case LegendSymbol::kPatch: {
-        // The heat map's ramp, low to high.
-        const int n = 8;
-        for (int k = 0; k < n; ++k) {
-          const uint32_t c = HeatColour((k + 1.0) / n);
-          const double a = (c >> 24) / 255.0;
-          cairo_set_source_rgba(cr, ((c >> 16) & 255) / 255.0 / a,
-                                ((c >> 8) & 255) / 255.0 / a,
-                                (c & 255) / 255.0 / a, a);
-          const double w = (end.x() - left.x()) / n;
-          cairo_rectangle(cr, left.x() + k * w, mid - 0.3 * row, w + 0.3,
-                          0.6 * row);
-          cairo_fill(cr);
-        }
-        break;
-      }
-    }
+    DrawLegendSymbol(cr, r.symbol, r.colour, box);
     const Rgb text_colour =
         r.symbol == LegendSymbol::kNone ? r.colour : options_->colours.text;
     for (const std::string& line : WrapText(cr, r.text, right - text_x)) {
