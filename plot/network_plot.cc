@@ -76,10 +76,11 @@ Rgb NetworkSensorColour(int index) {
   return kColours[((index % n) + n) % n];
 }
 
-Plot PlotNetwork(const Map& map, const NetworkResult& result,
-                 const NetworkPlotContext& context,
-                 const PlotOptions& options) {
-  const Rgb failed_colour = options.colours.outlier;
+namespace {
+
+// What the overview must show: each sensor's pose, or its guessed position
+// when it has none.
+std::vector<Eigen::Vector2d> KeepInView(const NetworkResult& result) {
   std::vector<Eigen::Vector2d> keep_in_view;
   for (const NetworkSensorResult& s : result.sensors) {
     if (HasPose(s)) {
@@ -88,7 +89,100 @@ Plot PlotNetwork(const Map& map, const NetworkResult& result,
       keep_in_view.emplace_back(*s.guess.x, *s.guess.y);
     }
   }
-  Plot plot(PlotBounds(map, keep_in_view), options);
+  return keep_in_view;
+}
+
+// Beams under every marker, lighter than the arrows.
+void DrawBeams(const NetworkResult& result, PlotView* view) {
+  for (size_t i = 0; i < result.sensors.size(); ++i) {
+    const NetworkSensorResult& s = result.sensors[i];
+    if (!HasPose(s)) continue;
+    std::vector<Eigen::Vector2d> ends;
+    for (const Eigen::Vector2d& p : s.calibration->preprocessed.Points()) {
+      ends.push_back(s.calibration->pose * p);
+    }
+    Rgb colour = NetworkSensorColour(static_cast<int>(i));
+    // Halfway to white: the walls stay readable under the dots.
+    colour = {0.5 * (1.0 + colour.r), 0.5 * (1.0 + colour.g),
+              0.5 * (1.0 + colour.b)};
+    view->DrawPoints(ends, colour, 1.6);
+  }
+}
+
+// A sensor without a pose: a cross at its guessed position, if it has one,
+// and its legend row.
+void DrawUnplaced(const NetworkSensorResult& s, const Rgb& failed_colour,
+                  Plot* plot, PlotView* view) {
+  const std::string label =
+      s.status == SensorStatus::kNotRun ? "NOT RUN" : "FAILED";
+  std::string where = "no position known";
+  if (s.guess.x && s.guess.y) {
+    const Eigen::Vector2d at(*s.guess.x, *s.guess.y);
+    view->DrawCross(at, failed_colour);
+    view->DrawLabel(at, s.name + ": " + label, failed_colour,
+                    Eigen::Vector2d(10, -8));
+    where = Format("cross at its guessed position (%.2f, %.2f)", *s.guess.x,
+                   *s.guess.y);
+  }
+  plot->AddLegend(LegendSymbol::kCross, failed_colour,
+                  s.name + ": " + label + " (" + where + "): " + s.reason);
+}
+
+// What the legend adds for an ambiguous sensor (after drawing its rivals)
+// or a degenerate one; nothing for one that is ok.
+std::string StatusNote(const NetworkSensorResult& s, const Rgb& colour,
+                       PlotView* view) {
+  const CalibrationResult& r = *s.calibration;
+  std::string status;
+  if (s.status == SensorStatus::kAmbiguous) {
+    const std::vector<Pose2> rivals = Rivals(r, *s.model);
+    for (const Pose2& rival : rivals) {
+      view->DrawPose(rival, colour, Fill::kHollow);
+      view->DrawLabel(rival.translation(), s.name + "?", colour,
+                      Eigen::Vector2d(10, 16));
+    }
+    status = Format(
+        ", AMBIGUOUS: %zu rival pose%s fit%s as well (hollow "
+        "arrows, '%s?')",
+        rivals.size(), rivals.size() == 1 ? "" : "s",
+        rivals.size() == 1 ? "s" : "", s.name.c_str());
+  } else if (s.status == SensorStatus::kDegenerate) {
+    const Eigen::Vector3d& w = r.observability.weakest;
+    status = Format(", DEGENERATE: unknown along (%.2f, %.2f, %.2f)", w(0),
+                    w(1), w(2));
+  }
+  return status;
+}
+
+// A sensor with a pose: its arrow and name, its rivals when ambiguous, and
+// its legend row.
+void DrawPlaced(const NetworkSensorResult& s, const Rgb& colour, Plot* plot,
+                PlotView* view) {
+  const CalibrationResult& r = *s.calibration;
+  const std::string status = StatusNote(s, colour, view);
+  view->DrawPose(r.pose, colour);
+  view->DrawLabel(r.pose.translation(),
+                  s.status == SensorStatus::kOk
+                      ? s.name
+                      : s.name + " (" + SensorStatusName(s.status) + ")",
+                  colour, LabelOffset(r.pose.theta()));
+  plot->AddLegend(LegendSymbol::kArrow, colour,
+                  Format("%s: %s %s, e_pp %.1f mm, ", s.name.c_str(),
+                         SensorStatusName(s.status), r.pose.ToString().c_str(),
+                         r.rms_error_m * 1e3) +
+                      StdText(r) +
+                      Format(", scenario %s, %s", ScenarioName(r.scenario),
+                             r.method.c_str()) +
+                      status);
+}
+
+}  // namespace
+
+Plot PlotNetwork(const Map& map, const NetworkResult& result,
+                 const NetworkPlotContext& context,
+                 const PlotOptions& options) {
+  const Rgb failed_colour = options.colours.outlier;
+  Plot plot(PlotBounds(map, KeepInView(result)), options);
   plot.SetTitle(context.title);
   PlotView& view = plot.map_view();
   view.DrawAxes();
@@ -103,76 +197,15 @@ Plot PlotNetwork(const Map& map, const NetworkResult& result,
                         result.Count(SensorStatus::kAmbiguous),
                         result.Count(SensorStatus::kDegenerate),
                         result.Count(SensorStatus::kFailed)));
-
-  // Beams under every marker, lighter than the arrows.
-  if (context.draw_beams) {
-    for (size_t i = 0; i < result.sensors.size(); ++i) {
-      const NetworkSensorResult& s = result.sensors[i];
-      if (!HasPose(s)) continue;
-      std::vector<Eigen::Vector2d> ends;
-      for (const Eigen::Vector2d& p : s.calibration->preprocessed.Points()) {
-        ends.push_back(s.calibration->pose * p);
-      }
-      Rgb colour = NetworkSensorColour(static_cast<int>(i));
-      // Halfway to white: the walls stay readable under the dots.
-      colour = {0.5 * (1.0 + colour.r), 0.5 * (1.0 + colour.g),
-                0.5 * (1.0 + colour.b)};
-      view.DrawPoints(ends, colour, 1.6);
-    }
-  }
-
+  if (context.draw_beams) DrawBeams(result, &view);
   for (size_t i = 0; i < result.sensors.size(); ++i) {
     const NetworkSensorResult& s = result.sensors[i];
     const Rgb colour = NetworkSensorColour(static_cast<int>(i));
     if (!HasPose(s)) {
-      const std::string label =
-          s.status == SensorStatus::kNotRun ? "NOT RUN" : "FAILED";
-      std::string where = "no position known";
-      if (s.guess.x && s.guess.y) {
-        const Eigen::Vector2d at(*s.guess.x, *s.guess.y);
-        view.DrawCross(at, failed_colour);
-        view.DrawLabel(at, s.name + ": " + label, failed_colour,
-                       Eigen::Vector2d(10, -8));
-        where = Format("cross at its guessed position (%.2f, %.2f)", *s.guess.x,
-                       *s.guess.y);
-      }
-      plot.AddLegend(LegendSymbol::kCross, failed_colour,
-                     s.name + ": " + label + " (" + where + "): " + s.reason);
-      continue;
+      DrawUnplaced(s, failed_colour, &plot, &view);
+    } else {
+      DrawPlaced(s, colour, &plot, &view);
     }
-    const CalibrationResult& r = *s.calibration;
-    std::string status;
-    if (s.status == SensorStatus::kAmbiguous) {
-      const std::vector<Pose2> rivals = Rivals(r, *s.model);
-      for (const Pose2& rival : rivals) {
-        view.DrawPose(rival, colour, Fill::kHollow);
-        view.DrawLabel(rival.translation(), s.name + "?", colour,
-                       Eigen::Vector2d(10, 16));
-      }
-      status = Format(
-          ", AMBIGUOUS: %zu rival pose%s fit%s as well (hollow "
-          "arrows, '%s?')",
-          rivals.size(), rivals.size() == 1 ? "" : "s",
-          rivals.size() == 1 ? "s" : "", s.name.c_str());
-    } else if (s.status == SensorStatus::kDegenerate) {
-      const Eigen::Vector3d& w = r.observability.weakest;
-      status = Format(", DEGENERATE: unknown along (%.2f, %.2f, %.2f)", w(0),
-                      w(1), w(2));
-    }
-    view.DrawPose(r.pose, colour);
-    view.DrawLabel(r.pose.translation(),
-                   s.status == SensorStatus::kOk
-                       ? s.name
-                       : s.name + " (" + SensorStatusName(s.status) + ")",
-                   colour, LabelOffset(r.pose.theta()));
-    plot.AddLegend(LegendSymbol::kArrow, colour,
-                   Format("%s: %s %s, e_pp %.1f mm, ", s.name.c_str(),
-                          SensorStatusName(s.status), r.pose.ToString().c_str(),
-                          r.rms_error_m * 1e3) +
-                       StdText(r) +
-                       Format(", scenario %s, %s", ScenarioName(r.scenario),
-                              r.method.c_str()) +
-                       status);
   }
   return plot;
 }
