@@ -352,6 +352,57 @@ VotingSetup PrepareVoting(const std::vector<Eigen::Vector2d>& points_sensor,
   return setup;
 }
 
+// The peaks of the vote at each of 'headings', by heading.
+std::vector<std::vector<Peak>> VoteAtHeadings(
+    const VotingSetup& setup, const std::vector<double>& headings,
+    int num_threads) {
+  const Grid& grid = setup.grid;
+  const int num_headings = static_cast<int>(headings.size());
+  // Headings in contiguous chunks, one accumulator per chunk reused across
+  // its headings; each heading writes only its own peaks.
+  const int threads = ResolveThreads(num_threads);
+  const int num_chunks = std::min(num_headings, 4 * threads);
+  std::vector<std::vector<Peak>> peaks_at(num_headings);
+  const size_t num_cells = static_cast<size_t>(grid.width) * grid.height;
+  const size_t num_blocks =
+      static_cast<size_t>(grid.width - 1) * (grid.height - 1);
+  ParallelFor(num_chunks, num_threads, [&](int chunk) {
+    std::vector<int32_t> votes(num_cells), blocks(num_blocks);
+    const int begin = static_cast<int>(static_cast<int64_t>(chunk) *
+                                       num_headings / num_chunks);
+    const int end = static_cast<int>(static_cast<int64_t>(chunk + 1) *
+                                     num_headings / num_chunks);
+    for (int k = begin; k < end; ++k) {
+      peaks_at[k] = VoteAtHeading(setup.beams_cells, setup.map_x, setup.map_y,
+                                  headings[k], k, grid, &votes, &blocks);
+    }
+  });
+  return peaks_at;
+}
+
+// Early rejection: only peaks within kKeepFraction of the densest block
+// anywhere; then one per pose (the same pose peaks again within a couple
+// of cells and steps), best first, up to the refinement budget. 'peaks'
+// sorted by BetterPeak, not empty.
+std::vector<Peak> KeepPeaks(const std::vector<Peak>& peaks,
+                            int max_candidates) {
+  const int min_count = static_cast<int>(
+      std::ceil(kKeepFraction * static_cast<double>(peaks.front().count)));
+  const size_t max_refined =
+      static_cast<size_t>(kRefinedPeaksPerCandidate) * max_candidates;
+  std::vector<Peak> kept;
+  for (const Peak& p : peaks) {
+    if (p.count < min_count || kept.size() >= max_refined) break;
+    const bool duplicate =
+        std::any_of(kept.begin(), kept.end(), [&](const Peak& k) {
+          return std::abs(k.heading - p.heading) <= 2 &&
+                 std::abs(k.x - p.x) <= 2 && std::abs(k.y - p.y) <= 2;
+        });
+    if (!duplicate) kept.push_back(p);
+  }
+  return kept;
+}
+
 }  // namespace
 
 bool VotingOptions::IsValid(std::string* error) const {
@@ -387,9 +438,6 @@ std::vector<Candidate> VoteForPose(
   const double farthest = setup.farthest;
   const Grid& grid = setup.grid;
   const double cell = grid.cell;
-  const std::vector<float>& map_x = setup.map_x;
-  const std::vector<float>& map_y = setup.map_y;
-  const std::vector<Eigen::Vector2d>& beams_cells = setup.beams_cells;
   // Headings over the whole window: the paper voted at the guess alone
   // (§3.4) and missed by 6-9 m with guesses 10-17 degrees off (Table 1).
   // Half a step of heading error moves the farthest end point by one cell,
@@ -398,51 +446,16 @@ std::vector<Candidate> VoteForPose(
   const double step = farthest > 0.0 ? 2.0 * cell / farthest : 2.0 * M_PI;
   const std::vector<double> headings =
       HeadingsToTry(heading_guess_rad, options.heading_window_rad, step);
-  const int num_headings = static_cast<int>(headings.size());
+  const std::vector<std::vector<Peak>> peaks_at =
+      VoteAtHeadings(setup, headings, options.num_threads);
 
-  // Headings in contiguous chunks, one accumulator per chunk reused across
-  // its headings; each heading writes only its own peaks.
-  const int threads = ResolveThreads(options.num_threads);
-  const int num_chunks = std::min(num_headings, 4 * threads);
-  std::vector<std::vector<Peak>> peaks_at(num_headings);
-  const size_t num_cells = static_cast<size_t>(grid.width) * grid.height;
-  const size_t num_blocks =
-      static_cast<size_t>(grid.width - 1) * (grid.height - 1);
-  ParallelFor(num_chunks, options.num_threads, [&](int chunk) {
-    std::vector<int32_t> votes(num_cells), blocks(num_blocks);
-    const int begin = static_cast<int>(static_cast<int64_t>(chunk) *
-                                       num_headings / num_chunks);
-    const int end = static_cast<int>(static_cast<int64_t>(chunk + 1) *
-                                     num_headings / num_chunks);
-    for (int k = begin; k < end; ++k) {
-      peaks_at[k] = VoteAtHeading(beams_cells, map_x, map_y, headings[k], k,
-                                  grid, &votes, &blocks);
-    }
-  });
-
-  // Early rejection: only peaks within kKeepFraction of the densest block
-  // anywhere; then one per pose (the same pose peaks again within a couple
-  // of cells and steps), best first, up to the refinement budget.
   std::vector<Peak> peaks;
   for (const std::vector<Peak>& at : peaks_at) {
     peaks.insert(peaks.end(), at.begin(), at.end());
   }
   if (peaks.empty()) return {};
   std::sort(peaks.begin(), peaks.end(), BetterPeak);
-  const int min_count = static_cast<int>(
-      std::ceil(kKeepFraction * static_cast<double>(peaks.front().count)));
-  const size_t max_refined =
-      static_cast<size_t>(kRefinedPeaksPerCandidate) * options.max_candidates;
-  std::vector<Peak> kept;
-  for (const Peak& p : peaks) {
-    if (p.count < min_count || kept.size() >= max_refined) break;
-    const bool duplicate =
-        std::any_of(kept.begin(), kept.end(), [&](const Peak& k) {
-          return std::abs(k.heading - p.heading) <= 2 &&
-                 std::abs(k.x - p.x) <= 2 && std::abs(k.y - p.y) <= 2;
-        });
-    if (!duplicate) kept.push_back(p);
-  }
+  const std::vector<Peak> kept = KeepPeaks(peaks, options.max_candidates);
 
   // Each kept peak: a finer vote for its position and heading within a cell
   // and a step, then the score on the whole scan. Two map samples per fine
