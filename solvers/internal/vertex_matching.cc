@@ -87,6 +87,79 @@ std::vector<Candidate> ScoreHypotheses(
   return all;
 }
 
+// The features of the first step of the schedule (by default simulation's
+// then the field's) that finds a vertex, or of the last; '*step_found' is
+// set to the step that found one, and left as it was when none did.
+ScanFeatures ScheduledFeatures(const std::vector<Eigen::Vector2d>& points,
+                               const VertexMatchingOptions& options,
+                               int* step_found) {
+  const std::vector<FeatureOptions> schedule =
+      options.schedule.empty()
+          ? std::vector<FeatureOptions>{FeatureOptions::Simulation(),
+                                        FeatureOptions::Field()}
+          : options.schedule;
+  ScanFeatures features;
+  for (size_t step = 0; step < schedule.size(); ++step) {
+    features = ExtractFeatures(points, schedule[step]);
+    if (!features.vertices.empty()) {
+      *step_found = static_cast<int>(step);
+      break;
+    }
+  }
+  return features;
+}
+
+// The field's cells: a fraction of the cap, so that the capped score
+// still ranks hypotheses; at most about a million of them.
+std::shared_ptr<const DistanceField> ScoringField(
+    const MapIndex& index, const VertexMatchingOptions& options) {
+  const Bounds b = index.map().bounds();
+  const double area = (b.max.x() - b.min.x() + 2 * options.truncation_m) *
+                      (b.max.y() - b.min.y() + 2 * options.truncation_m);
+  const double resolution =
+      std::max(options.truncation_m / 2.5, std::sqrt(area / 1e6));
+  return index.Field(resolution, options.truncation_m);
+}
+
+// ICP from the 'options.icp_starts' distinct best of 'scored', each result
+// keeping its start's method.
+std::vector<Candidate> RefineByIcp(
+    std::vector<Candidate> scored,
+    const std::vector<Eigen::Vector2d>& points_sensor, const MapIndex& index,
+    const VertexMatchingOptions& options) {
+  scored = SelectDistinct(std::move(scored), options.icp_starts, Separation());
+  std::vector<Pose2> starts;
+  for (const Candidate& c : scored) starts.push_back(c.pose);
+  std::vector<Candidate> aligned = AlignIcpFromEach(
+      points_sensor, index, starts, options.icp, options.icp_points,
+      options.truncation_m, options.num_threads,
+      scored.empty() ? "vertex" : scored.front().method);
+  for (size_t i = 0; i < aligned.size(); ++i)
+    aligned[i].method = scored[i].method;
+  return aligned;
+}
+
+// Whether the best of 'candidates' scores at most 'good'.
+bool SomeFitsWithin(const std::vector<Candidate>& candidates, double good) {
+  return !candidates.empty() && std::min_element(
+                                    candidates.begin(), candidates.end(),
+                                    [](const Candidate& x, const Candidate& y) {
+                                      return x.score < y.score;
+                                    })->score <= good;
+}
+
+// The extremes method: each segment end, with the direction into its
+// segment, against each map vertex's two walls.
+std::vector<Anchor> SegmentEndAnchors(const ScanFeatures& features) {
+  std::vector<Anchor> anchors;
+  for (const LineSegment& s : features.segments) {
+    const Eigen::Vector2d along = (s.b - s.a).normalized();
+    anchors.push_back({s.a, {along}});
+    anchors.push_back({s.b, {-along}});
+  }
+  return anchors;
+}
+
 }  // namespace
 
 bool VertexMatchingOptions::IsValid(std::string* error) const {
@@ -124,30 +197,11 @@ VertexMatchingResult MatchVertices(
   result.map_vertices = static_cast<int>(map_vertices.size());
   if (map_vertices.empty() || points_sensor.size() < 3) return result;
 
-  const std::vector<FeatureOptions> schedule =
-      options.schedule.empty()
-          ? std::vector<FeatureOptions>{FeatureOptions::Simulation(),
-                                        FeatureOptions::Field()}
-          : options.schedule;
-  ScanFeatures features;
-  for (size_t step = 0; step < schedule.size(); ++step) {
-    features = ExtractFeatures(points_sensor, schedule[step]);
-    if (!features.vertices.empty()) {
-      result.schedule_step = static_cast<int>(step);
-      break;
-    }
-  }
+  const ScanFeatures features =
+      ScheduledFeatures(points_sensor, options, &result.schedule_step);
   result.scan_vertices = static_cast<int>(features.vertices.size());
-
-  // The field's cells: a fraction of the cap, so that the capped score
-  // still ranks hypotheses; at most about a million of them.
-  const Bounds b = index.map().bounds();
-  const double area = (b.max.x() - b.min.x() + 2 * options.truncation_m) *
-                      (b.max.y() - b.min.y() + 2 * options.truncation_m);
-  const double resolution =
-      std::max(options.truncation_m / 2.5, std::sqrt(area / 1e6));
   const std::shared_ptr<const DistanceField> shared_field =
-      index.Field(resolution, options.truncation_m);
+      ScoringField(index, options);
   const DistanceField& field = *shared_field;
 
   std::vector<Candidate> hypotheses;
@@ -160,39 +214,15 @@ VertexMatchingResult MatchVertices(
                                  options, "vertex", &result.hypotheses);
   }
   const double good = std::pow(options.good_fit_sigmas * options.sigma_m, 2);
-  auto refine = [&](std::vector<Candidate> scored) {
-    scored =
-        SelectDistinct(std::move(scored), options.icp_starts, Separation());
-    std::vector<Pose2> starts;
-    for (const Candidate& c : scored) starts.push_back(c.pose);
-    std::vector<Candidate> aligned = AlignIcpFromEach(
-        points_sensor, index, starts, options.icp, options.icp_points,
-        options.truncation_m, options.num_threads,
-        scored.empty() ? "vertex" : scored.front().method);
-    for (size_t i = 0; i < aligned.size(); ++i)
-      aligned[i].method = scored[i].method;
-    return aligned;
-  };
-  std::vector<Candidate> candidates = refine(hypotheses);
-  const bool fits =
-      !candidates.empty() && std::min_element(
-                                 candidates.begin(), candidates.end(),
-                                 [](const Candidate& x, const Candidate& y) {
-                                   return x.score < y.score;
-                                 })->score <= good;
-  if (!fits) {
-    // The extremes method: each segment end, with the direction into its
-    // segment, against each map vertex's two walls.
+  std::vector<Candidate> candidates =
+      RefineByIcp(hypotheses, points_sensor, index, options);
+  if (!SomeFitsWithin(candidates, good)) {
     result.used_extremes = true;
-    std::vector<Anchor> anchors;
-    for (const LineSegment& s : features.segments) {
-      const Eigen::Vector2d along = (s.b - s.a).normalized();
-      anchors.push_back({s.a, {along}});
-      anchors.push_back({s.b, {-along}});
-    }
     const std::vector<Candidate> extremes =
-        refine(ScoreHypotheses(anchors, map_vertices, points_sensor, field,
-                               options, "extremes", &result.hypotheses));
+        RefineByIcp(ScoreHypotheses(SegmentEndAnchors(features), map_vertices,
+                                    points_sensor, field, options, "extremes",
+                                    &result.hypotheses),
+                    points_sensor, index, options);
     candidates.insert(candidates.end(), extremes.begin(), extremes.end());
   }
   result.candidates = SelectDistinct(std::move(candidates),
