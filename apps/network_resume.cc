@@ -261,6 +261,91 @@ NetworkSensorResult ReadEntry(const nlohmann::json& entry,
   return out;
 }
 
+// By name: the earlier entry, or null when the one found was damaged.
+using EntriesByName = std::map<std::string, nlohmann::json>;
+// By name: why the sensor's progress line is not to be trusted.
+using DamagedByName = std::map<std::string, std::string>;
+
+// The sensors' entries in an earlier report, into 'earlier'; throws
+// unless the report is of 'config'.
+void ReadReportEntries(std::istream& report, const NetworkConfig& config,
+                       const std::string& report_path, EntriesByName* earlier) {
+  const nlohmann::json parsed = nlohmann::json::parse(report, nullptr, false);
+  CheckSameNetwork(parsed, config, report_path);
+  if (parsed.contains("sensors") && parsed["sensors"].is_array()) {
+    for (const nlohmann::json& entry : parsed["sensors"]) {
+      if (entry.is_object() && entry.contains("name") &&
+          entry["name"].is_string()) {
+        (*earlier)[entry["name"].get<std::string>()] = entry;
+      }
+    }
+  }
+}
+
+// The entries of a progress file's lines after its header, into 'earlier'
+// over the report's, and the sensors whose line is damaged; false when the
+// file has no header line. Throws unless the header is of 'config'.
+bool ReadProgressLines(std::istream& progress, const NetworkConfig& config,
+                       const std::string& progress_path, EntriesByName* earlier,
+                       DamagedByName* damaged) {
+  std::string line;
+  if (!std::getline(progress, line)) return false;
+  const nlohmann::json header = nlohmann::json::parse(line, nullptr, false);
+  if (!header.is_object() || !header.contains(kProgressKey)) {
+    throw InputError(progress_path, 1, "is not a network progress file");
+  }
+  CheckSameNetwork(header, config, progress_path);
+  // A run killed outright may have left its last line half written, and
+  // any line may have been damaged since: each line is read on its own,
+  // so that one bad line loses none after it.
+  while (std::getline(progress, line)) {
+    const nlohmann::json row = nlohmann::json::parse(line, nullptr, false);
+    if (!row.is_object() || !row.contains("name") || !row["name"].is_string()) {
+      continue;  // whose it was is unknown: nothing to rerun for it
+    }
+    const std::string name = row["name"];
+    const nlohmann::json* entry =
+        row.contains("entry") ? &row["entry"] : nullptr;
+    // The line's name is whose entry it is: an entry naming another
+    // sensor would stand for that one twice.
+    if (entry == nullptr || !entry->is_object() || !entry->contains("name") ||
+        (*entry)["name"] != name) {
+      (*damaged)[name] = "its progress line is damaged";
+      continue;
+    }
+    damaged->erase(name);
+    (*earlier)[name] = *entry;
+  }
+  return true;
+}
+
+// Why 'sensor' is to be rerun ('entry': its earlier entry, null if none;
+// 'fingerprint': its inputs now); empty when its earlier entry stands.
+std::string WhyRerun(const NetworkSensor& sensor, const nlohmann::json* entry,
+                     const nlohmann::json& fingerprint,
+                     const DamagedByName& damaged) {
+  std::string why;
+  if (damaged.count(sensor.name)) {
+    why = damaged.at(sensor.name);
+  } else if (entry == nullptr) {
+    why = "not in the earlier run";
+  } else if (!IsFinal(*entry)) {
+    why = "did not finish";
+  } else if (entry->value("fingerprint", nlohmann::json()).is_null()) {
+    why = "its files could not be read, or changed while it ran";
+  } else if ((*entry)["fingerprint"] != fingerprint) {
+    why = "its inputs changed";
+  } else {
+    try {
+      ReadEntry(*entry, sensor);
+    } catch (const std::exception& e) {
+      // DamagedEntry, or a json exception the checks above let through.
+      why = std::string("its entry is damaged (") + e.what() + ")";
+    }
+  }
+  return why;
+}
+
 }  // namespace
 
 std::string FileDigest(const std::string& path) {
@@ -343,76 +428,22 @@ ResumeState ReadResume(const NetworkConfig& config,
                        const std::string& progress_path) {
   CHECK_EQ(fingerprints.size(), config.sensors.size());
   ResumeState state;
-  // By name: the earlier entry, or null when the one found was damaged.
-  std::map<std::string, nlohmann::json> earlier;
-  std::map<std::string, std::string> damaged;
+  EntriesByName earlier;
+  DamagedByName damaged;
   if (report != nullptr) {
-    const nlohmann::json parsed =
-        nlohmann::json::parse(*report, nullptr, false);
-    CheckSameNetwork(parsed, config, report_path);
-    if (parsed.contains("sensors") && parsed["sensors"].is_array()) {
-      for (const nlohmann::json& entry : parsed["sensors"]) {
-        if (entry.is_object() && entry.contains("name") &&
-            entry["name"].is_string()) {
-          earlier[entry["name"].get<std::string>()] = entry;
-        }
-      }
-    }
+    ReadReportEntries(*report, config, report_path, &earlier);
     state.found = true;
   }
-  std::string line;
-  if (progress != nullptr && std::getline(*progress, line)) {
-    const nlohmann::json header = nlohmann::json::parse(line, nullptr, false);
-    if (!header.is_object() || !header.contains(kProgressKey)) {
-      throw InputError(progress_path, 1, "is not a network progress file");
-    }
-    CheckSameNetwork(header, config, progress_path);
+  if (progress != nullptr &&
+      ReadProgressLines(*progress, config, progress_path, &earlier, &damaged)) {
     state.found = true;
-    // A run killed outright may have left its last line half written, and
-    // any line may have been damaged since: each line is read on its own,
-    // so that one bad line loses none after it.
-    while (std::getline(*progress, line)) {
-      const nlohmann::json row = nlohmann::json::parse(line, nullptr, false);
-      if (!row.is_object() || !row.contains("name") ||
-          !row["name"].is_string()) {
-        continue;  // whose it was is unknown: nothing to rerun for it
-      }
-      const std::string name = row["name"];
-      const nlohmann::json* entry =
-          row.contains("entry") ? &row["entry"] : nullptr;
-      // The line's name is whose entry it is: an entry naming another
-      // sensor would stand for that one twice.
-      if (entry == nullptr || !entry->is_object() || !entry->contains("name") ||
-          (*entry)["name"] != name) {
-        damaged[name] = "its progress line is damaged";
-        continue;
-      }
-      damaged.erase(name);
-      earlier[name] = *entry;
-    }
   }
   for (size_t i = 0; i < config.sensors.size(); ++i) {
     const NetworkSensor& sensor = config.sensors[i];
     const auto it = earlier.find(sensor.name);
-    std::string why;
-    if (damaged.count(sensor.name)) {
-      why = damaged[sensor.name];
-    } else if (it == earlier.end()) {
-      why = "not in the earlier run";
-    } else if (!IsFinal(it->second)) {
-      why = "did not finish";
-    } else if (it->second.value("fingerprint", nlohmann::json()).is_null()) {
-      why = "its files could not be read, or changed while it ran";
-    } else if (it->second["fingerprint"] != fingerprints[i]) {
-      why = "its inputs changed";
-    } else {
-      try {
-        ReadEntry(it->second, sensor);
-      } catch (const std::exception& e) {
-        // DamagedEntry, or a json exception the checks above let through.
-        why = std::string("its entry is damaged (") + e.what() + ")";
-      }
-    }
+    const std::string why =
+        WhyRerun(sensor, it == earlier.end() ? nullptr : &it->second,
+                 fingerprints[i], damaged);
     state.kept.push_back(why.empty() ? it->second : nlohmann::json(nullptr));
     state.why_rerun.push_back(why);
   }
