@@ -189,6 +189,63 @@ CheckOptions CheckOptionsOf(double level, const InitialGuess& reach) {
   return check;
 }
 
+// A pose not to be used as it was is still the pose the sensor was left
+// with; the check compares against it, and says so.
+void WarnOfUntrustedEarlier(const nlohmann::json& report,
+                            const std::string& path) {
+  const std::string status = TextAt(report, "status");
+  if (status != "ok" && status != "degenerate") {
+    std::fprintf(stderr,
+                 "lrfcal: warning: %s: the earlier calibration's status is "
+                 "'%s': its pose was not to be used as it was; checking "
+                 "against it anyway\n",
+                 path.c_str(), status.c_str());
+  }
+}
+
+// How the fresh sweeps are fitted and reported: the noise judged as the
+// earlier fit judged it (its loss and its map std), the guess the earlier
+// pose with the check's reach.
+ReportContext FreshContext(const CheckArgs& args,
+                           const nlohmann::json& earlier_report,
+                           const CalibrationResult& earlier_fit,
+                           const EarlierCalibration& earlier,
+                           const CheckOptions& check) {
+  ReportContext context;
+  context.map_path = args.map_path;
+  context.scans_path = args.scans_path;
+  context.sensor = args.sensor;
+  CalibrationOptions& options = context.options;
+  const std::string loss = TextAt(At(earlier_report, "settings"), "loss");
+  if (!loss.empty() && !ParseLoss(loss, &options.loss)) {
+    throw InputError(args.calibration_path, 0,
+                     "has loss '" + loss + "', not one of " + LossNames());
+  }
+  options.map_std_m = earlier_fit.noise.map_m;
+  options.num_threads = args.num_threads;
+  options.map_name = args.map_path;
+  context.guess.x = earlier.pose.x();
+  context.guess.y = earlier.pose.y();
+  context.guess.theta_rad = earlier.pose.theta();
+  context.guess.position_std_m = check.position_std_m;
+  context.guess.heading_std_rad = check.heading_std_rad;
+  return context;
+}
+
+void PrintCheck(const CheckResult& result, const EarlierCalibration& earlier,
+                const std::string& out_path) {
+  std::printf("lrfcal: moved: %s: %s\n", MovedName(result.moved),
+              result.reason.c_str());
+  std::printf("  earlier   %s\n", earlier.pose.ToString().c_str());
+  std::printf("  fresh     %s\n", SummaryLine(result.fresh).c_str());
+  std::printf(
+      "  beams     %.1f%% on things the map lacks; %.1f%% unexplained "
+      "at the earlier pose\n",
+      100.0 * result.changed_fraction,
+      100.0 * result.unexplained_at_earlier_fraction);
+  if (!out_path.empty()) std::printf("  report    %s\n", out_path.c_str());
+}
+
 // One sensor of a network checked against its entry of the earlier network
 // report ('earlier', null when it has none): its own problems (no entry, no
 // covariance, scans that cannot be read) are its row's 'cannot_tell', never
@@ -344,6 +401,7 @@ int RunCheck(const CheckArgs& given) {
   CalibrationResult earlier_fit;
   const EarlierCalibration earlier =
       EarlierFrom(earlier_report, args.calibration_path, &earlier_fit);
+  WarnOfUntrustedEarlier(earlier_report, args.calibration_path);
   const Map map = LoadMapWarning(args.map_path, args.map_options);
   CheckSameInputs(earlier_report, args);
   const SensorModel model = LoadSensorModel(args.sensor);
@@ -355,50 +413,22 @@ int RunCheck(const CheckArgs& given) {
   }
   CheckScansWithModel(scans, model, args.scans_path, args.sensor);
 
-  // The fresh fit judges the noise as the earlier one did: its loss and
-  // its map std.
-  ReportContext context;
-  context.map_path = args.map_path;
-  context.scans_path = args.scans_path;
-  context.sensor = args.sensor;
-  CalibrationOptions& options = context.options;
-  const std::string loss = TextAt(At(earlier_report, "settings"), "loss");
-  if (!loss.empty() && !ParseLoss(loss, &options.loss)) {
-    throw InputError(args.calibration_path, 0,
-                     "has loss '" + loss + "', not one of " + LossNames());
-  }
-  options.map_std_m = earlier_fit.noise.map_m;
-  options.num_threads = args.num_threads;
-  options.map_name = args.map_path;
   InitialGuess reach;
   reach.position_std_m = args.position_std_m;
   reach.heading_std_rad = args.heading_std_rad;
   const CheckOptions check = CheckOptionsOf(args.level, reach);
-  const Calibrator calibrator(map, options);
+  const ReportContext context =
+      FreshContext(args, earlier_report, earlier_fit, earlier, check);
+  const Calibrator calibrator(map, context.options);
   const CheckResult result =
       CheckPose(calibrator, scans, model, earlier, check);
-  context.guess.x = earlier.pose.x();
-  context.guess.y = earlier.pose.y();
-  context.guess.theta_rad = earlier.pose.theta();
-  context.guess.position_std_m = check.position_std_m;
-  context.guess.heading_std_rad = check.heading_std_rad;
   if (!args.out_path.empty()) {
     nlohmann::json report = CheckJson(result, args.level, earlier);
     report["earlier"]["report"] = args.calibration_path;
     report["fresh"] = CalibrationReport(result.fresh, context);
     WriteFileAtomically(args.out_path, report.dump(2) + "\n");
   }
-  std::printf("lrfcal: moved: %s: %s\n", MovedName(result.moved),
-              result.reason.c_str());
-  std::printf("  earlier   %s\n", earlier.pose.ToString().c_str());
-  std::printf("  fresh     %s\n", SummaryLine(result.fresh).c_str());
-  std::printf(
-      "  beams     %.1f%% on things the map lacks; %.1f%% unexplained "
-      "at the earlier pose\n",
-      100.0 * result.changed_fraction,
-      100.0 * result.unexplained_at_earlier_fraction);
-  if (!args.out_path.empty())
-    std::printf("  report    %s\n", args.out_path.c_str());
+  PrintCheck(result, earlier, args.out_path);
   // Whatever the answer, the check ran: 0.
   return kExitOk;
 }

@@ -74,6 +74,9 @@ SensorStatus StatusNamed(const std::string& name) {
   return SensorStatus::kNotRun;
 }
 
+// What ResultFromEntry makes of 'entry' but for the model and the plots'
+// beams; throws DamagedEntry (or a json exception) for an entry that is not
+// as NetworkSensorReport writes it, or not of 'sensor'.
 NetworkSensorResult ReadEntry(const nlohmann::json& entry,
                               const NetworkSensor& sensor) {
   if (Text(Field(entry, "name")) != sensor.name) {

@@ -107,9 +107,6 @@ Scenario ScenarioNamed(const std::string& name) {
   return Scenario::kD;
 }
 
-// What ResultFromEntry makes of 'entry' but for the model and the plots'
-// beams; throws DamagedEntry (or a json exception) for an entry that is not
-// as NetworkSensorReport writes it, or not of 'sensor'.
 // The covariance, its stds, the bound and a degenerate pose's unknown
 // direction, as CalibrationReport wrote them.
 void ReadUncertainty(const nlohmann::json& entry, CalibrationResult* r) {
