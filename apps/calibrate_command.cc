@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -55,6 +56,11 @@ DEFINE_string(
     "calibrate: initialiser: auto (by the guess: icp, sweep, voting or "
     "vertex, with fallbacks), or one forced alone: icp, sweep, voting, "
     "vertex, grid, bnb.");
+DEFINE_string(estimate, "",
+              "calibrate: also estimate the sensor's range error with the "
+              "pose: 'range_bias', or 'range_bias,range_scale' (the ranges "
+              "read as scale x true + bias). Off by default: with an "
+              "unbiased sensor it only widens the pose's std.");
 DEFINE_string(truth, "",
               "calibrate: true pose X,Y,THETA_DEG when known (simulated "
               "scans): the errors are printed and reported.");
@@ -227,6 +233,17 @@ CalibrateArgs CalibrateArgsFromFlags() {
     options.map_std_m = FLAGS_map_std_m;
   }
   options.mirrored = FLAGS_mirrored;
+  std::stringstream parts(FLAGS_estimate);
+  for (std::string part; std::getline(parts, part, ',');) {
+    if (part == "range_bias") {
+      options.estimate_range_bias = true;
+    } else if (part == "range_scale") {
+      options.estimate_range_scale = true;
+    } else {
+      FlagError("estimate",
+                "'" + part + "' is not one of range_bias, range_scale");
+    }
+  }
   if (FlagGiven("points_per_metre")) {
     options.points_per_metre = FLAGS_points_per_metre;
   }

@@ -48,6 +48,22 @@ void AddUncertainty(const CalibrationResult& result, nlohmann::json* report) {
     (*report)["covariance"] = nullptr;
   }
   const Observability& obs = result.observability;
+  if (result.range_model) {
+    const RangeModelEstimate& m = *result.range_model;
+    nlohmann::json range = {{"degenerate", m.degenerate}};
+    if (!m.degenerate) {
+      range["bias_mm"] = m.bias_m * 1e3;
+      range["bias_std_mm"] = m.bias_std_m * 1e3;
+      range["bias_crlb_mm"] = m.bias_bound_std_m * 1e3;
+      if (m.with_scale) {
+        range["scale"] = m.scale;
+        range["scale_std"] = m.scale_std;
+        range["scale_crlb"] = m.scale_bound_std;
+      }
+      range["pose_crlb"] = PoseStdJson(m.pose_bound_std);
+    }
+    (*report)["range_model"] = range;
+  }
   (*report)["crlb"] = PoseStdJson(obs.bound_std);
   (*report)["crlb"]["sweeps"] = result.preprocessed.num_sweeps;
   (*report)["degenerate"] = result.degenerate;

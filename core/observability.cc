@@ -16,14 +16,15 @@ namespace lrfcal {
 
 namespace {
 
-// One beam's Fisher information about the pose, from the range to the wall
-// it hits along world direction 'u', averaged over 'returns' returns; false
-// when it hits no wall in range, grazes it, or (when 'wall_reflectivity' is
-// positive) would not be detected.
-bool BeamInformation(const Map& map, const Pose2& T_map_sensor,
-                     const SensorModel& model, double beam_angle, int returns,
-                     double wall_reflectivity, Eigen::Matrix3d* information,
-                     double* range) {
+// One beam's range derivative about the pose, 'g' (d range / d (x, y,
+// theta)), and its variance, from the range to the wall it hits along world
+// direction 'u', averaged over 'returns' returns; false when it hits no
+// wall in range, grazes it, or (when 'wall_reflectivity' is positive) would
+// not be detected.
+bool BeamGradient(const Map& map, const Pose2& T_map_sensor,
+                  const SensorModel& model, double beam_angle, int returns,
+                  double wall_reflectivity, Eigen::Vector3d* g,
+                  double* variance, double* range) {
   const double phi = T_map_sensor.theta() + beam_angle;
   const Eigen::Vector2d u(std::cos(phi), std::sin(phi));
   const RayHit hit = CastRay(map, T_map_sensor.translation(), u);
@@ -43,16 +44,29 @@ bool BeamInformation(const Map& map, const Pose2& T_map_sensor,
     return false;
   }
   const Eigen::Vector2d u_turned(-u.y(), u.x());
-  Eigen::Vector3d g;
-  g.head<2>() = -n / nu;
-  g(2) = -hit.range_m * n.dot(u_turned) / nu;
+  g->head<2>() = -n / nu;
+  (*g)(2) = -hit.range_m * n.dot(u_turned) / nu;
   // The beam's angular jitter moves its range by dr/dphi = g(2) times the
   // jitter: the range's variance is the sum, averaged over the returns.
-  const double variance =
-      (model.std_m * model.std_m + std::pow(g(2) * model.angular_std_rad, 2)) /
-      returns;
-  *information = g * g.transpose() / variance;
+  *variance = (model.std_m * model.std_m +
+               std::pow((*g)(2) * model.angular_std_rad, 2)) /
+              returns;
   *range = hit.range_m;
+  return true;
+}
+
+// BeamGradient's information, g g^T / variance.
+bool BeamInformation(const Map& map, const Pose2& T_map_sensor,
+                     const SensorModel& model, double beam_angle, int returns,
+                     double wall_reflectivity, Eigen::Matrix3d* information,
+                     double* range) {
+  Eigen::Vector3d g;
+  double variance;
+  if (!BeamGradient(map, T_map_sensor, model, beam_angle, returns,
+                    wall_reflectivity, &g, &variance, range)) {
+    return false;
+  }
+  *information = g * g.transpose() / variance;
   return true;
 }
 
@@ -133,6 +147,32 @@ Observability ObservabilityOfBeams(const Map& map, const Pose2& T_map_sensor,
       Information(map, T_map_sensor, model, angles_rad, returns,
                   /*wall_reflectivity=*/0.0, &ranges);
   return Analyse(information, std::move(ranges));
+}
+
+Eigen::MatrixXd RangeModelInformation(const Map& map, const Pose2& T_map_sensor,
+                                      const SensorModel& model,
+                                      const std::vector<double>& angles_rad,
+                                      const std::vector<int>& returns,
+                                      bool with_scale) {
+  CHECK_EQ(angles_rad.size(), returns.size());
+  const int n = with_scale ? 5 : 4;
+  Eigen::MatrixXd information = Eigen::MatrixXd::Zero(n, n);
+  for (size_t i = 0; i < angles_rad.size(); ++i) {
+    CHECK_GE(returns[i], 1);
+    Eigen::Vector3d g;
+    double variance, range;
+    if (!BeamGradient(map, T_map_sensor, model, angles_rad[i], returns[i],
+                      /*wall_reflectivity=*/0.0, &g, &variance, &range)) {
+      continue;
+    }
+    // The range read is scale x the true range + bias.
+    Eigen::VectorXd full(n);
+    full.head<3>() = g;
+    full(3) = 1.0;
+    if (with_scale) full(4) = range;
+    information += full * full.transpose() / variance;
+  }
+  return information;
 }
 
 Observability AnalyseInformation(const Eigen::Matrix3d& information,

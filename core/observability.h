@@ -64,6 +64,18 @@ struct Observability {
 // times the best-known direction's.
 constexpr double kRelativeInformationFloor = 1e-6;
 
+// The Fisher information about (x, y, theta, range bias[, range scale]) of
+// the ranges of the beams 'angles_rad' (sensor frame, each the mean of
+// 'returns' returns) at 'T_map_sensor': a sensor that reads scale x the
+// true range + bias, so d range / d bias = 1 and d range / d scale = the
+// true range, beside RangeFisherInformation's pose rows. 4 x 4, or 5 x 5
+// 'with_scale'. Units: metres and radians, the scale unitless.
+Eigen::MatrixXd RangeModelInformation(const Map& map, const Pose2& T_map_sensor,
+                                      const SensorModel& model,
+                                      const std::vector<double>& angles_rad,
+                                      const std::vector<int>& returns,
+                                      bool with_scale);
+
 // The pose components with an infinite bound ("x", "y", "theta_deg", as
 // the report names them): empty unless 'o.degenerate'.
 std::vector<std::string> UnknownComponents(const Observability& o);

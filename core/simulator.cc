@@ -17,6 +17,12 @@ bool SimulatorOptions::IsValid(std::string* error) const {
     if (error != nullptr) *error = "wall_reflectivity must be in [0, 1]";
     return false;
   }
+  if (!(std::isfinite(range_bias_m) && range_scale > 0.0 &&
+        std::isfinite(range_scale))) {
+    if (error != nullptr)
+      *error = "range_bias_m must be finite and range_scale positive";
+    return false;
+  }
   return true;
 }
 
@@ -69,7 +75,9 @@ Scans Simulate(const Map& world, const Pose2& T_map_sensor,
             std::sqrt(std::max(0.0, 1.0 - std::pow(direction.dot(along), 2)));
         const bool detected = Detected(model, hit.range_m, cos_incidence,
                                        options.wall_reflectivity);
-        double measured = hit.range_m + range_noise;
+        // With the defaults (1, 0) exactly the true range plus the noise.
+        double measured = options.range_scale * hit.range_m +
+                          options.range_bias_m + range_noise;
         if (model.linear_resolution_m > 0.0) {
           measured = std::round(measured / model.linear_resolution_m) *
                      model.linear_resolution_m;

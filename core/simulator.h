@@ -19,6 +19,11 @@ struct SimulatorOptions {
   double wall_reflectivity = 0.8;
   // false: exact ranges (still rounded to the linear resolution).
   bool add_noise = true;
+  // A sensor that reads every range wrong alike: it reports range_scale x
+  // the true range + range_bias_m (before the noise and the rounding). The
+  // defaults are a true sensor.
+  double range_bias_m = 0.0;
+  double range_scale = 1.0;
 
   bool IsValid(std::string* error) const;
 };

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "core/internal/file_io.h"
 #include "core/simulator.h"
 #include "experiments/studies.h"
 #include "solvers/internal/parallel.h"
@@ -26,27 +27,31 @@ namespace {
 constexpr int kSweeps = 10;  // the issue's: 10 sweeps of sim180
 
 // A case of the check: how the fresh sweeps differ from the earlier ones,
-// what the check should answer, and the most (or least) often it may
-// answer it otherwise.
+// the answer whose share the target bounds, and the bound: false alarms
+// ('yes' of an unmoved sensor) at most, detections (or 'cannot_tell' of a
+// move no scan can see) at least. A 'cannot_tell' of an unmoved sensor is
+// no false alarm, but no answer either: the table counts it apart.
 struct Case {
   const char* name;
   const char* map;  // a shipped map, or "corridor"
-  Moved expected;
-  double target;  // the least share of 'expected' answers
+  Moved counted;
+  bool at_most;
+  double target;
   const char* target_text;
 };
 
 const std::vector<Case>& Cases() {
   static const std::vector<Case> cases = {
-      {"unmoved", "shipped", Moved::kNo, 0.985,
+      {"unmoved", "shipped", Moved::kYes, true, 0.015,
        "false alarms <= 1.5% at the 1% level"},
-      {"unmoved, 20% of beams on a new object", "shipped", Moved::kNo, 0.98,
-       "false alarms <= 2%"},
-      {"moved 20 mm", "shipped", Moved::kYes, 0.95, "detected >= 95%"},
-      {"turned 0.3 deg", "shipped", Moved::kYes, 0.95, "detected >= 95%"},
-      {"corridor, moved 50 mm along it", "corridor", Moved::kCannotTell, 0.95,
-       "cannot_tell"},
-      {"corridor, moved 20 mm across it", "corridor", Moved::kYes, 0.95,
+      {"unmoved, 20% of beams on a new object", "shipped", Moved::kYes, true,
+       0.02, "false alarms <= 2%"},
+      {"moved 20 mm", "shipped", Moved::kYes, false, 0.95, "detected >= 95%"},
+      {"turned 0.3 deg", "shipped", Moved::kYes, false, 0.95,
+       "detected >= 95%"},
+      {"corridor, moved 50 mm along it", "corridor", Moved::kCannotTell, false,
+       0.95, "cannot_tell >= 95%"},
+      {"corridor, moved 20 mm across it", "corridor", Moved::kYes, false, 0.95,
        "detected >= 95%"},
   };
   return cases;
@@ -88,7 +93,7 @@ struct Row {
   int trial = 0;
   std::string case_name;
   std::string moved;  // the answer
-  bool as_expected = false;
+  bool is_counted = false;
   double p_value = 0.0;
   Eigen::Vector3d shift = Eigen::Vector3d::Zero();
   Eigen::Vector3d true_shift = Eigen::Vector3d::Zero();
@@ -186,7 +191,7 @@ Row RunTrial(const Case& c, const std::string& map_name,
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
           .count();
   row.moved = MovedName(r.moved);
-  row.as_expected = r.moved == c.expected;
+  row.is_counted = r.moved == c.counted;
   row.p_value = r.p_value;
   row.shift = r.shift;
   row.changed_fraction = r.changed_fraction;
@@ -196,14 +201,14 @@ Row RunTrial(const Case& c, const std::string& map_name,
 }
 
 Table RowsTable(const std::vector<Row>& rows) {
-  Table csv({"map", "trial", "case", "moved", "as_expected", "p_value",
+  Table csv({"map", "trial", "case", "moved", "counted", "p_value",
              "shift_x_mm", "shift_y_mm", "shift_theta_deg", "true_x_mm",
              "true_y_mm", "true_theta_deg", "changed_fraction", "earlier_z2",
              "fresh_z2", "seconds", "skipped"});
   for (const Row& r : rows) {
     csv.AddRow(
         {r.map, Format("%d", r.trial), r.case_name, r.moved,
-         r.skipped.empty() ? (r.as_expected ? "1" : "0") : "",
+         r.skipped.empty() ? (r.is_counted ? "1" : "0") : "",
          Format("%.4g", r.p_value), Format("%.2f", r.shift(0) * 1e3),
          Format("%.2f", r.shift(1) * 1e3), Format("%.4f", RadToDeg(r.shift(2))),
          Format("%.2f", r.true_shift(0) * 1e3),
@@ -217,10 +222,10 @@ Table RowsTable(const std::vector<Row>& rows) {
 
 std::string Summary(const std::vector<Row>& rows) {
   std::string text =
-      "| case | checks | yes | no | cannot_tell | as expected | target | met "
+      "| case | checks | yes | no | cannot_tell | rate | target | met "
       "| median ms |\n|---|---|---|---|---|---|---|---|---|\n";
   for (const Case& c : Cases()) {
-    int checks = 0, yes = 0, no = 0, cannot = 0, expected = 0;
+    int checks = 0, yes = 0, no = 0, cannot = 0, counted = 0;
     std::vector<double> ms;
     for (const Row& r : rows) {
       if (r.case_name != c.name || !r.skipped.empty()) continue;
@@ -228,17 +233,166 @@ std::string Summary(const std::vector<Row>& rows) {
       yes += r.moved == "yes";
       no += r.moved == "no";
       cannot += r.moved == "cannot_tell";
-      expected += r.as_expected;
+      counted += r.is_counted;
       ms.push_back(r.seconds * 1e3);
     }
-    const double share =
-        checks > 0 ? static_cast<double>(expected) / checks : 0;
+    const double share = checks > 0 ? static_cast<double>(counted) / checks : 0;
     text +=
         Format("| %s | %d | %d | %d | %d | %.1f%% | %s | %s | %.1f |\n", c.name,
                checks, yes, no, cannot, 100.0 * share, c.target_text,
                share >= c.target ? "yes" : "**no**", Percentile(ms, 0.5));
   }
   return text;
+}
+
+// The range bias: a sensor that reads every range 20 mm long, 100 sweeps at
+// a random pose, calibrated with the estimate and without it.
+constexpr double kRangeBiasM = 0.02;
+constexpr int kBiasSweeps = 100;
+
+struct BiasRow {
+  std::string map;
+  int trial = 0;
+  bool usable_with = false, usable_without = false;
+  std::string status_with, status_without;
+  double bias_error_m = 0.0, bias_std_m = 0.0;
+  // Each fit's pose error, and its bound's std (the joint bound with the
+  // estimate, the pose's own without).
+  Eigen::Vector3d error_with = Eigen::Vector3d::Zero();
+  Eigen::Vector3d error_without = Eigen::Vector3d::Zero();
+  Eigen::Vector3d bound_with = Eigen::Vector3d::Zero();
+  Eigen::Vector3d bound_without = Eigen::Vector3d::Zero();
+};
+
+Eigen::Vector3d ErrorOf(const Pose2& estimate, const Pose2& truth) {
+  return Eigen::Vector3d(estimate.x() - truth.x(), estimate.y() - truth.y(),
+                         NormalizeAngle(estimate.theta() - truth.theta()));
+}
+
+BiasRow RunBiasTrial(const std::string& map_name, const Calibrator& with,
+                     const Calibrator& without, const SensorModel& model,
+                     int trial, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  const Pose2 truth = RandomTruePose(with.index(), &rng);
+  SimulatorOptions sim;
+  sim.num_scans = kBiasSweeps;
+  sim.seed = seed;
+  sim.range_bias_m = kRangeBiasM;
+  const Scans scans = Simulate(with.index().map(), truth, model, sim);
+  const CalibrationResult a =
+      with.Calibrate(scans, model, GuessFrom('A', truth));
+  const CalibrationResult b =
+      without.Calibrate(scans, model, GuessFrom('A', truth));
+  BiasRow row;
+  row.map = map_name;
+  row.trial = trial;
+  row.usable_with = a.IsUsable() && a.range_model && !a.range_model->degenerate;
+  row.usable_without = b.IsUsable();
+  row.status_with = StatusName(a.status);
+  row.status_without = StatusName(b.status);
+  if (a.range_model && !a.range_model->degenerate) {
+    row.bias_error_m = a.range_model->bias_m - kRangeBiasM;
+    row.bias_std_m = a.range_model->bias_std_m;
+    const PoseStd& s = a.range_model->pose_bound_std;
+    row.bound_with = Eigen::Vector3d(s.x_m, s.y_m, s.theta_rad);
+  }
+  row.error_with = ErrorOf(a.pose, truth);
+  row.error_without = ErrorOf(b.pose, truth);
+  const PoseStd& s = b.observability.bound_std;
+  row.bound_without = Eigen::Vector3d(s.x_m, s.y_m, s.theta_rad);
+  return row;
+}
+
+Table BiasTable(const std::vector<BiasRow>& rows) {
+  Table csv({"map", "trial", "status_with", "status_without", "bias_error_mm",
+             "bias_std_mm", "error_with_x_mm", "error_with_y_mm",
+             "error_with_theta_deg", "crlb_with_x_mm", "crlb_with_y_mm",
+             "crlb_with_theta_deg", "error_without_x_mm", "error_without_y_mm",
+             "error_without_theta_deg", "crlb_without_x_mm",
+             "crlb_without_y_mm", "crlb_without_theta_deg"});
+  auto mm = [](double v) { return Format("%.3f", v * 1e3); };
+  auto deg = [](double v) { return Format("%.5f", RadToDeg(v)); };
+  for (const BiasRow& r : rows) {
+    csv.AddRow({r.map, Format("%d", r.trial), r.status_with, r.status_without,
+                mm(r.bias_error_m), mm(r.bias_std_m), mm(r.error_with(0)),
+                mm(r.error_with(1)), deg(r.error_with(2)), mm(r.bound_with(0)),
+                mm(r.bound_with(1)), deg(r.bound_with(2)),
+                mm(r.error_without(0)), mm(r.error_without(1)),
+                deg(r.error_without(2)), mm(r.bound_without(0)),
+                mm(r.bound_without(1)), deg(r.bound_without(2))});
+  }
+  return csv;
+}
+
+// Per map: how often the bias is within 3 mm, and the RMS pose error over
+// the RMS bound, with the estimate (its joint bound) and without it (the
+// pose's own bound): what the bias does to a fit that ignores it.
+std::string BiasSummary(const std::vector<BiasRow>& rows) {
+  std::string text =
+      "| map | fits | usable with / without | bias within 3 mm | RMS bias "
+      "error | with: RMS error / CRLB (x, y, theta) | without: RMS error (x "
+      "mm, y mm, theta deg) | without: RMS error / CRLB |\n"
+      "|---|---|---|---|---|---|---|---|\n";
+  for (const std::string& map : ShippedMapNames()) {
+    int fits = 0, with = 0, without = 0, within = 0;
+    double bias2 = 0.0;
+    Eigen::Vector3d e_with = Eigen::Vector3d::Zero(),
+                    b_with = Eigen::Vector3d::Zero(),
+                    e_without = Eigen::Vector3d::Zero(),
+                    b_without = Eigen::Vector3d::Zero();
+    for (const BiasRow& r : rows) {
+      if (r.map != map) continue;
+      ++fits;
+      without += r.usable_without;
+      if (!r.usable_with) continue;
+      ++with;
+      within += std::abs(r.bias_error_m) <= 0.003;
+      bias2 += r.bias_error_m * r.bias_error_m;
+      e_with += r.error_with.cwiseAbs2();
+      b_with += r.bound_with.cwiseAbs2();
+      e_without += r.error_without.cwiseAbs2();
+      b_without += r.bound_without.cwiseAbs2();
+    }
+    if (with == 0) continue;
+    const Eigen::Vector3d ratio_with = e_with.cwiseQuotient(b_with).cwiseSqrt();
+    const Eigen::Vector3d rms_without = (e_without / with).cwiseSqrt();
+    const Eigen::Vector3d ratio_without =
+        e_without.cwiseQuotient(b_without).cwiseSqrt();
+    text += Format(
+        "| %s | %d | %d / %d | %.1f%% | %.2f mm | %.2f, %.2f, %.2f | %.2f, "
+        "%.2f, %.4f | %.1f, %.1f, %.1f |\n",
+        map.c_str(), fits, with, without, 100.0 * within / with,
+        1e3 * std::sqrt(bias2 / with), ratio_with(0), ratio_with(1),
+        ratio_with(2), 1e3 * rms_without(0), 1e3 * rms_without(1),
+        RadToDeg(rms_without(2)), ratio_without(0), ratio_without(1),
+        ratio_without(2));
+  }
+  return text;
+}
+
+std::vector<BiasRow> RangeBiasRows(const ExperimentOptions& options, int trials,
+                                   const SensorModel& model) {
+  CalibrationOptions with_options;
+  with_options.num_threads = 1;
+  with_options.estimate_range_bias = true;
+  CalibrationOptions without_options;
+  without_options.num_threads = 1;
+  const std::vector<std::string> names = ShippedMapNames();
+  std::vector<std::unique_ptr<Calibrator>> with, without;
+  for (const std::string& name : names) {
+    const Map map = LoadShippedMap(options.maps_dir, name).map;
+    with.push_back(std::make_unique<Calibrator>(map, with_options));
+    without.push_back(std::make_unique<Calibrator>(map, without_options));
+  }
+  std::vector<BiasRow> rows(names.size() * trials);
+  ParallelFor(static_cast<int>(rows.size()), options.num_threads, [&](int i) {
+    const int m = i / trials, k = i % trials;
+    const uint64_t seed = options.seed * 7919ULL + 0xb1a5ULL +
+                          static_cast<uint64_t>(m) * 10007ULL +
+                          static_cast<uint64_t>(k);
+    rows[i] = RunBiasTrial(names[m], *with[m], *without[m], model, k, seed);
+  });
+  return rows;
 }
 
 }  // namespace
@@ -289,8 +443,17 @@ ExperimentReport LivingStudy(const ExperimentOptions& options) {
   int skipped = 0;
   for (const Row& r : rows) skipped += !r.skipped.empty();
 
+  const int bias_trials = std::max(1, trials / 5);
+  const std::vector<BiasRow> bias_rows =
+      RangeBiasRows(options, bias_trials, model);
+
   ExperimentReport report;
   report.csv = RowsTable(rows);
+  if (!options.out_dir.empty()) {
+    const std::string path = options.out_dir + "/living_range_bias.csv";
+    WriteFileAtomically(path, BiasTable(bias_rows).Csv());
+    report.files.push_back(path);
+  }
   report.markdown =
       "# Has a sensor moved? (`lrfcal check`, issue 18)\n\n"
       "Written by `build/experiments/lrfcal_study --name=living --seed=" +
@@ -307,7 +470,16 @@ ExperimentReport LivingStudy(const ExperimentOptions& options) {
       Format(
           "\n%d trials had no usable earlier calibration and are left "
           "out (`skipped` in the CSV).\n",
-          skipped);
+          skipped) +
+      Format(
+          "\n## Range bias (`--estimate=range_bias`)\n\n%d random poses "
+          "a map, %d sweeps of sim180 whose every range reads %.0f mm long, "
+          "calibrated from the scenario A guess with the estimate and "
+          "without it (rows: `living_range_bias.csv`). The bound with the "
+          "estimate is the joint one (the pose with the bias unknown); "
+          "without, the pose's own.\n\n",
+          bias_trials, kBiasSweeps, kRangeBiasM * 1e3) +
+      BiasSummary(bias_rows);
   return report;
 }
 

@@ -7,6 +7,7 @@ add_library(lrfcal_solvers
   internal/icp.cc
   internal/parallel.cc
   internal/pose_fit.cc
+  internal/range_model.cc
   internal/refiner.cc
   internal/vertex_matching.cc
   internal/voting.cc

@@ -2,6 +2,7 @@
 
 #include <glog/logging.h>
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -15,6 +16,7 @@
 #include "core/internal/enum_names.h"
 #include "core/internal/statistics.h"
 #include "solvers/internal/calibration_settings.h"
+#include "solvers/internal/range_model.h"
 
 namespace lrfcal {
 namespace {
@@ -437,6 +439,7 @@ class Dispatcher {
   }
 
   double map_std_m() const { return map_std_m_; }
+  const CalibrationSettings& options() const { return options_; }
 
   // The global search keeps and refines 'factor' times its candidates.
   void Widen(int factor) { widen_ *= factor; }
@@ -631,6 +634,11 @@ CalibrationSettings ResolveSettings(const CalibrationOptions& options) {
   settings.verify_guess = options.verify_guess;
   settings.mirrored = options.mirrored;
   settings.suggest_mirrored = options.suggest_mirrored;
+  // A scale is fitted with a bias: a scale alone would be asked to absorb
+  // an offset.
+  settings.estimate_range_scale = options.estimate_range_scale;
+  settings.estimate_range_bias =
+      options.estimate_range_bias || options.estimate_range_scale;
   settings.num_threads = options.num_threads;
   settings.progress = options.progress;
   return settings;
@@ -987,6 +995,64 @@ void CompleteTies(const Step& global, const CalibrationSettings& options,
 
 // The verdict on the refined candidates: the winner first, its fit, its
 // uncertainty and bound, and the status (Assess).
+// The range bias (and scale) fitted with the pose from 'pose', the best
+// candidate's (CalibrationOptions::estimate_range_bias).
+RangeModelFit FitRangeModelAt(const Dispatcher& dispatcher,
+                              const MapIndex& index,
+                              const CalibrationResult& result,
+                              const Pose2& pose) {
+  const PreprocessedScan& scan = result.preprocessed;
+  RangeModelOptions options;
+  options.scale = dispatcher.options().estimate_range_scale;
+  options.map_std_m = dispatcher.map_std_m();
+  options.min_incidence_factor =
+      dispatcher.options().refiner.min_incidence_factor;
+  return FitRangeModel(scan.angles_rad, scan.ranges_m, scan.range_std_m, index,
+                       pose, options);
+}
+
+// The joint fit's pose, covariance and stds, and its estimate with the
+// joint Cramer-Rao bound. Where the walls cannot tell a bias from the pose,
+// nothing changes but a note.
+void ApplyRangeModel(const RangeModelFit& fit, const MapIndex& index,
+                     const SensorModel& model, CalibrationResult* result) {
+  RangeModelEstimate estimate;
+  estimate.with_scale = fit.covariance.rows() > 4 || fit.scale != 1.0;
+  estimate.degenerate = fit.degenerate || !fit.covariance_valid;
+  if (estimate.degenerate) {
+    result->notes.push_back(
+        "the walls in view cannot tell the range bias from the pose (a "
+        "single corridor, parallel walls): no range bias is estimated");
+    result->range_model = estimate;
+    return;
+  }
+  const int k = static_cast<int>(fit.covariance.rows());
+  estimate.with_scale = k > 4;
+  const PreprocessedScan& scan = result->preprocessed;
+  const Eigen::MatrixXd information =
+      RangeModelInformation(index.map(), fit.pose, model, scan.angles_rad,
+                            scan.num_returns, estimate.with_scale);
+  const Eigen::MatrixXd bound =
+      information.ldlt().solve(Eigen::MatrixXd::Identity(k, k));
+  estimate.bias_m = fit.bias_m;
+  estimate.bias_std_m = std::sqrt(fit.covariance(3, 3));
+  estimate.bias_bound_std_m = std::sqrt(bound(3, 3));
+  if (estimate.with_scale) {
+    estimate.scale = fit.scale;
+    estimate.scale_std = std::sqrt(fit.covariance(4, 4));
+    estimate.scale_bound_std = std::sqrt(bound(4, 4));
+  }
+  estimate.pose_bound_std = {std::sqrt(bound(0, 0)), std::sqrt(bound(1, 1)),
+                             std::sqrt(bound(2, 2))};
+  result->pose = fit.pose;
+  result->covariance = fit.covariance.topLeftCorner<3, 3>();
+  result->covariance_valid = true;
+  result->std = {std::sqrt(result->covariance(0, 0)),
+                 std::sqrt(result->covariance(1, 1)),
+                 std::sqrt(result->covariance(2, 2))};
+  result->range_model = estimate;
+}
+
 void Conclude(const MapIndex& index, const SensorModel& model,
               const Dispatcher& dispatcher, std::string far,
               CalibrationResult* result) {
@@ -1012,8 +1078,19 @@ void Conclude(const MapIndex& index, const SensorModel& model,
   result->solver_iterations = refined.solver_iterations;
   result->inliers = refined.inliers;
   result->rms_error_m = best.rms_error_m;
-  result->noise.estimated_m = refined.inlier_rms_m;
-  const std::string bad_fit = dispatcher.BadFitReason(best);
+  // Asked for, the range model's joint fit is the one judged: a biased
+  // sensor's beams fit only with the bias.
+  std::optional<RangeModelFit> joint;
+  RefinedCandidate judged = best;
+  if (dispatcher.options().estimate_range_bias) {
+    joint = FitRangeModelAt(dispatcher, index, *result, best.pose);
+    if (!joint->degenerate && joint->covariance_valid) {
+      judged.refinement.inlier_rms_m = joint->inlier_rms_m;
+      judged.inlier_fraction = joint->explained_fraction;
+    }
+  }
+  result->noise.estimated_m = judged.refinement.inlier_rms_m;
+  const std::string bad_fit = dispatcher.BadFitReason(judged);
   result->bad_fit = !bad_fit.empty();
   result->ambiguous = !far.empty() || HasRival(best, result->candidates, model);
   if (!far.empty()) result->notes.push_back(far);
@@ -1026,6 +1103,7 @@ void Conclude(const MapIndex& index, const SensorModel& model,
                    std::sqrt(result->covariance(1, 1)),
                    std::sqrt(result->covariance(2, 2))};
   }
+  if (joint) ApplyRangeModel(*joint, index, model, result);
   // The bound of the beams measured and kept, not of every beam the model
   // has: near-grazing hits on far walls, which would dominate the heading's
   // information, return nothing.

@@ -133,6 +133,14 @@ struct CalibrationOptions {
   // note suggesting 'mirrored' when that fits decisively better (a second
   // calibration, on failures only).
   bool suggest_mirrored = true;
+  // Also estimate the sensor's range bias (CLI --estimate=range_bias), and
+  // its range scale (range_scale; implies the bias): the ranges are read as
+  // scale x the true range + bias. The pose is then fitted with them, and
+  // its covariance and bound have them unknown too (range_model). Off by
+  // default: with an unbiased sensor it only widens the pose's std
+  // (README, "Range bias and scale").
+  bool estimate_range_bias = false;
+  bool estimate_range_scale = false;
   // Threads for the searches (0: every core); results do not depend on it.
   int num_threads = 0;
   // What error messages about the map call it (its file's name).
@@ -194,6 +202,25 @@ struct NoiseModel {
   double estimated_m = 0.0;  // RMS residual of the inliers at the solution
   // What a right fit's residuals should show: model and map in quadrature.
   double ExpectedM() const { return std::hypot(model_m, map_m); }
+};
+
+// The sensor's own range error, estimated with the pose
+// (CalibrationOptions::estimate_range_bias).
+struct RangeModelEstimate {
+  double bias_m = 0.0;
+  double bias_std_m = 0.0;
+  bool with_scale = false;
+  double scale = 1.0;
+  double scale_std = 0.0;
+  // The Cramer-Rao bound of the bias (and scale) and of the pose with them
+  // unknown, from the beams measured (RangeModelInformation).
+  double bias_bound_std_m = 0.0;
+  double scale_bound_std = 0.0;
+  PoseStd pose_bound_std;
+  // The walls in view cannot tell the bias (or scale) from the pose (a
+  // single corridor, a round room): nothing is estimated, and the pose is
+  // the fit's without them.
+  bool degenerate = false;
 };
 
 struct CalibrationResult {
@@ -259,6 +286,9 @@ struct CalibrationResult {
   std::vector<Pose2> icp_path;
   std::vector<StageTime> timings;  // preprocess, each initialiser, refine
   double runtime_s = 0.0;
+  // When asked for: the range bias (and scale), fitted with the pose, which
+  // 'pose', 'covariance' and 'std' are then of.
+  std::optional<RangeModelEstimate> range_model;
 };
 
 // Calibrates sensors against one map (paper §3): preprocessing (§3.1), the

@@ -249,6 +249,35 @@ TEST(LrfcalCli, NetworkCheckFindsTheBumpedSensor) {
   EXPECT_EQ(Lines(same.err), 1) << same.err;
 }
 
+// --estimate=range_bias fits the sensor's range bias with the pose; an
+// unbiased sensor's is near zero, within its std. Another word is bad input.
+TEST(LrfcalCli, EstimateRangeBiasReportsTheBiasWithItsStd) {
+  const std::string map = WriteTemp("bias_room.csv", kRoom);
+  const std::string scans = TempDir() + "/bias_scans.csv";
+  const std::string report = TempDir() + "/bias_report.json";
+  ASSERT_EQ(Lrfcal("simulate --map=" + map +
+                   " --pose=4,3,30 --sweeps=20 --out=" + scans)
+                .exit_code,
+            0);
+  const CommandRun cal = Lrfcal("calibrate --map=" + map + " --scans=" + scans +
+                                " --x=4 --y=3 --theta_deg=30 "
+                                "--estimate=range_bias --out=" +
+                                report);
+  ASSERT_EQ(cal.exit_code, 0) << cal.err;
+  const nlohmann::json j = nlohmann::json::parse(ReadAll(report));
+  ASSERT_TRUE(j.contains("range_model")) << j.dump();
+  const nlohmann::json& m = j["range_model"];
+  EXPECT_FALSE(m["degenerate"].get<bool>());
+  EXPECT_NEAR(m["bias_mm"].get<double>(), 0.0,
+              4.0 * m["bias_std_mm"].get<double>());
+  EXPECT_TRUE(m.contains("bias_crlb_mm"));
+  const CommandRun bad =
+      Lrfcal("calibrate --map=" + map + " --scans=" + scans +
+             " --x=4 --y=3 --theta_deg=30 --estimate=offset");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--estimate"), std::string::npos) << bad.err;
+}
+
 TEST(LrfcalCli, MalformedMapLineIsOneErrorLineAndExit2) {
   const std::string map =
       WriteTemp("bad.csv", "x1,y1,x2,y2\n0,0,1,0\n0,0,one,1\n");

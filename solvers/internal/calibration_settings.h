@@ -43,6 +43,8 @@ struct CalibrationSettings {
   bool verify_guess = true;
   bool mirrored = false;
   bool suggest_mirrored = true;
+  bool estimate_range_bias = false;
+  bool estimate_range_scale = false;
   int num_threads = 0;  // sets each initialiser's num_threads
   std::function<void(const std::string&, double)> progress;
   // Candidates are compared by Eq. 1 with each beam's squared distance

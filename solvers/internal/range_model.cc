@@ -1,0 +1,175 @@
+#include "solvers/internal/range_model.h"
+
+#include <glog/logging.h>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <vector>
+
+#include "core/internal/statistics.h"
+#include "core/observability.h"
+
+namespace lrfcal {
+namespace {
+
+// The parameters: (x, y, theta, bias[, scale]).
+struct Parameters {
+  Eigen::VectorXd v;
+  Pose2 pose() const { return Pose2(v(0), v(1), v(2)); }
+  double bias() const { return v(3); }
+  double scale() const { return v.size() > 4 ? v(4) : 1.0; }
+};
+
+// One round's normal equations over the beams kept, with the whitened
+// residuals of every beam (infinite for one past a wall's end).
+struct Normal {
+  Eigen::MatrixXd h;
+  Eigen::VectorXd g;
+  std::vector<double> z;
+  int fitted = 0;
+  double sum_e2 = 0.0;  // of the fitted beams, m^2
+  int explained = 0;    // beams within 3 stds of their wall's line
+};
+
+// Each beam's corrected end point (range (r - bias) / scale) against the
+// line of its nearest wall: residual e = n . (q - target), and its
+// derivatives. The beams with |z| within 'cut' enter the normal equations.
+Normal Linearise(const std::vector<double>& angles_rad,
+                 const std::vector<double>& ranges_m,
+                 const std::vector<double>& sigmas_m, const MapIndex& index,
+                 const Parameters& p, const RangeModelOptions& options,
+                 double cut) {
+  const int k = static_cast<int>(p.v.size());
+  Normal out{Eigen::MatrixXd::Zero(k, k), Eigen::VectorXd::Zero(k),
+             std::vector<double>(angles_rad.size(),
+                                 std::numeric_limits<double>::infinity())};
+  const Pose2 pose = p.pose();
+  const Eigen::Matrix2d rotation = pose.rotation();
+  const double s = p.scale(), b = p.bias();
+  for (size_t i = 0; i < angles_rad.size(); ++i) {
+    const Eigen::Vector2d u_world =
+        rotation * Eigen::Vector2d(std::cos(angles_rad[i]),
+                                   std::sin(angles_rad[i]));
+    const double corrected = (ranges_m[i] - b) / s;
+    const Eigen::Vector2d rp = corrected * u_world;
+    const Eigen::Vector2d q = rp + pose.translation();
+    const ClosestPoint closest = index.NearestOnSegments(q);
+    if (!closest.interior) continue;  // past a wall's end: no line to fit
+    const Segment& wall = index.map().segments()[closest.segment];
+    const Eigen::Vector2d along = (wall.b - wall.a).normalized();
+    const Eigen::Vector2d n(-along.y(), along.x());
+    const double e = n.dot(q - closest.point);
+    // The range's std, as the corrected range's along the normal, floored
+    // for a near-grazing beam (RefinerOptions::min_incidence_factor).
+    const double sigma = sigmas_m[i] / s;
+    const double own = std::max(sigma * std::abs(n.dot(u_world)),
+                                options.min_incidence_factor * sigma);
+    const double w = 1.0 / std::hypot(own, options.map_std_m);
+    out.z[i] = std::abs(e) * w;
+    out.explained += out.z[i] <= 3.0;
+    if (out.z[i] > cut) continue;
+    out.sum_e2 += e * e;
+    Eigen::VectorXd j(k);
+    j(0) = n.x();
+    j(1) = n.y();
+    j(2) = n.dot(Eigen::Vector2d(-rp.y(), rp.x()));
+    j(3) = -n.dot(u_world) / s;
+    if (k > 4) j(4) = -n.dot(u_world) * (ranges_m[i] - b) / (s * s);
+    out.h.noalias() += w * w * j * j.transpose();
+    out.g += w * w * e * j;
+    ++out.fitted;
+  }
+  return out;
+}
+
+// The robust scale of the whitened residuals (1.4826 x their median, the
+// MAD of a zero-mean normal), never under 1: the cut follows a start that
+// the bias leaves off by several stds down to the noise model's.
+double RobustCut(const std::vector<double>& z, double trim_sigmas) {
+  std::vector<double> finite;
+  for (double v : z) {
+    if (std::isfinite(v)) finite.push_back(v);
+  }
+  if (finite.empty()) return 0.0;
+  return trim_sigmas *
+         std::max(1.0, internal::kMadToStd *
+                           internal::UpperMedianInPlace(&finite));
+}
+
+// (x, y, L theta, bias[, L scale]): the units in which no direction of the
+// information is small for its units alone (L: the median range).
+Eigen::VectorXd UnitScale(int k, double length_m) {
+  Eigen::VectorXd scale = Eigen::VectorXd::Ones(k);
+  scale(2) = length_m;
+  if (k > 4) scale(4) = length_m;
+  return scale;
+}
+
+}  // namespace
+
+RangeModelFit FitRangeModel(const std::vector<double>& angles_rad,
+                            const std::vector<double>& ranges_m,
+                            const std::vector<double>& sigmas_m,
+                            const MapIndex& index, const Pose2& start,
+                            const RangeModelOptions& options) {
+  CHECK_EQ(angles_rad.size(), ranges_m.size());
+  CHECK_EQ(angles_rad.size(), sigmas_m.size());
+  const int k = options.scale ? 5 : 4;
+  Parameters p{Eigen::VectorXd::Zero(k)};
+  p.v.head<3>() << start.x(), start.y(), start.theta();
+  if (options.scale) p.v(4) = 1.0;
+  std::vector<double> ranges = ranges_m;
+  const double length_m = std::max(internal::UpperMedianInPlace(&ranges), 1e-3);
+  const Eigen::VectorXd unit = UnitScale(k, length_m);
+  RangeModelFit fit;
+  double cut = std::numeric_limits<double>::infinity();
+  Normal normal;
+  for (int round = 0; round < options.max_rounds; ++round) {
+    // The cut from this pose's residuals, then the equations with it.
+    const Normal all = Linearise(angles_rad, ranges_m, sigmas_m, index, p,
+                                 options, std::numeric_limits<double>::infinity());
+    cut = RobustCut(all.z, options.trim_sigmas);
+    normal = Linearise(angles_rad, ranges_m, sigmas_m, index, p, options, cut);
+    fit.rounds = round + 1;
+    if (normal.fitted < k) break;
+    const Eigen::MatrixXd scaled =
+        unit.cwiseInverse().asDiagonal() * normal.h *
+        unit.cwiseInverse().asDiagonal();
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(scaled);
+    const Eigen::VectorXd values = eigen.eigenvalues();
+    fit.degenerate = !(values(k - 1) > 0.0) ||
+                     values(0) < kRelativeInformationFloor * values(k - 1);
+    if (fit.degenerate) break;
+    const Eigen::VectorXd step = -normal.h.ldlt().solve(normal.g);
+    if (!step.allFinite()) break;
+    p.v += step;
+    p.v(2) = NormalizeAngle(p.v(2));
+    // Below a micrometre and a microradian (in the units above): the
+    // parameters are settled far below their stds.
+    if ((step.cwiseProduct(unit)).norm() < 1e-6) {
+      fit.converged = true;
+      break;
+    }
+  }
+  fit.pose = p.pose();
+  fit.bias_m = p.bias();
+  fit.scale = p.scale();
+  if (!fit.degenerate && normal.fitted >= k) {
+    // At the solution, with its matches.
+    normal = Linearise(angles_rad, ranges_m, sigmas_m, index, p, options, cut);
+    fit.covariance = normal.h.ldlt().solve(Eigen::MatrixXd::Identity(k, k));
+    fit.covariance_valid = fit.covariance.allFinite();
+  }
+  fit.fitted = normal.fitted;
+  if (normal.fitted > 0) {
+    fit.inlier_rms_m = std::sqrt(normal.sum_e2 / normal.fitted);
+  }
+  if (!angles_rad.empty()) {
+    fit.explained_fraction =
+        static_cast<double>(normal.explained) / angles_rad.size();
+  }
+  return fit;
+}
+
+}  // namespace lrfcal
