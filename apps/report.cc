@@ -50,8 +50,9 @@ void AddUncertainty(const CalibrationResult& result, nlohmann::json* report) {
   const Observability& obs = result.observability;
   if (result.range_model) {
     const RangeModelEstimate& m = *result.range_model;
-    nlohmann::json range = {{"degenerate", m.degenerate}};
-    if (!m.degenerate) {
+    nlohmann::json range = {{"degenerate", m.degenerate},
+                            {"settled", m.settled}};
+    if (!m.degenerate && m.settled) {
       range["bias_mm"] = m.bias_m * 1e3;
       range["bias_std_mm"] = m.bias_std_m * 1e3;
       range["bias_crlb_mm"] = m.bias_bound_std_m * 1e3;

@@ -237,10 +237,11 @@ std::string Summary(const std::vector<Row>& rows) {
       ms.push_back(r.seconds * 1e3);
     }
     const double share = checks > 0 ? static_cast<double>(counted) / checks : 0;
-    text +=
-        Format("| %s | %d | %d | %d | %d | %.1f%% | %s | %s | %.1f |\n", c.name,
-               checks, yes, no, cannot, 100.0 * share, c.target_text,
-               share >= c.target ? "yes" : "**no**", Percentile(ms, 0.5));
+    const bool met = c.at_most ? share <= c.target : share >= c.target;
+    text += Format("| %s | %d | %d | %d | %d | %.1f%% %s | %s | %s | %.1f |\n",
+                   c.name, checks, yes, no, cannot, 100.0 * share,
+                   MovedName(c.counted), c.target_text, met ? "yes" : "**no**",
+                   Percentile(ms, 0.5));
   }
   return text;
 }
@@ -286,11 +287,12 @@ BiasRow RunBiasTrial(const std::string& map_name, const Calibrator& with,
   BiasRow row;
   row.map = map_name;
   row.trial = trial;
-  row.usable_with = a.IsUsable() && a.range_model && !a.range_model->degenerate;
+  row.usable_with = a.IsUsable() && a.range_model &&
+                    !a.range_model->degenerate && a.range_model->settled;
   row.usable_without = b.IsUsable();
   row.status_with = StatusName(a.status);
   row.status_without = StatusName(b.status);
-  if (a.range_model && !a.range_model->degenerate) {
+  if (row.usable_with) {
     row.bias_error_m = a.range_model->bias_m - kRangeBiasM;
     row.bias_std_m = a.range_model->bias_std_m;
     const PoseStd& s = a.range_model->pose_bound_std;

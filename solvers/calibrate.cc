@@ -1019,10 +1019,14 @@ void ApplyRangeModel(const RangeModelFit& fit, const MapIndex& index,
   RangeModelEstimate estimate;
   estimate.with_scale = fit.covariance.rows() > 4 || fit.scale != 1.0;
   estimate.degenerate = fit.degenerate || !fit.covariance_valid;
-  if (estimate.degenerate) {
+  estimate.settled = fit.converged;
+  if (estimate.degenerate || !estimate.settled) {
     result->notes.push_back(
-        "the walls in view cannot tell the range bias from the pose (a "
-        "single corridor, parallel walls): no range bias is estimated");
+        estimate.degenerate
+            ? "the walls in view cannot tell the range bias from the pose (a "
+              "single corridor, parallel walls): no range bias is estimated"
+            : "the joint fit of the pose and the range bias did not settle: "
+              "no range bias is estimated");
     result->range_model = estimate;
     return;
   }
@@ -1084,7 +1088,7 @@ void Conclude(const MapIndex& index, const SensorModel& model,
   RefinedCandidate judged = best;
   if (dispatcher.options().estimate_range_bias) {
     joint = FitRangeModelAt(dispatcher, index, *result, best.pose);
-    if (!joint->degenerate && joint->covariance_valid) {
+    if (!joint->degenerate && joint->covariance_valid && joint->converged) {
       judged.refinement.inlier_rms_m = joint->inlier_rms_m;
       judged.inlier_fraction = joint->explained_fraction;
     }

@@ -221,6 +221,9 @@ struct RangeModelEstimate {
   // single corridor, a round room): nothing is estimated, and the pose is
   // the fit's without them.
   bool degenerate = false;
+  // False when the joint fit did not settle in its rounds: nothing is
+  // estimated either (a note says so).
+  bool settled = true;
 };
 
 struct CalibrationResult {

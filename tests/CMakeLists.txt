@@ -47,6 +47,7 @@ lrfcal_add_test(calibration_settings_test lrfcal_solvers)
 lrfcal_add_test(monitor_test lrfcal_solvers)
 # The sensor's range bias and scale fitted with the pose (issue 18).
 lrfcal_add_test(range_model_test lrfcal_solvers)
+target_compile_definitions(range_model_test PRIVATE LRFCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 lrfcal_add_test(calibrate_test lrfcal_solvers)
 target_compile_definitions(calibrate_test PRIVATE LRFCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Legal but hostile inputs: no-number guesses, another building, an

@@ -39,9 +39,9 @@ TEST(RangeModel, RecoversABiasWithinItsStd) {
   options.estimate_range_bias = true;
   const Calibrator calibrator(map, options);
   for (uint64_t seed = 1; seed <= 3; ++seed) {
-    const CalibrationResult r = calibrator.Calibrate(
-        Biased(map, truth, 0.02, 1.0, seed), SensorModel::Sim180(),
-        GuessAt(truth));
+    const CalibrationResult r =
+        calibrator.Calibrate(Biased(map, truth, 0.02, 1.0, seed),
+                             SensorModel::Sim180(), GuessAt(truth));
     ASSERT_TRUE(r.IsUsable()) << r.reason;
     ASSERT_TRUE(r.range_model.has_value());
     const RangeModelEstimate& m = *r.range_model;
@@ -112,6 +112,32 @@ TEST(RangeModel, InformationExtendsThePosesInformation) {
   EXPECT_LT((joint.topLeftCorner<3, 3>() - own).norm(), 1e-9 * own.norm());
   // A bias is worth one unit of every beam's range information.
   EXPECT_GT(joint(3, 3), 0.0);
+}
+
+}  // namespace
+}  // namespace lrfcal
+namespace lrfcal {
+namespace {
+
+// On the basement map a 20 mm bias leaves the plain fit 25 mm off with a
+// subset of the beams that agrees with it; a hard cut from there kept that
+// subset and found a 4 mm bias. The joint fit's Cauchy phase lets the
+// misfit beams pull first (lrfcal_study --name=living, its trial 57).
+TEST(RangeModel, FindsTheBiasFromABiasedStart) {
+  const Map map =
+      LoadMap(std::string(LRFCAL_SOURCE_DIR) + "/data/maps/iter_basement.csv");
+  const Pose2 truth(13.738, 22.708, DegToRad(-28.958));
+  CalibrationOptions options;
+  options.estimate_range_bias = true;
+  const CalibrationResult r =
+      Calibrate(map, Biased(map, truth, 0.02, 1.0, 17), SensorModel::Sim180(),
+                GuessAt(truth), options);
+  ASSERT_TRUE(r.IsUsable()) << r.reason;
+  ASSERT_TRUE(r.range_model.has_value());
+  ASSERT_TRUE(r.range_model->settled);
+  EXPECT_NEAR(r.range_model->bias_m, 0.02, 4.0 * r.range_model->bias_std_m);
+  EXPECT_NEAR(r.pose.x(), truth.x(), 4.0 * r.std.x_m);
+  EXPECT_NEAR(r.pose.y(), truth.y(), 4.0 * r.std.y_m);
 }
 
 }  // namespace

@@ -34,12 +34,14 @@ struct Normal {
 
 // Each beam's corrected end point (range (r - bias) / scale) against the
 // line of its nearest wall: residual e = n . (q - target), and its
-// derivatives. The beams with |z| within 'cut' enter the normal equations.
+// derivatives. The beams with |z| within 'cut' enter the normal equations,
+// weighted by Cauchy's rho'(z^2) = 1 / (1 + z^2 / c^2) when 'cauchy_c' > 0
+// (iteratively reweighted: its stationary points are the Cauchy loss's).
 Normal Linearise(const std::vector<double>& angles_rad,
                  const std::vector<double>& ranges_m,
                  const std::vector<double>& sigmas_m, const MapIndex& index,
                  const Parameters& p, const RangeModelOptions& options,
-                 double cut) {
+                 double cut, double cauchy_c = 0.0) {
   const int k = static_cast<int>(p.v.size());
   Normal out{Eigen::MatrixXd::Zero(k, k), Eigen::VectorXd::Zero(k),
              std::vector<double>(angles_rad.size(),
@@ -49,8 +51,8 @@ Normal Linearise(const std::vector<double>& angles_rad,
   const double s = p.scale(), b = p.bias();
   for (size_t i = 0; i < angles_rad.size(); ++i) {
     const Eigen::Vector2d u_world =
-        rotation * Eigen::Vector2d(std::cos(angles_rad[i]),
-                                   std::sin(angles_rad[i]));
+        rotation *
+        Eigen::Vector2d(std::cos(angles_rad[i]), std::sin(angles_rad[i]));
     const double corrected = (ranges_m[i] - b) / s;
     const Eigen::Vector2d rp = corrected * u_world;
     const Eigen::Vector2d q = rp + pose.translation();
@@ -76,8 +78,12 @@ Normal Linearise(const std::vector<double>& angles_rad,
     j(2) = n.dot(Eigen::Vector2d(-rp.y(), rp.x()));
     j(3) = -n.dot(u_world) / s;
     if (k > 4) j(4) = -n.dot(u_world) * (ranges_m[i] - b) / (s * s);
-    out.h.noalias() += w * w * j * j.transpose();
-    out.g += w * w * e * j;
+    const double rho =
+        cauchy_c > 0.0
+            ? 1.0 / (1.0 + out.z[i] * out.z[i] / (cauchy_c * cauchy_c))
+            : 1.0;
+    out.h.noalias() += rho * w * w * j * j.transpose();
+    out.g += rho * w * w * e * j;
     ++out.fitted;
   }
   return out;
@@ -92,9 +98,8 @@ double RobustCut(const std::vector<double>& z, double trim_sigmas) {
     if (std::isfinite(v)) finite.push_back(v);
   }
   if (finite.empty()) return 0.0;
-  return trim_sigmas *
-         std::max(1.0, internal::kMadToStd *
-                           internal::UpperMedianInPlace(&finite));
+  return trim_sigmas * std::max(1.0, internal::kMadToStd *
+                                         internal::UpperMedianInPlace(&finite));
 }
 
 // (x, y, L theta, bias[, L scale]): the units in which no direction of the
@@ -104,6 +109,36 @@ Eigen::VectorXd UnitScale(int k, double length_m) {
   scale(2) = length_m;
   if (k > 4) scale(4) = length_m;
   return scale;
+}
+
+// Cauchy's scale, in stds: 95% of least squares' efficiency on normal
+// residuals (RefinerOptions::LossScale's).
+constexpr double kCauchyScale = 2.385;
+
+// One Gauss-Newton step of 'normal' on 'p'; false, with 'fit' told why,
+// when the rounds end: settled (converged), too few beams, or degenerate.
+bool Step(const Normal& normal, const Eigen::VectorXd& unit, Parameters* p,
+          RangeModelFit* fit) {
+  const int k = static_cast<int>(p->v.size());
+  if (normal.fitted < k) return false;
+  const Eigen::MatrixXd scaled = unit.cwiseInverse().asDiagonal() * normal.h *
+                                 unit.cwiseInverse().asDiagonal();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(scaled);
+  const Eigen::VectorXd values = eigen.eigenvalues();
+  fit->degenerate = !(values(k - 1) > 0.0) ||
+                    values(0) < kRelativeInformationFloor * values(k - 1);
+  if (fit->degenerate) return false;
+  const Eigen::VectorXd step = -normal.h.ldlt().solve(normal.g);
+  if (!step.allFinite()) return false;
+  p->v += step;
+  p->v(2) = NormalizeAngle(p->v(2));
+  // Below a micrometre and a microradian (in the units above): the
+  // parameters are settled far below their stds.
+  if (step.cwiseProduct(unit).norm() < 1e-6) {
+    fit->converged = true;
+    return false;
+  }
+  return true;
 }
 
 }  // namespace
@@ -125,32 +160,31 @@ RangeModelFit FitRangeModel(const std::vector<double>& angles_rad,
   RangeModelFit fit;
   double cut = std::numeric_limits<double>::infinity();
   Normal normal;
-  for (int round = 0; round < options.max_rounds; ++round) {
-    // The cut from this pose's residuals, then the equations with it.
-    const Normal all = Linearise(angles_rad, ranges_m, sigmas_m, index, p,
-                                 options, std::numeric_limits<double>::infinity());
-    cut = RobustCut(all.z, options.trim_sigmas);
-    normal = Linearise(angles_rad, ranges_m, sigmas_m, index, p, options, cut);
-    fit.rounds = round + 1;
-    if (normal.fitted < k) break;
-    const Eigen::MatrixXd scaled =
-        unit.cwiseInverse().asDiagonal() * normal.h *
-        unit.cwiseInverse().asDiagonal();
-    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(scaled);
-    const Eigen::VectorXd values = eigen.eigenvalues();
-    fit.degenerate = !(values(k - 1) > 0.0) ||
-                     values(0) < kRelativeInformationFloor * values(k - 1);
-    if (fit.degenerate) break;
-    const Eigen::VectorXd step = -normal.h.ldlt().solve(normal.g);
-    if (!step.allFinite()) break;
-    p.v += step;
-    p.v(2) = NormalizeAngle(p.v(2));
-    // Below a micrometre and a microradian (in the units above): the
-    // parameters are settled far below their stds.
-    if ((step.cwiseProduct(unit)).norm() < 1e-6) {
-      fit.converged = true;
-      break;
+  // Two phases, as the refiner's trim_from_cauchy: a Cauchy loss over every
+  // beam matched to a wall's line first, so that the beams a biased start
+  // misfits still pull (a hard cut there keeps the subset that agrees with
+  // the start: a bias of 4 standard errors halved, on the basement map), then
+  // the hard cut at the robust scale, which no clutter pulls.
+  for (const bool soft : {true, false}) {
+    for (int round = 0; round < options.max_rounds; ++round) {
+      if (soft) {
+        normal =
+            Linearise(angles_rad, ranges_m, sigmas_m, index, p, options,
+                      std::numeric_limits<double>::infinity(), kCauchyScale);
+      } else {
+        // The cut from this pose's residuals, then the equations with it.
+        const Normal all =
+            Linearise(angles_rad, ranges_m, sigmas_m, index, p, options,
+                      std::numeric_limits<double>::infinity());
+        cut = RobustCut(all.z, options.trim_sigmas);
+        normal =
+            Linearise(angles_rad, ranges_m, sigmas_m, index, p, options, cut);
+      }
+      ++fit.rounds;
+      fit.converged = false;
+      if (!Step(normal, unit, &p, &fit)) break;
     }
+    if (fit.degenerate || normal.fitted < k) break;
   }
   fit.pose = p.pose();
   fit.bias_m = p.bias();
