@@ -127,6 +127,22 @@ int Run() {
       std::fprintf(stderr, "unknown --method=%s\n", FLAGS_method.c_str());
       return 2;
     }
+    // A forced method that needs a part of the guess a scenario lacks
+    // (voting: the heading) is refused before any trial, as lrfcal
+    // calibrate refuses it, rather than thrown from the first trial.
+    for (char scenario : FLAGS_scenarios) {
+      InitialGuess parts;
+      if (scenario == 'A' || scenario == 'B') parts.x = parts.y = 0.0;
+      if (scenario == 'A' || scenario == 'C') parts.theta_rad = 0.0;
+      const std::string missing = MissingGuessFor(options.method, parts);
+      if (!missing.empty()) {
+        std::fprintf(stderr,
+                     "--method=%s needs %s in the guess: scenario %c has "
+                     "none (drop it from --scenarios)\n",
+                     FLAGS_method.c_str(), missing.c_str(), scenario);
+        return 2;
+      }
+    }
     options.sweep.num_headings = FLAGS_sweep_headings;
     options.grid.icp_starts = FLAGS_grid_icp_starts;
     options.grid.icp.max_iterations = FLAGS_grid_icp_iterations;
