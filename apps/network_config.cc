@@ -132,7 +132,7 @@ void ParseSettings(const internal::YamlMap& yaml, NetworkConfig* config) {
 NetworkSensor ParseSensor(const internal::YamlMap& entry,
                           const std::filesystem::path& dir, Method method,
                           std::map<std::string, int>* lines_by_name) {
-  entry.CheckKeys({"name", "scans", "model", "guess", "guess_std"});
+  entry.CheckKeys({"name", "scans", "model", "guess", "guess_std", "mirrored"});
   NetworkSensor sensor;
   sensor.name = entry.Text("name");
   if (!IsValidName(sensor.name)) {
@@ -171,6 +171,13 @@ NetworkSensor ParseSensor(const internal::YamlMap& entry,
     }
     sensor.guess.position_std_m = std[0];
     sensor.guess.heading_std_rad = DegToRad(std[1]);
+  }
+  if (entry.Has("mirrored")) {
+    const std::string mirrored = entry.Text("mirrored");
+    if (mirrored != "true" && mirrored != "false") {
+      entry.Fail("mirrored", "'" + mirrored + "' is not true or false");
+    }
+    sensor.mirrored = mirrored == "true";
   }
   const std::string missing = MissingGuessFor(method, sensor.guess);
   if (!missing.empty()) {

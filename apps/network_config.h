@@ -37,6 +37,7 @@ struct NetworkConfig {
 //       model: sim180               # built-in, or a model YAML (relative)
 //       guess: {x: 75, y: 0, theta_deg: 90}  # optional, any of the three
 //       guess_std: [2, 10]          # optional: metres, degrees (default)
+//       mirrored: true              # optional: mounted upside down
 // Paths are resolved against the folder of 'file_name'. A syntax error, an
 // unknown, missing or repeated key, a duplicate sensor name, a value that
 // is not a number or not one of the choices, an unknown built-in model, or

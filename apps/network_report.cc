@@ -45,6 +45,7 @@ nlohmann::json SensorEntry(const NetworkConfig& config,
     context.sensor = sensor.model_name;
     context.guess = sensor.guess;
     context.options = options;
+    context.options.mirrored = sensor.mirrored;
     entry = CalibrationReport(*s.calibration, context);
     if (!HasEstimate(s)) {
       // Too few beams to propose any pose: the guess it holds is no result.

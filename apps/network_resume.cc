@@ -227,16 +227,21 @@ nlohmann::json SensorFingerprint(const NetworkConfig& config, int index,
       std::filesystem::is_regular_file(sensor.model_name, error)
           ? FileDigest(sensor.model_name)
           : "built-in";
-  return {{"scans", FileDigest(sensor.scans_path)},
-          {"model", {{"name", sensor.model_name}, {"digest", model}}},
-          {"map", map_digest},
-          {"guess",
-           {{"x", value(g.x)},
-            {"y", value(g.y)},
-            {"theta_rad", value(g.theta_rad)}}},
-          {"loss", LossName(config.options.loss)},
-          {"method", MethodName(config.options.method)},
-          {"version", LRFCAL_VERSION}};
+  nlohmann::json fingerprint = {
+      {"scans", FileDigest(sensor.scans_path)},
+      {"model", {{"name", sensor.model_name}, {"digest", model}}},
+      {"map", map_digest},
+      {"guess",
+       {{"x", value(g.x)},
+        {"y", value(g.y)},
+        {"theta_rad", value(g.theta_rad)}}},
+      {"loss", LossName(config.options.loss)},
+      {"method", MethodName(config.options.method)},
+      {"version", LRFCAL_VERSION}};
+  // Only when set: the fingerprints of the reports written before the key
+  // existed stay those of their sensors.
+  if (sensor.mirrored) fingerprint["mirrored"] = true;
+  return fingerprint;
 }
 
 std::string DumpJson(const nlohmann::json& json, int indent) {

@@ -125,9 +125,9 @@ struct CalibrationOptions {
   // about 3 ms.
   bool verify_guess = true;
   // The sensor is mounted upside down: its beam angles run clockwise in the
-  // map (CLI --mirrored; a network config has no such key yet, and its
-  // failed sensors get the note below). The pose is the sensor's x axis in
-  // the map either way.
+  // map (CLI --mirrored; a network config's sensor 'mirrored: true',
+  // NetworkSensor::mirrored). The pose is the sensor's x axis in the map
+  // either way.
   bool mirrored = false;
   // When the pose is not usable, also fit the beams mirrored, and add a
   // note suggesting 'mirrored' when that fits decisively better (a second

@@ -39,8 +39,14 @@ NetworkSensorResult CalibrateOne(const MapIndex& index,
     const Scans scans =
         sensor.scans ? *sensor.scans : LoadScans(sensor.scans_path);
     CheckScansAgainstModel(scans, *out.model, sensor.scans_path);
-    out.calibration =
-        Calibrate(index, scans, *out.model, sensor.guess, options);
+    if (sensor.mirrored != options.mirrored) {
+      CalibrationSettings own = options;
+      own.mirrored = sensor.mirrored;
+      out.calibration = Calibrate(index, scans, *out.model, sensor.guess, own);
+    } else {
+      out.calibration =
+          Calibrate(index, scans, *out.model, sensor.guess, options);
+    }
     out.status = StatusOf(*out.calibration, &out.reason);
   } catch (const CannotOpenError& e) {
     out.status = SensorStatus::kFailed;

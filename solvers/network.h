@@ -24,6 +24,9 @@ struct NetworkSensor {
   std::string model_name;
   std::optional<SensorModel> model;
   InitialGuess guess;  // any parts; they pick the sensor's scenario
+  // Mounted upside down (CalibrationOptions::mirrored, for this sensor: a
+  // network config's 'mirrored: true').
+  bool mirrored = false;
 };
 
 struct NetworkSensorResult;

@@ -67,6 +67,21 @@ TEST(NetworkConfig, ReadsTheMapSensorsAndGuessesRelativeToItsFolder) {
   EXPECT_FALSE(c.sensors[0].scans || c.sensors[0].model);
 }
 
+// A sensor mounted upside down says so in its entry; others are not.
+TEST(NetworkConfig, MirroredIsASensorsOwn) {
+  const NetworkConfig c = Parse(
+      "map: m.csv\nsensors:\n  - name: a\n    scans: a.csv\n    model: "
+      "sim180\n    mirrored: true\n  - name: b\n    scans: b.csv\n    "
+      "model: sim180\n");
+  ASSERT_EQ(c.sensors.size(), 2u);
+  EXPECT_TRUE(c.sensors[0].mirrored);
+  EXPECT_FALSE(c.sensors[1].mirrored);
+  EXPECT_TRUE(FailsWith(
+      "map: m.csv\nsensors:\n  - name: a\n    scans: a.csv\n    model: "
+      "sim180\n    mirrored: maybe\n",
+      {"site/net.yaml:6:", "'maybe' is not true or false"}));
+}
+
 TEST(NetworkConfig, UnknownKeyNamesItsLine) {
   EXPECT_TRUE(
       FailsWith("map: m.csv\nsensors:\n  - name: a\n    scans: a.csv\n"

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -195,6 +196,32 @@ TEST_F(NetworkTest, UnreadableFilesFailOnlyTheirSensor) {
   EXPECT_FALSE(result.sensors[2].model);
   EXPECT_EQ(result.sensors[3].status, SensorStatus::kOk)
       << result.sensors[3].reason;
+}
+
+// A sensor mounted upside down says so in its own entry (mirrored): its
+// beams run clockwise, and only so do they fit; the other sensors are not.
+TEST_F(NetworkTest, AMirroredSensorIsCalibratedMirrored) {
+  NetworkSensor upside_down = sensors_[0];
+  upside_down.name = "upside_down";
+  for (Scan& scan : *upside_down.scans) {
+    std::reverse(scan.ranges_m.begin(), scan.ranges_m.end());
+  }
+  upside_down.mirrored = true;
+  NetworkSensor unsaid = upside_down;
+  unsaid.name = "unsaid";
+  unsaid.mirrored = false;
+  const NetworkResult result = CalibrateNetwork(
+      index_, {sensors_[0], upside_down, unsaid}, NetworkOptions());
+  ASSERT_EQ(result.sensors.size(), 3u);
+  for (int i : {0, 1}) {
+    const NetworkSensorResult& s = result.sensors[i];
+    ASSERT_TRUE(s.calibration) << s.reason;
+    EXPECT_EQ(s.status, SensorStatus::kOk) << s.name << ": " << s.reason;
+    EXPECT_TRUE(
+        test::PosesNear(truths_[0], s.calibration->pose, 0.05, DegToRad(1.0)))
+        << s.name;
+  }
+  EXPECT_NE(result.sensors[2].status, SensorStatus::kOk);
 }
 
 TEST(NetworkStatus, AFitThatFailedIsFailedWithTheFitsReason) {
