@@ -998,11 +998,14 @@ void CompleteTies(const Step& global, const CalibrationSettings& options,
 // The range bias (and scale) fitted with the pose from 'pose', the best
 // candidate's (CalibrationOptions::estimate_range_bias).
 RangeModelFit FitRangeModelAt(const Dispatcher& dispatcher,
-                              const MapIndex& index,
+                              const MapIndex& index, const SensorModel& model,
                               const CalibrationResult& result,
                               const Pose2& pose) {
   const PreprocessedScan& scan = result.preprocessed;
   RangeModelOptions options;
+  // As the refiner's: averaged over the sweeps.
+  options.angular_std_rad =
+      model.angular_std_rad / std::sqrt(std::max(1, scan.num_sweeps));
   options.scale = dispatcher.options().estimate_range_scale;
   options.map_std_m = dispatcher.map_std_m();
   options.min_incidence_factor =
@@ -1087,7 +1090,7 @@ void Conclude(const MapIndex& index, const SensorModel& model,
   std::optional<RangeModelFit> joint;
   RefinedCandidate judged = best;
   if (dispatcher.options().estimate_range_bias) {
-    joint = FitRangeModelAt(dispatcher, index, *result, best.pose);
+    joint = FitRangeModelAt(dispatcher, index, model, *result, best.pose);
     if (!joint->degenerate && joint->covariance_valid && joint->converged) {
       judged.refinement.inlier_rms_m = joint->inlier_rms_m;
       judged.inlier_fraction = joint->explained_fraction;

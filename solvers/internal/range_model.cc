@@ -62,10 +62,14 @@ Normal Linearise(const std::vector<double>& angles_rad,
     const Eigen::Vector2d along = (wall.b - wall.a).normalized();
     const Eigen::Vector2d n(-along.y(), along.x());
     const double e = n.dot(q - closest.point);
-    // The range's std, as the corrected range's along the normal, floored
-    // for a near-grazing beam (RefinerOptions::min_incidence_factor).
+    // The range's std, as the corrected range's along the normal, and the
+    // angular jitter's across it (the refiner's weights, the Cramer-Rao
+    // bound's model), floored for a near-grazing beam
+    // (RefinerOptions::min_incidence_factor).
     const double sigma = sigmas_m[i] / s;
-    const double own = std::max(sigma * std::abs(n.dot(u_world)),
+    const double across = corrected * options.angular_std_rad *
+                          n.dot(Eigen::Vector2d(-u_world.y(), u_world.x()));
+    const double own = std::max(std::hypot(sigma * n.dot(u_world), across),
                                 options.min_incidence_factor * sigma);
     const double w = 1.0 / std::hypot(own, options.map_std_m);
     out.z[i] = std::abs(e) * w;

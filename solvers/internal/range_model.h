@@ -19,6 +19,10 @@ struct RangeModelOptions {
   // The walls' own std (NoiseModel::map_m): each residual's std is the
   // beam's and this in quadrature.
   double map_std_m = 0.0;
+  // The beams' angular jitter, averaged over the sweeps as the refiner's
+  // (RefinerOptions::angular_std_rad): it moves a far beam's end across
+  // its wall by range x jitter x sin(incidence).
+  double angular_std_rad = 0.0;
   // As RefinerOptions': a residual's std is at least this many range stds
   // (a near-grazing beam's match is the least sure).
   double min_incidence_factor = 0.1;
