@@ -22,14 +22,6 @@
 namespace lrfcal {
 namespace {
 
-InitialGuess GuessAt(const Pose2& pose) {
-  InitialGuess guess;
-  guess.x = pose.x();
-  guess.y = pose.y();
-  guess.theta_rad = pose.theta();
-  return guess;
-}
-
 Map ShippedMap(const std::string& name) {
   return LoadMap(std::string(LRFCAL_SOURCE_DIR) + "/data/maps/" + name);
 }
@@ -56,7 +48,7 @@ TEST(Calibrate, AGuessThatIsNoNumberIsBadInput) {
   const Scans scans = Sweeps(map, Pose2(3, 2, 0.5), 1, 1);
   const double inf = std::numeric_limits<double>::infinity();
   for (const double theta : {inf, -inf, std::nan(""), 1e308, -1e308}) {
-    InitialGuess guess = GuessAt(Pose2(3, 2, 0.5));
+    InitialGuess guess = test::GuessAt(Pose2(3, 2, 0.5));
     guess.theta_rad = theta;
     EXPECT_TRUE(test::ThrowsInputError(
         [&] {
@@ -67,7 +59,7 @@ TEST(Calibrate, AGuessThatIsNoNumberIsBadInput) {
         << theta;
   }
   for (const double x : {inf, std::nan("")}) {
-    InitialGuess guess = GuessAt(Pose2(3, 2, 0.5));
+    InitialGuess guess = test::GuessAt(Pose2(3, 2, 0.5));
     guess.x = x;
     EXPECT_TRUE(test::ThrowsInputError(
         [&] {
@@ -78,7 +70,7 @@ TEST(Calibrate, AGuessThatIsNoNumberIsBadInput) {
         << x;
   }
   // Twenty turns is still a heading (within kMaxHeadingDeg).
-  InitialGuess turns = GuessAt(Pose2(3, 2, 0.5));
+  InitialGuess turns = test::GuessAt(Pose2(3, 2, 0.5));
   turns.theta_rad = 0.5 + 2.0 * M_PI * 20.0;
   const CalibrationResult r = Calibrate(index, scans, SensorModel::Sim180(),
                                         turns, CalibrationSettings());
@@ -94,7 +86,7 @@ TEST(Calibrate, NoMappedWallWithinReachOfTheGuessIsNoWallsInView) {
   const Scans scans = Sweeps(test::RoomMap(), Pose2(3, 2, 0.5), 1, 1);
   const CalibrationResult r =
       Calibrate(index, scans, SensorModel::Sim180(),
-                GuessAt(Pose2(200, 0, 0.5)), CalibrationSettings());
+                test::GuessAt(Pose2(200, 0, 0.5)), CalibrationSettings());
   EXPECT_EQ(r.status, CalibrationStatus::kNoWallsInView);
   EXPECT_NE(r.reason.find("no mapped wall within 106.0 m"), std::string::npos)
       << r.reason;
@@ -125,13 +117,14 @@ TEST(Calibrate, ScansOfAnotherBuildingAreNeverUsable) {
   const Pose2 in_basement[] = {Pose2(33.75, 1, M_PI / 2),
                                Pose2(40, 8, M_PI / 4)};
   for (int i = 0; i < 2; ++i) {
-    const CalibrationResult on_hall = Calibrate(
-        hall_index, Sweeps(basement, in_basement[i], 10, 3),
-        SensorModel::Sim180(), GuessAt(in_hall[i]), CalibrationSettings());
+    const CalibrationResult on_hall =
+        Calibrate(hall_index, Sweeps(basement, in_basement[i], 10, 3),
+                  SensorModel::Sim180(), test::GuessAt(in_hall[i]),
+                  CalibrationSettings());
     EXPECT_FALSE(on_hall.IsUsable()) << on_hall.pose.ToString();
     const CalibrationResult on_basement = Calibrate(
         basement_index, Sweeps(hall, in_hall[i], 10, 3), SensorModel::Sim180(),
-        GuessAt(in_basement[i]), CalibrationSettings());
+        test::GuessAt(in_basement[i]), CalibrationSettings());
     EXPECT_FALSE(on_basement.IsUsable()) << on_basement.pose.ToString();
   }
 }
@@ -145,8 +138,8 @@ TEST(Calibrate, AnUpsideDownSensorIsFlaggedAndFoundWhenMirrored) {
     const test::PredictedStd limit = test::PredictPoseStd(hall, truth, model);
     // The guess is the truth itself: the unmirrored beams still fit nowhere
     // near it, which must be said, and the note names the way out.
-    const CalibrationResult plain =
-        Calibrate(index, scans, model, GuessAt(truth), CalibrationSettings());
+    const CalibrationResult plain = Calibrate(
+        index, scans, model, test::GuessAt(truth), CalibrationSettings());
     EXPECT_FALSE(plain.IsUsable()) << plain.pose.ToString();
     EXPECT_TRUE(std::any_of(plain.notes.begin(), plain.notes.end(),
                             [](const std::string& note) {
@@ -157,7 +150,7 @@ TEST(Calibrate, AnUpsideDownSensorIsFlaggedAndFoundWhenMirrored) {
     CalibrationSettings options;
     options.mirrored = true;
     const CalibrationResult mirrored =
-        Calibrate(index, scans, model, GuessAt(truth), options);
+        Calibrate(index, scans, model, test::GuessAt(truth), options);
     EXPECT_TRUE(mirrored.IsUsable()) << mirrored.reason;
     // 10 averaged sweeps: 4 stds of the averaged fit.
     EXPECT_TRUE(test::PosesNear(truth, mirrored.pose,
@@ -177,7 +170,7 @@ TEST(Calibrate, OneBeamReadingFarInEverySweepDoesNotFailTheFit) {
   Scans scans = Sweeps(hall, truth, 100, 5);
   for (Scan& scan : scans) scan.ranges_m[180] = 99.9;
   const CalibrationResult r =
-      Calibrate(index, scans, model, GuessAt(Pose2(73.55, -5.28, 1.274)),
+      Calibrate(index, scans, model, test::GuessAt(Pose2(73.55, -5.28, 1.274)),
                 CalibrationSettings());
   EXPECT_TRUE(r.IsUsable()) << r.reason;
   const test::PredictedStd limit = test::PredictPoseStd(hall, truth, model);

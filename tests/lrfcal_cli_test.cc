@@ -115,22 +115,26 @@ TEST(LrfcalCli, SimulateThenCalibrateRecoversThePose) {
   }
 }
 
+// 10 sweeps of sim180 at 'pose' on 'map' into 'out'.
+::testing::AssertionResult Simulated(const std::string& map,
+                                     const std::string& pose, int seed,
+                                     const std::string& out) {
+  const CommandRun sim =
+      Lrfcal("simulate --map=" + map + " --pose=" + pose +
+             " --sweeps=10 --seed=" + std::to_string(seed) + " --out=" + out);
+  if (sim.exit_code == 0) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << sim.err;
+}
+
 // lrfcal check: an unmoved sensor has not moved, a moved one has, and a
 // report of another map, another model or without a covariance is bad
 // input named by its mismatch. It exits 0 whatever it answers.
 TEST(LrfcalCli, CheckTellsAMovedSensorFromAnUnmovedOne) {
   const std::string map = WriteTemp("check_room.csv", kRoom);
   const std::string dir = TempDir();
-  auto simulate = [&](const std::string& pose, int seed,
-                      const std::string& out) {
-    const CommandRun sim =
-        Lrfcal("simulate --map=" + map + " --pose=" + pose +
-               " --sweeps=10 --seed=" + std::to_string(seed) + " --out=" + out);
-    ASSERT_EQ(sim.exit_code, 0) << sim.err;
-  };
-  simulate("4,3,30", 1, dir + "/check_earlier.csv");
-  simulate("4,3,30", 2, dir + "/check_same.csv");
-  simulate("4.03,3,30", 3, dir + "/check_moved.csv");
+  ASSERT_TRUE(Simulated(map, "4,3,30", 1, dir + "/check_earlier.csv"));
+  ASSERT_TRUE(Simulated(map, "4,3,30", 2, dir + "/check_same.csv"));
+  ASSERT_TRUE(Simulated(map, "4.03,3,30", 3, dir + "/check_moved.csv"));
   const std::string earlier = dir + "/check_earlier.json";
   const CommandRun cal =
       Lrfcal("calibrate --map=" + map + " --scans=" + dir +
@@ -208,13 +212,6 @@ TEST(LrfcalCli, NetworkCheckFindsTheBumpedSensor) {
   ASSERT_EQ(mkdir(dir.c_str(), 0755), 0);
   const std::string map = dir + "/room.csv";
   std::ofstream(map) << kRoom;
-  auto simulate = [&](const std::string& pose, int seed,
-                      const std::string& out) {
-    const CommandRun sim =
-        Lrfcal("simulate --map=" + map + " --pose=" + pose +
-               " --sweeps=10 --seed=" + std::to_string(seed) + " --out=" + out);
-    ASSERT_EQ(sim.exit_code, 0) << sim.err;
-  };
   const std::string config = dir + "/network.yaml";
   std::ofstream(config) << "map: room.csv\nsensors:\n"
                            "  - name: still\n    scans: still.csv\n"
@@ -223,14 +220,14 @@ TEST(LrfcalCli, NetworkCheckFindsTheBumpedSensor) {
                            "  - name: bumped\n    scans: bumped.csv\n"
                            "    model: sim180\n"
                            "    guess: {x: 8, y: 5, theta_deg: 200}\n";
-  simulate("4,3,30", 1, dir + "/still.csv");
-  simulate("8,5,200", 2, dir + "/bumped.csv");
+  ASSERT_TRUE(Simulated(map, "4,3,30", 1, dir + "/still.csv"));
+  ASSERT_TRUE(Simulated(map, "8,5,200", 2, dir + "/bumped.csv"));
   const CommandRun first =
       Lrfcal("network --config=" + config + " --out=" + dir + "/earlier.json");
   ASSERT_EQ(first.exit_code, 0) << first.err;
   // Fresh sweeps: the same pose, and one bumped by 30 mm and 0.5 deg.
-  simulate("4,3,30", 3, dir + "/still.csv");
-  simulate("8.03,5,200.5", 4, dir + "/bumped.csv");
+  ASSERT_TRUE(Simulated(map, "4,3,30", 3, dir + "/still.csv"));
+  ASSERT_TRUE(Simulated(map, "8.03,5,200.5", 4, dir + "/bumped.csv"));
   const CommandRun check =
       Lrfcal("network --config=" + config + " --check=" + dir +
              "/earlier.json --out=" + dir + "/check.json");

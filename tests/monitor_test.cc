@@ -42,12 +42,8 @@ class CheckPoseTest : public ::testing::Test {
 
   // A calibration of 10 sweeps at the truth, as its report would keep it.
   EarlierCalibration Earlier(uint64_t seed) const {
-    InitialGuess guess;
-    guess.x = truth_.x();
-    guess.y = truth_.y();
-    guess.theta_rad = truth_.theta();
-    const CalibrationResult r =
-        calibrator_.Calibrate(Sweeps(map_, truth_, seed), model_, guess);
+    const CalibrationResult r = calibrator_.Calibrate(
+        Sweeps(map_, truth_, seed), model_, test::GuessAt(truth_));
     EXPECT_TRUE(r.IsUsable()) << r.reason;
     EXPECT_TRUE(r.covariance_valid);
     return {r.pose, r.covariance, r.preprocessed.num_sweeps};

@@ -8,19 +8,12 @@
 
 #include "core/observability.h"
 #include "core/simulator.h"
+#include "solver_test_helpers.h"
 #include "solvers/calibrate.h"
 #include "test_helpers.h"
 
 namespace lrfcal {
 namespace {
-
-InitialGuess GuessAt(const Pose2& pose) {
-  InitialGuess guess;
-  guess.x = pose.x();
-  guess.y = pose.y();
-  guess.theta_rad = pose.theta();
-  return guess;
-}
 
 Scans Biased(const Map& map, const Pose2& truth, double bias, double scale,
              uint64_t seed) {
@@ -41,7 +34,7 @@ TEST(RangeModel, RecoversABiasWithinItsStd) {
   for (uint64_t seed = 1; seed <= 3; ++seed) {
     const CalibrationResult r =
         calibrator.Calibrate(Biased(map, truth, 0.02, 1.0, seed),
-                             SensorModel::Sim180(), GuessAt(truth));
+                             SensorModel::Sim180(), test::GuessAt(truth));
     ASSERT_TRUE(r.IsUsable()) << r.reason;
     ASSERT_TRUE(r.range_model.has_value());
     const RangeModelEstimate& m = *r.range_model;
@@ -64,7 +57,7 @@ TEST(RangeModel, RecoversABiasAndAScale) {
   options.estimate_range_scale = true;  // with the bias
   const CalibrationResult r =
       Calibrate(map, Biased(map, truth, -0.015, 1.003, 7),
-                SensorModel::Sim180(), GuessAt(truth), options);
+                SensorModel::Sim180(), test::GuessAt(truth), options);
   ASSERT_TRUE(r.IsUsable()) << r.reason;
   ASSERT_TRUE(r.range_model.has_value());
   const RangeModelEstimate& m = *r.range_model;
@@ -85,7 +78,7 @@ TEST(RangeModel, ACorridorCannotTellABiasFromThePose) {
   options.estimate_range_bias = true;
   const CalibrationResult r =
       Calibrate(corridor, Biased(corridor, truth, 0.0, 1.0, 3),
-                SensorModel::Sim180(), GuessAt(truth), options);
+                SensorModel::Sim180(), test::GuessAt(truth), options);
   ASSERT_TRUE(r.range_model.has_value());
   EXPECT_TRUE(r.range_model->degenerate);
   bool noted = false;
@@ -131,7 +124,7 @@ TEST(RangeModel, FindsTheBiasFromABiasedStart) {
   options.estimate_range_bias = true;
   const CalibrationResult r =
       Calibrate(map, Biased(map, truth, 0.02, 1.0, 17), SensorModel::Sim180(),
-                GuessAt(truth), options);
+                test::GuessAt(truth), options);
   ASSERT_TRUE(r.IsUsable()) << r.reason;
   ASSERT_TRUE(r.range_model.has_value());
   ASSERT_TRUE(r.range_model->settled);

@@ -13,6 +13,7 @@
 #include "core/pose2.h"
 #include "core/sensor_model.h"
 #include "core/simulator.h"
+#include "solvers/calibrate.h"
 
 namespace lrfcal {
 namespace test {
@@ -52,6 +53,15 @@ inline PredictedStd PredictPoseStd(const Map& world, const Pose2& truth,
   const Eigen::Matrix3d covariance = inverse * meat * inverse;
   return {std::sqrt(covariance(0, 0) + covariance(1, 1)),
           std::sqrt(covariance(2, 2))};
+}
+
+// Scenario A's guess exactly at 'pose'.
+inline InitialGuess GuessAt(const Pose2& pose) {
+  InitialGuess guess;
+  guess.x = pose.x();
+  guess.y = pose.y();
+  guess.theta_rad = pose.theta();
+  return guess;
 }
 
 // 'map' with the four walls of an axis-aligned box of half sides 'half'
