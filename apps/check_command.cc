@@ -24,9 +24,6 @@ DEFINE_string(calibration, "",
               "check: the earlier calibration's report (lrfcal calibrate "
               "--out): the pose and covariance the fresh scans are tested "
               "against.");
-DEFINE_double(level, 0.01,
-              "check: the test's false-alarm rate: the chance that an "
-              "unmoved sensor is reported moved.");
 
 namespace lrfcal {
 namespace {
@@ -146,13 +143,6 @@ nlohmann::json ShiftJson(const Eigen::Vector3d& shift) {
           {"theta_deg", RadToDeg(shift(2))}};
 }
 
-// A std in the report's units, null when infinite (a direction the walls
-// do not fix).
-nlohmann::json FiniteOrNull(double value, double scale) {
-  return std::isfinite(value) ? nlohmann::json(value * scale)
-                              : nlohmann::json(nullptr);
-}
-
 // The check's answer in the report's words (README, "lrfcal check"):
 // moved, reason, p_value, shift {x_mm, y_mm, theta_deg, std}, the beams'
 // fractions and the earlier pose.
@@ -167,16 +157,11 @@ nlohmann::json CheckJson(const CheckResult& r, double level,
   report["statistic"] = r.statistic;
   report["dof"] = r.dof;
   report["shift"] = ShiftJson(r.shift);
-  report["shift"]["std"] = {
-      {"x_mm", FiniteOrNull(r.shift_std.x_m, 1e3)},
-      {"y_mm", FiniteOrNull(r.shift_std.y_m, 1e3)},
-      {"theta_deg", FiniteOrNull(r.shift_std.theta_rad, 180.0 / M_PI)}};
+  // Null along a direction the walls do not fix (an infinite std).
+  report["shift"]["std"] = PoseStdJson(r.shift_std);
   report["changed_fraction"] = r.changed_fraction;
   report["unexplained_at_earlier_fraction"] = r.unexplained_at_earlier_fraction;
-  report["earlier"] = {{"pose",
-                        {{"x", earlier.pose.x()},
-                         {"y", earlier.pose.y()},
-                         {"theta_deg", RadToDeg(earlier.pose.theta())}}},
+  report["earlier"] = {{"pose", PoseJson(earlier.pose)},
                        {"sweeps", earlier.num_sweeps}};
   return report;
 }
@@ -299,16 +284,16 @@ std::vector<nlohmann::json> EarlierEntries(const NetworkConfig& config,
   for (size_t i = 0; i < config.sensors.size(); ++i) {
     for (const nlohmann::json& entry : report["sensors"]) {
       if (TextAt(entry, "name") != config.sensors[i].name) continue;
-      const nlohmann::json now =
-          SensorFingerprint(config, static_cast<int>(i), map_digest);
+      // The map and the model parts of its fingerprint (SensorFingerprint):
+      // its scans are the fresh ones, by design not those it was fitted on.
       const nlohmann::json& then = At(entry, "fingerprint");
-      if (TextAt(then, "map") != now["map"]) {
+      if (TextAt(then, "map") != map_digest) {
         throw InputError(path, 0,
                          "sensor '" + config.sensors[i].name +
                              "' was calibrated on another map than '" +
                              config.map_path + "' (its digest differs)");
       }
-      if (At(then, "model") != now["model"]) {
+      if (At(then, "model") != ModelFingerprint(config.sensors[i])) {
         throw InputError(
             path, 0,
             "sensor '" + config.sensors[i].name +
@@ -372,10 +357,7 @@ CheckArgs CheckArgsFromFlags() {
   args.sensor = FLAGS_sensor;
   args.sensor_given = FlagGiven("sensor");
   args.out_path = FLAGS_out;
-  if (!(FLAGS_level > 0.0 && FLAGS_level < 1.0)) {
-    FlagError("level", "must be a probability in (0, 1), e.g. 0.01");
-  }
-  args.level = FLAGS_level;
+  args.level = LevelFromFlags();
   const cli::GuessStd guess_std = cli::ParseGuessStd(FLAGS_guess_std);
   args.position_std_m = guess_std.position_m;
   args.heading_std_rad = guess_std.heading_rad;

@@ -44,6 +44,9 @@ DEFINE_string(guess_std, "2,10",
               "region wins only on a decisive fit, and is then flagged "
               "ambiguous. check: how far the sensor may have moved and still "
               "be found.");
+DEFINE_double(level, 0.01,
+              "check, network --check: the test's false-alarm rate: the "
+              "chance that an unmoved sensor is reported moved.");
 DEFINE_string(sweeps, "",
               "simulate: the number of sweeps to write. crlb: the number of "
               "sweeps averaged (default 1).");
@@ -136,6 +139,13 @@ void CheckScansWithModel(const Scans& scans, const SensorModel& model,
     std::fprintf(stderr, "lrfcal: warning: %s: %s%s\n", path.c_str(), w.c_str(),
                  ends_suspecting(w) ? flag.c_str() : "");
   }
+}
+
+double LevelFromFlags() {
+  if (!(FLAGS_level > 0.0 && FLAGS_level < 1.0)) {
+    FlagError("level", "must be a probability in (0, 1), e.g. 0.01");
+  }
+  return FLAGS_level;
 }
 
 int SweepsFromFlags(const char* command) {

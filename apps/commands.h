@@ -31,6 +31,7 @@ DECLARE_string(sensor);
 DECLARE_string(out);
 DECLARE_string(pose);
 DECLARE_string(guess_std);
+DECLARE_double(level);
 DECLARE_int32(threads);
 
 namespace lrfcal {
@@ -78,6 +79,8 @@ void CheckScansWithModel(const Scans& scans, const SensorModel& model,
                          const std::string& path, const std::string& sensor);
 // --sweeps: how many sweeps (1 when not given).
 int SweepsFromFlags(const char* command);
+// --level (check, network --check): a probability in (0, 1).
+double LevelFromFlags();
 
 // lrfcal calibrate.
 struct CalibrateArgs {

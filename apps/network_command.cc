@@ -32,7 +32,6 @@ DEFINE_string(check, "",
               "network: check every sensor's fresh scans (the config's) "
               "against this earlier network report instead of calibrating: "
               "has it moved (as lrfcal check)?");
-DECLARE_double(level);
 DEFINE_bool(resume, false,
             "network: keep the sensors that --out (and its progress file "
             "<out>.partial) already has, finished and with unchanged "
@@ -243,10 +242,7 @@ NetworkArgs NetworkArgsFromFlags() {
               "checks against an earlier report: it resumes nothing "
               "and plots nothing (drop --resume and --plot_dir)");
   }
-  if (!(FLAGS_level > 0.0 && FLAGS_level < 1.0)) {
-    FlagError("level", "must be a probability in (0, 1), e.g. 0.01");
-  }
-  args.level = FLAGS_level;
+  args.level = LevelFromFlags();
   return args;
 }
 

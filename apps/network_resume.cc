@@ -214,6 +214,16 @@ std::string FileDigest(const std::string& path) {
   return text;
 }
 
+nlohmann::json ModelFingerprint(const NetworkSensor& sensor) {
+  // A model file by its bytes; a built-in by its name (and the version).
+  std::error_code error;
+  const std::string digest =
+      std::filesystem::is_regular_file(sensor.model_name, error)
+          ? FileDigest(sensor.model_name)
+          : "built-in";
+  return {{"name", sensor.model_name}, {"digest", digest}};
+}
+
 nlohmann::json SensorFingerprint(const NetworkConfig& config, int index,
                                  const std::string& map_digest) {
   const NetworkSensor& sensor = config.sensors.at(index);
@@ -221,23 +231,16 @@ nlohmann::json SensorFingerprint(const NetworkConfig& config, int index,
   auto value = [](const std::optional<double>& v) {
     return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
   };
-  // A model file by its bytes; a built-in by its name (and the version).
-  std::error_code error;
-  const std::string model =
-      std::filesystem::is_regular_file(sensor.model_name, error)
-          ? FileDigest(sensor.model_name)
-          : "built-in";
-  nlohmann::json fingerprint = {
-      {"scans", FileDigest(sensor.scans_path)},
-      {"model", {{"name", sensor.model_name}, {"digest", model}}},
-      {"map", map_digest},
-      {"guess",
-       {{"x", value(g.x)},
-        {"y", value(g.y)},
-        {"theta_rad", value(g.theta_rad)}}},
-      {"loss", LossName(config.options.loss)},
-      {"method", MethodName(config.options.method)},
-      {"version", LRFCAL_VERSION}};
+  nlohmann::json fingerprint = {{"scans", FileDigest(sensor.scans_path)},
+                                {"model", ModelFingerprint(sensor)},
+                                {"map", map_digest},
+                                {"guess",
+                                 {{"x", value(g.x)},
+                                  {"y", value(g.y)},
+                                  {"theta_rad", value(g.theta_rad)}}},
+                                {"loss", LossName(config.options.loss)},
+                                {"method", MethodName(config.options.method)},
+                                {"version", LRFCAL_VERSION}};
   // Only when set: the fingerprints of the reports written before the key
   // existed stay those of their sensors.
   if (sensor.mirrored) fingerprint["mirrored"] = true;

@@ -20,6 +20,10 @@ namespace lrfcal {
 // or "unreadable" when a read fails midway.
 std::string FileDigest(const std::string& path);
 
+// The 'model' of SensorFingerprint: {name, digest}, the digest FileDigest
+// of a model file or "built-in".
+nlohmann::json ModelFingerprint(const NetworkSensor& sensor);
+
 // What sensor 'index' of 'config' depends on, as the report stores it in
 // its entry's 'fingerprint': the digests of its scans file, its model (a
 // file's digest, or the built-in name) and the map, its guess, the

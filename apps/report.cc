@@ -7,12 +7,13 @@
 #include "solvers/internal/calibration_settings.h"
 
 namespace lrfcal {
-namespace {
 
 nlohmann::json PoseJson(const Pose2& pose) {
   return {
       {"x", pose.x()}, {"y", pose.y()}, {"theta_deg", RadToDeg(pose.theta())}};
 }
+
+namespace {
 
 // A std in the report's units, null when it is infinite (unobservable) or
 // unknown.
@@ -21,11 +22,15 @@ nlohmann::json StdJson(double value, double scale) {
                                               : nlohmann::json(nullptr);
 }
 
+}  // namespace
+
 nlohmann::json PoseStdJson(const PoseStd& std) {
   return {{"x_mm", StdJson(std.x_m, 1e3)},
           {"y_mm", StdJson(std.y_m, 1e3)},
           {"theta_deg", StdJson(std.theta_rad, 180.0 / M_PI)}};
 }
+
+namespace {
 
 nlohmann::json OptionalJson(const std::optional<double>& value, double scale) {
   return value ? nlohmann::json(*value * scale) : nlohmann::json(nullptr);

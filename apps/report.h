@@ -33,6 +33,12 @@ struct ReportContext {
 nlohmann::json CalibrationReport(const CalibrationResult& result,
                                  const ReportContext& context);
 
+// A pose as the reports write it: {x, y, theta_deg}.
+nlohmann::json PoseJson(const Pose2& pose);
+// A pose's std as the reports write it: {x_mm, y_mm, theta_deg}, each
+// null when it is infinite (unobservable) or unknown.
+nlohmann::json PoseStdJson(const PoseStd& std);
+
 // One line for humans: scenario, method, pose, fit and time.
 std::string SummaryLine(const CalibrationResult& result);
 
