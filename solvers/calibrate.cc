@@ -1014,16 +1014,16 @@ RangeModelFit FitRangeModelAt(const Dispatcher& dispatcher,
                        pose, options);
 }
 
-// The joint fit's pose, covariance and stds, and its estimate with the
-// joint Cramer-Rao bound. Where the walls cannot tell a bias from the pose,
-// nothing changes but a note.
+// The joint fit's pose and covariance, and its estimate with the joint
+// Cramer-Rao bound. Where the walls cannot tell a bias from the pose, or
+// the fit did not settle, nothing changes but a note.
 void ApplyRangeModel(const RangeModelFit& fit, const MapIndex& index,
                      const SensorModel& model, CalibrationResult* result) {
   RangeModelEstimate estimate;
-  estimate.with_scale = fit.covariance.rows() > 4 || fit.scale != 1.0;
+  estimate.with_scale = fit.with_scale;
   estimate.degenerate = fit.degenerate || !fit.covariance_valid;
   estimate.settled = fit.converged;
-  if (estimate.degenerate || !estimate.settled) {
+  if (!fit.Usable()) {
     result->notes.push_back(
         estimate.degenerate
             ? "the walls in view cannot tell the range bias from the pose (a "
@@ -1034,7 +1034,6 @@ void ApplyRangeModel(const RangeModelFit& fit, const MapIndex& index,
     return;
   }
   const int k = static_cast<int>(fit.covariance.rows());
-  estimate.with_scale = k > 4;
   const PreprocessedScan& scan = result->preprocessed;
   const Eigen::MatrixXd information =
       RangeModelInformation(index.map(), fit.pose, model, scan.angles_rad,
@@ -1054,9 +1053,6 @@ void ApplyRangeModel(const RangeModelFit& fit, const MapIndex& index,
   result->pose = fit.pose;
   result->covariance = fit.covariance.topLeftCorner<3, 3>();
   result->covariance_valid = true;
-  result->std = {std::sqrt(result->covariance(0, 0)),
-                 std::sqrt(result->covariance(1, 1)),
-                 std::sqrt(result->covariance(2, 2))};
   result->range_model = estimate;
 }
 
@@ -1091,7 +1087,7 @@ void Conclude(const MapIndex& index, const SensorModel& model,
   RefinedCandidate judged = best;
   if (dispatcher.options().estimate_range_bias) {
     joint = FitRangeModelAt(dispatcher, index, model, *result, best.pose);
-    if (!joint->degenerate && joint->covariance_valid && joint->converged) {
+    if (joint->Usable()) {
       judged.refinement.inlier_rms_m = joint->inlier_rms_m;
       judged.inlier_fraction = joint->explained_fraction;
     }
@@ -1105,12 +1101,12 @@ void Conclude(const MapIndex& index, const SensorModel& model,
   // Uncertainty: what the fit says, and what the geometry allows.
   result->covariance = refined.covariance;
   result->covariance_valid = refined.covariance_valid;
+  if (joint) ApplyRangeModel(*joint, index, model, result);
   if (result->covariance_valid) {
     result->std = {std::sqrt(result->covariance(0, 0)),
                    std::sqrt(result->covariance(1, 1)),
                    std::sqrt(result->covariance(2, 2))};
   }
-  if (joint) ApplyRangeModel(*joint, index, model, result);
   // The bound of the beams measured and kept, not of every beam the model
   // has: near-grazing hits on far walls, which would dominate the heading's
   // information, return nothing.

@@ -21,31 +21,24 @@ struct Parameters {
   double scale() const { return v.size() > 4 ? v(4) : 1.0; }
 };
 
-// One round's normal equations over the beams kept, with the whitened
-// residuals of every beam (infinite for one past a wall's end).
-struct Normal {
-  Eigen::MatrixXd h;
-  Eigen::VectorXd g;
-  std::vector<double> z;
-  int fitted = 0;
-  double sum_e2 = 0.0;  // of the fitted beams, m^2
-  int explained = 0;    // beams within 3 stds of their wall's line
+// A beam's corrected end point (range (r - bias) / scale) against the line
+// of its nearest wall at the parameters: residual e = n . (q - target), its
+// weight (1 / its std), whitened size z and derivatives. 'matched' is false
+// past a wall's end (no line to fit; z infinite).
+struct BeamRow {
+  bool matched = false;
+  double e = 0.0, w = 0.0;
+  double z = std::numeric_limits<double>::infinity();
+  Eigen::VectorXd j;
 };
 
-// Each beam's corrected end point (range (r - bias) / scale) against the
-// line of its nearest wall: residual e = n . (q - target), and its
-// derivatives. The beams with |z| within 'cut' enter the normal equations,
-// weighted by Cauchy's rho'(z^2) = 1 / (1 + z^2 / c^2) when 'cauchy_c' > 0
-// (iteratively reweighted: its stationary points are the Cauchy loss's).
-Normal Linearise(const std::vector<double>& angles_rad,
-                 const std::vector<double>& ranges_m,
-                 const std::vector<double>& sigmas_m, const MapIndex& index,
-                 const Parameters& p, const RangeModelOptions& options,
-                 double cut, double cauchy_c = 0.0) {
+std::vector<BeamRow> MatchBeams(const std::vector<double>& angles_rad,
+                                const std::vector<double>& ranges_m,
+                                const std::vector<double>& sigmas_m,
+                                const MapIndex& index, const Parameters& p,
+                                const RangeModelOptions& options) {
   const int k = static_cast<int>(p.v.size());
-  Normal out{Eigen::MatrixXd::Zero(k, k), Eigen::VectorXd::Zero(k),
-             std::vector<double>(angles_rad.size(),
-                                 std::numeric_limits<double>::infinity())};
+  std::vector<BeamRow> rows(angles_rad.size());
   const Pose2 pose = p.pose();
   const Eigen::Matrix2d rotation = pose.rotation();
   const double s = p.scale(), b = p.bias();
@@ -61,7 +54,9 @@ Normal Linearise(const std::vector<double>& angles_rad,
     const Segment& wall = index.map().segments()[closest.segment];
     const Eigen::Vector2d along = (wall.b - wall.a).normalized();
     const Eigen::Vector2d n(-along.y(), along.x());
-    const double e = n.dot(q - closest.point);
+    BeamRow& row = rows[i];
+    row.matched = true;
+    row.e = n.dot(q - closest.point);
     // The range's std, as the corrected range's along the normal, and the
     // angular jitter's across it (the refiner's weights, the Cramer-Rao
     // bound's model), floored for a near-grazing beam
@@ -71,23 +66,43 @@ Normal Linearise(const std::vector<double>& angles_rad,
                           n.dot(Eigen::Vector2d(-u_world.y(), u_world.x()));
     const double own = std::max(std::hypot(sigma * n.dot(u_world), across),
                                 options.min_incidence_factor * sigma);
-    const double w = 1.0 / std::hypot(own, options.map_std_m);
-    out.z[i] = std::abs(e) * w;
-    out.explained += out.z[i] <= 3.0;
-    if (out.z[i] > cut) continue;
-    out.sum_e2 += e * e;
-    Eigen::VectorXd j(k);
-    j(0) = n.x();
-    j(1) = n.y();
-    j(2) = n.dot(Eigen::Vector2d(-rp.y(), rp.x()));
-    j(3) = -n.dot(u_world) / s;
-    if (k > 4) j(4) = -n.dot(u_world) * (ranges_m[i] - b) / (s * s);
-    const double rho =
-        cauchy_c > 0.0
-            ? 1.0 / (1.0 + out.z[i] * out.z[i] / (cauchy_c * cauchy_c))
-            : 1.0;
-    out.h.noalias() += rho * w * w * j * j.transpose();
-    out.g += rho * w * w * e * j;
+    row.w = 1.0 / std::hypot(own, options.map_std_m);
+    row.z = std::abs(row.e) * row.w;
+    row.j.resize(k);
+    row.j(0) = n.x();
+    row.j(1) = n.y();
+    row.j(2) = n.dot(Eigen::Vector2d(-rp.y(), rp.x()));
+    row.j(3) = -n.dot(u_world) / s;
+    if (k > 4) row.j(4) = -n.dot(u_world) * (ranges_m[i] - b) / (s * s);
+  }
+  return rows;
+}
+
+// One round's normal equations over the beams kept.
+struct Normal {
+  Eigen::MatrixXd h;
+  Eigen::VectorXd g;
+  int fitted = 0;
+  double sum_e2 = 0.0;  // of the fitted beams, m^2
+  int explained = 0;    // beams within 3 stds of their wall's line
+};
+
+// The normal equations of the matched beams with z within 'cut', weighted
+// by Cauchy's rho'(z^2) = 1 / (1 + z^2 / c^2) when 'cauchy_c' > 0
+// (iteratively reweighted: its stationary points are the Cauchy loss's).
+Normal Accumulate(const std::vector<BeamRow>& rows, int k, double cut,
+                  double cauchy_c = 0.0) {
+  Normal out{Eigen::MatrixXd::Zero(k, k), Eigen::VectorXd::Zero(k)};
+  for (const BeamRow& row : rows) {
+    if (!row.matched) continue;
+    out.explained += row.z <= 3.0;
+    if (row.z > cut) continue;
+    out.sum_e2 += row.e * row.e;
+    const double rho = cauchy_c > 0.0
+                           ? 1.0 / (1.0 + row.z * row.z / (cauchy_c * cauchy_c))
+                           : 1.0;
+    out.h.noalias() += rho * row.w * row.w * row.j * row.j.transpose();
+    out.g += rho * row.w * row.w * row.e * row.j;
     ++out.fitted;
   }
   return out;
@@ -96,10 +111,10 @@ Normal Linearise(const std::vector<double>& angles_rad,
 // The robust scale of the whitened residuals (1.4826 x their median, the
 // MAD of a zero-mean normal), never under 1: the cut follows a start that
 // the bias leaves off by several stds down to the noise model's.
-double RobustCut(const std::vector<double>& z, double trim_sigmas) {
+double RobustCut(const std::vector<BeamRow>& rows, double trim_sigmas) {
   std::vector<double> finite;
-  for (double v : z) {
-    if (std::isfinite(v)) finite.push_back(v);
+  for (const BeamRow& row : rows) {
+    if (row.matched) finite.push_back(row.z);
   }
   if (finite.empty()) return 0.0;
   return trim_sigmas * std::max(1.0, internal::kMadToStd *
@@ -162,6 +177,7 @@ RangeModelFit FitRangeModel(const std::vector<double>& angles_rad,
   const double length_m = std::max(internal::UpperMedianInPlace(&ranges), 1e-3);
   const Eigen::VectorXd unit = UnitScale(k, length_m);
   RangeModelFit fit;
+  fit.with_scale = options.scale;
   double cut = std::numeric_limits<double>::infinity();
   Normal normal;
   // Two phases, as the refiner's trim_from_cauchy: a Cauchy loss over every
@@ -171,18 +187,15 @@ RangeModelFit FitRangeModel(const std::vector<double>& angles_rad,
   // the hard cut at the robust scale, which no clutter pulls.
   for (const bool soft : {true, false}) {
     for (int round = 0; round < options.max_rounds; ++round) {
+      const std::vector<BeamRow> rows =
+          MatchBeams(angles_rad, ranges_m, sigmas_m, index, p, options);
       if (soft) {
-        normal =
-            Linearise(angles_rad, ranges_m, sigmas_m, index, p, options,
-                      std::numeric_limits<double>::infinity(), kCauchyScale);
+        normal = Accumulate(rows, k, std::numeric_limits<double>::infinity(),
+                            kCauchyScale);
       } else {
         // The cut from this pose's residuals, then the equations with it.
-        const Normal all =
-            Linearise(angles_rad, ranges_m, sigmas_m, index, p, options,
-                      std::numeric_limits<double>::infinity());
-        cut = RobustCut(all.z, options.trim_sigmas);
-        normal =
-            Linearise(angles_rad, ranges_m, sigmas_m, index, p, options, cut);
+        cut = RobustCut(rows, options.trim_sigmas);
+        normal = Accumulate(rows, k, cut);
       }
       ++fit.rounds;
       fit.converged = false;
@@ -195,7 +208,8 @@ RangeModelFit FitRangeModel(const std::vector<double>& angles_rad,
   fit.scale = p.scale();
   if (!fit.degenerate && normal.fitted >= k) {
     // At the solution, with its matches.
-    normal = Linearise(angles_rad, ranges_m, sigmas_m, index, p, options, cut);
+    normal = Accumulate(
+        MatchBeams(angles_rad, ranges_m, sigmas_m, index, p, options), k, cut);
     fit.covariance = normal.h.ldlt().solve(Eigen::MatrixXd::Identity(k, k));
     fit.covariance_valid = fit.covariance.allFinite();
   }

@@ -33,7 +33,8 @@ struct RangeModelOptions {
 };
 
 struct RangeModelFit {
-  Pose2 pose;  // T_map_sensor
+  bool with_scale = false;  // RangeModelOptions::scale: 5 parameters, not 4
+  Pose2 pose;               // T_map_sensor
   double bias_m = 0.0;
   double scale = 1.0;
   // Of (x, y, theta, bias[, scale]), from the last round's information
@@ -51,6 +52,9 @@ struct RangeModelFit {
   // and the share of the beams within 3 of their expected stds of one.
   double inlier_rms_m = 0.0;
   double explained_fraction = 0.0;
+
+  // An estimate to use: of full rank, with a covariance, settled.
+  bool Usable() const { return !degenerate && covariance_valid && converged; }
 };
 
 // The pose, bias and scale from the beams 'angles_rad' / 'ranges_m' (sensor
