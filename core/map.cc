@@ -89,6 +89,17 @@ void Map::set_std_m(double std_m) {
   std_m_ = std_m;
 }
 
+WallSource Map::source(int i) const {
+  CHECK(i >= 0 && i < static_cast<int>(segments_.size())) << i;
+  return sources_.empty() ? WallSource() : sources_[i];
+}
+
+void Map::set_sources(std::vector<WallSource> sources) {
+  CHECK(sources.empty() || sources.size() == segments_.size())
+      << sources.size() << " sources for " << segments_.size() << " walls";
+  sources_ = std::move(sources);
+}
+
 Map Map::Translated(const Eigen::Vector2d& offset) const {
   std::vector<Segment> moved = segments_;
   for (Segment& s : moved) {
@@ -97,6 +108,24 @@ Map Map::Translated(const Eigen::Vector2d& offset) const {
   }
   Map map(std::move(moved), tangents_);
   map.std_m_ = std_m_;
+  map.sources_ = sources_;
+  return map;
+}
+
+Map Map::Without(const std::vector<bool>& drop) const {
+  CHECK_EQ(drop.size(), segments_.size());
+  std::vector<Segment> kept;
+  std::vector<CurveTangents> tangents;
+  std::vector<WallSource> sources;
+  for (size_t i = 0; i < segments_.size(); ++i) {
+    if (drop[i]) continue;
+    kept.push_back(segments_[i]);
+    if (!tangents_.empty()) tangents.push_back(tangents_[i]);
+    if (!sources_.empty()) sources.push_back(sources_[i]);
+  }
+  Map map(std::move(kept), std::move(tangents));
+  map.std_m_ = std_m_;
+  map.sources_ = std::move(sources);
   return map;
 }
 
@@ -237,7 +266,8 @@ Map ParseMap(std::istream& in, const std::string& file_name,
       continue;
     }
     walls.Add({v[0], v[1]}, {v[2], v[3]},
-              file_name + ":" + std::to_string(reader.line_number()));
+              file_name + ":" + std::to_string(reader.line_number()),
+              reader.line_number());
   }
   if (columns != 2) return walls.Finish();
   return WallsOfPointMap(points, file_name, &walls);

@@ -99,6 +99,16 @@ struct CurveTangents {
   Eigen::Vector2d at_b;
 };
 
+// Where a wall came from in its map file, as a user finds it there (an
+// audit names a wrong wall by it): the line of a CSV file, or of a DXF
+// entity (its byte in a binary DXF), 0 when the wall has no line of its own
+// (one of an occupancy grid's, a map of points'), and the reader's own
+// words for it ("plan.dxf:1234: LWPOLYLINE").
+struct WallSource {
+  int line = 0;
+  std::string where;
+};
+
 // The walls of an environment, as line segments in metres.
 class Map {
  public:
@@ -126,8 +136,16 @@ class Map {
   // circle's chord, exactly the radial direction through the point).
   Eigen::Vector2d NormalAt(int i, double t) const;
   bool has_curves() const { return !tangents_.empty(); }
-  // The same walls moved by 'offset' (and the same std_m).
+  // Where wall 'i' came from; empty for a map made in code.
+  WallSource source(int i) const;
+  // One per segment, or none; CHECKs the count.
+  void set_sources(std::vector<WallSource> sources);
+  // The same walls moved by 'offset' (and the same std_m and sources).
   Map Translated(const Eigen::Vector2d& offset) const;
+  // The same map without the walls whose 'drop' is true (one per segment):
+  // its walls keep their sources; an audit refits a sensor without a
+  // suspect wall on it.
+  Map Without(const std::vector<bool>& drop) const;
 
   // Points along every wall, end points included, at most 1/'points_per_metre'
   // apart (the paper converts its maps at 50 points per metre).
@@ -140,6 +158,7 @@ class Map {
  private:
   std::vector<Segment> segments_;
   std::vector<CurveTangents> tangents_;  // empty, or one per segment
+  std::vector<WallSource> sources_;      // empty, or one per segment
   Bounds bounds_;
   double std_m_ = 0.0;
 };

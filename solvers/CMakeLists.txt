@@ -11,6 +11,7 @@ add_library(lrfcal_solvers
   internal/refiner.cc
   internal/vertex_matching.cc
   internal/voting.cc
+  audit.cc
   monitor.cc
   network.cc
 )

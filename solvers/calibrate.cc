@@ -794,17 +794,6 @@ void Assess(const std::string& refiner_reason, const std::string& bad_fit,
 
 namespace {
 
-// The beams of an upside-down sensor: each angle negated, and the order
-// reversed so that angles still ascend (the features walk the scan in
-// order).
-void Mirror(PreprocessedScan* scan) {
-  for (double& angle : scan->angles_rad) angle = -angle;
-  std::reverse(scan->angles_rad.begin(), scan->angles_rad.end());
-  std::reverse(scan->ranges_m.begin(), scan->ranges_m.end());
-  std::reverse(scan->range_std_m.begin(), scan->range_std_m.end());
-  std::reverse(scan->num_returns.begin(), scan->num_returns.end());
-}
-
 // 'complete_ties': widen the global search when ties fill its list (the
 // mirrored check, which only asks whether the mirror fits better, does not).
 // The steps the guess and options.method call for (a forced method runs
@@ -849,7 +838,7 @@ bool PreprocessForFit(const MapIndex& index, const Scans& scans,
                       CalibrationResult* result) {
   Clock::time_point stage = Clock::now();
   result->preprocessed = Preprocess(scans, model, options.preprocess);
-  if (options.mirrored) Mirror(&result->preprocessed);
+  if (options.mirrored) MirrorBeams(&result->preprocessed);
   result->timings.push_back({"preprocess", SecondsSince(stage)});
   // A wrong sensor model shows as a wrong status (degenerate, bad fit):
   // the report says why.

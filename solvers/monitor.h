@@ -1,13 +1,16 @@
 #ifndef LRFCAL_SOLVERS_MONITOR_H_
 #define LRFCAL_SOLVERS_MONITOR_H_
 
-// After a calibration: has the sensor moved since (CheckPose)? Each answer
-// is a statistical test at a false-alarm rate the caller states, not a
+// After a calibration: has the sensor moved since (CheckPose)? Which walls
+// of the map disagree with what the sensors see (AuditMap)? Each answer is
+// a statistical test at a false-alarm rate the caller states, not a
 // threshold tuned to a map (docs/ARCHITECTURE.md, "Living with a network").
 
 #include <Eigen/Core>
+#include <limits>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "core/observability.h"
 #include "core/pose2.h"
@@ -85,6 +88,112 @@ CheckResult CheckPose(const Calibrator& calibrator, const Scans& scans,
                       const SensorModel& model,
                       const EarlierCalibration& earlier,
                       const CheckOptions& options = CheckOptions());
+
+// A calibrated sensor whose beams an audit compares with the map.
+struct AuditedSensor {
+  std::string name;
+  Scans scans;
+  SensorModel model;
+  Pose2 pose;             // its calibrated T_map_sensor
+  bool mirrored = false;  // as CalibrationOptions::mirrored
+};
+
+struct AuditOptions {
+  // The chance that a map whose walls all lie where drawn (within the map's
+  // std) shows any suspect or phantom wall: the run's false-alarm rate,
+  // shared equally among the tests made (Bonferroni).
+  double level = 0.01;
+  // As CalibrationOptions::through_wall_rate: how often a beam may pass
+  // through a wall that is there (glass, a door left open); a phantom wall
+  // lets through significantly more.
+  double through_wall_rate = 0.05;
+  // A wall is tested (and a missing wall is found) with at least this many
+  // beams on it: PointMapOptions::min_points, the one rule for "a wall" in
+  // lrfcal.
+  int min_beams = 5;
+  // Refit the sensors with beams on a suspect or phantom wall without it.
+  bool refit = true;
+  bool IsValid(std::string* error) const;
+};
+
+// One wall as the beams see it.
+struct WallAudit {
+  int wall = -1;  // into Map::segments()
+  WallSource source;
+  Segment segment;  // map coordinates
+  int beams = 0;    // beams on it (all sensors)
+  int sensors = 0;
+  // The wall seen moved by offset_m along its normal (the left of a -> b)
+  // at 'centre' (the beams' centroid on it) and turned by rotation_rad
+  // about it, relative to as drawn; their stds hold the beams' noise and
+  // the sensors' poses, fitted with the wall's offset free.
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  double offset_m = 0.0;
+  double offset_std_m = std::numeric_limits<double>::infinity();
+  double rotation_rad = 0.0;
+  double rotation_std_rad = std::numeric_limits<double>::infinity();
+  // The chi-square test of (offset, rotation) against the map's own std:
+  // dof 0 when the wall was not tested (under min_beams beams, or its
+  // offset cannot be told from the poses of the sensors that see it).
+  double statistic = 0.0;
+  int dof = 0;
+  double p_value = std::numeric_limits<double>::quiet_NaN();
+  bool suspect = false;  // p_value below the per-test level
+  std::string reason;    // why untested, or the test's figures
+};
+
+// A mapped wall that beams pass through (glass, a wall not built).
+struct PhantomWall {
+  int wall = -1;
+  WallSource source;
+  Segment segment;
+  int beams = 0;         // beams whose ray meets it first
+  int through = 0;       // of those, ending well beyond it
+  double p_value = 0.0;  // of so many through under through_wall_rate
+};
+
+// Returns where the map has no wall: a wall missing from the map, or a
+// large object. Map coordinates.
+struct MissingWall {
+  Segment segment;
+  int beams = 0;
+  int sensors = 0;
+};
+
+// A sensor with beams on a suspect or phantom wall, calibrated again
+// without those walls, from its audited pose.
+struct AuditRefit {
+  std::string name;
+  std::vector<int> walls;  // the walls left out that it saw
+  Pose2 before;
+  CalibrationResult fit;
+  // fit.pose minus before: x, y in metres (map frame), theta in radians.
+  Eigen::Vector3d shift = Eigen::Vector3d::Zero();
+};
+
+struct AuditResult {
+  std::vector<WallAudit> walls;  // every wall with a beam on it, map order
+  std::vector<PhantomWall> phantom_walls;
+  std::vector<MissingWall> missing_walls;
+  std::vector<AuditRefit> refits;
+  int tests = 0;            // walls and phantom tests made
+  double test_level = 0.0;  // each test's level: options.level / tests
+  double map_std_m = 0.0;   // the walls' own std the tests allow
+};
+
+// Which walls of the calibrator's map disagree with the beams of the
+// 'sensors' at their calibrated poses (docs/ARCHITECTURE.md, "Auditing a
+// map"): each beam is matched to its nearest wall, each wall's beams are
+// fitted with a line robustly (beams on objects in front left out), and
+// each wall's offset and rotation are estimated with the sensors' poses
+// free and tested against the map's std; the most significant wall is
+// freed and the rest tested again until none is significant (Baarda's
+// data snooping). Walls that rays cross with the beam ending beyond them
+// are tested as phantoms, and returns no wall explains are fitted with
+// lines as missing walls. CHECKs options.IsValid().
+AuditResult AuditMap(const Calibrator& calibrator,
+                     const std::vector<AuditedSensor>& sensors,
+                     const AuditOptions& options = AuditOptions());
 
 }  // namespace lrfcal
 

@@ -1299,7 +1299,7 @@ int DxfReader::Chords(const Entity& e, int line, double radius_m,
 
 void DxfReader::AddWall(const Entity& e, int line, const Eigen::Vector2d& a,
                         const Eigen::Vector2d& b) {
-  walls_.Add(a, b, Where(line) + ": " + e.Name());
+  walls_.Add(a, b, Where(line) + ": " + e.Name(), line);
 }
 
 void DxfReader::AddChord(const Entity& e, int line, const Eigen::Vector2d& a,
@@ -1312,7 +1312,7 @@ void DxfReader::AddChord(const Entity& e, int line, const Eigen::Vector2d& a,
     return;
   }
   walls_.AddChord(a, b, {ta_m.normalized(), tb_m.normalized()},
-                  Where(line) + ": " + e.Name());
+                  Where(line) + ": " + e.Name(), line);
 }
 
 void DxfReader::AddArc(const Entity& e, int line, const Eigen::Vector2d& center,

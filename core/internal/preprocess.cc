@@ -213,4 +213,12 @@ PreprocessedScan Preprocess(const Scans& scans, const SensorModel& model,
   return out;
 }
 
+void MirrorBeams(PreprocessedScan* scan) {
+  for (double& angle : scan->angles_rad) angle = -angle;
+  std::reverse(scan->angles_rad.begin(), scan->angles_rad.end());
+  std::reverse(scan->ranges_m.begin(), scan->ranges_m.end());
+  std::reverse(scan->range_std_m.begin(), scan->range_std_m.end());
+  std::reverse(scan->num_returns.begin(), scan->num_returns.end());
+}
+
 }  // namespace lrfcal

@@ -62,6 +62,11 @@ double SigmaWindowMean(const std::vector<double>& samples,
 PreprocessedScan Preprocess(const Scans& scans, const SensorModel& model,
                             const PreprocessOptions& options);
 
+// The beams of an upside-down sensor (CalibrationOptions::mirrored): each
+// angle negated, and the order reversed so that angles still ascend (the
+// features walk the scan in order).
+void MirrorBeams(PreprocessedScan* scan);
+
 }  // namespace lrfcal
 
 #endif  // LRFCAL_CORE_INTERNAL_PREPROCESS_H_

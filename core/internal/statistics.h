@@ -82,6 +82,28 @@ inline int BinomialQuantile99(int n, double p) {
   return k;
 }
 
+// P(X >= k) for X ~ Binomial(n, p), summed in logs from k up (every term
+// finite for n in the millions): an audit's p-value of k beams through a
+// wall that lets through a share p of them.
+inline double BinomialSurvival(int k, int n, double p) {
+  if (k <= 0) return 1.0;
+  if (k > n) return 0.0;
+  if (!(p > 0.0)) return 0.0;
+  if (!(p < 1.0)) return 1.0;
+  const double log_p = std::log(p), log_q = std::log1p(-p);
+  const double log_n = std::lgamma(n + 1.0);
+  double sum = 0.0;
+  for (int i = k; i <= n; ++i) {
+    const double term =
+        std::exp(log_n - std::lgamma(i + 1.0) - std::lgamma(n - i + 1.0) +
+                 i * log_p + (n - i) * log_q);
+    sum += term;
+    // The terms fall geometrically past the mean: the rest is negligible.
+    if (i > n * p && term < 1e-17 * sum) break;
+  }
+  return std::min(1.0, sum);
+}
+
 // P(X > x) for X ~ chi-square with 'dof' >= 1 degrees of freedom: the
 // p-value of a squared Mahalanobis length. Closed forms for one and two
 // degrees of freedom, then Q(x; k + 2) = Q(x; k) + (x/2)^(k/2) e^(-x/2) /

@@ -36,16 +36,16 @@ CurveTangents Straight(const Segment& s) {
 }  // namespace
 
 void WallBuilder::Add(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
-                      const std::string& where) {
-  if (!Keep(a, b, where)) return;
+                      const std::string& where, int line) {
+  if (!Keep(a, b, where, line)) return;
   if (!tangents_.empty()) tangents_.push_back(Straight(segments_.back()));
 }
 
 void WallBuilder::AddChord(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
                            const CurveTangents& tangents,
-                           const std::string& where) {
+                           const std::string& where, int line) {
   const size_t before = segments_.size();
-  if (!Keep(a, b, where)) return;
+  if (!Keep(a, b, where, line)) return;
   if (tangents_.empty()) {
     for (size_t i = 0; i < before; ++i) {
       tangents_.push_back(Straight(segments_[i]));
@@ -55,7 +55,7 @@ void WallBuilder::AddChord(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
 }
 
 bool WallBuilder::Keep(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
-                       const std::string& where) {
+                       const std::string& where, int line) {
   CHECK(a.allFinite() && b.allFinite()) << where;
   const Segment s{a, b};
   if (!(s.Length() > 0.0)) {
@@ -76,6 +76,7 @@ bool WallBuilder::Keep(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
   }
   seen_.insert(key);
   segments_.push_back(s);
+  sources_.push_back({line, where});
   return true;
 }
 
@@ -89,6 +90,7 @@ Map WallBuilder::Finish(const std::string& hint,
     throw InputError(file_name_, 0, "map has no walls" + hint);
   }
   Map map(std::move(segments_), std::move(tangents_));
+  map.set_sources(std::move(sources_));
   const Eigen::Vector2d span = map.bounds().max - map.bounds().min;
   if (span.maxCoeff() > kMaxExtentM) {
     char text[200];

@@ -34,15 +34,17 @@ class WallBuilder {
 
   // Adds the wall a-b, or skips it with the warning "'where': zero-length
   // wall skipped" / "... duplicate wall skipped". 'where' is what the
-  // reader names the wall by, e.g. "walls.csv:3". CHECKs finite points (the
+  // reader names the wall by, e.g. "walls.csv:3", and 'line' its line in
+  // the file (0: none): the wall's Map::source. CHECKs finite points (the
   // readers reject non-finite ones with an InputError first). Throws
   // InputError at 'where' beyond kMaxWalls walls.
   void Add(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
-           const std::string& where);
+           const std::string& where, int line = 0);
   // The wall a-b as a chord of a curve with unit 'tangents' at a and b
   // (Map::NormalAt).
   void AddChord(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
-                const CurveTangents& tangents, const std::string& where);
+                const CurveTangents& tangents, const std::string& where,
+                int line = 0);
   // Adds "'where': 'text'" to the warnings; after kMaxWarnings, only
   // counts them, and Finish adds one warning with the count.
   void Warn(const std::string& where, const std::string& text);
@@ -60,7 +62,7 @@ class WallBuilder {
   // Whether a-b is a new wall (not zero-length, not a duplicate: each
   // warned), added to segments_; throws beyond kMaxWalls.
   bool Keep(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
-            const std::string& where);
+            const std::string& where, int line);
 
   std::string file_name_;
   std::vector<std::string>* warnings_;
@@ -70,6 +72,7 @@ class WallBuilder {
   // One a wall once a chord of a curve was added (straight walls' their
   // direction), else none: Map(segments, tangents).
   std::vector<CurveTangents> tangents_;
+  std::vector<WallSource> sources_;  // one a wall
   // The walls' end points (x1, y1, x2, y2), hashed: a 10 MB drawing's
   // 120,000 walls took 8% of its reading in a tree's lookups.
   using Key = std::array<double, 4>;

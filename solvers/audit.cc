@@ -1,0 +1,595 @@
+// AuditMap (solvers/monitor.h): which walls of a map disagree with what
+// calibrated sensors see (docs/ARCHITECTURE.md, "Auditing a map").
+
+#include <glog/logging.h>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <set>
+#include <vector>
+
+#include "core/internal/map_index.h"
+#include "core/internal/map_points.h"
+#include "core/internal/preprocess.h"
+#include "core/internal/statistics.h"
+#include "solvers/internal/calibration_settings.h"
+#include "solvers/monitor.h"
+
+namespace lrfcal {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// Beams within this many of their robust stds of their wall's fitted line
+// are on it (the refiner's trim, RangeModelOptions::trim_sigmas).
+constexpr double kTrimSigmas = 3.0;
+
+// One beam of one sensor, at its calibrated pose, in the index's frame.
+struct Beam {
+  int sensor = 0;
+  int wall = -1;        // nearest wall with the end point beside it; -1 none
+  bool member = false;  // on its wall's fitted line
+  double e = 0.0;       // signed distance of the end point from the wall
+  double w = 0.0;       // 1 / the beam's own std across the wall
+  double s = 0.0;       // along the wall from its midpoint, metres
+  Eigen::Vector3d j = Eigen::Vector3d::Zero();  // de / d(x, y, theta)
+  Eigen::Vector2d origin, direction, end;
+  double range = 0.0, range_std = 0.0;
+  double distance = kInf;  // to the nearest wall
+};
+
+// The beams of 'sensor' at its pose, each matched to its nearest wall's
+// line with the refiner's noise model (range std across the wall, the
+// angular jitter along, floored for a grazing beam).
+void MatchSensor(const MapIndex& index, const CalibrationSettings& settings,
+                 const AuditedSensor& sensor, int number,
+                 std::vector<Beam>* beams) {
+  PreprocessedScan scan =
+      Preprocess(sensor.scans, sensor.model, settings.preprocess);
+  if (sensor.mirrored) MirrorBeams(&scan);
+  const double jitter =
+      sensor.model.angular_std_rad / std::sqrt(std::max(1, scan.num_sweeps));
+  const double floor = settings.refiner.min_incidence_factor;
+  const Eigen::Vector2d t = sensor.pose.translation() - index.origin();
+  const Eigen::Matrix2d rotation = sensor.pose.rotation();
+  for (size_t i = 0; i < scan.size(); ++i) {
+    Beam beam;
+    beam.sensor = number;
+    beam.origin = t;
+    beam.direction = rotation * Eigen::Vector2d(std::cos(scan.angles_rad[i]),
+                                                std::sin(scan.angles_rad[i]));
+    beam.range = scan.ranges_m[i];
+    beam.range_std = scan.range_std_m[i];
+    beam.end = t + beam.range * beam.direction;
+    const ClosestPoint closest = index.NearestOnSegments(beam.end);
+    beam.distance = closest.distance;
+    if (closest.segment >= 0 && closest.interior) {
+      const Segment& wall = index.map().segments()[closest.segment];
+      const Eigen::Vector2d along = (wall.b - wall.a).normalized();
+      const Eigen::Vector2d n(-along.y(), along.x());
+      const Eigen::Vector2d across(-beam.direction.y(), beam.direction.x());
+      const double own =
+          std::max(std::hypot(beam.range_std * n.dot(beam.direction),
+                              beam.range * jitter * n.dot(across)),
+                   floor * beam.range_std);
+      const Eigen::Vector2d rp = beam.end - t;
+      beam.wall = closest.segment;
+      beam.e = n.dot(beam.end - closest.point);
+      beam.w = 1.0 / own;
+      beam.s = along.dot(beam.end - 0.5 * (wall.a + wall.b));
+      beam.j << n.x(), n.y(), n.dot(Eigen::Vector2d(-rp.y(), rp.x()));
+    }
+    beams->push_back(beam);
+  }
+}
+
+// A wall's line through its beams: offset 'delta' at 'centre' (along the
+// wall) and rotation 'phi', from those within kTrimSigmas robust stds of
+// it, from the median residual on (beams on objects in front of the wall,
+// or a person, are left out as the refiner leaves them out).
+struct WallLine {
+  double centre = 0.0;
+  double delta = 0.0, phi = 0.0;
+  std::vector<int> members;
+};
+
+WallLine FitWallLine(const std::vector<Beam>& beams,
+                     const std::vector<int>& on_wall, int min_beams) {
+  WallLine line;
+  std::vector<double> e;
+  for (int i : on_wall) e.push_back(beams[i].e);
+  line.delta = internal::Median(e);
+  double sw = 0.0, sws = 0.0;
+  for (int i : on_wall) {
+    sw += beams[i].w * beams[i].w;
+    sws += beams[i].w * beams[i].w * beams[i].s;
+  }
+  line.centre = sws / sw;
+  for (int round = 0; round < 20; ++round) {
+    std::vector<double> z;
+    for (int i : on_wall) {
+      const Beam& b = beams[i];
+      z.push_back(std::abs(b.e - line.delta - line.phi * (b.s - line.centre)) *
+                  b.w);
+    }
+    const double cut =
+        kTrimSigmas * std::max(1.0, internal::kMadToStd * internal::Median(z));
+    std::vector<int> members;
+    for (size_t k = 0; k < on_wall.size(); ++k) {
+      if (z[k] <= cut) members.push_back(on_wall[k]);
+    }
+    if (static_cast<int>(members.size()) < min_beams) {
+      line.members.clear();
+      return line;
+    }
+    // Weighted least squares of e = delta + phi (s - centre) on them.
+    Eigen::Matrix2d a = Eigen::Matrix2d::Zero();
+    Eigen::Vector2d g = Eigen::Vector2d::Zero();
+    for (int i : members) {
+      const Eigen::Vector2d c(1.0, beams[i].s - line.centre);
+      const double w2 = beams[i].w * beams[i].w;
+      a += w2 * c * c.transpose();
+      g += w2 * beams[i].e * c;
+    }
+    const Eigen::Vector2d x = a.ldlt().solve(g);
+    if (!x.allFinite()) return line;
+    line.delta = x(0);
+    line.phi = x(1);
+    const bool settled = members == line.members;
+    line.members = std::move(members);
+    if (settled) break;
+  }
+  return line;
+}
+
+// The normal equations of one sensor's beams on its walls' lines: its
+// pose's block, and per wall the cross terms with the wall's (offset,
+// rotation) and the wall's own block. Residual model: e = e0 + J dp - c'w,
+// c = (1, s - centre).
+struct WallTerms {
+  Eigen::Matrix<double, 3, 2> b = Eigen::Matrix<double, 3, 2>::Zero();
+  Eigen::Matrix2d d = Eigen::Matrix2d::Zero();
+  Eigen::Vector2d g = Eigen::Vector2d::Zero();
+};
+struct SensorTerms {
+  Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d g = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d h_inverse = Eigen::Matrix3d::Zero();  // pseudo-inverse
+  std::map<int, WallTerms> walls;
+};
+
+// The pseudo-inverse of a pose's information in (x, y, L theta) units:
+// along a direction the sensor's beams do not fix (a corridor's axis) the
+// pose is free and carries nothing to the walls.
+Eigen::Matrix3d PoseInverse(const Eigen::Matrix3d& h, double length_m) {
+  const Eigen::DiagonalMatrix<double, 3> unscale(1.0, 1.0, 1.0 / length_m);
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(unscale * h *
+                                                             unscale);
+  const Eigen::Vector3d values = eigen.eigenvalues();
+  Eigen::Vector3d inverse = Eigen::Vector3d::Zero();
+  for (int k = 0; k < 3; ++k) {
+    if (values(2) > 0.0 && values(k) >= kRelativeInformationFloor * values(2))
+      inverse(k) = 1.0 / values(k);
+  }
+  return unscale * eigen.eigenvectors() * inverse.asDiagonal() *
+         eigen.eigenvectors().transpose() * unscale;
+}
+
+std::vector<SensorTerms> Terms(const std::vector<Beam>& beams,
+                               const std::vector<WallLine>& lines,
+                               int num_sensors) {
+  std::vector<SensorTerms> terms(num_sensors);
+  std::vector<std::vector<double>> ranges(num_sensors);
+  for (size_t k = 0; k < lines.size(); ++k) {
+    for (int i : lines[k].members) {
+      const Beam& beam = beams[i];
+      const double w2 = beam.w * beam.w;
+      SensorTerms& t = terms[beam.sensor];
+      t.h += w2 * beam.j * beam.j.transpose();
+      t.g += w2 * beam.e * beam.j;
+      const Eigen::Vector2d c(1.0, beam.s - lines[k].centre);
+      WallTerms& wall = t.walls[static_cast<int>(k)];
+      wall.b -= w2 * beam.j * c.transpose();
+      wall.d += w2 * c * c.transpose();
+      wall.g -= w2 * beam.e * c;
+      ranges[beam.sensor].push_back(beam.range);
+    }
+  }
+  for (int s = 0; s < num_sensors; ++s) {
+    if (ranges[s].empty()) continue;
+    terms[s].h_inverse =
+        PoseInverse(terms[s].h, std::max(1e-3, internal::Median(ranges[s])));
+  }
+  return terms;
+}
+
+// What the map's own std allows a correct wall: its offset that std (the
+// refiner's per-surface model, NoiseModel::map_m) and its rotation that of
+// two ends each off by it, independently, across its length.
+Eigen::Matrix2d MapPrior(double map_std_m, double length_m) {
+  return Eigen::Vector2d(map_std_m * map_std_m,
+                         2.0 * map_std_m * map_std_m / (length_m * length_m))
+      .asDiagonal();
+}
+
+// The walls' lines and every sensor's terms: what each wall's test reads.
+struct Problem {
+  std::vector<Beam> beams;
+  std::vector<WallLine> lines;  // one per wall of the map
+  std::vector<SensorTerms> terms;
+  std::vector<std::vector<int>> sensors_of_wall;  // with beams on its line
+  std::vector<int> matched;  // per wall, the beams nearest it
+  double map_std_m = 0.0;
+};
+
+// One wall's (offset, rotation), estimated with the poses of the sensors
+// that see it free, and 'free' walls' too, and the other walls they see
+// held to the map's std (or, with none, where drawn): the joint least
+// squares with the poses eliminated (their Schur complement).
+struct WallEstimate {
+  Eigen::Vector2d value = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
+  bool observable = false;
+};
+
+WallEstimate EstimateWall(const Problem& p, int k, const std::set<int>& free,
+                          const Map& map) {
+  const std::vector<int>& sensors = p.sensors_of_wall[k];
+  std::vector<int> vars = {k};
+  for (int s : sensors) {
+    for (const auto& [j, unused] : p.terms[s].walls) {
+      if (j == k) continue;
+      if (free.count(j) || p.map_std_m > 0.0) vars.push_back(j);
+    }
+  }
+  std::sort(vars.begin() + 1, vars.end());
+  vars.erase(std::unique(vars.begin() + 1, vars.end()), vars.end());
+  std::map<int, int> slot;
+  for (size_t v = 0; v < vars.size(); ++v) slot[vars[v]] = 2 * v;
+  const int n = 2 * static_cast<int>(vars.size());
+  Eigen::MatrixXd m = Eigen::MatrixXd::Zero(n, n);
+  Eigen::VectorXd r = Eigen::VectorXd::Zero(n);
+  for (size_t v = 1; v < vars.size(); ++v) {
+    if (free.count(vars[v])) continue;
+    m.block<2, 2>(2 * v, 2 * v) +=
+        MapPrior(p.map_std_m, map.segments()[vars[v]].Length()).inverse();
+  }
+  for (int s : sensors) {
+    const SensorTerms& t = p.terms[s];
+    Eigen::MatrixXd b = Eigen::MatrixXd::Zero(3, n);
+    for (const auto& [j, wall] : t.walls) {
+      const auto at = slot.find(j);
+      if (at == slot.end()) continue;
+      b.middleCols<2>(at->second) = wall.b;
+      m.block<2, 2>(at->second, at->second) += wall.d;
+      r.segment<2>(at->second) -= wall.g;
+    }
+    m -= b.transpose() * t.h_inverse * b;
+    r += b.transpose() * t.h_inverse * t.g;
+  }
+  // Observable when no direction of the information (rotations scaled by
+  // the beams' spread along their walls) is below the floor of the
+  // strongest, as AnalyseInformation judges a pose.
+  Eigen::VectorXd unit = Eigen::VectorXd::Ones(n);
+  for (size_t v = 0; v < vars.size(); ++v) {
+    const Eigen::Matrix2d& d = m.block<2, 2>(2 * v, 2 * v);
+    if (d(0, 0) > 0.0 && d(1, 1) > 0.0)
+      unit(2 * v + 1) = std::sqrt(d(0, 0) / d(1, 1));
+  }
+  const Eigen::MatrixXd scaled = unit.asDiagonal() * m * unit.asDiagonal();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(scaled);
+  const Eigen::VectorXd values = eigen.eigenvalues();
+  WallEstimate estimate;
+  if (!(values(n - 1) > 0.0) ||
+      values(0) < kRelativeInformationFloor * values(n - 1)) {
+    return estimate;
+  }
+  const Eigen::MatrixXd inverse = unit.asDiagonal() * eigen.eigenvectors() *
+                                  values.cwiseInverse().asDiagonal() *
+                                  eigen.eigenvectors().transpose() *
+                                  unit.asDiagonal();
+  const Eigen::VectorXd x = inverse * r;
+  estimate.value = x.head<2>();
+  estimate.covariance = inverse.topLeftCorner<2, 2>();
+  estimate.observable = estimate.value.allFinite();
+  return estimate;
+}
+
+// The test of wall k's estimate against the map's std: chi-square(2).
+void TestWall(const Problem& p, int k, const std::set<int>& free,
+              const Map& map, WallAudit* audit) {
+  const WallEstimate estimate = EstimateWall(p, k, free, map);
+  audit->dof = 0;
+  audit->suspect = false;
+  if (!estimate.observable) {
+    audit->reason =
+        "its offset cannot be told from the poses of the sensors that see it "
+        "(it alone fixes them along its normal)";
+    return;
+  }
+  const Eigen::Matrix2d total =
+      estimate.covariance + MapPrior(p.map_std_m, map.segments()[k].Length());
+  audit->offset_m = estimate.value(0);
+  audit->rotation_rad = estimate.value(1);
+  audit->offset_std_m = std::sqrt(estimate.covariance(0, 0));
+  audit->rotation_std_rad = std::sqrt(estimate.covariance(1, 1));
+  audit->statistic = estimate.value.dot(total.ldlt().solve(estimate.value));
+  audit->dof = 2;
+  audit->p_value = internal::ChiSquareSurvival(audit->statistic, 2);
+}
+
+Problem BuildProblem(const MapIndex& index, const CalibrationSettings& settings,
+                     const std::vector<AuditedSensor>& sensors,
+                     const AuditOptions& options) {
+  Problem p;
+  p.map_std_m = settings.map_std_m.value_or(index.map().std_m());
+  for (size_t s = 0; s < sensors.size(); ++s) {
+    MatchSensor(index, settings, sensors[s], static_cast<int>(s), &p.beams);
+  }
+  const size_t num_walls = index.map().segments().size();
+  std::vector<std::vector<int>> on_wall(num_walls);
+  for (size_t i = 0; i < p.beams.size(); ++i) {
+    if (p.beams[i].wall >= 0) on_wall[p.beams[i].wall].push_back(i);
+  }
+  p.lines.resize(num_walls);
+  p.sensors_of_wall.resize(num_walls);
+  p.matched.resize(num_walls);
+  for (size_t k = 0; k < num_walls; ++k) {
+    p.matched[k] = static_cast<int>(on_wall[k].size());
+    if (static_cast<int>(on_wall[k].size()) < options.min_beams) continue;
+    p.lines[k] = FitWallLine(p.beams, on_wall[k], options.min_beams);
+    std::set<int> seen;
+    for (int i : p.lines[k].members) {
+      p.beams[i].member = true;
+      seen.insert(p.beams[i].sensor);
+    }
+    p.sensors_of_wall[k].assign(seen.begin(), seen.end());
+  }
+  p.terms = Terms(p.beams, p.lines, static_cast<int>(sensors.size()));
+  return p;
+}
+
+// Every wall with beams on it, tested: the most significant one below the
+// level freed and the rest tested again (Baarda's data snooping), until
+// none is; then each suspect's estimate with the other suspects free.
+std::vector<WallAudit> TestWalls(const Problem& p, const MapIndex& index,
+                                 const std::vector<bool>& tested,
+                                 double test_level) {
+  const Map& map = index.map();
+  std::vector<WallAudit> audits;
+  std::vector<int> wall_of;
+  for (size_t k = 0; k < p.lines.size(); ++k) {
+    if (p.matched[k] == 0) continue;
+    WallAudit audit;
+    audit.wall = static_cast<int>(k);
+    audit.source = map.source(k);
+    audit.segment = map.segments()[k];
+    audit.segment.a += index.origin();
+    audit.segment.b += index.origin();
+    audit.beams =
+        tested[k] ? static_cast<int>(p.lines[k].members.size()) : p.matched[k];
+    audit.sensors = static_cast<int>(p.sensors_of_wall[k].size());
+    const Eigen::Vector2d along =
+        (audit.segment.b - audit.segment.a).normalized();
+    audit.centre =
+        0.5 * (audit.segment.a + audit.segment.b) + p.lines[k].centre * along;
+    if (!tested[k]) {
+      audit.reason = "not tested: fewer beams on its line than a wall needs";
+    }
+    audits.push_back(audit);
+    wall_of.push_back(static_cast<int>(k));
+  }
+  std::set<int> free;
+  for (;;) {
+    int worst = -1;
+    for (size_t a = 0; a < audits.size(); ++a) {
+      const int k = wall_of[a];
+      if (!tested[k] || free.count(k)) continue;
+      TestWall(p, k, free, map, &audits[a]);
+      if (audits[a].dof > 0 && audits[a].p_value < test_level &&
+          (worst < 0 || audits[a].statistic > audits[worst].statistic)) {
+        worst = static_cast<int>(a);
+      }
+    }
+    if (worst < 0) break;
+    free.insert(wall_of[worst]);
+  }
+  for (size_t a = 0; a < audits.size(); ++a) {
+    const int k = wall_of[a];
+    if (!free.count(k)) continue;
+    std::set<int> others = free;
+    others.erase(k);
+    TestWall(p, k, others, map, &audits[a]);
+    audits[a].suspect = audits[a].dof > 0 && audits[a].p_value < test_level;
+  }
+  for (WallAudit& audit : audits) {
+    if (audit.dof == 0) continue;
+    char text[160];
+    std::snprintf(text, sizeof(text),
+                  "offset %.1f +- %.1f mm, rotation %.3f +- %.3f deg: p = %.3g",
+                  audit.offset_m * 1e3, audit.offset_std_m * 1e3,
+                  RadToDeg(audit.rotation_rad),
+                  RadToDeg(audit.rotation_std_rad), audit.p_value);
+    audit.reason = text;
+  }
+  return audits;
+}
+
+// Per wall, the beams whose rays meet it first, and those of them that end
+// beyond it by more than 3 stds of the range and the map: through it.
+struct RayCounts {
+  std::vector<int> beams, through;
+  std::vector<std::set<int>> through_sensors;
+};
+
+RayCounts CountRays(const Problem& p, const MapIndex& index,
+                    const std::vector<AuditedSensor>& sensors) {
+  const size_t num_walls = index.map().segments().size();
+  RayCounts counts{std::vector<int>(num_walls, 0),
+                   std::vector<int>(num_walls, 0),
+                   std::vector<std::set<int>>(num_walls)};
+  for (const Beam& beam : p.beams) {
+    const RayHit hit = index.CastRay(beam.origin, beam.direction,
+                                     sensors[beam.sensor].model.max_range_m);
+    if (hit.segment < 0 || !std::isfinite(hit.range_m)) continue;
+    ++counts.beams[hit.segment];
+    if (beam.member && beam.wall == hit.segment) continue;
+    const double gate = kTrimSigmas * std::hypot(beam.range_std, p.map_std_m);
+    if (beam.range > hit.range_m + gate) {
+      ++counts.through[hit.segment];
+      counts.through_sensors[hit.segment].insert(beam.sensor);
+    }
+  }
+  return counts;
+}
+
+std::vector<PhantomWall> Phantoms(const RayCounts& counts,
+                                  const MapIndex& index,
+                                  const AuditOptions& options,
+                                  double test_level) {
+  std::vector<PhantomWall> phantoms;
+  for (size_t k = 0; k < counts.beams.size(); ++k) {
+    if (counts.beams[k] < options.min_beams) continue;
+    const double p_value = internal::BinomialSurvival(
+        counts.through[k], counts.beams[k], options.through_wall_rate);
+    if (!(p_value < test_level)) continue;
+    PhantomWall phantom;
+    phantom.wall = static_cast<int>(k);
+    phantom.source = index.map().source(k);
+    phantom.segment = index.map().segments()[k];
+    phantom.segment.a += index.origin();
+    phantom.segment.b += index.origin();
+    phantom.beams = counts.beams[k];
+    phantom.through = counts.through[k];
+    phantom.p_value = p_value;
+    phantoms.push_back(phantom);
+  }
+  return phantoms;
+}
+
+// Lines through the returns no wall explains (off every wall's line by
+// more than 3 stds of the range and the map), by the point map's line
+// extraction: min_beams of them in a line are a wall the map lacks, or a
+// large object.
+std::vector<MissingWall> Missing(const Problem& p, const MapIndex& index,
+                                 const AuditOptions& options) {
+  std::vector<Eigen::Vector2d> points;
+  std::vector<int> sensor;
+  for (const Beam& beam : p.beams) {
+    if (beam.member ||
+        beam.distance <= kTrimSigmas * std::hypot(beam.range_std, p.map_std_m))
+      continue;
+    points.push_back(beam.end + index.origin());
+    sensor.push_back(beam.sensor);
+  }
+  std::vector<MissingWall> missing;
+  if (static_cast<int>(points.size()) < options.min_beams) return missing;
+  PointMapOptions lines;
+  lines.min_points = options.min_beams;
+  PointMapStats stats;
+  for (const Segment& segment : WallsFromPoints(points, lines, &stats)) {
+    MissingWall wall;
+    wall.segment = segment;
+    std::set<int> seen;
+    for (size_t i = 0; i < points.size(); ++i) {
+      const SegmentPoint on = ClosestPointOnSegment(segment, points[i]);
+      if ((on.point - points[i]).norm() > stats.tolerance_m) continue;
+      ++wall.beams;
+      seen.insert(sensor[i]);
+    }
+    wall.sensors = static_cast<int>(seen.size());
+    if (wall.beams >= options.min_beams) missing.push_back(wall);
+  }
+  return missing;
+}
+
+// The sensors with beams on a suspect wall, or through a phantom one,
+// calibrated again on the map without all of those walls.
+std::vector<AuditRefit> Refit(const Calibrator& calibrator, const Problem& p,
+                              const AuditResult& result,
+                              const std::vector<AuditedSensor>& sensors) {
+  const MapIndex& index = calibrator.index();
+  std::vector<bool> drop(index.map().segments().size(), false);
+  std::vector<std::set<int>> walls_of(sensors.size());
+  for (const WallAudit& audit : result.walls) {
+    if (!audit.suspect) continue;
+    drop[audit.wall] = true;
+    for (int s : p.sensors_of_wall[audit.wall]) walls_of[s].insert(audit.wall);
+  }
+  for (const PhantomWall& phantom : result.phantom_walls) {
+    drop[phantom.wall] = true;
+    for (const Beam& beam : p.beams) {
+      const RayHit hit = index.CastRay(beam.origin, beam.direction, beam.range);
+      if (hit.segment == phantom.wall)
+        walls_of[beam.sensor].insert(hit.segment);
+    }
+  }
+  std::vector<AuditRefit> refits;
+  const Map reduced = index.map().Without(drop).Translated(index.origin());
+  if (reduced.empty()) return refits;
+  for (size_t s = 0; s < sensors.size(); ++s) {
+    if (walls_of[s].empty()) continue;
+    CalibrationSettings settings = calibrator.settings();
+    settings.mirrored = sensors[s].mirrored;
+    settings.progress = nullptr;
+    InitialGuess guess;
+    guess.x = sensors[s].pose.x();
+    guess.y = sensors[s].pose.y();
+    guess.theta_rad = sensors[s].pose.theta();
+    AuditRefit refit;
+    refit.name = sensors[s].name;
+    refit.walls.assign(walls_of[s].begin(), walls_of[s].end());
+    refit.before = sensors[s].pose;
+    refit.fit =
+        Calibrate(reduced, sensors[s].scans, sensors[s].model, guess, settings);
+    refit.shift << refit.fit.pose.x() - refit.before.x(),
+        refit.fit.pose.y() - refit.before.y(),
+        NormalizeAngle(refit.fit.pose.theta() - refit.before.theta());
+    refits.push_back(std::move(refit));
+  }
+  return refits;
+}
+
+}  // namespace
+
+bool AuditOptions::IsValid(std::string* error) const {
+  auto fail = [error](const char* why) {
+    if (error) *error = why;
+    return false;
+  };
+  if (!(level > 0.0 && level < 1.0)) return fail("level must be in (0, 1)");
+  if (!(through_wall_rate > 0.0 && through_wall_rate < 1.0))
+    return fail("through_wall_rate must be in (0, 1)");
+  if (min_beams < 3) return fail("min_beams must be at least 3");
+  return true;
+}
+
+AuditResult AuditMap(const Calibrator& calibrator,
+                     const std::vector<AuditedSensor>& sensors,
+                     const AuditOptions& options) {
+  std::string error;
+  CHECK(options.IsValid(&error)) << error;
+  const MapIndex& index = calibrator.index();
+  const Problem p =
+      BuildProblem(index, calibrator.settings(), sensors, options);
+  const RayCounts rays = CountRays(p, index, sensors);
+  AuditResult result;
+  result.map_std_m = p.map_std_m;
+  std::vector<bool> tested(p.lines.size(), false);
+  for (size_t k = 0; k < p.lines.size(); ++k) {
+    tested[k] = !p.lines[k].members.empty();
+    result.tests += tested[k];
+    result.tests += rays.beams[k] >= options.min_beams;
+  }
+  result.test_level = options.level / std::max(1, result.tests);
+  result.walls = TestWalls(p, index, tested, result.test_level);
+  result.phantom_walls = Phantoms(rays, index, options, result.test_level);
+  result.missing_walls = Missing(p, index, options);
+  if (options.refit) result.refits = Refit(calibrator, p, result, sensors);
+  return result;
+}
+}  // namespace lrfcal

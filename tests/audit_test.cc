@@ -1,0 +1,148 @@
+// AuditMap (solvers/monitor.h): walls that disagree with what the sensors
+// see, each found by a test at a stated false-alarm rate.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "core/internal/statistics.h"
+#include "core/simulator.h"
+#include "solver_test_helpers.h"
+#include "solvers/monitor.h"
+#include "test_helpers.h"
+
+namespace lrfcal {
+namespace {
+
+TEST(BinomialSurvival, MatchesItsSums) {
+  // P(X >= 1) = 1 - (1 - p)^n; P(X >= n) = p^n.
+  EXPECT_NEAR(internal::BinomialSurvival(1, 20, 0.05), 1.0 - std::pow(0.95, 20),
+              1e-12);
+  EXPECT_NEAR(internal::BinomialSurvival(20, 20, 0.05), std::pow(0.05, 20),
+              1e-30);
+  EXPECT_EQ(internal::BinomialSurvival(0, 20, 0.05), 1.0);
+  EXPECT_EQ(internal::BinomialSurvival(21, 20, 0.05), 0.0);
+  // Large n stays finite: the mean's tail is about a half.
+  const double half = internal::BinomialSurvival(50000, 1000000, 0.05);
+  EXPECT_GT(half, 0.4);
+  EXPECT_LT(half, 0.6);
+}
+
+// The room of test::RoomMap seen from two sensors of 100 sweeps each.
+class AuditTest : public ::testing::Test {
+ protected:
+  AuditTest() : map_(test::RoomMap()), model_(SensorModel::Sim180()) {}
+
+  std::vector<AuditedSensor> Sensors(const Map& world, uint64_t seed) const {
+    std::vector<AuditedSensor> sensors;
+    const Pose2 poses[] = {Pose2(3.0, 2.0, DegToRad(50.0)),
+                           Pose2(10.0, 6.5, DegToRad(-140.0))};
+    for (const Pose2& pose : poses) {
+      SimulatorOptions sim;
+      sim.num_scans = 100;
+      sim.seed = seed++;
+      AuditedSensor sensor;
+      sensor.name = "s" + std::to_string(sensors.size());
+      sensor.scans = Simulate(world, pose, model_, sim);
+      sensor.model = model_;
+      sensor.pose = pose;
+      sensors.push_back(sensor);
+    }
+    return sensors;
+  }
+
+  // The sensors calibrated on 'map' (the audit runs after a calibration).
+  AuditResult Audit(const Map& map, std::vector<AuditedSensor> sensors) const {
+    const Calibrator calibrator(map, CalibrationOptions());
+    for (AuditedSensor& sensor : sensors) {
+      const CalibrationResult r = calibrator.Calibrate(
+          sensor.scans, model_, test::GuessAt(sensor.pose));
+      sensor.pose = r.pose;
+    }
+    return AuditMap(calibrator, sensors);
+  }
+
+  static const WallAudit* Find(const AuditResult& r, int wall) {
+    for (const WallAudit& w : r.walls) {
+      if (w.wall == wall) return &w;
+    }
+    return nullptr;
+  }
+
+  Map map_;
+  SensorModel model_;
+};
+
+// A correct map shows no suspect wall, at a run-wise level of 1%: of 5 runs
+// two would be called with a chance of 0.1%.
+TEST_F(AuditTest, ACorrectMapHasNoSuspectWall) {
+  int runs_with_alarm = 0;
+  for (uint64_t seed = 1; seed <= 5; ++seed) {
+    const AuditResult r = Audit(map_, Sensors(map_, 10 * seed));
+    int tested = 0, suspects = 0;
+    for (const WallAudit& w : r.walls) {
+      tested += w.dof > 0;
+      suspects += w.suspect;
+    }
+    EXPECT_GE(tested, 6);
+    runs_with_alarm += suspects > 0 || !r.phantom_walls.empty();
+    EXPECT_TRUE(r.missing_walls.empty()) << r.missing_walls.size();
+    EXPECT_TRUE(r.refits.empty());
+  }
+  EXPECT_LE(runs_with_alarm, 1);
+}
+
+// A wall drawn 50 mm from where it was built is the suspect, its offset
+// estimated within 4 of its stds, and the sensors that see it are refitted
+// without it.
+TEST_F(AuditTest, AShiftedWallIsFoundWithItsOffset) {
+  std::vector<Segment> walls = map_.segments();
+  // The right wall, x = 12, drawn at x = 12.05: its normal (left of a -> b,
+  // a = (12, 0), b = (12, 8)) is -x, so the wall seen lies +50 mm along it.
+  walls[1].a.x() += 0.05;
+  walls[1].b.x() += 0.05;
+  walls[0].b.x() += 0.05;
+  walls[2].a.x() += 0.05;
+  const Map drawn(walls);
+  const AuditResult r = Audit(drawn, Sensors(map_, 7));
+  const WallAudit* right = Find(r, 1);
+  ASSERT_NE(right, nullptr);
+  EXPECT_TRUE(right->suspect) << right->reason;
+  EXPECT_NEAR(right->offset_m, 0.05, 4.0 * right->offset_std_m + 1e-3)
+      << right->reason;
+  int suspects = 0;
+  for (const WallAudit& w : r.walls) suspects += w.suspect;
+  EXPECT_EQ(suspects, 1);
+  EXPECT_FALSE(r.refits.empty());
+}
+
+// A wall the map lacks shows as a missing wall where it stands.
+TEST_F(AuditTest, AWallMissingFromTheMapIsFound) {
+  std::vector<Segment> walls = map_.segments();
+  walls.pop_back();  // the free-standing diagonal wall (2, 5)-(4, 6.5)
+  const Map drawn(walls);
+  const AuditResult r = Audit(drawn, Sensors(map_, 3));
+  ASSERT_FALSE(r.missing_walls.empty());
+  bool found = false;
+  for (const MissingWall& m : r.missing_walls) {
+    const Eigen::Vector2d mid = 0.5 * (m.segment.a + m.segment.b);
+    const SegmentPoint on = ClosestPointOnSegment(map_.segments().back(), mid);
+    found |= (on.point - mid).norm() < 0.05;
+  }
+  EXPECT_TRUE(found);
+}
+
+// A wall drawn that was never built: beams pass through it.
+TEST_F(AuditTest, AWallNeverBuiltIsAPhantom) {
+  std::vector<Segment> walls = map_.segments();
+  walls.pop_back();
+  const Map world(walls);
+  const AuditResult r = Audit(map_, Sensors(world, 5));
+  ASSERT_EQ(r.phantom_walls.size(), 1u);
+  EXPECT_EQ(r.phantom_walls[0].wall, 8);
+  EXPECT_GT(r.phantom_walls[0].through, r.phantom_walls[0].beams / 2);
+}
+
+}  // namespace
+}  // namespace lrfcal
