@@ -3,6 +3,7 @@
 # RunX(XArgs) without the binary. Every file of it is reached from main (its
 # XArgsFromFlags), so the static library keeps every flag's definition.
 add_library(lrfcal_commands
+  audit_command.cc
   calibrate_command.cc
   check_command.cc
   command_common.cc

@@ -64,10 +64,6 @@ DEFINE_string(estimate, "",
 DEFINE_string(truth, "",
               "calibrate: true pose X,Y,THETA_DEG when known (simulated "
               "scans): the errors are printed and reported.");
-DEFINE_string(plot, "",
-              "calibrate: plot to write, .png, .svg or .pdf: the map, the "
-              "guess, the estimate with its uncertainty, the beams, the "
-              "candidates and the ICP path.");
 
 namespace lrfcal {
 namespace {

@@ -20,86 +20,8 @@
 #include "solvers/internal/parallel.h"
 #include "solvers/monitor.h"
 
-DEFINE_string(calibration, "",
-              "check: the earlier calibration's report (lrfcal calibrate "
-              "--out): the pose and covariance the fresh scans are tested "
-              "against.");
-
 namespace lrfcal {
 namespace {
-
-// The earlier report, parsed, with the path its errors name.
-nlohmann::json ReadReport(const std::string& path) {
-  std::ifstream in;
-  OpenForReading(path, "calibration report", &in);
-  const nlohmann::json report = nlohmann::json::parse(in, nullptr, false);
-  if (report.is_discarded()) {
-    throw InputError(path, 0, "is not JSON: not a calibration report");
-  }
-  if (!report.is_object()) {
-    throw InputError(path, 0,
-                     "is not a calibration report (not a JSON object)");
-  }
-  if (!report.contains("pose") || !report.contains("inputs")) {
-    throw InputError(path, 0,
-                     "is not a calibration report of lrfcal calibrate (no "
-                     "'pose' or 'inputs')");
-  }
-  return report;
-}
-
-// 'object[key]' as text; empty when either is not there or not of its
-// kind (a damaged report is then refused by what it lacks, never a crash).
-std::string TextAt(const nlohmann::json& object, const char* key) {
-  if (!object.is_object()) return "";
-  const auto value = object.find(key);
-  return value != object.end() && value->is_string() ? value->get<std::string>()
-                                                     : "";
-}
-
-const nlohmann::json& At(const nlohmann::json& object, const char* key) {
-  static const nlohmann::json kNull;
-  if (!object.is_object()) return kNull;
-  const auto value = object.find(key);
-  return value != object.end() ? *value : kNull;
-}
-
-// The report's "inputs" 'key' as text, empty when absent.
-std::string Input(const nlohmann::json& report, const char* key) {
-  return TextAt(At(report, "inputs"), key);
-}
-
-// The map and the model given are those the earlier calibration was made
-// with, by their digests: another map's or model's pose and covariance
-// would be compared with this one's as if they were.
-void CheckSameInputs(const nlohmann::json& report, const CheckArgs& args) {
-  const std::string their_map = Input(report, "map");
-  const std::string map_digest = Input(report, "map_digest");
-  if (map_digest.empty()) {
-    std::fprintf(stderr,
-                 "lrfcal: warning: %s: no map digest (a report of an older "
-                 "lrfcal): cannot tell whether it was made on %s\n",
-                 args.calibration_path.c_str(), args.map_path.c_str());
-  } else if (map_digest != FileDigest(args.map_path)) {
-    throw InputError(args.calibration_path, 0,
-                     "was calibrated on map '" + their_map +
-                         "', whose bytes differ from --map '" + args.map_path +
-                         "': check against the map it was calibrated on");
-  }
-  const std::string their_sensor = Input(report, "sensor");
-  const std::string sensor_digest = Input(report, "sensor_digest");
-  const std::string model_file = SensorInput(args.sensor).path;
-  const bool same =
-      model_file.empty()
-          ? sensor_digest.empty() && their_sensor == args.sensor
-          : !sensor_digest.empty() && sensor_digest == FileDigest(model_file);
-  if (!same) {
-    throw InputError(args.calibration_path, 0,
-                     "was calibrated with sensor model '" + their_sensor +
-                         "', not --sensor '" + args.sensor +
-                         "': check with the model it was calibrated with");
-  }
-}
 
 // The earlier pose and its covariance from 'report': a report without a
 // covariance (a failed fit) cannot be checked against, unless its pose was
@@ -374,10 +296,11 @@ int RunCheck(const CheckArgs& given) {
                {"scans file", args.scans_path},
                {"calibration report", args.calibration_path},
                SensorInput(args.sensor)});
-  const nlohmann::json earlier_report = ReadReport(args.calibration_path);
+  const nlohmann::json earlier_report =
+      ReadCalibrationReport(args.calibration_path);
   // The model defaults to the earlier calibration's.
   if (!args.sensor_given) {
-    const std::string theirs = Input(earlier_report, "sensor");
+    const std::string theirs = ReportInput(earlier_report, "sensor");
     if (!theirs.empty()) args.sensor = theirs;
   }
   CalibrationResult earlier_fit;
@@ -385,7 +308,8 @@ int RunCheck(const CheckArgs& given) {
       EarlierFrom(earlier_report, args.calibration_path, &earlier_fit);
   WarnOfUntrustedEarlier(earlier_report, args.calibration_path);
   const Map map = LoadMapWarning(args.map_path, args.map_options);
-  CheckSameInputs(earlier_report, args);
+  CheckCalibratedWith(earlier_report, args.calibration_path, args.map_path,
+                      args.sensor);
   const SensorModel model = LoadSensorModel(args.sensor);
   std::vector<std::string> warnings;
   const Scans scans = LoadScans(args.scans_path, &warnings);

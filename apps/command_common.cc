@@ -5,11 +5,13 @@
 
 #include <cctype>
 #include <cstdio>
+#include <fstream>
 #include <string>
 #include <vector>
 
 #include "apps/cli_args.h"
 #include "apps/commands.h"
+#include "apps/network_resume.h"
 #include "core/error.h"
 #include "core/internal/file_io.h"
 
@@ -47,6 +49,16 @@ DEFINE_string(guess_std, "2,10",
 DEFINE_double(level, 0.01,
               "check, network --check: the test's false-alarm rate: the "
               "chance that an unmoved sensor is reported moved.");
+DEFINE_string(calibration, "",
+              "check, audit: the earlier calibration's report (lrfcal "
+              "calibrate --out): check tests the fresh scans against its pose "
+              "and covariance; audit compares the map with the beams at its "
+              "pose.");
+DEFINE_string(plot, "",
+              "calibrate: plot to write, .png, .svg or .pdf: the map, the "
+              "guess, the estimate with its uncertainty, the beams, the "
+              "candidates and the ICP path. audit: the map with each suspect "
+              "wall coloured by its offset, phantom and missing walls.");
 DEFINE_string(sweeps, "",
               "simulate: the number of sweeps to write. crlb: the number of "
               "sweeps averaged (default 1).");
@@ -152,6 +164,82 @@ int SweepsFromFlags(const char* command) {
   return FLAGS_sweeps.empty()
              ? 1
              : cli::ParseSweepCount("sweeps", FLAGS_sweeps, command);
+}
+
+// The earlier report, parsed, with the path its errors name.
+nlohmann::json ReadCalibrationReport(const std::string& path) {
+  std::ifstream in;
+  OpenForReading(path, "calibration report", &in);
+  const nlohmann::json report = nlohmann::json::parse(in, nullptr, false);
+  if (report.is_discarded()) {
+    throw InputError(path, 0, "is not JSON: not a calibration report");
+  }
+  if (!report.is_object()) {
+    throw InputError(path, 0,
+                     "is not a calibration report (not a JSON object)");
+  }
+  if (!report.contains("pose") || !report.contains("inputs")) {
+    throw InputError(path, 0,
+                     "is not a calibration report of lrfcal calibrate (no "
+                     "'pose' or 'inputs')");
+  }
+  return report;
+}
+
+// 'object[key]' as text; empty when either is not there or not of its
+// kind (a damaged report is then refused by what it lacks, never a crash).
+std::string TextAt(const nlohmann::json& object, const char* key) {
+  if (!object.is_object()) return "";
+  const auto value = object.find(key);
+  return value != object.end() && value->is_string() ? value->get<std::string>()
+                                                     : "";
+}
+
+const nlohmann::json& At(const nlohmann::json& object, const char* key) {
+  static const nlohmann::json kNull;
+  if (!object.is_object()) return kNull;
+  const auto value = object.find(key);
+  return value != object.end() ? *value : kNull;
+}
+
+// The report's "inputs" 'key' as text, empty when absent.
+std::string ReportInput(const nlohmann::json& report, const char* key) {
+  return TextAt(At(report, "inputs"), key);
+}
+
+// The map and the model given are those the earlier calibration was made
+// with, by their digests: another map's or model's pose and covariance
+// would be compared with this one's as if they were.
+void CheckCalibratedWith(const nlohmann::json& report,
+                         const std::string& calibration_path,
+                         const std::string& map_path,
+                         const std::string& sensor) {
+  const std::string their_map = ReportInput(report, "map");
+  const std::string map_digest = ReportInput(report, "map_digest");
+  if (map_digest.empty()) {
+    std::fprintf(stderr,
+                 "lrfcal: warning: %s: no map digest (a report of an older "
+                 "lrfcal): cannot tell whether it was made on %s\n",
+                 calibration_path.c_str(), map_path.c_str());
+  } else if (map_digest != FileDigest(map_path)) {
+    throw InputError(calibration_path, 0,
+                     "was calibrated on map '" + their_map +
+                         "', whose bytes differ from --map '" + map_path +
+                         "': check against the map it was calibrated on");
+  }
+  const std::string their_sensor = ReportInput(report, "sensor");
+  const std::string sensor_digest = ReportInput(report, "sensor_digest");
+  const std::string model_file = SensorInput(sensor).path;
+  const bool same =
+      model_file.empty()
+          ? sensor_digest.empty() && their_sensor == sensor
+          : !sensor_digest.empty() && sensor_digest == FileDigest(model_file);
+  if (!same) {
+    throw InputError(calibration_path, 0,
+                     "was calibrated with sensor model '" + their_sensor +
+                         "', not --sensor '" + sensor +
+                         "': check with the model it was calibrated with");
+  }
 }
 
 }  // namespace lrfcal

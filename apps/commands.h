@@ -11,6 +11,7 @@
 #include <gflags/gflags.h>
 
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -32,6 +33,8 @@ DECLARE_string(out);
 DECLARE_string(pose);
 DECLARE_string(guess_std);
 DECLARE_double(level);
+DECLARE_string(calibration);
+DECLARE_string(plot);
 DECLARE_int32(threads);
 
 namespace lrfcal {
@@ -81,6 +84,25 @@ void CheckScansWithModel(const Scans& scans, const SensorModel& model,
 int SweepsFromFlags(const char* command);
 // --level (check, network --check): a probability in (0, 1).
 double LevelFromFlags();
+
+// An earlier calibration's report (lrfcal calibrate --out), parsed: check
+// and audit read it. InputError naming 'path' when it is not JSON, or not
+// a calibration report.
+nlohmann::json ReadCalibrationReport(const std::string& path);
+// 'object[key]' as text (or the node, null): empty when either is not
+// there or not of its kind, so that a damaged report is refused by what it
+// lacks, never a crash.
+std::string TextAt(const nlohmann::json& object, const char* key);
+const nlohmann::json& At(const nlohmann::json& object, const char* key);
+// The report's "inputs" 'key' as text, empty when absent.
+std::string ReportInput(const nlohmann::json& report, const char* key);
+// Throws InputError naming 'calibration_path' unless 'report' was made on
+// the map at 'map_path' and with the sensor model 'sensor', by their
+// digests: another map's or model's pose would be used as if it were.
+void CheckCalibratedWith(const nlohmann::json& report,
+                         const std::string& calibration_path,
+                         const std::string& map_path,
+                         const std::string& sensor);
 
 // lrfcal calibrate.
 struct CalibrateArgs {
@@ -157,6 +179,25 @@ struct CheckArgs {
 };
 CheckArgs CheckArgsFromFlags();
 int RunCheck(const CheckArgs& args);
+
+// lrfcal audit.
+struct AuditArgs {
+  std::string map_path;  // with --network: the report's when not given
+  MapLoadOptions map_options;
+  // One sensor: its scans and its calibration's report.
+  std::string scans_path;
+  std::string calibration_path;
+  std::string sensor;  // the model; the report's when not given
+  bool sensor_given = false;
+  // Or a network's report: every sensor it calibrated.
+  std::string network_path;
+  std::string out_path;   // the JSON report; empty: none
+  std::string plot_path;  // empty: none
+  double level = 0.01;    // the run's false-alarm rate
+  int num_threads = 0;
+};
+AuditArgs AuditArgsFromFlags();
+int RunAudit(const AuditArgs& args);
 
 // lrfcal features.
 struct FeaturesArgs {

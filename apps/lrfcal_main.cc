@@ -38,6 +38,11 @@ constexpr const char* kSweepsMoved = "the number of sweeps is --sweeps";
 
 const std::vector<Command>& Commands() {
   static const std::vector<Command> commands = {
+      {"audit",
+       "which walls of the map disagree with calibrated sensors' beams",
+       {"map", "map_units", "dxf_layers", "scans", "sensor", "calibration",
+        "network", "level", "threads", "out", "plot"},
+       [] { return RunAudit(AuditArgsFromFlags()); }},
       {"calibrate",
        "find a sensor's pose from its scans and the map",
        {"map",        "map_units",
@@ -92,8 +97,9 @@ void PrintUsage() {
       "exit codes: 0 a pose to use (status ok); 1 ran, but the pose is not "
       "to be used as it is (status ambiguous, degenerate, bad_fit or "
       "not_converged, said on stderr); 2 bad input (no walls in view too). "
-      "check: 0 whatever it answers (moved yes, no or cannot_tell), 2 bad "
-      "input. network: 0 once every sensor ran (each "
+      "check, audit: 0 whatever they answer (moved yes, no or cannot_tell; "
+      "suspect walls or none), 2 bad input. network: 0 once every sensor ran "
+      "(each "
       "has its status), 2 when its config or map is unusable (or --resume "
       "meets another network's report), 130 when SIGINT or SIGTERM stopped "
       "it (the report has what finished).\n");

@@ -246,6 +246,98 @@ TEST(LrfcalCli, NetworkCheckFindsTheBumpedSensor) {
   EXPECT_EQ(Lines(same.err), 1) << same.err;
 }
 
+// lrfcal audit: a wall drawn 50 mm from where it stands is the one suspect,
+// named by its line in the map file, with its offset; the true map has
+// none; a network report is audited sensor by sensor; a report of another
+// map, and --network with --scans, are bad input in one line.
+TEST(LrfcalCli, AuditFindsTheWallDrawnInTheWrongPlace) {
+  const std::string dir = TempDir() + "/audit";
+  ASSERT_EQ(mkdir(dir.c_str(), 0755), 0);
+  const std::string map = dir + "/room.csv";
+  std::ofstream(map) << kRoom;
+  // Line 3 of the file is the right wall (12,0)-(12,8); drawn at x = 12.05.
+  std::string shifted_walls = kRoom;
+  shifted_walls.replace(shifted_walls.find("0,0,12,0\n12,0,12,8\n12,8,9,8"), 26,
+                        "0,0,12.05,0\n12.05,0,12.05,8\n12.05,8,9,8");
+  const std::string shifted = dir + "/shifted.csv";
+  std::ofstream(shifted) << shifted_walls;
+  ASSERT_TRUE(Simulated(map, "4,3,30", 1, dir + "/a.csv"));
+  ASSERT_TRUE(Simulated(map, "8,5,20", 2, dir + "/b.csv"));
+  auto calibrate = [&](const std::string& on, const std::string& name,
+                       const std::string& guess) {
+    return Lrfcal("calibrate --map=" + on + " --scans=" + dir + "/" + name +
+                  ".csv " + guess + " --out=" + dir + "/" + name + ".json")
+        .exit_code;
+  };
+  ASSERT_LE(calibrate(map, "a", "--x=4 --y=3 --theta_deg=30"), 1);
+  const std::string report = dir + "/audit.json";
+  const CommandRun clean =
+      Lrfcal("audit --map=" + map + " --scans=" + dir +
+             "/a.csv --calibration=" + dir + "/a.json --out=" + report);
+  ASSERT_EQ(clean.exit_code, 0) << clean.err;
+  nlohmann::json j = nlohmann::json::parse(ReadAll(report));
+  for (const char* key : {"walls", "phantom_walls", "missing_walls"}) {
+    EXPECT_TRUE(j[key].is_array()) << key;
+  }
+  int suspects = 0;
+  for (const nlohmann::json& w : j["walls"])
+    suspects += w["suspect"].get<bool>();
+  EXPECT_EQ(suspects, 0) << clean.out;
+
+  ASSERT_LE(calibrate(shifted, "b", "--x=8 --y=5 --theta_deg=20"), 1);
+  const CommandRun audit =
+      Lrfcal("audit --map=" + shifted + " --scans=" + dir +
+             "/b.csv --calibration=" + dir + "/b.json --out=" + report +
+             " --plot=" + dir + "/audit.png");
+  ASSERT_EQ(audit.exit_code, 0) << audit.err;
+  j = nlohmann::json::parse(ReadAll(report));
+  std::vector<nlohmann::json> found;
+  for (const nlohmann::json& w : j["walls"]) {
+    if (w["suspect"].get<bool>()) found.push_back(w);
+  }
+  ASSERT_GE(found.size(), 1u) << audit.out;
+  EXPECT_EQ(found[0]["index"], 3) << found[0].dump();
+  // Its normal is -x: the wall stands 50 mm along it. 10 sweeps of sim180
+  // on some 60 beams: an offset std of about 3 mm.
+  EXPECT_NEAR(found[0]["offset_m"].get<double>(), 0.05,
+              4.0 * found[0]["offset_std_m"].get<double>());
+  EXPECT_TRUE(std::ifstream(dir + "/audit.png").good());
+
+  const CommandRun other = Lrfcal("audit --map=" + map + " --scans=" + dir +
+                                  "/b.csv --calibration=" + dir + "/b.json");
+  EXPECT_EQ(other.exit_code, 2);
+  EXPECT_EQ(Lines(other.err), 1) << other.err;
+  EXPECT_NE(other.err.find("whose bytes differ"), std::string::npos)
+      << other.err;
+  const CommandRun both =
+      Lrfcal("audit --network=" + report + " --scans=" + dir + "/b.csv");
+  EXPECT_EQ(both.exit_code, 2);
+  EXPECT_EQ(Lines(both.err), 1) << both.err;
+
+  const std::string config = dir + "/network.yaml";
+  std::ofstream(config) << "map: shifted.csv\nsensors:\n"
+                           "  - name: a\n    scans: a.csv\n"
+                           "    model: sim180\n"
+                           "    guess: {x: 4, y: 3, theta_deg: 30}\n"
+                           "  - name: b\n    scans: b.csv\n"
+                           "    model: sim180\n"
+                           "    guess: {x: 8, y: 5, theta_deg: 20}\n";
+  ASSERT_EQ(
+      Lrfcal("network --config=" + config + " --out=" + dir + "/network.json")
+          .exit_code,
+      0);
+  const CommandRun network =
+      Lrfcal("audit --network=" + dir + "/network.json --out=" + report);
+  ASSERT_EQ(network.exit_code, 0) << network.err;
+  j = nlohmann::json::parse(ReadAll(report));
+  EXPECT_EQ(j["sensors"].size(), 2u) << network.out;
+  bool right_wall = false;
+  for (const nlohmann::json& w : j["walls"]) {
+    right_wall |= w["suspect"].get<bool>() && w["index"] == 3;
+  }
+  EXPECT_TRUE(right_wall) << network.out;
+}
+
 // --estimate=range_bias fits the sensor's range bias with the pose; an
 // unbiased sensor's is near zero, within its std. Another word is bad input.
 TEST(LrfcalCli, EstimateRangeBiasReportsTheBiasWithItsStd) {
