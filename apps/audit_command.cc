@@ -161,6 +161,7 @@ nlohmann::json WallsJson(const AuditResult& r) {
     j["statistic"] = w.statistic;
     j["p_value"] = FiniteOr(w.p_value);
     j["suspect"] = w.suspect;
+    j["confounded_with"] = w.confounded_with;
     j["reason"] = w.reason;
     walls.push_back(j);
   }

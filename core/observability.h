@@ -92,7 +92,7 @@ Observability AnalyseInformation(const Eigen::Matrix3d& information,
 // no information: they return nothing.
 Observability ObservabilityAt(const Map& map, const Pose2& T_map_sensor,
                               const SensorModel& model, int num_sweeps,
-                              double wall_reflectivity = 0.8);
+                              double wall_reflectivity = kWallReflectivity);
 
 // The same for the beams actually measured: 'angles_rad' (sensor frame),
 // each the mean of 'returns' valid returns. The bound of the data in hand:

@@ -11,6 +11,11 @@ namespace lrfcal {
 // What a 2D LRF measures and how well (paper §4.1 and §5.1). Angles in
 // radians. Beams are evenly spaced by 'angular_resolution_rad', symmetric
 // about the sensor's x axis, covering 'fov_rad'.
+// The diffuse reflectivity lrfcal takes a wall to have where it must assume
+// one: the simulator's walls, the Cramer-Rao bound of a planned placement,
+// and which silent beams an audit counts as through a wall.
+constexpr double kWallReflectivity = 0.8;
+
 struct SensorModel {
   std::string name;
   double fov_rad = 0.0;

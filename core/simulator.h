@@ -16,7 +16,7 @@ struct SimulatorOptions {
   uint64_t seed = 1;
   // Diffuse reflectivity of every wall (0..1); the return is detected when
   // reflectivity * cos(incidence) reaches the model's curve (paper §4.1).
-  double wall_reflectivity = 0.8;
+  double wall_reflectivity = kWallReflectivity;
   // false: exact ranges (still rounded to the linear resolution).
   bool add_noise = true;
   // A sensor that reads every range wrong alike: it reports range_scale x

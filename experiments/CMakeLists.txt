@@ -7,6 +7,7 @@ add_library(lrfcal_experiments
   field_study.cc
   grid_sweep.cc
   living.cc
+  living_audit.cc
   montecarlo.cc
   outliers.cc
   scaling.cc

@@ -448,6 +448,9 @@ ExperimentReport LivingStudy(const ExperimentOptions& options) {
   const int bias_trials = std::max(1, trials / 5);
   const std::vector<BiasRow> bias_rows =
       RangeBiasRows(options, bias_trials, model);
+  Table audit_csv({});
+  const std::string audit =
+      LivingAuditSection(options, trials, model, &audit_csv);
 
   ExperimentReport report;
   report.csv = RowsTable(rows);
@@ -455,6 +458,9 @@ ExperimentReport LivingStudy(const ExperimentOptions& options) {
     const std::string path = options.out_dir + "/living_range_bias.csv";
     WriteFileAtomically(path, BiasTable(bias_rows).Csv());
     report.files.push_back(path);
+    const std::string audit_path = options.out_dir + "/living_audit.csv";
+    WriteFileAtomically(audit_path, audit_csv.Csv());
+    report.files.push_back(audit_path);
   }
   report.markdown =
       "# Has a sensor moved? (`lrfcal check`, issue 18)\n\n"
@@ -481,7 +487,7 @@ ExperimentReport LivingStudy(const ExperimentOptions& options) {
           "estimate is the joint one (the pose with the bias unknown); "
           "without, the pose's own.\n\n",
           bias_trials, kBiasSweeps, kRangeBiasM * 1e3) +
-      BiasSummary(bias_rows);
+      BiasSummary(bias_rows) + audit;
   return report;
 }
 

@@ -36,6 +36,10 @@ ExperimentReport OutliersStudy(const ExperimentOptions& options);
 ExperimentReport GridSweepStudy(const ExperimentOptions& options);
 // Living with a calibrated network (living.cc): has a sensor moved?
 ExperimentReport LivingStudy(const ExperimentOptions& options);
+// Its audit part (living_audit.cc): the markdown section, and its rows in
+// 'csv'.
+std::string LivingAuditSection(const ExperimentOptions& options, int trials,
+                               const SensorModel& model, Table* csv);
 
 }  // namespace lrfcal
 

@@ -17,6 +17,7 @@
 #include "core/internal/map_points.h"
 #include "core/internal/preprocess.h"
 #include "core/internal/statistics.h"
+#include "core/simulator.h"
 #include "solvers/internal/calibration_settings.h"
 #include "solvers/monitor.h"
 
@@ -37,7 +38,9 @@ struct Beam {
   double w = 0.0;       // 1 / the beam's own std across the wall
   double s = 0.0;       // along the wall from its midpoint, metres
   Eigen::Vector3d j = Eigen::Vector3d::Zero();  // de / d(x, y, theta)
-  Eigen::Vector2d origin, direction, end;
+  Eigen::Vector2d origin = Eigen::Vector2d::Zero();
+  Eigen::Vector2d direction = Eigen::Vector2d::Zero();
+  Eigen::Vector2d end = Eigen::Vector2d::Zero();
   double range = 0.0, range_std = 0.0;
   double distance = kInf;  // to the nearest wall
 };
@@ -47,7 +50,7 @@ struct Beam {
 // angular jitter along, floored for a grazing beam).
 void MatchSensor(const MapIndex& index, const CalibrationSettings& settings,
                  const AuditedSensor& sensor, int number,
-                 std::vector<Beam>* beams) {
+                 std::vector<Beam>* beams, std::vector<Beam>* silent) {
   PreprocessedScan scan =
       Preprocess(sensor.scans, sensor.model, settings.preprocess);
   if (sensor.mirrored) MirrorBeams(&scan);
@@ -84,6 +87,28 @@ void MatchSensor(const MapIndex& index, const CalibrationSettings& settings,
       beam.j << n.x(), n.y(), n.dot(Eigen::Vector2d(-rp.y(), rp.x()));
     }
     beams->push_back(beam);
+  }
+  // The beams that returned nothing in any sweep: where the map has a wall
+  // in reach along one, the beam passed through it (or it absorbed them
+  // all: glass, black cloth).
+  if (sensor.scans.empty()) return;
+  const Scan& first = sensor.scans[0];
+  for (size_t i = 0; i < first.size(); ++i) {
+    bool returned = false;
+    for (const Scan& sweep : sensor.scans) {
+      returned |= i < sweep.size() && Scan::IsValidRange(sweep.ranges_m[i]) &&
+                  sweep.ranges_m[i] >= sensor.model.min_range_m;
+    }
+    if (returned) continue;
+    const double angle =
+        sensor.mirrored ? -first.angles_rad[i] : first.angles_rad[i];
+    Beam beam;
+    beam.sensor = number;
+    beam.origin = t;
+    beam.direction =
+        rotation * Eigen::Vector2d(std::cos(angle), std::sin(angle));
+    beam.range = kInf;
+    silent->push_back(beam);
   }
 }
 
@@ -219,6 +244,7 @@ Eigen::Matrix2d MapPrior(double map_std_m, double length_m) {
 // The walls' lines and every sensor's terms: what each wall's test reads.
 struct Problem {
   std::vector<Beam> beams;
+  std::vector<Beam> silent;     // beams with no return in any sweep
   std::vector<WallLine> lines;  // one per wall of the map
   std::vector<SensorTerms> terms;
   std::vector<std::vector<int>> sensors_of_wall;  // with beams on its line
@@ -258,6 +284,17 @@ WallEstimate EstimateWall(const Problem& p, int k, const std::set<int>& free,
     m.block<2, 2>(2 * v, 2 * v) +=
         MapPrior(p.map_std_m, map.segments()[vars[v]].Length()).inverse();
   }
+  // The walls' own information (and priors), before the poses' share.
+  const Eigen::VectorXd own = [&] {
+    Eigen::MatrixXd d = m;
+    for (int s : sensors) {
+      for (const auto& [j, wall] : p.terms[s].walls) {
+        const auto at = slot.find(j);
+        if (at != slot.end()) d.block<2, 2>(at->second, at->second) += wall.d;
+      }
+    }
+    return Eigen::VectorXd(d.diagonal());
+  }();
   for (int s : sensors) {
     const SensorTerms& t = p.terms[s];
     Eigen::MatrixXd b = Eigen::MatrixXd::Zero(3, n);
@@ -276,16 +313,20 @@ WallEstimate EstimateWall(const Problem& p, int k, const std::set<int>& free,
   // strongest, as AnalyseInformation judges a pose.
   Eigen::VectorXd unit = Eigen::VectorXd::Ones(n);
   for (size_t v = 0; v < vars.size(); ++v) {
-    const Eigen::Matrix2d& d = m.block<2, 2>(2 * v, 2 * v);
-    if (d(0, 0) > 0.0 && d(1, 1) > 0.0)
-      unit(2 * v + 1) = std::sqrt(d(0, 0) / d(1, 1));
+    const double d0 = own(2 * v), d1 = own(2 * v + 1);
+    if (d0 > 0.0 && d1 > 0.0) unit(2 * v + 1) = std::sqrt(d0 / d1);
   }
   const Eigen::MatrixXd scaled = unit.asDiagonal() * m * unit.asDiagonal();
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(scaled);
   const Eigen::VectorXd values = eigen.eigenvalues();
   WallEstimate estimate;
+  // Against the information the walls had before the poses took their
+  // share: a wall that alone fixes a pose along its normal keeps almost
+  // none (its offset and rotation both, so that M's own eigenvalues would
+  // look balanced).
+  const double before = (unit.cwiseAbs2().cwiseProduct(own)).maxCoeff();
   if (!(values(n - 1) > 0.0) ||
-      values(0) < kRelativeInformationFloor * values(n - 1)) {
+      values(0) < kRelativeInformationFloor * before) {
     return estimate;
   }
   const Eigen::MatrixXd inverse = unit.asDiagonal() * eigen.eigenvectors() *
@@ -328,7 +369,8 @@ Problem BuildProblem(const MapIndex& index, const CalibrationSettings& settings,
   Problem p;
   p.map_std_m = settings.map_std_m.value_or(index.map().std_m());
   for (size_t s = 0; s < sensors.size(); ++s) {
-    MatchSensor(index, settings, sensors[s], static_cast<int>(s), &p.beams);
+    MatchSensor(index, settings, sensors[s], static_cast<int>(s), &p.beams,
+                &p.silent);
   }
   const size_t num_walls = index.map().segments().size();
   std::vector<std::vector<int>> on_wall(num_walls);
@@ -341,7 +383,16 @@ Problem BuildProblem(const MapIndex& index, const CalibrationSettings& settings,
   for (size_t k = 0; k < num_walls; ++k) {
     p.matched[k] = static_cast<int>(on_wall[k].size());
     if (static_cast<int>(on_wall[k].size()) < options.min_beams) continue;
-    p.lines[k] = FitWallLine(p.beams, on_wall[k], options.min_beams);
+    // Beams within reach of the drawn wall (AuditOptions::max_offset_m).
+    std::vector<int> near;
+    for (int i : on_wall[k]) {
+      const Beam& b = p.beams[i];
+      if (std::abs(b.e) <= options.max_offset_m +
+                               kTrimSigmas * std::hypot(1.0 / b.w, p.map_std_m))
+        near.push_back(i);
+    }
+    if (static_cast<int>(near.size()) < options.min_beams) continue;
+    p.lines[k] = FitWallLine(p.beams, near, options.min_beams);
     std::set<int> seen;
     for (int i : p.lines[k].members) {
       p.beams[i].member = true;
@@ -405,6 +456,14 @@ std::vector<WallAudit> TestWalls(const Problem& p, const MapIndex& index,
     others.erase(k);
     TestWall(p, k, others, map, &audits[a]);
     audits[a].suspect = audits[a].dof > 0 && audits[a].p_value < test_level;
+    // The walls that freeing k left untold, but that were told without it.
+    for (size_t b = 0; b < audits.size(); ++b) {
+      const int w = wall_of[b];
+      if (w == k || !tested[w] || free.count(w) || audits[b].dof > 0) continue;
+      if (EstimateWall(p, w, others, map).observable) {
+        audits[a].confounded_with.push_back(w);
+      }
+    }
   }
   for (WallAudit& audit : audits) {
     if (audit.dof == 0) continue;
@@ -415,6 +474,13 @@ std::vector<WallAudit> TestWalls(const Problem& p, const MapIndex& index,
                   RadToDeg(audit.rotation_rad),
                   RadToDeg(audit.rotation_std_rad), audit.p_value);
     audit.reason = text;
+    for (int j : audit.confounded_with) {
+      const WallSource source = map.source(j);
+      audit.reason +=
+          "; or " +
+          (source.where.empty() ? "wall " + std::to_string(j) : source.where) +
+          " is off instead (the beams cannot tell which)";
+    }
   }
   return audits;
 }
@@ -443,6 +509,26 @@ RayCounts CountRays(const Problem& p, const MapIndex& index,
       ++counts.through[hit.segment];
       counts.through_sensors[hit.segment].insert(beam.sensor);
     }
+  }
+  for (const Beam& beam : p.silent) {
+    const SensorModel& model = sensors[beam.sensor].model;
+    const RayHit hit =
+        index.CastRay(beam.origin, beam.direction, model.max_range_m);
+    if (hit.segment < 0 || !(hit.range_m < model.max_range_m) ||
+        hit.range_m < model.min_range_m) {
+      continue;
+    }
+    // A wall the model would detect there (of kWallReflectivity, at the
+    // beam's incidence, as the simulator decides): its silence is a beam
+    // through it. A grazing or far one's is not.
+    const Segment& wall = index.map().segments()[hit.segment];
+    const Eigen::Vector2d along = (wall.b - wall.a).normalized();
+    const double incidence =
+        std::abs(beam.direction.dot(Eigen::Vector2d(-along.y(), along.x())));
+    if (!Detected(model, hit.range_m, incidence, kWallReflectivity)) continue;
+    ++counts.beams[hit.segment];
+    ++counts.through[hit.segment];
+    counts.through_sensors[hit.segment].insert(beam.sensor);
   }
   return counts;
 }
@@ -565,6 +651,8 @@ bool AuditOptions::IsValid(std::string* error) const {
   if (!(through_wall_rate > 0.0 && through_wall_rate < 1.0))
     return fail("through_wall_rate must be in (0, 1)");
   if (min_beams < 3) return fail("min_beams must be at least 3");
+  if (!(max_offset_m > 0.0 && std::isfinite(max_offset_m)))
+    return fail("max_offset_m must be positive and finite");
   return true;
 }
 

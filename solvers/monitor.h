@@ -111,6 +111,15 @@ struct AuditOptions {
   // beams on it: PointMapOptions::min_points, the one rule for "a wall" in
   // lrfcal.
   int min_beams = 5;
+  // The largest error of a drawn wall the audit calls that wall misdrawn:
+  // beams farther than this (and 3 of their stds) from their nearest wall
+  // are returns the map does not explain, lined up as missing walls, not
+  // the wall's beams seen shifted or turned. The map's worst error as its
+  // user knows it (a survey's tolerance); the default holds a wall drawn a
+  // hand's width off, and keeps a wall missing from the map (whose beams
+  // end nearest to some other wall, metres away) from passing as that wall
+  // turned by tens of degrees.
+  double max_offset_m = 0.25;
   // Refit the sensors with beams on a suspect or phantom wall without it.
   bool refit = true;
   bool IsValid(std::string* error) const;
@@ -139,7 +148,12 @@ struct WallAudit {
   int dof = 0;
   double p_value = std::numeric_limits<double>::quiet_NaN();
   bool suspect = false;  // p_value below the per-test level
-  std::string reason;    // why untested, or the test's figures
+  // A suspect's walls whose offsets can no longer be told once its own is
+  // free: they alone fix some direction of the poses with it, so the beams
+  // cannot tell which of them is off (two parallel walls, one sensor
+  // between them). Any of them may be the wrong one.
+  std::vector<int> confounded_with;
+  std::string reason;  // why untested, or the test's figures
 };
 
 // A mapped wall that beams pass through (glass, a wall not built).
