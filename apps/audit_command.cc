@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "apps/commands.h"
+#include "apps/network_config.h"
 #include "apps/network_resume.h"
 #include "apps/report.h"
 #include "apps/report_reader.h"
@@ -36,8 +37,7 @@ struct Audited {
 };
 
 Audited FromReport(const nlohmann::json& entry, const std::string& path,
-                   const std::string& map_path, const std::string& sensor) {
-  CheckCalibratedWith(entry, path, map_path, sensor);
+                   const std::string& sensor) {
   Audited a;
   try {
     const CalibrationResult fit = ReadCalibration(entry);
@@ -69,7 +69,8 @@ Audited OneSensor(const AuditArgs& args, std::string* sensor) {
   if (!args.sensor_given && !ReportInput(report, "sensor").empty()) {
     *sensor = ReportInput(report, "sensor");
   }
-  Audited a = FromReport(report, args.calibration_path, args.map_path, *sensor);
+  CheckCalibratedWith(report, args.calibration_path, args.map_path, *sensor);
+  Audited a = FromReport(report, args.calibration_path, *sensor);
   if (a.sensor.name.empty()) a.sensor.name = args.scans_path;
   std::vector<std::string> warnings;
   a.sensor.scans = LoadScans(args.scans_path, &warnings);
@@ -101,6 +102,7 @@ std::vector<Audited> NetworkSensors(AuditArgs* args_in) {
     }
     args.map_options = MapOptionsFromFlags(args.map_path);
   }
+  const std::string map_digest = FileDigest(args.map_path);
   std::vector<Audited> sensors;
   for (const nlohmann::json& entry : report["sensors"]) {
     const std::string name = TextAt(entry, "name");
@@ -112,8 +114,22 @@ std::vector<Audited> NetworkSensors(AuditArgs* args_in) {
       continue;
     }
     const std::string where = args.network_path + ": sensor '" + name + "'";
-    Audited a =
-        FromReport(entry, where, args.map_path, ReportInput(entry, "sensor"));
+    // The map and model parts of its fingerprint (SensorFingerprint), as
+    // network --check compares them.
+    NetworkSensor as_configured;
+    as_configured.model_name = ReportInput(entry, "sensor");
+    const nlohmann::json& fingerprint = At(entry, "fingerprint");
+    if (TextAt(fingerprint, "map") != map_digest) {
+      throw InputError(where, 0,
+                       "was calibrated on another map than '" + args.map_path +
+                           "' (its digest differs)");
+    }
+    if (At(fingerprint, "model") != ModelFingerprint(as_configured)) {
+      throw InputError(where, 0,
+                       "was calibrated with another sensor model than '" +
+                           as_configured.model_name + "'");
+    }
+    Audited a = FromReport(entry, where, as_configured.model_name);
     const std::string scans = ReportInput(entry, "scans");
     a.sensor.scans = LoadScans(scans);
     CheckScansAgainstModel(a.sensor.scans, a.sensor.model, scans);
@@ -176,6 +192,8 @@ nlohmann::json AuditJson(const AuditResult& r, const AuditArgs& args,
   report["tests"] = r.tests;
   report["test_level"] = r.test_level;
   report["map_std_m"] = r.map_std_m;
+  report["map_std_estimate_m"] = r.map_std_estimate_m;
+  report["map_std_estimated_from"] = r.estimated_from;
   nlohmann::json audited = nlohmann::json::array();
   for (const Audited& a : sensors) {
     audited.push_back({{"name", a.sensor.name},
@@ -300,6 +318,12 @@ void PrintAudit(const AuditResult& r, const AuditArgs& args,
       tested, num_sensors, r.tests, args.level, r.test_level);
   std::printf("  %d suspect, %zu phantom, %zu missing wall(s)\n", suspects,
               r.phantom_walls.size(), r.missing_walls.size());
+  std::printf(
+      "  map std  %.1f mm allowed; %.1f mm shown by %d walls' offsets%s\n",
+      r.map_std_m * 1e3, r.map_std_estimate_m * 1e3, r.estimated_from,
+      r.map_std_estimate_m > 2.0 * r.map_std_m
+          ? " (over twice it: give --map_std_m when calibrating)"
+          : "");
   for (const WallAudit& w : r.walls) {
     if (!w.suspect) continue;
     std::printf("  suspect  %s: %s\n", w.source.where.c_str(),

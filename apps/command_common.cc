@@ -225,7 +225,7 @@ void CheckCalibratedWith(const nlohmann::json& report,
     throw InputError(calibration_path, 0,
                      "was calibrated on map '" + their_map +
                          "', whose bytes differ from --map '" + map_path +
-                         "': check against the map it was calibrated on");
+                         "': give the map it was calibrated on");
   }
   const std::string their_sensor = ReportInput(report, "sensor");
   const std::string sensor_digest = ReportInput(report, "sensor_digest");
@@ -238,7 +238,7 @@ void CheckCalibratedWith(const nlohmann::json& report,
     throw InputError(calibration_path, 0,
                      "was calibrated with sensor model '" + their_sensor +
                          "', not --sensor '" + sensor +
-                         "': check with the model it was calibrated with");
+                         "': give the model it was calibrated with");
   }
 }
 

@@ -28,6 +28,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // Beams within this many of their robust stds of their wall's fitted line
 // are on it (the refiner's trim, RangeModelOptions::trim_sigmas).
 constexpr double kTrimSigmas = 3.0;
+// tan(0.2) = 1.014 x 0.2: below it a turned wall's first-order model holds.
+constexpr double kSmallAngleRad = 0.2;
 
 // One beam of one sensor, at its calibrated pose, in the index's frame.
 struct Beam {
@@ -123,7 +125,8 @@ struct WallLine {
 };
 
 WallLine FitWallLine(const std::vector<Beam>& beams,
-                     const std::vector<int>& on_wall, int min_beams) {
+                     const std::vector<int>& on_wall, int min_beams,
+                     double max_rotation_rad) {
   WallLine line;
   std::vector<double> e;
   for (int i : on_wall) e.push_back(beams[i].e);
@@ -162,6 +165,12 @@ WallLine FitWallLine(const std::vector<Beam>& beams,
     }
     const Eigen::Vector2d x = a.ldlt().solve(g);
     if (!x.allFinite()) return line;
+    if (std::abs(x(1)) > max_rotation_rad) {
+      // Beams along a line that turns away from the wall: another surface
+      // near it (a corner's other wall, furniture), not this one misdrawn.
+      line.members.clear();
+      return line;
+    }
     line.delta = x(0);
     line.phi = x(1);
     const bool settled = members == line.members;
@@ -392,7 +401,13 @@ Problem BuildProblem(const MapIndex& index, const CalibrationSettings& settings,
         near.push_back(i);
     }
     if (static_cast<int>(near.size()) < options.min_beams) continue;
-    p.lines[k] = FitWallLine(p.beams, near, options.min_beams);
+    // A wall drawn within max_offset_m at both ends is turned by at most
+    // 2 max_offset_m / length; and the first-order model of a turned wall
+    // (e = delta + phi s) holds within 1.4% only below 0.2 rad.
+    const double length = index.map().segments()[k].Length();
+    const double max_rotation =
+        std::min(kSmallAngleRad, 2.0 * options.max_offset_m / length);
+    p.lines[k] = FitWallLine(p.beams, near, options.min_beams, max_rotation);
     std::set<int> seen;
     for (int i : p.lines[k].members) {
       p.beams[i].member = true;
@@ -675,6 +690,24 @@ AuditResult AuditMap(const Calibrator& calibrator,
   }
   result.test_level = options.level / std::max(1, result.tests);
   result.walls = TestWalls(p, index, tested, result.test_level);
+  // The walls' own variance tau^2 by the method of moments with inverse-
+  // variance weights w = 1 / s^2 (DerSimonian and Laird 1986, with the mean
+  // known to be 0): E[sum w offset^2] = n + tau^2 sum w. The surest walls
+  // tell it best; one seen by a beam or two adds little.
+  double q = 0.0, sum_w = 0.0;
+  for (const WallAudit& w : result.walls) {
+    if (w.dof == 0 || w.suspect || !(w.offset_std_m > 0.0) ||
+        !std::isfinite(w.offset_std_m))
+      continue;
+    const double weight = 1.0 / (w.offset_std_m * w.offset_std_m);
+    q += weight * w.offset_m * w.offset_m;
+    sum_w += weight;
+    ++result.estimated_from;
+  }
+  if (sum_w > 0.0) {
+    result.map_std_estimate_m =
+        std::sqrt(std::max(0.0, (q - result.estimated_from) / sum_w));
+  }
   result.phantom_walls = Phantoms(rays, index, options, result.test_level);
   result.missing_walls = Missing(p, index, options);
   if (options.refit) result.refits = Refit(calibrator, p, result, sensors);

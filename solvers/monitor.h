@@ -193,6 +193,14 @@ struct AuditResult {
   int tests = 0;            // walls and phantom tests made
   double test_level = 0.0;  // each test's level: options.level / tests
   double map_std_m = 0.0;   // the walls' own std the tests allow
+  // What the walls show of it: the spread of the offsets of the tested
+  // walls that are not suspect beyond their own stds (a method-of-moments
+  // estimate; 0 when the noise explains it all), from 'estimated_from'
+  // walls. Well
+  // over map_std_m, the map is worse than it was said to be, and the tests
+  // call correct walls wrong; give it as the map's std (--map_std_m).
+  double map_std_estimate_m = 0.0;
+  int estimated_from = 0;
 };
 
 // Which walls of the calibrator's map disagree with the beams of the
