@@ -133,5 +133,26 @@ TEST(RangeModel, FindsTheBiasFromABiasedStart) {
   EXPECT_NEAR(r.pose.y(), truth.y(), 4.0 * r.std.y_m);
 }
 
+// 20 sweeps of the demo pose: the trimmed set alternates a beam or two at
+// the round cap, and the parameters with it by far under their stds; the
+// fit has settled (as the refiner's round cap rule says), not failed.
+TEST(RangeModel, SettlesWhenTheTrimAlternatesAtTheRoundCap) {
+  const Map map =
+      LoadMap(std::string(LRFCAL_SOURCE_DIR) + "/data/maps/asymmetric.csv");
+  const Pose2 truth(75.0, 0.0, DegToRad(90.0));
+  SimulatorOptions sim;
+  sim.num_scans = 20;
+  sim.seed = 1;
+  CalibrationOptions options;
+  options.estimate_range_scale = true;
+  const CalibrationResult r =
+      Calibrate(map, Simulate(map, truth, SensorModel::Sim180(), sim),
+                SensorModel::Sim180(), test::GuessAt(truth), options);
+  ASSERT_TRUE(r.IsUsable()) << r.reason;
+  ASSERT_TRUE(r.range_model.has_value());
+  EXPECT_TRUE(r.range_model->settled);
+  EXPECT_NEAR(r.range_model->bias_m, 0.0, 4.0 * r.range_model->bias_std_m);
+}
+
 }  // namespace
 }  // namespace lrfcal

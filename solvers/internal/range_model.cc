@@ -180,6 +180,8 @@ RangeModelFit FitRangeModel(const std::vector<double>& angles_rad,
   fit.with_scale = options.scale;
   double cut = std::numeric_limits<double>::infinity();
   Normal normal;
+  Eigen::VectorXd last_step = Eigen::VectorXd::Zero(k);
+  bool capped = false;  // the trimmed phase ended at its round cap
   // Two phases, as the refiner's trim_from_cauchy: a Cauchy loss over every
   // beam matched to a wall's line first, so that the beams a biased start
   // misfits still pull (a hard cut there keeps the subset that agrees with
@@ -199,7 +201,12 @@ RangeModelFit FitRangeModel(const std::vector<double>& angles_rad,
       }
       ++fit.rounds;
       fit.converged = false;
-      if (!Step(normal, unit, &p, &fit)) break;
+      const Eigen::VectorXd before = p.v;
+      const bool more = Step(normal, unit, &p, &fit);
+      last_step = p.v - before;
+      last_step(2) = NormalizeAngle(last_step(2));
+      capped = !soft && more && round + 1 == options.max_rounds;
+      if (!more) break;
     }
     if (fit.degenerate || normal.fitted < k) break;
   }
@@ -212,6 +219,18 @@ RangeModelFit FitRangeModel(const std::vector<double>& angles_rad,
         MatchBeams(angles_rad, ranges_m, sigmas_m, index, p, options), k, cut);
     fit.covariance = normal.h.ldlt().solve(Eigen::MatrixXd::Identity(k, k));
     fit.covariance_valid = fit.covariance.allFinite();
+    // As the refiner's AcceptSettledAtRoundCap: the trimmed set can
+    // alternate a beam or two between rounds, and the parameters with it,
+    // so the round cap ends a fit whose every parameter moves less than a
+    // tenth of its own std from round to round.
+    if (!fit.converged && fit.covariance_valid && capped) {
+      bool settled = true;
+      for (int i = 0; i < k; ++i) {
+        settled &= std::abs(last_step(i)) <=
+                   0.1 * std::sqrt(std::max(0.0, fit.covariance(i, i)));
+      }
+      fit.converged = settled;
+    }
   }
   fit.fitted = normal.fitted;
   if (normal.fitted > 0) {
