@@ -221,6 +221,15 @@ nlohmann::json AuditJson(const AuditResult& r, const AuditArgs& args,
   }
   report["refits"] = nlohmann::json::array();
   for (const AuditRefit& f : r.refits) {
+    if (!f.error.empty()) {
+      report["refits"].push_back({{"name", f.name},
+                                  {"walls", f.walls},
+                                  {"before", PoseJson(f.before)},
+                                  {"after", nullptr},
+                                  {"status", nullptr},
+                                  {"reason", "not refitted: " + f.error}});
+      continue;
+    }
     report["refits"].push_back({{"name", f.name},
                                 {"walls", f.walls},
                                 {"before", PoseJson(f.before)},
@@ -339,6 +348,11 @@ void PrintAudit(const AuditResult& r, const AuditArgs& args,
                 m.segment.b.y(), m.beams);
   }
   for (const AuditRefit& f : r.refits) {
+    if (!f.error.empty()) {
+      std::printf("  refit    %s: not refitted: %s\n", f.name.c_str(),
+                  f.error.c_str());
+      continue;
+    }
     std::printf(
         "  refit    %s without those walls: moved %.1f mm, %.1f mm, "
         "%.3f deg (%s)\n",

@@ -11,8 +11,10 @@
 #include <limits>
 #include <map>
 #include <set>
+#include <string>
 #include <vector>
 
+#include "core/error.h"
 #include "core/internal/map_index.h"
 #include "core/internal/map_points.h"
 #include "core/internal/preprocess.h"
@@ -122,6 +124,7 @@ struct WallLine {
   double centre = 0.0;
   double delta = 0.0, phi = 0.0;
   std::vector<int> members;
+  std::string why_none;  // no members: why
 };
 
 WallLine FitWallLine(const std::vector<Beam>& beams,
@@ -152,6 +155,7 @@ WallLine FitWallLine(const std::vector<Beam>& beams,
     }
     if (static_cast<int>(members.size()) < min_beams) {
       line.members.clear();
+      line.why_none = "not tested: fewer beams on its line than a wall needs";
       return line;
     }
     // Weighted least squares of e = delta + phi (s - centre) on them.
@@ -169,6 +173,9 @@ WallLine FitWallLine(const std::vector<Beam>& beams,
       // Beams along a line that turns away from the wall: another surface
       // near it (a corner's other wall, furniture), not this one misdrawn.
       line.members.clear();
+      line.why_none =
+          "not tested: its beams lie along a line turned away from it (another "
+          "surface near it; they are left to the missing walls)";
       return line;
     }
     line.delta = x(0);
@@ -444,7 +451,10 @@ std::vector<WallAudit> TestWalls(const Problem& p, const MapIndex& index,
     audit.centre =
         0.5 * (audit.segment.a + audit.segment.b) + p.lines[k].centre * along;
     if (!tested[k]) {
-      audit.reason = "not tested: fewer beams on its line than a wall needs";
+      audit.reason = p.lines[k].why_none.empty()
+                         ? "not tested: fewer beams on its line than a wall "
+                           "needs"
+                         : p.lines[k].why_none;
     }
     audits.push_back(audit);
     wall_of.push_back(static_cast<int>(k));
@@ -645,8 +655,14 @@ std::vector<AuditRefit> Refit(const Calibrator& calibrator, const Problem& p,
     refit.name = sensors[s].name;
     refit.walls.assign(walls_of[s].begin(), walls_of[s].end());
     refit.before = sensors[s].pose;
-    refit.fit =
-        Calibrate(reduced, sensors[s].scans, sensors[s].model, guess, settings);
+    try {
+      refit.fit = Calibrate(reduced, sensors[s].scans, sensors[s].model, guess,
+                            settings);
+    } catch (const InputError& e) {
+      refit.error = e.what();
+      refits.push_back(std::move(refit));
+      continue;
+    }
     refit.shift << refit.fit.pose.x() - refit.before.x(),
         refit.fit.pose.y() - refit.before.y(),
         NormalizeAngle(refit.fit.pose.theta() - refit.before.theta());

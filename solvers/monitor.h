@@ -181,6 +181,9 @@ struct AuditRefit {
   std::vector<int> walls;  // the walls left out that it saw
   Pose2 before;
   CalibrationResult fit;
+  // Why there is no fit, when the calibration refused its input (its
+  // audited pose is no guess on the map without those walls).
+  std::string error;
   // fit.pose minus before: x, y in metres (map frame), theta in radians.
   Eigen::Vector3d shift = Eigen::Vector3d::Zero();
 };
