@@ -332,14 +332,16 @@ Table BiasTable(const std::vector<BiasRow>& rows) {
 std::string BiasSummary(const std::vector<BiasRow>& rows) {
   std::string text =
       "| map | fits | usable with / without | bias within 3 mm | RMS bias "
-      "error | with: RMS error / CRLB (x, y, theta) | without: RMS error (x "
-      "mm, y mm, theta deg) | without: RMS error / CRLB |\n"
-      "|---|---|---|---|---|---|---|---|\n";
+      "error | with: RMS error / CRLB (x, y, theta) | with: RMS of each fit's "
+      "error / its CRLB | without: RMS error (x mm, y mm, theta deg) | "
+      "without: RMS error / CRLB |\n"
+      "|---|---|---|---|---|---|---|---|---|\n";
   for (const std::string& map : ShippedMapNames()) {
     int fits = 0, with = 0, without = 0, within = 0;
     double bias2 = 0.0;
     Eigen::Vector3d e_with = Eigen::Vector3d::Zero(),
                     b_with = Eigen::Vector3d::Zero(),
+                    z_with = Eigen::Vector3d::Zero(),
                     e_without = Eigen::Vector3d::Zero(),
                     b_without = Eigen::Vector3d::Zero();
     for (const BiasRow& r : rows) {
@@ -352,20 +354,25 @@ std::string BiasSummary(const std::vector<BiasRow>& rows) {
       bias2 += r.bias_error_m * r.bias_error_m;
       e_with += r.error_with.cwiseAbs2();
       b_with += r.bound_with.cwiseAbs2();
+      z_with += r.error_with.cwiseQuotient(r.bound_with).cwiseAbs2();
       e_without += r.error_without.cwiseAbs2();
       b_without += r.bound_without.cwiseAbs2();
     }
     if (with == 0) continue;
     const Eigen::Vector3d ratio_with = e_with.cwiseQuotient(b_with).cwiseSqrt();
+    // Each fit's error in its own bound's units: the pooled ratio above is
+    // led by the fits with the widest bounds.
+    const Eigen::Vector3d z_rms = (z_with / with).cwiseSqrt();
     const Eigen::Vector3d rms_without = (e_without / with).cwiseSqrt();
     const Eigen::Vector3d ratio_without =
         e_without.cwiseQuotient(b_without).cwiseSqrt();
     text += Format(
-        "| %s | %d | %d / %d | %.1f%% | %.2f mm | %.2f, %.2f, %.2f | %.2f, "
-        "%.2f, %.4f | %.1f, %.1f, %.1f |\n",
+        "| %s | %d | %d / %d | %.1f%% | %.2f mm | %.2f, %.2f, %.2f | %.3f, "
+        "%.3f, %.3f | %.2f, %.2f, %.4f | %.1f, %.1f, %.1f |\n",
         map.c_str(), fits, with, without, 100.0 * within / with,
         1e3 * std::sqrt(bias2 / with), ratio_with(0), ratio_with(1),
-        ratio_with(2), 1e3 * rms_without(0), 1e3 * rms_without(1),
+        ratio_with(2), z_rms(0), z_rms(1), z_rms(2), 1e3 * rms_without(0),
+        1e3 * rms_without(1),
         RadToDeg(rms_without(2)), ratio_without(0), ratio_without(1),
         ratio_without(2));
   }
