@@ -119,7 +119,8 @@ def summary(net, audit, wall_line):
     offsets = sorted(abs(w["offset_m"]) * 1e3 for w in tested)
     median = offsets[len(offsets) // 2] if offsets else float("nan")
     return ok, len(tested), len(suspects), len(audit["phantom_walls"]), \
-        len(audit["missing_walls"]), median, target
+        len(audit["missing_walls"]), median, \
+        1e3 * audit["map_std_estimate_m"], target
 
 
 def main():
@@ -162,8 +163,9 @@ def main():
          length, busiest["sensors"]),
         "",
         "| map | map_std_m | sensors ok | walls tested | suspect | phantom | "
-        "missing | median abs offset (mm) | the changed wall |",
-        "|---|---|---|---|---|---|---|---|---|"]
+        "missing | median abs offset (mm) | map std the walls show (mm) | the "
+        "changed wall |",
+        "|---|---|---|---|---|---|---|---|---|---|"]
     outputs = {}
     for name, path, changed in [("as made", MAP, None),
                                 ("one wall shifted 50 mm",
@@ -174,17 +176,17 @@ def main():
             net, audit, out = network(lrfcal, work, "m%d" % len(outputs), path,
                                       chosen, log, map_std)
             outputs[(name, map_std)] = out
-            ok, n, s, p, m, med, target = summary(net, audit, changed)
+            ok, n, s, p, m, med, shown, target = summary(net, audit, changed)
             if name == "one wall removed":
                 near = [w for w in audit["missing_walls"]
-                        if abs((w["x1"] + w["x2"]) / 2 * ny - 0 * nx) >= 0 and
-                        math.hypot((w["x1"] + w["x2"]) / 2 - (x1 + x2) / 2,
-                                   (w["y1"] + w["y2"]) / 2 - (y1 + y2) / 2)
+                        if math.hypot((w["x1"] + w["x2"]) / 2 - (x1 + x2) / 2,
+                                      (w["y1"] + w["y2"]) / 2 - (y1 + y2) / 2)
                         < length / 2]
                 target = "%d missing wall(s) within half its length of its " \
                     "middle" % len(near)
-            lines.append("| %s | %g | %d/%d | %d | %d | %d | %d | %.1f | %s |" %
-                         (name, map_std, ok, COUNT, n, s, p, m, med, target))
+            lines.append("| %s | %g | %d/%d | %d | %d | %d | %d | %.1f | %.1f | %s |" %
+                         (name, map_std, ok, COUNT, n, s, p, m, med, shown,
+                          target))
     lines += ["", "What `lrfcal audit` printed for the map as made, "
               "map_std_m 0.02:", "", "```", outputs[("as made", 0.02)].strip(),
               "```"]
