@@ -28,33 +28,12 @@ import subprocess
 import sys
 import tempfile
 
-LOG = "experiments/data/intel_field.log"
-MAP = "experiments/data/intel_map.csv"
-SENSOR = os.path.abspath("data/sensors/sick_lms200.yaml")
+from intel_log import MAP, sweeps, write_scans
+import intel_log
+
+SENSOR = os.path.abspath(intel_log.SENSOR)
 SEED = 18
 COUNT = 20
-
-
-def sweeps():
-    out = []
-    for line in open(LOG):
-        t = line.split()
-        if not t or t[0] != "FLASER":
-            continue
-        n = int(t[1])
-        out.append(([float(x) for x in t[2:2 + n]],
-                    tuple(float(x) for x in t[2 + n:5 + n])))
-    return out
-
-
-def write_scans(ranges, path):
-    n = len(ranges)
-    with open(path, "w") as f:
-        f.write("scan,angle_deg,range_m\n")
-        for i, r in enumerate(ranges):
-            # 81.83 m is the log's no-return value (README, CARMEN logs).
-            value = "nan" if r >= 81.8 or r <= 0 else repr(r)
-            f.write("0,%.6g,%s\n" % (-90 + i * 180.0 / n, value))
 
 
 def read_walls(path):
@@ -188,7 +167,8 @@ def main():
                          (name, map_std, ok, COUNT, n, s, p, m, med, shown,
                           target))
     lines += ["", "What `lrfcal audit` printed for the map as made, "
-              "map_std_m 0.02:", "", "```", outputs[("as made", 0.02)].strip(),
+              "map_std_m 0.02:", "", "```", "\n".join(l for l in outputs[("as made", 0.02)].strip().splitlines()
+                    if not l.startswith("  report")),
               "```"]
     os.makedirs(out_dir, exist_ok=True)
     with open(os.path.join(out_dir, "living_intel_audit.md"), "w") as f:
