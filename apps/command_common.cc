@@ -48,7 +48,9 @@ DEFINE_string(guess_std, "2,10",
               "be found.");
 DEFINE_double(level, 0.01,
               "check, network --check: the test's false-alarm rate: the "
-              "chance that an unmoved sensor is reported moved.");
+              "chance that an unmoved sensor is reported moved. audit: the "
+              "run's: the chance that a correct map shows any suspect or "
+              "phantom wall (shared among its tests).");
 DEFINE_string(calibration, "",
               "check, audit: the earlier calibration's report (lrfcal "
               "calibrate --out): check tests the fresh scans against its pose "

@@ -82,7 +82,7 @@ void CheckScansWithModel(const Scans& scans, const SensorModel& model,
                          const std::string& path, const std::string& sensor);
 // --sweeps: how many sweeps (1 when not given).
 int SweepsFromFlags(const char* command);
-// --level (check, network --check): a probability in (0, 1).
+// --level (check, network --check, audit): a probability in (0, 1).
 double LevelFromFlags();
 
 // An earlier calibration's report (lrfcal calibrate --out), parsed: check
