@@ -25,6 +25,11 @@ DEFINE_string(network, "",
               "every sensor it calibrated (status ok or degenerate) is "
               "audited at its pose, with its scans and model.");
 
+DEFINE_double(max_offset_m, 0.25,
+              "audit: the largest error of a drawn wall to call it misdrawn "
+              "(the map's worst error, as its user knows it): returns farther "
+              "from every wall are missing walls or objects.");
+
 namespace lrfcal {
 namespace {
 
@@ -386,6 +391,10 @@ AuditArgs AuditArgsFromFlags() {
   args.plot_path = FLAGS_plot;
   if (!args.plot_path.empty()) PlotFormatOf(args.plot_path);
   args.level = LevelFromFlags();
+  if (!(FLAGS_max_offset_m > 0.0 && std::isfinite(FLAGS_max_offset_m))) {
+    FlagError("max_offset_m", "must be positive and finite");
+  }
+  args.max_offset_m = FLAGS_max_offset_m;
   if (FLAGS_threads < 0) FlagError("threads", "must be >= 0");
   args.num_threads = FLAGS_threads;
   if (!args.map_path.empty()) {
@@ -425,6 +434,7 @@ int RunAudit(const AuditArgs& given) {
   for (const Audited& a : sensors) audited.push_back(a.sensor);
   AuditOptions audit;
   audit.level = args.level;
+  audit.max_offset_m = args.max_offset_m;
   audit.through_wall_rate = options.through_wall_rate;
   const AuditResult result = AuditMap(calibrator, audited, audit);
   if (!args.out_path.empty()) {

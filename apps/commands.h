@@ -22,6 +22,7 @@
 #include "core/scan.h"
 #include "core/sensor_model.h"
 #include "solvers/calibrate.h"
+#include "solvers/monitor.h"
 
 DECLARE_string(map);
 DECLARE_string(map_units);
@@ -194,6 +195,7 @@ struct AuditArgs {
   std::string out_path;   // the JSON report; empty: none
   std::string plot_path;  // empty: none
   double level = 0.01;    // the run's false-alarm rate
+  double max_offset_m = AuditOptions().max_offset_m;
   int num_threads = 0;
 };
 AuditArgs AuditArgsFromFlags();

@@ -41,7 +41,7 @@ const std::vector<Command>& Commands() {
       {"audit",
        "which walls of the map disagree with calibrated sensors' beams",
        {"map", "map_units", "dxf_layers", "scans", "sensor", "calibration",
-        "network", "level", "threads", "out", "plot"},
+        "network", "level", "max_offset_m", "threads", "out", "plot"},
        [] { return RunAudit(AuditArgsFromFlags()); }},
       {"calibrate",
        "find a sensor's pose from its scans and the map",
