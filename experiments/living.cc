@@ -372,9 +372,8 @@ std::string BiasSummary(const std::vector<BiasRow>& rows) {
         map.c_str(), fits, with, without, 100.0 * within / with,
         1e3 * std::sqrt(bias2 / with), ratio_with(0), ratio_with(1),
         ratio_with(2), z_rms(0), z_rms(1), z_rms(2), 1e3 * rms_without(0),
-        1e3 * rms_without(1),
-        RadToDeg(rms_without(2)), ratio_without(0), ratio_without(1),
-        ratio_without(2));
+        1e3 * rms_without(1), RadToDeg(rms_without(2)), ratio_without(0),
+        ratio_without(1), ratio_without(2));
   }
   return text;
 }

@@ -46,6 +46,7 @@ lrfcal_add_test(calibration_settings_test lrfcal_solvers)
 # Has a calibrated sensor moved (issue 18)?
 lrfcal_add_test(monitor_test lrfcal_solvers)
 lrfcal_add_test(audit_test lrfcal_solvers)
+target_compile_definitions(audit_test PRIVATE LRFCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The sensor's range bias and scale fitted with the pose (issue 18).
 lrfcal_add_test(range_model_test lrfcal_solvers)
 target_compile_definitions(range_model_test PRIVATE LRFCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -142,6 +143,78 @@ TEST_F(AuditTest, AWallNeverBuiltIsAPhantom) {
   ASSERT_EQ(r.phantom_walls.size(), 1u);
   EXPECT_EQ(r.phantom_walls[0].wall, 8);
   EXPECT_GT(r.phantom_walls[0].through, r.phantom_walls[0].beams / 2);
+}
+
+// The asymmetric map, one sensor of 100 sweeps at 'truth' on 'world',
+// calibrated and audited on 'drawn'.
+AuditResult AuditOnAsymmetric(const std::vector<Segment>& world,
+                              const std::vector<Segment>& drawn,
+                              const Pose2& truth) {
+  SimulatorOptions sim;
+  sim.num_scans = 100;
+  sim.seed = 1;
+  AuditedSensor sensor;
+  sensor.name = "s";
+  sensor.model = SensorModel::Sim180();
+  sensor.scans = Simulate(Map(world), truth, sensor.model, sim);
+  const Calibrator calibrator{Map(drawn), CalibrationOptions()};
+  sensor.pose =
+      calibrator.Calibrate(sensor.scans, sensor.model, test::GuessAt(truth))
+          .pose;
+  return AuditMap(calibrator, {sensor});
+}
+
+std::vector<Segment> AsymmetricWalls() {
+  return LoadMap(std::string(LRFCAL_SOURCE_DIR) + "/data/maps/asymmetric.csv")
+      .segments();
+}
+
+// Near the top-left corner only the left wall (x = 0) and the niche's back
+// (x = -3) fix the sensor's x: with the left wall drawn 50 mm off, the
+// calibration follows one of them, and the audit cannot tell which is off.
+// It must name the shifted wall (suspect, or the other wall of the suspect)
+// and blame no wall without naming it.
+TEST(AuditAsymmetric, TwoWallsThatAloneFixAPoseAreNamedTogether) {
+  const std::vector<Segment> world = AsymmetricWalls();
+  std::vector<Segment> drawn = world;
+  const int left = 14;  // 0,16,0,10
+  drawn[left].a.x() += 0.05;
+  drawn[left].b.x() += 0.05;
+  const AuditResult r =
+      AuditOnAsymmetric(world, drawn, Pose2(17.377, 15.462, DegToRad(118.489)));
+  bool named = false;
+  for (const WallAudit& w : r.walls) {
+    if (!w.suspect) continue;
+    const bool names =
+        w.wall == left ||
+        std::find(w.confounded_with.begin(), w.confounded_with.end(), left) !=
+            w.confounded_with.end();
+    EXPECT_TRUE(names) << w.wall << ": " << w.reason;
+    named |= names;
+  }
+  EXPECT_TRUE(named);
+}
+
+// A wall missing from the map (the stub at x = 12) whose beams end nearest
+// another wall is found as a missing wall, not taken for that wall turned.
+TEST(AuditAsymmetric, AMissingWallIsNotItsNeighbourTurned) {
+  const std::vector<Segment> world = AsymmetricWalls();
+  std::vector<Segment> drawn = world;
+  const int stub = 20;  // 12,-0.8,12,5
+  drawn.erase(drawn.begin() + stub);
+  const AuditResult r =
+      AuditOnAsymmetric(world, drawn, Pose2(45.819, 13.274, DegToRad(-87.748)));
+  for (const WallAudit& w : r.walls) {
+    EXPECT_FALSE(w.suspect) << w.wall << ": " << w.reason;
+    if (w.dof > 0) EXPECT_LT(std::abs(w.rotation_rad), 0.2) << w.reason;
+  }
+  bool found = false;
+  for (const MissingWall& m : r.missing_walls) {
+    const Eigen::Vector2d mid = 0.5 * (m.segment.a + m.segment.b);
+    found |=
+        (ClosestPointOnSegment(world[stub], mid).point - mid).norm() < 0.05;
+  }
+  EXPECT_TRUE(found);
 }
 
 }  // namespace
