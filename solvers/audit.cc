@@ -278,6 +278,32 @@ struct WallEstimate {
   bool observable = false;
 };
 
+// The normal equations 'm' x = 'r' reduced to x's first two unknowns: the
+// rest eliminated by their Schur complement, through a pseudo-inverse
+// (directions of the rest below kRelativeInformationFloor of its strongest
+// carry nothing).
+void EliminateAllButFirst(const Eigen::MatrixXd& m, const Eigen::VectorXd& r,
+                          Eigen::Matrix2d* info, Eigen::Vector2d* rhs) {
+  const int n = static_cast<int>(m.rows());
+  *info = m.topLeftCorner<2, 2>();
+  *rhs = r.head<2>();
+  if (n <= 2) return;
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> rest(
+      m.bottomRightCorner(n - 2, n - 2));
+  const Eigen::VectorXd values = rest.eigenvalues();
+  Eigen::VectorXd inverse = Eigen::VectorXd::Zero(n - 2);
+  for (int i = 0; i < n - 2; ++i) {
+    if (values(n - 3) > 0.0 &&
+        values(i) >= kRelativeInformationFloor * values(n - 3))
+      inverse(i) = 1.0 / values(i);
+  }
+  const Eigen::MatrixXd cross =
+      m.topRightCorner(2, n - 2) * rest.eigenvectors();
+  *info -= cross * inverse.asDiagonal() * cross.transpose();
+  *rhs -= cross * inverse.asDiagonal() *
+          (rest.eigenvectors().transpose() * r.tail(n - 2));
+}
+
 WallEstimate EstimateWall(const Problem& p, int k, const std::set<int>& free,
                           const Map& map) {
   const std::vector<int>& sensors = p.sensors_of_wall[k];
@@ -324,34 +350,34 @@ WallEstimate EstimateWall(const Problem& p, int k, const std::set<int>& free,
     m -= b.transpose() * t.h_inverse * b;
     r += b.transpose() * t.h_inverse * t.g;
   }
-  // Observable when no direction of the information (rotations scaled by
-  // the beams' spread along their walls) is below the floor of the
-  // strongest, as AnalyseInformation judges a pose.
+  // Wall k's own information with every other unknown eliminated: the
+  // poses above, the other walls here (their Schur complement, by a
+  // pseudo-inverse: a freed wall that alone fixes some pose direction
+  // carries nothing to k, and leaves k testable).
   Eigen::VectorXd unit = Eigen::VectorXd::Ones(n);
   for (size_t v = 0; v < vars.size(); ++v) {
     const double d0 = own(2 * v), d1 = own(2 * v + 1);
     if (d0 > 0.0 && d1 > 0.0) unit(2 * v + 1) = std::sqrt(d0 / d1);
   }
   const Eigen::MatrixXd scaled = unit.asDiagonal() * m * unit.asDiagonal();
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(scaled);
-  const Eigen::VectorXd values = eigen.eigenvalues();
+  const Eigen::VectorXd rs = unit.asDiagonal() * r;
+  Eigen::Matrix2d info;
+  Eigen::Vector2d rhs;
+  EliminateAllButFirst(scaled, rs, &info, &rhs);
   WallEstimate estimate;
-  // Against the information the walls had before the poses took their
-  // share: a wall that alone fixes a pose along its normal keeps almost
-  // none (its offset and rotation both, so that M's own eigenvalues would
-  // look balanced).
-  const double before = (unit.cwiseAbs2().cwiseProduct(own)).maxCoeff();
-  if (!(values(n - 1) > 0.0) ||
-      values(0) < kRelativeInformationFloor * before) {
+  // Against the information the wall had before the poses and the other
+  // walls took their share: a wall that alone fixes a pose along its
+  // normal keeps almost none (its offset and rotation both).
+  const double before = std::max(own(0), unit(1) * unit(1) * own(1));
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(info);
+  if (!(eigen.eigenvalues()(0) >= kRelativeInformationFloor * before) ||
+      !(before > 0.0)) {
     return estimate;
   }
-  const Eigen::MatrixXd inverse = unit.asDiagonal() * eigen.eigenvectors() *
-                                  values.cwiseInverse().asDiagonal() *
-                                  eigen.eigenvectors().transpose() *
-                                  unit.asDiagonal();
-  const Eigen::VectorXd x = inverse * r;
-  estimate.value = x.head<2>();
-  estimate.covariance = inverse.topLeftCorner<2, 2>();
+  const Eigen::Matrix2d covariance_scaled = info.inverse();
+  const Eigen::DiagonalMatrix<double, 2> u(unit(0), unit(1));
+  estimate.value = u * (covariance_scaled * rhs);
+  estimate.covariance = u * covariance_scaled * u;
   estimate.observable = estimate.value.allFinite();
   return estimate;
 }
