@@ -206,7 +206,9 @@ TEST(AuditAsymmetric, AMissingWallIsNotItsNeighbourTurned) {
       AuditOnAsymmetric(world, drawn, Pose2(45.819, 13.274, DegToRad(-87.748)));
   for (const WallAudit& w : r.walls) {
     EXPECT_FALSE(w.suspect) << w.wall << ": " << w.reason;
-    if (w.dof > 0) EXPECT_LT(std::abs(w.rotation_rad), 0.2) << w.reason;
+    if (w.dof > 0) {
+      EXPECT_LT(std::abs(w.rotation_rad), 0.2) << w.reason;
+    }
   }
   bool found = false;
   for (const MissingWall& m : r.missing_walls) {
