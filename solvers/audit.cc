@@ -21,6 +21,7 @@
 #include "core/internal/statistics.h"
 #include "core/simulator.h"
 #include "solvers/internal/calibration_settings.h"
+#include "solvers/internal/refiner.h"
 #include "solvers/monitor.h"
 
 namespace lrfcal {
@@ -58,8 +59,7 @@ void MatchSensor(const MapIndex& index, const CalibrationSettings& settings,
   PreprocessedScan scan =
       Preprocess(sensor.scans, sensor.model, settings.preprocess);
   if (sensor.mirrored) MirrorBeams(&scan);
-  const double jitter =
-      sensor.model.angular_std_rad / std::sqrt(std::max(1, scan.num_sweeps));
+  const double jitter = AveragedAngularStd(sensor.model, scan.num_sweeps);
   const double floor = settings.refiner.min_incidence_factor;
   const Eigen::Vector2d t = sensor.pose.translation() - index.origin();
   const Eigen::Matrix2d rotation = sensor.pose.rotation();
@@ -78,11 +78,8 @@ void MatchSensor(const MapIndex& index, const CalibrationSettings& settings,
       const Segment& wall = index.map().segments()[closest.segment];
       const Eigen::Vector2d along = (wall.b - wall.a).normalized();
       const Eigen::Vector2d n(-along.y(), along.x());
-      const Eigen::Vector2d across(-beam.direction.y(), beam.direction.x());
-      const double own =
-          std::max(std::hypot(beam.range_std * n.dot(beam.direction),
-                              beam.range * jitter * n.dot(across)),
-                   floor * beam.range_std);
+      const double own = ResidualStdAcrossWall(
+          beam.range, beam.range_std, beam.direction, n, jitter, floor);
       const Eigen::Vector2d rp = beam.end - t;
       beam.wall = closest.segment;
       beam.e = n.dot(beam.end - closest.point);

@@ -355,8 +355,7 @@ class Dispatcher {
     // fix the heading (RMS error 2.2x the Cramer-Rao bound in theta at 100
     // sweeps, accuracy_study).
     refiner.angular_std_rad =
-        model_.angular_std_rad /
-        std::sqrt(std::max(1, result_->preprocessed.num_sweeps));
+        AveragedAngularStd(model_, result_->preprocessed.num_sweeps);
     refiner.map_std_m = map_std_m_;
     for (int i = 0; i < n; ++i) {
       // A proposal that leaves over half the beams at the cap, and scores
@@ -993,8 +992,7 @@ RangeModelFit FitRangeModelAt(const Dispatcher& dispatcher,
   const PreprocessedScan& scan = result.preprocessed;
   RangeModelOptions options;
   // As the refiner's: averaged over the sweeps.
-  options.angular_std_rad =
-      model.angular_std_rad / std::sqrt(std::max(1, scan.num_sweeps));
+  options.angular_std_rad = AveragedAngularStd(model, scan.num_sweeps);
   options.scale = dispatcher.options().estimate_range_scale;
   options.map_std_m = dispatcher.map_std_m();
   options.min_incidence_factor =

@@ -9,6 +9,7 @@
 
 #include "core/internal/statistics.h"
 #include "core/observability.h"
+#include "solvers/internal/refiner.h"
 
 namespace lrfcal {
 namespace {
@@ -61,11 +62,9 @@ std::vector<BeamRow> MatchBeams(const std::vector<double>& angles_rad,
     // angular jitter's across it (the refiner's weights, the Cramer-Rao
     // bound's model), floored for a near-grazing beam
     // (RefinerOptions::min_incidence_factor).
-    const double sigma = sigmas_m[i] / s;
-    const double across = corrected * options.angular_std_rad *
-                          n.dot(Eigen::Vector2d(-u_world.y(), u_world.x()));
-    const double own = std::max(std::hypot(sigma * n.dot(u_world), across),
-                                options.min_incidence_factor * sigma);
+    const double own = ResidualStdAcrossWall(
+        corrected, sigmas_m[i] / s, u_world, n, options.angular_std_rad,
+        options.min_incidence_factor);
     row.w = 1.0 / std::hypot(own, options.map_std_m);
     row.z = std::abs(row.e) * row.w;
     row.j.resize(k);

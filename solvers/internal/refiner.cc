@@ -191,12 +191,9 @@ void MatchBeams(const std::vector<Eigen::Vector2d>& points_sensor,
         // likelihood one (the Cramer-Rao bound's model). The floor keeps
         // near-grazing beams, whose match is the least sure, from ruling.
         const double range = points_sensor[i].norm();
-        const Eigen::Vector2d u = rotation * points_sensor[i] / range;
-        const double along_range = sigmas_m[i] * r.normal.dot(u);
-        const double across = range * options.angular_std_rad *
-                              r.normal.dot(Eigen::Vector2d(-u.y(), u.x()));
-        own_std = std::max(std::hypot(along_range, across),
-                           options.min_incidence_factor * sigmas_m[i]);
+        own_std = ResidualStdAcrossWall(
+            range, sigmas_m[i], rotation * points_sensor[i] / range, r.normal,
+            options.angular_std_rad, options.min_incidence_factor);
       }
     } else {
       r.point_sensor = points_sensor[i];
@@ -339,6 +336,23 @@ void AcceptSettledAtRoundCap(const Steps& last, RefinerResult* result) {
 }
 
 }  // namespace
+
+double AveragedAngularStd(const SensorModel& model, int num_sweeps) {
+  return model.angular_std_rad / std::sqrt(std::max(1, num_sweeps));
+}
+
+double ResidualStdAcrossWall(double range_m, double range_std_m,
+                             const Eigen::Vector2d& direction,
+                             const Eigen::Vector2d& normal,
+                             double angular_std_rad,
+                             double min_incidence_factor) {
+  const double along_range = range_std_m * normal.dot(direction);
+  const double across =
+      range_m * angular_std_rad *
+      normal.dot(Eigen::Vector2d(-direction.y(), direction.x()));
+  return std::max(std::hypot(along_range, across),
+                  min_incidence_factor * range_std_m);
+}
 
 bool RefinerOptions::IsValid(std::string* error) const {
   auto fail = [error](const char* text) {

@@ -8,6 +8,7 @@
 #include "core/fit_types.h"
 #include "core/internal/map_index.h"
 #include "core/pose2.h"
+#include "core/sensor_model.h"
 #include "solvers/internal/pose_fit.h"
 
 namespace lrfcal {
@@ -72,6 +73,22 @@ struct RefinerOptions {
   // The robust loss's scale in stds (kTrimmed: its cut, 'trim_sigmas').
   double LossScale() const;
 };
+
+// A beam's angular jitter once 'num_sweeps' sweeps are averaged: shrunk by
+// their square root, as its range noise is (RefinerOptions::angular_std_rad).
+double AveragedAngularStd(const SensorModel& model, int num_sweeps);
+
+// The std of a beam's distance to its wall's line (unit 'normal'), the beam
+// of 'range_m' along unit 'direction' with range std 'range_std_m': the
+// range error times cos(incidence) and the angular jitter times range times
+// sin(incidence) in quadrature, floored at 'min_incidence_factor' range
+// stds (RefinerOptions::min_incidence_factor). The refiner's weights, the
+// range model's and the audit's: the Cramer-Rao bound's model.
+double ResidualStdAcrossWall(double range_m, double range_std_m,
+                             const Eigen::Vector2d& direction,
+                             const Eigen::Vector2d& normal,
+                             double angular_std_rad,
+                             double min_incidence_factor);
 
 // Finishes a pose: minimises Eq. 1 over (x, y, theta) (FitPose), each beam
 // weighted by 1/'sigmas_m'[i] and passed through the robust loss (or, with
