@@ -33,6 +33,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kTrimSigmas = 3.0;
 // tan(0.2) = 1.014 x 0.2: below it a turned wall's first-order model holds.
 constexpr double kSmallAngleRad = 0.2;
+constexpr const char* kTooFewBeams =
+    "not tested: fewer beams on its line than a wall needs";
 
 // One beam of one sensor, at its calibrated pose, in the index's frame.
 struct Beam {
@@ -121,7 +123,7 @@ struct WallLine {
   double centre = 0.0;
   double delta = 0.0, phi = 0.0;
   std::vector<int> members;
-  std::string why_none;  // no members: why
+  std::string why_none = kTooFewBeams;  // why, when it has no members
 };
 
 WallLine FitWallLine(const std::vector<Beam>& beams,
@@ -152,7 +154,6 @@ WallLine FitWallLine(const std::vector<Beam>& beams,
     }
     if (static_cast<int>(members.size()) < min_beams) {
       line.members.clear();
-      line.why_none = "not tested: fewer beams on its line than a wall needs";
       return line;
     }
     // Weighted least squares of e = delta + phi (s - centre) on them.
@@ -200,21 +201,31 @@ struct SensorTerms {
   std::map<int, WallTerms> walls;
 };
 
+// The inverse of a symmetric information matrix along its directions of at
+// least kRelativeInformationFloor of the strongest (AnalyseInformation's
+// floor), and nothing along the others: the unknowns there are free and
+// carry nothing.
+Eigen::MatrixXd FlooredInverse(const Eigen::MatrixXd& m) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(m);
+  const Eigen::VectorXd values = eigen.eigenvalues();
+  const int n = static_cast<int>(values.size());
+  Eigen::VectorXd inverse = Eigen::VectorXd::Zero(n);
+  for (int i = 0; i < n; ++i) {
+    if (values(n - 1) > 0.0 &&
+        values(i) >= kRelativeInformationFloor * values(n - 1))
+      inverse(i) = 1.0 / values(i);
+  }
+  return eigen.eigenvectors() * inverse.asDiagonal() *
+         eigen.eigenvectors().transpose();
+}
+
 // The pseudo-inverse of a pose's information in (x, y, L theta) units:
 // along a direction the sensor's beams do not fix (a corridor's axis) the
 // pose is free and carries nothing to the walls.
 Eigen::Matrix3d PoseInverse(const Eigen::Matrix3d& h, double length_m) {
   const Eigen::DiagonalMatrix<double, 3> unscale(1.0, 1.0, 1.0 / length_m);
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(unscale * h *
-                                                             unscale);
-  const Eigen::Vector3d values = eigen.eigenvalues();
-  Eigen::Vector3d inverse = Eigen::Vector3d::Zero();
-  for (int k = 0; k < 3; ++k) {
-    if (values(2) > 0.0 && values(k) >= kRelativeInformationFloor * values(2))
-      inverse(k) = 1.0 / values(k);
-  }
-  return unscale * eigen.eigenvectors() * inverse.asDiagonal() *
-         eigen.eigenvectors().transpose() * unscale;
+  const Eigen::Matrix3d scaled = unscale * h * unscale;
+  return unscale * FlooredInverse(scaled) * unscale;
 }
 
 std::vector<SensorTerms> Terms(const std::vector<Beam>& beams,
@@ -254,6 +265,14 @@ Eigen::Matrix2d MapPrior(double map_std_m, double length_m) {
       .asDiagonal();
 }
 
+// Wall 'k' of the index's map in map coordinates.
+Segment MapSegment(const MapIndex& index, int k) {
+  Segment s = index.map().segments()[k];
+  s.a += index.origin();
+  s.b += index.origin();
+  return s;
+}
+
 // The walls' lines and every sensor's terms: what each wall's test reads.
 struct Problem {
   std::vector<Beam> beams;
@@ -285,20 +304,11 @@ void EliminateAllButFirst(const Eigen::MatrixXd& m, const Eigen::VectorXd& r,
   *info = m.topLeftCorner<2, 2>();
   *rhs = r.head<2>();
   if (n <= 2) return;
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> rest(
-      m.bottomRightCorner(n - 2, n - 2));
-  const Eigen::VectorXd values = rest.eigenvalues();
-  Eigen::VectorXd inverse = Eigen::VectorXd::Zero(n - 2);
-  for (int i = 0; i < n - 2; ++i) {
-    if (values(n - 3) > 0.0 &&
-        values(i) >= kRelativeInformationFloor * values(n - 3))
-      inverse(i) = 1.0 / values(i);
-  }
-  const Eigen::MatrixXd cross =
-      m.topRightCorner(2, n - 2) * rest.eigenvectors();
-  *info -= cross * inverse.asDiagonal() * cross.transpose();
-  *rhs -= cross * inverse.asDiagonal() *
-          (rest.eigenvectors().transpose() * r.tail(n - 2));
+  const Eigen::MatrixXd cross = m.topRightCorner(2, n - 2);
+  const Eigen::MatrixXd rest =
+      FlooredInverse(m.bottomRightCorner(n - 2, n - 2));
+  *info -= cross * rest * cross.transpose();
+  *rhs -= cross * (rest * r.tail(n - 2));
 }
 
 WallEstimate EstimateWall(const Problem& p, int k, const std::set<int>& free,
@@ -323,26 +333,22 @@ WallEstimate EstimateWall(const Problem& p, int k, const std::set<int>& free,
     m.block<2, 2>(2 * v, 2 * v) +=
         MapPrior(p.map_std_m, map.segments()[vars[v]].Length()).inverse();
   }
-  // The walls' own information (and priors), before the poses' share.
-  const Eigen::VectorXd own = [&] {
-    Eigen::MatrixXd d = m;
-    for (int s : sensors) {
-      for (const auto& [j, wall] : p.terms[s].walls) {
-        const auto at = slot.find(j);
-        if (at != slot.end()) d.block<2, 2>(at->second, at->second) += wall.d;
-      }
+  for (int s : sensors) {
+    for (const auto& [j, wall] : p.terms[s].walls) {
+      const auto at = slot.find(j);
+      if (at == slot.end()) continue;
+      m.block<2, 2>(at->second, at->second) += wall.d;
+      r.segment<2>(at->second) -= wall.g;
     }
-    return Eigen::VectorXd(d.diagonal());
-  }();
+  }
+  // The walls' own information (and priors), before the poses' share.
+  const Eigen::VectorXd own = m.diagonal();
   for (int s : sensors) {
     const SensorTerms& t = p.terms[s];
     Eigen::MatrixXd b = Eigen::MatrixXd::Zero(3, n);
     for (const auto& [j, wall] : t.walls) {
       const auto at = slot.find(j);
-      if (at == slot.end()) continue;
-      b.middleCols<2>(at->second) = wall.b;
-      m.block<2, 2>(at->second, at->second) += wall.d;
-      r.segment<2>(at->second) -= wall.g;
+      if (at != slot.end()) b.middleCols<2>(at->second) = wall.b;
     }
     m -= b.transpose() * t.h_inverse * b;
     r += b.transpose() * t.h_inverse * t.g;
@@ -406,7 +412,7 @@ Problem BuildProblem(const MapIndex& index, const CalibrationSettings& settings,
                      const std::vector<AuditedSensor>& sensors,
                      const AuditOptions& options) {
   Problem p;
-  p.map_std_m = settings.map_std_m.value_or(index.map().std_m());
+  p.map_std_m = MapStdOf(settings, index.map());
   for (size_t s = 0; s < sensors.size(); ++s) {
     MatchSensor(index, settings, sensors[s], static_cast<int>(s), &p.beams,
                 &p.silent);
@@ -457,15 +463,12 @@ std::vector<WallAudit> TestWalls(const Problem& p, const MapIndex& index,
                                  double test_level) {
   const Map& map = index.map();
   std::vector<WallAudit> audits;
-  std::vector<int> wall_of;
   for (size_t k = 0; k < p.lines.size(); ++k) {
     if (p.matched[k] == 0) continue;
     WallAudit audit;
     audit.wall = static_cast<int>(k);
     audit.source = map.source(k);
-    audit.segment = map.segments()[k];
-    audit.segment.a += index.origin();
-    audit.segment.b += index.origin();
+    audit.segment = MapSegment(index, k);
     audit.beams =
         tested[k] ? static_cast<int>(p.lines[k].members.size()) : p.matched[k];
     audit.sensors = static_cast<int>(p.sensors_of_wall[k].size());
@@ -473,20 +476,14 @@ std::vector<WallAudit> TestWalls(const Problem& p, const MapIndex& index,
         (audit.segment.b - audit.segment.a).normalized();
     audit.centre =
         0.5 * (audit.segment.a + audit.segment.b) + p.lines[k].centre * along;
-    if (!tested[k]) {
-      audit.reason = p.lines[k].why_none.empty()
-                         ? "not tested: fewer beams on its line than a wall "
-                           "needs"
-                         : p.lines[k].why_none;
-    }
+    if (!tested[k]) audit.reason = p.lines[k].why_none;
     audits.push_back(audit);
-    wall_of.push_back(static_cast<int>(k));
   }
   std::set<int> free;
   for (;;) {
     int worst = -1;
     for (size_t a = 0; a < audits.size(); ++a) {
-      const int k = wall_of[a];
+      const int k = audits[a].wall;
       if (!tested[k] || free.count(k)) continue;
       TestWall(p, k, free, map, &audits[a]);
       if (audits[a].dof > 0 && audits[a].p_value < test_level &&
@@ -495,10 +492,10 @@ std::vector<WallAudit> TestWalls(const Problem& p, const MapIndex& index,
       }
     }
     if (worst < 0) break;
-    free.insert(wall_of[worst]);
+    free.insert(audits[worst].wall);
   }
   for (size_t a = 0; a < audits.size(); ++a) {
-    const int k = wall_of[a];
+    const int k = audits[a].wall;
     if (!free.count(k)) continue;
     std::set<int> others = free;
     others.erase(k);
@@ -506,7 +503,7 @@ std::vector<WallAudit> TestWalls(const Problem& p, const MapIndex& index,
     audits[a].suspect = audits[a].dof > 0 && audits[a].p_value < test_level;
     // The walls that freeing k left untold, but that were told without it.
     for (size_t b = 0; b < audits.size(); ++b) {
-      const int w = wall_of[b];
+      const int w = audits[b].wall;
       if (w == k || !tested[w] || free.count(w) || audits[b].dof > 0) continue;
       if (EstimateWall(p, w, others, map).observable) {
         audits[a].confounded_with.push_back(w);
@@ -537,15 +534,13 @@ std::vector<WallAudit> TestWalls(const Problem& p, const MapIndex& index,
 // beyond it by more than 3 stds of the range and the map: through it.
 struct RayCounts {
   std::vector<int> beams, through;
-  std::vector<std::set<int>> through_sensors;
 };
 
 RayCounts CountRays(const Problem& p, const MapIndex& index,
                     const std::vector<AuditedSensor>& sensors) {
   const size_t num_walls = index.map().segments().size();
   RayCounts counts{std::vector<int>(num_walls, 0),
-                   std::vector<int>(num_walls, 0),
-                   std::vector<std::set<int>>(num_walls)};
+                   std::vector<int>(num_walls, 0)};
   for (const Beam& beam : p.beams) {
     const RayHit hit = index.CastRay(beam.origin, beam.direction,
                                      sensors[beam.sensor].model.max_range_m);
@@ -553,10 +548,7 @@ RayCounts CountRays(const Problem& p, const MapIndex& index,
     ++counts.beams[hit.segment];
     if (beam.member && beam.wall == hit.segment) continue;
     const double gate = kTrimSigmas * std::hypot(beam.range_std, p.map_std_m);
-    if (beam.range > hit.range_m + gate) {
-      ++counts.through[hit.segment];
-      counts.through_sensors[hit.segment].insert(beam.sensor);
-    }
+    if (beam.range > hit.range_m + gate) ++counts.through[hit.segment];
   }
   for (const Beam& beam : p.silent) {
     const SensorModel& model = sensors[beam.sensor].model;
@@ -576,7 +568,6 @@ RayCounts CountRays(const Problem& p, const MapIndex& index,
     if (!Detected(model, hit.range_m, incidence, kWallReflectivity)) continue;
     ++counts.beams[hit.segment];
     ++counts.through[hit.segment];
-    counts.through_sensors[hit.segment].insert(beam.sensor);
   }
   return counts;
 }
@@ -594,9 +585,7 @@ std::vector<PhantomWall> Phantoms(const RayCounts& counts,
     PhantomWall phantom;
     phantom.wall = static_cast<int>(k);
     phantom.source = index.map().source(k);
-    phantom.segment = index.map().segments()[k];
-    phantom.segment.a += index.origin();
-    phantom.segment.b += index.origin();
+    phantom.segment = MapSegment(index, k);
     phantom.beams = counts.beams[k];
     phantom.through = counts.through[k];
     phantom.p_value = p_value;
@@ -749,7 +738,9 @@ AuditResult AuditMap(const Calibrator& calibrator,
   }
   result.phantom_walls = Phantoms(rays, index, options, result.test_level);
   result.missing_walls = Missing(p, index, options);
-  if (options.refit) result.refits = Refit(calibrator, p, result, sensors);
+  if (options.refit) {
+    result.refits = Refit(calibrator, p, result, sensors);
+  }
   return result;
 }
 }  // namespace lrfcal

@@ -179,7 +179,7 @@ class Dispatcher {
         points_(points),
         sigmas_(sigmas),
         result_(result),
-        map_std_m_(options.map_std_m.value_or(index.map().std_m())),
+        map_std_m_(MapStdOf(options, index.map())),
         median_beam_std_m_(internal::UpperMedian(sigmas)),
         truncation_m_(options.truncation_sigmas *
                       std::hypot(model.std_m, map_std_m_)) {
@@ -608,6 +608,10 @@ void UseLoss(LossType loss, CalibrationSettings* options) {
   options->refiner.loss = loss;
   options->icp.trim_sigmas =
       loss == LossType::kNone ? 0.0 : IcpOptions().trim_sigmas;
+}
+
+double MapStdOf(const CalibrationSettings& settings, const Map& map) {
+  return settings.map_std_m.value_or(map.std_m());
 }
 
 CalibrationSettings ResolveSettings(const CalibrationOptions& options) {

@@ -67,6 +67,10 @@ struct CalibrationSettings {
 // loss gets trimmed ICP, which hands it a start the clutter did not pull.
 void UseLoss(LossType loss, CalibrationSettings* options);
 
+// How far the walls of 'map' may lie from the real ones, one std, under
+// 'settings' (NoiseModel::map_m): the option when set, else the map's own.
+double MapStdOf(const CalibrationSettings& settings, const Map& map);
+
 // The settings that 'options' asks for: the loss (UseLoss), one
 // correspondence for ICP and the refiner, ICP's metric, the map's sampling
 // (thinned to fit unless a density was asked for), and the choices both
