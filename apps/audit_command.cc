@@ -44,21 +44,17 @@ struct Audited {
 Audited FromReport(const nlohmann::json& entry, const std::string& path,
                    const std::string& sensor) {
   Audited a;
+  CalibrationResult fit;
   try {
-    const CalibrationResult fit = ReadCalibration(entry);
+    fit = ReadCalibration(entry);
     a.sensor.pose = report::PoseOf(report::Field(entry, "pose"));
-    a.options.map_std_m = fit.noise.map_m;
   } catch (const std::exception& e) {
     throw InputError(
         path, 0,
         std::string("is damaged, not as lrfcal wrote it: ") + e.what());
   }
+  UseReportsNoise(entry, fit, path, &a.options);
   const nlohmann::json& settings = At(entry, "settings");
-  const std::string loss = TextAt(settings, "loss");
-  if (!loss.empty() && !ParseLoss(loss, &a.options.loss)) {
-    throw InputError(path, 0,
-                     "has loss '" + loss + "', not one of " + LossNames());
-  }
   a.sensor.mirrored = At(settings, "mirrored").is_boolean() &&
                       At(settings, "mirrored").get<bool>();
   a.sensor.name = TextAt(entry, "name");
@@ -92,14 +88,7 @@ Audited OneSensor(const AuditArgs& args, std::string* sensor) {
 // are named on stderr.
 std::vector<Audited> NetworkSensors(AuditArgs* args_in) {
   AuditArgs& args = *args_in;
-  std::ifstream in;
-  OpenForReading(args.network_path, "network report", &in);
-  const nlohmann::json report = nlohmann::json::parse(in, nullptr, false);
-  if (report.is_discarded() || !report.is_object() ||
-      !At(report, "sensors").is_array()) {
-    throw InputError(args.network_path, 0,
-                     "is not a network report of lrfcal network");
-  }
+  const nlohmann::json report = ReadNetworkReport(args.network_path);
   if (args.map_path.empty()) {
     args.map_path = TextAt(report, "map");
     if (args.map_path.empty()) {
@@ -118,22 +107,11 @@ std::vector<Audited> NetworkSensors(AuditArgs* args_in) {
                    name.c_str(), status.c_str());
       continue;
     }
-    const std::string where = args.network_path + ": sensor '" + name + "'";
-    // The map and model parts of its fingerprint (SensorFingerprint), as
-    // network --check compares them.
     NetworkSensor as_configured;
     as_configured.model_name = ReportInput(entry, "sensor");
-    const nlohmann::json& fingerprint = At(entry, "fingerprint");
-    if (TextAt(fingerprint, "map") != map_digest) {
-      throw InputError(where, 0,
-                       "was calibrated on another map than '" + args.map_path +
-                           "' (its digest differs)");
-    }
-    if (At(fingerprint, "model") != ModelFingerprint(as_configured)) {
-      throw InputError(where, 0,
-                       "was calibrated with another sensor model than '" +
-                           as_configured.model_name + "'");
-    }
+    CheckEntryMadeWith(entry, args.network_path, map_digest, args.map_path,
+                       as_configured);
+    const std::string where = args.network_path + ": sensor '" + name + "'";
     Audited a = FromReport(entry, where, as_configured.model_name);
     const std::string scans = ReportInput(entry, "scans");
     a.sensor.scans = LoadScans(scans);
@@ -160,27 +138,23 @@ nlohmann::json SourceJson(const WallSource& source, int wall) {
           {"source", source.where}};
 }
 
-nlohmann::json FiniteOr(double value, double scale = 1.0) {
-  return std::isfinite(value) ? nlohmann::json(value * scale) : nullptr;
-}
-
 nlohmann::json WallsJson(const AuditResult& r) {
   nlohmann::json walls = nlohmann::json::array();
   for (const WallAudit& w : r.walls) {
     nlohmann::json j = SourceJson(w.source, w.wall);
     j.update(SegmentJson(w.segment));
     j["offset_m"] = w.dof > 0 ? nlohmann::json(w.offset_m) : nullptr;
-    j["offset_std_m"] = w.dof > 0 ? FiniteOr(w.offset_std_m) : nullptr;
+    j["offset_std_m"] = w.dof > 0 ? StdJson(w.offset_std_m, 1.0) : nullptr;
     j["rotation_deg"] =
         w.dof > 0 ? nlohmann::json(RadToDeg(w.rotation_rad)) : nullptr;
     j["rotation_std_deg"] =
-        w.dof > 0 ? FiniteOr(w.rotation_std_rad, 180.0 / M_PI) : nullptr;
+        w.dof > 0 ? StdJson(w.rotation_std_rad, 180.0 / M_PI) : nullptr;
     j["centre"] = {w.centre.x(), w.centre.y()};
     j["beams"] = w.beams;
     j["sensors"] = w.sensors;
     j["dof"] = w.dof;
     j["statistic"] = w.statistic;
-    j["p_value"] = FiniteOr(w.p_value);
+    j["p_value"] = StdJson(w.p_value, 1.0);
     j["suspect"] = w.suspect;
     j["confounded_with"] = w.confounded_with;
     j["reason"] = w.reason;
@@ -391,9 +365,10 @@ AuditArgs AuditArgsFromFlags() {
   args.plot_path = FLAGS_plot;
   if (!args.plot_path.empty()) PlotFormatOf(args.plot_path);
   args.level = LevelFromFlags();
-  if (!(FLAGS_max_offset_m > 0.0 && std::isfinite(FLAGS_max_offset_m))) {
-    FlagError("max_offset_m", "must be positive and finite");
-  }
+  AuditOptions audit;
+  audit.max_offset_m = FLAGS_max_offset_m;
+  std::string error;
+  if (!audit.IsValid(&error)) FlagError("max_offset_m", error);
   args.max_offset_m = FLAGS_max_offset_m;
   if (FLAGS_threads < 0) FlagError("threads", "must be >= 0");
   args.num_threads = FLAGS_threads;
@@ -417,13 +392,8 @@ int RunAudit(const AuditArgs& given) {
   CheckOutput("out", args.out_path, inputs);
   CheckOutput("plot", args.plot_path, inputs);
   for (const Audited& a : sensors) {
-    if (a.status != "ok" && a.status != "degenerate") {
-      std::fprintf(stderr,
-                   "lrfcal: warning: sensor '%s': its calibration's status is "
-                   "'%s': its pose may be wrong, and so may the walls it "
-                   "sees; auditing anyway\n",
-                   a.sensor.name.c_str(), a.status.c_str());
-    }
+    WarnOfUntrustedStatus("sensor '" + a.sensor.name + "'", a.status,
+                          "auditing the walls it sees");
   }
   const Map map = LoadMapWarning(args.map_path, args.map_options);
   CalibrationOptions options = sensors[0].options;

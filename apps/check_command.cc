@@ -96,20 +96,6 @@ CheckOptions CheckOptionsOf(double level, const InitialGuess& reach) {
   return check;
 }
 
-// A pose not to be used as it was is still the pose the sensor was left
-// with; the check compares against it, and says so.
-void WarnOfUntrustedEarlier(const nlohmann::json& report,
-                            const std::string& path) {
-  const std::string status = TextAt(report, "status");
-  if (status != "ok" && status != "degenerate") {
-    std::fprintf(stderr,
-                 "lrfcal: warning: %s: the earlier calibration's status is "
-                 "'%s': its pose was not to be used as it was; checking "
-                 "against it anyway\n",
-                 path.c_str(), status.c_str());
-  }
-}
-
 // How the fresh sweeps are fitted and reported: the noise judged as the
 // earlier fit judged it (its loss and its map std), the guess the earlier
 // pose with the check's reach.
@@ -123,12 +109,7 @@ ReportContext FreshContext(const CheckArgs& args,
   context.scans_path = args.scans_path;
   context.sensor = args.sensor;
   CalibrationOptions& options = context.options;
-  const std::string loss = TextAt(At(earlier_report, "settings"), "loss");
-  if (!loss.empty() && !ParseLoss(loss, &options.loss)) {
-    throw InputError(args.calibration_path, 0,
-                     "has loss '" + loss + "', not one of " + LossNames());
-  }
-  options.map_std_m = earlier_fit.noise.map_m;
+  UseReportsNoise(earlier_report, earlier_fit, args.calibration_path, &options);
   options.num_threads = args.num_threads;
   options.map_name = args.map_path;
   context.guess.x = earlier.pose.x();
@@ -195,33 +176,14 @@ nlohmann::json CheckNetworkSensor(const NetworkConfig& config, int i,
 std::vector<nlohmann::json> EarlierEntries(const NetworkConfig& config,
                                            const std::string& map_digest,
                                            const std::string& path) {
-  std::ifstream in;
-  OpenForReading(path, "network report", &in);
-  const nlohmann::json report = nlohmann::json::parse(in, nullptr, false);
-  if (report.is_discarded() || !report.is_object() ||
-      !report.contains("sensors") || !report["sensors"].is_array()) {
-    throw InputError(path, 0, "is not a network report of lrfcal network");
-  }
+  const nlohmann::json report = ReadNetworkReport(path);
   std::vector<nlohmann::json> entries(config.sensors.size());
   for (size_t i = 0; i < config.sensors.size(); ++i) {
     for (const nlohmann::json& entry : report["sensors"]) {
       if (TextAt(entry, "name") != config.sensors[i].name) continue;
-      // The map and the model parts of its fingerprint (SensorFingerprint):
-      // its scans are the fresh ones, by design not those it was fitted on.
-      const nlohmann::json& then = At(entry, "fingerprint");
-      if (TextAt(then, "map") != map_digest) {
-        throw InputError(path, 0,
-                         "sensor '" + config.sensors[i].name +
-                             "' was calibrated on another map than '" +
-                             config.map_path + "' (its digest differs)");
-      }
-      if (At(then, "model") != ModelFingerprint(config.sensors[i])) {
-        throw InputError(
-            path, 0,
-            "sensor '" + config.sensors[i].name +
-                "' was calibrated with another sensor model than '" +
-                config.sensors[i].model_name + "'");
-      }
+      // Its scans are the fresh ones, by design not those it was fitted on.
+      CheckEntryMadeWith(entry, path, map_digest, config.map_path,
+                         config.sensors[i]);
       entries[i] = entry;
     }
   }
@@ -306,7 +268,10 @@ int RunCheck(const CheckArgs& given) {
   CalibrationResult earlier_fit;
   const EarlierCalibration earlier =
       EarlierFrom(earlier_report, args.calibration_path, &earlier_fit);
-  WarnOfUntrustedEarlier(earlier_report, args.calibration_path);
+  // A pose not to be used as it was is still the pose the sensor was left
+  // with; the check compares against it, and says so.
+  WarnOfUntrustedStatus(args.calibration_path, TextAt(earlier_report, "status"),
+                        "checking against it");
   const Map map = LoadMapWarning(args.map_path, args.map_options);
   CheckCalibratedWith(earlier_report, args.calibration_path, args.map_path,
                       args.sensor);

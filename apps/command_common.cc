@@ -11,6 +11,7 @@
 
 #include "apps/cli_args.h"
 #include "apps/commands.h"
+#include "apps/network_config.h"
 #include "apps/network_resume.h"
 #include "core/error.h"
 #include "core/internal/file_io.h"
@@ -242,6 +243,56 @@ void CheckCalibratedWith(const nlohmann::json& report,
                          "', not --sensor '" + sensor +
                          "': give the model it was calibrated with");
   }
+}
+
+nlohmann::json ReadNetworkReport(const std::string& path) {
+  std::ifstream in;
+  OpenForReading(path, "network report", &in);
+  const nlohmann::json report = nlohmann::json::parse(in, nullptr, false);
+  if (report.is_discarded() || !report.is_object() ||
+      !At(report, "sensors").is_array()) {
+    throw InputError(path, 0, "is not a network report of lrfcal network");
+  }
+  return report;
+}
+
+void CheckEntryMadeWith(const nlohmann::json& entry, const std::string& path,
+                        const std::string& map_digest,
+                        const std::string& map_path,
+                        const NetworkSensor& sensor) {
+  const std::string name = TextAt(entry, "name");
+  const nlohmann::json& then = At(entry, "fingerprint");
+  if (TextAt(then, "map") != map_digest) {
+    throw InputError(path, 0,
+                     "sensor '" + name +
+                         "' was calibrated on another map than '" + map_path +
+                         "' (its digest differs)");
+  }
+  if (At(then, "model") != ModelFingerprint(sensor)) {
+    throw InputError(path, 0,
+                     "sensor '" + name +
+                         "' was calibrated with another sensor model than '" +
+                         sensor.model_name + "'");
+  }
+}
+
+void UseReportsNoise(const nlohmann::json& report, const CalibrationResult& fit,
+                     const std::string& path, CalibrationOptions* options) {
+  const std::string loss = TextAt(At(report, "settings"), "loss");
+  if (!loss.empty() && !ParseLoss(loss, &options->loss)) {
+    throw InputError(path, 0,
+                     "has loss '" + loss + "', not one of " + LossNames());
+  }
+  options->map_std_m = fit.noise.map_m;
+}
+
+void WarnOfUntrustedStatus(const std::string& whose, const std::string& status,
+                           const std::string& doing) {
+  if (status == "ok" || status == "degenerate") return;
+  std::fprintf(stderr,
+               "lrfcal: warning: %s: its calibration's status is '%s': its "
+               "pose was not to be used as it was; %s anyway\n",
+               whose.c_str(), status.c_str(), doing.c_str());
 }
 
 }  // namespace lrfcal

@@ -105,6 +105,29 @@ void CheckCalibratedWith(const nlohmann::json& report,
                          const std::string& map_path,
                          const std::string& sensor);
 
+// A network report (lrfcal network --out), parsed: InputError naming
+// 'path' when it is not JSON, or not a network report (no 'sensors' list).
+nlohmann::json ReadNetworkReport(const std::string& path);
+struct NetworkSensor;  // apps/network_config.h
+// Throws InputError naming 'path' unless the network report's sensor entry
+// 'entry' was calibrated on the map of digest 'map_digest' (at 'map_path')
+// and with the model of 'sensor', by the map and model parts of its
+// fingerprint (SensorFingerprint; its scans are not compared).
+void CheckEntryMadeWith(const nlohmann::json& entry, const std::string& path,
+                        const std::string& map_digest,
+                        const std::string& map_path,
+                        const NetworkSensor& sensor);
+// The options of a fit that judges the sensor's beams as the report's fit
+// did ('fit', read from 'report'): its loss and its map std. InputError
+// naming 'path' for a loss lrfcal does not know.
+void UseReportsNoise(const nlohmann::json& report, const CalibrationResult& fit,
+                     const std::string& path, CalibrationOptions* options);
+// Says on stderr that the calibration of 'whose' ("a.json", "sensor 'a'")
+// has status 'status', unless it is ok or degenerate: its pose was not to be
+// used as it was, and the command goes on 'doing' ("checking against it").
+void WarnOfUntrustedStatus(const std::string& whose, const std::string& status,
+                           const std::string& doing);
+
 // lrfcal calibrate.
 struct CalibrateArgs {
   ReportContext context;  // map, scans, sensor, guess, truth and options

@@ -13,16 +13,10 @@ nlohmann::json PoseJson(const Pose2& pose) {
       {"x", pose.x()}, {"y", pose.y()}, {"theta_deg", RadToDeg(pose.theta())}};
 }
 
-namespace {
-
-// A std in the report's units, null when it is infinite (unobservable) or
-// unknown.
 nlohmann::json StdJson(double value, double scale) {
   return std::isfinite(value) && value >= 0.0 ? nlohmann::json(value * scale)
                                               : nlohmann::json(nullptr);
 }
-
-}  // namespace
 
 nlohmann::json PoseStdJson(const PoseStd& std) {
   return {{"x_mm", StdJson(std.x_m, 1e3)},

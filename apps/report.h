@@ -38,6 +38,9 @@ nlohmann::json PoseJson(const Pose2& pose);
 // A pose's std as the reports write it: {x_mm, y_mm, theta_deg}, each
 // null when it is infinite (unobservable) or unknown.
 nlohmann::json PoseStdJson(const PoseStd& std);
+// A std (or a probability) times 'scale', in the report's units: null when
+// it is infinite (unobservable) or unknown (NaN, negative).
+nlohmann::json StdJson(double value, double scale);
 
 // One line for humans: scenario, method, pose, fit and time.
 std::string SummaryLine(const CalibrationResult& result);
