@@ -28,7 +28,7 @@ import subprocess
 import sys
 import tempfile
 
-from intel_log import MAP, sweeps, write_scans
+from intel_log import MAP, sweeps, write_results, write_scans
 import intel_log
 
 SENSOR = os.path.abspath(intel_log.SENSOR)
@@ -166,14 +166,11 @@ def main():
             lines.append("| %s | %g | %d/%d | %d | %d | %d | %d | %.1f | %.1f | %s |" %
                          (name, map_std, ok, COUNT, n, s, p, m, med, shown,
                           target))
+    printed = [l for l in outputs[("as made", 0.02)].strip().splitlines()
+               if not l.startswith("  report")]
     lines += ["", "What `lrfcal audit` printed for the map as made, "
-              "map_std_m 0.02:", "", "```", "\n".join(l for l in outputs[("as made", 0.02)].strip().splitlines()
-                    if not l.startswith("  report")),
-              "```"]
-    os.makedirs(out_dir, exist_ok=True)
-    with open(os.path.join(out_dir, "living_intel_audit.md"), "w") as f:
-        f.write("\n".join(lines) + "\n")
-    print("\n".join(lines))
+              "map_std_m 0.02:", "", "```"] + printed + ["```"]
+    write_results(lines, out_dir, "living_intel_audit.md")
 
 
 if __name__ == "__main__":

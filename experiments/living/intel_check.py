@@ -21,7 +21,7 @@ import subprocess
 import sys
 import tempfile
 
-from intel_log import MAP, SENSOR, sweeps, write_scans
+from intel_log import MAP, SENSOR, sweeps, write_results, write_scans
 
 
 def turn_deg(a, b):
@@ -97,10 +97,7 @@ def main():
             k, status, lg, j["moved"], shift[0], shift[1], shift[2], diff,
             100 * j["changed_fraction"], reason))
     lines += ["", "Answers: " + ", ".join("%s %d" % kv for kv in sorted(counts.items())) + "."]
-    os.makedirs(out_dir, exist_ok=True)
-    with open(os.path.join(out_dir, "living_intel.md"), "w") as f:
-        f.write("\n".join(lines) + "\n")
-    print("\n".join(lines))
+    write_results(lines, out_dir, "living_intel.md")
 
 
 if __name__ == "__main__":

@@ -1,6 +1,9 @@
 """The Intel Research Lab log's sweeps for the living study's real-data
 scripts (intel_check.py, intel_audit.py): each FLASER sweep with its logged
-pose, and one sweep written as a scans CSV that lrfcal reads."""
+pose, one sweep written as a scans CSV that lrfcal reads, and a script's
+Markdown results written and shown."""
+
+import os
 
 LOG = "experiments/data/intel_field.log"
 MAP = "experiments/data/intel_map.csv"
@@ -28,3 +31,11 @@ def write_scans(ranges, path):
             # 81.83 m is the log's no-return value (README, CARMEN logs).
             value = "nan" if r >= 81.8 or r <= 0 else repr(r)
             f.write("0,%.6g,%s\n" % (-90 + i * 180.0 / n, value))
+
+
+def write_results(lines, out_dir, name):
+    """Writes 'lines' to OUT_DIR/NAME and prints them."""
+    os.makedirs(out_dir, exist_ok=True)
+    with open(os.path.join(out_dir, name), "w") as f:
+        f.write("\n".join(lines) + "\n")
+    print("\n".join(lines))
