@@ -195,6 +195,11 @@ double Percentile(std::vector<double> values, double q) {
                 1];
 }
 
+double SecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+      .count();
+}
+
 std::string Format(const char* format, ...) {
   va_list args;
   va_start(args, format);

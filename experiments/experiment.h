@@ -1,6 +1,7 @@
 #ifndef LRFCAL_EXPERIMENTS_EXPERIMENT_H_
 #define LRFCAL_EXPERIMENTS_EXPERIMENT_H_
 
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -104,6 +105,8 @@ InitialGuess GuessFrom(char scenario, const Pose2& pose);
 // The q-quantile (0..1) of 'values' (nearest rank); NaN when empty.
 double Percentile(std::vector<double> values, double q);
 // printf into a std::string.
+// Seconds of the steady clock since 'start': what a study's row times.
+double SecondsSince(std::chrono::steady_clock::time_point start);
 std::string Format(const char* format, ...)
     __attribute__((format(printf, 1, 2)));
 

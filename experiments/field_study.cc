@@ -600,9 +600,7 @@ LogOutcome RunLog(const ExperimentOptions& options, const FieldLogSpec& spec,
     ++done;
     if (progress) progress(static_cast<double>(done) / sweeps.size());
   });
-  out.seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-          .count();
+  out.seconds = SecondsSince(start);
   return out;
 }
 
@@ -639,9 +637,7 @@ ExperimentReport FieldStudyOfLogs(const ExperimentOptions& options,
     fprintf(stderr, "field study: %s, %zu sweeps, %.0f s\n", specs[l]->name,
             logs.back().tests.size(), logs.back().seconds);
   }
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-          .count();
+  const double seconds = SecondsSince(start);
   fprintf(stderr, "field study: %zu logs in %.0f s (%.1f min)\n", logs.size(),
           seconds, seconds / 60.0);
 

@@ -187,9 +187,7 @@ Row RunTrial(const Case& c, const std::string& map_name,
   const auto start = std::chrono::steady_clock::now();
   const CheckResult r = CheckPose(
       calibrator, Simulate(t.world, t.fresh, model, sim), model, earlier);
-  row.seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-          .count();
+  row.seconds = SecondsSince(start);
   row.moved = MovedName(r.moved);
   row.is_counted = r.moved == c.counted;
   row.p_value = r.p_value;

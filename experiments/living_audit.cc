@@ -134,9 +134,7 @@ AuditRow RunAuditTrial(const std::string& kase, const std::string& map_name,
   sensor.pose = fit.pose;
   const auto start = std::chrono::steady_clock::now();
   const AuditResult r = AuditMap(calibrator, {sensor});
-  row.seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-          .count();
+  row.seconds = SecondsSince(start);
   for (const WallAudit& w : r.walls) {
     row.tested += w.dof > 0;
     row.suspects += w.suspect;
