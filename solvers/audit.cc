@@ -265,6 +265,12 @@ Eigen::Matrix2d MapPrior(double map_std_m, double length_m) {
       .asDiagonal();
 }
 
+// How far a beam may end from where a wall says and still be explained
+// by it: 3 stds of its range and of the map's walls.
+double RangeGate(const Beam& beam, double map_std_m) {
+  return kTrimSigmas * std::hypot(beam.range_std, map_std_m);
+}
+
 // Wall 'k' of the index's map in map coordinates.
 Segment MapSegment(const MapIndex& index, int k) {
   Segment s = index.map().segments()[k];
@@ -547,8 +553,8 @@ RayCounts CountRays(const Problem& p, const MapIndex& index,
     if (hit.segment < 0 || !std::isfinite(hit.range_m)) continue;
     ++counts.beams[hit.segment];
     if (beam.member && beam.wall == hit.segment) continue;
-    const double gate = kTrimSigmas * std::hypot(beam.range_std, p.map_std_m);
-    if (beam.range > hit.range_m + gate) ++counts.through[hit.segment];
+    if (beam.range > hit.range_m + RangeGate(beam, p.map_std_m))
+      ++counts.through[hit.segment];
   }
   for (const Beam& beam : p.silent) {
     const SensorModel& model = sensors[beam.sensor].model;
@@ -603,9 +609,7 @@ std::vector<MissingWall> Missing(const Problem& p, const MapIndex& index,
   std::vector<Eigen::Vector2d> points;
   std::vector<int> sensor;
   for (const Beam& beam : p.beams) {
-    if (beam.member ||
-        beam.distance <= kTrimSigmas * std::hypot(beam.range_std, p.map_std_m))
-      continue;
+    if (beam.member || beam.distance <= RangeGate(beam, p.map_std_m)) continue;
     points.push_back(beam.end + index.origin());
     sensor.push_back(beam.sensor);
   }
