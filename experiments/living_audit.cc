@@ -63,10 +63,11 @@ int SeenWall(const Map& map, const Pose2& pose, const SensorModel& model,
   return seen[std::uniform_int_distribution<size_t>(0, seen.size() - 1)(*rng)];
 }
 
-std::vector<Segment> Drop(const Map& map, int wall) {
-  std::vector<Segment> walls = map.segments();
-  walls.erase(walls.begin() + wall);
-  return walls;
+// 'map' without its wall 'wall'.
+Map Drop(const Map& map, int wall) {
+  std::vector<bool> drop(map.segments().size(), false);
+  drop[wall] = true;
+  return map.Without(drop);
 }
 
 // Whether a missing wall the audit reports lies on 'wall': its midpoint
@@ -113,9 +114,9 @@ AuditRow RunAuditTrial(const std::string& kase, const std::string& map_name,
       expected_offset = -sign * kShiftM;
       drawn = Map(walls);
     } else if (kase == "removed") {
-      drawn = Map(Drop(truth_map, row.wall));
+      drawn = Drop(truth_map, row.wall);
     } else {
-      world = Map(Drop(truth_map, row.wall));
+      world = Drop(truth_map, row.wall);
     }
   }
   SimulatorOptions sim;
