@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "core/internal/statistics.h"
@@ -30,38 +31,43 @@ TEST(BinomialSurvival, MatchesItsSums) {
   EXPECT_LT(half, 0.6);
 }
 
+// A sim180 sensor of 100 sweeps of 'world' at 'truth'.
+AuditedSensor SimulatedSensor(const Map& world, const Pose2& truth,
+                              uint64_t seed, const std::string& name) {
+  SimulatorOptions sim;
+  sim.num_scans = 100;
+  sim.seed = seed;
+  AuditedSensor sensor;
+  sensor.name = name;
+  sensor.model = SensorModel::Sim180();
+  sensor.scans = Simulate(world, truth, sensor.model, sim);
+  sensor.pose = truth;
+  return sensor;
+}
+
+// The sensors calibrated on 'drawn' from their poses (the audit runs after a
+// calibration), then audited with it.
+AuditResult CalibrateThenAudit(const Map& drawn,
+                               std::vector<AuditedSensor> sensors) {
+  const Calibrator calibrator(drawn, CalibrationOptions());
+  for (AuditedSensor& sensor : sensors) {
+    sensor.pose =
+        calibrator
+            .Calibrate(sensor.scans, sensor.model, test::GuessAt(sensor.pose))
+            .pose;
+  }
+  return AuditMap(calibrator, sensors);
+}
+
 // The room of test::RoomMap seen from two sensors of 100 sweeps each.
 class AuditTest : public ::testing::Test {
  protected:
-  AuditTest() : map_(test::RoomMap()), model_(SensorModel::Sim180()) {}
+  AuditTest() : map_(test::RoomMap()) {}
 
   std::vector<AuditedSensor> Sensors(const Map& world, uint64_t seed) const {
-    std::vector<AuditedSensor> sensors;
-    const Pose2 poses[] = {Pose2(3.0, 2.0, DegToRad(50.0)),
-                           Pose2(10.0, 6.5, DegToRad(-140.0))};
-    for (const Pose2& pose : poses) {
-      SimulatorOptions sim;
-      sim.num_scans = 100;
-      sim.seed = seed++;
-      AuditedSensor sensor;
-      sensor.name = "s" + std::to_string(sensors.size());
-      sensor.scans = Simulate(world, pose, model_, sim);
-      sensor.model = model_;
-      sensor.pose = pose;
-      sensors.push_back(sensor);
-    }
-    return sensors;
-  }
-
-  // The sensors calibrated on 'map' (the audit runs after a calibration).
-  AuditResult Audit(const Map& map, std::vector<AuditedSensor> sensors) const {
-    const Calibrator calibrator(map, CalibrationOptions());
-    for (AuditedSensor& sensor : sensors) {
-      const CalibrationResult r = calibrator.Calibrate(
-          sensor.scans, model_, test::GuessAt(sensor.pose));
-      sensor.pose = r.pose;
-    }
-    return AuditMap(calibrator, sensors);
+    return {SimulatedSensor(world, Pose2(3.0, 2.0, DegToRad(50.0)), seed, "s0"),
+            SimulatedSensor(world, Pose2(10.0, 6.5, DegToRad(-140.0)), seed + 1,
+                            "s1")};
   }
 
   static const WallAudit* Find(const AuditResult& r, int wall) {
@@ -72,7 +78,6 @@ class AuditTest : public ::testing::Test {
   }
 
   Map map_;
-  SensorModel model_;
 };
 
 // A correct map shows no suspect wall, at a run-wise level of 1%: of 5 runs
@@ -80,7 +85,7 @@ class AuditTest : public ::testing::Test {
 TEST_F(AuditTest, ACorrectMapHasNoSuspectWall) {
   int runs_with_alarm = 0;
   for (uint64_t seed = 1; seed <= 5; ++seed) {
-    const AuditResult r = Audit(map_, Sensors(map_, 10 * seed));
+    const AuditResult r = CalibrateThenAudit(map_, Sensors(map_, 10 * seed));
     int tested = 0, suspects = 0;
     for (const WallAudit& w : r.walls) {
       tested += w.dof > 0;
@@ -106,7 +111,7 @@ TEST_F(AuditTest, AShiftedWallIsFoundWithItsOffset) {
   walls[0].b.x() += 0.05;
   walls[2].a.x() += 0.05;
   const Map drawn(walls);
-  const AuditResult r = Audit(drawn, Sensors(map_, 7));
+  const AuditResult r = CalibrateThenAudit(drawn, Sensors(map_, 7));
   const WallAudit* right = Find(r, 1);
   ASSERT_NE(right, nullptr);
   EXPECT_TRUE(right->suspect) << right->reason;
@@ -123,7 +128,7 @@ TEST_F(AuditTest, AWallMissingFromTheMapIsFound) {
   std::vector<Segment> walls = map_.segments();
   walls.pop_back();  // the free-standing diagonal wall (2, 5)-(4, 6.5)
   const Map drawn(walls);
-  const AuditResult r = Audit(drawn, Sensors(map_, 3));
+  const AuditResult r = CalibrateThenAudit(drawn, Sensors(map_, 3));
   ASSERT_FALSE(r.missing_walls.empty());
   bool found = false;
   for (const MissingWall& m : r.missing_walls) {
@@ -139,7 +144,7 @@ TEST_F(AuditTest, AWallNeverBuiltIsAPhantom) {
   std::vector<Segment> walls = map_.segments();
   walls.pop_back();
   const Map world(walls);
-  const AuditResult r = Audit(map_, Sensors(world, 5));
+  const AuditResult r = CalibrateThenAudit(map_, Sensors(world, 5));
   ASSERT_EQ(r.phantom_walls.size(), 1u);
   EXPECT_EQ(r.phantom_walls[0].wall, 8);
   EXPECT_GT(r.phantom_walls[0].through, r.phantom_walls[0].beams / 2);
@@ -150,18 +155,8 @@ TEST_F(AuditTest, AWallNeverBuiltIsAPhantom) {
 AuditResult AuditOnAsymmetric(const std::vector<Segment>& world,
                               const std::vector<Segment>& drawn,
                               const Pose2& truth) {
-  SimulatorOptions sim;
-  sim.num_scans = 100;
-  sim.seed = 1;
-  AuditedSensor sensor;
-  sensor.name = "s";
-  sensor.model = SensorModel::Sim180();
-  sensor.scans = Simulate(Map(world), truth, sensor.model, sim);
-  const Calibrator calibrator{Map(drawn), CalibrationOptions()};
-  sensor.pose =
-      calibrator.Calibrate(sensor.scans, sensor.model, test::GuessAt(truth))
-          .pose;
-  return AuditMap(calibrator, {sensor});
+  return CalibrateThenAudit(Map(drawn),
+                            {SimulatedSensor(Map(world), truth, 1, "s")});
 }
 
 std::vector<Segment> AsymmetricWalls() {
